@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.20)
+project(prt VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(PRT_BUILD_TESTS "Build the tests" ON)
+option(PRT_BUILD_BENCH "Build the benchmarks" ON)
+
+set(CL_TARGET_OPENCL_VERSION 120)
+find_package(OpenCL REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(Threads REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+# Kernel sources are embedded into the library, so an installed libprt needs no .cl files.
+file(GLOB PRT_KERNELS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
+set(PRT_KERNELS_CPP ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
+add_custom_command(
+  OUTPUT ${PRT_KERNELS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PRT_KERNELS_CPP} "-DSOURCES=${PRT_KERNELS}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  VERBATIM
+  DEPENDS ${PRT_KERNELS} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMENT "Embedding OpenCL kernels")
+
+# Everything but the C boundary, as a static library the tests can also reach.
+add_library(prt_core STATIC
+  lib/cl/device.cpp
+  lib/cl/runtime.cpp
+  lib/core/context.cpp
+  lib/sh/sh.cpp
+  lib/env/project.cpp
+  lib/env/cube.cpp
+  lib/image/image.cpp
+  ${PRT_KERNELS_CPP})
+target_include_directories(prt_core PUBLIC include lib PRIVATE ${STB_INCLUDE_DIR})
+target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
+target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR ${STB_LIBRARY} Threads::Threads)
+
+add_library(prt SHARED lib/api/api.cpp)
+target_link_libraries(prt PRIVATE prt_core)
+target_include_directories(prt PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_definitions(prt PRIVATE PRT_BUILDING_LIBRARY)
+target_compile_options(prt PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+set_target_properties(prt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+add_executable(prt_cli cli/main.cpp cli/output.cpp)
+target_include_directories(prt_cli PRIVATE ${CLI11_INCLUDE_DIR} cli)
+target_link_libraries(prt_cli PRIVATE prt)
+target_compile_options(prt_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+set_target_properties(prt_cli PROPERTIES OUTPUT_NAME prt)
+
+include(GNUInstallDirs)
+install(TARGETS prt EXPORT prtTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS prt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/prt.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT prtTargets NAMESPACE prt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/prt)
+include(CMakePackageConfigHelpers)
+file(WRITE ${CMAKE_BINARY_DIR}/prtConfig.cmake "include(\${CMAKE_CURRENT_LIST_DIR}/prtTargets.cmake)\n")
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/prtConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/prtConfig.cmake ${CMAKE_BINARY_DIR}/prtConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/prt)
+
+if(PRT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PRT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,36 @@
+# The two commands of the README: `make demo` and `make test`. Both install what is missing
+# (Debian 12, as root or through sudo), configure and build with CMake into build/, then run.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+export POCL_CACHE_DIR ?= $(CURDIR)/$(BUILD)/pocl-cache
+
+.PHONY: all build deps test demo bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: deps
+	@$(MAKE) --no-print-directory build
+	@mkdir -p $(POCL_CACHE_DIR)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+demo: deps
+	@$(MAKE) --no-print-directory build
+	@mkdir -p $(POCL_CACHE_DIR)
+	@scripts/demo.sh $(BUILD)
+
+bench: deps
+	@$(MAKE) --no-print-directory build
+	@mkdir -p $(POCL_CACHE_DIR)
+	$(BUILD)/bin/bench_project
+
+clean:
+	rm -rf $(BUILD)

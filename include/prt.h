@@ -1,0 +1,209 @@
+/*
+ * prt.h - Precomputed Radiance Transfer baker, C API.
+ *
+ * Threads: a prt_context may be used by one thread at a time; create one context per thread
+ * for parallel work. Functions that take no context (prt_sh_eval, prt_version, ...) are
+ * reentrant.
+ *
+ * Conventions (SH basis, index k = l(l+1)+m, cube-map layouts, lat-long mapping, pixel
+ * decoding): docs/conventions.md. "Order" L is the highest SH band, as in the GAMES202
+ * homework: order L has (L+1)^2 coefficients (Direct3D's "order" is L+1).
+ *
+ * Every call that can fail returns a prt_status; on failure the context (or, where there is
+ * no context, the calling thread) keeps a message with the detail: the OpenCL call and its
+ * code, the kernel build log, the file and pixel of a bad input. Read it with
+ * prt_last_error(). Descriptor structs start with `size_t size` (set it to sizeof the struct);
+ * every other field zero means its default, so `prt_context_desc d = { sizeof d };` is valid.
+ */
+#ifndef PRT_H
+#define PRT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#  if defined(PRT_BUILDING_LIBRARY)
+#    define PRT_API __declspec(dllexport)
+#  else
+#    define PRT_API __declspec(dllimport)
+#  endif
+#else
+#  define PRT_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define PRT_VERSION_MAJOR 0
+#define PRT_VERSION_MINOR 1
+#define PRT_VERSION_PATCH 0
+/* The version as one number, major*10000 + minor*100 + patch. */
+#define PRT_VERSION_NUMBER (PRT_VERSION_MAJOR * 10000 + PRT_VERSION_MINOR * 100 + PRT_VERSION_PATCH)
+
+/* The highest SH order any call accepts. Chosen from measurement (docs/conventions.md §1.1):
+ * the float kernels keep every basis value within 2e-5 of the double reference up to this
+ * order, and the double evaluation within 1e-12. */
+#define PRT_MAX_ORDER 64
+
+/* Status codes. The values are stable: new codes are only ever appended. */
+typedef enum prt_status {
+  PRT_OK = 0,
+  PRT_ERROR_INVALID_ARGUMENT = 1, /* NULL where a value is required, a value out of range */
+  PRT_ERROR_OUT_OF_MEMORY = 2,    /* host or device allocation failed */
+  PRT_ERROR_IO = 3,               /* a file could not be opened, read or written */
+  PRT_ERROR_BAD_INPUT = 4,        /* a file or buffer has malformed content (bad pixel, size) */
+  PRT_ERROR_UNSUPPORTED = 5,      /* a format, option or device capability that is not supported */
+  PRT_ERROR_DEVICE = 6,           /* an OpenCL call failed, or no OpenCL device matched */
+  PRT_ERROR_KERNEL_BUILD = 7,     /* the kernel program failed to build; the message has the log */
+  PRT_ERROR_EMBREE = 8,           /* Embree reported an error */
+  PRT_ERROR_CANCELLED = 9,        /* a progress callback asked to stop */
+  PRT_ERROR_OVERFLOW = 10,        /* a size computation would overflow */
+  PRT_ERROR_INTERNAL = 11         /* a bug in prt: please report it with the message */
+} prt_status;
+
+/* The static name of a status ("PRT_ERROR_IO", ...); "PRT_UNKNOWN_STATUS" for other values. */
+PRT_API const char* prt_status_string(prt_status status);
+
+/* The library's version, "major.minor.patch". Static storage. */
+PRT_API const char* prt_version(void);
+
+typedef struct prt_context prt_context;
+
+/* ---------------------------------------------------------------------------------------
+ * Devices
+ * ------------------------------------------------------------------------------------- */
+
+typedef struct prt_device_info {
+  size_t size;           /* sizeof(prt_device_info), set by the caller */
+  int platform_index;    /* OpenCL platform index */
+  int device_index;      /* device index within its platform */
+  int is_cpu;            /* 1 for CL_DEVICE_TYPE_CPU */
+  int has_fp64;          /* 1 when the device supports cl_khr_fp64 */
+  int compute_units;
+  char platform_name[128];
+  char device_name[128];
+  char device_version[64];
+} prt_device_info;
+
+/* The number of OpenCL devices over all platforms (0 when there is no OpenCL runtime). */
+PRT_API prt_status prt_device_count(int* count);
+
+/* Information on device number `index` (0 <= index < count, platforms in order). */
+PRT_API prt_status prt_device_get(int index, prt_device_info* info);
+
+/* ---------------------------------------------------------------------------------------
+ * Context
+ * ------------------------------------------------------------------------------------- */
+
+typedef struct prt_context_desc {
+  size_t size;
+  /* Which OpenCL device to use. NULL: the PRT_DEVICE environment variable, and when that is
+   * unset or empty, the first CPU device (PoCL), else the first device of any type.
+   * Accepted forms: "cpu", "gpu", "P:D" (platform and device indices, as `prt info` lists
+   * them), or a case-insensitive substring of "platform name / device name". */
+  const char* device;
+  /* Number of host threads for Embree; 0 = all cores. */
+  int threads;
+} prt_context_desc;
+
+/* Creates a context: picks the OpenCL device, builds the kernel program (embedded in the
+ * library), creates the Embree device. desc may be NULL for all defaults. On failure *out is
+ * NULL and prt_last_error(NULL) says why. */
+PRT_API prt_status prt_context_create(const prt_context_desc* desc, prt_context** out);
+
+/* Destroys a context and everything it owns. NULL is a no-op. */
+PRT_API void prt_context_destroy(prt_context* ctx);
+
+/* The last error's message for ctx, or for the calling thread when ctx is NULL (errors of
+ * calls that had no valid context). "" when the last call succeeded. Valid until the next
+ * call on the same context or thread. */
+PRT_API const char* prt_last_error(const prt_context* ctx);
+
+/* The selected device, as prt_device_get describes it. */
+PRT_API prt_status prt_context_device(const prt_context* ctx, prt_device_info* info);
+
+/* ---------------------------------------------------------------------------------------
+ * Spherical harmonics on the host (double precision)
+ * ------------------------------------------------------------------------------------- */
+
+/* (order+1)^2, or 0 when order is outside [0, PRT_MAX_ORDER]. */
+PRT_API int prt_sh_count(int order);
+
+/* Evaluates all (order+1)^2 real SH basis functions at direction (x, y, z), which need not be
+ * normalised but must be non-zero and finite, into out[k], k = l(l+1)+m. */
+PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* out);
+
+/* ---------------------------------------------------------------------------------------
+ * Environment lighting
+ * ------------------------------------------------------------------------------------- */
+
+/* Cube-map face order, for arrays of six faces. */
+typedef enum prt_face {
+  PRT_FACE_POSX = 0,
+  PRT_FACE_NEGX = 1,
+  PRT_FACE_POSY = 2,
+  PRT_FACE_NEGY = 3,
+  PRT_FACE_POSZ = 4,
+  PRT_FACE_NEGZ = 5
+} prt_face;
+
+/* How face pixels map to directions (docs/conventions.md §2.1). */
+typedef enum prt_cube_layout {
+  PRT_LAYOUT_GL = 0,      /* OpenGL/Direct3D cube-map table (default) */
+  PRT_LAYOUT_GAMES202 = 1 /* the GAMES202 homework skeleton's cubemapFaceDirections */
+} prt_cube_layout;
+
+/* How 8-bit (and 16-bit PNG) pixels decode to linear radiance (§2.3). HDR files ignore it. */
+typedef enum prt_ldr_decode {
+  PRT_LDR_SRGB = 0,    /* the sRGB transfer curve (default) */
+  PRT_LDR_GAMMA22 = 1, /* (c/255)^2.2, what the homework's stbi_loadf does */
+  PRT_LDR_LINEAR = 2   /* c/255 */
+} prt_ldr_decode;
+
+/* Floating-point type of the SH evaluation inside the kernels. Sums are always accumulated in
+ * double when the device has fp64 (compensated float otherwise). */
+typedef enum prt_precision {
+  PRT_PRECISION_FLOAT = 0, /* default */
+  PRT_PRECISION_DOUBLE = 1 /* needs a device with cl_khr_fp64 */
+} prt_precision;
+
+/* A view on caller-owned linear float pixels, row 0 at the top. */
+typedef struct prt_image {
+  const float* pixels;
+  int width;
+  int height;
+  int channels;      /* 1 (grey), 3 (RGB) or 4 (RGBA; alpha is ignored) */
+  size_t row_stride; /* bytes between rows; 0 = width * channels * sizeof(float) */
+} prt_image;
+
+typedef struct prt_project_desc {
+  size_t size;
+  int order;               /* highest band, 0..PRT_MAX_ORDER; note that 0 is order 0 */
+  prt_cube_layout layout;  /* cube maps only */
+  prt_ldr_decode ldr;      /* files only */
+  prt_precision precision;
+} prt_project_desc;
+
+/* Projects six cube faces (indexed by prt_face, square and equal) onto SH:
+ * out[3*k + c] = integral of L_c(w) Y_k(w) dw, c = 0,1,2 (R,G,B; grey images give three
+ * equal channels). out has 3*(order+1)^2 doubles. NaN or Inf pixels are an error naming the
+ * face and pixel; negative values count as 0. */
+PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[6],
+                                        const prt_project_desc* desc, double* out);
+
+/* Projects a lat-long (equirectangular) image (§2.2), as prt_env_project_cube. */
+PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* image,
+                                           const prt_project_desc* desc, double* out);
+
+/* Projects an environment from a file: a folder holding posx negx posy negy posz negz (each
+ * .jpg .png .hdr or .exr) as a cube map, or one .exr/.hdr/.png/.jpg file as a lat-long.
+ * Errors name the file, and for bad pixels the pixel. */
+PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
+                                        const prt_project_desc* desc, double* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PRT_H */

@@ -1,0 +1,24 @@
+// Shared preamble of every prt kernel. The host compiles the program once per context with
+// -DPRT_HAS_FP64=1 when the device has cl_khr_fp64, and instantiates each REAL-generic file
+// (sh.cl, project.cl) once for float (suffix _f) and, with fp64, once for double (_d).
+#ifdef PRT_HAS_FP64
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+// Sums over millions of texels or samples accumulate in double: a float sum of 6 x 1024^2
+// terms loses ~1e-4 (the google/spherical-harmonics library's error).
+typedef double acc_t;
+#define PRT_ACC_SLOTS 1
+#define PRT_ACC_ADD(acc, i, stride, value) ((acc)[i] += (acc_t)(value))
+#else
+// Without fp64: compensated (Kahan) float sums; the compensation term lives `stride` slots on.
+typedef float acc_t;
+#define PRT_ACC_SLOTS 2
+#define PRT_ACC_ADD(acc, i, stride, value)           \
+  do {                                               \
+    const float y_ = (float)(value) - (acc)[(i) + (stride)]; \
+    const float t_ = (acc)[i] + y_;                  \
+    (acc)[(i) + (stride)] = (t_ - (acc)[i]) - y_;    \
+    (acc)[i] = t_;                                   \
+  } while (0)
+#endif
+
+#define PRT_SQRT2 1.41421356237309504880

@@ -1,0 +1,206 @@
+// The C boundary: every prt.h entry point. Each one validates its arguments, runs the C++ core
+// inside guard(), which turns exceptions into a prt_status and the context's (or the thread's)
+// last error message. No exception leaves this file.
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+
+#include "cl/runtime.hpp"
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "env/cube.hpp"
+#include "env/project.hpp"
+#include "image/image.hpp"
+#include "prt.h"
+#include "sh/sh.hpp"
+
+namespace {
+
+thread_local std::string g_thread_error;
+
+std::string& error_slot(prt_context* ctx) { return ctx ? ctx->last_error : g_thread_error; }
+
+template <typename F>
+prt_status guard(prt_context* ctx, F&& body) {
+  std::string& slot = error_slot(ctx);
+  try {
+    body();
+    slot.clear();
+    return PRT_OK;
+  } catch (const prt::Error& e) {
+    slot = e.what();
+    return e.status();
+  } catch (const std::bad_alloc&) {
+    slot = "out of host memory";
+    return PRT_ERROR_OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    slot = std::string("internal error: ") + e.what();
+    return PRT_ERROR_INTERNAL;
+  } catch (...) {
+    slot = "internal error: unknown exception";
+    return PRT_ERROR_INTERNAL;
+  }
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
+}
+
+// Checks a descriptor's size field: too small to hold the fields this version reads is an error.
+template <typename Desc>
+void check_desc(const Desc* d, size_t min_size, const char* name) {
+  if (d && d->size < min_size)
+    prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string(name) + ".size is " + std::to_string(d->size) +
+                                              " (expected sizeof(" + name + ") = " +
+                                              std::to_string(sizeof(Desc)) + ")");
+}
+
+prt::ProjectOptions project_options(const prt_project_desc* d) {
+  check_desc(d, sizeof(prt_project_desc), "prt_project_desc");
+  prt::ProjectOptions opt;
+  if (!d) return opt;
+  opt.order = d->order;
+  opt.layout = d->layout;
+  opt.precision = d->precision;
+  return opt;
+}
+
+prt_ldr_decode ldr_of(const prt_project_desc* d) {
+  const prt_ldr_decode ldr = d ? d->ldr : PRT_LDR_SRGB;
+  require(ldr == PRT_LDR_SRGB || ldr == PRT_LDR_GAMMA22 || ldr == PRT_LDR_LINEAR,
+          "prt_project_desc.ldr is " + std::to_string(int(ldr)) + ", not a prt_ldr_decode");
+  return ldr;
+}
+
+void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.data(), v.size() * sizeof(double)); }
+
+}  // namespace
+
+extern "C" {
+
+PRT_API const char* prt_status_string(prt_status status) {
+  switch (status) {
+    case PRT_OK: return "PRT_OK";
+    case PRT_ERROR_INVALID_ARGUMENT: return "PRT_ERROR_INVALID_ARGUMENT";
+    case PRT_ERROR_OUT_OF_MEMORY: return "PRT_ERROR_OUT_OF_MEMORY";
+    case PRT_ERROR_IO: return "PRT_ERROR_IO";
+    case PRT_ERROR_BAD_INPUT: return "PRT_ERROR_BAD_INPUT";
+    case PRT_ERROR_UNSUPPORTED: return "PRT_ERROR_UNSUPPORTED";
+    case PRT_ERROR_DEVICE: return "PRT_ERROR_DEVICE";
+    case PRT_ERROR_KERNEL_BUILD: return "PRT_ERROR_KERNEL_BUILD";
+    case PRT_ERROR_EMBREE: return "PRT_ERROR_EMBREE";
+    case PRT_ERROR_CANCELLED: return "PRT_ERROR_CANCELLED";
+    case PRT_ERROR_OVERFLOW: return "PRT_ERROR_OVERFLOW";
+    case PRT_ERROR_INTERNAL: return "PRT_ERROR_INTERNAL";
+  }
+  return "PRT_UNKNOWN_STATUS";
+}
+
+PRT_API const char* prt_version(void) {
+#define PRT_STR2(x) #x
+#define PRT_STR(x) PRT_STR2(x)
+  return PRT_STR(PRT_VERSION_MAJOR) "." PRT_STR(PRT_VERSION_MINOR) "." PRT_STR(PRT_VERSION_PATCH);
+}
+
+PRT_API prt_status prt_device_count(int* count) {
+  return guard(nullptr, [&] {
+    require(count != nullptr, "count is NULL");
+    *count = int(prt::cl::list_devices().size());
+  });
+}
+
+PRT_API prt_status prt_device_get(int index, prt_device_info* info) {
+  return guard(nullptr, [&] {
+    require(info != nullptr, "info is NULL");
+    check_desc(info, sizeof(prt_device_info), "prt_device_info");
+    const auto all = prt::cl::list_devices();
+    require(index >= 0 && size_t(index) < all.size(),
+            "device index " + std::to_string(index) + " is outside [0, " + std::to_string(all.size()) + ")");
+    prt::cl::describe(all[size_t(index)], info);
+  });
+}
+
+PRT_API prt_status prt_context_create(const prt_context_desc* desc, prt_context** out) {
+  return guard(nullptr, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    check_desc(desc, sizeof(prt_context_desc), "prt_context_desc");
+    prt_context_desc d = {sizeof d};
+    if (desc) d = *desc;
+    require(d.threads >= 0, "prt_context_desc.threads is " + std::to_string(d.threads) + " (expected >= 0)");
+    *out = new prt_context(d);
+  });
+}
+
+PRT_API void prt_context_destroy(prt_context* ctx) { delete ctx; }
+
+PRT_API const char* prt_last_error(const prt_context* ctx) {
+  return ctx ? ctx->last_error.c_str() : g_thread_error.c_str();
+}
+
+PRT_API prt_status prt_context_device(const prt_context* ctx, prt_device_info* info) {
+  return guard(const_cast<prt_context*>(ctx), [&] {
+    require(ctx != nullptr, "ctx is NULL");
+    require(info != nullptr, "info is NULL");
+    check_desc(info, sizeof(prt_device_info), "prt_device_info");
+    *info = ctx->device_info;
+  });
+}
+
+PRT_API int prt_sh_count(int order) {
+  return (order < 0 || order > PRT_MAX_ORDER) ? 0 : prt::sh_count(order);
+}
+
+PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* out) {
+  return guard(nullptr, [&] {
+    require(order >= 0 && order <= PRT_MAX_ORDER,
+            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require(out != nullptr, "out is NULL");
+    const double n = std::sqrt(x * x + y * y + z * z);
+    require(std::isfinite(n) && n > 0.0, "direction must be finite and non-zero");
+    prt::sh_eval_unit(order, x / n, y / n, z / n, out);
+  });
+}
+
+PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[6],
+                                        const prt_project_desc* desc, double* out) {
+  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  return guard(ctx, [&] {
+    require(faces != nullptr, "faces is NULL");
+    require(out != nullptr, "out is NULL");
+    const prt::ProjectOptions opt = project_options(desc);
+    prt::Image images[6];
+    std::string names[6];
+    for (int f = 0; f < 6; ++f) {
+      names[f] = std::string("face ") + prt::kFaceNames[f];
+      images[f] = prt::image_from_view(faces[f], names[f]);
+    }
+    copy_out(prt::project_cube(ctx->runtime, images, names, opt), out);
+  });
+}
+
+PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* image,
+                                           const prt_project_desc* desc, double* out) {
+  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  return guard(ctx, [&] {
+    require(image != nullptr, "image is NULL");
+    require(out != nullptr, "out is NULL");
+    const prt::ProjectOptions opt = project_options(desc);
+    copy_out(prt::project_latlong(ctx->runtime, prt::image_from_view(*image, "lat-long image"), opt), out);
+  });
+}
+
+PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
+                                        const prt_project_desc* desc, double* out) {
+  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  return guard(ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    require(out != nullptr, "out is NULL");
+    const prt::ProjectOptions opt = project_options(desc);
+    copy_out(prt::project_file(ctx->runtime, path, ldr_of(desc), opt), out);
+  });
+}
+
+}  // extern "C"

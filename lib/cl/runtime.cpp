@@ -1,0 +1,145 @@
+#include "cl/runtime.hpp"
+
+#include <string>
+
+#include "cl/kernel_files.hpp"
+#include "core/error.hpp"
+
+namespace prt::cl {
+
+const char* error_name(cl_int code) {
+  switch (code) {
+#define PRT_CL_CASE(c) \
+  case c:              \
+    return #c;
+    PRT_CL_CASE(CL_SUCCESS)
+    PRT_CL_CASE(CL_DEVICE_NOT_FOUND)
+    PRT_CL_CASE(CL_DEVICE_NOT_AVAILABLE)
+    PRT_CL_CASE(CL_COMPILER_NOT_AVAILABLE)
+    PRT_CL_CASE(CL_MEM_OBJECT_ALLOCATION_FAILURE)
+    PRT_CL_CASE(CL_OUT_OF_RESOURCES)
+    PRT_CL_CASE(CL_OUT_OF_HOST_MEMORY)
+    PRT_CL_CASE(CL_PROFILING_INFO_NOT_AVAILABLE)
+    PRT_CL_CASE(CL_MEM_COPY_OVERLAP)
+    PRT_CL_CASE(CL_IMAGE_FORMAT_MISMATCH)
+    PRT_CL_CASE(CL_IMAGE_FORMAT_NOT_SUPPORTED)
+    PRT_CL_CASE(CL_BUILD_PROGRAM_FAILURE)
+    PRT_CL_CASE(CL_MAP_FAILURE)
+    PRT_CL_CASE(CL_INVALID_VALUE)
+    PRT_CL_CASE(CL_INVALID_DEVICE_TYPE)
+    PRT_CL_CASE(CL_INVALID_PLATFORM)
+    PRT_CL_CASE(CL_INVALID_DEVICE)
+    PRT_CL_CASE(CL_INVALID_CONTEXT)
+    PRT_CL_CASE(CL_INVALID_QUEUE_PROPERTIES)
+    PRT_CL_CASE(CL_INVALID_COMMAND_QUEUE)
+    PRT_CL_CASE(CL_INVALID_HOST_PTR)
+    PRT_CL_CASE(CL_INVALID_MEM_OBJECT)
+    PRT_CL_CASE(CL_INVALID_BINARY)
+    PRT_CL_CASE(CL_INVALID_BUILD_OPTIONS)
+    PRT_CL_CASE(CL_INVALID_PROGRAM)
+    PRT_CL_CASE(CL_INVALID_PROGRAM_EXECUTABLE)
+    PRT_CL_CASE(CL_INVALID_KERNEL_NAME)
+    PRT_CL_CASE(CL_INVALID_KERNEL_DEFINITION)
+    PRT_CL_CASE(CL_INVALID_KERNEL)
+    PRT_CL_CASE(CL_INVALID_ARG_INDEX)
+    PRT_CL_CASE(CL_INVALID_ARG_VALUE)
+    PRT_CL_CASE(CL_INVALID_ARG_SIZE)
+    PRT_CL_CASE(CL_INVALID_KERNEL_ARGS)
+    PRT_CL_CASE(CL_INVALID_WORK_DIMENSION)
+    PRT_CL_CASE(CL_INVALID_WORK_GROUP_SIZE)
+    PRT_CL_CASE(CL_INVALID_WORK_ITEM_SIZE)
+    PRT_CL_CASE(CL_INVALID_GLOBAL_OFFSET)
+    PRT_CL_CASE(CL_INVALID_EVENT_WAIT_LIST)
+    PRT_CL_CASE(CL_INVALID_EVENT)
+    PRT_CL_CASE(CL_INVALID_OPERATION)
+    PRT_CL_CASE(CL_INVALID_BUFFER_SIZE)
+    PRT_CL_CASE(CL_INVALID_GLOBAL_WORK_SIZE)
+#undef PRT_CL_CASE
+    default:
+      return "CL_UNKNOWN_ERROR";
+  }
+}
+
+void check(cl_int code, const char* call) {
+  if (code == CL_SUCCESS) return;
+  const prt_status s = (code == CL_MEM_OBJECT_ALLOCATION_FAILURE || code == CL_OUT_OF_HOST_MEMORY)
+                           ? PRT_ERROR_OUT_OF_MEMORY
+                           : PRT_ERROR_DEVICE;
+  fail(s, std::string(call) + " failed: " + error_name(code) + " (" + std::to_string(code) + ")");
+}
+
+namespace {
+
+std::string build_log(cl_program program, cl_device_id device) {
+  size_t n = 0;
+  clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
+  std::string log(n, '\0');
+  if (n) clGetProgramBuildInfo(program, device, CL_PROGRAM_BUILD_LOG, n, log.data(), nullptr);
+  while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+  return log;
+}
+
+}  // namespace
+
+Runtime::Runtime(const DeviceRef& device) : device_(device) {
+  prt_device_info info = {sizeof info};
+  describe(device, &info);
+  has_fp64_ = info.has_fp64 != 0;
+
+  cl_int err = CL_SUCCESS;
+  const cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
+                                         cl_context_properties(device.platform), 0};
+  context_ = Context(clCreateContext(props, 1, &device.device, nullptr, nullptr, &err));
+  check(err, "clCreateContext");
+  queue_ = Queue(clCreateCommandQueue(context_.get(), device.device, 0, &err));
+  check(err, "clCreateCommandQueue");
+
+  // REAL-generic files are instantiated for float (_f) and, on fp64 devices, for double (_d).
+  const std::string generic = kernel_text("sh.cl") + kernel_text("project.cl");
+  std::string source = kernel_text("common.cl") +
+                       "#define REAL float\n#define SUF(name) name##_f\n" + generic +
+                       "#undef REAL\n#undef SUF\n";
+  if (has_fp64_) source += "#define REAL double\n#define SUF(name) name##_d\n" + generic;
+  const char* src = source.c_str();
+  const size_t len = source.size();
+  program_ = Program(clCreateProgramWithSource(context_.get(), 1, &src, &len, &err));
+  check(err, "clCreateProgramWithSource");
+  const char* options = has_fp64_ ? "-cl-std=CL1.2 -DPRT_HAS_FP64=1" : "-cl-std=CL1.2";
+  err = clBuildProgram(program_.get(), 1, &device.device, options, nullptr, nullptr);
+  if (err != CL_SUCCESS) {
+    const std::string log = build_log(program_.get(), device.device);
+    fail(PRT_ERROR_KERNEL_BUILD, std::string("clBuildProgram failed: ") + error_name(err) + " (" +
+                                     std::to_string(err) + ") on " + info.device_name +
+                                     "; build log:\n" + log);
+  }
+}
+
+Kernel Runtime::kernel(const char* name) const {
+  cl_int err = CL_SUCCESS;
+  Kernel k(clCreateKernel(program_.get(), name, &err));
+  check(err, (std::string("clCreateKernel(") + name + ")").c_str());
+  return k;
+}
+
+Mem Runtime::buffer(cl_mem_flags flags, size_t bytes, const void* host) const {
+  cl_int err = CL_SUCCESS;
+  if (host) flags |= CL_MEM_COPY_HOST_PTR;
+  Mem m(clCreateBuffer(context_.get(), flags, bytes ? bytes : 1, const_cast<void*>(host), &err));
+  check(err, "clCreateBuffer");
+  return m;
+}
+
+void Runtime::read(const Mem& mem, size_t bytes, void* dst) const {
+  check(clEnqueueReadBuffer(queue_.get(), mem.get(), CL_TRUE, 0, bytes, dst, 0, nullptr, nullptr),
+        "clEnqueueReadBuffer");
+}
+
+void Runtime::run(const Kernel& k, size_t global, size_t local) const {
+  check(clEnqueueNDRangeKernel(queue_.get(), k.get(), 1, nullptr, &global, local ? &local : nullptr,
+                               0, nullptr, nullptr),
+        "clEnqueueNDRangeKernel");
+}
+
+void Runtime::finish() const { check(clFinish(queue_.get()), "clFinish"); }
+
+}  // namespace prt::cl

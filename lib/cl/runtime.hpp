@@ -1,0 +1,111 @@
+// The OpenCL layer: device enumeration and selection, one checked path for every OpenCL call,
+// and RAII holders for the objects a context owns. Nothing here leaks into prt.h.
+#pragma once
+
+#define CL_TARGET_OPENCL_VERSION 120
+#include <CL/cl.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "prt.h"
+
+namespace prt::cl {
+
+// "CL_OUT_OF_RESOURCES" for -5, ...
+const char* error_name(cl_int code);
+
+// Throws prt::Error when code != CL_SUCCESS: "clEnqueueNDRangeKernel failed: CL_OUT_OF_RESOURCES
+// (-5)". Allocation failures map to PRT_ERROR_OUT_OF_MEMORY, everything else to
+// PRT_ERROR_DEVICE.
+void check(cl_int code, const char* call);
+
+struct DeviceRef {
+  cl_platform_id platform = nullptr;
+  cl_device_id device = nullptr;
+  int platform_index = 0;
+  int device_index = 0;
+};
+
+// Every device of every platform, in platform order. Empty when no OpenCL runtime is installed.
+std::vector<DeviceRef> list_devices();
+
+void describe(const DeviceRef& ref, prt_device_info* info);
+
+// Picks a device by the rules of prt_context_desc::device (spec NULL or "" = default).
+// `source` names where the spec came from, for the error message.
+DeviceRef select_device(const std::string& spec, const std::string& source);
+
+// A move-only owner of one OpenCL object.
+template <typename T, cl_int (*Release)(T)>
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(T h) : h_(h) {}
+  ~Handle() { reset(); }
+  Handle(Handle&& o) noexcept : h_(std::exchange(o.h_, nullptr)) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      h_ = std::exchange(o.h_, nullptr);
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  T get() const { return h_; }
+  void reset() {
+    if (h_) Release(h_);
+    h_ = nullptr;
+  }
+
+ private:
+  T h_ = nullptr;
+};
+
+using Context = Handle<cl_context, clReleaseContext>;
+using Queue = Handle<cl_command_queue, clReleaseCommandQueue>;
+using Program = Handle<cl_program, clReleaseProgram>;
+using Kernel = Handle<cl_kernel, clReleaseKernel>;
+using Mem = Handle<cl_mem, clReleaseMemObject>;
+
+// Everything one prt_context needs from OpenCL: a context and an in-order queue on one device,
+// and the program built from the embedded kernel sources.
+class Runtime {
+ public:
+  explicit Runtime(const DeviceRef& device);
+
+  const DeviceRef& device() const { return device_; }
+  bool has_fp64() const { return has_fp64_; }
+  cl_context context() const { return context_.get(); }
+  cl_command_queue queue() const { return queue_.get(); }
+
+  // A new kernel object from the program (kernel objects hold arguments, so each use site
+  // owns its own).
+  Kernel kernel(const char* name) const;
+
+  // Device buffers. `host` (may be NULL) is copied in at creation.
+  Mem buffer(cl_mem_flags flags, size_t bytes, const void* host = nullptr) const;
+  void read(const Mem& mem, size_t bytes, void* dst) const;
+  void run(const Kernel& k, size_t global, size_t local = 0) const;
+  void finish() const;
+
+ private:
+  DeviceRef device_;
+  bool has_fp64_ = false;
+  Context context_;
+  Queue queue_;
+  Program program_;
+};
+
+template <typename T>
+void set_arg(const Kernel& k, cl_uint index, const T& value) {
+  check(clSetKernelArg(k.get(), index, sizeof(T), &value), "clSetKernelArg");
+}
+inline void set_arg(const Kernel& k, cl_uint index, const Mem& mem) {
+  cl_mem m = mem.get();
+  check(clSetKernelArg(k.get(), index, sizeof(cl_mem), &m), "clSetKernelArg");
+}
+
+}  // namespace prt::cl

@@ -1,0 +1,45 @@
+#include "core/context.hpp"
+
+#include <cstdlib>
+
+#include "core/error.hpp"
+
+namespace {
+
+prt::cl::DeviceRef pick_device(const prt_context_desc& desc) {
+  if (desc.device && *desc.device) return prt::cl::select_device(desc.device, "device");
+  const char* env = std::getenv("PRT_DEVICE");
+  return prt::cl::select_device(env ? env : "", "PRT_DEVICE");
+}
+
+void on_embree_error(void* user, RTCError code, const char* message) {
+  auto* ctx = static_cast<prt_context*>(user);
+  ctx->embree_error = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+}
+
+}  // namespace
+
+prt_context::prt_context(const prt_context_desc& desc) : runtime(pick_device(desc)) {
+  device_info.size = sizeof device_info;
+  prt::cl::describe(runtime.device(), &device_info);
+  const std::string config =
+      desc.threads > 0 ? "threads=" + std::to_string(desc.threads) : std::string();
+  embree = rtcNewDevice(config.c_str());
+  if (!embree)
+    prt::fail(PRT_ERROR_EMBREE, "rtcNewDevice failed: Embree error " +
+                                    std::to_string(int(rtcGetDeviceError(nullptr))));
+  rtcSetDeviceErrorFunction(embree, on_embree_error, this);
+}
+
+prt_context::~prt_context() {
+  if (embree) rtcReleaseDevice(embree);
+}
+
+namespace prt {
+void check_embree(prt_context& ctx, const char* call) {
+  if (ctx.embree_error.empty() && rtcGetDeviceError(ctx.embree) == RTC_ERROR_NONE) return;
+  std::string msg = std::string(call) + " failed: " + ctx.embree_error;
+  ctx.embree_error.clear();
+  fail(PRT_ERROR_EMBREE, msg);
+}
+}  // namespace prt

@@ -1,0 +1,31 @@
+// Environment projection onto SH (conventions §2) through the OpenCL kernels in
+// kernels/project.cl.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cl/runtime.hpp"
+#include "image/image.hpp"
+#include "prt.h"
+
+namespace prt {
+
+struct ProjectOptions {
+  int order = 2;
+  prt_cube_layout layout = PRT_LAYOUT_GL;
+  prt_precision precision = PRT_PRECISION_FLOAT;
+};
+
+// 3*(order+1)^2 coefficients, out[3k + c]. Faces are indexed by prt_face; `names` name each
+// face in errors (file paths, or "face posx").
+std::vector<double> project_cube(const cl::Runtime& rt, const Image faces[6],
+                                 const std::string names[6], const ProjectOptions& opt);
+std::vector<double> project_latlong(const cl::Runtime& rt, const Image& image,
+                                    const ProjectOptions& opt);
+
+// A cube-map folder (six posx..negz images) or one lat-long image file.
+std::vector<double> project_file(const cl::Runtime& rt, const std::string& path,
+                                 prt_ldr_decode ldr, const ProjectOptions& opt);
+
+}  // namespace prt

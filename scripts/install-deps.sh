@@ -1,0 +1,16 @@
+#!/bin/sh
+# Installs the Debian 12 packages prt builds and tests with, when any is missing.
+set -e
+PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
+      opencl-clhpp-headers clinfo libembree-dev libopenmesh-dev libopenexr-dev catch2
+      libstb-dev libpugixml-dev libcli11-dev"
+missing=""
+for p in $PKGS; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+[ -z "$missing" ] && exit 0
+echo "Installing:$missing"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO=sudo
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing

@@ -1,0 +1,29 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test binary; each tests/test_*.cpp is a subject (SH math, projection, images, CLI...).
+file(GLOB PRT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(prt_tests main.cpp support.cpp ${PRT_TEST_SOURCES})
+target_link_libraries(prt_tests PRIVATE prt_core Catch2::Catch2)
+target_include_directories(prt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${STB_INCLUDE_DIR})
+target_compile_definitions(prt_tests PRIVATE
+  PRT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  PRT_CLI="$<TARGET_FILE:prt_cli>")
+# The public API is tested through the shared library's symbols, compiled in statically here
+# so that internal units can be tested from the same binary.
+target_sources(prt_tests PRIVATE ${CMAKE_SOURCE_DIR}/lib/api/api.cpp)
+add_dependencies(prt_tests prt_cli)
+
+set(PRT_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+catch_discover_tests(prt_tests
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
+
+# A C99 compile test of the public header, as a C program linked against the shared library.
+add_executable(header_c99 header_c99.c)
+target_link_libraries(header_c99 PRIVATE prt)
+set_target_properties(header_c99 PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+target_compile_options(header_c99 PRIVATE -Wall -Wextra -pedantic -Werror)
+add_test(NAME header_c99 COMMAND header_c99)
+set_tests_properties(header_c99 PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")

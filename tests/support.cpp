@@ -1,0 +1,88 @@
+#include "support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb_image_write.h>
+
+namespace fs = std::filesystem;
+
+namespace prt_test {
+
+Context::Context() {
+  prt_context_desc desc = {sizeof desc};
+  prt_status s = prt_context_create(&desc, &ctx);
+  INFO(prt_last_error(nullptr));
+  REQUIRE(s == PRT_OK);
+}
+
+Context::~Context() { prt_context_destroy(ctx); }
+
+TempDir::TempDir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  path = (fs::current_path() / "tmp" /
+          (tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++)))
+             .string();
+  fs::remove_all(path);
+  fs::create_directories(path);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path, ec);
+}
+
+static std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+RunResult run_cli(const std::vector<std::string>& args) {
+  TempDir tmp("cli");
+  std::string cmd = quote(PRT_CLI);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " >" + quote(tmp.file("out")) + " 2>" + quote(tmp.file("err")) + " </dev/null";
+  int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_file(tmp.file("out"));
+  r.err = read_file(tmp.file("err"));
+  return r;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+bool file_exists(const std::string& path) { return fs::exists(path); }
+
+void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary);
+  f << bytes;
+}
+
+void write_hdr(const std::string& path, int w, int h, const std::vector<float>& rgb) {
+  REQUIRE(stbi_write_hdr(path.c_str(), w, h, 3, rgb.data()) != 0);
+}
+
+std::string data_path(const std::string& rel) { return std::string(PRT_TEST_DATA) + "/" + rel; }
+std::string source_path(const std::string& rel) { return std::string(PRT_SOURCE_DIR) + "/" + rel; }
+
+}  // namespace prt_test

@@ -1,0 +1,47 @@
+// Helpers shared by the tests: a context per test, temporary folders, running the CLI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "prt.h"
+
+namespace prt_test {
+
+// A context on the default device (PoCL), destroyed at scope exit. Fails the test when the
+// context cannot be created, with the library's message.
+struct Context {
+  Context();
+  ~Context();
+  prt_context* ctx = nullptr;
+  operator prt_context*() const { return ctx; }
+};
+
+// A fresh empty folder under the build tree, removed at scope exit.
+struct TempDir {
+  explicit TempDir(const std::string& tag);
+  ~TempDir();
+  std::string path;
+  std::string file(const std::string& name) const { return path + "/" + name; }
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+// Runs the command-line tool with the given arguments (each shell-quoted).
+RunResult run_cli(const std::vector<std::string>& args);
+
+std::string read_file(const std::string& path);
+bool file_exists(const std::string& path);
+// Writes raw bytes to a file (for malformed inputs).
+void write_file(const std::string& path, const std::string& bytes);
+
+// Writes a float RGB image as Radiance .hdr (through stb_image_write) for file-path tests.
+void write_hdr(const std::string& path, int w, int h, const std::vector<float>& rgb);
+
+std::string data_path(const std::string& rel);  // tests/data/<rel>
+std::string source_path(const std::string& rel);  // <repo>/<rel>
+
+}  // namespace prt_test
