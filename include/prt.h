@@ -41,9 +41,10 @@ extern "C" {
 /* The version as one number, major*10000 + minor*100 + patch. */
 #define PRT_VERSION_NUMBER (PRT_VERSION_MAJOR * 10000 + PRT_VERSION_MINOR * 100 + PRT_VERSION_PATCH)
 
-/* The highest SH order any call accepts. Chosen from measurement (docs/conventions.md §1.1):
- * the float kernels keep every basis value within 2e-5 of the double reference up to this
- * order, and the double evaluation within 1e-12. */
+/* The highest SH order any call accepts. Chosen from measurement (tests/test_kernel_sh.cpp,
+ * tests/test_sh_basis.cpp): up to this order the double recurrence stays within 1e-13 of an
+ * independent oracle, and the kernels' float basis within 1.2e-4 absolute of it (6.5e-6 at
+ * order 16, 1.8e-5 at order 32); PRT_PRECISION_DOUBLE keeps the kernels within 1e-12. */
 #define PRT_MAX_ORDER 64
 
 /* Status codes. The values are stable: new codes are only ever appended. */
