@@ -22,3 +22,32 @@ typedef float acc_t;
 #endif
 
 #define PRT_SQRT2 1.41421356237309504880
+
+// Built with -DPRT_FIXED_ORDER=L, the program is specialised for one SH order: loop bounds are
+// constants and the sums live in private memory (registers for small L). Without it, any order
+// works and each work-item sums into its slice of global memory.
+#ifdef PRT_FIXED_ORDER
+#define PRT_ORDER(order) PRT_FIXED_ORDER
+#define PRT_ACC_SPACE __private
+#define PRT_NCOEF ((PRT_FIXED_ORDER + 1) * (PRT_FIXED_ORDER + 1))
+#else
+#define PRT_ORDER(order) (order)
+#define PRT_ACC_SPACE __global
+#endif
+
+// Declares `acc`, the work-item's sums (PRT_ACC_SLOTS * 3 * n values), zeroed.
+#ifdef PRT_FIXED_ORDER
+#define PRT_ACC_BEGIN(partial, item, n)            \
+  acc_t acc[PRT_ACC_SLOTS * 3 * PRT_NCOEF];          \
+  for (int k_ = 0; k_ < PRT_ACC_SLOTS * 3 * PRT_NCOEF; ++k_) acc[k_] = 0
+#define PRT_ACC_END(partial, item, n)                                                 \
+  do {                                                                                \
+    __global acc_t* out_ = (partial) + (item) * (size_t)(PRT_ACC_SLOTS * 3 * PRT_NCOEF); \
+    for (int k_ = 0; k_ < PRT_ACC_SLOTS * 3 * PRT_NCOEF; ++k_) out_[k_] = acc[k_];    \
+  } while (0)
+#else
+#define PRT_ACC_BEGIN(partial, item, n)                                    \
+  __global acc_t* acc = (partial) + (item) * (size_t)(PRT_ACC_SLOTS * 3 * (n)); \
+  for (int k_ = 0; k_ < PRT_ACC_SLOTS * 3 * (n); ++k_) acc[k_] = 0
+#define PRT_ACC_END(partial, item, n) ((void)0)
+#endif

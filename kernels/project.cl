@@ -14,14 +14,58 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
                                 __global const float* axes, int w, int order, long per_item,
                                 __global const REAL* rec, __global acc_t* partial) {
   const size_t item = get_global_id(0);
+  order = PRT_ORDER(order);
   const int n = (order + 1) * (order + 1);
-  __global acc_t* acc = partial + item * (size_t)(PRT_ACC_SLOTS * 3 * n);
-  for (int k = 0; k < PRT_ACC_SLOTS * 3 * n; ++k) acc[k] = 0;
+  PRT_ACC_BEGIN(partial, item, n);
 
   const long face_texels = (long)w * w;
   const long total = 6 * face_texels;
   const long begin = (long)item * per_item;
   const long end = min(begin + per_item, total);
+#ifdef PRT_VECTOR_PATH
+  // 8 texels per step; lanes past `end` carry zero radiance. Lane sums are added in lane
+  // order at the end, so the result is still independent of the device's thread count.
+  double8 acc8[3 * PRT_NCOEF];
+  for (int k = 0; k < 3 * PRT_NCOEF; ++k) acc8[k] = (double8)(0);
+  // (face, py, px) of texel t, stepped along without divisions.
+  int face = (int)(begin / face_texels);
+  long rem = begin - face * face_texels;
+  int py = (int)(rem / w), px = (int)(rem - (long)py * w);
+  for (long t0 = begin; t0 < end; t0 += 8) {
+    REAL lx[8], ly[8], lz[8], lr[8], lg[8], lb[8];
+    for (int lane = 0; lane < 8; ++lane) {
+      const long t = t0 + lane;
+      const float live = (t < end) ? 1.0f : 0.0f;
+      if (t >= end) face = 5, py = w - 1, px = w - 1;  // a valid texel, weighted by 0
+      rem = (long)py * w + px;
+      const REAL u = (REAL)2 * ((REAL)px + (REAL)0.5) / (REAL)w - (REAL)1;
+      const REAL v = (REAL)2 * ((REAL)py + (REAL)0.5) / (REAL)w - (REAL)1;
+      __global const float* a = axes + 9 * face;
+      const REAL dx = (REAL)a[0] * u + (REAL)a[3] * v + (REAL)a[6];
+      const REAL dy = (REAL)a[1] * u + (REAL)a[4] * v + (REAL)a[7];
+      const REAL dz = (REAL)a[2] * u + (REAL)a[5] * v + (REAL)a[8];
+      const REAL inv = rsqrt(dx * dx + dy * dy + dz * dz);
+      const REAL da = (REAL)(solid_angle[rem] * live);
+      lx[lane] = dx * inv;
+      ly[lane] = dy * inv;
+      lz[lane] = dz * inv;
+      const long tt = face * face_texels + rem;
+      lr[lane] = (REAL)rgb[3 * tt] * da;
+      lg[lane] = (REAL)rgb[3 * tt + 1] * da;
+      lb[lane] = (REAL)rgb[3 * tt + 2] * da;
+      if (++px == w) {
+        px = 0;
+        if (++py == w) py = 0, ++face;
+      }
+    }
+    SUF(sh_accumulate_rgb8)(vload8(0, lx), vload8(0, ly), vload8(0, lz), vload8(0, lr),
+                            vload8(0, lg), vload8(0, lb), rec, acc8);
+  }
+  for (int k = 0; k < 3 * PRT_NCOEF; ++k) {
+    const double8 a8 = acc8[k];
+    acc[k] = ((a8.s0 + a8.s1) + (a8.s2 + a8.s3)) + ((a8.s4 + a8.s5) + (a8.s6 + a8.s7));
+  }
+#else
   for (long t = begin; t < end; ++t) {
     const float r = rgb[3 * t], g = rgb[3 * t + 1], b = rgb[3 * t + 2];
     if (r == 0.0f && g == 0.0f && b == 0.0f) continue;  // black texels add nothing
@@ -41,6 +85,8 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
     const REAL da = (REAL)solid_angle[rem];
     SUF(sh_accumulate_rgb)(order, dx, dy, dz, (REAL)r * da, (REAL)g * da, (REAL)b * da, rec, acc);
   }
+#endif
+  PRT_ACC_END(partial, item, n);
 }
 
 // A W x H lat-long image (conventions section 2.2) with one solid angle per row.
@@ -48,9 +94,9 @@ __kernel void SUF(project_latlong)(__global const float* rgb, __global const flo
                                    int width, int height, int order, long per_item,
                                    __global const REAL* rec, __global acc_t* partial) {
   const size_t item = get_global_id(0);
+  order = PRT_ORDER(order);
   const int n = (order + 1) * (order + 1);
-  __global acc_t* acc = partial + item * (size_t)(PRT_ACC_SLOTS * 3 * n);
-  for (int k = 0; k < PRT_ACC_SLOTS * 3 * n; ++k) acc[k] = 0;
+  PRT_ACC_BEGIN(partial, item, n);
 
   const long total = (long)width * height;
   const long begin = (long)item * per_item;
@@ -67,4 +113,5 @@ __kernel void SUF(project_latlong)(__global const float* rgb, __global const flo
     const REAL da = (REAL)row_solid_angle[row];
     SUF(sh_accumulate_rgb)(order, dx, dy, dz, (REAL)r * da, (REAL)g * da, (REAL)b * da, rec, acc);
   }
+  PRT_ACC_END(partial, item, n);
 }

@@ -85,6 +85,7 @@ Runtime::Runtime(const DeviceRef& device) : device_(device) {
   prt_device_info info = {sizeof info};
   describe(device, &info);
   has_fp64_ = info.has_fp64 != 0;
+  is_cpu_ = info.is_cpu != 0;
 
   cl_int err = CL_SUCCESS;
   const cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
@@ -94,6 +95,10 @@ Runtime::Runtime(const DeviceRef& device) : device_(device) {
   queue_ = Queue(clCreateCommandQueue(context_.get(), device.device, 0, &err));
   check(err, "clCreateCommandQueue");
 
+  program_ = build("");
+}
+
+Program Runtime::build(const std::string& defines) const {
   // REAL-generic files are instantiated for float (_f) and, on fp64 devices, for double (_d).
   const std::string generic = kernel_text("sh.cl") + kernel_text("project.cl");
   std::string source = kernel_text("common.cl") +
@@ -102,16 +107,37 @@ Runtime::Runtime(const DeviceRef& device) : device_(device) {
   if (has_fp64_) source += "#define REAL double\n#define SUF(name) name##_d\n" + generic;
   const char* src = source.c_str();
   const size_t len = source.size();
-  program_ = Program(clCreateProgramWithSource(context_.get(), 1, &src, &len, &err));
+  cl_int err = CL_SUCCESS;
+  Program program(clCreateProgramWithSource(context_.get(), 1, &src, &len, &err));
   check(err, "clCreateProgramWithSource");
-  const char* options = has_fp64_ ? "-cl-std=CL1.2 -DPRT_HAS_FP64=1" : "-cl-std=CL1.2";
-  err = clBuildProgram(program_.get(), 1, &device.device, options, nullptr, nullptr);
+  const std::string options =
+      std::string("-cl-std=CL1.2") + (has_fp64_ ? " -DPRT_HAS_FP64=1" : "") + defines;
+  err = clBuildProgram(program.get(), 1, &device_.device, options.c_str(), nullptr, nullptr);
   if (err != CL_SUCCESS) {
-    const std::string log = build_log(program_.get(), device.device);
+    prt_device_info info = {sizeof info};
+    describe(device_, &info);
+    const std::string log = build_log(program.get(), device_.device);
     fail(PRT_ERROR_KERNEL_BUILD, std::string("clBuildProgram failed: ") + error_name(err) + " (" +
                                      std::to_string(err) + ") on " + info.device_name +
-                                     "; build log:\n" + log);
+                                     " with options '" + options + "'; build log:\n" + log);
   }
+  return program;
+}
+
+Kernel Runtime::kernel(const char* name, int order) const {
+  if (order < 0 || order > kMaxSpecialisedOrder) return kernel(name);
+  cl_program program = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = specialised_.find(order);
+    if (it == specialised_.end())
+      it = specialised_.emplace(order, build(" -DPRT_FIXED_ORDER=" + std::to_string(order))).first;
+    program = it->second.get();
+  }
+  cl_int err = CL_SUCCESS;
+  Kernel k(clCreateKernel(program, name, &err));
+  check(err, (std::string("clCreateKernel(") + name + ")").c_str());
+  return k;
 }
 
 Kernel Runtime::kernel(const char* name) const {

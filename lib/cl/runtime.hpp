@@ -5,6 +5,8 @@
 #define CL_TARGET_OPENCL_VERSION 120
 #include <CL/cl.h>
 
+#include <map>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -78,12 +80,16 @@ class Runtime {
 
   const DeviceRef& device() const { return device_; }
   bool has_fp64() const { return has_fp64_; }
+  bool is_cpu() const { return is_cpu_; }
   cl_context context() const { return context_.get(); }
   cl_command_queue queue() const { return queue_.get(); }
 
   // A new kernel object from the program (kernel objects hold arguments, so each use site
-  // owns its own).
+  // owns its own). With an SH order up to kMaxSpecialisedOrder, from a program specialised for
+  // that order (built on first use, then kept).
   Kernel kernel(const char* name) const;
+  Kernel kernel(const char* name, int order) const;
+  static constexpr int kMaxSpecialisedOrder = 16;
 
   // Device buffers. `host` (may be NULL) is copied in at creation.
   Mem buffer(cl_mem_flags flags, size_t bytes, const void* host = nullptr) const;
@@ -94,9 +100,14 @@ class Runtime {
  private:
   DeviceRef device_;
   bool has_fp64_ = false;
+  bool is_cpu_ = false;
   Context context_;
   Queue queue_;
   Program program_;
+  mutable std::mutex mutex_;
+  mutable std::map<int, Program> specialised_;
+
+  Program build(const std::string& defines) const;
 };
 
 template <typename T>

@@ -17,7 +17,7 @@ namespace {
 
 // Each work-item sums at least this many texels, and all partial sums together stay under
 // kPartialBudget bytes; the split depends on the sizes only, never on the device's threads.
-constexpr size_t kMinTexelsPerItem = 64;
+constexpr size_t kMinTexelsPerItem = 1024;
 constexpr size_t kPartialBudget = size_t(32) << 20;
 
 struct Split {
@@ -69,7 +69,9 @@ std::vector<double> reduce(const cl::Runtime& rt, cl::Kernel& k, cl_uint first_f
   cl::set_arg(k, first_free + 1, cl_long(split.per_item));
   cl::set_arg(k, first_free + 2, rec);
   cl::set_arg(k, first_free + 3, partial);
-  rt.run(k, split.items);
+  // On CPUs a work-group of one work-item: the kernel vectorises across texels itself, and
+  // larger groups would multiply the private sums on the worker threads' stacks.
+  rt.run(k, split.items, rt.is_cpu() ? 1 : 0);
 
   std::vector<double> out(coeffs, 0.0);
   if (rt.has_fp64()) {
@@ -127,7 +129,7 @@ std::vector<double> project_cube(const cl::Runtime& rt, const Image faces[6],
   cl::Mem sa_buf = rt.buffer(CL_MEM_READ_ONLY, saf.size() * sizeof(float), saf.data());
   cl::Mem axes_buf = rt.buffer(CL_MEM_READ_ONLY, axes.size() * sizeof(float), axes.data());
   std::string name;
-  cl::Kernel k = rt.kernel(kernel_name("project_cube", dbl, name));
+  cl::Kernel k = rt.kernel(kernel_name("project_cube", dbl, name), opt.order);
   cl::set_arg(k, 0, rgb_buf);
   cl::set_arg(k, 1, sa_buf);
   cl::set_arg(k, 2, axes_buf);
@@ -145,7 +147,7 @@ std::vector<double> project_latlong(const cl::Runtime& rt, const Image& image,
   cl::Mem rgb_buf = rt.buffer(CL_MEM_READ_ONLY, image.rgb.size() * sizeof(float), image.rgb.data());
   cl::Mem sa_buf = rt.buffer(CL_MEM_READ_ONLY, saf.size() * sizeof(float), saf.data());
   std::string name;
-  cl::Kernel k = rt.kernel(kernel_name("project_latlong", dbl, name));
+  cl::Kernel k = rt.kernel(kernel_name("project_latlong", dbl, name), opt.order);
   cl::set_arg(k, 0, rgb_buf);
   cl::set_arg(k, 1, sa_buf);
   cl::set_arg(k, 2, cl_int(image.width));
