@@ -105,6 +105,10 @@ int main(int argc, char** argv) {
 
   CLI::App* cmd_info = app.add_subcommand("info", "List the OpenCL platforms and devices");
 
+  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "light" && std::string(argv[1]) != "info") {
+    std::fprintf(stderr, "prt: error: unknown command '%s' (expected light or info; see prt --help)\n", argv[1]);
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

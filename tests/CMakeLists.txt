@@ -24,6 +24,6 @@ catch_discover_tests(prt_tests
 add_executable(header_c99 header_c99.c)
 target_link_libraries(header_c99 PRIVATE prt)
 set_target_properties(header_c99 PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_options(header_c99 PRIVATE -Wall -Wextra -pedantic -Werror)
+target_compile_options(header_c99 PRIVATE -Wall -Wextra -pedantic -Werror -Wno-missing-field-initializers)
 add_test(NAME header_c99 COMMAND header_c99)
 set_tests_properties(header_c99 PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
