@@ -27,3 +27,9 @@ set_target_properties(header_c99 PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 target_compile_options(header_c99 PRIVATE -Wall -Wextra -pedantic -Werror -Wno-missing-field-initializers)
 add_test(NAME header_c99 COMMAND header_c99)
 set_tests_properties(header_c99 PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
+
+# Install the package into the build tree and build a C consumer against it with find_package.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
+set_tests_properties(install_consumer PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
