@@ -1,6 +1,7 @@
 // The C boundary: every prt.h entry point. Each one validates its arguments, runs the C++ core
 // inside guard(), which turns exceptions into a prt_status and the context's (or the thread's)
 // last error message. No exception leaves this file.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -158,8 +159,12 @@ PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* 
     require(order >= 0 && order <= PRT_MAX_ORDER,
             "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
     require(out != nullptr, "out is NULL");
+    require(std::isfinite(x) && std::isfinite(y) && std::isfinite(z), "direction must be finite");
+    // Scale by the largest component first, so that no square overflows or underflows.
+    const double s = std::max(std::abs(x), std::max(std::abs(y), std::abs(z)));
+    require(s > 0.0, "direction must be non-zero");
+    x /= s, y /= s, z /= s;
     const double n = std::sqrt(x * x + y * y + z * z);
-    require(std::isfinite(n) && n > 0.0, "direction must be finite and non-zero");
     prt::sh_eval_unit(order, x / n, y / n, z / n, out);
   });
 }

@@ -23,12 +23,13 @@ inline int sh_index(int l, int m) { return l * (l + 1) + m; }
 void sh_eval_unit(int order, double x, double y, double z, double* out);
 
 // The recurrence constants for kernels/sh.cl, per coefficient index k = l(l+1)+m with m >= 0:
-// table[2k] = a_lm, table[2k+1] = b_lm; for l == m, table[2k] = -sqrt((2m+1)/(2m)) (m > 0)
+// table[2k] = a_lm, table[2k+1] = b_lm; for l == m, table[2k] = -sqrt((2m+1)/(2m)) (m > 0),
+// table[0] = Q_0^0 = 1/sqrt(4 pi)
 // and for l == m+1, table[2k] = sqrt(2m+3). Entries for m < 0 are unused (0).
 std::vector<double> sh_recurrence(int order);
 
 // Zonal (m = 0) convolution weights of the clamped cosine: A_l with
-// integral max(n.w, 0) Y_lm(w) dw = A_l Y_lm(n) (conventions §3).
+// integral max(n.w, 0) Y_lm(w) dw = A_l Y_lm(n) (conventions §3). l >= 0.
 double clamped_cosine_band(int l);
 
 }  // namespace prt
