@@ -203,6 +203,135 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
 PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
                                         const prt_project_desc* desc, double* out);
 
+
+/* ---------------------------------------------------------------------------------------
+ * Scenes: meshes traced by Embree
+ * ------------------------------------------------------------------------------------- */
+
+typedef struct prt_scene prt_scene;
+
+/* Creates an empty scene in ctx. The scene must be destroyed before its context. */
+PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out);
+
+/* Destroys a scene. NULL is a no-op. */
+PRT_API void prt_scene_destroy(prt_scene* scene);
+
+/* A triangle mesh in caller memory (copied by prt_scene_add_mesh). Strides are in bytes;
+ * 0 means packed (3 floats). */
+typedef struct prt_mesh_desc {
+  size_t size;
+  const float* positions; /* vertex_count x 3, required, finite */
+  size_t position_stride;
+  const float* normals;   /* vertex_count x 3; NULL: area-weighted from the triangles */
+  size_t normal_stride;
+  const float* albedo;    /* vertex_count x 3 linear RGB in [0, 1]; NULL: the bake's albedo */
+  size_t albedo_stride;
+  size_t vertex_count;
+  const uint32_t* indices; /* triangle_count x 3, each < vertex_count */
+  size_t triangle_count;
+} prt_mesh_desc;
+
+/* Adds a mesh; its vertices follow those of earlier meshes (*first_vertex, may be NULL, gets
+ * the index of its first one). Meshes occlude each other. Degenerate triangles (repeated
+ * index or zero area) are kept for the vertex order but never traced. */
+PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mesh,
+                                      uint32_t* first_vertex);
+
+/* Loads a mesh file (.obj .ply .off .stl; docs/conventions.md section 5 has the vertex
+ * identity rule) and adds it as prt_scene_add_mesh does. */
+PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex);
+
+/* Builds the Embree BVH. Call after the last mesh and before baking. */
+PRT_API prt_status prt_scene_commit(prt_scene* scene);
+
+/* The number of vertices over all meshes: the rows of a bake. */
+PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count);
+
+/* ---------------------------------------------------------------------------------------
+ * Baking per-vertex transport (docs/conventions.md section 3)
+ * ------------------------------------------------------------------------------------- */
+
+typedef enum prt_transport_type {
+  PRT_TRANSPORT_UNSHADOWED = 0,
+  PRT_TRANSPORT_SHADOWED = 1,
+  PRT_TRANSPORT_INTERREFLECTED = 2
+} prt_transport_type;
+
+typedef enum prt_sampler {
+  PRT_SAMPLER_DEFAULT = 0,    /* the one with the lowest error per second (bench/): fibonacci */
+  PRT_SAMPLER_RANDOM = 1,     /* uniform on the sphere */
+  PRT_SAMPLER_STRATIFIED = 2, /* the homework's floor(sqrt N)^2 jittered cells in (cos t, phi) */
+  PRT_SAMPLER_FIBONACCI = 3   /* spherical Fibonacci, randomly rotated per vertex */
+} prt_sampler;
+
+typedef enum prt_estimator {
+  PRT_ESTIMATOR_DEFAULT = 0,         /* control variate (lower error on every mesh measured) */
+  PRT_ESTIMATOR_PLAIN = 1,           /* (rho/pi) 4pi/N sum V max(n.w,0) Y */
+  PRT_ESTIMATOR_CONTROL_VARIATE = 2  /* closed-form unshadowed minus the estimated occluded part */
+} prt_estimator;
+
+typedef enum prt_units {
+  PRT_UNITS_RADIANCE = 0, /* T includes rho/pi: outgoing radiance = sum_k L_k T_k */
+  PRT_UNITS_GEOMETRIC = 1 /* T * pi / rho, one channel: what the homework's transport.txt holds */
+} prt_units;
+
+/* Progress: called from the baking thread with the fraction done, in [0, 1]. Return non-zero
+ * to cancel the bake (it then returns PRT_ERROR_CANCELLED and no result). */
+typedef int (*prt_progress_fn)(void* user, double fraction);
+
+typedef struct prt_bake_desc {
+  size_t size;
+  int order;                 /* highest band, 0..PRT_MAX_ORDER */
+  prt_transport_type type;
+  int bounces;               /* interreflection only, 0..64 */
+  uint32_t samples;          /* directions per vertex over the sphere; 0 = 1024 */
+  prt_sampler sampler;
+  prt_estimator estimator;
+  uint64_t seed;             /* same seed, same bytes; another seed, another estimate */
+  int monte_carlo_unshadowed;/* 1: estimate unshadowed by sampling instead of the closed form */
+  float albedo[3];           /* for vertices without their own; all 0 = (1, 1, 1) */
+  prt_units units;
+  float ray_offset;          /* self-hit offset as a fraction of the scene's bounding-box
+                                diagonal; 0 = the default 1e-4 */
+  prt_progress_fn progress;
+  void* progress_user;
+} prt_bake_desc;
+
+typedef struct prt_transport prt_transport;
+
+/* Bakes the committed scene. *out receives a new transport (prt_transport_destroy it). */
+PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out);
+
+typedef struct prt_transport_info {
+  size_t size;
+  int order;
+  int channels;          /* 1 (grey) or 3 (RGB) */
+  prt_units units;
+  size_t vertex_count;
+  const float* data;     /* [vertex][channel][k], vertex_count*channels*(order+1)^2 floats,
+                            owned by the transport */
+} prt_transport_info;
+
+PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info);
+
+/* Destroys a transport. NULL is a no-op. */
+PRT_API void prt_transport_destroy(prt_transport* t);
+
+/* Writes the binary transport file (docs/formats.md), atomically. */
+PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path);
+
+/* Reads a binary transport file; every field is validated. */
+PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
+
+/* Writes the homework's transport.txt (conventions section 4) for a transport baked from
+ * `scene` in PRT_UNITS_GEOMETRIC: one line per triangle corner of the scene's meshes in their
+ * file order. Atomic. */
+PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
+                                               const prt_scene* scene, const char* path);
+
+/* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`. Atomic. */
+PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path);
+
 #ifdef __cplusplus
 }
 #endif

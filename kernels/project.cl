@@ -61,10 +61,7 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
     SUF(sh_accumulate_rgb8)(vload8(0, lx), vload8(0, ly), vload8(0, lz), vload8(0, lr),
                             vload8(0, lg), vload8(0, lb), rec, acc8);
   }
-  for (int k = 0; k < 3 * PRT_NCOEF; ++k) {
-    const double8 a8 = acc8[k];
-    acc[k] = ((a8.s0 + a8.s1) + (a8.s2 + a8.s3)) + ((a8.s4 + a8.s5) + (a8.s6 + a8.s7));
-  }
+  for (int k = 0; k < 3 * PRT_NCOEF; ++k) acc[k] = prt_sum8(acc8[k]);
 #else
   for (long t = begin; t < end; ++t) {
     const float r = rgb[3 * t], g = rgb[3 * t + 1], b = rgb[3 * t + 2];
