@@ -1,11 +1,13 @@
 // Image decoding (see image.hpp). OpenEXR goes through Imf::InputFile with FLOAT slices, so
-// every compression (DWAB included) decodes and FLOAT data keeps full precision. Radiance
-// .hdr, PNG and JPEG go through stb_image, whose implementation lives in Debian's libstb.
+// every compression (DWAB included) decodes and FLOAT data keeps full precision. PNG and JPEG
+// go through stb_image (its implementation lives in Debian's libstb); Radiance .hdr is read
+// here, see load_radiance for why.
 #include "image/image.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -34,7 +36,7 @@ struct StbFree {
 };
 
 std::string lower_extension(const std::string& path) {
-  size_t slash = path.find_last_of('/');
+  size_t slash = path.find_last_of("/\\");
   size_t dot = path.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
   std::string ext = path.substr(dot);
@@ -81,8 +83,8 @@ void validate_and_clamp(Image& img, const std::string& what, bool grey) {
       const char* channel = grey ? "Y" : (i % 3 == 0 ? "R" : i % 3 == 1 ? "G" : "B");
       const char* kind = std::isnan(v[i]) ? "NaN" : v[i] > 0 ? "Inf" : "-Inf";
       fail(PRT_ERROR_BAD_INPUT, what + ": pixel (" + std::to_string(p % size_t(img.width)) + ", " +
-                                    std::to_string(p / size_t(img.width)) + ") channel " +
-                                    channel + " is " + kind);
+                                    std::to_string(p / size_t(img.width)) + ") channel " + channel +
+                                    " is " + kind);
     }
     if (!(v[i] > 0.0f)) v[i] = 0.0f;
   }
@@ -107,7 +109,7 @@ bool starts_with(const unsigned char* head, size_t got, const char* magic, size_
   return got >= n && std::memcmp(head, magic, n) == 0;
 }
 
-// stb_image sniffs the format from the content and some of its detectors (TGA) accept almost
+// stb_image sniffs the format from the content, and some of its detectors (TGA) accept almost
 // anything, so garbage could "decode". The signature is checked against the extension first.
 void check_signature(const std::string& path, const std::string& ext, const unsigned char* head,
                      size_t got) {
@@ -119,12 +121,11 @@ void check_signature(const std::string& path, const std::string& ext, const unsi
   } else if (ext == ".hdr") {
     ok = starts_with(head, got, "#?RADIANCE", 10) || starts_with(head, got, "#?RGBE", 6);
     name = "a Radiance .hdr";
-  } else if (ext == ".png") {
-    ok = starts_with(head, got, "\x89PNG\r\n\x1a\n", 8);
-    name = "a PNG";
   } else {
-    ok = starts_with(head, got, "\xff\xd8\xff", 3);
-    name = "a JPEG";
+    // .png/.jpg/.jpeg take either format: a mislabelled PNG or JPEG still decodes correctly.
+    ok =
+        starts_with(head, got, "\x89PNG\r\n\x1a\n", 8) || starts_with(head, got, "\xff\xd8\xff", 3);
+    name = "a PNG or JPEG";
   }
   if (!ok) fail(PRT_ERROR_BAD_INPUT, path + ": not " + std::string(name) + " file (bad signature)");
 }
@@ -169,8 +170,8 @@ Image load_exr(const std::string& path) {
   const Imf::Channel* y = channels.findChannel("Y");
   const bool rgb = r && g && b;
   if (!rgb && !y) {
-    fail(PRT_ERROR_BAD_INPUT, path + ": no R, G, B or Y channels (the file has: " +
-                                  channel_names(channels) + ")");
+    fail(PRT_ERROR_BAD_INPUT,
+         path + ": no R, G, B or Y channels (the file has: " + channel_names(channels) + ")");
   }
 
   Image img = make_image(path, (long long)window.max.x - window.min.x + 1,
@@ -186,8 +187,8 @@ Image load_exr(const std::string& path) {
     const Imf::Channel* found[3] = {r, g, b};
     for (int c = 0; c < 3; ++c) {
       require_full_resolution(path, *found[c], names[c]);
-      fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, base + c * sizeof(float), window,
-                                           x_stride, y_stride));
+      fb.insert(names[c],
+                Imf::Slice::Make(Imf::FLOAT, base + c * sizeof(float), window, x_stride, y_stride));
     }
   } else {
     // Luminance only: read Y into the R slot and copy it to G and B below.
@@ -204,17 +205,145 @@ Image load_exr(const std::string& path) {
   return img;
 }
 
-// ---- stb_image -------------------------------------------------------------------------
+// ---- Radiance .hdr ----------------------------------------------------------------------
+//
+// Decoded here rather than with stbi_loadf: stb_image reads zeros past the end of a file, so a
+// truncated flat file "loads" with black rows and a truncated run-length file never returns
+// (a zero run count makes no progress). The pixel formula is stb_image's,
+// R * 2^(E - 136), so valid files decode to the same bits as stbi_loadf gives (the tests
+// check this), and the supported layouts are stb_image's too ("-Y h +X w" only).
+
+std::vector<unsigned char> read_all(const std::string& path, FILE* f) {
+  std::vector<unsigned char> bytes;
+  unsigned char chunk[1 << 16];
+  size_t n;
+  while ((n = std::fread(chunk, 1, sizeof chunk, f)) > 0) {
+    bytes.insert(bytes.end(), chunk, chunk + n);
+  }
+  if (std::ferror(f)) {
+    fail(PRT_ERROR_IO, path + ": cannot read file (" + std::strerror(errno) + ")");
+  }
+  return bytes;
+}
+
+struct Cursor {
+  const unsigned char* p;
+  const unsigned char* end;
+  size_t left() const { return size_t(end - p); }
+};
+
+// One header line without its '\n'; false when the file ends first.
+bool next_line(Cursor& in, std::string& line) {
+  const void* nl = std::memchr(in.p, '\n', in.left());
+  if (!nl) return false;
+  const unsigned char* e = static_cast<const unsigned char*>(nl);
+  line.assign(reinterpret_cast<const char*>(in.p), size_t(e - in.p));
+  in.p = e + 1;
+  return true;
+}
+
+// Parses "-Y <height> +X <width>", the one orientation stb_image (and this reader) accepts.
+bool parse_resolution(const std::string& line, long long* width, long long* height) {
+  const char* s = line.c_str();
+  char* e = nullptr;
+  if (std::strncmp(s, "-Y ", 3) != 0) return false;
+  *height = std::strtoll(s + 3, &e, 10);
+  while (*e == ' ') ++e;
+  if (std::strncmp(e, "+X ", 3) != 0) return false;
+  *width = std::strtoll(e + 3, &e, 10);
+  while (*e == ' ' || *e == '\r') ++e;
+  return *e == 0;
+}
+
+// Reads the header; leaves `in` at the first scanline.
+void read_radiance_header(const std::string& path, Cursor& in, long long* width,
+                          long long* height) {
+  std::string line;
+  if (!next_line(in, line) || (line != "#?RADIANCE" && line != "#?RGBE")) {
+    fail(PRT_ERROR_BAD_INPUT, path + ": not a Radiance .hdr file (bad signature line)");
+  }
+  while (true) {
+    if (!next_line(in, line)) fail(PRT_ERROR_BAD_INPUT, path + ": truncated header");
+    if (line.empty()) break;
+    // A missing FORMAT line means RGBE (Radiance's default); XYZE and others are refused.
+    if (line.compare(0, 7, "FORMAT=") == 0 && line != "FORMAT=32-bit_rle_rgbe") {
+      fail(PRT_ERROR_UNSUPPORTED,
+           path + ": unsupported Radiance " + line + " (expected FORMAT=32-bit_rle_rgbe)");
+    }
+  }
+  if (!next_line(in, line)) fail(PRT_ERROR_BAD_INPUT, path + ": truncated header");
+  if (!parse_resolution(line, width, height)) {
+    fail(PRT_ERROR_UNSUPPORTED, path + ": unsupported Radiance resolution line '" + line +
+                                    "' (expected '-Y <height> +X <width>')");
+  }
+}
+
+// Decodes one scanline into `rgbe` (width * 4 bytes, interleaved). Like stb_image, widths in
+// [8, 32768) may use the new run-length encoding (a 2, 2, width-hi, width-lo marker, then
+// each component's runs); otherwise, or without the marker, the scanline is flat.
+// Returns an error text, or nullptr.
+const char* read_scanline(Cursor& in, int width, unsigned char* rgbe) {
+  const unsigned char* p = in.p;
+  const bool rle =
+      width >= 8 && width < 32768 && in.left() >= 4 && p[0] == 2 && p[1] == 2 && (p[2] & 0x80) == 0;
+  if (!rle) {
+    if (in.left() < size_t(width) * 4) return "truncated";
+    std::memcpy(rgbe, p, size_t(width) * 4);
+    in.p += size_t(width) * 4;
+    return nullptr;
+  }
+  if (((p[2] << 8) | p[3]) != width) return "run-length scanline width does not match";
+  in.p += 4;
+  for (int k = 0; k < 4; ++k) {
+    for (int i = 0; i < width;) {
+      if (in.left() < 1) return "truncated";
+      int count = *in.p++;
+      const bool run = count > 128;
+      if (run) count -= 128;
+      if (count == 0 || count > width - i) return "corrupt run-length data";
+      if (in.left() < (run ? 1 : size_t(count))) return "truncated";
+      for (int z = 0; z < count; ++z, ++i) rgbe[size_t(i) * 4 + size_t(k)] = run ? *in.p : in.p[z];
+      in.p += run ? 1 : size_t(count);
+    }
+  }
+  return nullptr;
+}
 
 Image load_radiance(const std::string& path, FILE* f) {
-  int w = 0, h = 0, n = 0;
-  std::unique_ptr<float, StbFree> data(stbi_loadf_from_file(f, &w, &h, &n, 3));
-  if (!data) fail_stb(path);
-  Image img = make_image(path, w, h);
-  std::memcpy(img.rgb.data(), data.get(), img.rgb.size() * sizeof(float));
-  validate_and_clamp(img, path, false);
-  return img;
+  const std::vector<unsigned char> bytes = read_all(path, f);
+  Cursor in{bytes.data(), bytes.data() + bytes.size()};
+  long long width = 0, height = 0;
+  read_radiance_header(path, in, &width, &height);
+  checked_float_count(path, width, height);
+  // Refuse a header whose size the data cannot hold before allocating for it: a run-length
+  // scanline needs at least 4 + 8 * ceil(width / 127) bytes, a flat one 4 * width.
+  const size_t min_row =
+      (width >= 8 && width < 32768) ? 4 + 8 * ((size_t(width) + 126) / 127) : 4 * size_t(width);
+  if (in.left() / min_row < size_t(height)) {
+    fail(PRT_ERROR_BAD_INPUT, path + ": truncated (" + std::to_string(in.left()) +
+                                  " bytes of pixel data cannot hold " + std::to_string(width) +
+                                  "x" + std::to_string(height) + " pixels)");
+  }
+  Image img = make_image(path, width, height);
+  std::vector<unsigned char> rgbe(size_t(width) * 4);
+  float* out = img.rgb.data();
+  for (int y = 0; y < img.height; ++y) {
+    if (const char* error = read_scanline(in, img.width, rgbe.data())) {
+      fail(PRT_ERROR_BAD_INPUT, path + ": " + error + " at row " + std::to_string(y) + " of " +
+                                    std::to_string(img.height));
+    }
+    for (int x = 0; x < img.width; ++x, out += 3) {
+      const unsigned char* q = &rgbe[size_t(x) * 4];
+      const float scale = q[3] ? std::ldexp(1.0f, int(q[3]) - 136) : 0.0f;
+      out[0] = float(q[0]) * scale;
+      out[1] = float(q[1]) * scale;
+      out[2] = float(q[2]) * scale;
+    }
+  }
+  return img;  // RGBE values are finite and >= 0: no validation pass needed
 }
+
+// ---- PNG and JPEG (stb_image) ----------------------------------------------------------
 
 double decode_ldr(prt_ldr_decode ldr, double c) {
   switch (ldr) {
@@ -235,7 +364,9 @@ const std::vector<float>& ldr_table(prt_ldr_decode ldr) {
   auto build = [](prt_ldr_decode mode) {
     constexpr int max_code = (1 << Bits) - 1;
     std::vector<float> t(size_t(max_code) + 1);
-    for (int i = 0; i <= max_code; ++i) t[size_t(i)] = float(decode_ldr(mode, double(i) / max_code));
+    for (int i = 0; i <= max_code; ++i) {
+      t[size_t(i)] = float(decode_ldr(mode, double(i) / max_code));
+    }
     return t;
   };
   static const std::vector<float> srgb = build(PRT_LDR_SRGB);
@@ -271,11 +402,11 @@ Image load_ldr(const std::string& path, FILE* f, prt_ldr_decode ldr) {
 }
 
 Image load_by_extension(const std::string& path, const std::string& ext, prt_ldr_decode ldr) {
-  const bool known = ext == ".exr" || ext == ".hdr" || ext == ".png" || ext == ".jpg" ||
-                     ext == ".jpeg";
+  const bool known =
+      ext == ".exr" || ext == ".hdr" || ext == ".png" || ext == ".jpg" || ext == ".jpeg";
   if (!known) {
-    fail(PRT_ERROR_UNSUPPORTED, path + ": unsupported image extension '" + ext +
-                                    "' (expected .exr, .hdr, .png, .jpg)");
+    fail(PRT_ERROR_UNSUPPORTED,
+         path + ": unsupported image extension '" + ext + "' (expected .exr, .hdr, .png, .jpg)");
   }
   unsigned char head[16];
   size_t got = 0;
@@ -314,9 +445,9 @@ size_t checked_stride(const prt_image& view, const std::string& what) {
   const size_t packed = packed_elems * sizeof(float);
   if (view.row_stride == 0) return packed;
   if (view.row_stride < packed) {
-    fail(PRT_ERROR_INVALID_ARGUMENT,
-         what + ": row_stride is " + std::to_string(view.row_stride) + " bytes (expected 0 or >= " +
-             std::to_string(packed) + " = width * channels * 4)");
+    fail(PRT_ERROR_INVALID_ARGUMENT, what + ": row_stride is " + std::to_string(view.row_stride) +
+                                         " bytes (expected 0 or >= " + std::to_string(packed) +
+                                         " = width * channels * 4)");
   }
   // Rows are read as floats, so a stride that is not a whole number of floats would make
   // misaligned (undefined) reads.
@@ -366,9 +497,15 @@ Image image_from_view(const prt_image& view, const std::string& what) {
   try {
     Image img = make_image(what, view.width, view.height);
     switch (view.channels) {
-      case 1: copy_rows<1>(view, stride, img); break;
-      case 3: copy_rows<3>(view, stride, img); break;
-      default: copy_rows<4>(view, stride, img); break;  // alpha dropped
+      case 1:
+        copy_rows<1>(view, stride, img);
+        break;
+      case 3:
+        copy_rows<3>(view, stride, img);
+        break;
+      default:  // 4: alpha is dropped
+        copy_rows<4>(view, stride, img);
+        break;
     }
     validate_and_clamp(img, what, view.channels == 1);
     return img;
