@@ -21,6 +21,8 @@ set(CL_TARGET_OPENCL_VERSION 120)
 find_package(OpenCL REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenEXR REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
@@ -46,11 +48,16 @@ add_library(prt_core STATIC
   lib/env/project.cpp
   lib/env/cube.cpp
   lib/image/image.cpp
+  lib/mesh/mesh.cpp
+  lib/io/formats.cpp
+  lib/scene/scene.cpp
+  lib/bake/sampler.cpp
+  lib/bake/bake.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include lib PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
-target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR ${STB_LIBRARY} Threads::Threads)
+target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads)
 
 add_library(prt SHARED lib/api/api.cpp)
 target_link_libraries(prt PRIVATE prt_core)

@@ -35,19 +35,21 @@ typedef float acc_t;
 #define PRT_ACC_SPACE __global
 #endif
 
-// Declares `acc`, the work-item's sums (PRT_ACC_SLOTS * 3 * n values), zeroed.
+// Declares `acc`, the work-item's sums of `width` channels (1 or 3, a literal) times n
+// coefficients (PRT_ACC_SLOTS * width * n values), zeroed; PRT_ACC_END stores them into the
+// item's slice of `partial`.
 #ifdef PRT_FIXED_ORDER
-#define PRT_ACC_BEGIN(partial, item, n)            \
-  acc_t acc[PRT_ACC_SLOTS * 3 * PRT_NCOEF];          \
-  for (int k_ = 0; k_ < PRT_ACC_SLOTS * 3 * PRT_NCOEF; ++k_) acc[k_] = 0
-#define PRT_ACC_END(partial, item, n)                                                 \
-  do {                                                                                \
-    __global acc_t* out_ = (partial) + (item) * (size_t)(PRT_ACC_SLOTS * 3 * PRT_NCOEF); \
-    for (int k_ = 0; k_ < PRT_ACC_SLOTS * 3 * PRT_NCOEF; ++k_) out_[k_] = acc[k_];    \
+#define PRT_ACC_BEGIN(partial, item, n, width)        \
+  acc_t acc[PRT_ACC_SLOTS * (width) * PRT_NCOEF];     \
+  for (int k_ = 0; k_ < PRT_ACC_SLOTS * (width) * PRT_NCOEF; ++k_) acc[k_] = 0
+#define PRT_ACC_END(partial, item, n, width)                                                  \
+  do {                                                                                        \
+    __global acc_t* out_ = (partial) + (item) * (size_t)(PRT_ACC_SLOTS * (width) * PRT_NCOEF); \
+    for (int k_ = 0; k_ < PRT_ACC_SLOTS * (width) * PRT_NCOEF; ++k_) out_[k_] = acc[k_];      \
   } while (0)
 #else
-#define PRT_ACC_BEGIN(partial, item, n)                                    \
-  __global acc_t* acc = (partial) + (item) * (size_t)(PRT_ACC_SLOTS * 3 * (n)); \
-  for (int k_ = 0; k_ < PRT_ACC_SLOTS * 3 * (n); ++k_) acc[k_] = 0
-#define PRT_ACC_END(partial, item, n) ((void)0)
+#define PRT_ACC_BEGIN(partial, item, n, width)                                       \
+  __global acc_t* acc = (partial) + (item) * (size_t)(PRT_ACC_SLOTS * (width) * (n)); \
+  for (int k_ = 0; k_ < PRT_ACC_SLOTS * (width) * (n); ++k_) acc[k_] = 0
+#define PRT_ACC_END(partial, item, n, width) ((void)0)
 #endif

@@ -16,7 +16,7 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
   const size_t item = get_global_id(0);
   order = PRT_ORDER(order);
   const int n = (order + 1) * (order + 1);
-  PRT_ACC_BEGIN(partial, item, n);
+  PRT_ACC_BEGIN(partial, item, n, 3);
 
   const long face_texels = (long)w * w;
   const long total = 6 * face_texels;
@@ -83,7 +83,7 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
     SUF(sh_accumulate_rgb)(order, dx, dy, dz, (REAL)r * da, (REAL)g * da, (REAL)b * da, rec, acc);
   }
 #endif
-  PRT_ACC_END(partial, item, n);
+  PRT_ACC_END(partial, item, n, 3);
 }
 
 // A W x H lat-long image (conventions section 2.2) with one solid angle per row.
@@ -93,7 +93,7 @@ __kernel void SUF(project_latlong)(__global const float* rgb, __global const flo
   const size_t item = get_global_id(0);
   order = PRT_ORDER(order);
   const int n = (order + 1) * (order + 1);
-  PRT_ACC_BEGIN(partial, item, n);
+  PRT_ACC_BEGIN(partial, item, n, 3);
 
   const long total = (long)width * height;
   const long begin = (long)item * per_item;
@@ -110,5 +110,5 @@ __kernel void SUF(project_latlong)(__global const float* rgb, __global const flo
     const REAL da = (REAL)row_solid_angle[row];
     SUF(sh_accumulate_rgb)(order, dx, dy, dz, (REAL)r * da, (REAL)g * da, (REAL)b * da, rec, acc);
   }
-  PRT_ACC_END(partial, item, n);
+  PRT_ACC_END(partial, item, n, 3);
 }

@@ -111,8 +111,8 @@ __kernel void SUF(sh_eval)(int order, __global const REAL* dirs, __global const 
   const size_t i = get_global_id(0);
   order = PRT_ORDER(order);
   const int n = (order + 1) * (order + 1);
-  PRT_ACC_BEGIN(out, i, n);
+  PRT_ACC_BEGIN(out, i, n, 3);
   REAL x = dirs[3 * i], y = dirs[3 * i + 1], z = dirs[3 * i + 2];
   SUF(sh_accumulate_rgb)(order, x, y, z, (REAL)1, (REAL)0, (REAL)0, rec, acc);
-  PRT_ACC_END(out, i, n);
+  PRT_ACC_END(out, i, n, 3);
 }

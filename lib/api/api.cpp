@@ -12,7 +12,11 @@
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
+#include "bake/bake.hpp"
 #include "env/project.hpp"
+#include "io/formats.hpp"
+#include "mesh/mesh.hpp"
+#include "scene/scene.hpp"
 #include "image/image.hpp"
 #include "prt.h"
 #include "sh/sh.hpp"
@@ -205,6 +209,132 @@ PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
     require(out != nullptr, "out is NULL");
     const prt::ProjectOptions opt = project_options(desc);
     copy_out(prt::project_file(ctx->runtime, path, ldr_of(desc), opt), out);
+  });
+}
+
+PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out) {
+  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  return guard(ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = new prt_scene(ctx);
+  });
+}
+
+PRT_API void prt_scene_destroy(prt_scene* scene) { delete scene; }
+
+PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mesh, uint32_t* first_vertex) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(mesh != nullptr, "mesh is NULL");
+    check_desc(mesh, sizeof(prt_mesh_desc), "prt_mesh_desc");
+    const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(*mesh), "prt_mesh_desc");
+    if (first_vertex) *first_vertex = first;
+  });
+}
+
+PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    const uint32_t first = prt::scene_add(*scene, prt::load_mesh(path), path);
+    if (first_vertex) *first_vertex = first;
+  });
+}
+
+PRT_API prt_status prt_scene_commit(prt_scene* scene) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] { prt::scene_commit(*scene); });
+}
+
+PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(count != nullptr, "count is NULL");
+    *count = scene->vertex_count();
+  });
+}
+
+PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    check_desc(desc, sizeof(prt_bake_desc), "prt_bake_desc");
+    prt_bake_desc d = {sizeof d};
+    d.order = 2;
+    if (desc) d = *desc;
+    *out = prt::bake(*scene, d).release();
+  });
+}
+
+PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info) {
+  return guard(nullptr, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(info != nullptr, "info is NULL");
+    check_desc(info, sizeof(prt_transport_info), "prt_transport_info");
+    info->order = t->order;
+    info->channels = t->channels;
+    info->units = t->units;
+    info->vertex_count = t->vertex_count;
+    info->data = t->data.data();
+  });
+}
+
+PRT_API void prt_transport_destroy(prt_transport* t) { delete t; }
+
+PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path) {
+  return guard(ctx, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(path != nullptr, "path is NULL");
+    prt::TransportFile f;
+    f.order = uint32_t(t->order);
+    f.channels = uint32_t(t->channels);
+    f.vertex_count = t->vertex_count;
+    f.units = uint32_t(t->units);
+    f.data = t->data;
+    prt::write_file_atomic(path, prt::encode_transport(f));
+  });
+}
+
+PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out) {
+  return guard(ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    prt::TransportFile f = prt::read_transport(path);
+    auto t = std::make_unique<prt_transport>();
+    t->order = int(f.order);
+    t->channels = int(f.channels);
+    t->units = prt_units(f.units);
+    t->vertex_count = size_t(f.vertex_count);
+    t->data = std::move(f.data);
+    *out = t.release();
+  });
+}
+
+PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
+                                               const prt_scene* scene, const char* path) {
+  return guard(ctx, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(scene != nullptr, "scene is NULL");
+    require(path != nullptr, "path is NULL");
+    require(t->vertex_count == scene->vertex_count(),
+            "the transport has " + std::to_string(t->vertex_count) + " vertices but the scene " +
+                std::to_string(scene->vertex_count()));
+    const size_t coeffs = size_t(prt::sh_count(t->order));
+    prt::write_file_atomic(path, prt::format_transport(t->vertex_count, scene->file_corners, t->data.data(),
+                                                       coeffs * size_t(t->channels), int(coeffs)));
+  });
+}
+
+PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path) {
+  return guard(ctx, [&] {
+    require(rgb != nullptr, "rgb is NULL");
+    require(path != nullptr, "path is NULL");
+    require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
+                                                      std::to_string(PRT_MAX_ORDER) + "]");
+    prt::write_file_atomic(path, prt::format_light(rgb, prt::sh_count(order)));
   });
 }
 

@@ -21,6 +21,7 @@ void on_embree_error(void* user, RTCError code, const char* message) {
 
 prt_context::prt_context(const prt_context_desc& desc) : runtime(pick_device(desc)) {
   device_info.size = sizeof device_info;
+  threads = desc.threads;
   prt::cl::describe(runtime.device(), &device_info);
   const std::string config =
       desc.threads > 0 ? "threads=" + std::to_string(desc.threads) : std::string();

@@ -18,6 +18,7 @@ struct prt_context {
   prt::cl::Runtime runtime;
   RTCDevice embree = nullptr;
   prt_device_info device_info{};
+  int threads = 0;  // host threads for ray casting; 0 = all cores
   std::string last_error;
   // Set by Embree's error callback; read and cleared by check_embree().
   std::string embree_error;

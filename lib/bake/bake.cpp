@@ -1,0 +1,296 @@
+#include "bake/bake.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "bake/sampler.hpp"
+#include "core/checked.hpp"
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "scene/scene.hpp"
+#include "sh/sh.hpp"
+
+namespace prt {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr float kDefaultRayOffset = 1e-4f;
+constexpr uint32_t kDefaultSamples = 1024;
+constexpr uint32_t kMaxSamples = uint32_t(1) << 26;
+
+struct Options {
+  int order;
+  prt_transport_type type;
+  uint32_t samples;  // effective
+  prt_sampler sampler;
+  prt_estimator estimator;
+  uint64_t seed;
+  bool mc_unshadowed;
+  float albedo[3];
+  prt_units units;
+  double offset;  // absolute
+  prt_progress_fn progress;
+  void* progress_user;
+};
+
+Options validate(const prt_scene& s, const prt_bake_desc& d) {
+  auto bad = [](const std::string& m) { fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc." + m); };
+  if (!s.committed) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene is not committed (prt_scene_commit)");
+  Options o{};
+  o.order = d.order;
+  if (d.order < 0 || d.order > PRT_MAX_ORDER)
+    bad("order " + std::to_string(d.order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+  o.type = d.type;
+  if (d.type != PRT_TRANSPORT_UNSHADOWED && d.type != PRT_TRANSPORT_SHADOWED && d.type != PRT_TRANSPORT_INTERREFLECTED)
+    bad("type " + std::to_string(int(d.type)) + " is not a prt_transport_type");
+  if (d.type == PRT_TRANSPORT_INTERREFLECTED)
+    fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.type: interreflection is not implemented yet");
+  if (d.bounces < 0 || d.bounces > 64) bad("bounces " + std::to_string(d.bounces) + " is outside [0, 64]");
+  if (d.samples > kMaxSamples)
+    bad("samples " + std::to_string(d.samples) + " exceeds " + std::to_string(kMaxSamples));
+  if (d.sampler < PRT_SAMPLER_DEFAULT || d.sampler > PRT_SAMPLER_FIBONACCI)
+    bad("sampler " + std::to_string(int(d.sampler)) + " is not a prt_sampler");
+  o.sampler = d.sampler == PRT_SAMPLER_DEFAULT ? PRT_SAMPLER_FIBONACCI : d.sampler;
+  o.samples = effective_samples(o.sampler, d.samples ? d.samples : kDefaultSamples);
+  if (o.samples == 0) bad("samples " + std::to_string(d.samples) + " gives no stratified cell");
+  if (d.estimator < PRT_ESTIMATOR_DEFAULT || d.estimator > PRT_ESTIMATOR_CONTROL_VARIATE)
+    bad("estimator " + std::to_string(int(d.estimator)) + " is not a prt_estimator");
+  o.estimator = d.estimator == PRT_ESTIMATOR_DEFAULT ? PRT_ESTIMATOR_CONTROL_VARIATE : d.estimator;
+  o.seed = d.seed;
+  o.mc_unshadowed = d.monte_carlo_unshadowed != 0;
+  const bool zero = d.albedo[0] == 0 && d.albedo[1] == 0 && d.albedo[2] == 0;
+  for (int i = 0; i < 3; ++i) {
+    o.albedo[i] = zero ? 1.0f : d.albedo[i];
+    if (!(o.albedo[i] >= 0.0f && o.albedo[i] <= 1.0f))
+      bad("albedo[" + std::to_string(i) + "] " + std::to_string(d.albedo[i]) + " is outside [0, 1]");
+  }
+  o.units = d.units;
+  if (d.units != PRT_UNITS_RADIANCE && d.units != PRT_UNITS_GEOMETRIC)
+    bad("units " + std::to_string(int(d.units)) + " is not a prt_units");
+  if (!(d.ray_offset >= 0.0f) || !std::isfinite(d.ray_offset))
+    bad("ray_offset " + std::to_string(d.ray_offset) + " must be finite and >= 0");
+  o.offset = double(d.ray_offset > 0 ? d.ray_offset : kDefaultRayOffset) * std::max(s.diagonal(), 1e-30);
+  o.progress = d.progress;
+  o.progress_user = d.progress_user;
+  return o;
+}
+
+// The albedo of each vertex (its own, else the bake's) and whether every one is grey.
+std::vector<float> vertex_albedo(const prt_scene& s, const Options& o, bool* grey) {
+  std::vector<float> a(s.albedo.size());
+  *grey = true;
+  for (size_t v = 0; v < s.vertex_count(); ++v)
+    for (int c = 0; c < 3; ++c) {
+      a[3 * v + c] = s.has_albedo[v] ? s.albedo[3 * v + c] : o.albedo[c];
+      if (a[3 * v + c] != a[3 * v]) *grey = false;
+    }
+  return a;
+}
+
+void report(const Options& o, double fraction) {
+  if (o.progress && o.progress(o.progress_user, fraction) != 0)
+    fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+}
+
+// Samples of one chunk of vertices, packed per vertex: only non-zero weights, padded with
+// zero weights to a multiple of 8, in segments of `stride`.
+struct Chunk {
+  size_t first = 0, count = 0;
+  int stride = 0;
+  std::vector<float> x, y, z, w;
+  std::vector<int> used;
+};
+
+// Casts the visibility rays of vertices [begin, end) of the chunk and packs their weights.
+void trace_vertices(const prt_scene& s, const Options& o, Chunk& c, size_t begin, size_t end) {
+  const uint32_t n = o.samples;
+  std::vector<float> sx(n), sy(n), sz(n);
+  std::vector<RTCRay> rays;
+  std::vector<uint32_t> ray_sample;
+  rays.reserve(n);
+  ray_sample.reserve(n);
+  RTCIntersectContext ictx;
+  rtcInitIntersectContext(&ictx);
+  ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  const bool trace = o.type != PRT_TRANSPORT_UNSHADOWED;
+  const bool occluded_part = trace && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
+  for (size_t i = begin; i < end; ++i) {
+    const size_t v = c.first + i;
+    sample_directions(o.sampler, n, o.seed, v, sx.data(), sy.data(), sz.data());
+    const float* p = &s.positions[3 * v];
+    const float* nn = &s.normals[3 * v];
+    rays.clear();
+    ray_sample.clear();
+    const size_t base = i * size_t(c.stride);
+    int used = 0;
+    for (uint32_t k = 0; k < n; ++k) {
+      const float cosine = nn[0] * sx[k] + nn[1] * sy[k] + nn[2] * sz[k];
+      if (!(cosine > 0.0f)) continue;  // rays only where the cosine is positive
+      if (!trace) {
+        c.x[base + used] = sx[k], c.y[base + used] = sy[k], c.z[base + used] = sz[k];
+        c.w[base + used] = cosine;
+        ++used;
+        continue;
+      }
+      RTCRay r{};
+      r.org_x = float(p[0] + o.offset * nn[0]);
+      r.org_y = float(p[1] + o.offset * nn[1]);
+      r.org_z = float(p[2] + o.offset * nn[2]);
+      r.dir_x = sx[k], r.dir_y = sy[k], r.dir_z = sz[k];
+      r.tnear = 0.0f;
+      r.tfar = std::numeric_limits<float>::infinity();
+      r.mask = 0xffffffffu;
+      r.flags = 0;
+      rays.push_back(r);
+      ray_sample.push_back(k);
+    }
+    if (trace && !rays.empty()) {
+      rtcOccluded1M(s.rtc, &ictx, rays.data(), unsigned(rays.size()), sizeof(RTCRay));
+      for (size_t r = 0; r < rays.size(); ++r) {
+        const bool blocked = rays[r].tfar < 0.0f;  // Embree sets tfar = -inf on a hit
+        if (blocked != occluded_part) continue;
+        const uint32_t k = ray_sample[r];
+        c.x[base + used] = sx[k], c.y[base + used] = sy[k], c.z[base + used] = sz[k];
+        c.w[base + used] = nn[0] * sx[k] + nn[1] * sy[k] + nn[2] * sz[k];
+        ++used;
+      }
+    }
+    for (int k = used; k < ((used + 7) & ~7); ++k) c.x[base + k] = 0, c.y[base + k] = 0, c.z[base + k] = 1, c.w[base + k] = 0;
+    c.used[i] = used;
+  }
+}
+
+// S_k(v) = sum over the packed samples of w Y_k(d), on the device, in double.
+std::vector<double> device_sums(const cl::Runtime& rt, const Chunk& c, int order) {
+  const size_t coeffs = size_t(sh_count(order));
+  const size_t total = c.count * size_t(c.stride);
+  cl::Mem bx = rt.buffer(CL_MEM_READ_ONLY, total * sizeof(float), c.x.data());
+  cl::Mem by = rt.buffer(CL_MEM_READ_ONLY, total * sizeof(float), c.y.data());
+  cl::Mem bz = rt.buffer(CL_MEM_READ_ONLY, total * sizeof(float), c.z.data());
+  cl::Mem bw = rt.buffer(CL_MEM_READ_ONLY, total * sizeof(float), c.w.data());
+  cl::Mem bu = rt.buffer(CL_MEM_READ_ONLY, c.count * sizeof(int), c.used.data());
+  const std::vector<double> rec64 = sh_recurrence(order);
+  const std::vector<float> rec(rec64.begin(), rec64.end());
+  cl::Mem brec = rt.buffer(CL_MEM_READ_ONLY, rec.size() * sizeof(float), rec.data());
+  const size_t slots = rt.has_fp64() ? 1 : 2;
+  const size_t acc_bytes = rt.has_fp64() ? sizeof(double) : sizeof(float);
+  const size_t sum_bytes = checked_mul(c.count, slots * coeffs * acc_bytes, "transport sums");
+  cl::Mem sums = rt.buffer(CL_MEM_WRITE_ONLY, sum_bytes);
+  cl::Kernel k = rt.kernel("transport_sum_f", order);
+  cl::set_arg(k, 0, bx);
+  cl::set_arg(k, 1, by);
+  cl::set_arg(k, 2, bz);
+  cl::set_arg(k, 3, bw);
+  cl::set_arg(k, 4, bu);
+  cl::set_arg(k, 5, cl_int(c.stride));
+  cl::set_arg(k, 6, cl_int(order));
+  cl::set_arg(k, 7, brec);
+  cl::set_arg(k, 8, sums);
+  rt.run(k, c.count, rt.is_cpu() ? 1 : 0);
+  std::vector<double> out(c.count * coeffs);
+  if (rt.has_fp64()) {
+    rt.read(sums, sum_bytes, out.data());
+  } else {
+    std::vector<float> host(c.count * 2 * coeffs);
+    rt.read(sums, sum_bytes, host.data());
+    for (size_t v = 0; v < c.count; ++v)
+      for (size_t j = 0; j < coeffs; ++j)
+        out[v * coeffs + j] = double(host[v * 2 * coeffs + j]) - double(host[v * 2 * coeffs + coeffs + j]);
+  }
+  return out;
+}
+
+// The closed form of the geometric unshadowed transport, A_l Y_k(n), in double.
+void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y, std::vector<double>& out) {
+  const float* n = &s.normals[3 * v];
+  sh_eval_unit(order, n[0], n[1], n[2], y.data());
+  for (int l = 0; l <= order; ++l) {
+    const double a = clamped_cosine_band(l);
+    for (int m = -l; m <= l; ++m) out[size_t(sh_index(l, m))] = a * y[size_t(sh_index(l, m))];
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
+  const Options o = validate(s, d);
+  bool grey = true;
+  const std::vector<float> albedo = vertex_albedo(s, o, &grey);
+  auto t = std::make_unique<prt_transport>();
+  t->order = o.order;
+  t->units = o.units;
+  t->channels = (o.units == PRT_UNITS_GEOMETRIC || grey) ? 1 : 3;
+  t->vertex_count = s.vertex_count();
+  const size_t coeffs = size_t(sh_count(o.order));
+  t->data.resize(checked_mul(checked_mul(t->vertex_count, size_t(t->channels), "transport"), coeffs, "transport"));
+
+  // Geometric transport G (without rho/pi) of vertex v into the result, scaled per channel.
+  auto store = [&](size_t v, const std::vector<double>& g) {
+    for (int c = 0; c < t->channels; ++c) {
+      const double scale = o.units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo[3 * v + c] / kPi;
+      float* out = &t->data[(v * t->channels + c) * coeffs];
+      for (size_t k = 0; k < coeffs; ++k) out[k] = float(scale * g[k]);
+    }
+  };
+
+  std::vector<double> y(coeffs), g(coeffs);
+  report(o, 0.0);
+  if (o.type == PRT_TRANSPORT_UNSHADOWED && !o.mc_unshadowed) {
+    for (size_t v = 0; v < t->vertex_count; ++v) {  // no rays where a closed form exists
+      closed_form(s, v, o.order, y, g);
+      store(v, g);
+    }
+    report(o, 1.0);
+    return t;
+  }
+
+  const cl::Runtime& rt = s.ctx->runtime;
+  Chunk c;
+  c.stride = int((o.samples + 7) & ~7u);
+  const size_t per_chunk = std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / size_t(c.stride)));
+  const unsigned threads = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : std::thread::hardware_concurrency());
+  const double weight = 4.0 * kPi / o.samples;  // uniform density on the sphere
+  const bool cv = o.type == PRT_TRANSPORT_SHADOWED && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
+  for (size_t first = 0; first < t->vertex_count; first += per_chunk) {
+    c.first = first;
+    c.count = std::min(per_chunk, t->vertex_count - first);
+    const size_t slots = c.count * size_t(c.stride);
+    c.x.resize(slots), c.y.resize(slots), c.z.resize(slots), c.w.resize(slots);
+    c.used.assign(c.count, 0);
+    // Both cores trace: vertex ranges are fixed per chunk, each writes its own slots.
+    std::vector<std::thread> pool;
+    std::vector<std::exception_ptr> errors(threads);
+    const size_t step = (c.count + threads - 1) / threads;
+    for (unsigned i = 0; i < threads && i * step < c.count; ++i)
+      pool.emplace_back([&, i] {
+        try {
+          trace_vertices(s, o, c, i * step, std::min(c.count, (i + 1) * step));
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+      });
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    check_embree(*s.ctx, "rtcOccluded1M");
+
+    const std::vector<double> sums = device_sums(rt, c, o.order);
+    for (size_t i = 0; i < c.count; ++i) {
+      const size_t v = first + i;
+      if (cv) {
+        closed_form(s, v, o.order, y, g);
+        for (size_t k = 0; k < coeffs; ++k) g[k] -= weight * sums[i * coeffs + k];
+      } else {
+        for (size_t k = 0; k < coeffs; ++k) g[k] = weight * sums[i * coeffs + k];
+      }
+      store(v, g);
+    }
+    report(o, double(first + c.count) / double(t->vertex_count));
+  }
+  return t;
+}
+
+}  // namespace prt

@@ -1,0 +1,26 @@
+// Per-vertex transport (conventions section 3): the closed form where one exists, Monte Carlo
+// with Embree's visibility rays and the OpenCL transport_sum kernel where not.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "prt.h"
+
+struct prt_transport {
+  int order = 0;
+  int channels = 1;
+  prt_units units = PRT_UNITS_RADIANCE;
+  size_t vertex_count = 0;
+  std::vector<float> data;  // [vertex][channel][k]
+};
+
+namespace prt {
+
+std::unique_ptr<prt_transport> bake(prt_scene& scene, const prt_bake_desc& desc);
+
+// Peak host bytes of the per-chunk sample buffers (for docs and tests): chunks hold at most
+// this many samples.
+constexpr size_t kMaxChunkSamples = size_t(1) << 22;
+
+}  // namespace prt

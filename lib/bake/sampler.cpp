@@ -1,0 +1,98 @@
+#include "bake/sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace prt {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// splitmix64: a well-mixed 64-bit hash, used to seed a per-vertex stream.
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// A small counter-based generator: uniform doubles in [0, 1) with 53 random bits.
+struct Stream {
+  uint64_t state;
+  Stream(uint64_t seed, uint64_t vertex) : state(mix(mix(seed) ^ (vertex * 0xd1b54a32d192ed03ull))) {}
+  double next() {
+    state = mix(state);
+    return double(state >> 11) * 0x1.0p-53;
+  }
+};
+
+void store(double cz, double phi, uint32_t i, float* x, float* y, float* z) {
+  const double s = std::sqrt(std::max(0.0, 1.0 - cz * cz));
+  x[i] = float(s * std::cos(phi));
+  y[i] = float(s * std::sin(phi));
+  z[i] = float(cz);
+}
+
+// A uniformly random rotation (Shoemake's quaternion method), as a row-major 3x3 matrix.
+void random_rotation(Stream& rng, double r[9]) {
+  const double u1 = rng.next(), u2 = 2 * kPi * rng.next(), u3 = 2 * kPi * rng.next();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  const double qw = a * std::sin(u2), qx = a * std::cos(u2), qy = b * std::sin(u3), qz = b * std::cos(u3);
+  r[0] = 1 - 2 * (qy * qy + qz * qz), r[1] = 2 * (qx * qy - qw * qz), r[2] = 2 * (qx * qz + qw * qy);
+  r[3] = 2 * (qx * qy + qw * qz), r[4] = 1 - 2 * (qx * qx + qz * qz), r[5] = 2 * (qy * qz - qw * qx);
+  r[6] = 2 * (qx * qz - qw * qy), r[7] = 2 * (qy * qz + qw * qx), r[8] = 1 - 2 * (qx * qx + qy * qy);
+}
+
+}  // namespace
+
+uint32_t effective_samples(prt_sampler sampler, uint32_t n) {
+  if (sampler != PRT_SAMPLER_STRATIFIED) return n;
+  uint32_t m = uint32_t(std::sqrt(double(n)));
+  while (uint64_t(m + 1) * (m + 1) <= n) ++m;
+  while (uint64_t(m) * m > n) --m;
+  return m * m;
+}
+
+void sample_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t vertex, float* x,
+                       float* y, float* z) {
+  Stream rng(seed, vertex);
+  switch (sampler) {
+    case PRT_SAMPLER_RANDOM:
+      for (uint32_t i = 0; i < n; ++i) {
+        const double cz = 1 - 2 * rng.next();
+        store(cz, 2 * kPi * rng.next(), i, x, y, z);
+      }
+      return;
+    case PRT_SAMPLER_STRATIFIED: {
+      // The homework: cells of (x, y) in [0,1)^2 jittered, theta = 2 acos(sqrt(1 - x)) (so
+      // cos theta = 1 - 2x), phi = 2 pi y.
+      const uint32_t m = uint32_t(std::lround(std::sqrt(double(effective_samples(sampler, n)))));
+      uint32_t i = 0;
+      for (uint32_t a = 0; a < m; ++a)
+        for (uint32_t b = 0; b < m; ++b, ++i) {
+          const double u = (a + rng.next()) / m, v = (b + rng.next()) / m;
+          store(1 - 2 * u, 2 * kPi * v, i, x, y, z);
+        }
+      return;
+    }
+    default: {  // spherical Fibonacci, randomly rotated per vertex
+      double r[9];
+      random_rotation(rng, r);
+      const double golden = 0.61803398874989484820;  // 1/phi
+      for (uint32_t i = 0; i < n; ++i) {
+        const double cz = 1 - (2.0 * i + 1) / n;
+        const double f = double(i) * golden;
+        const double phi = 2 * kPi * (f - std::floor(f));
+        const double s = std::sqrt(std::max(0.0, 1 - cz * cz));
+        const double px = s * std::cos(phi), py = s * std::sin(phi);
+        x[i] = float(r[0] * px + r[1] * py + r[2] * cz);
+        y[i] = float(r[3] * px + r[4] * py + r[5] * cz);
+        z[i] = float(r[6] * px + r[7] * py + r[8] * cz);
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace prt

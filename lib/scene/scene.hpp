@@ -1,0 +1,55 @@
+// A scene: meshes flattened into one vertex array (the rows of a bake) and their Embree BVH.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "prt.h"
+
+struct prt_scene {
+  explicit prt_scene(prt_context* owner) : ctx(owner) {}
+  ~prt_scene();
+  prt_scene(const prt_scene&) = delete;
+  prt_scene& operator=(const prt_scene&) = delete;
+
+  prt_context* ctx;
+  RTCScene rtc = nullptr;
+  bool committed = false;
+
+  // Per vertex over all meshes, in the order they were added.
+  std::vector<float> positions;        // 3 per vertex
+  std::vector<float> normals;          // 3 per vertex, unit (or 0,0,1 for a vertex on no triangle)
+  std::vector<float> albedo;           // 3 per vertex; meaningful where has_albedo
+  std::vector<uint8_t> has_albedo;     // 1 per vertex
+  // Triangles that can be hit (global vertex indices), grouped by mesh; the Embree geometry
+  // of mesh i holds triangles [mesh_first_triangle[i], mesh_first_triangle[i+1]).
+  std::vector<uint32_t> triangles;
+  std::vector<size_t> mesh_first_triangle = {0};
+  std::vector<uint32_t> mesh_first_vertex;
+  // Every triangle as given or as in the file (degenerate ones too), global indices: the
+  // corner order of the homework's transport.txt.
+  std::vector<uint32_t> file_corners;
+  float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
+
+  size_t vertex_count() const { return positions.size() / 3; }
+  double diagonal() const;
+};
+
+namespace prt {
+
+struct MeshData;
+
+// Validates and appends a mesh (the positions/normals/albedo/triangles of MeshData layout).
+// `name` names it in errors. Returns the first vertex's index.
+uint32_t scene_add(prt_scene& scene, const MeshData& mesh, const std::string& name);
+
+// Copies a caller's prt_mesh_desc into MeshData form, validating every field.
+MeshData mesh_from_desc(const prt_mesh_desc& desc);
+
+// Builds the Embree BVH over all meshes.
+void scene_commit(prt_scene& scene);
+
+}  // namespace prt
