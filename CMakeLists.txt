@@ -66,7 +66,7 @@ target_compile_definitions(prt PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 set_target_properties(prt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
-add_executable(prt_cli cli/main.cpp cli/output.cpp)
+add_executable(prt_cli cli/main.cpp cli/bake.cpp)
 target_include_directories(prt_cli PRIVATE ${CLI11_INCLUDE_DIR} cli)
 target_link_libraries(prt_cli PRIVATE prt)
 target_compile_options(prt_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

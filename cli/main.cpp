@@ -1,61 +1,38 @@
 // prt: the command-line tool. `prt light` projects an environment onto SH and writes the
-// homework's light.txt; `prt info` lists the OpenCL devices. Errors: one line on stderr, exit 1,
-// no partial output file.
-#include <CLI/CLI.hpp>
-
+// homework's light.txt; `prt bake` bakes per-vertex transport; `prt info` lists the OpenCL
+// devices. Errors: one line on stderr, exit 1, no partial output file.
 #include <cstdio>
-#include <map>
-#include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "output.hpp"
-#include "prt.h"
+#include "common.hpp"
+
+using namespace prt_cli;
 
 namespace {
-
-struct Failure : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-void check(prt_status s, prt_context* ctx) {
-  if (s != PRT_OK) throw Failure(prt_last_error(ctx));
-}
-
-using ContextPtr = std::unique_ptr<prt_context, decltype(&prt_context_destroy)>;
-
-ContextPtr make_context(const std::string& device) {
-  prt_context_desc desc = {sizeof desc};
-  desc.device = device.empty() ? nullptr : device.c_str();
-  prt_context* ctx = nullptr;
-  check(prt_context_create(&desc, &ctx), nullptr);
-  return ContextPtr(ctx, prt_context_destroy);
-}
 
 struct LightArgs {
   std::string env;
   int order = 2;
-  prt_cube_layout layout = PRT_LAYOUT_GL;
-  prt_ldr_decode ldr = PRT_LDR_SRGB;
-  prt_precision precision = PRT_PRECISION_FLOAT;
+  EnvOptions env_options;
   std::string output;
-  std::string device;
 };
 
-int run_light(const LightArgs& a) {
-  ContextPtr ctx = make_context(a.device);
+int run_light(const LightArgs& a, const std::string& device) {
+  ContextPtr ctx = make_context(device);
   prt_project_desc desc = {sizeof desc};
   desc.order = a.order;
-  desc.layout = a.layout;
-  desc.ldr = a.ldr;
-  desc.precision = a.precision;
-  const int n = prt_sh_count(a.order);
-  std::vector<double> rgb(3 * size_t(n > 0 ? n : 1));
+  desc.layout = a.env_options.layout;
+  desc.ldr = a.env_options.ldr;
+  desc.precision = a.env_options.precision;
+  std::vector<double> rgb(3 * size_t(prt_sh_count(a.order)));
   check(prt_env_project_file(ctx.get(), a.env.c_str(), &desc, rgb.data()), ctx.get());
-  const std::string text = prt_cli::format_light(rgb, n);
-  if (a.output.empty()) std::fwrite(text.data(), 1, text.size(), stdout);
-  else prt_cli::write_atomic(a.output, text);
+  if (!a.output.empty()) {
+    check(prt_light_write(ctx.get(), rgb.data(), a.order, a.output.c_str()), ctx.get());
+    return 0;
+  }
+  const std::string text = light_text(rgb, a.order);
+  std::fwrite(text.data(), 1, text.size(), stdout);
   return 0;
 }
 
@@ -77,9 +54,12 @@ int run_info() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"prt: Precomputed Radiance Transfer baker (https://github.com/ - see README.md)", "prt"};
+  CLI::App app{"prt: Precomputed Radiance Transfer baker (see README.md)", "prt"};
   app.require_subcommand(1);
   app.set_version_flag("--version", prt_version());
+  std::string device;
+  app.add_option("--device", device,
+                 "OpenCL device: cpu, gpu, P:D or part of its name (default: $PRT_DEVICE, else the first CPU)");
 
   LightArgs light;
   CLI::App* cmd_light = app.add_subcommand("light", "Project an environment map onto SH; write light.txt");
@@ -87,26 +67,16 @@ int main(int argc, char** argv) {
   cmd_light->add_option("--order,-l", light.order, "Highest SH band L, (L+1)^2 coefficients")
       ->check(CLI::Range(0, PRT_MAX_ORDER))
       ->capture_default_str();
-  const std::map<std::string, prt_cube_layout> layouts{{"gl", PRT_LAYOUT_GL}, {"games202", PRT_LAYOUT_GAMES202}};
-  cmd_light->add_option("--layout", light.layout, "Cube-map face layout: gl or games202")
-      ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case))
-      ->default_str("gl");
-  const std::map<std::string, prt_ldr_decode> ldrs{
-      {"srgb", PRT_LDR_SRGB}, {"gamma2.2", PRT_LDR_GAMMA22}, {"linear", PRT_LDR_LINEAR}};
-  cmd_light->add_option("--ldr", light.ldr, "8-bit decode: srgb, gamma2.2 or linear")
-      ->transform(CLI::CheckedTransformer(ldrs, CLI::ignore_case))
-      ->default_str("srgb");
-  const std::map<std::string, prt_precision> precisions{{"float", PRT_PRECISION_FLOAT}, {"double", PRT_PRECISION_DOUBLE}};
-  cmd_light->add_option("--precision", light.precision, "SH evaluation in the kernels: float or double")
-      ->transform(CLI::CheckedTransformer(precisions, CLI::ignore_case))
-      ->default_str("float");
+  add_env_options(cmd_light, light.env_options);
   cmd_light->add_option("-o,--output", light.output, "Output file (default: stdout)");
-  cmd_light->add_option("--device", light.device, "OpenCL device: cpu, gpu, P:D or part of its name (default: $PRT_DEVICE, else the first CPU)");
+  cmd_light->add_option("--device", device, "OpenCL device (as above)");
 
+  std::unique_ptr<BakeCommand> bake = add_bake(app, device);
   CLI::App* cmd_info = app.add_subcommand("info", "List the OpenCL platforms and devices");
 
-  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "light" && std::string(argv[1]) != "info") {
-    std::fprintf(stderr, "prt: error: unknown command '%s' (expected light or info; see prt --help)\n", argv[1]);
+  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "light" && std::string(argv[1]) != "bake" &&
+      std::string(argv[1]) != "info") {
+    std::fprintf(stderr, "prt: error: unknown command '%s' (expected light, bake or info; see prt --help)\n", argv[1]);
     return 1;
   }
   try {
@@ -126,7 +96,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (cmd_light->parsed()) return run_light(light);
+    if (cmd_light->parsed()) return run_light(light, device);
+    if (bake->cmd->parsed()) return bake->run();
     if (cmd_info->parsed()) return run_info();
   } catch (const std::exception& e) {
     std::string msg = e.what();

@@ -317,6 +317,13 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
 /* Destroys a transport. NULL is a no-op. */
 PRT_API void prt_transport_destroy(prt_transport* t);
 
+/* Applies albedo to a PRT_UNITS_GEOMETRIC unshadowed or shadowed transport baked from
+ * `scene`: T = rho/pi * G per vertex, with each vertex's own albedo, else `albedo` (NULL or all
+ * 0 = 1, 1, 1). One channel when every albedo is grey, three otherwise. Interreflected
+ * transport depends on albedo non-linearly: bake it in PRT_UNITS_RADIANCE instead. */
+PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
+                                             const float albedo[3], prt_transport** out);
+
 /* Writes the binary transport file (docs/formats.md), atomically. */
 PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path);
 
@@ -328,6 +335,28 @@ PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_tr
  * file order. Atomic. */
 PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
                                                const prt_scene* scene, const char* path);
+
+/* What a bake needs from the homework's nori scene (prt.xml, conventions section 4). Paths are
+ * resolved relative to the xml file. */
+typedef struct prt_homework_scene {
+  size_t size;
+  prt_transport_type type;  /* <string name="type">, default unshadowed */
+  int bounce;               /* <integer name="bounce">, default 1 */
+  int sample_count;         /* <integer name="PRTSampleCount">, default 100 */
+  char cubemap[4096];       /* <string name="cubemap"> folder */
+  char mesh[4096];          /* the <mesh type="obj"> filename */
+  int has_albedo;           /* <bsdf type="diffuse"><color name="albedo" .../> present */
+  float albedo[3];
+} prt_homework_scene;
+
+/* Reads prt.xml; errors name the file, the element and the value. */
+PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, prt_homework_scene* out);
+
+/* Formats the homework's light.txt for coefficients rgb[3k + c] of `order` into buf (NUL
+ * terminated). *length (may be NULL) gets the text's length without the NUL; with buf NULL or
+ * capacity too small, only *length is set (PRT_ERROR_INVALID_ARGUMENT when buf is too small). */
+PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, size_t capacity,
+                                    size_t* length);
 
 /* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`. Atomic. */
 PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <tuple>
 
 #include "cl/runtime.hpp"
 #include "core/context.hpp"
@@ -283,6 +284,17 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
 
 PRT_API void prt_transport_destroy(prt_transport* t) { delete t; }
 
+PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
+                                             const float albedo[3], prt_transport** out) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(geometric != nullptr, "transport is NULL");
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = prt::apply_albedo(*geometric, *scene, albedo).release();
+  });
+}
+
 PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path) {
   return guard(ctx, [&] {
     require(t != nullptr, "transport is NULL");
@@ -325,6 +337,46 @@ PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_tran
     const size_t coeffs = size_t(prt::sh_count(t->order));
     prt::write_file_atomic(path, prt::format_transport(t->vertex_count, scene->file_corners, t->data.data(),
                                                        coeffs * size_t(t->channels), int(coeffs)));
+  });
+}
+
+PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, prt_homework_scene* out) {
+  return guard(ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    require(out != nullptr, "out is NULL");
+    check_desc(out, sizeof(prt_homework_scene), "prt_homework_scene");
+    const prt::HomeworkScene hs = prt::read_homework_scene(path);
+    const size_t size = out->size;
+    *out = prt_homework_scene{};
+    out->size = size;
+    out->type = hs.type == "shadowed" ? PRT_TRANSPORT_SHADOWED
+                : hs.type == "interreflection" ? PRT_TRANSPORT_INTERREFLECTED
+                                               : PRT_TRANSPORT_UNSHADOWED;
+    out->bounce = hs.bounce;
+    out->sample_count = hs.sample_count;
+    for (const auto& [src, dst, cap] : {std::tuple{&hs.cubemap, out->cubemap, sizeof out->cubemap},
+                                        std::tuple{&hs.mesh, out->mesh, sizeof out->mesh}}) {
+      if (src->size() >= cap)
+        prt::fail(PRT_ERROR_UNSUPPORTED, std::string(path) + ": path longer than " + std::to_string(cap - 1) + " bytes: " + *src);
+      std::memcpy(dst, src->c_str(), src->size() + 1);
+    }
+    out->has_albedo = hs.has_albedo ? 1 : 0;
+    for (int i = 0; i < 3; ++i) out->albedo[i] = hs.albedo[i];
+  });
+}
+
+PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, size_t capacity,
+                                    size_t* length) {
+  return guard(nullptr, [&] {
+    require(rgb != nullptr, "rgb is NULL");
+    require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
+                                                      std::to_string(PRT_MAX_ORDER) + "]");
+    const std::string text = prt::format_light(rgb, prt::sh_count(order));
+    if (length) *length = text.size();
+    if (!buf) return;
+    require(capacity > text.size(), "capacity " + std::to_string(capacity) + " is below the " +
+                                        std::to_string(text.size() + 1) + " bytes needed");
+    std::memcpy(buf, text.c_str(), text.size() + 1);
   });
 }
 

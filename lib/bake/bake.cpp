@@ -78,16 +78,40 @@ Options validate(const prt_scene& s, const prt_bake_desc& d) {
   return o;
 }
 
-// The albedo of each vertex (its own, else the bake's) and whether every one is grey.
-std::vector<float> vertex_albedo(const prt_scene& s, const Options& o, bool* grey) {
+// The albedo of each vertex (its own, else `fallback`) and whether every one is grey.
+std::vector<float> vertex_albedo(const prt_scene& s, const float fallback[3], bool* grey) {
   std::vector<float> a(s.albedo.size());
   *grey = true;
   for (size_t v = 0; v < s.vertex_count(); ++v)
     for (int c = 0; c < 3; ++c) {
-      a[3 * v + c] = s.has_albedo[v] ? s.albedo[3 * v + c] : o.albedo[c];
+      a[3 * v + c] = s.has_albedo[v] ? s.albedo[3 * v + c] : fallback[c];
       if (a[3 * v + c] != a[3 * v]) *grey = false;
     }
   return a;
+}
+
+// Writes geometric transport g of vertex v into t, scaled by rho/pi per channel in radiance
+// units.
+void store_vertex(prt_transport& t, const std::vector<float>& albedo, size_t v, const double* g) {
+  const size_t coeffs = size_t(sh_count(t.order));
+  for (int c = 0; c < t.channels; ++c) {
+    const double scale = t.units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo[3 * v + c] / kPi;
+    float* out = &t.data[(v * size_t(t.channels) + size_t(c)) * coeffs];
+    for (size_t k = 0; k < coeffs; ++k) out[k] = float(scale * g[k]);
+  }
+}
+
+std::unique_ptr<prt_transport> new_transport(const prt_scene& s, int order, prt_units units, bool grey,
+                                             prt_transport_type type) {
+  auto t = std::make_unique<prt_transport>();
+  t->order = order;
+  t->units = units;
+  t->type = type;
+  t->channels = (units == PRT_UNITS_GEOMETRIC || grey) ? 1 : 3;
+  t->vertex_count = s.vertex_count();
+  t->data.resize(checked_mul(checked_mul(t->vertex_count, size_t(t->channels), "transport"),
+                             size_t(sh_count(order)), "transport"));
+  return t;
 }
 
 void report(const Options& o, double fraction) {
@@ -218,23 +242,10 @@ void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y
 std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   const Options o = validate(s, d);
   bool grey = true;
-  const std::vector<float> albedo = vertex_albedo(s, o, &grey);
-  auto t = std::make_unique<prt_transport>();
-  t->order = o.order;
-  t->units = o.units;
-  t->channels = (o.units == PRT_UNITS_GEOMETRIC || grey) ? 1 : 3;
-  t->vertex_count = s.vertex_count();
+  const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
+  auto t = new_transport(s, o.order, o.units, grey, o.type);
   const size_t coeffs = size_t(sh_count(o.order));
-  t->data.resize(checked_mul(checked_mul(t->vertex_count, size_t(t->channels), "transport"), coeffs, "transport"));
-
-  // Geometric transport G (without rho/pi) of vertex v into the result, scaled per channel.
-  auto store = [&](size_t v, const std::vector<double>& g) {
-    for (int c = 0; c < t->channels; ++c) {
-      const double scale = o.units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo[3 * v + c] / kPi;
-      float* out = &t->data[(v * t->channels + c) * coeffs];
-      for (size_t k = 0; k < coeffs; ++k) out[k] = float(scale * g[k]);
-    }
-  };
+  auto store = [&](size_t v, const std::vector<double>& g) { store_vertex(*t, albedo, v, g.data()); };
 
   std::vector<double> y(coeffs), g(coeffs);
   report(o, 0.0);
@@ -289,6 +300,33 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
       store(v, g);
     }
     report(o, double(first + c.count) / double(t->vertex_count));
+  }
+  return t;
+}
+
+std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_scene& s, const float albedo[3]) {
+  if (g.units != PRT_UNITS_GEOMETRIC || g.channels != 1)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport is not geometric (PRT_UNITS_GEOMETRIC, one channel)");
+  if (g.type == PRT_TRANSPORT_INTERREFLECTED)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "interreflected transport depends on albedo non-linearly: bake it in PRT_UNITS_RADIANCE");
+  if (g.vertex_count != s.vertex_count())
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport has " + std::to_string(g.vertex_count) +
+                                         " vertices but the scene " + std::to_string(s.vertex_count()));
+  float fallback[3] = {1, 1, 1};
+  if (albedo && (albedo[0] != 0 || albedo[1] != 0 || albedo[2] != 0))
+    for (int c = 0; c < 3; ++c) {
+      if (!(albedo[c] >= 0.0f && albedo[c] <= 1.0f))
+        fail(PRT_ERROR_INVALID_ARGUMENT, "albedo[" + std::to_string(c) + "] " + std::to_string(albedo[c]) + " is outside [0, 1]");
+      fallback[c] = albedo[c];
+    }
+  bool grey = true;
+  const std::vector<float> a = vertex_albedo(s, fallback, &grey);
+  auto t = new_transport(s, g.order, PRT_UNITS_RADIANCE, grey, g.type);
+  const size_t coeffs = size_t(sh_count(g.order));
+  std::vector<double> row(coeffs);
+  for (size_t v = 0; v < g.vertex_count; ++v) {
+    for (size_t k = 0; k < coeffs; ++k) row[k] = g.data[v * coeffs + k];
+    store_vertex(*t, a, v, row.data());
   }
   return t;
 }

@@ -13,11 +13,16 @@ struct prt_transport {
   prt_units units = PRT_UNITS_RADIANCE;
   size_t vertex_count = 0;
   std::vector<float> data;  // [vertex][channel][k]
+  prt_transport_type type = PRT_TRANSPORT_UNSHADOWED;  // unknown (read from a file): unshadowed
 };
 
 namespace prt {
 
 std::unique_ptr<prt_transport> bake(prt_scene& scene, const prt_bake_desc& desc);
+
+// T = rho/pi * G for a geometric, non-interreflected transport (prt_transport_apply_albedo).
+std::unique_ptr<prt_transport> apply_albedo(const prt_transport& geometric, const prt_scene& scene,
+                                            const float albedo[3]);
 
 // Peak host bytes of the per-chunk sample buffers (for docs and tests): chunks hold at most
 // this many samples.

@@ -1,0 +1,73 @@
+// Shared by the command-line tool's subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "prt.h"
+
+namespace prt_cli {
+
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline void check(prt_status s, const prt_context* ctx) {
+  if (s != PRT_OK) throw Failure(prt_last_error(ctx));
+}
+
+using ContextPtr = std::unique_ptr<prt_context, decltype(&prt_context_destroy)>;
+
+inline ContextPtr make_context(const std::string& device) {
+  prt_context_desc desc = {sizeof desc};
+  desc.device = device.empty() ? nullptr : device.c_str();
+  prt_context* ctx = nullptr;
+  check(prt_context_create(&desc, &ctx), nullptr);
+  return ContextPtr(ctx, prt_context_destroy);
+}
+
+// The light.txt text of coefficients rgb[3k + c].
+inline std::string light_text(const std::vector<double>& rgb, int order) {
+  size_t n = 0;
+  check(prt_light_format(rgb.data(), order, nullptr, 0, &n), nullptr);
+  std::string text(n + 1, '\0');
+  check(prt_light_format(rgb.data(), order, text.data(), text.size(), &n), nullptr);
+  text.resize(n);
+  return text;
+}
+
+// Options shared by `light` and `bake`: how an environment map is read.
+struct EnvOptions {
+  prt_cube_layout layout = PRT_LAYOUT_GL;
+  prt_ldr_decode ldr = PRT_LDR_SRGB;
+  prt_precision precision = PRT_PRECISION_FLOAT;
+};
+
+inline void add_env_options(CLI::App* cmd, EnvOptions& o) {
+  static const std::map<std::string, prt_cube_layout> layouts{{"gl", PRT_LAYOUT_GL}, {"games202", PRT_LAYOUT_GAMES202}};
+  static const std::map<std::string, prt_ldr_decode> ldrs{
+      {"srgb", PRT_LDR_SRGB}, {"gamma2.2", PRT_LDR_GAMMA22}, {"linear", PRT_LDR_LINEAR}};
+  static const std::map<std::string, prt_precision> precisions{{"float", PRT_PRECISION_FLOAT}, {"double", PRT_PRECISION_DOUBLE}};
+  cmd->add_option("--layout", o.layout, "Cube-map face layout: gl or games202")
+      ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case));
+  cmd->add_option("--ldr", o.ldr, "8-bit decode: srgb, gamma2.2 or linear")
+      ->transform(CLI::CheckedTransformer(ldrs, CLI::ignore_case));
+  cmd->add_option("--precision", o.precision, "SH evaluation in the kernels: float or double")
+      ->transform(CLI::CheckedTransformer(precisions, CLI::ignore_case))
+      ->default_str("float");
+}
+
+// Registers `bake` on app; returns a callable that runs it once parsed.
+struct BakeCommand {
+  CLI::App* cmd = nullptr;
+  virtual ~BakeCommand() = default;
+  virtual int run() = 0;
+};
+std::unique_ptr<BakeCommand> add_bake(CLI::App& app, std::string& device);
+
+}  // namespace prt_cli
