@@ -100,7 +100,8 @@ Runtime::Runtime(const DeviceRef& device) : device_(device) {
 
 Program Runtime::build(const std::string& defines) const {
   // REAL-generic files are instantiated for float (_f) and, on fp64 devices, for double (_d).
-  const std::string generic = kernel_text("sh.cl") + kernel_text("project.cl");
+  const std::string generic =
+      kernel_text("sh.cl") + kernel_text("project.cl") + kernel_text("transport.cl");
   std::string source = kernel_text("common.cl") +
                        "#define REAL float\n#define SUF(name) name##_f\n" + generic +
                        "#undef REAL\n#undef SUF\n";
