@@ -293,6 +293,7 @@ typedef struct prt_bake_desc {
   prt_units units;
   float ray_offset;          /* self-hit offset as a fraction of the scene's bounding-box
                                 diagonal; 0 = the default 1e-4 */
+  prt_precision precision;   /* SH evaluation in the transport kernel (sums are double) */
   prt_progress_fn progress;
   void* progress_user;
 } prt_bake_desc;

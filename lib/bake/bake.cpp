@@ -32,6 +32,7 @@ struct Options {
   float albedo[3];
   prt_units units;
   double offset;  // absolute
+  bool dbl;
   prt_progress_fn progress;
   void* progress_user;
 };
@@ -73,6 +74,11 @@ Options validate(const prt_scene& s, const prt_bake_desc& d) {
   if (!(d.ray_offset >= 0.0f) || !std::isfinite(d.ray_offset))
     bad("ray_offset " + std::to_string(d.ray_offset) + " must be finite and >= 0");
   o.offset = double(d.ray_offset > 0 ? d.ray_offset : kDefaultRayOffset) * std::max(s.diagonal(), 1e-30);
+  if (d.precision != PRT_PRECISION_FLOAT && d.precision != PRT_PRECISION_DOUBLE)
+    bad("precision " + std::to_string(int(d.precision)) + " is not a prt_precision");
+  o.dbl = d.precision == PRT_PRECISION_DOUBLE;
+  if (o.dbl && !s.ctx->runtime.has_fp64())
+    fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.precision: double needs a device with cl_khr_fp64");
   o.progress = d.progress;
   o.progress_user = d.progress_user;
   return o;
@@ -188,7 +194,7 @@ void trace_vertices(const prt_scene& s, const Options& o, Chunk& c, size_t begin
 }
 
 // S_k(v) = sum over the packed samples of w Y_k(d), on the device, in double.
-std::vector<double> device_sums(const cl::Runtime& rt, const Chunk& c, int order) {
+std::vector<double> device_sums(const cl::Runtime& rt, const Chunk& c, int order, bool dbl) {
   const size_t coeffs = size_t(sh_count(order));
   const size_t total = c.count * size_t(c.stride);
   cl::Mem bx = rt.buffer(CL_MEM_READ_ONLY, total * sizeof(float), c.x.data());
@@ -197,13 +203,14 @@ std::vector<double> device_sums(const cl::Runtime& rt, const Chunk& c, int order
   cl::Mem bw = rt.buffer(CL_MEM_READ_ONLY, total * sizeof(float), c.w.data());
   cl::Mem bu = rt.buffer(CL_MEM_READ_ONLY, c.count * sizeof(int), c.used.data());
   const std::vector<double> rec64 = sh_recurrence(order);
-  const std::vector<float> rec(rec64.begin(), rec64.end());
-  cl::Mem brec = rt.buffer(CL_MEM_READ_ONLY, rec.size() * sizeof(float), rec.data());
+  const std::vector<float> rec32(rec64.begin(), rec64.end());
+  cl::Mem brec = dbl ? rt.buffer(CL_MEM_READ_ONLY, rec64.size() * sizeof(double), rec64.data())
+                     : rt.buffer(CL_MEM_READ_ONLY, rec32.size() * sizeof(float), rec32.data());
   const size_t slots = rt.has_fp64() ? 1 : 2;
   const size_t acc_bytes = rt.has_fp64() ? sizeof(double) : sizeof(float);
   const size_t sum_bytes = checked_mul(c.count, slots * coeffs * acc_bytes, "transport sums");
   cl::Mem sums = rt.buffer(CL_MEM_WRITE_ONLY, sum_bytes);
-  cl::Kernel k = rt.kernel("transport_sum_f", order);
+  cl::Kernel k = rt.kernel(dbl ? "transport_sum_d" : "transport_sum_f", order);
   cl::set_arg(k, 0, bx);
   cl::set_arg(k, 1, by);
   cl::set_arg(k, 2, bz);
@@ -288,7 +295,7 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
       if (e) std::rethrow_exception(e);
     check_embree(*s.ctx, "rtcOccluded1M");
 
-    const std::vector<double> sums = device_sums(rt, c, o.order);
+    const std::vector<double> sums = device_sums(rt, c, o.order, o.dbl);
     for (size_t i = 0; i < c.count; ++i) {
       const size_t v = first + i;
       if (cv) {
