@@ -30,7 +30,9 @@ demo: deps
 bench: deps
 	@$(MAKE) --no-print-directory build
 	@mkdir -p $(POCL_CACHE_DIR)
-	$(BUILD)/bin/bench_project
+	$(BUILD)/bin/bench_project | tee bench/results/project.md
+	$(BUILD)/bin/bench_bake | tee bench/results/bake.md
+	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png
 
 clean:
 	rm -rf $(BUILD)

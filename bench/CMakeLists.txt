@@ -1,3 +1,5 @@
-add_executable(bench_project bench_project.cpp)
-target_link_libraries(bench_project PRIVATE prt_core)
-target_sources(bench_project PRIVATE ${CMAKE_SOURCE_DIR}/lib/api/api.cpp)
+foreach(b bench_project bench_bake)
+  add_executable(${b} ${b}.cpp ${CMAKE_SOURCE_DIR}/lib/api/api.cpp)
+  target_link_libraries(${b} PRIVATE prt_core)
+  target_compile_definitions(${b} PRIVATE PRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()

@@ -292,7 +292,7 @@ typedef struct prt_bake_desc {
   float albedo[3];           /* for vertices without their own; all 0 = (1, 1, 1) */
   prt_units units;
   float ray_offset;          /* self-hit offset as a fraction of the scene's bounding-box
-                                diagonal; 0 = the default 1e-4 */
+                                diagonal; 0 = the default 1e-5 (bench/results/bake.md) */
   prt_precision precision;   /* SH evaluation in the transport kernel (sums are double) */
   prt_progress_fn progress;
   void* progress_user;

@@ -16,7 +16,10 @@ target_sources(prt_tests PRIVATE ${CMAKE_SOURCE_DIR}/lib/api/api.cpp)
 add_dependencies(prt_tests prt_cli)
 
 set(PRT_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+# Test names must not contain ';' (CTest splits on it); -w NoTests fails a name that matches
+# nothing instead of passing it silently.
 catch_discover_tests(prt_tests
+  EXTRA_ARGS -w NoTests
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
 

@@ -243,7 +243,7 @@ TEST_CASE("wall, open box and well: visible fractions of oracles.md", "[bake][or
   }
 }
 
-TEST_CASE("the same seed gives the same bytes on one thread or two; another seed differs", "[bake][determinism]") {
+TEST_CASE("the same seed gives the same bytes on one thread or two - another seed differs", "[bake][determinism]") {
   const Builder s = sphere(8, 16);
   Builder floor;
   const double o[3] = {-3, -3, -1.2}, u[3] = {6, 0, 0}, v[3] = {0, 6, 0}, n[3] = {0, 0, 1};

@@ -55,7 +55,7 @@ TEST_CASE("prt light writes light.txt equal to the C API's projection", "[cli]")
     for (int c = 0; c < 3; ++c) CHECK(std::abs(rows[k][c] - L[3 * k + c]) <= 5e-9 * std::abs(L[3 * k + c]));
 }
 
-TEST_CASE("prt light -o writes the file; orders and layouts are honoured", "[cli]") {
+TEST_CASE("prt light -o writes the file - orders and layouts are honoured", "[cli]") {
   prt_test::TempDir dir("cli-light");
   const std::string out = dir.file("light.txt");
   auto r = run_cli({"light", kStudio, "--order", "8", "-o", out});

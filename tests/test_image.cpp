@@ -281,7 +281,7 @@ TEST_CASE("EXR compressions and pixel types round-trip", "[image]") {
   }
 }
 
-TEST_CASE("EXR data window is honoured; row 0 is the window's top row", "[image]") {
+TEST_CASE("EXR data window is honoured - row 0 is the window's top row", "[image]") {
   const int w = 9, h = 5;
   std::vector<float> src = pattern(w, h);
   TempDir dir("image-exr-window");
@@ -297,7 +297,7 @@ TEST_CASE("EXR data window is honoured; row 0 is the window's top row", "[image]
   CHECK(img.pixel(4, 3)[1] == src[(3 * w + 4) * 3 + 1]);
 }
 
-TEST_CASE("EXR with only Y replicates it to RGB; without colour channels it fails", "[image]") {
+TEST_CASE("EXR with only Y replicates it to RGB - without colour channels it fails", "[image]") {
   const int w = 6, h = 4;
   std::vector<float> src = pattern(w, h);
   TempDir dir("image-exr-y");

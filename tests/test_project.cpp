@@ -286,7 +286,7 @@ TEST_CASE("a bright +x spot lands on Y1,1 with the contract's sign", "[project]"
   }
 }
 
-TEST_CASE("float and double kernels agree; order 0 and the maximum order run", "[project]") {
+TEST_CASE("float and double kernels agree - order 0 and the maximum order run", "[project]") {
   Context ctx;
   const BandLimited f;
   const Cube c = sample_cube(32, PRT_LAYOUT_GL, f);
@@ -305,7 +305,7 @@ TEST_CASE("float and double kernels agree; order 0 and the maximum order run", "
   for (double v : lmax) CHECK(std::isfinite(v));
 }
 
-TEST_CASE("negative pixels count as zero; NaN and Inf are errors naming the pixel", "[project][errors]") {
+TEST_CASE("negative pixels count as zero - NaN and Inf are errors naming the pixel", "[project][errors]") {
   Context ctx;
   Cube c = sample_cube(8, PRT_LAYOUT_GL, [](const Dir& d) { return std::array<double, 3>{-1, d[0], 1}; });
   auto L = project(ctx, c, desc_for(0));

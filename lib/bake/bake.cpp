@@ -17,7 +17,9 @@ namespace prt {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr float kDefaultRayOffset = 1e-4f;
+// Measured on bunny_5k (bench_bake): below ~1e-8 x diagonal rays hit their own surface (93%
+// occluded at 1e-9); 1e-7 .. 1e-5 agree to 5e-5; by 1e-3 real occluders are skipped.
+constexpr float kDefaultRayOffset = 1e-5f;
 constexpr uint32_t kDefaultSamples = 1024;
 constexpr uint32_t kMaxSamples = uint32_t(1) << 26;
 

@@ -1,0 +1,138 @@
+// `prt bake`: the homework scene end to end, flags, outputs, errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "prt.h"
+#include "support.hpp"
+
+using prt_test::run_cli;
+
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+size_t values_on(const std::string& line) {
+  std::istringstream in(line);
+  double v;
+  size_t n = 0;
+  while (in >> v) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("prt bake prt.xml writes the homework's files for Mary", "[cli][bake]") {
+  prt_test::TempDir dir("hw");
+  const auto r = run_cli({"bake", prt_test::data_path("games202/prt.xml"), "-o", dir.path});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  // conventions section 4: 1 + 3 lines per triangle (10174 triangles), 9 values each, each
+  // followed by one space.
+  const auto t = lines_of(prt_test::read_file(dir.file("transport.txt")));
+  REQUIRE(t.size() == 1 + 30522);
+  const long vertices = std::stol(t[0]);
+  CHECK(vertices > 0);
+  for (size_t i = 1; i < t.size(); ++i) {
+    REQUIRE(values_on(t[i]) == 9);
+    REQUIRE(t[i].back() == ' ');
+  }
+  const auto l = lines_of(prt_test::read_file(dir.file("light.txt")));
+  REQUIRE(l.size() == 9);
+  for (const auto& line : l) CHECK(values_on(line) == 3);
+
+  // The binary file has every vertex, order 2, radiance units (rho = 1: T = G / pi).
+  prt_test::Context ctx;
+  prt_transport* bin = nullptr;
+  REQUIRE(prt_transport_read(ctx, dir.file("transport.prtt").c_str(), &bin) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(bin, &info) == PRT_OK);
+  CHECK(info.order == 2);
+  CHECK(info.channels == 1);
+  CHECK(info.units == PRT_UNITS_RADIANCE);
+  CHECK(long(info.vertex_count) == vertices);
+  // Mary's first corner: transport.txt holds G, the binary file G/pi (9 digits vs float).
+  std::istringstream first(t[1]);
+  double g0;
+  first >> g0;
+  bool found = false;
+  for (size_t v = 0; v < info.vertex_count && !found; ++v)
+    found = std::abs(info.data[9 * v] * 3.14159265358979 - g0) < 1e-6 * std::abs(g0) + 1e-9;
+  CHECK(found);
+  prt_transport_destroy(bin);
+}
+
+TEST_CASE("prt bake from flags: unshadowed of a sphere-like mesh is the closed form", "[cli][bake]") {
+  prt_test::TempDir dir("flags");
+  const auto r = run_cli({"bake", "--mesh", prt_test::data_path("meshes/bunny_5k.obj"), "--env",
+                          prt_test::source_path("data/env/studio.exr"), "--type", "unshadowed", "--order", "3",
+                          "--albedo", "0.5,0.25,1", "-o", dir.path});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(lines_of(prt_test::read_file(dir.file("light.txt"))).size() == 16);
+  prt_test::Context ctx;
+  prt_transport* bin = nullptr;
+  REQUIRE(prt_transport_read(ctx, dir.file("transport.prtt").c_str(), &bin) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(bin, &info) == PRT_OK);
+  CHECK(info.channels == 3);  // a coloured albedo
+  CHECK(info.order == 3);
+  // Unshadowed T00 = rho/pi * pi * Y00 for every vertex and channel.
+  const double y00 = 0.28209479177387814;
+  const float rho[3] = {0.5f, 0.25f, 1.0f};
+  for (size_t v = 0; v < info.vertex_count; ++v)
+    for (int c = 0; c < 3; ++c) REQUIRE(info.data[(v * 3 + c) * 16] == Approx(rho[c] * y00).epsilon(1e-6));
+  prt_transport_destroy(bin);
+}
+
+TEST_CASE("prt bake: the same seed gives the same bytes - another seed differs", "[cli][bake][determinism]") {
+  prt_test::TempDir a("seed-a"), b("seed-b"), c("seed-c");
+  const std::string mesh = prt_test::data_path("meshes/bunny_5k.obj"), env = prt_test::source_path("data/env/studio.exr");
+  for (const auto& [dir, seed] : {std::pair{&a, "5"}, std::pair{&b, "5"}, std::pair{&c, "6"}}) {
+    const auto r = run_cli({"bake", "--mesh", mesh, "--env", env, "--samples", "64", "--seed", seed, "-o", dir->path});
+    REQUIRE(r.exit_code == 0);
+  }
+  CHECK(prt_test::read_file(a.file("transport.prtt")) == prt_test::read_file(b.file("transport.prtt")));
+  CHECK(prt_test::read_file(a.file("transport.txt")) == prt_test::read_file(b.file("transport.txt")));
+  CHECK(prt_test::read_file(a.file("transport.prtt")) != prt_test::read_file(c.file("transport.prtt")));
+}
+
+TEST_CASE("prt bake errors: one line naming the file or option, no output", "[cli][bake][errors]") {
+  prt_test::TempDir dir("bake-err");
+  const std::string mesh = prt_test::data_path("meshes/bunny_5k.obj"), env = prt_test::source_path("data/env/studio.exr");
+  prt_test::write_file(dir.file("broken.xml"), "<scene><integrator type=\"prt\">");
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {{"bake", dir.file("missing.xml"), "-o", dir.path}, "missing.xml"},
+      {{"bake", dir.file("broken.xml"), "-o", dir.path}, "broken.xml"},
+      {{"bake", "--mesh", mesh, "-o", dir.path}, "--env"},
+      {{"bake", prt_test::data_path("games202/prt.xml"), "--mesh", mesh, "-o", dir.path}, "not both"},
+      {{"bake", "--mesh", dir.file("nope.obj"), "--env", env, "-o", dir.path}, "nope.obj"},
+      {{"bake", "--mesh", mesh, "--env", env, "--albedo", "1.2", "-o", dir.path}, "--albedo"},
+      {{"bake", "--mesh", mesh, "--env", env, "--albedo", "0.1,0.2", "-o", dir.path}, "--albedo"},
+      {{"bake", "--mesh", mesh, "--env", env, "--sampler", "sobol", "-o", dir.path}, "--sampler"},
+      {{"bake", "--mesh", mesh, "--env", env, "--samples", "0", "-o", dir.path}, "--samples"},
+      {{"bake", "--mesh", mesh, "--env", env, "--type", "glossy", "-o", dir.path}, "--type"},
+      {{"bake", "--mesh", mesh, "--env", env, "-o", dir.file("no/such/dir")}, "no/such/dir"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_cli(c.args);
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_THAT(r.err, Catch::StartsWith("prt: error: ") && Catch::Contains(c.expect));
+    for (const char* f : {"light.txt", "transport.txt", "transport.prtt"}) CHECK(!prt_test::file_exists(dir.file(f)));
+  }
+}
