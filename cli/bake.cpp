@@ -132,7 +132,6 @@ struct Bake final : BakeCommand {
       if (out_dir.empty()) out_dir = ".";
     }
     d.albedo[0] = rho[0], d.albedo[1] = rho[1], d.albedo[2] = rho[2];
-    if (d.type == PRT_TRANSPORT_INTERREFLECTED) d.units = PRT_UNITS_RADIANCE;
 
     std::vector<double> light(3 * size_t(prt_sh_count(order)));
     check(prt_env_project_file(ctx.get(), env_path.c_str(), &p, light.data()), ctx.get());
@@ -161,12 +160,21 @@ struct Bake final : BakeCommand {
     const std::string light_path = out_dir + "/light.txt", transport_path = out_dir + "/transport.txt",
                       binary_path = out_dir + "/transport.prtt";
     check(prt_light_write(ctx.get(), light.data(), order, light_path.c_str()), ctx.get());
-    check(prt_transport_write_homework(ctx.get(), geometric.get(), scene.get(), transport_path.c_str()), ctx.get());
+    prt_transport_info ginfo = {sizeof ginfo};
+    check(prt_transport_get(geometric.get(), &ginfo), nullptr);
+    std::string written = light_path + ", ";
+    if (ginfo.channels == 1) {
+      check(prt_transport_write_homework(ctx.get(), geometric.get(), scene.get(), transport_path.c_str()), ctx.get());
+      written += transport_path + ", ";
+    } else {
+      std::fprintf(stderr, "prt: note: no transport.txt (the homework's format has one channel; this coloured "
+                           "interreflection has three: see transport.prtt)\n");
+    }
     check(prt_transport_write(ctx.get(), radiance.get(), binary_path.c_str()), ctx.get());
     size_t vertices = 0;
     prt_scene_vertex_count(scene.get(), &vertices);
-    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s, %s, %s\n", vertices, seconds,
-                 light_path.c_str(), transport_path.c_str(), binary_path.c_str());
+    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s%s\n", vertices, seconds, written.c_str(),
+                 binary_path.c_str());
     return 0;
   }
 };

@@ -272,7 +272,8 @@ typedef enum prt_estimator {
 
 typedef enum prt_units {
   PRT_UNITS_RADIANCE = 0, /* T includes rho/pi: outgoing radiance = sum_k L_k T_k */
-  PRT_UNITS_GEOMETRIC = 1 /* T * pi / rho, one channel: what the homework's transport.txt holds */
+  PRT_UNITS_GEOMETRIC = 1 /* T * pi / rho: what the homework's transport.txt holds; one channel,
+                             but three for an interreflection with a coloured albedo */
 } prt_units;
 
 /* Progress: called from the baking thread with the fraction done, in [0, 1]. Return non-zero
@@ -318,10 +319,11 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
 /* Destroys a transport. NULL is a no-op. */
 PRT_API void prt_transport_destroy(prt_transport* t);
 
-/* Applies albedo to a PRT_UNITS_GEOMETRIC unshadowed or shadowed transport baked from
- * `scene`: T = rho/pi * G per vertex, with each vertex's own albedo, else `albedo` (NULL or all
- * 0 = 1, 1, 1). One channel when every albedo is grey, three otherwise. Interreflected
- * transport depends on albedo non-linearly: bake it in PRT_UNITS_RADIANCE instead. */
+/* Applies albedo to a PRT_UNITS_GEOMETRIC transport baked from `scene`: T = rho/pi * G per
+ * vertex and channel, with each vertex's own albedo, else `albedo` (NULL or all 0 = 1, 1, 1).
+ * One channel when every albedo is grey, three otherwise. Unshadowed and shadowed G do not
+ * depend on albedo, so any albedo may be applied; an interreflected G does (its bounces saw the
+ * bake's albedo), so pass the albedo it was baked with. */
 PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
                                              const float albedo[3], prt_transport** out);
 

@@ -36,3 +36,11 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
 set_tests_properties(install_consumer PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
+
+# CTest splits test names on ';': refuse such names at configure time rather than run nothing.
+foreach(src ${PRT_TEST_SOURCES})
+  file(STRINGS ${src} bad REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(bad)
+    message(FATAL_ERROR "${src}: a TEST_CASE name contains ';' (CTest would split it): ${bad}")
+  endif()
+endforeach()

@@ -331,6 +331,8 @@ PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_tran
     require(t != nullptr, "transport is NULL");
     require(scene != nullptr, "scene is NULL");
     require(path != nullptr, "path is NULL");
+    require(t->units == PRT_UNITS_GEOMETRIC && t->channels == 1,
+            "transport.txt holds one channel of geometric transport (PRT_UNITS_GEOMETRIC)");
     require(t->vertex_count == scene->vertex_count(),
             "the transport has " + std::to_string(t->vertex_count) + " vertices but the scene " +
                 std::to_string(scene->vertex_count()));

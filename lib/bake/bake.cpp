@@ -25,6 +25,7 @@ constexpr uint32_t kMaxSamples = uint32_t(1) << 26;
 
 struct Options {
   int order;
+  int bounces;
   prt_transport_type type;
   uint32_t samples;  // effective
   prt_sampler sampler;
@@ -49,9 +50,8 @@ Options validate(const prt_scene& s, const prt_bake_desc& d) {
   o.type = d.type;
   if (d.type != PRT_TRANSPORT_UNSHADOWED && d.type != PRT_TRANSPORT_SHADOWED && d.type != PRT_TRANSPORT_INTERREFLECTED)
     bad("type " + std::to_string(int(d.type)) + " is not a prt_transport_type");
-  if (d.type == PRT_TRANSPORT_INTERREFLECTED)
-    fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.type: interreflection is not implemented yet");
   if (d.bounces < 0 || d.bounces > 64) bad("bounces " + std::to_string(d.bounces) + " is outside [0, 64]");
+  o.bounces = d.type == PRT_TRANSPORT_INTERREFLECTED ? d.bounces : 0;
   if (d.samples > kMaxSamples)
     bad("samples " + std::to_string(d.samples) + " exceeds " + std::to_string(kMaxSamples));
   if (d.sampler < PRT_SAMPLER_DEFAULT || d.sampler > PRT_SAMPLER_FIBONACCI)
@@ -115,7 +115,9 @@ std::unique_ptr<prt_transport> new_transport(const prt_scene& s, int order, prt_
   t->order = order;
   t->units = units;
   t->type = type;
-  t->channels = (units == PRT_UNITS_GEOMETRIC || grey) ? 1 : 3;
+  // Geometric units hold T * pi / rho: one channel, but for a coloured interreflection, where
+  // each channel's bounces see that channel's albedo.
+  t->channels = grey || (units == PRT_UNITS_GEOMETRIC && type != PRT_TRANSPORT_INTERREFLECTED) ? 1 : 3;
   t->vertex_count = s.vertex_count();
   t->data.resize(checked_mul(checked_mul(t->vertex_count, size_t(t->channels), "transport"),
                              size_t(sh_count(order)), "transport"));
@@ -127,20 +129,54 @@ void report(const Options& o, double fraction) {
     fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
 }
 
+size_t g_hit_budget = kMaxStoredHitBytes;
+size_t hit_budget() { return g_hit_budget; }
+
 // Samples of one chunk of vertices, packed per vertex: only non-zero weights, padded with
 // zero weights to a multiple of 8, in segments of `stride`.
+struct Hit {
+  uint32_t triangle;  // global triangle index (prt_scene::triangles)
+  float u, v;         // Embree's barycentrics: P = (1-u-v) P0 + u P1 + v P2
+  float w;            // the cosine at the vertex the ray left
+};
+
 struct Chunk {
   size_t first = 0, count = 0;
   int stride = 0;
   std::vector<float> x, y, z, w;
   std::vector<int> used;
+  std::vector<std::vector<Hit>> hits;  // per vertex, interreflection only
 };
+
+// The first hits of a chunk's occluded rays in CSR form: vertex i has hits
+// [offsets[i], offsets[i+1]).
+struct ChunkHits {
+  std::vector<uint32_t> offsets, triangle;
+  std::vector<float> u, v, w;
+  size_t bytes() const { return 4 * (offsets.size() + triangle.size() + u.size() + v.size() + w.size()); }
+};
+
+ChunkHits flatten(const Chunk& c) {
+  ChunkHits h;
+  h.offsets.push_back(0);
+  for (const auto& list : c.hits) {
+    for (const Hit& x : list) {
+      h.triangle.push_back(x.triangle);
+      h.u.push_back(x.u);
+      h.v.push_back(x.v);
+      h.w.push_back(x.w);
+    }
+    h.offsets.push_back(uint32_t(h.triangle.size()));
+  }
+  return h;
+}
 
 // Casts the visibility rays of vertices [begin, end) of the chunk and packs their weights.
 void trace_vertices(const prt_scene& s, const Options& o, Chunk& c, size_t begin, size_t end) {
   const uint32_t n = o.samples;
   std::vector<float> sx(n), sy(n), sz(n);
   std::vector<RTCRay> rays;
+  std::vector<RTCRayHit> hits;
   std::vector<uint32_t> ray_sample;
   rays.reserve(n);
   ray_sample.reserve(n);
@@ -179,7 +215,30 @@ void trace_vertices(const prt_scene& s, const Options& o, Chunk& c, size_t begin
       rays.push_back(r);
       ray_sample.push_back(k);
     }
-    if (trace && !rays.empty()) {
+    if (trace && !rays.empty() && o.type == PRT_TRANSPORT_INTERREFLECTED) {
+      // Closest hits: occlusion for the direct term, and where the next bounce gathers from.
+      hits.resize(rays.size());
+      for (size_t r = 0; r < rays.size(); ++r) {
+        hits[r].ray = rays[r];
+        hits[r].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        hits[r].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect1M(s.rtc, &ictx, hits.data(), unsigned(hits.size()), sizeof(RTCRayHit));
+      auto& list = c.hits[i];
+      list.clear();
+      for (size_t r = 0; r < hits.size(); ++r) {
+        const bool blocked = hits[r].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        const uint32_t k = ray_sample[r];
+        const float cosine = nn[0] * sx[k] + nn[1] * sy[k] + nn[2] * sz[k];
+        if (blocked)
+          list.push_back({uint32_t(s.mesh_first_triangle[hits[r].hit.geomID] + hits[r].hit.primID),
+                          hits[r].hit.u, hits[r].hit.v, cosine});
+        if (blocked != occluded_part) continue;
+        c.x[base + used] = sx[k], c.y[base + used] = sy[k], c.z[base + used] = sz[k];
+        c.w[base + used] = cosine;
+        ++used;
+      }
+    } else if (trace && !rays.empty()) {
       rtcOccluded1M(s.rtc, &ictx, rays.data(), unsigned(rays.size()), sizeof(RTCRay));
       for (size_t r = 0; r < rays.size(); ++r) {
         const bool blocked = rays[r].tfar < 0.0f;  // Embree sets tfar = -inf on a hit
@@ -236,6 +295,66 @@ std::vector<double> device_sums(const cl::Runtime& rt, const Chunk& c, int order
   return out;
 }
 
+// Traces vertices [first, first + count) on `threads` threads: the ranges are fixed, each
+// thread writes only its own vertices' slots, so the result does not depend on the count.
+void trace_chunk(const prt_scene& s, const Options& o, Chunk& c, size_t first, size_t count, unsigned threads) {
+  c.first = first;
+  c.count = count;
+  const size_t slots = c.count * size_t(c.stride);
+  c.x.resize(slots), c.y.resize(slots), c.z.resize(slots), c.w.resize(slots);
+  c.used.assign(c.count, 0);
+  c.hits.assign(o.type == PRT_TRANSPORT_INTERREFLECTED ? c.count : 0, {});
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> errors(threads);
+  const size_t step = (c.count + threads - 1) / threads;
+  for (unsigned i = 0; i < threads && i * step < c.count; ++i)
+    pool.emplace_back([&, i] {
+      try {
+        trace_vertices(s, o, c, i * step, std::min(c.count, (i + 1) * step));
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  check_embree(*s.ctx, "rtcIntersect1M/rtcOccluded1M");
+}
+
+// One bounce's gather for a chunk on the device: sum of w * interpolated T_prev per vertex.
+std::vector<double> gather(const cl::Runtime& rt, const ChunkHits& h, const cl::Mem& triangles,
+                           const cl::Mem& prev, int row, size_t count) {
+  const size_t n = h.triangle.size();
+  cl::Mem off = rt.buffer(CL_MEM_READ_ONLY, h.offsets.size() * sizeof(uint32_t), h.offsets.data());
+  cl::Mem tri = rt.buffer(CL_MEM_READ_ONLY, n * sizeof(uint32_t), n ? h.triangle.data() : nullptr);
+  cl::Mem bu = rt.buffer(CL_MEM_READ_ONLY, n * sizeof(float), n ? h.u.data() : nullptr);
+  cl::Mem bv = rt.buffer(CL_MEM_READ_ONLY, n * sizeof(float), n ? h.v.data() : nullptr);
+  cl::Mem bw = rt.buffer(CL_MEM_READ_ONLY, n * sizeof(float), n ? h.w.data() : nullptr);
+  const size_t acc_bytes = rt.has_fp64() ? sizeof(double) : sizeof(float);
+  const size_t out_bytes = checked_mul(count * size_t(row), acc_bytes, "interreflection gather");
+  cl::Mem out = rt.buffer(CL_MEM_WRITE_ONLY, out_bytes);
+  cl::Kernel k = rt.kernel("interreflect_gather");
+  cl::set_arg(k, 0, off);
+  cl::set_arg(k, 1, tri);
+  cl::set_arg(k, 2, bu);
+  cl::set_arg(k, 3, bv);
+  cl::set_arg(k, 4, bw);
+  cl::set_arg(k, 5, triangles);
+  cl::set_arg(k, 6, prev);
+  cl::set_arg(k, 7, cl_int(row));
+  cl::set_arg(k, 8, out);
+  rt.run(k, count, rt.is_cpu() ? 1 : 0);
+  std::vector<double> result(count * size_t(row));
+  if (rt.has_fp64()) {
+    rt.read(out, out_bytes, result.data());
+  } else {
+    std::vector<float> f(count * size_t(row));
+    rt.read(out, out_bytes, f.data());
+    std::copy(f.begin(), f.end(), result.begin());
+  }
+  return result;
+}
+
 // The closed form of the geometric unshadowed transport, A_l Y_k(n), in double.
 void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y, std::vector<double>& out) {
   const float* n = &s.normals[3 * v];
@@ -273,33 +392,27 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   const size_t per_chunk = std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / size_t(c.stride)));
   const unsigned threads = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : std::thread::hardware_concurrency());
   const double weight = 4.0 * kPi / o.samples;  // uniform density on the sphere
-  const bool cv = o.type == PRT_TRANSPORT_SHADOWED && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
-  for (size_t first = 0; first < t->vertex_count; first += per_chunk) {
-    c.first = first;
-    c.count = std::min(per_chunk, t->vertex_count - first);
-    const size_t slots = c.count * size_t(c.stride);
-    c.x.resize(slots), c.y.resize(slots), c.z.resize(slots), c.w.resize(slots);
-    c.used.assign(c.count, 0);
-    // Both cores trace: vertex ranges are fixed per chunk, each writes its own slots.
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(threads);
-    const size_t step = (c.count + threads - 1) / threads;
-    for (unsigned i = 0; i < threads && i * step < c.count; ++i)
-      pool.emplace_back([&, i] {
-        try {
-          trace_vertices(s, o, c, i * step, std::min(c.count, (i + 1) * step));
-        } catch (...) {
-          errors[i] = std::current_exception();
-        }
-      });
-    for (auto& th : pool) th.join();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
-    check_embree(*s.ctx, "rtcOccluded1M");
+  const bool cv = o.type != PRT_TRANSPORT_UNSHADOWED && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
+  const size_t chunks = (t->vertex_count + per_chunk - 1) / per_chunk;
+  const double passes = 1.0 + o.bounces;
 
+  // Bounces gather from T_{b-1} of every vertex, per channel: prev[v][c][k], T in radiance
+  // units (rho/pi applied), whatever the output's units.
+  const int nch = grey ? 1 : 3;
+  const size_t row = size_t(nch) * coeffs;
+  std::vector<float> prev;
+  if (o.bounces > 0) prev.resize(checked_mul(t->vertex_count, row, "interreflection"));
+  // Hits are kept for the bounces while they fit in kMaxStoredHitBytes; past that each bounce
+  // traces its chunk again, with the same seeds, so it gets the same hits.
+  std::vector<ChunkHits> stored;
+  bool keep_hits = o.bounces > 0;
+  size_t stored_bytes = 0;
+
+  for (size_t ci = 0; ci < chunks; ++ci) {
+    trace_chunk(s, o, c, ci * per_chunk, std::min(per_chunk, t->vertex_count - ci * per_chunk), threads);
     const std::vector<double> sums = device_sums(rt, c, o.order, o.dbl);
     for (size_t i = 0; i < c.count; ++i) {
-      const size_t v = first + i;
+      const size_t v = c.first + i;
       if (cv) {
         closed_form(s, v, o.order, y, g);
         for (size_t k = 0; k < coeffs; ++k) g[k] -= weight * sums[i * coeffs + k];
@@ -307,17 +420,56 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
         for (size_t k = 0; k < coeffs; ++k) g[k] = weight * sums[i * coeffs + k];
       }
       store(v, g);
+      for (int ch = 0; ch < nch && o.bounces > 0; ++ch)
+        for (size_t k = 0; k < coeffs; ++k) prev[v * row + size_t(ch) * coeffs + k] = float(albedo[3 * v + size_t(ch)] / kPi * g[k]);
     }
-    report(o, double(first + c.count) / double(t->vertex_count));
+    if (keep_hits) {
+      stored.push_back(flatten(c));
+      stored_bytes += stored.back().bytes();
+      if (stored_bytes > hit_budget()) keep_hits = false, stored.clear(), stored.shrink_to_fit();
+    }
+    report(o, double(ci + 1) / double(chunks) / passes);
+  }
+
+  if (o.bounces > 0) {
+    cl::Mem tri = rt.buffer(CL_MEM_READ_ONLY, s.triangles.size() * sizeof(uint32_t), s.triangles.data());
+    std::vector<float> next(prev.size());
+    for (int b = 1; b <= o.bounces; ++b) {
+      cl::Mem prev_buf = rt.buffer(CL_MEM_READ_ONLY, prev.size() * sizeof(float), prev.data());
+      for (size_t ci = 0; ci < chunks; ++ci) {
+        const size_t first = ci * per_chunk, count = std::min(per_chunk, t->vertex_count - first);
+        ChunkHits traced;
+        if (!keep_hits) {
+          trace_chunk(s, o, c, first, count, threads);
+          traced = flatten(c);
+        }
+        const ChunkHits& h = keep_hits ? stored[ci] : traced;
+        const std::vector<double> gathered = gather(rt, h, tri, prev_buf, int(row), count);
+        for (size_t i = 0; i < count; ++i) {
+          const size_t v = first + i;
+          for (int ch = 0; ch < nch; ++ch) {
+            const double rho = albedo[3 * v + size_t(ch)];
+            for (size_t k = 0; k < coeffs; ++k) {
+              const double hk = weight * gathered[i * row + size_t(ch) * coeffs + k];  // H_b
+              const double tb = rho / kPi * hk;                                       // T_b
+              next[v * row + size_t(ch) * coeffs + k] = float(tb);
+              float& out = t->data[(v * size_t(t->channels) + size_t(ch)) * coeffs + k];
+              out = float(double(out) + (t->units == PRT_UNITS_GEOMETRIC ? hk : tb));
+            }
+          }
+        }
+        report(o, (b + double(ci + 1) / double(chunks)) / passes);
+      }
+      prev.swap(next);
+    }
   }
   return t;
 }
 
 std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_scene& s, const float albedo[3]) {
-  if (g.units != PRT_UNITS_GEOMETRIC || g.channels != 1)
-    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport is not geometric (PRT_UNITS_GEOMETRIC, one channel)");
-  if (g.type == PRT_TRANSPORT_INTERREFLECTED)
-    fail(PRT_ERROR_INVALID_ARGUMENT, "interreflected transport depends on albedo non-linearly: bake it in PRT_UNITS_RADIANCE");
+  const bool inter = g.type == PRT_TRANSPORT_INTERREFLECTED;
+  if (g.units != PRT_UNITS_GEOMETRIC || (g.channels != 1 && !inter))
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport is not geometric (PRT_UNITS_GEOMETRIC)");
   if (g.vertex_count != s.vertex_count())
     fail(PRT_ERROR_INVALID_ARGUMENT, "the transport has " + std::to_string(g.vertex_count) +
                                          " vertices but the scene " + std::to_string(s.vertex_count()));
@@ -330,14 +482,21 @@ std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_sc
     }
   bool grey = true;
   const std::vector<float> a = vertex_albedo(s, fallback, &grey);
+  if (inter && g.channels != (grey ? 1 : 3))
+    fail(PRT_ERROR_INVALID_ARGUMENT, "an interreflected transport takes the albedo it was baked with (" +
+                                         std::to_string(g.channels) + " channels)");
   auto t = new_transport(s, g.order, PRT_UNITS_RADIANCE, grey, g.type);
   const size_t coeffs = size_t(sh_count(g.order));
-  std::vector<double> row(coeffs);
-  for (size_t v = 0; v < g.vertex_count; ++v) {
-    for (size_t k = 0; k < coeffs; ++k) row[k] = g.data[v * coeffs + k];
-    store_vertex(*t, a, v, row.data());
-  }
+  for (size_t v = 0; v < g.vertex_count; ++v)
+    for (int c = 0; c < t->channels; ++c) {
+      const double scale = a[3 * v + size_t(c)] / kPi;
+      const float* in = &g.data[(v * size_t(g.channels) + size_t(g.channels == 1 ? 0 : c)) * coeffs];
+      float* out = &t->data[(v * size_t(t->channels) + size_t(c)) * coeffs];
+      for (size_t k = 0; k < coeffs; ++k) out[k] = float(scale * in[k]);
+    }
   return t;
 }
+
+void set_hit_budget_for_tests(size_t bytes) { g_hit_budget = bytes ? bytes : kMaxStoredHitBytes; }
 
 }  // namespace prt

@@ -28,4 +28,12 @@ std::unique_ptr<prt_transport> apply_albedo(const prt_transport& geometric, cons
 // this many samples.
 constexpr size_t kMaxChunkSamples = size_t(1) << 22;
 
+// Interreflection keeps every first hit (16 bytes) across bounces while they fit in this
+// budget, and re-traces each chunk per bounce (deterministically: the same seeds give the same
+// hits) when they do not.
+constexpr size_t kMaxStoredHitBytes = size_t(1) << 30;
+
+// Tests force the re-trace path with a small budget; 0 restores the default.
+void set_hit_budget_for_tests(size_t bytes);
+
 }  // namespace prt

@@ -106,6 +106,7 @@ Program Runtime::build(const std::string& defines) const {
                        "#define REAL float\n#define SUF(name) name##_f\n" + generic +
                        "#undef REAL\n#undef SUF\n";
   if (has_fp64_) source += "#define REAL double\n#define SUF(name) name##_d\n" + generic;
+  source += kernel_text("gather.cl");
   const char* src = source.c_str();
   const size_t len = source.size();
   cl_int err = CL_SUCCESS;

@@ -1,0 +1,42 @@
+// Mesh files through OpenMesh: OBJ (negative indices, polygons fan-triangulated, usemtl groups
+// whose MTL Kd becomes the albedo), PLY (vertex colours as albedo), OFF, STL.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace prt {
+
+struct MeshData {
+  // Per vertex (see the identity rule in lib/mesh/mesh.cpp and docs/conventions.md section 5):
+  std::vector<float> positions;  // 3 floats per vertex
+  std::vector<float> normals;    // 3 floats per vertex, unit length
+  std::vector<float> albedo;     // 3 floats per vertex (linear RGB in [0,1]), or empty: none in the file
+  // The triangles to trace and bake: 3 vertex indices each. Degenerate triangles (zero area,
+  // repeated index) are not here: they cannot be hit and have no normal.
+  std::vector<uint32_t> triangles;
+  // Every triangle of the file in its face order (polygons fan-triangulated, degenerate ones
+  // included): 3 vertex indices each. The homework's transport.txt has one line per corner of
+  // these (conventions section 4).
+  std::vector<uint32_t> file_corners;
+  // What the loader dropped or repaired, for a warning: degenerate triangles, unused vertices
+  // removed, normals computed because the file had none.
+  size_t degenerate_triangles = 0;
+  size_t unused_vertices = 0;
+  bool normals_computed = false;
+  std::vector<std::string> warnings;  // e.g. "mtllib Marry.mtl not found: no albedo"
+};
+
+// Loads a mesh file (format by extension: .obj .ply .off .stl, case-insensitive).
+// Throws prt::Error: PRT_ERROR_IO (cannot open), PRT_ERROR_BAD_INPUT (malformed, NaN/Inf
+// position naming the vertex, no triangles, index out of range), PRT_ERROR_UNSUPPORTED
+// (unknown extension). Every message starts with the file path.
+MeshData load_mesh(const std::string& path);
+
+// Area-weighted vertex normals of a triangle list; a vertex with no non-degenerate triangle
+// gets (0, 0, 1).
+std::vector<float> area_weighted_normals(const std::vector<float>& positions,
+                                         const std::vector<uint32_t>& triangles);
+
+}  // namespace prt

@@ -1,0 +1,220 @@
+// Interreflection (conventions section 3, docs/oracles.md "Interreflection"): the V-groove
+// closed form for B = 1, 2 and 5, the rho = 0 identity, monotone convergence, determinism with
+// kept or re-traced hits.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "bake/bake.hpp"
+#include "prt.h"
+#include "support.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const double kY00 = 0.5 / std::sqrt(kPi);
+
+// An open V-groove of opening angle g: face A is z = 0, y = s >= 0, normal +z; face B is face A
+// turned by g about the x axis (the crease), normal into the groove. Both are grids whose rows
+// sit at s = 0, 1/2, 1, 2, 4, ... W, so probes near the crease have exact neighbours and the
+// far rows (wrong because the faces end at W) get little of any probe's weight.
+struct Groove {
+  std::vector<float> p, n;
+  std::vector<uint32_t> idx;
+  std::vector<uint32_t> probes;  // vertices of face A at s in {1/2, 1, 2}, x in {-1, 0, 1}
+  explicit Groove(double g, double W = 1024, double L = 1024) {
+    std::vector<double> s = {0};
+    for (double v = 0.5; v <= W; v *= 2) s.push_back(v);
+    const std::vector<double> x = {-L, -64, -8, -2, -1, 0, 1, 2, 8, 64, L};
+    for (int face = 0; face < 2; ++face) {
+      const double cy = face == 0 ? 1 : std::cos(g), cz = face == 0 ? 0 : std::sin(g);
+      const double ny = face == 0 ? 0 : std::sin(g), nz = face == 0 ? 1 : -std::cos(g);
+      const uint32_t base = uint32_t(p.size() / 3);
+      for (size_t i = 0; i < s.size(); ++i)
+        for (size_t j = 0; j < x.size(); ++j) {
+          p.insert(p.end(), {float(x[j]), float(s[i] * cy), float(s[i] * cz)});
+          n.insert(n.end(), {0.0f, float(ny), float(nz)});
+          if (face == 0 && (s[i] == 0.5 || s[i] == 1 || s[i] == 2) && std::abs(x[j]) <= 1)
+            probes.push_back(uint32_t(p.size() / 3 - 1));
+        }
+      const uint32_t cols = uint32_t(x.size());
+      for (uint32_t i = 0; i + 1 < s.size(); ++i)
+        for (uint32_t j = 0; j + 1 < cols; ++j) {
+          const uint32_t a = base + i * cols + j, b = a + 1, c = a + cols + 1, d = a + cols;
+          idx.insert(idx.end(), {a, b, c, a, c, d});
+        }
+    }
+  }
+};
+
+struct GrooveBake {
+  prt_test::Context ctx;
+  prt_scene* scene = nullptr;
+  Groove groove;
+  explicit GrooveBake(double g) : groove(g) {
+    REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+    prt_mesh_desc d = {sizeof d};
+    d.positions = groove.p.data();
+    d.normals = groove.n.data();
+    d.vertex_count = groove.p.size() / 3;
+    d.indices = groove.idx.data();
+    d.triangle_count = groove.idx.size() / 3;
+    REQUIRE(prt_scene_add_mesh(scene, &d, nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  }
+  ~GrooveBake() { prt_scene_destroy(scene); }
+  std::vector<float> run(const prt_bake_desc& d) {
+    prt_transport* t = nullptr;
+    INFO(prt_last_error(ctx));
+    REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
+    prt_transport_info info = {sizeof info};
+    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+    std::vector<float> out(info.data, info.data + info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order)));
+    prt_transport_destroy(t);
+    return out;
+  }
+  double probe_mean(const std::vector<float>& t, int coeffs = 1) const {
+    double m = 0;
+    for (uint32_t v : groove.probes) m += t[size_t(v) * size_t(coeffs)];
+    return m / double(groove.probes.size());
+  }
+};
+
+prt_bake_desc desc(int bounces, float rho, uint32_t samples) {
+  prt_bake_desc d = {sizeof d};
+  d.order = 0;
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.bounces = bounces;
+  d.samples = samples;
+  d.sampler = PRT_SAMPLER_RANDOM;
+  d.units = PRT_UNITS_GEOMETRIC;
+  d.albedo[0] = d.albedo[1] = d.albedo[2] = rho;
+  d.seed = 3;
+  d.ray_offset = 1e-8f;  // 3e-5 absolute on this 2900-unit scene
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("V-groove interreflection matches rho c a sum (rho b)^j for B = 1, 2 and 5", "[interreflect][oracle]") {
+  const double g = kPi / 2, rho = 0.8;
+  const double a = (1 - std::cos(g)) / 2, b = (1 + std::cos(g)) / 2;
+  GrooveBake gb(g);
+  const uint32_t samples = 16384;
+  for (int B : {1, 2, 5}) {
+    const auto t = gb.run(desc(B, float(rho), samples));
+    double series = 0;
+    for (int j = 0; j <= B; ++j) series += std::pow(rho * b, j);
+    // Geometric units: G00 = T00 pi / rho; the reflected radiance rho c a sum(...) of
+    // oracles.md divided by rho c, times pi Y00 (the L00 of c is 2 sqrt(pi) c).
+    const double expect = kPi * kY00 * a * series;
+    const double mean = gb.probe_mean(t);
+    // Each term is a Monte Carlo estimate from the same uniform samples: its standard error is
+    // at most that of the direct term, 4 pi Y00 sqrt(1/6)/sqrt(N), times the term's weight
+    // (rho b)^j; 4 of them, over the 9 probes. The finite faces (W = 1024, probes at s <= 2)
+    // bias each term by ~s/W = 2e-3 of it.
+    const double se = 4 * kPi * kY00 * std::sqrt(1.0 / 6.0) / std::sqrt(double(samples) * gb.groove.probes.size());
+    const double tol = 4 * se * series + 2e-3 * expect;
+    INFO("B = " << B << ": mean G00 " << mean << ", expected " << expect << " (tolerance " << tol << ")");
+    CHECK(std::abs(mean - expect) < tol);
+  }
+}
+
+TEST_CASE("rho = 0 gives the shadowed result exactly, and B = 0 is shadowed", "[interreflect]") {
+  // rho = 0 through per-vertex albedo (an all-zero albedo in the descriptor means the default 1).
+  const Groove groove(kPi / 3);
+  const std::vector<float> black(groove.p.size(), 0.0f);
+  prt_test::Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = groove.p.data();
+  m.normals = groove.n.data();
+  m.albedo = black.data();
+  m.vertex_count = groove.p.size() / 3;
+  m.indices = groove.idx.data();
+  m.triangle_count = groove.idx.size() / 3;
+  REQUIRE(prt_scene_add_mesh(scene, &m, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  auto run = [&](const prt_bake_desc& d) {
+    prt_transport* t = nullptr;
+    INFO(prt_last_error(ctx));
+    REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
+    prt_transport_info info = {sizeof info};
+    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+    std::vector<float> out(info.data, info.data + info.vertex_count * 9);
+    prt_transport_destroy(t);
+    return out;
+  };
+  auto shadowed = desc(0, 0.0f, 256);
+  shadowed.type = PRT_TRANSPORT_SHADOWED;
+  shadowed.order = 2;
+  const auto s = run(shadowed);
+  auto d = desc(3, 0.0f, 256);
+  d.order = 2;
+  const auto z = run(d);
+  // Every bounce gathers rho/pi G = 0: G = G0 + 0, bit for bit.
+  CHECK(std::memcmp(z.data(), s.data(), s.size() * sizeof(float)) == 0);
+  d.bounces = 0;
+  const auto b0 = run(d);
+  CHECK(std::memcmp(b0.data(), s.data(), s.size() * sizeof(float)) == 0);
+  prt_scene_destroy(scene);
+}
+
+TEST_CASE("each bounce adds less than the one before and T converges", "[interreflect]") {
+  GrooveBake gb(kPi / 2);
+  std::vector<double> means;
+  for (int B = 0; B <= 6; ++B) means.push_back(gb.probe_mean(gb.run(desc(B, 0.7f, 1024))));
+  for (int B = 1; B <= 6; ++B) {
+    const double add = means[size_t(B)] - means[size_t(B) - 1];
+    INFO("bounce " << B << " adds " << add);
+    CHECK(add > 0);
+    // The j-th term is the previous one times rho b = 0.35 in expectation; the same samples
+    // estimate every term, so the ratio holds tightly.
+    if (B >= 2) {
+      const double prev_add = means[size_t(B) - 1] - means[size_t(B) - 2];
+      CHECK(add < prev_add);
+      CHECK(add / prev_add == Approx(0.35).epsilon(0.1));
+    }
+  }
+}
+
+TEST_CASE("interreflection is deterministic, with kept or re-traced hits, on 1 or 2 threads", "[interreflect][determinism]") {
+  GrooveBake gb(kPi / 2);
+  auto d = desc(3, 0.6f, 512);
+  d.order = 2;
+  d.units = PRT_UNITS_RADIANCE;
+  d.albedo[0] = 0.9f, d.albedo[1] = 0.6f, d.albedo[2] = 0.3f;  // coloured: 3 channels
+  const auto kept = gb.run(d);
+  prt::set_hit_budget_for_tests(1);  // every chunk re-traced for every bounce
+  const auto retraced = gb.run(d);
+  prt::set_hit_budget_for_tests(0);
+  REQUIRE(kept.size() == retraced.size());
+  CHECK(std::memcmp(kept.data(), retraced.data(), kept.size() * sizeof(float)) == 0);
+  CHECK(kept.size() == gb.groove.p.size() / 3 * 3 * 9);
+
+  prt_context_desc cd = {sizeof cd};
+  cd.threads = 1;
+  prt_context* one = nullptr;
+  REQUIRE(prt_context_create(&cd, &one) == PRT_OK);
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(one, &scene) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = gb.groove.p.data();
+  m.normals = gb.groove.n.data();
+  m.vertex_count = gb.groove.p.size() / 3;
+  m.indices = gb.groove.idx.data();
+  m.triangle_count = gb.groove.idx.size() / 3;
+  REQUIRE(prt_scene_add_mesh(scene, &m, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  CHECK(std::memcmp(info.data, kept.data(), kept.size() * sizeof(float)) == 0);
+  prt_transport_destroy(t);
+  prt_scene_destroy(scene);
+  prt_context_destroy(one);
+}
