@@ -247,6 +247,23 @@ PRT_API prt_status prt_scene_commit(prt_scene* scene);
 /* The number of vertices over all meshes: the rows of a bake. */
 PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count);
 
+/* A read-only view of a scene's flattened data, owned by the scene (valid until it is
+ * destroyed or a mesh is added): what a renderer needs to draw a bake. */
+typedef struct prt_scene_data {
+  size_t size;
+  size_t vertex_count;
+  const float* positions;     /* vertex_count x 3 */
+  const float* normals;       /* vertex_count x 3, unit */
+  const float* albedo;        /* vertex_count x 3; 0 where has_albedo is 0 */
+  const uint8_t* has_albedo;  /* vertex_count: 1 where the mesh gave the vertex an albedo */
+  size_t triangle_count;      /* the traced (non-degenerate) triangles */
+  const uint32_t* triangles;  /* triangle_count x 3 */
+  size_t corner_triangle_count; /* every triangle as given or as in the files, in order */
+  const uint32_t* corners;    /* corner_triangle_count x 3 (transport.txt's corner order) */
+} prt_scene_data;
+
+PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* out);
+
 /* ---------------------------------------------------------------------------------------
  * Baking per-vertex transport (docs/conventions.md section 3)
  * ------------------------------------------------------------------------------------- */

@@ -218,3 +218,48 @@ TEST_CASE("interreflection is deterministic, with kept or re-traced hits, on 1 o
   prt_scene_destroy(scene);
   prt_context_destroy(one);
 }
+
+TEST_CASE("Cornell box: MTL colours give three channels and the walls bleed onto the floor", "[interreflect][cornell]") {
+  prt_test::Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  INFO(prt_last_error(ctx));
+  REQUIRE(prt_scene_load_mesh(scene, prt_test::source_path("data/scenes/cornell/cornell_box_tess.obj").c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  prt_bake_desc d = {sizeof d};
+  d.order = 0;
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.bounces = 2;
+  d.samples = 256;
+  d.seed = 1;
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  CHECK(info.channels == 3);
+  // White floor vertices (y = 0) by the red wall (x > 456) and by the green wall (x < 100):
+  // their red/green transport ratio leans towards the nearby wall. The direct term is grey
+  // (the floor is white), so any lean comes from the bounces.
+  prt_scene_data sd = {sizeof sd};
+  REQUIRE(prt_scene_get_data(scene, &sd) == PRT_OK);
+  double near_red[3] = {0, 0, 0}, near_green[3] = {0, 0, 0};
+  int floor_vertices = 0;
+  for (size_t v = 0; v < sd.vertex_count; ++v) {
+    const float* p = sd.positions + 3 * v;
+    if (std::abs(p[1]) > 1e-3f || sd.normals[3 * v + 1] < 0.99f) continue;  // the floor, facing up
+    REQUIRE(sd.has_albedo[v] == 1);
+    CHECK(sd.albedo[3 * v] == 1.0f);  // white Kd
+    const float* t00 = info.data + v * 3;  // order 0: [v][c][0]
+    if (p[0] > 456) for (int c = 0; c < 3; ++c) near_red[c] += t00[c];
+    if (p[0] < 100) for (int c = 0; c < 3; ++c) near_green[c] += t00[c];
+    ++floor_vertices;
+  }
+  REQUIRE(floor_vertices > 100);
+  INFO("near the red wall R/G = " << near_red[0] / near_red[1] << ", near the green wall G/R = " << near_green[1] / near_green[0]);
+  // A 2-bounce bleed from a wall of albedo (1,0,0) next to a floor of 1 adds several percent;
+  // Monte Carlo noise in sums over ~100 vertices x 256 samples is well under 1%.
+  CHECK(near_red[0] / near_red[1] > 1.05);
+  CHECK(near_green[1] / near_green[0] > 1.05);
+  prt_transport_destroy(t);
+  prt_scene_destroy(scene);
+}

@@ -256,6 +256,23 @@ PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count)
   });
 }
 
+PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* out) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    check_desc(out, sizeof(prt_scene_data), "prt_scene_data");
+    out->vertex_count = scene->vertex_count();
+    out->positions = scene->positions.data();
+    out->normals = scene->normals.data();
+    out->albedo = scene->albedo.data();
+    out->has_albedo = scene->has_albedo.data();
+    out->triangle_count = scene->triangles.size() / 3;
+    out->triangles = scene->triangles.data();
+    out->corner_triangle_count = scene->file_corners.size() / 3;
+    out->corners = scene->file_corners.data();
+  });
+}
+
 PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out) {
   if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
   return guard(scene->ctx, [&] {

@@ -1,0 +1,108 @@
+"""The header preprocessing (prt/_header.py): cffi's cdef accepts the real prt.h, every function
+it declares is bound, and the preprocessor handles what C headers use."""
+import os
+import re
+
+import cffi
+import pytest
+
+import prt
+from prt import _api
+from prt._header import HeaderError, preprocess
+
+from conftest import REPO
+
+
+def real_header():
+    with open(prt.header_path, encoding="utf-8") as f:
+        return f.read()
+
+
+def test_cdef_accepts_the_real_header():
+    cdef, constants = preprocess(real_header())
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)  # raises CDefError on anything cffi cannot parse
+    assert constants["PRT_MAX_ORDER"] == 64 == prt.MAX_ORDER
+    v = constants
+    assert v["PRT_VERSION_NUMBER"] == v["PRT_VERSION_MAJOR"] * 10000 + v["PRT_VERSION_MINOR"] * 100 + v["PRT_VERSION_PATCH"]
+    assert "%d.%d.%d" % (v["PRT_VERSION_MAJOR"], v["PRT_VERSION_MINOR"], v["PRT_VERSION_PATCH"]) == prt.VERSION
+    assert not re.search(r"^\s*#(?!define \w+ -?\d+$)", cdef, re.M), "only integer #defines reach cdef"
+    assert "PRT_API" not in cdef and "extern" not in cdef and "__attribute__" not in cdef
+
+
+def test_the_binding_reads_the_repository_header():
+    assert os.path.samefile(prt.header_path, os.path.join(REPO, "include", "prt.h")) or "_lib" in prt.header_path
+
+
+def declared_functions():
+    return re.findall(r"\bPRT_API\b[^;(]*?\b(prt_\w+)\s*\(", real_header())
+
+
+def test_every_declared_function_is_loaded_and_bound():
+    names = declared_functions()
+    assert len(names) >= 30
+    with open(_api.__file__, encoding="utf-8") as f:
+        source = f.read()
+    for name in names:
+        assert hasattr(prt.lib, name), name
+        assert re.search(r"\blib\.%s\b" % name, source), (
+            "%s is declared in prt.h but prt/_api.py does not call it: add it to the binding" % name)
+
+
+def test_enum_values_come_from_the_header():
+    assert prt.lib.PRT_ERROR_CANCELLED == prt.ERROR_CANCELLED == 9
+    assert prt.lib.PRT_SAMPLER_STRATIFIED == _api._ENUMS["sampler"]["stratified"]
+
+
+def test_extern_c_guards_attributes_and_continuations():
+    text = r'''
+    #ifndef GUARD_H
+    #define GUARD_H
+    #include <stdint.h>
+    #if defined(_WIN32)
+    #  define API __declspec(dllexport)
+    #else
+    #  define API __attribute__((visibility("default")))
+    #endif
+    #ifdef __cplusplus
+    extern "C" {
+    #endif
+    #define LONG_ONE (1 + \
+                      2) /* a comment with # and extern "C" { in it */
+    #define HEX 0x10u
+    #define EXPR (HEX * 2 + LONG_ONE)
+    #define FN(x) ((x) + 1)
+    // a line comment: #define NOT_A_MACRO 1
+    typedef struct thing { int a; const char* s; } thing;
+    API int thing_get(const thing* t, uint32_t* out);  /* trailing */
+    #if HEX > 100
+    int never(void);
+    #elif LONG_ONE == 3 && !defined(NOPE)
+    int taken(void);
+    #else
+    int not_taken(void);
+    #endif
+    #ifdef __cplusplus
+    }
+    #endif
+    #endif
+    '''
+    cdef, constants = preprocess(text)
+    assert constants == {"LONG_ONE": 3, "HEX": 16, "EXPR": 35}
+    assert "taken(void)" in cdef and "never" not in cdef and "not_taken" not in cdef
+    assert "NOT_A_MACRO" not in cdef and "FN" not in cdef and "API" not in cdef and "extern" not in cdef
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    assert ffi.sizeof("thing") > 0
+
+
+def test_extern_c_without_a_guard_loses_its_brace():
+    cdef, _ = preprocess('extern "C" {\nint f(void);\n}\n')
+    cffi.FFI().cdef(cdef)
+
+
+@pytest.mark.parametrize("text", ["#if 1\nint f(void);\n", "#endif\n", "#else\n", "#if foo(\n#endif\n",
+                                  "#error no\n", "#line 3\n"])
+def test_malformed_or_unsupported_preprocessor_input_raises(text):
+    with pytest.raises(HeaderError):
+        preprocess(text)
