@@ -215,7 +215,7 @@ void trace_vertices(const prt_scene& s, const Options& o, Chunk& c, size_t begin
       rays.push_back(r);
       ray_sample.push_back(k);
     }
-    if (trace && !rays.empty() && o.type == PRT_TRANSPORT_INTERREFLECTED) {
+    if (trace && !rays.empty() && o.bounces > 0) {
       // Closest hits: occlusion for the direct term, and where the next bounce gathers from.
       hits.resize(rays.size());
       for (size_t r = 0; r < rays.size(); ++r) {
@@ -303,7 +303,7 @@ void trace_chunk(const prt_scene& s, const Options& o, Chunk& c, size_t first, s
   const size_t slots = c.count * size_t(c.stride);
   c.x.resize(slots), c.y.resize(slots), c.z.resize(slots), c.w.resize(slots);
   c.used.assign(c.count, 0);
-  c.hits.assign(o.type == PRT_TRANSPORT_INTERREFLECTED ? c.count : 0, {});
+  c.hits.assign(o.bounces > 0 ? c.count : 0, {});
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> errors(threads);
   const size_t step = (c.count + threads - 1) / threads;
