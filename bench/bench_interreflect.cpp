@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -72,12 +73,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> meshes;
   for (int i = 2; i < argc; ++i) meshes.push_back(argv[i]);
   if (meshes.empty()) meshes = {PRT_SOURCE_DIR "/tests/data/games202/mary.obj", PRT_SOURCE_DIR "/data/meshes/bunny.obj"};
-  std::printf("Interreflection at order 2, %u samples per vertex, albedo 0.8, each bake in its own process\n\n", samples);
+  std::printf("Interreflection at order 2, %u samples per vertex, albedo 0.8, each bake in its own process, fastest of 3\n\n", samples);
   std::printf("| mesh | B | time (s) | time / time(B=0) | peak RSS (MiB) |\n|---|---|---|---|---|\n");
   for (const std::string& mesh : meshes) {
     double base = 0;
     for (int b = 0; b <= 4; ++b) {
-      const Run r = run_child(mesh, b, samples);
+      // The fastest of 3 runs: these 2 cores are shared and noisy, and the minimum is the
+      // run least disturbed.
+      Run r = run_child(mesh, b, samples);
+      for (int rep = 1; rep < 3; ++rep) {
+        const Run again = run_child(mesh, b, samples);
+        r.seconds = std::min(r.seconds, again.seconds);
+        r.peak_kb = std::max(r.peak_kb, again.peak_kb);
+      }
       if (b == 0) base = r.seconds;
       const std::string name = mesh.substr(mesh.find_last_of('/') + 1);
       std::printf("| %s | %d | %.3f | %.2f | %.0f |\n", name.c_str(), b, r.seconds, r.seconds / base, r.peak_kb / 1024.0);
