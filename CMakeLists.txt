@@ -45,6 +45,7 @@ add_library(prt_core STATIC
   lib/cl/runtime.cpp
   lib/core/context.cpp
   lib/sh/sh.cpp
+  lib/sh/rotate.cpp
   lib/env/project.cpp
   lib/env/cube.cpp
   lib/image/image.cpp
@@ -66,7 +67,7 @@ target_compile_definitions(prt PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 set_target_properties(prt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
-add_executable(prt_cli cli/main.cpp cli/bake.cpp)
+add_executable(prt_cli cli/main.cpp cli/bake.cpp cli/rotate.cpp)
 target_include_directories(prt_cli PRIVATE ${CLI11_INCLUDE_DIR} cli)
 target_link_libraries(prt_cli PRIVATE prt)
 target_compile_options(prt_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

@@ -1,6 +1,7 @@
 // prt: the command-line tool. `prt light` projects an environment onto SH and writes the
-// homework's light.txt; `prt bake` bakes per-vertex transport; `prt info` lists the OpenCL
-// devices. Errors: one line on stderr, exit 1, no partial output file.
+// homework's light.txt; `prt bake` bakes per-vertex transport; `prt rotate` rotates a light.txt's
+// environment (cli/rotate.cpp); `prt info` lists the OpenCL devices. Errors: one line on stderr,
+// exit 1, no partial output file.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,6 +9,10 @@
 #include "common.hpp"
 
 using namespace prt_cli;
+
+namespace prt_cli {
+std::unique_ptr<BakeCommand> add_rotate(CLI::App& app);  // cli/rotate.cpp
+}
 
 namespace {
 
@@ -72,11 +77,12 @@ int main(int argc, char** argv) {
   cmd_light->add_option("--device", device, "OpenCL device (as above)");
 
   std::unique_ptr<BakeCommand> bake = add_bake(app, device);
+  std::unique_ptr<BakeCommand> rotate = add_rotate(app);
   CLI::App* cmd_info = app.add_subcommand("info", "List the OpenCL platforms and devices");
 
   if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "light" && std::string(argv[1]) != "bake" &&
-      std::string(argv[1]) != "info") {
-    std::fprintf(stderr, "prt: error: unknown command '%s' (expected light, bake or info; see prt --help)\n", argv[1]);
+      std::string(argv[1]) != "rotate" && std::string(argv[1]) != "info") {
+    std::fprintf(stderr, "prt: error: unknown command '%s' (expected light, bake, rotate or info; see prt --help)\n", argv[1]);
     return 1;
   }
   try {
@@ -98,6 +104,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd_light->parsed()) return run_light(light, device);
     if (bake->cmd->parsed()) return bake->run();
+    if (rotate->cmd->parsed()) return rotate->run();
     if (cmd_info->parsed()) return run_info();
   } catch (const std::exception& e) {
     std::string msg = e.what();

@@ -381,6 +381,52 @@ PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, siz
 /* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`. Atomic. */
 PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path);
 
+/* ---------------------------------------------------------------------------------------
+ * Rotating SH coefficients (docs/rotation.md)
+ *
+ * A rotation is a 3x3 matrix of doubles, row-major (rotation[3*i + j] = row i, column j),
+ * acting on column vectors: w' = R w, world axes (conventions §1). It must be orthonormal with
+ * determinant +1 within 1e-6 (max |R R^T - I| <= 1e-6 and |det R - 1| <= 1e-6), else
+ * PRT_ERROR_INVALID_ARGUMENT with the deviation in the message; within that tolerance it is
+ * replaced by its nearest rotation (polar decomposition), so a float-accurate matrix still gives
+ * an orthogonal SH rotation. Rotating an environment by R gives L'(w) = L(R^-1 w): what was seen
+ * in direction w is seen in direction R w. Its coefficients are L' = M(R) L, where M(R) is the
+ * block-diagonal matrix with Y(R w) = M(R) Y(w), computed exactly (up to rounding) by the
+ * Ivanic-Ruedenberg recurrence in double.
+ * ------------------------------------------------------------------------------------- */
+
+/* The right-handed rotation by `degrees` about the axis (x, y, z) (any non-zero finite length;
+ * counterclockwise seen from the axis' tip), by Rodrigues' formula, into out[9] as above. Sines
+ * and cosines are exact at multiples of 90 degrees: 90 about +x maps +z to -y exactly. */
+PRT_API prt_status prt_rotation_axis_angle(double x, double y, double z, double degrees, double out[9]);
+
+/* The number of doubles prt_sh_rotation_matrix writes for `order`: sum over l = 0..order of
+ * (2l+1)^2 = (order+1)(2 order+1)(2 order+3)/3 (366145 at order 64); 0 when order is outside
+ * [0, PRT_MAX_ORDER]. */
+PRT_API int prt_sh_rotation_size(int order);
+
+/* M(R) for bands 0..order as packed band blocks: band l's (2l+1) x (2l+1) block, row-major,
+ * starts at out[l(2l-1)(2l+1)/3], and its entry (m, m') (m, m' = -l..l) is at
+ * out[l(2l-1)(2l+1)/3 + (m+l)(2l+1) + (m'+l)]. Rotated coefficients of band l are
+ * L'_lm = sum over m' of M_l[m][m'] L_lm'. out has prt_sh_rotation_size(order) doubles. */
+PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], double* out);
+
+/* Rotates `channels` interleaved coefficient vectors of `order` (in[channels*k + c], k = l(l+1)+m,
+ * as the light arrays rgb[3k + c] with channels = 3) by R: out = M(R) in, per channel. in == out
+ * is allowed (rotation in place); other overlaps are not. channels >= 1. */
+PRT_API prt_status prt_sh_rotate(int order, int channels, const double rotation[9], const double* in,
+                                 double* out);
+
+/* Reads the homework's light.txt (conventions §4; what prt_light_write writes): (L+1)^2 lines of
+ * "r g b", L <= PRT_MAX_ORDER. *order (required) gets L. rgb gets rgb[3k + c], which needs
+ * 3(L+1)^2 doubles: with rgb NULL only *order is set; with capacity (in doubles) too small,
+ * *order is set and PRT_ERROR_INVALID_ARGUMENT is returned (3 (PRT_MAX_ORDER+1)^2 always
+ * suffices). Errors name the file and line (PRT_ERROR_IO, PRT_ERROR_BAD_INPUT). ctx may be NULL:
+ * the message is then the calling thread's, as for every call here that takes a context only
+ * for its error message. */
+PRT_API prt_status prt_light_read(prt_context* ctx, const char* path, double* rgb, size_t capacity,
+                                  int* order);
+
 #ifdef __cplusplus
 }
 #endif

@@ -14,3 +14,9 @@ SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO=sudo
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+
+# The Python bindings' tests: numpy, cffi and pytest for the python3 on PATH (PyPI).
+if command -v python3 >/dev/null 2>&1 && ! python3 -c "import numpy, cffi, pytest" >/dev/null 2>&1; then
+  echo "Installing numpy cffi pytest for $(command -v python3)"
+  python3 -m pip install -q numpy cffi pytest || PIP_BREAK_SYSTEM_PACKAGES=1 python3 -m pip install -q numpy cffi pytest
+fi

@@ -44,3 +44,12 @@ foreach(src ${PRT_TEST_SOURCES})
     message(FATAL_ERROR "${src}: a TEST_CASE name contains ';' (CTest would split it): ${bad}")
   endif()
 endforeach()
+
+# The Python bindings (bindings/python), through the library just built.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME python_bindings
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_bindings PROPERTIES
+    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endif()

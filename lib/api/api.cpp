@@ -3,6 +3,7 @@
 // last error message. No exception leaves this file.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <new>
@@ -21,6 +22,7 @@
 #include "image/image.hpp"
 #include "prt.h"
 #include "sh/sh.hpp"
+#include "sh/rotate.hpp"
 
 namespace {
 
@@ -406,6 +408,86 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
     require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
                                                       std::to_string(PRT_MAX_ORDER) + "]");
     prt::write_file_atomic(path, prt::format_light(rgb, prt::sh_count(order)));
+  });
+}
+
+// Rotations (docs/rotation.md). Checks rotation[9] (finite, orthonormal, det +1, each within
+// 1e-6) and writes its nearest rotation to out. Internal linkage.
+static void prt_rotation_checked_(const double* rotation, double out[9]) {
+  const auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  require(rotation != nullptr, "rotation is NULL");
+  for (int i = 0; i < 9; ++i)
+    require(std::isfinite(rotation[i]), "rotation[" + std::to_string(i) + "] is not finite");
+  const double orth = prt::rotation_orthogonality_error(rotation);
+  require(orth <= 1e-6, "rotation is not orthonormal: max |R R^T - I| = " + g(orth) + " (allowed 1e-6)");
+  const double det = prt::rotation_determinant(rotation);
+  require(std::abs(det - 1.0) <= 1e-6, "rotation has determinant " + g(det) + ", not +1 within 1e-6" +
+                                           std::string(det < 0.0 ? " (a reflection, not a rotation)" : ""));
+  prt::nearest_rotation(rotation, out);
+}
+
+PRT_API prt_status prt_rotation_axis_angle(double x, double y, double z, double degrees, double out[9]) {
+  return guard(nullptr, [&] {
+    require(out != nullptr, "out is NULL");
+    require(std::isfinite(x) && std::isfinite(y) && std::isfinite(z), "rotation axis must be finite");
+    require(std::isfinite(degrees), "rotation angle must be finite");
+    // Scale by the largest component first, so that no square overflows or underflows.
+    const double s = std::max(std::abs(x), std::max(std::abs(y), std::abs(z)));
+    require(s > 0.0, "rotation axis is zero");
+    x /= s, y /= s, z /= s;
+    const double n = std::sqrt(x * x + y * y + z * z);
+    prt::rotation_axis_angle(x / n, y / n, z / n, degrees, out);
+  });
+}
+
+PRT_API int prt_sh_rotation_size(int order) {
+  return (order < 0 || order > PRT_MAX_ORDER) ? 0 : int(prt::sh_rotation_size(order));
+}
+
+PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], double* out) {
+  return guard(nullptr, [&] {
+    require(order >= 0 && order <= PRT_MAX_ORDER,
+            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require(out != nullptr, "out is NULL");
+    double r[9];
+    prt_rotation_checked_(rotation, r);
+    prt::sh_rotation_ir(order, r, out);
+  });
+}
+
+PRT_API prt_status prt_sh_rotate(int order, int channels, const double rotation[9], const double* in,
+                                 double* out) {
+  return guard(nullptr, [&] {
+    require(order >= 0 && order <= PRT_MAX_ORDER,
+            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require(channels >= 1, "channels is " + std::to_string(channels) + " (expected >= 1)");
+    require(in != nullptr, "in is NULL");
+    require(out != nullptr, "out is NULL");
+    double r[9];
+    prt_rotation_checked_(rotation, r);
+    std::vector<double> blocks(prt::sh_rotation_size(order));
+    prt::sh_rotation_ir(order, r, blocks.data());
+    prt::sh_rotate(order, channels, blocks.data(), in, out);
+  });
+}
+
+PRT_API prt_status prt_light_read(prt_context* ctx, const char* path, double* rgb, size_t capacity,
+                                  int* order) {
+  return guard(ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    require(order != nullptr, "order is NULL");
+    int l = 0;
+    const std::vector<double> v = prt::read_light(path, &l);
+    *order = l;
+    if (!rgb) return;
+    require(capacity >= v.size(), "capacity " + std::to_string(capacity) + " is below the " +
+                                      std::to_string(v.size()) + " doubles of " + path + " (order " +
+                                      std::to_string(l) + ")");
+    copy_out(v, rgb);
   });
 }
 

@@ -44,7 +44,8 @@ def test_every_declared_function_is_loaded_and_bound():
     with open(_api.__file__, encoding="utf-8") as f:
         source = f.read()
     for name in names:
-        assert hasattr(prt.lib, name), name
+        assert hasattr(prt.lib, name), "%s is declared in %s but %s lacks it: rebuild the library" % (
+            name, prt.header_path, prt.library_path)
         assert re.search(r"\blib\.%s\b" % name, source), (
             "%s is declared in prt.h but prt/_api.py does not call it: add it to the binding" % name)
 

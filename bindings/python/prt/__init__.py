@@ -1,0 +1,33 @@
+"""prt: Precomputed Radiance Transfer baker, Python bindings (cffi over prt.h).
+
+    import prt
+    ctx = prt.Context()
+    light = ctx.project_file("data/env/studio.exr", order=2)          # (9, 3) float64
+    scene = prt.Scene(ctx); scene.load_mesh("bunny.obj"); scene.commit()
+    t = scene.bake(order=2, type="shadowed", samples=256, seed=1)     # Transport
+    colours = t.radiance(light)                                       # (vertex_count, 3)
+
+Failures raise prt.Error (status, status_name, message). See bindings/python/README.md.
+The friendlier prt.xml -> files pipeline is in prt.homework.
+"""
+from ._api import (  # noqa: F401
+    MAX_ORDER, STATUS, VERSION, Context, Error, HomeworkScene, Scene, SceneData, Transport, devices,
+    ffi, header_path, lib, library_path, light_format, light_read, light_write, read_homework_scene,
+    rotation_axis_angle, sh_count, sh_eval, sh_rotate, sh_rotation_blocks, sh_rotation_matrix,
+)
+from ._api import STATUS as _STATUS
+
+globals().update(_STATUS)  # prt.OK, prt.ERROR_IO, ... (the prt_status values)
+
+__version__ = VERSION
+
+
+def version():
+    """The library's version string (prt_version)."""
+    return VERSION
+
+
+__all__ = ["Context", "Error", "HomeworkScene", "MAX_ORDER", "STATUS", "Scene", "SceneData", "Transport",
+           "VERSION", "devices", "light_format", "light_read", "light_write", "read_homework_scene",
+           "rotation_axis_angle", "sh_count", "sh_eval", "sh_rotate", "sh_rotation_blocks",
+           "sh_rotation_matrix", "version"] + sorted(_STATUS)

@@ -1,0 +1,740 @@
+"""The binding proper: one Python name per prt.h entry point, nothing more.
+
+Every C call that can fail goes through `_check()`, which raises `Error` with the library's status
+and the message prt_last_error() keeps. Handles are cffi pointers under `ffi.gc`, so C lifetimes
+follow Python's; numpy arrays cross the boundary without copies wherever their dtype and layout
+already match what prt.h asks for. Calls run in cffi's ABI mode, which releases the GIL around
+every C call (bakes and projections included).
+"""
+import dataclasses
+import operator
+import os
+import threading
+
+import numpy as np
+
+from ._loader import load
+
+ffi, lib, _CONSTANTS, library_path, header_path = load()
+
+MAX_ORDER = _CONSTANTS["PRT_MAX_ORDER"]
+VERSION = ffi.string(lib.prt_version()).decode()
+
+# Status codes, from the header: prt.ERROR_IO == lib.PRT_ERROR_IO == 3, ...
+_STATUS_NAMES = [n for n in dir(lib) if n == "PRT_OK" or n.startswith("PRT_ERROR_")]
+STATUS = {n[len("PRT_"):]: getattr(lib, n) for n in _STATUS_NAMES}
+globals().update(STATUS)
+
+
+class Error(Exception):
+    """A prt call failed. `status` is the prt_status value, `status_name` its name
+    ("PRT_ERROR_IO", ...) and `message` what prt_last_error() said."""
+
+    def __init__(self, status, message):
+        self.status = int(status)
+        self.status_name = ffi.string(lib.prt_status_string(self.status)).decode()
+        self.message = message
+        super().__init__("%s: %s" % (self.status_name, message))
+
+
+def _check(status, ctx=None):
+    """Raises Error for a failed status. `ctx` is the Context whose message slot the call used,
+    or None for calls that report on the calling thread (no context)."""
+    if status == lib.PRT_OK:
+        return
+    message = ffi.string(lib.prt_last_error(ctx._ptr if ctx is not None else ffi.NULL))
+    raise Error(status, message.decode("utf-8", "replace"))
+
+
+# ---------------------------------------------------------------------------------------------
+# Enumerations: Python strings for the C enum values (values read from the header).
+
+def _enum_table(**names):
+    return {k: getattr(lib, v) for k, v in names.items()}
+
+
+_ENUMS = {
+    "type": _enum_table(unshadowed="PRT_TRANSPORT_UNSHADOWED", shadowed="PRT_TRANSPORT_SHADOWED",
+                        interreflected="PRT_TRANSPORT_INTERREFLECTED",
+                        interreflection="PRT_TRANSPORT_INTERREFLECTED"),
+    "sampler": _enum_table(default="PRT_SAMPLER_DEFAULT", random="PRT_SAMPLER_RANDOM",
+                           stratified="PRT_SAMPLER_STRATIFIED", fibonacci="PRT_SAMPLER_FIBONACCI"),
+    "estimator": _enum_table(default="PRT_ESTIMATOR_DEFAULT", plain="PRT_ESTIMATOR_PLAIN",
+                             control_variate="PRT_ESTIMATOR_CONTROL_VARIATE",
+                             cv="PRT_ESTIMATOR_CONTROL_VARIATE"),
+    "units": _enum_table(radiance="PRT_UNITS_RADIANCE", geometric="PRT_UNITS_GEOMETRIC"),
+    "precision": _enum_table(float="PRT_PRECISION_FLOAT", double="PRT_PRECISION_DOUBLE"),
+    "layout": _enum_table(gl="PRT_LAYOUT_GL", games202="PRT_LAYOUT_GAMES202"),
+    "ldr": _enum_table(srgb="PRT_LDR_SRGB", gamma22="PRT_LDR_GAMMA22", **{"gamma2.2": "PRT_LDR_GAMMA22"},
+                       linear="PRT_LDR_LINEAR"),
+}
+
+
+def _enum(kind, value):
+    table = _ENUMS[kind]
+    if isinstance(value, str) and value.lower() in table:
+        return table[value.lower()]
+    raise ValueError("%s must be one of %s, not %r" % (kind, ", ".join(repr(k) for k in table), value))
+
+
+def _enum_name(kind, value):
+    for k, v in _ENUMS[kind].items():
+        if v == value:
+            return k
+    return int(value)
+
+
+# ---------------------------------------------------------------------------------------------
+# Arguments
+
+def _path(path):
+    b = os.fsencode(os.fspath(path))
+    if b"\0" in b:
+        raise ValueError("path %r contains a NUL byte" % (path,))
+    return b
+
+
+def _index(name, value, lo=None):
+    try:
+        v = operator.index(value)
+    except TypeError:
+        raise TypeError("%s must be an integer, not %r" % (name, value)) from None
+    if lo is not None and v < lo:
+        raise ValueError("%s must be >= %d, got %d" % (name, lo, v))
+    return v
+
+
+def _pointer(ctype, arr):
+    """A `ctype *` to arr's first element, without a copy. from_buffer (which keeps arr alive
+    with the pointer) for contiguous arrays; strided views (rows of an interleaved buffer) are
+    addressed directly and the caller keeps arr alive for the call."""
+    if arr.flags.c_contiguous:
+        return ffi.from_buffer(ctype + "[]", arr)
+    return ffi.cast(ctype + " *", arr.__array_interface__["data"][0])
+
+
+def _rows(a, name, rows=None):
+    """An (n, 3) float32 array the C API can read with a row stride: returned as it is when its
+    dtype is native float32 and each row's 3 floats are packed (any positive row stride), else
+    converted to a packed copy. Returns (array, byte stride)."""
+    arr = np.asarray(a)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError("%s must have shape (n, 3), got %s" % (name, arr.shape))
+    if rows is not None and arr.shape[0] != rows:
+        raise ValueError("%s has %d rows but positions has %d" % (name, arr.shape[0], rows))
+    f4 = np.dtype(np.float32)
+    if not (arr.dtype == f4 and arr.flags.aligned and arr.strides[1] == 4 and arr.strides[0] >= 12):
+        arr = np.ascontiguousarray(arr, dtype=f4)
+    return arr, (0 if arr.flags.c_contiguous else arr.strides[0])
+
+
+def _triangles(a):
+    """An (m, 3) C-contiguous uint32 index array, converted (range-checked) when needed."""
+    arr = np.asarray(a)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError("indices must have shape (m, 3), got %s" % (arr.shape,))
+    if arr.dtype.kind not in "iu":
+        raise TypeError("indices must be integers, not %s" % arr.dtype)
+    u4 = np.dtype(np.uint32)
+    if arr.dtype != u4:
+        if arr.size and (arr.min() < 0 or arr.max() > 0xFFFFFFFF):
+            raise ValueError("indices must be in [0, 2^32)")
+        arr = arr.astype(u4)
+    return np.ascontiguousarray(arr)
+
+
+def _image(a, name):
+    """A prt_image over a float32 (h, w), (h, w, 1), (h, w, 3) or (h, w, 4) array, and the array
+    it points into. Rows may be strided (a crop of a bigger image); pixels within a row must be
+    packed, else the image is copied."""
+    arr = np.asarray(a)
+    if arr.ndim == 2:
+        arr = arr[:, :, None]
+    if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4):
+        raise ValueError("%s must have shape (h, w), (h, w, 1), (h, w, 3) or (h, w, 4), got %s"
+                         % (name, np.shape(a)))
+    h, w, c = arr.shape
+    f4 = np.dtype(np.float32)
+    if not (arr.dtype == f4 and arr.flags.aligned and arr.strides[2] == 4 and arr.strides[1] == 4 * c
+            and arr.strides[0] >= 4 * c * w):
+        arr = np.ascontiguousarray(arr, dtype=f4)
+    img = {"pixels": _pointer("float", arr), "width": w, "height": h, "channels": c,
+           "row_stride": arr.strides[0]}
+    return img, arr
+
+
+def _coefficients(rgb, order=None):
+    """rgb as a C-contiguous float64 ((order+1)^2, 3) array; order inferred when None."""
+    arr = np.ascontiguousarray(rgb, dtype=np.float64)
+    if arr.ndim == 1 and arr.size % 3 == 0:
+        arr = arr.reshape(-1, 3)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError("coefficients must have shape ((order+1)^2, 3), got %s" % (np.shape(rgb),))
+    if order is None:
+        order = int(round(np.sqrt(arr.shape[0]))) - 1
+        if (order + 1) ** 2 != arr.shape[0]:
+            raise ValueError("%d rows is not (order+1)^2" % arr.shape[0])
+    order = _index("order", order)
+    if lib.prt_sh_count(order) and lib.prt_sh_count(order) != arr.shape[0]:
+        raise ValueError("order %d needs %d rows of coefficients, got %d"
+                         % (order, lib.prt_sh_count(order), arr.shape[0]))
+    return arr, order
+
+
+def _desc(ctype, **fields):
+    d = ffi.new(ctype + " *")
+    d.size = ffi.sizeof(ctype)
+    for k, v in fields.items():
+        setattr(d, k, v)
+    return d
+
+
+# ---------------------------------------------------------------------------------------------
+# Devices and contexts
+
+def _device_dict(info):
+    return {
+        "platform_index": info.platform_index,
+        "device_index": info.device_index,
+        "is_cpu": bool(info.is_cpu),
+        "has_fp64": bool(info.has_fp64),
+        "compute_units": info.compute_units,
+        "platform_name": ffi.string(info.platform_name).decode("utf-8", "replace"),
+        "device_name": ffi.string(info.device_name).decode("utf-8", "replace"),
+        "device_version": ffi.string(info.device_version).decode("utf-8", "replace"),
+    }
+
+
+def devices():
+    """The OpenCL devices over all platforms, as dicts (prt_device_get); [] without a runtime."""
+    count = ffi.new("int *")
+    _check(lib.prt_device_count(count))
+    result = []
+    for i in range(count[0]):
+        info = _desc("prt_device_info")
+        _check(lib.prt_device_get(i, info))
+        result.append(_device_dict(info))
+    return result
+
+
+class _ContextLock:
+    """prt allows one thread at a time per context; calls release the GIL, so Python threads
+    sharing a Context take turns here. The call and the read of its error message happen under
+    the same hold, so a message is never another thread's. Re-entering from the thread that holds
+    it (a progress callback using the baking context) is an error rather than a deadlock."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._owner = None
+
+    def __enter__(self):
+        if self._owner == threading.get_ident():
+            raise RuntimeError("this Context is in use by a call on this thread (a progress "
+                               "callback must not use the context it is baking in)")
+        self._lock.acquire()
+        self._owner = threading.get_ident()
+
+    def __exit__(self, *exc):
+        self._owner = None
+        self._lock.release()
+
+
+class Context:
+    """prt_context: an OpenCL device with the kernels built, and an Embree device.
+
+    device: None ($PRT_DEVICE, else the first CPU device), "cpu", "gpu", "P:D" or part of the
+    "platform / device" name. threads: Embree host threads, 0 = all cores."""
+
+    def __init__(self, device=None, threads=0):
+        dev = ffi.new("char[]", device.encode()) if device is not None else ffi.NULL
+        desc = _desc("prt_context_desc", device=dev, threads=_index("threads", threads))
+        out = ffi.new("prt_context **")
+        _check(lib.prt_context_create(desc, out))
+        self._ptr = ffi.gc(out[0], lib.prt_context_destroy)
+        self._lock = _ContextLock()
+
+    def __repr__(self):
+        d = self.device
+        return "<prt.Context %s / %s>" % (d["platform_name"], d["device_name"])
+
+    @property
+    def device(self):
+        """The selected device (prt_context_device) as a dict."""
+        info = _desc("prt_device_info")
+        with self._lock:
+            _check(lib.prt_context_device(self._ptr, info), self)
+        return _device_dict(info)
+
+    # --- environment projection: each returns ((order+1)^2, 3) float64, out[k, c] = L_k of c.
+
+    def _project(self, call, arg, order, layout, ldr, precision):
+        desc = _desc("prt_project_desc", order=_index("order", order), layout=_enum("layout", layout),
+                     ldr=_enum("ldr", ldr), precision=_enum("precision", precision))
+        out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
+        with self._lock:
+            _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self)
+        return out
+
+    def project_file(self, path, order=2, layout="gl", ldr="srgb", precision="float"):
+        """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
+        return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision)
+
+    def project_cube(self, faces, order=2, layout="gl", precision="float"):
+        """prt_env_project_cube: six float32 faces (posx, negx, posy, negy, posz, negz, or a dict
+        with those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4) linear radiance."""
+        if isinstance(faces, dict):
+            faces = [faces[k] for k in ("posx", "negx", "posy", "negy", "posz", "negz")]
+        faces = list(faces)
+        if len(faces) != 6:
+            raise ValueError("project_cube needs 6 faces, got %d" % len(faces))
+        images = ffi.new("prt_image[6]")
+        keep = []  # the face arrays and their pointers, alive until the call returns
+        for i, face in enumerate(faces):
+            fields, arr = _image(face, "face %d" % i)
+            keep.append((fields["pixels"], arr))
+            for k, v in fields.items():
+                setattr(images[i], k, v)
+        return self._project(lib.prt_env_project_cube, images, order, layout, "srgb", precision)
+
+    def project_latlong(self, image, order=2, precision="float"):
+        """prt_env_project_latlong: one float32 equirectangular image (conventions §2.2)."""
+        fields, arr = _image(image, "image")
+        img = ffi.new("prt_image *", fields)
+        return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision)
+
+
+# ---------------------------------------------------------------------------------------------
+# Scenes
+
+@dataclasses.dataclass(frozen=True)
+class SceneData:
+    """Scene.data: a scene's flattened meshes (prt_scene_data)."""
+    positions: np.ndarray
+    normals: np.ndarray
+    albedo: np.ndarray
+    has_albedo: np.ndarray
+    triangles: np.ndarray
+    corners: np.ndarray
+
+    def __iter__(self):
+        return (getattr(self, f.name) for f in dataclasses.fields(self))  # astuple would deep-copy
+
+
+class Scene:
+    """prt_scene: triangle meshes traced by Embree. Keeps its Context alive."""
+
+    def __init__(self, ctx):
+        if not isinstance(ctx, Context):
+            raise TypeError("Scene(ctx) needs a prt.Context, not %r" % (ctx,))
+        out = ffi.new("prt_scene **")
+        with ctx._lock:
+            _check(lib.prt_scene_create(ctx._ptr, out), ctx)
+        # The destructor holds the context's pointer: the scene goes first, whatever the order in
+        # which Python drops the two objects (prt.h: a scene is destroyed before its context).
+        self._ptr = ffi.gc(out[0], lambda p, _ctx=ctx._ptr, _destroy=lib.prt_scene_destroy: _destroy(p))
+        self.context = ctx
+        self._committed = False
+
+    def __repr__(self):
+        return "<prt.Scene %d vertices>" % self.vertex_count
+
+    def add_mesh(self, positions, indices, normals=None, albedo=None):
+        """prt_scene_add_mesh; returns the index of the mesh's first vertex. positions, normals,
+        albedo: (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); indices:
+        (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
+        pos, pos_stride = _rows(positions, "positions")
+        n = pos.shape[0]
+        tri = _triangles(indices)
+        desc = _desc("prt_mesh_desc", positions=_pointer("float", pos), position_stride=pos_stride,
+                     vertex_count=n, indices=ffi.from_buffer("uint32_t[]", tri),
+                     triangle_count=tri.shape[0])
+        keep = [pos, tri]
+        if normals is not None:
+            nrm, desc.normal_stride = _rows(normals, "normals", n)
+            desc.normals = _pointer("float", nrm)
+            keep.append(nrm)
+        if albedo is not None:
+            alb, desc.albedo_stride = _rows(albedo, "albedo", n)
+            desc.albedo = _pointer("float", alb)
+            keep.append(alb)
+        first = ffi.new("uint32_t *")
+        with self.context._lock:
+            _check(lib.prt_scene_add_mesh(self._ptr, desc, first), self.context)
+        del keep  # the arrays the descriptor points into lived until here
+        return first[0]
+
+    def load_mesh(self, path):
+        """prt_scene_load_mesh (.obj .ply .off .stl); returns the index of its first vertex."""
+        first = ffi.new("uint32_t *")
+        with self.context._lock:
+            _check(lib.prt_scene_load_mesh(self._ptr, _path(path), first), self.context)
+        return first[0]
+
+    def add_trimesh(self, mesh, albedo=None, normals=False):
+        """Adds a trimesh.Trimesh (or every geometry of a trimesh.Scene, transforms applied).
+        normals=True passes trimesh's vertex normals; False lets prt compute area-weighted ones
+        as load_mesh does. Note trimesh merges vertices on load unless process=False, so its
+        vertex order is not prt's load_mesh order. Returns the first vertex index."""
+        if hasattr(mesh, "vertices") and hasattr(mesh, "faces"):
+            parts = [mesh]
+        elif hasattr(mesh, "dump"):
+            parts = list(mesh.dump())
+        else:
+            raise TypeError("expected a trimesh.Trimesh or trimesh.Scene, not %r" % type(mesh).__name__)
+        first = None
+        for part in parts:
+            f = self.add_mesh(np.asarray(part.vertices), np.asarray(part.faces),
+                              normals=np.asarray(part.vertex_normals) if normals else None, albedo=albedo)
+            first = f if first is None else first
+        return first if first is not None else self.vertex_count
+
+    @classmethod
+    def from_trimesh(cls, ctx, mesh, albedo=None, normals=False, commit=True):
+        """A new scene holding `mesh` (see add_trimesh), committed unless commit=False."""
+        scene = cls(ctx)
+        scene.add_trimesh(mesh, albedo=albedo, normals=normals)
+        if commit:
+            scene.commit()
+        return scene
+
+    def commit(self):
+        """prt_scene_commit: builds the BVH. Call after the last mesh, before baking."""
+        with self.context._lock:
+            _check(lib.prt_scene_commit(self._ptr), self.context)
+        self._committed = True
+        return self
+
+    @property
+    def data(self):
+        """prt_scene_get_data: the scene's flattened meshes as a SceneData of numpy arrays:
+        positions, normals (unit), albedo (V, 3) float32; has_albedo (V,) bool; triangles (the
+        traced ones) and corners (every triangle as given, transport.txt's order) (T, 3) uint32.
+        Read-only views of the scene's memory once it is committed (it cannot change any more);
+        copies before, since adding a mesh would move the memory."""
+        d = _desc("prt_scene_data")
+        with self.context._lock:
+            _check(lib.prt_scene_get_data(self._ptr, d), self.context)
+            v, t, c = d.vertex_count, d.triangle_count, d.corner_triangle_count
+            arrays = SceneData(
+                positions=_view(self._ptr, d.positions, (v, 3), np.float32),
+                normals=_view(self._ptr, d.normals, (v, 3), np.float32),
+                albedo=_view(self._ptr, d.albedo, (v, 3), np.float32),
+                has_albedo=_view(self._ptr, d.has_albedo, (v,), np.uint8).view(np.bool_),
+                triangles=_view(self._ptr, d.triangles, (t, 3), np.uint32),
+                corners=_view(self._ptr, d.corners, (c, 3), np.uint32))
+            if not self._committed:
+                arrays = SceneData(*(a.copy() for a in arrays))
+        return arrays
+
+    @property
+    def vertex_count(self):
+        count = ffi.new("size_t *")
+        with self.context._lock:
+            _check(lib.prt_scene_vertex_count(self._ptr, count), self.context)
+        return count[0]
+
+    def bake(self, order=2, type="shadowed", samples=1024, sampler="default", estimator="default",
+             seed=0, albedo=None, units="radiance", precision="float", bounces=0,
+             monte_carlo_unshadowed=False, ray_offset=0.0, progress=None):
+        """prt_bake on the committed scene; returns a Transport.
+
+        type: unshadowed, shadowed, interreflected; sampler: default, random, stratified,
+        fibonacci; estimator: default, plain, control_variate; units: radiance, geometric;
+        precision: float, double; albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices
+        without their own. progress(fraction) runs on the thread that called bake; returning True
+        cancels (Error PRT_ERROR_CANCELLED), raising cancels and the exception propagates from
+        bake(). Ctrl-C also cancels a bake (it raises KeyboardInterrupt)."""
+        if albedo is None:
+            rho = (0.0, 0.0, 0.0)
+        else:
+            rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
+        desc = _desc("prt_bake_desc", order=_index("order", order), type=_enum("type", type),
+                     bounces=_index("bounces", bounces), samples=_index("samples", samples, 0),
+                     sampler=_enum("sampler", sampler), estimator=_enum("estimator", estimator),
+                     seed=_index("seed", seed, 0), monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
+                     albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset),
+                     precision=_enum("precision", precision))
+        raised = []
+
+        # Always installed: Python runs signal handlers only while Python code runs, so this is
+        # where Ctrl-C reaches a bake (and cancels it) even without a user callback. Whatever
+        # the callback raises, even before its first line runs (a KeyboardInterrupt), lands in
+        # on_error: the bake is cancelled (return 1) and the exception re-raised below.
+        def on_progress(_user, fraction):
+            return 1 if progress is not None and progress(fraction) else 0
+
+        def on_error(_type, value, _traceback):
+            raised.append(value)
+            return 1
+
+        callback = ffi.callback("prt_progress_fn", on_progress, error=1, onerror=on_error)
+        desc.progress = callback
+        out = ffi.new("prt_transport **")
+        with self.context._lock:
+            status = lib.prt_bake(self._ptr, desc, out)
+            try:
+                if raised:
+                    if out[0] != ffi.NULL:  # not expected (a cancel fails the bake), but no leak
+                        lib.prt_transport_destroy(out[0])
+                    raise raised[0]
+                _check(status, self.context)
+            finally:
+                raised.clear()  # the traceback refers to this frame: no cycle through `raised`
+        return Transport._adopt(out[0])
+
+
+# ---------------------------------------------------------------------------------------------
+# Transports
+
+class _View:
+    """What a numpy view of C-owned memory points into: it holds the owning object's gc'd
+    pointer, so the C buffer lives as long as any view of it, and exposes the buffer to numpy
+    read-only (the C API hands out const pointers)."""
+
+    def __init__(self, owner, pointer, shape, typestr):
+        self._owner = owner
+        self.__array_interface__ = {"shape": shape, "typestr": typestr, "version": 3,
+                                    "data": (int(ffi.cast("uintptr_t", pointer)), True)}
+
+
+def _view(owner, pointer, shape, dtype):
+    """A read-only numpy array over C memory at `pointer`, keeping `owner` alive."""
+    dtype = np.dtype(dtype)
+    if pointer == ffi.NULL or 0 in shape:
+        return np.empty(shape, dtype)  # an empty std::vector's data() may be NULL
+    return np.asarray(_View(owner, pointer, shape, dtype.str))
+
+
+class Transport:
+    """prt_transport: per-vertex transport. `data` is a read-only (vertex_count, channels,
+    (order+1)^2) float32 numpy view over the C buffer (no copy), valid as long as it is
+    referenced, even after the Transport itself is dropped."""
+
+    def __init__(self):
+        raise TypeError("Transports come from Scene.bake, Transport.read or Transport.apply_albedo")
+
+    @classmethod
+    def _adopt(cls, raw):
+        if raw == ffi.NULL:
+            raise Error(lib.PRT_ERROR_INTERNAL, "prt returned no transport")
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(raw, lib.prt_transport_destroy)
+        info = _desc("prt_transport_info")
+        _check(lib.prt_transport_get(self._ptr, info))
+        self.order = info.order
+        self.channels = info.channels
+        self.units = _enum_name("units", info.units)
+        self.vertex_count = info.vertex_count
+        shape = (info.vertex_count, info.channels, lib.prt_sh_count(info.order))
+        self.data = _view(self._ptr, info.data, shape, "<f4")
+        return self
+
+    def __repr__(self):
+        return "<prt.Transport order %d, %d channel(s), %s, %d vertices>" % (
+            self.order, self.channels, self.units, self.vertex_count)
+
+    @property
+    def coefficient_count(self):
+        return lib.prt_sh_count(self.order)
+
+    def write(self, path, ctx=None):
+        """prt_transport_write: the binary .prtt file (docs/formats.md), atomically."""
+        if ctx is None:
+            _check(lib.prt_transport_write(ffi.NULL, self._ptr, _path(path)))
+        else:
+            with ctx._lock:
+                _check(lib.prt_transport_write(ctx._ptr, self._ptr, _path(path)), ctx)
+
+    @classmethod
+    def read(cls, ctx, path):
+        """prt_transport_read: a .prtt file, every field validated. ctx may be None."""
+        out = ffi.new("prt_transport **")
+        if ctx is None:
+            _check(lib.prt_transport_read(ffi.NULL, _path(path), out))
+        else:
+            with ctx._lock:
+                _check(lib.prt_transport_read(ctx._ptr, _path(path), out), ctx)
+        return cls._adopt(out[0])
+
+    def write_homework(self, scene, path):
+        """prt_transport_write_homework: the homework's transport.txt for a geometric-units
+        transport baked from `scene` (one line per triangle corner)."""
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_write_homework(ctx._ptr, self._ptr, scene._ptr, _path(path)), ctx)
+
+    def apply_albedo(self, scene, albedo=None):
+        """prt_transport_apply_albedo: radiance-units transport from this geometric one, with each
+        vertex's own albedo, else `albedo` (None: 1, 1, 1; a grey value or (r, g, b))."""
+        rho = ffi.NULL if albedo is None else ffi.new(
+            "float[3]", np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist())
+        out = ffi.new("prt_transport **")
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_apply_albedo(self._ptr, scene._ptr, rho, out), ctx)
+        return Transport._adopt(out[0])
+
+    def radiance(self, light):
+        """Outgoing radiance per vertex, (vertex_count, 3) float64: sum_k L_k T_k per channel,
+        for light coefficients ((order+1)^2, 3) as the project_* calls return (radiance units
+        only: apply_albedo a geometric transport first)."""
+        if self.units != "radiance":
+            raise ValueError("radiance() needs a radiance-units transport; call apply_albedo(scene) first")
+        light = np.asarray(light, np.float64)
+        if light.shape != (self.coefficient_count, 3):
+            raise ValueError("light must have shape (%d, 3), got %s" % (self.coefficient_count, light.shape))
+        t = self.data.astype(np.float64)
+        if self.channels == 1:
+            return t[:, 0, :] @ light
+        return np.einsum("vck,kc->vc", t, light)
+
+
+# ---------------------------------------------------------------------------------------------
+# Spherical harmonics on the host
+
+def sh_count(order):
+    """(order+1)^2, or 0 when order is outside [0, MAX_ORDER]."""
+    return lib.prt_sh_count(_index("order", order))
+
+
+def sh_eval(order, direction):
+    """prt_sh_eval: the (order+1)^2 real SH basis functions (conventions §1) at a direction (3,)
+    -> ((order+1)^2,), or at each row of an (n, 3) array -> (n, (order+1)^2). float64."""
+    order = _index("order", order)
+    d = np.asarray(direction, np.float64)
+    if d.shape[-1:] != (3,) or d.ndim > 2:
+        raise ValueError("direction must have shape (3,) or (n, 3), got %s" % (d.shape,))
+    rows = d.reshape(-1, 3)
+    k = max(lib.prt_sh_count(order), 1)
+    out = np.empty((rows.shape[0], k), np.float64)
+    base = ffi.from_buffer("double[]", out)
+    for i, (x, y, z) in enumerate(rows.tolist()):
+        _check(lib.prt_sh_eval(order, x, y, z, base + i * k))
+    return out[0] if d.ndim == 1 else out
+
+
+def _rotation(rotation):
+    """A 3x3 rotation as the C API takes it: 9 doubles, row-major, acting on column vectors."""
+    r = np.ascontiguousarray(rotation, np.float64)
+    if r.shape not in ((3, 3), (9,)):
+        raise ValueError("rotation must be a 3x3 matrix, got shape %s" % (r.shape,))
+    return r
+
+
+def rotation_axis_angle(axis, degrees):
+    """prt_rotation_axis_angle: the right-handed rotation by `degrees` about `axis`, (3, 3)
+    float64 (exact at multiples of 90 degrees)."""
+    x, y, z = (float(v) for v in np.asarray(axis, np.float64).reshape(3))
+    out = np.empty((3, 3), np.float64)
+    _check(lib.prt_rotation_axis_angle(x, y, z, float(degrees), ffi.from_buffer("double[]", out)))
+    return out
+
+
+def sh_rotation_blocks(order, rotation):
+    """prt_sh_rotation_matrix: M(R) as its band blocks, a list of (2l+1, 2l+1) float64 views
+    into the one packed buffer the C call fills; block l rotates coefficients l^2..(l+1)^2-1.
+    Rotating an environment by R gives L'(w) = L(R^-1 w), coefficients L' = M(R) L."""
+    order = _index("order", order)
+    r = _rotation(rotation)
+    packed = np.empty(max(lib.prt_sh_rotation_size(order), 1), np.float64)
+    _check(lib.prt_sh_rotation_matrix(order, ffi.from_buffer("double[]", r), ffi.from_buffer("double[]", packed)))
+    blocks, start = [], 0
+    for l in range(order + 1):
+        n = 2 * l + 1
+        blocks.append(packed[start:start + n * n].reshape(n, n))
+        start += n * n
+    return blocks
+
+
+def sh_rotation_matrix(order, rotation):
+    """M(R) as one dense ((order+1)^2, (order+1)^2) block-diagonal float64 matrix."""
+    blocks = sh_rotation_blocks(order, rotation)
+    n = sh_count(order)
+    m = np.zeros((n, n), np.float64)
+    for l, b in enumerate(blocks):
+        m[l * l:(l + 1) ** 2, l * l:(l + 1) ** 2] = b
+    return m
+
+
+def sh_rotate(coefficients, rotation, axis=0):
+    """prt_sh_rotate: rotates SH coefficients along `axis` by R (L' = M(R) L): axis 0 for a
+    ((order+1)^2, 3) light, -1 for a transport's (vertices, channels, (order+1)^2) data. One C
+    call over every other axis as its channels; returns a new float64 array."""
+    c = np.asarray(coefficients, np.float64)
+    moved = np.moveaxis(c, axis, 0)
+    n = moved.shape[0]
+    order = int(round(np.sqrt(n))) - 1
+    if (order + 1) ** 2 != n:
+        raise ValueError("axis %d has %d entries, not (order+1)^2" % (axis, n))
+    flat = np.ascontiguousarray(moved.reshape(n, -1))  # in[channels * k + c]
+    out = np.empty_like(flat)
+    r = _rotation(rotation)
+    _check(lib.prt_sh_rotate(order, flat.shape[1], ffi.from_buffer("double[]", r),
+                             ffi.from_buffer("double[]", flat), ffi.from_buffer("double[]", out)))
+    return np.moveaxis(out.reshape(moved.shape), 0, axis)
+
+
+# ---------------------------------------------------------------------------------------------
+# The homework's files
+
+def light_format(rgb, order=None):
+    """prt_light_format: the homework's light.txt text for coefficients ((order+1)^2, 3)."""
+    arr, order = _coefficients(rgb, order)
+    ptr = ffi.from_buffer("double[]", arr)
+    length = ffi.new("size_t *")
+    _check(lib.prt_light_format(ptr, order, ffi.NULL, 0, length))
+    buf = ffi.new("char[]", length[0] + 1)
+    _check(lib.prt_light_format(ptr, order, buf, length[0] + 1, length))
+    return ffi.string(buf, length[0]).decode()
+
+
+def light_write(ctx, rgb, order, path):
+    """prt_light_write: the homework's light.txt, atomically. ctx may be None."""
+    arr, order = _coefficients(rgb, order)
+    ptr = ffi.from_buffer("double[]", arr)
+    if ctx is None:
+        _check(lib.prt_light_write(ffi.NULL, ptr, order, _path(path)))
+    else:
+        with ctx._lock:
+            _check(lib.prt_light_write(ctx._ptr, ptr, order, _path(path)), ctx)
+
+
+def light_read(ctx, path):
+    """prt_light_read: the homework's light.txt (its 6-digit files or prt's 9-digit ones).
+    Returns (rgb ((order+1)^2, 3) float64, order). ctx may be None."""
+    buf = np.empty((sh_count(MAX_ORDER), 3), np.float64)  # what any valid file fits in
+    order = ffi.new("int *")
+    args = (_path(path), ffi.from_buffer("double[]", buf), buf.size, order)
+    if ctx is None:
+        _check(lib.prt_light_read(ffi.NULL, *args))
+    else:
+        with ctx._lock:
+            _check(lib.prt_light_read(ctx._ptr, *args), ctx)
+    return buf[:sh_count(order[0])], order[0]
+
+
+@dataclasses.dataclass(frozen=True)
+class HomeworkScene:
+    """What a bake needs from the homework's prt.xml (prt_homework_scene). Paths are resolved
+    relative to the xml; albedo is None when the file gives none."""
+    type: str
+    bounce: int
+    sample_count: int
+    cubemap: str
+    mesh: str
+    albedo: tuple = None
+
+
+def read_homework_scene(ctx, path):
+    """prt_homework_scene_read: the homework's nori scene file. ctx may be None."""
+    out = _desc("prt_homework_scene")
+    if ctx is None:
+        _check(lib.prt_homework_scene_read(ffi.NULL, _path(path), out))
+    else:
+        with ctx._lock:
+            _check(lib.prt_homework_scene_read(ctx._ptr, _path(path), out), ctx)
+    return HomeworkScene(
+        type=_enum_name("type", out.type),
+        bounce=out.bounce, sample_count=out.sample_count,
+        cubemap=os.fsdecode(ffi.string(out.cubemap)), mesh=os.fsdecode(ffi.string(out.mesh)),
+        albedo=tuple(float(a) for a in out.albedo) if out.has_albedo else None)

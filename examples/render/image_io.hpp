@@ -1,0 +1,39 @@
+// Output images: linear radiance -> 8-bit sRGB, PNG (stb_image_write, from Debian's libstb),
+// animated GIF (a small GIF89a encoder), and files that appear only when complete.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace prt_render {
+
+// The exact sRGB transfer curve of a linear value in [0, 1] (clamped).
+double srgb_encode(double linear);
+
+// 8-bit sRGB code of a linear value: round(255 * srgb(clamp(v * exposure, 0, 1))).
+uint8_t srgb8(double linear);
+
+// RGBA float pixels (row 0 at the top) times `exposure` -> RGB 8-bit sRGB.
+std::vector<uint8_t> to_srgb8(const std::vector<float>& rgba, int width, int height, double exposure);
+
+// PNG bytes of 8-bit RGB pixels.
+std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
+
+// An animated GIF89a of equal-sized 8-bit RGB frames, looping forever, `delay_cs` hundredths of
+// a second per frame. Colours go to a fixed 6x7x6 RGB palette with 4x4 ordered dithering.
+std::string encode_gif(const std::vector<std::vector<uint8_t>>& frames, int width, int height, int delay_cs);
+
+// Output files written under temporary names and renamed into place by commit(), so a failed
+// run leaves none of them; without commit() the destructor removes the temporaries.
+class PendingFiles {
+ public:
+  ~PendingFiles();
+  void add(const std::string& path, const std::string& bytes);  // throws naming the path
+  void commit();
+
+ private:
+  std::vector<std::pair<std::string, std::string>> files_;  // temporary, final
+};
+
+}  // namespace prt_render
