@@ -1,9 +1,10 @@
 /*
  * prt.h - Precomputed Radiance Transfer baker, C API.
  *
- * Threads: a prt_context may be used by one thread at a time; create one context per thread
- * for parallel work. Functions that take no context (prt_sh_eval, prt_version, ...) are
- * reentrant.
+ * Threads: a prt_context, with the scenes made in it, may be used by one thread at a time;
+ * create one context per thread for parallel work (contexts share no mutable state).
+ * Transports are plain data once baked. Functions that take no context (prt_sh_eval,
+ * prt_sh_rotate, prt_version, ...) are reentrant.
  *
  * Conventions (SH basis, index k = l(l+1)+m, cube-map layouts, lat-long mapping, pixel
  * decoding): docs/conventions.md. "Order" L is the highest SH band, as in the GAMES202
@@ -222,7 +223,8 @@ typedef struct prt_mesh_desc {
   size_t size;
   const float* positions; /* vertex_count x 3, required, finite */
   size_t position_stride;
-  const float* normals;   /* vertex_count x 3; NULL: area-weighted from the triangles */
+  const float* normals;   /* vertex_count x 3, non-zero (renormalised unless unit within
+                             1e-6); NULL: area-weighted from the triangles */
   size_t normal_stride;
   const float* albedo;    /* vertex_count x 3 linear RGB in [0, 1]; NULL: the bake's albedo */
   size_t albedo_stride;
@@ -293,8 +295,9 @@ typedef enum prt_units {
                              but three for an interreflection with a coloured albedo */
 } prt_units;
 
-/* Progress: called from the baking thread with the fraction done, in [0, 1]. Return non-zero
- * to cancel the bake (it then returns PRT_ERROR_CANCELLED and no result). */
+/* Progress: called on the thread that called prt_bake, with the fraction done in [0, 1]
+ * (between chunks of vertices). Return non-zero to cancel the bake (it then returns
+ * PRT_ERROR_CANCELLED and no result). It must not call into the same context. */
 typedef int (*prt_progress_fn)(void* user, double fraction);
 
 typedef struct prt_bake_desc {

@@ -82,7 +82,9 @@ MeshData mesh_from_desc(const prt_mesh_desc& d) {
       const float* n = at(d.normals, ns, v);
       const double len = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);
       if (!std::isfinite(len) || len == 0) bad("vertex " + std::to_string(v) + " has a zero or non-finite normal");
-      for (int i = 0; i < 3; ++i) m.normals[3 * v + i] = float(n[i] / len);
+      // Unit normals are kept bit for bit, so a scene's own data fed back reproduces it.
+      const bool unit = std::abs(len - 1.0) <= 1e-6;
+      for (int i = 0; i < 3; ++i) m.normals[3 * v + i] = unit ? n[i] : float(n[i] / len);
     }
   } else {
     m.normals = area_weighted_normals(m.positions, m.triangles);
