@@ -17,6 +17,15 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(PRT_BUILD_TESTS "Build the tests" ON)
 option(PRT_BUILD_BENCH "Build the benchmarks" ON)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything (library, CLI, tests, bench);
+# scripts/sanitize.sh builds and runs the suite this way in build-asan/.
+option(PRT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(PRT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 set(CL_TARGET_OPENCL_VERSION 120)
 find_package(OpenCL REQUIRED)
 find_package(embree 3 REQUIRED)
@@ -91,4 +100,11 @@ if(PRT_BUILD_TESTS)
 endif()
 if(PRT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+add_subdirectory(examples/render)
+
+# libFuzzer targets for the parsers (clang only; fuzz/CMakeLists.txt instruments prt_core).
+option(PRT_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(PRT_FUZZ)
+  add_subdirectory(fuzz)
 endif()

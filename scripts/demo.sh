@@ -2,14 +2,19 @@
 # `make demo`: the main job on the bundled scenes.
 #  1. projects the default environment (data/env/studio.exr, CC0) onto SH at orders 2 and 8 and
 #     prints the coefficients and the time taken;
-#  2. bakes the homework's scene (tests/data/games202/prt.xml: Mary, shadowed) as the homework
-#     does, and the Cornell box (data/scenes/cornell/prt.xml: two bounces, colour bleeding);
+#  2. bakes the homework's scene (tests/data/games202/prt.xml: Mary in the Indoor cube map) as
+#     the homework does, unshadowed, shadowed and interreflected, and renders a PNG of each
+#     plus a turning-environment animation (prt-render, headless OSMesa);
+#  3. bakes and renders the Cornell box (data/scenes/cornell/prt.xml: two bounces, colour
+#     bleeding);
 # and says where the results are.
 set -e
 BUILD=${1:-build}
 PRT="$BUILD/bin/prt"
+RENDER="$BUILD/bin/prt-render"
 OUT=out/demo
 ENV=data/env/studio.exr
+MARY=tests/data/games202/mary.obj
 mkdir -p "$OUT"
 now() { date +%s.%N; }
 elapsed() { awk -v s="$1" -v e="$(now)" 'BEGIN { printf "%.3f s", e - s }'; }
@@ -23,13 +28,28 @@ for order in 2 8; do
 done
 
 echo
-echo "== the homework scene (Mary, shadowed, PRTSampleCount 100):"
-mkdir -p "$OUT/mary" "$OUT/cornell"
-"$PRT" bake tests/data/games202/prt.xml -o "$OUT/mary"
+for type in unshadowed shadowed interreflection; do
+  echo "== the homework scene (Mary), $type:"
+  mkdir -p "$OUT/mary_$type"
+  "$PRT" bake tests/data/games202/prt.xml --type "$type" -o "$OUT/mary_$type"
+  "$RENDER" --mesh "$MARY" --light "$OUT/mary_$type/light.txt" --transport "$OUT/mary_$type/transport.txt" \
+    --homework-camera --exposure 1.65 -o "$OUT/mary_$type.png"
+done
+"$RENDER" --mesh "$MARY" --light "$OUT/mary_shadowed/light.txt" --transport "$OUT/mary_shadowed/transport.prtt" \
+  --background --width 256 --height 256 --exposure 1.65 --frames 36 --gif "$OUT/mary_turn.gif"
+
 echo "== the Cornell box (interreflection, 2 bounces, 1024 samples):"
+mkdir -p "$OUT/cornell"
 "$PRT" bake data/scenes/cornell/prt.xml -o "$OUT/cornell"
+"$RENDER" --mesh data/scenes/cornell/cornell_box_tess.obj --light "$OUT/cornell/light.txt" \
+  --transport "$OUT/cornell/transport.prtt" --eye 278,273,-800 --target 278,273,0 --fov 39.3 --exposure 1 \
+  -o "$OUT/cornell.png"
+
 echo
 echo "Results in $OUT/:"
-echo "  light_order2.txt, light_order8.txt   SH of $ENV (GAMES202 light.txt format)"
-echo "  mary/light.txt, mary/transport.txt   drop-in files for the homework's WebGL page"
-echo "  mary/transport.prtt, cornell/transport.prtt   binary per-vertex transport (docs/formats.md)"
+echo "  light_order2.txt, light_order8.txt      SH of $ENV (GAMES202 light.txt format)"
+echo "  mary_{unshadowed,shadowed,interreflection}/light.txt, transport.txt, transport.prtt"
+echo "                                          drop-in files for the homework's WebGL page + binary"
+echo "  mary_unshadowed.png, mary_shadowed.png, mary_interreflection.png   rendered by prt-render"
+echo "  mary_turn.gif                           the environment turning around Mary (36 frames)"
+echo "  cornell/transport.prtt, cornell.png     the Cornell box with colour bleeding"

@@ -3,7 +3,8 @@
 set -e
 PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
       opencl-clhpp-headers clinfo libembree-dev libopenmesh-dev libopenexr-dev catch2
-      libstb-dev libpugixml-dev libcli11-dev"
+      libstb-dev libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev libglfw3-dev
+      xvfb xauth"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

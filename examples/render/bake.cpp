@@ -1,5 +1,6 @@
 #include "bake.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -27,6 +28,15 @@ std::string read_all(const std::string& path) {
   s << f.rdbuf();
   if (f.bad()) fail(path + ": read error");
   return s.str();
+}
+
+// Whether the file starts with the .prtt magic "PRTT" (else it is read as transport.txt).
+bool starts_with_magic(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(path + ": cannot open: " + std::strerror(errno));
+  char magic[4] = {0, 0, 0, 0};
+  f.read(magic, 4);
+  return f.gcount() == 4 && std::memcmp(magic, "PRTT", 4) == 0;
 }
 
 int order_of_count(size_t n) {
@@ -129,10 +139,9 @@ Bake load_bake(const BakeInputs& in) {
   b.corners = 3 * data.corner_triangle_count;
 
   // The transport.
-  const std::string bytes = read_all(in.transport);
   std::vector<float> table;  // rows x channels x count(transport_order)
   bool per_corner = false;
-  if (bytes.size() >= 4 && std::memcmp(bytes.data(), "PRTT", 4) == 0) {
+  if (starts_with_magic(in.transport)) {
     prt_transport* raw_t = nullptr;
     check(prt_transport_read(ctx.get(), in.transport.c_str(), &raw_t), ctx.get());
     std::unique_ptr<prt_transport, decltype(&prt_transport_destroy)> t(raw_t, prt_transport_destroy);
@@ -149,7 +158,7 @@ Bake load_bake(const BakeInputs& in) {
   } else {
     size_t lines = 0;
     int order = 0;
-    table = parse_transport_txt(in.transport, bytes, &lines, &order);
+    table = parse_transport_txt(in.transport, read_all(in.transport), &lines, &order);
     if (lines != b.corners)
       fail(in.transport + ": " + std::to_string(lines) + " corner lines, but " + in.mesh + " has " +
            std::to_string(data.corner_triangle_count) + " triangles (" + std::to_string(b.corners) +

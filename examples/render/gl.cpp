@@ -24,3 +24,10 @@ void check_gl(const std::string& what) {
 }
 
 }  // namespace prt_render
+
+// Under LeakSanitizer (cmake -DPRT_SANITIZE=ON): the OpenGL drivers (Mesa's OSMesa, GLX, LLVM)
+// and GLFW keep allocations for the life of the process; they are not prt's leaks.
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\nleak:libgallium\nleak:libLLVM\nleak:libGLX_mesa.so\nleak:libglfw.so\n"
+         "leak:libX11.so\nleak:libEGL_mesa.so\nleak:swrast_dri.so\nleak:libdrm\n";
+}

@@ -10,22 +10,43 @@
 
 namespace prt_render {
 
+// OpenGL 1.0/1.1 entry points: their glcorearb.h typedefs are skipped when GL/gl.h (which
+// GL/osmesa.h includes) came first, so they are declared here under their own names.
+typedef const GLubyte*(APIENTRYP PRT_PFNGLGETSTRINGPROC)(GLenum name);
+typedef void(APIENTRYP PRT_PFNGLGETINTEGERVPROC)(GLenum pname, GLint* data);
+typedef GLenum(APIENTRYP PRT_PFNGLGETERRORPROC)(void);
+typedef void(APIENTRYP PRT_PFNGLVIEWPORTPROC)(GLint x, GLint y, GLsizei width, GLsizei height);
+typedef void(APIENTRYP PRT_PFNGLCLEARCOLORPROC)(GLfloat r, GLfloat g, GLfloat b, GLfloat a);
+typedef void(APIENTRYP PRT_PFNGLCLEARPROC)(GLbitfield mask);
+typedef void(APIENTRYP PRT_PFNGLENABLEPROC)(GLenum cap);
+typedef void(APIENTRYP PRT_PFNGLDISABLEPROC)(GLenum cap);
+typedef void(APIENTRYP PRT_PFNGLDEPTHFUNCPROC)(GLenum func);
+typedef void(APIENTRYP PRT_PFNGLDEPTHMASKPROC)(GLboolean flag);
+typedef void(APIENTRYP PRT_PFNGLFINISHPROC)(void);
+typedef void(APIENTRYP PRT_PFNGLPIXELSTOREIPROC)(GLenum pname, GLint param);
+typedef void(APIENTRYP PRT_PFNGLREADPIXELSPROC)(GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, GLenum type, void* pixels);
+typedef void(APIENTRYP PRT_PFNGLREADBUFFERPROC)(GLenum src);
+typedef void(APIENTRYP PRT_PFNGLDRAWARRAYSPROC)(GLenum mode, GLint first, GLsizei count);
+typedef void(APIENTRYP PRT_PFNGLGENTEXTURESPROC)(GLsizei n, GLuint* textures);
+typedef void(APIENTRYP PRT_PFNGLDELETETEXTURESPROC)(GLsizei n, const GLuint* textures);
+typedef void(APIENTRYP PRT_PFNGLBINDTEXTUREPROC)(GLenum target, GLuint texture);
+
 #define PRT_GL_FUNCTIONS(X)                                                       \
-  X(PFNGLGETSTRINGPROC, GetString, glGetString)                                   \
-  X(PFNGLGETINTEGERVPROC, GetIntegerv, glGetIntegerv)                             \
-  X(PFNGLGETERRORPROC, GetError, glGetError)                                      \
-  X(PFNGLVIEWPORTPROC, Viewport, glViewport)                                      \
-  X(PFNGLCLEARCOLORPROC, ClearColor, glClearColor)                                \
-  X(PFNGLCLEARPROC, Clear, glClear)                                               \
-  X(PFNGLENABLEPROC, Enable, glEnable)                                            \
-  X(PFNGLDISABLEPROC, Disable, glDisable)                                         \
-  X(PFNGLDEPTHFUNCPROC, DepthFunc, glDepthFunc)                                   \
-  X(PFNGLDEPTHMASKPROC, DepthMask, glDepthMask)                                   \
-  X(PFNGLFINISHPROC, Finish, glFinish)                                            \
-  X(PFNGLPIXELSTOREIPROC, PixelStorei, glPixelStorei)                             \
-  X(PFNGLREADPIXELSPROC, ReadPixels, glReadPixels)                                \
-  X(PFNGLREADBUFFERPROC, ReadBuffer, glReadBuffer)                                \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays, glDrawArrays)                                \
+  X(PRT_PFNGLGETSTRINGPROC, GetString, glGetString)                                   \
+  X(PRT_PFNGLGETINTEGERVPROC, GetIntegerv, glGetIntegerv)                             \
+  X(PRT_PFNGLGETERRORPROC, GetError, glGetError)                                      \
+  X(PRT_PFNGLVIEWPORTPROC, Viewport, glViewport)                                      \
+  X(PRT_PFNGLCLEARCOLORPROC, ClearColor, glClearColor)                                \
+  X(PRT_PFNGLCLEARPROC, Clear, glClear)                                               \
+  X(PRT_PFNGLENABLEPROC, Enable, glEnable)                                            \
+  X(PRT_PFNGLDISABLEPROC, Disable, glDisable)                                         \
+  X(PRT_PFNGLDEPTHFUNCPROC, DepthFunc, glDepthFunc)                                   \
+  X(PRT_PFNGLDEPTHMASKPROC, DepthMask, glDepthMask)                                   \
+  X(PRT_PFNGLFINISHPROC, Finish, glFinish)                                            \
+  X(PRT_PFNGLPIXELSTOREIPROC, PixelStorei, glPixelStorei)                             \
+  X(PRT_PFNGLREADPIXELSPROC, ReadPixels, glReadPixels)                                \
+  X(PRT_PFNGLREADBUFFERPROC, ReadBuffer, glReadBuffer)                                \
+  X(PRT_PFNGLDRAWARRAYSPROC, DrawArrays, glDrawArrays)                                \
   X(PFNGLCREATESHADERPROC, CreateShader, glCreateShader)                          \
   X(PFNGLSHADERSOURCEPROC, ShaderSource, glShaderSource)                          \
   X(PFNGLCOMPILESHADERPROC, CompileShader, glCompileShader)                       \
@@ -56,9 +77,9 @@ namespace prt_render {
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray, glEnableVertexAttribArray) \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer, glVertexAttribPointer)     \
   X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer, glVertexAttribIPointer)  \
-  X(PFNGLGENTEXTURESPROC, GenTextures, glGenTextures)                             \
-  X(PFNGLDELETETEXTURESPROC, DeleteTextures, glDeleteTextures)                    \
-  X(PFNGLBINDTEXTUREPROC, BindTexture, glBindTexture)                             \
+  X(PRT_PFNGLGENTEXTURESPROC, GenTextures, glGenTextures)                             \
+  X(PRT_PFNGLDELETETEXTURESPROC, DeleteTextures, glDeleteTextures)                    \
+  X(PRT_PFNGLBINDTEXTUREPROC, BindTexture, glBindTexture)                             \
   X(PFNGLACTIVETEXTUREPROC, ActiveTexture, glActiveTexture)                       \
   X(PFNGLTEXBUFFERPROC, TexBuffer, glTexBuffer)                                   \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers, glGenFramebuffers)                 \

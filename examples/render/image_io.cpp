@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -29,11 +30,12 @@ std::vector<uint8_t> to_srgb8(const std::vector<float>& rgba, int width, int hei
 }
 
 std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height) {
-  int len = 0;
-  unsigned char* png = stbi_write_png_to_mem(rgb.data(), width * 3, width, height, 3, &len);
-  if (!png) throw std::runtime_error("PNG encoding failed");
-  std::string bytes(reinterpret_cast<const char*>(png), size_t(len));
-  STBIW_FREE(png);
+  std::string bytes;
+  auto append = [](void* ctx, void* data, int size) {
+    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
+  };
+  if (!stbi_write_png_to_func(append, &bytes, width, height, 3, rgb.data(), width * 3))
+    throw std::runtime_error("PNG encoding failed");
   return bytes;
 }
 
@@ -112,42 +114,154 @@ void put16(std::string& s, int v) {
 
 }  // namespace
 
+namespace {
+
+// GIF colours: all frames share one palette of at most 256 entries. With at most 256 distinct
+// colours the palette is exactly those colours; otherwise median cut over a histogram of 6-bit-
+// per-channel cells of the dithered pixels, and each used cell maps to its nearest entry.
+constexpr int kBits = 6, kCells = 1 << (3 * kBits);
+
+int channel_of(int cell, int axis) { return (cell >> (kBits * (2 - axis))) & ((1 << kBits) - 1); }
+
+struct Palette {
+  std::vector<uint8_t> rgb;          // entries x 3
+  std::vector<uint8_t> cell_index;   // kCells -> entry (the used cells)
+};
+
+Palette median_cut(const std::vector<uint32_t>& hist) {
+  struct Box {
+    std::vector<int> cells;
+    uint64_t weight = 0;
+  };
+  std::vector<Box> boxes(1);
+  for (int c = 0; c < kCells; ++c)
+    if (hist[size_t(c)]) {
+      boxes[0].cells.push_back(c);
+      boxes[0].weight += hist[size_t(c)];
+    }
+  while (boxes.size() < 256) {
+    // Split the box with the largest range (times sqrt of its weight) along that channel, at
+    // the weighted median.
+    int best = -1, best_axis = 0;
+    double best_score = 0;
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      if (boxes[i].cells.size() < 2) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        int lo = 1 << kBits, hi = -1;
+        for (int c : boxes[i].cells) lo = std::min(lo, channel_of(c, axis)), hi = std::max(hi, channel_of(c, axis));
+        const double score = double(hi - lo) * std::sqrt(double(boxes[i].weight));
+        if (score > best_score) best_score = score, best = int(i), best_axis = axis;
+      }
+    }
+    if (best < 0) break;
+    Box& b = boxes[size_t(best)];
+    std::sort(b.cells.begin(), b.cells.end(),
+              [&](int x, int y) { return channel_of(x, best_axis) < channel_of(y, best_axis); });
+    uint64_t acc = 0;
+    size_t cut = 1;
+    for (; cut < b.cells.size(); ++cut) {
+      acc += hist[size_t(b.cells[cut - 1])];
+      if (2 * acc >= b.weight) break;
+    }
+    cut = std::min(cut, b.cells.size() - 1);
+    // Cut between two values of the channel (both sides keep at least one cell).
+    size_t up = cut, down = cut;
+    while (up < b.cells.size() && channel_of(b.cells[up], best_axis) == channel_of(b.cells[up - 1], best_axis)) ++up;
+    while (down > 1 && channel_of(b.cells[down], best_axis) == channel_of(b.cells[down - 1], best_axis)) --down;
+    if (up < b.cells.size()) cut = up;
+    else if (channel_of(b.cells[down], best_axis) != channel_of(b.cells[down - 1], best_axis)) cut = down;
+    Box other;
+    other.cells.assign(b.cells.begin() + long(cut), b.cells.end());
+    b.cells.resize(cut);
+    b.weight = 0;
+    for (int c : b.cells) b.weight += hist[size_t(c)];
+    for (int c : other.cells) other.weight += hist[size_t(c)];
+    boxes.push_back(std::move(other));
+  }
+  const int half = 1 << (7 - kBits);  // a cell's centre, in 8-bit codes
+  Palette p;
+  for (const Box& b : boxes) {
+    double sum[3] = {0, 0, 0};
+    for (int c : b.cells)
+      for (int a = 0; a < 3; ++a) sum[a] += double(hist[size_t(c)]) * ((channel_of(c, a) << (8 - kBits)) + half);
+    for (int a = 0; a < 3; ++a) p.rgb.push_back(uint8_t(std::lround(b.weight ? sum[a] / double(b.weight) : 0)));
+  }
+  if (p.rgb.empty()) p.rgb = {0, 0, 0};
+  p.cell_index.assign(kCells, 0);
+  const size_t n = p.rgb.size() / 3;
+  for (int c = 0; c < kCells; ++c) {
+    if (!hist[size_t(c)]) continue;
+    const int r = (channel_of(c, 0) << (8 - kBits)) + half, g = (channel_of(c, 1) << (8 - kBits)) + half,
+              b = (channel_of(c, 2) << (8 - kBits)) + half;
+    int best = 0, best_d = 1 << 30;
+    for (size_t e = 0; e < n; ++e) {
+      const int dr = r - p.rgb[3 * e], dg = g - p.rgb[3 * e + 1], db = b - p.rgb[3 * e + 2];
+      const int d = 3 * dr * dr + 4 * dg * dg + 2 * db * db;
+      if (d < best_d) best_d = d, best = int(e);
+    }
+    p.cell_index[size_t(c)] = uint8_t(best);
+  }
+  return p;
+}
+
+}  // namespace
+
 std::string encode_gif(const std::vector<std::vector<uint8_t>>& frames, int width, int height, int delay_cs) {
   if (width > 65535 || height > 65535) throw std::runtime_error("GIF images are at most 65535 pixels wide");
+  const size_t pixels = size_t(width) * height;
+
+  // At most 256 distinct colours: an exact palette.
+  std::vector<uint32_t> exact;  // sorted 0xRRGGBB
+  for (const auto& f : frames) {
+    for (size_t p = 0; p < pixels && exact.size() <= 256; ++p) {
+      const uint32_t c = uint32_t(f[3 * p]) << 16 | uint32_t(f[3 * p + 1]) << 8 | f[3 * p + 2];
+      auto it = std::lower_bound(exact.begin(), exact.end(), c);
+      if (it == exact.end() || *it != c) exact.insert(it, c);
+    }
+    if (exact.size() > 256) break;
+  }
+  const bool use_exact = exact.size() <= 256;
+
+  // Otherwise 4x4 ordered dithering of -2..+1 codes (half a 6-bit cell) before the cell lookup.
+  static const int bayer[4][4] = {{0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
+  auto dithered_cell = [&](const std::vector<uint8_t>& f, int x, int y) {
+    const size_t p = 3 * (size_t(y) * width + x);
+    const int t = bayer[y & 3][x & 3] / 4 - 2;
+    auto ch = [&](int v) { return std::clamp(v + t, 0, 255) >> (8 - kBits); };
+    return ch(f[p]) << (2 * kBits) | ch(f[p + 1]) << kBits | ch(f[p + 2]);
+  };
+  Palette pal;
+  if (use_exact) {
+    for (uint32_t c : exact) pal.rgb.insert(pal.rgb.end(), {uint8_t(c >> 16), uint8_t(c >> 8), uint8_t(c)});
+  } else {
+    std::vector<uint32_t> hist(kCells, 0);
+    for (const auto& f : frames)
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) ++hist[size_t(dithered_cell(f, x, y))];
+    pal = median_cut(hist);
+  }
+
   std::string g = "GIF89a";
   put16(g, width);
   put16(g, height);
-  g.push_back(char(0xF7));  // global colour table of 256 entries, 8 bits per primary
+  g.push_back(char(0xF7));  // a global colour table of 256 entries, 8 bits per primary
   g.push_back(0);
   g.push_back(0);
-  // The palette: index r*42 + g*6 + b for r, b in 0..5 and g in 0..6; the rest black.
-  for (int i = 0; i < 256; ++i) {
-    int r = 0, gg = 0, b = 0;
-    if (i < 252) {
-      r = (i / 42) * 255 / 5;
-      gg = ((i / 6) % 7) * 255 / 6;
-      b = (i % 6) * 255 / 5;
-    }
-    g.push_back(char(r));
-    g.push_back(char(gg));
-    g.push_back(char(b));
-  }
+  for (size_t i = 0; i < 256; ++i)
+    for (int a = 0; a < 3; ++a) g.push_back(char(3 * i < pal.rgb.size() ? pal.rgb[3 * i + size_t(a)] : 0));
   // Loop forever (NETSCAPE2.0 application extension).
   g += std::string("\x21\xFF\x0BNETSCAPE2.0\x03\x01\x00\x00\x00", 19);
-  static const int bayer[4][4] = {{0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
-  std::vector<uint8_t> idx(size_t(width) * height);
+  std::vector<uint8_t> idx(pixels);
   for (const auto& f : frames) {
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) {
         const size_t p = size_t(y) * width + x;
-        const double t = (bayer[y & 3][x & 3] + 0.5) / 16.0;  // dither threshold in (0, 1)
-        auto q = [&](int v, int levels) {
-          const double s = v / 255.0 * (levels - 1);
-          int l = int(std::floor(s));
-          if (s - l > t) ++l;
-          return std::min(l, levels - 1);
-        };
-        idx[p] = uint8_t(q(f[3 * p], 6) * 42 + q(f[3 * p + 1], 7) * 6 + q(f[3 * p + 2], 6));
+        if (use_exact) {
+          const uint32_t c = uint32_t(f[3 * p]) << 16 | uint32_t(f[3 * p + 1]) << 8 | f[3 * p + 2];
+          idx[p] = uint8_t(std::lower_bound(exact.begin(), exact.end(), c) - exact.begin());
+        } else {
+          idx[p] = pal.cell_index[size_t(dithered_cell(f, x, y))];
+        }
       }
     // Graphic control extension: disposal 1 (leave the frame; each frame covers the image),
     // the delay, no transparent colour.

@@ -21,7 +21,8 @@ std::vector<uint8_t> to_srgb8(const std::vector<float>& rgba, int width, int hei
 std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
 
 // An animated GIF89a of equal-sized 8-bit RGB frames, looping forever, `delay_cs` hundredths of
-// a second per frame. Colours go to a fixed 6x7x6 RGB palette with 4x4 ordered dithering.
+// a second per frame. One palette for all frames: the colours themselves when there are at most
+// 256 (lossless), else 256 by median cut with 4x4 ordered dithering.
 std::string encode_gif(const std::vector<std::vector<uint8_t>>& frames, int width, int height, int delay_cs);
 
 // Output files written under temporary names and renamed into place by commit(), so a failed

@@ -53,7 +53,8 @@ Vec3 parse_vec3(const std::string& text, const char* option) {
       throw std::runtime_error(std::string(option) + " \"" + text + "\": expected x,y,z (three numbers)");
     v.push_back(x);
   }
-  if (v.size() != 3) throw std::runtime_error(std::string(option) + " \"" + text + "\": expected x,y,z (three numbers)");
+  if (v.size() != 3 || text.back() == ',')
+    throw std::runtime_error(std::string(option) + " \"" + text + "\": expected x,y,z (three numbers)");
   return {v[0], v[1], v[2]};
 }
 
@@ -74,6 +75,7 @@ void finish_inputs(CommonOptions& o) {
         throw std::runtime_error("--albedo \"" + o.albedo + "\": expected R or R,G,B in [0, 1]");
       v.push_back(x);
     }
+    if (o.albedo.back() == ',') v.clear();
     if (v.size() == 1) v = {v[0], v[0], v[0]};
     if (v.size() != 3) throw std::runtime_error("--albedo \"" + o.albedo + "\": expected R or R,G,B in [0, 1]");
     for (int c = 0; c < 3; ++c) o.inputs.albedo[c] = float(v[c]);

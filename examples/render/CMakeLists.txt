@@ -1,0 +1,45 @@
+# The renderers: prt-render (headless, OSMesa) and prt-view (a GLFW window), sharing the code
+# that reads a bake and draws it with OpenGL 3.3 core. Both land in build/bin/.
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
+find_library(OSMESA_LIBRARY OSMesa)
+find_path(GLCOREARB_INCLUDE_DIR GL/glcorearb.h)
+find_package(glfw3 3.3 QUIET)
+
+if(NOT GLCOREARB_INCLUDE_DIR)
+  message(WARNING "GL/glcorearb.h not found (libgl-dev): prt-render and prt-view are not built")
+  return()
+endif()
+
+add_library(prt_render_common STATIC bake.cpp gl.cpp image_io.cpp options.cpp renderer.cpp)
+target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CLI11_INCLUDE_DIR}
+                           ${GLCOREARB_INCLUDE_DIR} PRIVATE ${STB_INCLUDE_DIR})
+# stb_image_write's implementation comes from Debian's libstb.
+target_link_libraries(prt_render_common PUBLIC prt ${STB_LIBRARY})
+target_compile_options(prt_render_common PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+
+if(OSMESA_INCLUDE_DIR AND OSMESA_LIBRARY)
+  add_executable(prt_render render_main.cpp)
+  target_include_directories(prt_render PRIVATE ${OSMESA_INCLUDE_DIR})
+  target_link_libraries(prt_render PRIVATE prt_render_common ${OSMESA_LIBRARY})
+  target_compile_options(prt_render PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+  set_target_properties(prt_render PROPERTIES OUTPUT_NAME prt-render)
+  install(TARGETS prt_render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(TARGET prt_tests)
+    add_dependencies(prt_tests prt_render)  # tests/test_render.cpp runs it
+  endif()
+else()
+  message(WARNING "OSMesa not found (libosmesa6-dev): prt-render is not built")
+endif()
+
+if(glfw3_FOUND)
+  add_executable(prt_view view_main.cpp)
+  target_link_libraries(prt_view PRIVATE prt_render_common glfw)
+  target_compile_options(prt_view PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+  set_target_properties(prt_view PROPERTIES OUTPUT_NAME prt-view)
+  install(TARGETS prt_view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(TARGET prt_tests)
+    add_dependencies(prt_tests prt_view)
+  endif()
+else()
+  message(WARNING "GLFW 3.3 not found (libglfw3-dev): prt-view is not built")
+endif()

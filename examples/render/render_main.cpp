@@ -1,0 +1,138 @@
+// prt-render: draws a bake headless through OSMesa (OpenGL 3.3 core) and writes PNG images or an
+// animated GIF. Errors: one line on stderr, exit status 1, no output file.
+#include <GL/osmesa.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bake.hpp"
+#include "gl.hpp"
+#include "image_io.hpp"
+#include "options.hpp"
+#include "prt.h"
+#include "renderer.hpp"
+
+using namespace prt_render;
+
+namespace {
+
+struct Args {
+  CommonOptions common;
+  std::string output;
+  std::string gif;
+  int frames = 0;
+  double fps = 24;
+  int msaa = 4;
+};
+
+GLProc osmesa_proc(const char* name) { return reinterpret_cast<GLProc>(OSMesaGetProcAddress(name)); }
+
+struct OSMesa {
+  OSMesaContext ctx = nullptr;
+  std::vector<unsigned char> buffer = std::vector<unsigned char>(4);
+  OSMesa() {
+    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
+                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (!ctx) throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core context");
+    // Everything is drawn into framebuffer objects; the context's own buffer is a single pixel.
+    if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+    load_gl(osmesa_proc);
+  }
+  ~OSMesa() {
+    if (ctx) OSMesaDestroyContext(ctx);
+  }
+};
+
+// out.png -> out-007.png
+std::string frame_name(const std::string& path, int i, int frames) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const std::string stem = has_ext ? path.substr(0, dot) : path;
+  const std::string ext = has_ext ? path.substr(dot) : ".png";
+  const size_t digits = std::max<size_t>(3, std::to_string(frames - 1).size());
+  std::string num = std::to_string(i);
+  num.insert(0, digits - num.size(), '0');
+  return stem + "-" + num + ext;
+}
+
+int run(Args& a) {
+  if (a.output.empty() && a.gif.empty()) throw std::runtime_error("nothing to write: give -o FILE.png and/or --gif FILE.gif");
+  finish_inputs(a.common);
+  default_size(a.common);
+  const int w = a.common.width, h = a.common.height;
+  const Bake bake = load_bake(a.common.inputs);
+  const Camera camera = make_camera(a.common, bake, w, h);
+
+  OSMesa osmesa;
+  Renderer renderer(bake, a.common.force_buffer);
+  OffscreenTarget target(w, h, a.msaa);
+  DrawOptions draw;
+  draw.background = a.common.background;
+
+  const int frames = std::max(a.frames, 1);
+  const double exposure = std::pow(2.0, a.common.exposure);
+  PendingFiles files;
+  std::vector<std::vector<uint8_t>> gif_frames;
+  for (int i = 0; i < frames; ++i) {
+    const double angle = a.common.rotate + (a.frames > 0 ? 360.0 * i / frames : 0.0);
+    renderer.set_light(angle == 0 ? bake.light : rotate_light_y(bake.light, bake.light_order, angle));
+    target.bind();
+    renderer.draw(camera, w, h, draw);
+    std::vector<uint8_t> rgb = to_srgb8(target.read(), w, h, exposure);
+    if (!a.output.empty())
+      files.add(a.frames > 0 ? frame_name(a.output, i, frames) : a.output, encode_png(rgb, w, h));
+    if (!a.gif.empty()) gif_frames.push_back(std::move(rgb));
+  }
+  if (!a.gif.empty()) {
+    const int delay = std::max(2, int(std::lround(100.0 / a.fps)));
+    files.add(a.gif, encode_gif(gif_frames, w, h, delay));
+  }
+  files.commit();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"prt-render: draw a PRT bake (light x transport) headless through OSMesa; write PNG or GIF",
+               "prt-render"};
+  app.set_version_flag("--version", prt_version());
+  Args a;
+  add_common_options(app, a.common);
+  app.add_option("-o,--output", a.output, "Output PNG (with --frames N: OUT-000.png ... OUT-(N-1).png)");
+  app.add_option("--gif", a.gif, "Also (or only) write an animated GIF of the frames");
+  app.add_option("--frames", a.frames, "Animation: N frames turning the environment 360 degrees about +y")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--fps", a.fps, "GIF frame rate (default 24)")->check(CLI::Range(1.0, 100.0));
+  app.add_option("--msaa", a.msaa, "Multisample anti-aliasing samples (default 4; 1 = off)")
+      ->check(CLI::Range(1, 64));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "prt-render: error: %s (see prt-render --help)\n", msg.c_str());
+    return 1;
+  }
+  try {
+    return run(a);
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    const size_t nl = msg.find('\n');
+    if (nl != std::string::npos) msg = msg.substr(0, nl);
+    std::fprintf(stderr, "prt-render: error: %s\n", msg.c_str());
+    return 1;
+  }
+}

@@ -1,0 +1,793 @@
+// The renderers (examples/render/): prt-render drawn headless through OSMesa, checked against a
+// CPU evaluation of sum_k L_k T_k at chosen pixels, and prt-view's options (and, where xvfb-run
+// is installed, one frame of its window).
+//
+// Reference: for a pixel, the ray through its centre is traced on the CPU against the mesh's
+// triangles; the colour is the barycentric interpolation (in world space, which is what the
+// rasteriser's perspective-correct interpolation gives) of the corners' colours
+// scale * sum_k L_k T_k, computed in double, then encoded by the exact sRGB curve and rounded to
+// 8 bits. Pixels whose ray passes within a margin of any triangle's edge are skipped, so coverage
+// is never ambiguous. Tolerance: 1 code per channel (the float shading can move a value across
+// an 8-bit rounding boundary; its relative error, about 1e-6, is far below one code otherwise),
+// and the mean absolute difference over the checked pixels must stay under 0.1 code.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <stb_image.h>
+
+#include "support.hpp"
+
+// The GIF encoder and sRGB helpers are unit-tested directly (the test binary does not link the
+// renderers' library; this file compiles them in).
+#include "../examples/render/image_io.cpp"
+
+using namespace prt_test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// --- running the programs --------------------------------------------------------------------
+
+std::string bin_dir() { return fs::path(PRT_CLI).parent_path().string(); }
+std::string render_exe() { return bin_dir() + "/prt-render"; }
+std::string view_exe() { return bin_dir() + "/prt-view"; }
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+// Runs `exe args...`, after an optional shell prefix (e.g. "env -u DISPLAY").
+RunResult run_program(const std::string& exe, const std::vector<std::string>& args,
+                      const std::string& prefix = "") {
+  TempDir tmp("render-run");
+  std::string cmd = prefix.empty() ? "" : prefix + " ";
+  cmd += quote(exe);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " >" + quote(tmp.file("out")) + " 2>" + quote(tmp.file("err")) + " </dev/null";
+  const int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_file(tmp.file("out"));
+  r.err = read_file(tmp.file("err"));
+  return r;
+}
+
+RunResult render(const std::vector<std::string>& args) {
+  REQUIRE(file_exists(render_exe()));  // built by examples/render (libosmesa6-dev)
+  return run_program(render_exe(), args);
+}
+
+bool one_error_line(const RunResult& r, const std::string& program) {
+  const std::string& e = r.err;
+  return e.rfind(program + ": error: ", 0) == 0 && !e.empty() && e.back() == '\n' &&
+         e.find('\n') == e.size() - 1;
+}
+
+struct Image {
+  int w = 0, h = 0;
+  std::vector<unsigned char> rgb;
+  const unsigned char* at(int x, int y) const { return &rgb[3 * (size_t(y) * w + x)]; }
+};
+
+Image read_png(const std::string& path) {
+  Image im;
+  int n = 0;
+  unsigned char* p = stbi_load(path.c_str(), &im.w, &im.h, &n, 3);
+  INFO(path);
+  REQUIRE(p != nullptr);
+  im.rgb.assign(p, p + size_t(im.w) * im.h * 3);
+  stbi_image_free(p);
+  return im;
+}
+
+std::vector<std::string> dir_entries(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// --- the reference -----------------------------------------------------------------------------
+
+struct V3 {
+  double x, y, z;
+};
+V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 operator*(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot3(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V3 cross3(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 unit(V3 a) { return a * (1 / std::sqrt(dot3(a, a))); }
+
+double srgb_ref(double v) {
+  v = std::min(std::max(v, 0.0), 1.0);
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+}
+int code_ref(double v) { return int(std::lround(255 * srgb_ref(v))); }
+
+struct View {
+  V3 eye, target, up;
+  double fov_y_deg;
+  int w, h;
+  std::vector<std::string> args() const {
+    auto v3 = [](V3 a) {
+      std::ostringstream s;
+      s.precision(17);
+      s << a.x << "," << a.y << "," << a.z;
+      return s.str();
+    };
+    std::ostringstream f;
+    f.precision(17);
+    f << fov_y_deg;
+    return {"--eye", v3(eye), "--target", v3(target), "--up", v3(up), "--fov", f.str(),
+            "--width", std::to_string(w), "--height", std::to_string(h)};
+  }
+  // The ray through the centre of pixel (px, py), row 0 at the top.
+  V3 ray(int px, int py) const {
+    const V3 f = unit(target - eye);
+    const V3 r = unit(cross3(f, up));
+    const V3 u = cross3(r, f);
+    const double ty = std::tan(fov_y_deg * M_PI / 360), tx = ty * w / h;
+    const double nx = 2.0 * (px + 0.5) / w - 1, ny = 1 - 2.0 * (py + 0.5) / h;
+    return f + r * (nx * tx) + u * (ny * ty);
+  }
+};
+
+// The mesh as prt loaded it, with a colour per corner.
+struct RefMesh {
+  std::vector<V3> corner_pos;                 // 3 per triangle
+  std::vector<std::array<double, 3>> colour;  // per corner
+};
+
+enum class Hit { none, clear, ambiguous };
+
+// Traces the ray; on a clear hit gives the interpolated colour.
+Hit trace(const RefMesh& m, V3 o, V3 d, double margin, double out[3]) {
+  double best = INFINITY;
+  int best_tri = -1;
+  double bary[3] = {0, 0, 0};
+  bool ambiguous = false;
+  for (size_t t = 0; 3 * t < m.corner_pos.size(); ++t) {
+    const V3 a = m.corner_pos[3 * t], b = m.corner_pos[3 * t + 1], c = m.corner_pos[3 * t + 2];
+    const V3 e1 = b - a, e2 = c - a, p = cross3(d, e2);
+    const double det = dot3(e1, p);
+    if (std::fabs(det) < 1e-14) continue;
+    const V3 s = o - a;
+    const double u = dot3(s, p) / det;
+    const V3 q = cross3(s, e1);
+    const double v = dot3(d, q) / det;
+    const double dist = dot3(e2, q) / det;
+    const double w0 = 1 - u - v;
+    const double lo = std::min(w0, std::min(u, v));
+    if (dist <= 0) continue;
+    if (lo > -margin && lo < margin) ambiguous = true;  // near an edge of this triangle
+    if (lo >= margin && dist < best) {
+      best = dist;
+      best_tri = int(t);
+      bary[0] = w0, bary[1] = u, bary[2] = v;
+    }
+  }
+  if (ambiguous) return Hit::ambiguous;
+  if (best_tri < 0) return Hit::none;
+  for (int ch = 0; ch < 3; ++ch) {
+    out[ch] = 0;
+    for (int i = 0; i < 3; ++i) out[ch] += bary[i] * m.colour[3 * size_t(best_tri) + i][size_t(ch)];
+  }
+  return Hit::clear;
+}
+
+struct Compared {
+  int pixels = 0;
+  int max_diff = 0;
+  double sum_diff = 0;
+  double mean() const { return pixels ? sum_diff / (3.0 * pixels) : 0; }
+};
+
+// Compares an image with the reference at every pixel whose ray clearly hits the mesh (and,
+// with `background`, at every pixel that clearly misses it against the background function).
+template <class Bg>
+Compared compare(const Image& im, const View& view, const RefMesh& mesh, double margin, bool check_misses, Bg bg) {
+  Compared c;
+  for (int y = 0; y < im.h; ++y)
+    for (int x = 0; x < im.w; ++x) {
+      double col[3];
+      const V3 d = view.ray(x, y);
+      const Hit hit = trace(mesh, view.eye, d, margin, col);
+      if (hit == Hit::ambiguous) continue;
+      if (hit == Hit::none) {
+        if (!check_misses) continue;
+        bg(unit(d), col);
+      }
+      for (int ch = 0; ch < 3; ++ch) {
+        const int diff = std::abs(int(im.at(x, y)[ch]) - code_ref(col[ch]));
+        c.max_diff = std::max(c.max_diff, diff);
+        c.sum_diff += diff;
+      }
+      ++c.pixels;
+    }
+  return c;
+}
+
+Compared compare(const Image& im, const View& view, const RefMesh& mesh, double margin) {
+  return compare(im, view, mesh, margin, true, [](V3, double* c) { c[0] = c[1] = c[2] = 0; });
+}
+
+// --- the test scene -----------------------------------------------------------------------------
+
+// A 2x2 quad at z = 0 and a slanted triangle in front of it, partly occluding it.
+const char* kSceneObj =
+    "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n"
+    "v -0.6 -0.5 0.6\nv 0.5 -0.3 0.3\nv -0.1 0.6 0.9\n"
+    "f 1 2 3\nf 1 3 4\nf 5 6 7\n";
+
+struct SceneFiles {
+  TempDir dir{"render"};
+  std::string mesh = dir.file("scene.obj");
+  size_t vertex_count = 0;
+  std::vector<uint32_t> corners;
+  std::vector<V3> positions;  // per scene vertex
+};
+
+// Loads the scene through the C API to learn its vertex numbering and corner order.
+void load_scene(SceneFiles& s) {
+  write_file(s.mesh, kSceneObj);
+  Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(scene, s.mesh.c_str(), nullptr) == PRT_OK);
+  prt_scene_data d = {sizeof d};
+  REQUIRE(prt_scene_get_data(scene, &d) == PRT_OK);
+  s.vertex_count = d.vertex_count;
+  s.corners.assign(d.corners, d.corners + 3 * d.corner_triangle_count);
+  for (size_t v = 0; v < d.vertex_count; ++v)
+    s.positions.push_back({d.positions[3 * v], d.positions[3 * v + 1], d.positions[3 * v + 2]});
+  prt_scene_destroy(scene);
+  REQUIRE(s.corners.size() == 9);
+  REQUIRE(s.vertex_count == 7);
+}
+
+// Light coefficients rgb[3k + c] of `order`: a strong constant term, small others.
+std::vector<double> make_light(int order, double scale = 1) {
+  const int n = prt_sh_count(order);
+  std::vector<double> rgb(3 * size_t(n));
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c)
+      rgb[3 * size_t(k) + c] = k == 0 ? scale * (2.4 - 0.4 * c) : scale * 0.35 * std::cos(0.9 * k + 1.3 * c) / (1 + 0.15 * k);
+  return rgb;
+}
+
+// Transport of scene vertex v, channel c, coefficient k: varies over vertices, so the
+// interpolation across each triangle matters.
+float make_transport(size_t v, int c, int k) {
+  if (k == 0) return float(0.9 + 0.25 * std::sin(1.1 * double(v) + 0.5 * c));
+  return float(0.4 * std::sin(1.7 * double(v + 1) * (k + 1) + 0.3 * c) / (1 + 0.2 * k));
+}
+
+void write_light(const std::string& path, const std::vector<double>& rgb) {
+  std::ostringstream s;
+  s.precision(17);
+  for (size_t k = 0; 3 * k < rgb.size(); ++k) s << rgb[3 * k] << " " << rgb[3 * k + 1] << " " << rgb[3 * k + 2] << "\n";
+  write_file(path, s.str());
+}
+
+// The homework's transport.txt: vertex count, then one line per corner.
+void write_transport_txt(const SceneFiles& s, int order, const std::string& path, size_t drop_lines = 0) {
+  std::ostringstream o;
+  o.precision(9);
+  o << s.vertex_count << "\n";
+  for (size_t i = 0; i + drop_lines < s.corners.size(); ++i) {
+    for (int k = 0; k < prt_sh_count(order); ++k) o << make_transport(s.corners[i], 0, k) << " ";
+    o << "\n";
+  }
+  write_file(path, o.str());
+}
+
+// prt's binary transport file (docs/formats.md), written by hand.
+void write_prtt(const SceneFiles& s, int order, int channels, int units, const std::string& path,
+                size_t vertex_count_override = 0) {
+  const size_t vc = vertex_count_override ? vertex_count_override : s.vertex_count;
+  std::string b("PRTT", 4);
+  auto u32 = [&](uint32_t v) { b.append(reinterpret_cast<const char*>(&v), 4); };
+  auto u64 = [&](uint64_t v) { b.append(reinterpret_cast<const char*>(&v), 8); };
+  u32(1);
+  u32(uint32_t(order));
+  u32(uint32_t(channels));
+  u64(vc);
+  u32(uint32_t(units));
+  u32(0);
+  for (size_t v = 0; v < vc; ++v)
+    for (int c = 0; c < channels; ++c)
+      for (int k = 0; k < prt_sh_count(order); ++k) {
+        const float f = make_transport(v, c, k);
+        b.append(reinterpret_cast<const char*>(&f), 4);
+      }
+  write_file(path, b);
+}
+
+// The reference colours: scale * sum over the common bands of L_k T_k.
+RefMesh reference(const SceneFiles& s, const std::vector<double>& light, int light_order, int transport_order,
+                  int channels, double scale) {
+  RefMesh m;
+  const int n = prt_sh_count(std::min(light_order, transport_order));
+  for (uint32_t v : s.corners) {
+    m.corner_pos.push_back(s.positions[v]);
+    std::array<double, 3> col{};
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0;
+      for (int k = 0; k < n; ++k) sum += light[3 * size_t(k) + c] * make_transport(v, channels == 3 ? c : 0, k);
+      col[size_t(c)] = scale * sum;
+    }
+    m.colour.push_back(col);
+  }
+  return m;
+}
+
+const View kView{{0.25, 0.15, 3.2}, {0, 0, 0.2}, {0, 1, 0}, 40, 96, 72};
+const double kMargin = 0.04;  // in barycentric units: several pixels on this scene
+
+void check_colour_range(const RefMesh& m) {
+  // The corner colours differ and stay inside (0, 1), so the sRGB curve and the interpolation are
+  // both exercised and nothing clamps.
+  double lo = 1e9, hi = -1e9;
+  for (const auto& c : m.colour)
+    for (double v : c) lo = std::min(lo, v), hi = std::max(hi, v);
+  INFO("corner colours in [" << lo << ", " << hi << "]");
+  REQUIRE(lo > 0.02);
+  REQUIRE(hi < 0.98);
+  REQUIRE(hi - lo > 0.2);
+}
+
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("prt-render: order-2 transport.txt (mat3 attributes) matches the CPU sum at every clear pixel", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  const std::vector<double> light = make_light(2);
+  write_light(s.dir.file("light.txt"), light);
+  write_transport_txt(s, 2, s.dir.file("transport.txt"));
+  // transport.txt is geometric: colour = rho/pi sum L T, rho = 1 (conventions section 4).
+  const RefMesh ref = reference(s, light, 2, 2, 1, 1 / M_PI);
+  check_colour_range(ref);
+
+  for (const char* msaa : {"1", "4"}) {
+    const std::string out = s.dir.file(std::string("out") + msaa + ".png");
+    RunResult r = render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                                 s.dir.file("transport.txt"), "--msaa", msaa, "-o", out},
+                                kView.args()));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    REQUIRE(r.err.empty());
+    const Image im = read_png(out);
+    REQUIRE(im.w == kView.w);
+    REQUIRE(im.h == kView.h);
+    const Compared c = compare(im, kView, ref, kMargin);
+    INFO("msaa " << msaa << ": " << c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+    CHECK(c.pixels > kView.w * kView.h / 2);
+    CHECK(c.max_diff <= 1);
+    CHECK(c.mean() < 0.1);
+  }
+
+  // --exposure EV scales the radiance by 2^EV before the sRGB curve.
+  const std::string out = s.dir.file("exposure.png");
+  RunResult r = render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                               s.dir.file("transport.txt"), "--exposure", "-1.5", "-o", out},
+                              kView.args()));
+  REQUIRE(r.exit_code == 0);
+  const Compared c = compare(read_png(out), kView, reference(s, light, 2, 2, 1, std::pow(2.0, -1.5) / M_PI), kMargin);
+  INFO("exposure -1.5: " << c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.1);
+}
+
+TEST_CASE("prt-render: order 2 drawn through buffer textures equals the mat3 path", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_prtt(s, 2, 3, 0, s.dir.file("t.prtt"));  // three channels: three mat3 attributes
+  const std::vector<std::string> base = concat(
+      {"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport", s.dir.file("t.prtt")}, kView.args());
+  REQUIRE(render(concat(base, {"-o", s.dir.file("mat3.png")})).exit_code == 0);
+  REQUIRE(render(concat(base, {"--buffer", "-o", s.dir.file("buffer.png")})).exit_code == 0);
+  const Image a = read_png(s.dir.file("mat3.png")), b = read_png(s.dir.file("buffer.png"));
+  int max_diff = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) max_diff = std::max(max_diff, std::abs(int(a.rgb[i]) - int(b.rgb[i])));
+  CHECK(max_diff <= 1);
+  const Compared c = compare(a, kView, reference(s, make_light(2), 2, 2, 3, 1), kMargin);
+  INFO(c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.1);
+}
+
+TEST_CASE("prt-render: order-4 three-channel .prtt under an order-6 light, with the SH background", "[render]") {
+  // The transport keeps bands 0..4, so the shading sums over those 25 coefficients; the
+  // background evaluates all 49 of the light, sum L_k Y_k(view ray), checked with prt_sh_eval.
+  SceneFiles s;
+  load_scene(s);
+  const std::vector<double> light = make_light(6, 0.3);
+  write_light(s.dir.file("light.txt"), light);
+  write_prtt(s, 4, 3, 0, s.dir.file("t.prtt"));  // radiance units: colour = sum L T
+  const RefMesh ref = reference(s, light, 6, 4, 3, 1);
+  check_colour_range(ref);
+  const std::string out = s.dir.file("out.png");
+  RunResult r = render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                               s.dir.file("t.prtt"), "--background", "-o", out},
+                              kView.args()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  auto bg = [&](V3 d, double* col) {
+    std::vector<double> y(49);
+    REQUIRE(prt_sh_eval(6, d.x, d.y, d.z, y.data()) == PRT_OK);
+    for (int c = 0; c < 3; ++c) {
+      col[c] = 0;
+      for (int k = 0; k < 49; ++k) col[c] += light[3 * size_t(k) + c] * y[size_t(k)];
+    }
+  };
+  const Image im = read_png(out);
+  const Compared c = compare(im, kView, ref, kMargin, true, bg);
+  INFO(c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.pixels > kView.w * kView.h / 2);
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.1);
+  // The corners of the image see the background, not black.
+  CHECK(int(im.at(0, 0)[0]) > 20);
+}
+
+TEST_CASE("prt-render: --rotate turns the light about +y as prt_sh_rotate does", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  const std::vector<double> light = make_light(3);
+  write_light(s.dir.file("light.txt"), light);
+  write_prtt(s, 3, 1, 1, s.dir.file("t.prtt"));  // geometric units, one channel
+  double rot[9];
+  REQUIRE(prt_rotation_axis_angle(0, 1, 0, 70, rot) == PRT_OK);
+  std::vector<double> turned(light.size());
+  REQUIRE(prt_sh_rotate(3, 3, rot, light.data(), turned.data()) == PRT_OK);
+  const RefMesh ref = reference(s, turned, 3, 3, 1, 1 / M_PI);
+  const RefMesh unturned = reference(s, light, 3, 3, 1, 1 / M_PI);
+  check_colour_range(ref);
+  const std::string out = s.dir.file("out.png");
+  RunResult r = render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                               s.dir.file("t.prtt"), "--rotate", "70", "-o", out},
+                              kView.args()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Image im = read_png(out);
+  const Compared c = compare(im, kView, ref, kMargin);
+  INFO(c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.1);
+  // And the rotation is visible: the unrotated reference is off by several codes.
+  CHECK(compare(im, kView, unturned, kMargin).max_diff >= 4);
+
+  // The same turn as `prt rotate --axis 0,1,0 --angle 70` (9-digit light.txt: within 1 code).
+  RunResult rot_cli = run_cli({"rotate", s.dir.file("light.txt"), "--axis", "0,1,0", "--angle", "70", "-o",
+                               s.dir.file("turned.txt")});
+  INFO(rot_cli.err);
+  REQUIRE(rot_cli.exit_code == 0);
+  const std::string out2 = s.dir.file("out2.png");
+  REQUIRE(render(concat({"--mesh", s.mesh, "--light", s.dir.file("turned.txt"), "--transport", s.dir.file("t.prtt"),
+                         "-o", out2},
+                        kView.args()))
+              .exit_code == 0);
+  const Image im2 = read_png(out2);
+  int max_diff = 0;
+  for (size_t i = 0; i < im.rgb.size(); ++i) max_diff = std::max(max_diff, std::abs(int(im.rgb[i]) - int(im2.rgb[i])));
+  CHECK(max_diff <= 1);
+}
+
+TEST_CASE("prt-render: an animation writes N frames turning 360 degrees, and a GIF of them", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_prtt(s, 2, 1, 0, s.dir.file("t.prtt"));
+  const std::vector<std::string> base = concat(
+      {"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport", s.dir.file("t.prtt")}, kView.args());
+  RunResult r = render(concat(base, {"--frames", "4", "-o", s.dir.file("anim.png"), "--gif", s.dir.file("anim.gif")}));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  REQUIRE(render(concat(base, {"--rotate", "90", "-o", s.dir.file("r90.png")})).exit_code == 0);
+  for (int i = 0; i < 4; ++i) CHECK(file_exists(s.dir.file("anim-00" + std::to_string(i) + ".png")));
+  CHECK_FALSE(file_exists(s.dir.file("anim-004.png")));
+  CHECK_FALSE(file_exists(s.dir.file("anim.png")));
+  // Frame 1 is the environment turned by 360/4 degrees: the same bytes as --rotate 90.
+  CHECK(read_file(s.dir.file("anim-001.png")) == read_file(s.dir.file("r90.png")));
+  CHECK(read_file(s.dir.file("anim-000.png")) != read_file(s.dir.file("anim-001.png")));
+
+  const std::string gif = read_file(s.dir.file("anim.gif"));
+  int* delays = nullptr;
+  int w = 0, h = 0, z = 0, comp = 0;
+  unsigned char* frames = stbi_load_gif_from_memory(reinterpret_cast<const unsigned char*>(gif.data()), int(gif.size()),
+                                                    &delays, &w, &h, &z, &comp, 3);
+  REQUIRE(frames != nullptr);
+  CHECK(w == kView.w);
+  CHECK(h == kView.h);
+  CHECK(z == 4);
+  // A 256-colour palette with ordered dithering: within 12 codes of the PNG, 3 on average.
+  for (int f = 0; f < std::min(z, 4); ++f) {
+    const Image png = read_png(s.dir.file("anim-00" + std::to_string(f) + ".png"));
+    int max_diff = 0;
+    double sum = 0;
+    for (size_t i = 0; i < png.rgb.size(); ++i) {
+      const int d = std::abs(int(frames[size_t(f) * png.rgb.size() + i]) - int(png.rgb[i]));
+      max_diff = std::max(max_diff, d);
+      sum += d;
+    }
+    INFO("frame " << f << ": max diff " << max_diff << ", mean " << sum / double(png.rgb.size()));
+    CHECK(max_diff <= 12);
+    CHECK(sum / double(png.rgb.size()) < 3);
+  }
+  stbi_image_free(frames);
+  std::free(delays);
+}
+
+TEST_CASE("prt-render: the same bake through transport.txt, a geometric .prtt and a radiance .prtt", "[render]") {
+  TempDir dir("render-bake");
+  const std::string mesh = data_path("meshes/bunny_5k.obj");
+  Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(scene, mesh.c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  prt_bake_desc bd = {sizeof bd};
+  bd.order = 2;
+  bd.type = PRT_TRANSPORT_SHADOWED;
+  bd.samples = 64;
+  bd.units = PRT_UNITS_GEOMETRIC;
+  prt_transport* geo = nullptr;
+  REQUIRE(prt_bake(scene, &bd, &geo) == PRT_OK);
+  prt_transport* rad = nullptr;
+  REQUIRE(prt_transport_apply_albedo(geo, scene, nullptr, &rad) == PRT_OK);
+  REQUIRE(prt_transport_write_homework(ctx, geo, scene, dir.file("transport.txt").c_str()) == PRT_OK);
+  REQUIRE(prt_transport_write(ctx, geo, dir.file("geometric.prtt").c_str()) == PRT_OK);
+  REQUIRE(prt_transport_write(ctx, rad, dir.file("radiance.prtt").c_str()) == PRT_OK);
+  prt_transport_destroy(rad);
+  prt_transport_destroy(geo);
+  prt_scene_destroy(scene);
+  write_light(dir.file("light.txt"), make_light(2, 1.2));
+
+  std::vector<Image> images;
+  for (const char* t : {"transport.txt", "geometric.prtt", "radiance.prtt"}) {
+    const std::string out = dir.file(std::string(t) + ".png");
+    RunResult r = render({"--mesh", mesh, "--light", dir.file("light.txt"), "--transport", dir.file(t), "--width", "160",
+                          "--height", "120", "-o", out});
+    INFO(t << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    images.push_back(read_png(out));
+  }
+  int lit = 0, edge_lit = 0;
+  const Image& a = images[0];
+  for (int y = 0; y < a.h; ++y)
+    for (int x = 0; x < a.w; ++x) {
+      const bool on = a.at(x, y)[0] > 0;
+      lit += on;
+      if (x == 0 || y == 0 || x == a.w - 1 || y == a.h - 1) edge_lit += on;
+    }
+  // The default camera frames the mesh: it covers a good part of the image and misses the border.
+  CHECK(lit > a.w * a.h / 10);
+  CHECK(edge_lit == 0);
+  for (size_t j = 1; j < images.size(); ++j) {
+    int max_diff = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i)
+      max_diff = std::max(max_diff, std::abs(int(a.rgb[i]) - int(images[j].rgb[i])));
+    INFO("image " << j << " against transport.txt");
+    CHECK(max_diff <= 1);
+  }
+}
+
+TEST_CASE("prt-render: --homework-camera is the prt.xml camera", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_transport_txt(s, 2, s.dir.file("transport.txt"));
+  const std::vector<std::string> base = {"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                                         s.dir.file("transport.txt")};
+  REQUIRE(render(concat(base, {"--homework-camera", "-o", s.dir.file("hw.png")})).exit_code == 0);
+  REQUIRE(render(concat(base, {"--eye", "0,8,22", "--target", "0,1,1", "--up", "0,1,0", "--fov", "20", "--fov-axis",
+                               "x", "--width", "768", "--height", "768", "-o", s.dir.file("explicit.png")}))
+              .exit_code == 0);
+  const Image im = read_png(s.dir.file("hw.png"));
+  CHECK(im.w == 768);
+  CHECK(im.h == 768);
+  CHECK(read_file(s.dir.file("hw.png")) == read_file(s.dir.file("explicit.png")));
+}
+
+TEST_CASE("prt-render: bad inputs exit 1 with one line and write nothing", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_transport_txt(s, 2, s.dir.file("transport.txt"));
+  write_transport_txt(s, 2, s.dir.file("short.txt"), 1);  // one corner line missing
+  write_prtt(s, 2, 1, 0, s.dir.file("wrong_vertices.prtt"), 6);
+  write_file(s.dir.file("bad_light.txt"), "1 2 3\n4 5\n");
+  write_file(s.dir.file("bad_transport.txt"), "7\n1 2 3 4 5 6 7 8 x\n");
+  const std::string L = s.dir.file("light.txt"), T = s.dir.file("transport.txt");
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;  // part of the message
+  };
+  const std::vector<Case> cases = {
+      {{"--mesh", s.dir.file("missing.obj"), "--light", L, "--transport", T}, "missing.obj"},
+      {{"--mesh", s.mesh, "--light", s.dir.file("missing.txt"), "--transport", T}, "missing.txt"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", s.dir.file("missing.prtt")}, "missing.prtt"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", s.dir.file("short.txt")}, "8 corner lines"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", s.dir.file("wrong_vertices.prtt")}, "6 vertices"},
+      {{"--mesh", s.mesh, "--light", s.dir.file("bad_light.txt"), "--transport", T}, "bad_light.txt"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", s.dir.file("bad_transport.txt")}, "bad_transport.txt line 2"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", T, "--eye", "1,2"}, "--eye"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", T, "--eye", "0,0,0", "--target", "0,0,0"}, "same point"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", T, "--width", "0"}, "--width"},
+      {{"--mesh", s.mesh, "--light", L, "--transport", T, "--no-such-option"}, "no-such-option"},
+  };
+  const std::vector<std::string> before = dir_entries(s.dir.path);
+  for (const Case& c : cases) {
+    RunResult r = render(concat(c.args, {"-o", s.dir.file("out.png"), "--gif", s.dir.file("out.gif")}));
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(one_error_line(r, "prt-render"));
+    CHECK(r.err.find(c.expect) != std::string::npos);
+    CHECK(dir_entries(s.dir.path) == before);  // no output, no temporary left behind
+  }
+  // Nothing to write.
+  RunResult r = render({"--mesh", s.mesh, "--light", L, "--transport", T});
+  CHECK(r.exit_code == 1);
+  CHECK(one_error_line(r, "prt-render"));
+  // An output folder that does not exist: no frame of the animation is left.
+  r = render({"--mesh", s.mesh, "--light", L, "--transport", T, "--frames", "3", "-o", s.dir.file("out.png"), "--gif",
+              s.dir.file("nofolder/out.gif")});
+  CHECK(r.exit_code == 1);
+  CHECK(one_error_line(r, "prt-render"));
+  CHECK(dir_entries(s.dir.path) == before);
+}
+
+TEST_CASE("prt-render and prt-view: --help", "[render]") {
+  RunResult r = render({"--help"});
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("--homework-camera") != std::string::npos);
+  CHECK(r.out.find("--frames") != std::string::npos);
+  REQUIRE(file_exists(view_exe()));  // built by examples/render (libglfw3-dev)
+  r = run_program(view_exe(), {"--help"});
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("--screenshot") != std::string::npos);
+  CHECK(r.out.find("--rotate") != std::string::npos);
+}
+
+TEST_CASE("prt-view: without a display, one error line", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_transport_txt(s, 2, s.dir.file("transport.txt"));
+  REQUIRE(file_exists(view_exe()));
+  RunResult r = run_program(view_exe(),
+                            {"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                             s.dir.file("transport.txt"), "--screenshot", s.dir.file("shot.png")},
+                            "env -u DISPLAY -u WAYLAND_DISPLAY");
+  INFO(r.err);
+  CHECK(r.exit_code == 1);
+  CHECK(one_error_line(r, "prt-view"));
+  CHECK_FALSE(file_exists(s.dir.file("shot.png")));
+}
+
+TEST_CASE("prt-view: a frame of the window under Xvfb matches the CPU sum", "[render]") {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) {
+    WARN("xvfb-run is not installed (Debian package xvfb): prt-view's window is not tested");
+    return;
+  }
+  SceneFiles s;
+  load_scene(s);
+  const std::vector<double> light = make_light(2);
+  write_light(s.dir.file("light.txt"), light);
+  write_transport_txt(s, 2, s.dir.file("transport.txt"));
+  const std::string shot = s.dir.file("shot.png");
+  RunResult r = run_program(view_exe(),
+                            concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                                    s.dir.file("transport.txt"), "--screenshot", shot},
+                                   kView.args()),
+                            "xvfb-run -a -s '-screen 0 640x480x24'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Image im = read_png(shot);
+  REQUIRE(im.w == kView.w);
+  REQUIRE(im.h == kView.h);
+  // The window's shader encodes sRGB itself and the framebuffer rounds to 8 bits: still 1 code.
+  const Compared c = compare(im, kView, reference(s, light, 2, 2, 1, 1 / M_PI), kMargin);
+  INFO(c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.pixels > kView.w * kView.h / 2);
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.2);
+}
+
+TEST_CASE("render image_io: sRGB codes and the GIF encoder round trip", "[render]") {
+  using namespace prt_render;
+  // The exact curve at its knots.
+  CHECK(srgb8(0) == 0);
+  CHECK(srgb8(1) == 255);
+  CHECK(srgb8(2) == 255);
+  CHECK(srgb8(-1) == 0);
+  CHECK(srgb8(0.0031308 * 0.5) == code_ref(0.0031308 * 0.5));
+  CHECK(srgb8(0.5) == 188);   // 1.055 * 0.5^(1/2.4) - 0.055 = 0.73536 -> 187.52
+  CHECK(srgb8(0.18) == 118);  // 0.46142 -> 117.66
+  for (int i = 0; i <= 1000; ++i) CHECK(srgb8(i / 1000.0) == code_ref(i / 1000.0));
+
+  // 200 colours at 5-bit cell centres get 200 palette entries of their own, so a GIF of random
+  // pixels (which drives LZW through many table resets) decodes to exactly the input.
+  const int w = 97, h = 61, n_frames = 3;
+  std::vector<std::array<uint8_t, 3>> colours;
+  uint32_t seed = 12345;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  while (colours.size() < 200) {
+    std::array<uint8_t, 3> c{uint8_t((next() >> 24) % 32 * 8 + 4), uint8_t((next() >> 24) % 32 * 8 + 4),
+                             uint8_t((next() >> 24) % 32 * 8 + 4)};
+    if (std::find(colours.begin(), colours.end(), c) == colours.end()) colours.push_back(c);
+  }
+  std::vector<std::vector<uint8_t>> frames(n_frames, std::vector<uint8_t>(size_t(w) * h * 3));
+  for (auto& f : frames)
+    for (size_t p = 0; p < size_t(w) * h; ++p) {
+      const auto& c = colours[(next() >> 16) % colours.size()];
+      std::memcpy(&f[3 * p], c.data(), 3);
+    }
+  const std::string gif = encode_gif(frames, w, h, 5);
+  int* delays = nullptr;
+  int gw = 0, gh = 0, gz = 0, comp = 0;
+  unsigned char* dec = stbi_load_gif_from_memory(reinterpret_cast<const unsigned char*>(gif.data()), int(gif.size()),
+                                                 &delays, &gw, &gh, &gz, &comp, 3);
+  REQUIRE(dec != nullptr);
+  REQUIRE(gw == w);
+  REQUIRE(gh == h);
+  REQUIRE(gz == n_frames);
+  CHECK(delays[0] == 50);  // milliseconds
+  bool same = true;
+  for (int f = 0; f < n_frames; ++f) same = same && std::memcmp(dec + size_t(f) * w * h * 3, frames[size_t(f)].data(), frames[0].size()) == 0;
+  CHECK(same);
+  stbi_image_free(dec);
+  std::free(delays);
+
+  // More than 256 colours (a smooth gradient): median cut and dithering stay close.
+  const int gw2 = 256, gh2 = 64;
+  std::vector<std::vector<uint8_t>> grad(1, std::vector<uint8_t>(size_t(gw2) * gh2 * 3));
+  for (int y = 0; y < gh2; ++y)
+    for (int x = 0; x < gw2; ++x) {
+      uint8_t* p = &grad[0][3 * (size_t(y) * gw2 + x)];
+      p[0] = uint8_t(x), p[1] = uint8_t(4 * y), p[2] = uint8_t(255 - x / 2);
+    }
+  const std::string gif2 = encode_gif(grad, gw2, gh2, 4);
+  dec = stbi_load_gif_from_memory(reinterpret_cast<const unsigned char*>(gif2.data()), int(gif2.size()), &delays, &gw,
+                                  &gh, &gz, &comp, 3);
+  REQUIRE(dec != nullptr);
+  REQUIRE(gz == 1);
+  int max_diff = 0;
+  double sum = 0;
+  for (size_t i = 0; i < grad[0].size(); ++i) {
+    const int d = std::abs(int(dec[i]) - int(grad[0][i]));
+    max_diff = std::max(max_diff, d);
+    sum += d;
+  }
+  INFO("gradient: max diff " << max_diff << ", mean " << sum / double(grad[0].size()));
+  CHECK(max_diff <= 16);
+  CHECK(sum / double(grad[0].size()) < 4);
+  stbi_image_free(dec);
+  std::free(delays);
+}
