@@ -65,21 +65,43 @@ void check_desc(const Desc* d, size_t min_size, const char* name) {
                                               std::to_string(sizeof(Desc)) + ")");
 }
 
-prt::ProjectOptions project_options(const prt_project_desc* d) {
+// A C caller may store any int in a descriptor's enum field, but loading a value outside the
+// enumerators' range through the C++ enum type is undefined behaviour (UBSan's -fsanitize=enum
+// caught prt_cube_layout 7 and prt_sampler 4 here). So enum fields are read as ints, and checked,
+// before anything loads them as enums.
+template <typename E>
+int enum_int(const E& field) {
+  static_assert(sizeof(E) == sizeof(int), "prt.h's enums are int-sized");
+  int v;
+  std::memcpy(&v, &field, sizeof v);
+  return v;
+}
+
+template <typename E>
+E checked_enum(const E& field, int last, const std::string& what, const char* type) {
+  const int v = enum_int(field);
+  if (v < 0 || v > last)
+    prt::fail(PRT_ERROR_INVALID_ARGUMENT, what + " " + std::to_string(v) + " is not a " + type);
+  return E(v);
+}
+
+// `cube`: the layout matters (a cube map, or a file that may be a cube-map folder); the
+// lat-long call ignores it.
+prt::ProjectOptions project_options(const prt_project_desc* d, bool cube = true) {
   check_desc(d, sizeof(prt_project_desc), "prt_project_desc");
   prt::ProjectOptions opt;
   if (!d) return opt;
   opt.order = d->order;
-  opt.layout = d->layout;
-  opt.precision = d->precision;
+  if (cube) opt.layout = checked_enum(d->layout, PRT_LAYOUT_GAMES202, "layout", "prt_cube_layout");
+  opt.precision = checked_enum(d->precision, PRT_PRECISION_DOUBLE, "precision", "prt_precision");
   return opt;
 }
 
 prt_ldr_decode ldr_of(const prt_project_desc* d) {
-  const prt_ldr_decode ldr = d ? d->ldr : PRT_LDR_SRGB;
+  const int ldr = d ? enum_int(d->ldr) : int(PRT_LDR_SRGB);
   require(ldr == PRT_LDR_SRGB || ldr == PRT_LDR_GAMMA22 || ldr == PRT_LDR_LINEAR,
-          "prt_project_desc.ldr is " + std::to_string(int(ldr)) + ", not a prt_ldr_decode");
-  return ldr;
+          "prt_project_desc.ldr is " + std::to_string(ldr) + ", not a prt_ldr_decode");
+  return prt_ldr_decode(ldr);
 }
 
 void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.data(), v.size() * sizeof(double)); }
@@ -199,7 +221,7 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
   return guard(ctx, [&] {
     require(image != nullptr, "image is NULL");
     require(out != nullptr, "out is NULL");
-    const prt::ProjectOptions opt = project_options(desc);
+    const prt::ProjectOptions opt = project_options(desc, false);
     copy_out(prt::project_latlong(ctx->runtime, prt::image_from_view(*image, "lat-long image"), opt), out);
   });
 }
@@ -284,6 +306,11 @@ PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_tra
     prt_bake_desc d = {sizeof d};
     d.order = 2;
     if (desc) d = *desc;
+    d.type = checked_enum(d.type, PRT_TRANSPORT_INTERREFLECTED, "prt_bake_desc.type", "prt_transport_type");
+    d.sampler = checked_enum(d.sampler, PRT_SAMPLER_FIBONACCI, "prt_bake_desc.sampler", "prt_sampler");
+    d.estimator = checked_enum(d.estimator, PRT_ESTIMATOR_CONTROL_VARIATE, "prt_bake_desc.estimator", "prt_estimator");
+    d.units = checked_enum(d.units, PRT_UNITS_GEOMETRIC, "prt_bake_desc.units", "prt_units");
+    d.precision = checked_enum(d.precision, PRT_PRECISION_DOUBLE, "prt_bake_desc.precision", "prt_precision");
     *out = prt::bake(*scene, d).release();
   });
 }

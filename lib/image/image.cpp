@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <new>
@@ -174,8 +175,34 @@ Image load_exr(const std::string& path) {
          path + ": no R, G, B or Y channels (the file has: " + channel_names(channels) + ")");
   }
 
-  Image img = make_image(path, (long long)window.max.x - window.min.x + 1,
-                         (long long)window.max.y - window.min.y + 1);
+  // A header can claim any size. Before allocating for it: every chunk must be in the file
+  // (a truncated file's line offset table cannot be), and the pixels it claims must fit in the
+  // file at a compression ratio its codec cannot reach: 1 without compression, 128 for RLE
+  // (runs of at most 128 bytes in 2), 2^16 otherwise (deflate, which ZIP and DWA end with, stops
+  // at 1032:1; 2^16 leaves room for DWA's DCT before it). Else a 300-byte file would make prt
+  // allocate and clear gigabytes, and OpenEXR "read" it as black (found by fuzz/fuzz_exr).
+  const long long w = (long long)window.max.x - window.min.x + 1;
+  const long long h = (long long)window.max.y - window.min.y + 1;
+  if (w > 0 && h > 0) {
+    if (!file.isComplete())
+      fail(PRT_ERROR_BAD_INPUT, path + ": incomplete file (missing or truncated pixel data for its " +
+                                    std::to_string(w) + "x" + std::to_string(h) + " pixels)");
+    unsigned long long bytes_per_pixel = 0;
+    for (auto it = channels.begin(); it != channels.end(); ++it)
+      if (it.channel().xSampling == 1 && it.channel().ySampling == 1)
+        bytes_per_pixel += it.channel().type == Imf::HALF ? 2 : 4;
+    std::error_code ec;
+    const unsigned long long file_bytes = std::filesystem::file_size(path, ec);
+    const double stored = double(w) * double(h) * double(bytes_per_pixel);
+    const double ratio = header.compression() == Imf::NO_COMPRESSION    ? 1.0
+                         : header.compression() == Imf::RLE_COMPRESSION ? 128.0
+                                                                        : 65536.0;
+    if (!ec && stored > ratio * double(file_bytes) + 4096.0)
+      fail(PRT_ERROR_BAD_INPUT, path + ": " + std::to_string(w) + "x" + std::to_string(h) +
+                                    " pixels cannot be stored in " + std::to_string(file_bytes) +
+                                    " bytes (corrupt header)");
+  }
+  Image img = make_image(path, w, h);
   // Slice::Make offsets the base pointer by the data window origin without forming an
   // out-of-range pointer; the buffer itself is packed RGB, row 0 = the window's top row.
   const size_t x_stride = 3 * sizeof(float);

@@ -2,6 +2,7 @@
 // docs/formats.md describes every rule implemented here.
 #include "io/formats.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -716,7 +717,12 @@ TransportFile read_transport(const std::string& path) {
 // -------------------------------------------------------------------------------------------------
 
 void write_file_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(PRT_GETPID()));
+  // pid and a per-process sequence number: two threads (two contexts) writing the same path at
+  // once must not share a temporary file (one would truncate the other's, and a partial file
+  // could be renamed into place); the last rename wins with a whole file.
+  static std::atomic<unsigned long> sequence{0};
+  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(PRT_GETPID())) + "." +
+                          std::to_string(sequence.fetch_add(1));
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) fail(PRT_ERROR_IO, path + ": cannot write (creating " + tmp + "): " + errno_text(errno));
 

@@ -770,12 +770,20 @@ void check_off(const std::string& path, const std::string& s) {
   if (p < s.size() && s[p] == 'C') c = true, ++p;
   if (p < s.size() && s[p] == 'N') n = true, ++p;
   if (s.compare(p, 3, "OFF") != 0) return;  // OpenMesh will refuse it
-  const bool binary = s.compare(p + 4, 6, "BINARY") == 0;
+  // (compare() throws std::out_of_range past the end: a file that is just "OFF" must not.)
+  const bool binary = s.size() >= p + 10 && s.compare(p + 4, 6, "BINARY") == 0;
   const size_t eol = s.find('\n');
-  if (eol == std::string::npos) return;
+  if (eol == std::string::npos)  // OpenMesh's header line would be the whole file
+    fail(PRT_ERROR_BAD_INPUT, path + ": malformed OFF header: no line after the OFF line");
   const size_t body = eol + 1;
+  // OpenMesh reads the counts into uninitialised variables and loops over them without an
+  // end-of-file test, and a face's corner count that it fails to read keeps the previous value
+  // (the vertex count, at the first face): a missing count, a vertex list that ends early or a
+  // corner count that is not a number make it push billions of corners (found by
+  // fuzz/fuzz_mesh). So each of these is an error here.
   if (binary) {
-    if (body + 12 > s.size()) return;
+    if (body + 12 > s.size())
+      fail(PRT_ERROR_BAD_INPUT, path + ": truncated OFF header (no vertex, face and edge counts)");
     const unsigned long long nv = read_u32_le(s, body), nf = read_u32_le(s, body + 4);
     const unsigned long long vbytes = 12 + (n ? 12 : 0) + (c ? 12 : 0) + (st ? 8 : 0);
     unsigned long long at = body + 12 + nv * vbytes;
@@ -789,22 +797,40 @@ void check_off(const std::string& path, const std::string& s) {
   }
   TokenCursor t{s, body};
   std::string_view tok;
-  unsigned long long nv = 0, nf = 0;
-  if (!t.next(tok) || !parse_count(tok, nv) || !t.next(tok) || !parse_count(tok, nf) ||
-      !t.next(tok))
-    return;
+  // An unsigned 32-bit count, the whole token (what `istream >> unsigned` reads without failing
+  // or wrapping).
+  auto count = [](std::string_view x, unsigned long long& v) {
+    if (!x.empty() && x[0] == '+') x.remove_prefix(1);
+    v = 0;
+    for (char ch : x) {
+      if (ch < '0' || ch > '9') return false;
+      v = std::min<unsigned long long>(v * 10 + unsigned(ch - '0'), 1ull << 40);
+    }
+    return !x.empty() && v <= 0xffffffffull;
+  };
+  unsigned long long nv = 0, nf = 0, ne = 0;
+  if (!t.next(tok) || !count(tok, nv) || !t.next(tok) || !count(tok, nf) || !t.next(tok) ||
+      !count(tok, ne))
+    fail(PRT_ERROR_BAD_INPUT, path + ": malformed OFF header: expected the vertex, face and edge "
+                                     "counts after the OFF line");
+  auto ends = [&](unsigned long long v) {
+    fail(PRT_ERROR_BAD_INPUT, path + ": the file ends inside vertex " + std::to_string(v) +
+                                  " (the header says " + std::to_string(nv) + " vertices)");
+  };
   for (unsigned long long v = 0; v < nv; ++v) {
     for (int k = 0; k < 3; ++k) {
-      if (!t.next(tok)) return;  // OpenMesh stops at the end of the file
+      if (!t.next(tok)) ends(v);
       check_coordinate(path, v, tok);
     }
-    if (n && !t.skip(3)) return;
+    if (n && !t.skip(3)) ends(v);
     t.skip_line();
   }
   for (unsigned long long f = 0; f < nf; ++f) {
     unsigned long long k = 0;
     if (!t.next(tok)) truncated(path, f);
-    if (!parse_count(tok, k)) return;  // OpenMesh's stream fails; it reads nothing more
+    if (!count(tok, k))
+      fail(PRT_ERROR_BAD_INPUT, path + ": face " + std::to_string(f) + ": corner count '" +
+                                    std::string(tok.substr(0, 32)) + "' is not a number");
     if (!t.skip(k)) truncated(path, f);
     if (c) {
       t.skip_line();
@@ -849,17 +875,65 @@ void check_ply(const std::string& path, const std::string& s) {
   int format = -1;  // 0 ascii, 1 little endian, 2 big endian
   size_t pos = 0, body = std::string::npos;
   std::vector<std::string_view> tok;
+  // OpenMesh reads the header keyword by keyword and loops forever once its stream fails
+  // before end_header (no end_header, "element vertex banana", "property list uchar" eating
+  // end_header as a type name: found by fuzz/fuzz_mesh), so every header line must have the
+  // exact shape of its keyword here, and the header must end.
+  size_t line_no = 0;
+  auto bad_header = [&](std::string_view line) {
+    std::string text(line.substr(0, 80));
+    for (char& ch : text)
+      if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) > 0x7e) ch = '?';
+    fail(PRT_ERROR_BAD_INPUT, path + ": malformed PLY header at line " + std::to_string(line_no) +
+                                  ": '" + text + "'");
+  };
+  // What `istream >> unsigned` (OpenMesh's element count) takes without failing: an optional
+  // sign and at most 2^32 - 1.
+  auto count_ok = [](std::string_view t) {
+    if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.remove_prefix(1);
+    unsigned long long v = 0;
+    for (char ch : t) {
+      if (ch < '0' || ch > '9') return false;
+      v = std::min<unsigned long long>(v * 10 + unsigned(ch - '0'), 1ull << 40);
+    }
+    return !t.empty() && v <= 0xffffffffull;
+  };
+  // A plain decimal version ("1.0"), which `istream >> float` always takes.
+  auto version_ok = [](std::string_view t) {
+    if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.remove_prefix(1);
+    size_t digits = 0, dots = 0;
+    for (char ch : t) {
+      if (ch >= '0' && ch <= '9') ++digits;
+      else if (ch == '.') ++dots;
+      else return false;
+    }
+    return digits > 0 && digits <= 16 && dots <= 1;
+  };
   while (pos < s.size()) {
     size_t eol = s.find('\n', pos);
     if (eol == std::string::npos) eol = s.size();
     const std::string_view line(s.data() + pos, eol - pos);
     pos = eol + 1;
+    ++line_no;
     tokenize(line, tok);
     if (tok.empty()) continue;
+    if (line_no == 1 && tok[0] != "ply") return;  // not a PLY file: OpenMesh refuses it
     if (tok[0] == "end_header") {
+      if (tok.size() != 1) bad_header(line);
       body = std::min(pos, s.size());
       break;
     }
+    if (tok[0] == "comment" || tok[0] == "obj_info") continue;  // OpenMesh skips the line
+    const bool shaped = (tok[0] == "ply" && tok.size() == 1 && line_no == 1) ||
+                        (tok[0] == "format" && tok.size() == 3 && version_ok(tok[2])) ||
+                        (tok[0] == "element" && tok.size() == 3 && count_ok(tok[2])) ||
+                        (tok[0] == "property" && tok.size() >= 3 && tok.size() == (tok[1] == "list" ? 5u : 3u));
+    if (!shaped) bad_header(line);
+    // OpenMesh adds a property to its last element without looking: one before any element
+    // writes through an invalid pointer (a crash, found by fuzz/fuzz_mesh).
+    if (tok[0] == "property" && elements.empty())
+      fail(PRT_ERROR_BAD_INPUT, path + ": malformed PLY header at line " + std::to_string(line_no) +
+                                    ": a property before any element");
     if (tok[0] == "format" && tok.size() > 1) {
       format = tok[1] == "ascii" ? 0 : tok[1] == "binary_little_endian" ? 1
                : tok[1] == "binary_big_endian"                          ? 2
@@ -883,7 +957,9 @@ void check_ply(const std::string& path, const std::string& s) {
       elements.back().props.push_back(pr);
     }
   }
-  if (body == std::string::npos || format < 0) return;  // OpenMesh will refuse it
+  if (body == std::string::npos)
+    fail(PRT_ERROR_BAD_INPUT, path + ": the PLY header has no end_header line");
+  if (format < 0) return;  // OpenMesh will refuse it
   // OpenMesh's layout: in the face element, the properties before vertex_indices are dropped;
   // elsewhere, and after it, every property (a list too) is one scalar of its value type.
   for (Element& e : elements) {

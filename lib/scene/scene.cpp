@@ -55,6 +55,11 @@ MeshData mesh_from_desc(const prt_mesh_desc& d) {
   const size_t as = d.albedo_stride ? d.albedo_stride : 3 * sizeof(float);
   if (ps < 3 * sizeof(float) || ns < 3 * sizeof(float) || as < 3 * sizeof(float))
     bad("a stride is smaller than 3 floats");
+  // The last vertex's byte offset, (vertex_count - 1) * stride, must be a size_t: otherwise the
+  // arrays could not exist and at() would wrap around instead of reading past them.
+  checked_mul(d.vertex_count - 1, ps, "prt_mesh_desc.position_stride");
+  if (d.normals) checked_mul(d.vertex_count - 1, ns, "prt_mesh_desc.normal_stride");
+  if (d.albedo) checked_mul(d.vertex_count - 1, as, "prt_mesh_desc.albedo_stride");
   MeshData m;
   m.positions.resize(checked_mul(d.vertex_count, 3, "prt_mesh_desc.vertex_count"));
   for (size_t v = 0; v < d.vertex_count; ++v) {

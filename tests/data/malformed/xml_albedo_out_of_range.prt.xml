@@ -1,0 +1,1 @@
+<scene><integrator type="prt"><string name="cubemap" value="c"/></integrator><mesh type="obj"><string name="filename" value="m.obj"/><bsdf type="diffuse"><color name="albedo" value="0.5, 1.5, 0.5"/></bsdf></mesh></scene>

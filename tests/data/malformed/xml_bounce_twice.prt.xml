@@ -1,0 +1,1 @@
+<scene><integrator type="prt"><integer name="bounce" value="1"/><integer name="bounce" value="2"/><string name="cubemap" value="c"/></integrator><mesh type="obj"><string name="filename" value="m.obj"/></mesh></scene>

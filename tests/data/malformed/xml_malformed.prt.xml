@@ -1,0 +1,4 @@
+<scene>
+<integrator type="prt">
+<string name="type" value="shadowed"
+</scene>

@@ -1,0 +1,1 @@
+<scene><integrator type="prt"><string name="cubemap" value="c"/></integrator></scene>

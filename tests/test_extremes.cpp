@@ -1,0 +1,297 @@
+// Extremes: orders 0 and PRT_MAX_ORDER, 1 and 10^7 samples, a one-triangle mesh, radiance 1e6,
+// an environment whose energy is all in one texel, float against double projection at orders
+// 2, 8 and 16 within prt.h's bounds. Each case stays under a few seconds on two cores.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "prt.h"
+#include "support.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const double kSqrtPi = std::sqrt(kPi);
+
+const float kTri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};  // normal +z, nothing above it
+const uint32_t kTriIdx[3] = {0, 1, 2};
+
+prt_scene* triangle_scene(prt_context* ctx) {
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = kTri;
+  m.vertex_count = 3;
+  m.indices = kTriIdx;
+  m.triangle_count = 1;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  return s;
+}
+
+std::vector<float> bake(prt_context* ctx, prt_scene* s, prt_bake_desc d, int* channels = nullptr) {
+  prt_transport* t = nullptr;
+  const prt_status st = prt_bake(s, &d, &t);
+  INFO(prt_last_error(ctx));
+  REQUIRE(st == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
+  std::vector<float> v(info.data, info.data + n);
+  if (channels) *channels = info.channels;
+  prt_transport_destroy(t);
+  return v;
+}
+
+// Clamped-cosine band factors A_l (conventions section 3).
+double band_factor(int l) {
+  if (l == 0) return kPi;
+  if (l == 1) return 2 * kPi / 3;
+  if (l % 2) return 0;
+  double binom = 1;  // C(l, l/2) / 2^l
+  for (int i = 1; i <= l / 2; ++i) binom *= double(l / 2 + i) / double(i) / 4.0;
+  return 2 * kPi * ((l / 2 - 1) % 2 ? -1.0 : 1.0) / double((l + 2) * (l - 1)) * binom;
+}
+
+std::vector<double> project_latlong(prt_context* ctx, const std::vector<float>& px, int w, int h, int channels,
+                                    int order, prt_precision p = PRT_PRECISION_FLOAT) {
+  prt_image img = {px.data(), w, h, channels, 0};
+  prt_project_desc d = {sizeof d};
+  d.order = order;
+  d.precision = p;
+  std::vector<double> out(3 * size_t(prt_sh_count(order)), NAN);
+  const prt_status s = prt_env_project_latlong(ctx, &img, &d, out.data());
+  INFO(prt_last_error(ctx));
+  REQUIRE(s == PRT_OK);
+  return out;
+}
+
+bool has_fp64(prt_context* ctx) {
+  prt_device_info info = {sizeof info};
+  REQUIRE(prt_context_device(ctx, &info) == PRT_OK);
+  return info.has_fp64 != 0;
+}
+
+}  // namespace
+
+TEST_CASE("extremes: a constant sun of 1e6 projects to L00 exactly, at order 0 and PRT_MAX_ORDER", "[extremes]") {
+  prt_test::Context ctx;
+  const float sun = 1e6f;
+  const int w = 128, h = 64;
+  const std::vector<float> px(size_t(w) * h, sun);  // one channel: grey
+  for (int order : {0, PRT_MAX_ORDER}) {
+    INFO("order " << order);
+    const std::vector<double> c = project_latlong(ctx, px, w, h, 1, order);
+    REQUIRE(c.size() == 3 * size_t(prt_sh_count(order)));
+    // L00 = 1e6 * integral of Y00 = 1e6 * 4 pi / (2 sqrt(pi)) = 1e6 * 2 sqrt(pi).
+    for (int ch = 0; ch < 3; ++ch) CHECK(std::abs(c[size_t(ch)] / (sun * 2 * kSqrtPi) - 1) < 1e-6);
+    for (double v : c) CHECK(std::isfinite(v));
+    // The other coefficients of a constant map are quadrature error of the 128 x 64 grid (its
+    // poles are +-Y, the SH axis is z): the same in double, to the float basis' accuracy
+    // (prt.h: 1.2e-4 absolute up to PRT_MAX_ORDER, per unit radiance and solid angle).
+    if (has_fp64(ctx)) {
+      const std::vector<double> e = project_latlong(ctx, px, w, h, 1, order, PRT_PRECISION_DOUBLE);
+      double worst = 0;
+      for (size_t i = 0; i < c.size(); ++i) worst = std::max(worst, std::abs(c[i] - e[i]));
+      INFO("float - double: " << worst / (4 * kPi * sun) << " per unit L and solid angle");
+      CHECK(worst <= 1.2e-4 * 4 * kPi * sun);
+      CHECK(std::abs(e[0] / (sun * 2 * kSqrtPi) - 1) < 1e-6);
+    }
+  }
+  // The same as a cube map of six 1e6 faces.
+  const std::vector<float> face(16 * 16, sun);
+  prt_image faces[6];
+  for (auto& f : faces) f = {face.data(), 16, 16, 1, 0};
+  prt_project_desc d = {sizeof d};
+  d.order = 0;
+  double c[3];
+  REQUIRE(prt_env_project_cube(ctx, faces, &d, c) == PRT_OK);
+  CHECK(std::abs(c[0] / (sun * 2 * kSqrtPi) - 1) < 1e-6);
+}
+
+TEST_CASE("extremes: all the energy in one lat-long texel gives Y_k(dir) L dOmega", "[extremes]") {
+  prt_test::Context ctx;
+  const int w = 64, h = 32, col = 41, row = 9;
+  const float L = 1e6f;
+  std::vector<float> px(size_t(w) * h * 3, 0.0f);
+  for (int c = 0; c < 3; ++c) px[(size_t(row) * w + col) * 3 + c] = L * float(c + 1);  // R, 2R, 3R
+  // Conventions section 2.2.
+  const double s = (col + 0.5) / w, q = (row + 0.5) / h;
+  const double phi = 2 * kPi * (s - 0.5), elev = kPi * (0.5 - q);
+  const double dir[3] = {std::cos(elev) * std::cos(phi), std::sin(elev), std::cos(elev) * std::sin(phi)};
+  const double e_top = kPi * (0.5 - double(row) / h), e_bottom = kPi * (0.5 - double(row + 1) / h);
+  const double domega = (2 * kPi / w) * (std::sin(e_top) - std::sin(e_bottom));
+  struct Case {
+    int order;
+    prt_precision p;
+    // Per unit of L dOmega: prt.h's float basis bounds; for double, the basis is within 1e-12
+    // but the solid angles reach the kernel as floats in both precisions (2^-24 relative).
+    double bound;
+  };
+  std::vector<Case> cases = {{0, PRT_PRECISION_FLOAT, 1e-6},   {2, PRT_PRECISION_FLOAT, 2e-5},
+                             {8, PRT_PRECISION_FLOAT, 2e-5},   {16, PRT_PRECISION_FLOAT, 2e-5},
+                             {PRT_MAX_ORDER, PRT_PRECISION_FLOAT, 1.2e-4}};
+  if (has_fp64(ctx)) {
+    cases.push_back({8, PRT_PRECISION_DOUBLE, 1e-7});
+    cases.push_back({PRT_MAX_ORDER, PRT_PRECISION_DOUBLE, 1e-7});
+  }
+  for (const Case& k : cases) {
+    INFO("order " << k.order << (k.p == PRT_PRECISION_DOUBLE ? " double" : " float"));
+    const std::vector<double> c = project_latlong(ctx, px, w, h, 3, k.order, k.p);
+    std::vector<double> y(size_t(prt_sh_count(k.order)));
+    REQUIRE(prt_sh_eval(k.order, dir[0], dir[1], dir[2], y.data()) == PRT_OK);
+    double worst = 0;
+    for (size_t i = 0; i < y.size(); ++i)
+      for (int ch = 0; ch < 3; ++ch) {
+        const double expect = y[i] * double(L) * (ch + 1) * domega;
+        worst = std::max(worst, std::abs(c[3 * i + size_t(ch)] - expect) / (double(L) * (ch + 1) * domega));
+      }
+    INFO("worst error per unit L dOmega: " << worst);
+    CHECK(worst <= k.bound);
+  }
+}
+
+TEST_CASE("extremes: all the energy in one cube texel gives Y_k(dir) L dOmega", "[extremes]") {
+  prt_test::Context ctx;
+  const int w = 8, x = 2, yy = 5, face = PRT_FACE_NEGY;
+  const float L = 1e6f;
+  std::vector<float> zero(size_t(w) * w, 0.0f), bright(size_t(w) * w, 0.0f);
+  bright[size_t(yy) * w + x] = L;
+  prt_image faces[6];
+  for (int f = 0; f < 6; ++f) faces[f] = {(f == face ? bright : zero).data(), w, w, 1, 0};
+  // Conventions section 2.1, layout gl: negy = (u, -1, -v).
+  const double u = 2 * (x + 0.5) / w - 1, v = 2 * (yy + 0.5) / w - 1;
+  double dir[3] = {u, -1, -v};
+  auto F = [](double a, double b) { return std::atan2(a * b, std::sqrt(a * a + b * b + 1)); };
+  const double u0 = u - 1.0 / w, u1 = u + 1.0 / w, v0 = v - 1.0 / w, v1 = v + 1.0 / w;
+  const double domega = F(u0, v0) - F(u0, v1) - F(u1, v0) + F(u1, v1);
+  for (int order : {1, 8, 16}) {
+    INFO("order " << order);
+    prt_project_desc d = {sizeof d};
+    d.order = order;
+    std::vector<double> c(3 * size_t(prt_sh_count(order)));
+    REQUIRE(prt_env_project_cube(ctx, faces, &d, c.data()) == PRT_OK);
+    std::vector<double> y(size_t(prt_sh_count(order)));
+    REQUIRE(prt_sh_eval(order, dir[0], dir[1], dir[2], y.data()) == PRT_OK);
+    double worst = 0;
+    for (size_t i = 0; i < y.size(); ++i)
+      for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(c[3 * i + size_t(ch)] - y[i] * L * domega));
+    INFO("worst error per unit L dOmega: " << worst / (L * domega));
+    CHECK(worst <= 2e-5 * L * domega);
+  }
+}
+
+TEST_CASE("extremes: float and double projection agree within prt.h's bounds at orders 2, 8 and 16", "[extremes]") {
+  prt_test::Context ctx;
+  if (!has_fp64(ctx)) {
+    WARN("the device has no fp64: nothing to compare");
+    return;
+  }
+  prt_project_desc d = {sizeof d};
+  const std::string path = prt_test::data_path("env/forest_posx.hdr");
+  for (int order : {2, 8, 16}) {
+    INFO("order " << order);
+    std::vector<double> f(3 * size_t(prt_sh_count(order))), g(f.size());
+    d.order = order;
+    d.precision = PRT_PRECISION_FLOAT;
+    REQUIRE(prt_env_project_file(ctx, path.c_str(), &d, f.data()) == PRT_OK);
+    d.precision = PRT_PRECISION_DOUBLE;
+    REQUIRE(prt_env_project_file(ctx, path.c_str(), &d, g.data()) == PRT_OK);
+    // |c_float - c_double| <= (basis error) * integral of L: the basis error bound is prt.h's
+    // (6.5e-6 up to order 16, 1.2e-4 up to 64), plus float rounding of the directions and solid
+    // angles (~1e-6 relative at these orders); integral of L = L00 / Y00 (L >= 0).
+    for (int ch = 0; ch < 3; ++ch) {
+      const double energy = g[size_t(ch)] * 2 * kSqrtPi;
+      REQUIRE(energy > 0);
+      double worst = 0;
+      for (size_t k = 0; k < f.size() / 3; ++k)
+        worst = std::max(worst, std::abs(f[3 * k + size_t(ch)] - g[3 * k + size_t(ch)]));
+      INFO("channel " << ch << ": worst " << worst / energy << " of the energy");
+      CHECK(worst <= (6.5e-6 + 2e-6) * energy);
+    }
+  }
+}
+
+TEST_CASE("extremes: bakes at order 0 and PRT_MAX_ORDER, 1 sample, a one-triangle mesh", "[extremes]") {
+  prt_test::Context ctx;
+  prt_scene* s = triangle_scene(ctx);
+  prt_bake_desc d = {sizeof d};
+  d.units = PRT_UNITS_GEOMETRIC;
+  for (int order : {0, PRT_MAX_ORDER}) {
+    INFO("order " << order);
+    d.order = order;
+    d.type = PRT_TRANSPORT_UNSHADOWED;
+    const std::vector<float> u = bake(ctx, s, d);
+    const size_t coeffs = size_t(prt_sh_count(order));
+    REQUIRE(u.size() == 3 * coeffs);
+    // The closed form: G_k = A_l Y_k(n), n = +z, so only m = 0 terms.
+    std::vector<double> y(coeffs);
+    REQUIRE(prt_sh_eval(order, 0, 0, 1, y.data()) == PRT_OK);
+    for (int v = 0; v < 3; ++v)
+      for (int l = 0; l <= order; ++l)
+        for (int m = -l; m <= l; ++m) {
+          const size_t k = size_t(l * (l + 1) + m);
+          const double expect = band_factor(l) * y[k];
+          CHECK(std::abs(u[size_t(v) * coeffs + k] - expect) <= 1e-6 * (1 + std::abs(expect)));
+        }
+    CHECK(std::abs(u[0] - kSqrtPi / 2) < 1e-6);  // G_00 = pi Y00
+    // Nothing occludes the triangle: shadowed (control variate) = unshadowed exactly.
+    d.type = PRT_TRANSPORT_SHADOWED;
+    d.samples = 64;
+    CHECK(bake(ctx, s, d) == u);
+    d.type = PRT_TRANSPORT_INTERREFLECTED;
+    d.bounces = 3;
+    CHECK(bake(ctx, s, d) == u);  // no hits: nothing to gather
+    d.bounces = 0;
+  }
+  // One sample per vertex: finite, and the plain estimator is 0 or 4 pi max(n.w, 0) Y00.
+  d.order = 2;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.estimator = PRT_ESTIMATOR_PLAIN;
+  for (prt_sampler sampler : {PRT_SAMPLER_RANDOM, PRT_SAMPLER_STRATIFIED, PRT_SAMPLER_FIBONACCI}) {
+    d.sampler = sampler;
+    d.samples = 1;
+    const std::vector<float> one = bake(ctx, s, d);
+    REQUIRE(one.size() == 27);
+    for (float x : one) CHECK(std::isfinite(x));
+    for (int v = 0; v < 3; ++v) {
+      const double g00 = one[size_t(v) * 9];
+      CHECK(g00 >= 0);
+      CHECK(g00 <= 4 * kPi * 0.5 / kSqrtPi * 1.000001);
+    }
+  }
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("extremes: 10^7 samples on a one-triangle mesh, shadowed = unshadowed within the estimator's error", "[extremes]") {
+  prt_test::Context ctx;
+  prt_scene* s = triangle_scene(ctx);
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.units = PRT_UNITS_GEOMETRIC;
+  const std::vector<float> closed = bake(ctx, s, d);
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.estimator = PRT_ESTIMATOR_PLAIN;  // a real Monte Carlo estimate (the control variate is exact here)
+  d.sampler = PRT_SAMPLER_RANDOM;
+  d.samples = 10000000;
+  d.seed = 3;
+  const std::vector<float> mc = bake(ctx, s, d);
+  REQUIRE(mc.size() == closed.size());
+  // The plain estimator of G_k = E[4 pi max(n.w, 0) Y_k(w)] has a standard deviation below
+  // 4 pi sqrt(E[max(n.w,0)^2 Y_k^2]) <= 4 pi sqrt(1/6) max|Y_k|; five of them over sqrt(N).
+  std::vector<double> ymax = {0.282095, 0.488603, 0.488603, 0.488603, 1.092548, 1.092548, 0.630783, 1.092548, 0.546274};
+  for (size_t i = 0; i < mc.size(); ++i) {
+    const double sigma = 4 * kPi * std::sqrt(1.0 / 6.0) * ymax[i % 9] / std::sqrt(double(d.samples));
+    INFO("coefficient " << i << ": " << mc[i] << " vs " << closed[i]);
+    CHECK(std::abs(mc[i] - closed[i]) <= 5 * sigma);
+  }
+  // The default sampler (randomly rotated Fibonacci) does far better than that.
+  d.sampler = PRT_SAMPLER_DEFAULT;
+  const std::vector<float> fib = bake(ctx, s, d);
+  for (size_t i = 0; i < fib.size(); ++i) CHECK(std::abs(fib[i] - closed[i]) <= 1e-4);
+  prt_scene_destroy(s);
+}
