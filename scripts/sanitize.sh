@@ -5,15 +5,26 @@
 # or a leak outside scripts/lsan.supp fails the run. BUILD=dir overrides the folder.
 #
 # What the sanitizers are told, and why (docs/reliability.md):
-#  * detect_leaks=1 with scripts/lsan.supp: PoCL, its LLVM, the OpenCL ICD loader and Embree/TBB
-#    keep process-lifetime allocations (device lists, compiled-kernel caches, thread pools) that
-#    they never free; the file suppresses leaks whose stacks go through those libraries only.
-#  * detect_odr_violation=0: libOpenCL and PoCL/LLVM export the same symbols twice (a known
-#    PoCL-under-ASan false positive); prt's own objects are not affected.
+#  * detect_leaks=1 with scripts/lsan.supp: when PoCL compiles a kernel (a cold POCL_CACHE_DIR,
+#    as in CI), PoCL and its LLVM leave allocations they never free (LSan: a direct leak from
+#    libpocl, indirect ones from libLLVM-15); the file suppresses leaks whose stacks reach those
+#    libraries only. With a warm cache nothing needs suppressing.
 #  * allocator_may_return_null=1: a request for terabytes (a test of an absurd size) must come
 #    back as std::bad_alloc -> PRT_ERROR_OUT_OF_MEMORY, as it does without ASan.
-#  * The Python bindings' test loads libprt into an uninstrumented python3: it runs with the
-#    ASan runtime preloaded and leak checking off (CPython itself keeps its memory at exit).
+#  * protect_shadow_gap=0: PoCL's pthread device maps memory where ASan's shadow gap is; with the
+#    gap protected, LeakSanitizer's exit-time thread scan can crash ("Tracer caught signal 11").
+#  * Three groups run apart, each for a stated reason:
+#    - python_bindings and install_consumer load the instrumented libprt into programs that are
+#      not (python3, the installed C consumer): they run with the ASan runtime preloaded and leak
+#      checking off (CPython keeps its memory at exit).
+#    - the renderers' tests (prt-render, prt-view: OpenGL through Mesa, under Xvfb) run with leak
+#      checking off: Mesa's drivers, dlopen()ed and unloaded at exit, keep allocations LSan can
+#      only show as "<unknown module>", so no suppression can name them. ASan and UBSan stay on.
+#    - "an unknown LDR curve is INVALID_ARGUMENT for LDR files only" is not run: it passes
+#      prt_ldr_decode(7) to the internal C++ loader on purpose, which is undefined behaviour by
+#      C++ rules (UBSan: invalid enum load in the test itself). The C API reads enum fields as
+#      ints (lib/api/api.cpp), so the same misuse through prt.h is covered, and passes, in
+#      tests/test_misuse.cpp.
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -27,18 +38,23 @@ BUILD=$(cd "$BUILD" && pwd)
 
 export POCL_CACHE_DIR="$BUILD/pocl-cache"
 mkdir -p "$POCL_CACHE_DIR"
-export ASAN_OPTIONS="detect_leaks=1:detect_odr_violation=0:allocator_may_return_null=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0"
+export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1:protect_shadow_gap=0:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 status=0
-(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E '^python_bindings$') || status=1
+SEPARATE='^(python_bindings|install_consumer|prt-render.*|prt-view.*|render .*|an unknown LDR curve is INVALID_ARGUMENT for LDR files only)$'
+(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE") || status=1
 
-# The Python test (when CTest has it) with the runtime preloaded.
-if (cd "$BUILD" && ctest -N -R '^python_bindings$' | grep -q 'Total Tests: 1'); then
-  ASAN_LIB=$(${CC:-cc} -print-file-name=libasan.so)
-  UBSAN_LIB=$(${CC:-cc} -print-file-name=libubsan.so)
-  (cd "$BUILD" && LD_PRELOAD="$ASAN_LIB $UBSAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-     ctest --output-on-failure -R '^python_bindings$') || status=1
+# The renderers' tests, leak checking off (Mesa).
+if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q 'Total Tests: [1-9]'); then
+  (cd "$BUILD" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
+     ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*)$') || status=1
 fi
+
+# Uninstrumented hosts of the instrumented library, with the runtime preloaded.
+ASAN_LIB=$(${CC:-cc} -print-file-name=libasan.so)
+UBSAN_LIB=$(${CC:-cc} -print-file-name=libubsan.so)
+(cd "$BUILD" && LD_PRELOAD="$ASAN_LIB $UBSAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
+   ctest --output-on-failure -R '^(python_bindings|install_consumer)$') || status=1
 exit $status

@@ -17,6 +17,7 @@ export POCL_CACHE_DIR=${POCL_CACHE_DIR:-$(cd "$BUILD" && pwd)/pocl-cache}
 mkdir -p "$POCL_CACHE_DIR"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
+mkdir -p "$TMP/warm" "$TMP/shadowed" "$TMP/inter" "$TMP/x"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nv 0 0 -0.5\nv 2 0 -0.5\nv 0 2 -0.5\nf 5 6 7\n' >"$TMP/tet.obj"
 HDR=$ROOT/tests/data/env/forest_posx.hdr
 BAD=$ROOT/tests/data/malformed
@@ -24,7 +25,7 @@ BAD=$ROOT/tests/data/malformed
 # Warm PoCL's kernel cache (orders 2 and 4, float) outside valgrind.
 "$PRT" light "$HDR" --order 4 -o "$TMP/warm.txt" >/dev/null
 "$PRT" light "$HDR" --order 2 -o "$TMP/warm.txt" >/dev/null
-"$PRT" bake --mesh "$TMP/tet.obj" --env "$HDR" --type interreflection --bounces 1 --samples 8 -o "$TMP/warm" >/dev/null
+"$PRT" bake --mesh "$TMP/tet.obj" --env "$HDR" --type interreflection --bounces 1 --samples 8 -o "$TMP/warm" >/dev/null 2>&1
 
 status=0
 n=0

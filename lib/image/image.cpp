@@ -417,7 +417,37 @@ Image load_ldr(const std::string& path, FILE* f, prt_ldr_decode ldr) {
     fail(PRT_ERROR_INVALID_ARGUMENT,
          path + ": unknown LDR decode mode " + std::to_string(int(ldr)));
   }
+  // stb_image trusts a PNG chunk's length: an IDAT claiming a gigabyte made it realloc 2 GB
+  // before reading (found by fuzz/fuzz_ldr). Every chunk must lie within the file.
+  unsigned char sig[8];
+  if (std::fread(sig, 1, 8, f) == 8 && std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    const std::vector<unsigned char> bytes = read_all(path, f);  // after the signature
+    size_t at = 0;
+    for (int chunk = 0; at < bytes.size(); ++chunk) {
+      if (bytes.size() - at < 12) break;  // a truncated tail: stb_image reports it
+      const size_t len = (size_t(bytes[at]) << 24) | (size_t(bytes[at + 1]) << 16) |
+                         (size_t(bytes[at + 2]) << 8) | size_t(bytes[at + 3]);
+      if (len > bytes.size() - at - 12)
+        fail(PRT_ERROR_BAD_INPUT, path + ": cannot decode image (PNG chunk " + std::to_string(chunk) +
+                                      " claims " + std::to_string(len) + " bytes, past the end of the file)");
+      if (std::memcmp(&bytes[at + 4], "IEND", 4) == 0) break;
+      at += 12 + len;
+    }
+  }
+  std::rewind(f);
   int w = 0, h = 0, n = 0;
+  // stb_image sizes its buffers from the header: a PNG of a few bytes claiming 16384 x 16384
+  // 16-bit pixels made it ask for 2 GB while inflating (found by fuzz/fuzz_ldr). No codec gets
+  // w * h * 3 bytes into less than 1/65536 of that (deflate stops at 1032:1 of the raw bytes,
+  // 24768:1 counted in RGB for 1-bit images; baseline JPEG near 1000:1): refuse before decoding.
+  if (stbi_info_from_file(f, &w, &h, &n)) {
+    std::error_code ec;
+    const double file_bytes = double(std::filesystem::file_size(path, ec));
+    if (!ec && double(w) * double(h) * 3.0 > 65536.0 * file_bytes + 4096.0)
+      fail(PRT_ERROR_BAD_INPUT, path + ": cannot decode image (" + std::to_string(w) + "x" +
+                                    std::to_string(h) + " pixels cannot be stored in " +
+                                    std::to_string((long long)file_bytes) + " bytes: corrupt header)");
+  }
   if (stbi_is_16_bit_from_file(f)) {
     std::unique_ptr<stbi_us, StbFree> data(stbi_load_from_file_16(f, &w, &h, &n, 3));
     if (!data) fail_stb(path);

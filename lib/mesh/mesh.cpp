@@ -455,9 +455,20 @@ ObjScan scan_obj(const std::string& path) {
       dst.insert(dst.end(), x, x + 3);
       (is_v ? s.v_count : s.vn_count)++;
     } else if (key == "f") {
+      const size_t face_first_corner = s.corner_v.size();
       for (size_t k = 1; k < tok.size(); ++k) {
         std::string_view t = tok[k];
-        if (t[0] == '#') break;  // a comment after the face
+        if (t[0] == '#') {  // a comment after the face
+          // OpenMesh does not stop at '#': a "/vt" or "//vn" token there, with no vertex read
+          // yet on the line, trips its assert(!vhandles.empty()) (Debian builds OpenMesh with
+          // assertions: an abort, found by fuzz/fuzz_mesh).
+          if (s.corner_v.size() == face_first_corner)
+            for (size_t r = k + 1; r < tok.size(); ++r)
+              if (tok[r][0] == '/')
+                obj_fail(path, line_no, "malformed face corner '" + std::string(tok[r]) +
+                                            "' (no vertex index) after a comment");
+          break;
+        }
         // v, v/vt, v//vn, v/vt/vn
         const size_t s1 = t.find('/');
         const std::string_view tv = t.substr(0, s1);
@@ -854,6 +865,7 @@ void check_ply(const std::string& path, const std::string& s) {
     bool count_signed = false;
     bool indices = false;
     bool coordinate = false;  // x, y or z
+    bool real = false;        // float or double values (else integers)
   };
   struct Element {
     std::string name;
@@ -917,7 +929,13 @@ void check_ply(const std::string& path, const std::string& s) {
     ++line_no;
     tokenize(line, tok);
     if (tok.empty()) continue;
-    if (line_no == 1 && tok[0] != "ply") return;  // not a PLY file: OpenMesh refuses it
+    if (line_no == 1 && (tok[0] != "ply" || tok.size() != 1)) {
+      // OpenMesh takes "PLY" too, and then loops on the header, logging until memory runs out
+      // (found by fuzz/fuzz_mesh); anything else it refuses by itself.
+      if (lower(std::string(line.substr(0, 3))) == "ply")
+        fail(PRT_ERROR_BAD_INPUT, path + ": not a PLY file (the first line is not \"ply\")");
+      return;
+    }
     if (tok[0] == "end_header") {
       if (tok.size() != 1) bad_header(line);
       body = std::min(pos, s.size());
@@ -950,10 +968,16 @@ void check_ply(const std::string& path, const std::string& s) {
         pr.count_size = type_size(tok[2], &pr.count_signed);
         pr.value_size = type_size(tok[3], nullptr);
         pr.indices = tok[4] == "vertex_indices" || tok[4] == "vertex_index";
+        pr.real = tok[3] == "float" || tok[3] == "float32" || tok[3] == "double" || tok[3] == "float64";
       } else if (tok.size() > 2) {
         pr.value_size = type_size(tok[1], nullptr);
         pr.coordinate = tok[2] == "x" || tok[2] == "y" || tok[2] == "z";
+        pr.real = tok[1] == "float" || tok[1] == "float32" || tok[1] == "double" || tok[1] == "float64";
       }
+      // An unknown type leaves the layout (and so where OpenMesh's reads go) undefined.
+      if (pr.value_size == 0 || (pr.list && pr.count_size == 0))
+        fail(PRT_ERROR_UNSUPPORTED, path + ": PLY header line " + std::to_string(line_no) +
+                                        ": unknown property type in '" + std::string(line.substr(0, 80)) + "'");
       elements.back().props.push_back(pr);
     }
   }
@@ -970,21 +994,45 @@ void check_ply(const std::string& path, const std::string& s) {
     for (auto q = e.props.begin() + 1; q != e.props.end(); ++q) q->indices = false;
   }
   if (format == 0) {
+    // Every value OpenMesh will read must be a number of its type that `istream >>` takes: once
+    // one read fails, its stream fails for good, and the face loop goes on with a stale corner
+    // count (billions of corners from a few bytes; found by fuzz/fuzz_mesh). So are the ends.
     TokenCursor t{s, body};
     std::string_view tk;
+    auto bad_value = [&](const Element& e, unsigned long long i, const char* what) {
+      fail(PRT_ERROR_BAD_INPUT, path + ": " + e.name + " " + std::to_string(i) + ": " +
+                                    (tk.empty() ? std::string("the file ends") : "'" + std::string(tk.substr(0, 32)) + "' " + what));
+    };
+    auto integer = [](std::string_view x) {
+      if (!x.empty() && (x[0] == '-' || x[0] == '+')) x.remove_prefix(1);
+      if (x.empty() || x.size() > 10) return false;
+      long long v = 0;
+      for (char ch : x) {
+        if (ch < '0' || ch > '9') return false;
+        v = v * 10 + (ch - '0');
+      }
+      return v <= 2147483647LL;
+    };
     for (const Element& e : elements) {
       if (e.props.empty()) continue;
       for (unsigned long long i = 0; i < e.count; ++i) {
         for (const Prop& pr : e.props) {
           if (e.name != "face" || !pr.indices) {
-            if (!t.next(tk)) return;  // OpenMesh stops at the end of the file
+            tk = {};
+            if (!t.next(tk)) bad_value(e, i, "");
             if (e.name == "vertex" && pr.coordinate) check_coordinate(path, i, tk);
+            float f = 0;
+            if (pr.real ? !(parse_float(tk, f) && std::isfinite(f)) : !integer(tk))
+              bad_value(e, i, pr.real ? "is not a finite number" : "is not an integer");
             continue;
           }
           unsigned long long k = 0;
-          if (!t.next(tk)) return;
-          if (!parse_count(tk, k)) return;
-          if (!t.skip(k)) truncated(path, i);
+          if (!t.next(tk)) truncated(path, i);
+          if (!integer(tk) || tk[0] == '-' || !parse_count(tk, k)) bad_value(e, i, "is not a corner count");
+          for (unsigned long long c = 0; c < k; ++c) {
+            if (!t.next(tk)) truncated(path, i);
+            if (!integer(tk)) bad_value(e, i, "is not a vertex index");
+          }
         }
       }
       if (e.name == "face") return;  // OpenMesh stops after the faces

@@ -1,0 +1,1 @@
+<scene><integrator type="prt"><string name="type" value="interreflection"/><integer name="bounce" value="3"/><integer name="PRTSampleCount" value="+64"/><string name="cubemap" value="/abs/c"/></integrator><mesh type="obj"><string name="filename" value="m.obj"/><bsdf type="diffuse"><color name="albedo" value="0.5, 0.25,1"/></bsdf></mesh></scene>

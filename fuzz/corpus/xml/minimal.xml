@@ -1,0 +1,1 @@
+<scene><integrator type="prt"><string name="cubemap" value="c"/></integrator><mesh type="obj"><string name="filename" value="m.obj"/></mesh></scene>
