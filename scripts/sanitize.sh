@@ -14,9 +14,11 @@
 #  * protect_shadow_gap=0: PoCL's pthread device maps memory where ASan's shadow gap is; with the
 #    gap protected, LeakSanitizer's exit-time thread scan can crash ("Tracer caught signal 11").
 #  * Three groups run apart, each for a stated reason:
-#    - python_bindings and install_consumer load the instrumented libprt into programs that are
-#      not (python3, the installed C consumer): they run with the ASan runtime preloaded and leak
-#      checking off (CPython keeps its memory at exit).
+#    - python_bindings loads the instrumented libprt into python3, which is not instrumented: it
+#      runs with the ASan runtime preloaded and leak checking off (CPython keeps its memory at
+#      exit). install_consumer is not run here: it builds a C program against the installed
+#      library with the system compiler, which a preloaded ASan runtime breaks (it reports the
+#      compiler's own allocations); it tests packaging, and `make test` runs it.
 #    - the renderers' tests (prt-render, prt-view: OpenGL through Mesa, under Xvfb) run with leak
 #      checking off: Mesa's drivers, dlopen()ed and unloaded at exit, keep allocations LSan can
 #      only show as "<unknown module>", so no suppression can name them. ASan and UBSan stay on.
@@ -52,9 +54,9 @@ if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q
      ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*)$') || status=1
 fi
 
-# Uninstrumented hosts of the instrumented library, with the runtime preloaded.
+# python3 hosting the instrumented library, with the runtime preloaded.
 ASAN_LIB=$(${CC:-cc} -print-file-name=libasan.so)
 UBSAN_LIB=$(${CC:-cc} -print-file-name=libubsan.so)
 (cd "$BUILD" && LD_PRELOAD="$ASAN_LIB $UBSAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-   ctest --output-on-failure -R '^(python_bindings|install_consumer)$') || status=1
+   ctest --output-on-failure -R '^python_bindings$') || status=1
 exit $status
