@@ -24,6 +24,8 @@ export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 mkdir -p "$BUILD/artifacts"
 status=0
+ok=0
+bad=0
 for t in mesh exr hdr ldr xml light transport; do
   work="$BUILD/fuzz-work/$t"
   rm -rf "$work"
@@ -35,10 +37,13 @@ for t in mesh exr hdr ldr xml light transport; do
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$BUILD/fuzz-work/$t.log")
     cov=$(grep -o 'cov: [0-9]*' "$BUILD/fuzz-work/$t.log" | tail -1)
     echo "ok ($runs runs, $cov)"
+    ok=$((ok + 1))
   else
     echo "FAILED"
     tail -n 40 "$BUILD/fuzz-work/$t.log"
     status=1
+    bad=$((bad + 1))
   fi
 done
+echo "fuzz: $ok passed, $bad failed"
 exit $status
