@@ -19,7 +19,15 @@
 
 namespace prt_fuzz {
 
-// <TMPDIR or /tmp>/prt-fuzz-<pid>/, created once.
+inline const std::string& folder();
+
+inline void remove_folder() {
+  const std::string cmd = "rm -rf '" + folder() + "'";
+  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "prt_fuzz: could not remove %s\n", folder().c_str());
+}
+
+// <TMPDIR or /tmp>/prt-fuzz-<pid>/, created once and removed at a normal exit (a crash leaves it,
+// with the input that crashed in it).
 inline const std::string& folder() {
   static const std::string dir = [] {
     const char* t = std::getenv("TMPDIR");
@@ -28,6 +36,8 @@ inline const std::string& folder() {
     if (std::system(cmd.c_str()) != 0) std::abort();
     return d;
   }();
+  static const bool registered = (std::atexit(remove_folder), true);
+  (void)registered;
   return dir;
 }
 
