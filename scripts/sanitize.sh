@@ -22,11 +22,6 @@
 #    - the renderers' tests (prt-render, prt-view: OpenGL through Mesa, under Xvfb) run with leak
 #      checking off: Mesa's drivers, dlopen()ed and unloaded at exit, keep allocations LSan can
 #      only show as "<unknown module>", so no suppression can name them. ASan and UBSan stay on.
-#    - "an unknown LDR curve is INVALID_ARGUMENT for LDR files only" is not run: it passes
-#      prt_ldr_decode(7) to the internal C++ loader on purpose, which is undefined behaviour by
-#      C++ rules (UBSan: invalid enum load in the test itself). The C API reads enum fields as
-#      ints (lib/api/api.cpp), so the same misuse through prt.h is covered, and passes, in
-#      tests/test_misuse.cpp.
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -45,7 +40,7 @@ export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 status=0
-SEPARATE='^(python_bindings|install_consumer|prt-render.*|prt-view.*|render .*|an unknown LDR curve is INVALID_ARGUMENT for LDR files only)$'
+SEPARATE='^(python_bindings|install_consumer|prt-render.*|prt-view.*|render .*)$'
 (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE") || status=1
 
 # The renderers' tests, leak checking off (Mesa).

@@ -662,12 +662,9 @@ TEST_CASE("garbage, empty and truncated files are PRT_ERROR_BAD_INPUT naming the
   }
 }
 
-TEST_CASE("an unknown LDR curve is INVALID_ARGUMENT for LDR files only", "[image]") {
-  auto bogus = prt_ldr_decode(7);
-  require_error(load_error(env_file("forest_posx.png"), bogus), PRT_ERROR_INVALID_ARGUMENT,
-                env_file("forest_posx.png"), "unknown LDR decode mode 7");
-  CHECK(prt::load_image(env_file("forest_posx.hdr"), bogus).width == 128);
-}
+// An LDR curve outside prt_ldr_decode is rejected by the C API before any loader sees it (it
+// reads the field as an int): tests/test_misuse.cpp, "prt_project_desc.ldr is 7". Passing such a
+// value to the C++ loader directly would be undefined behaviour in the test itself.
 
 // ---- views ------------------------------------------------------------------------------
 

@@ -238,6 +238,13 @@ TEST_CASE("misuse: projection arguments, views and descriptors", "[misuse]") {
     bad.ldr = prt_ldr_decode(-1);
     CHECK_FAILS(prt_env_project_file(ctx, prt_test::data_path("env/forest_posx.png").c_str(), &bad, out.data()),
                 PRT_ERROR_INVALID_ARGUMENT, ctx);
+    // The field is read as an int, so an unknown curve is named, for LDR and HDR files alike.
+    bad.ldr = prt_ldr_decode(7);
+    for (const char* f : {"env/forest_posx.png", "env/forest_posx.hdr"}) {
+      CHECK_FAILS(prt_env_project_file(ctx, prt_test::data_path(f).c_str(), &bad, out.data()),
+                  PRT_ERROR_INVALID_ARGUMENT, ctx);
+      CHECK_THAT(std::string(prt_last_error(ctx)), Catch::Contains("prt_project_desc.ldr is 7, not a prt_ldr_decode"));
+    }
   }
   // Bad views: each face is named.
   struct BadView {
