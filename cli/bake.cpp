@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "common.hpp"
@@ -140,8 +141,21 @@ struct Bake final : BakeCommand {
     check(prt_scene_create(ctx.get(), &raw_scene), ctx.get());
     std::unique_ptr<prt_scene, decltype(&prt_scene_destroy)> scene(raw_scene, prt_scene_destroy);
     check(prt_scene_load_mesh(scene.get(), mesh_path.c_str(), nullptr), ctx.get());
+    // What the loader dropped or repaired (for Mary: its missing Marry.mtl): shown, not fatal.
+    size_t warnings = 0;
+    check(prt_scene_warning_count(scene.get(), &warnings), ctx.get());
+    for (size_t i = 0; i < warnings; ++i) {
+      const char* w = nullptr;
+      check(prt_scene_warning(scene.get(), i, &w), ctx.get());
+      std::fprintf(stderr, "prt: warning: %s\n", w);
+    }
     check(prt_scene_commit(scene.get()), ctx.get());
 
+    {  // Checked after the inputs and before the bake, so that a long bake cannot end in "cannot write".
+      std::error_code ec;
+      if (!std::filesystem::is_directory(out_dir, ec))
+        throw Failure(out_dir + ": the output folder does not exist or is not a folder (-o)");
+    }
     int last = -1;
     if (isatty(2)) {
       d.progress = progress_bar;

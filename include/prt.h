@@ -266,6 +266,15 @@ typedef struct prt_scene_data {
 
 PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* out);
 
+/* What loading or adding meshes dropped or repaired without failing, in order, each starting
+ * with the file path (or "prt_mesh_desc"): a material library not found ("no albedo"), faces
+ * without a material colour, degenerate triangles not traced, unused vertices dropped, normals
+ * computed where the file had bad ones. Not errors: the bake goes on; a tool should show them.
+ * prt_scene_warning's *message is owned by the scene, valid until it is destroyed or a mesh is
+ * added; index >= the count is PRT_ERROR_INVALID_ARGUMENT. */
+PRT_API prt_status prt_scene_warning_count(const prt_scene* scene, size_t* count);
+PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const char** message);
+
 /* ---------------------------------------------------------------------------------------
  * Baking per-vertex transport (docs/conventions.md section 3)
  * ------------------------------------------------------------------------------------- */

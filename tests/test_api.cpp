@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "prt.h"
 #include "support.hpp"
@@ -77,4 +78,64 @@ TEST_CASE("context creation validates its arguments", "[api][errors]") {
   prt_context_destroy(nullptr);  // a no-op
   prt_device_info info = {sizeof info};
   CHECK(prt_context_device(nullptr, &info) == PRT_ERROR_INVALID_ARGUMENT);
+}
+
+namespace {
+std::vector<std::string> scene_warnings(const prt_scene* s) {
+  size_t n = 0;
+  REQUIRE(prt_scene_warning_count(s, &n) == PRT_OK);
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n; ++i) {
+    const char* w = nullptr;
+    REQUIRE(prt_scene_warning(s, i, &w) == PRT_OK);
+    REQUIRE(w != nullptr);
+    out.emplace_back(w);
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("scene warnings: what loading dropped or repaired, named by mesh, in order", "[api][scene]") {
+  prt_test::Context ctx;
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  CHECK(scene_warnings(s).empty());
+
+  // Mary's OBJ names a material library the homework does not ship, and has two zero-area
+  // triangles.
+  const std::string mary = prt_test::data_path("games202/mary.obj");
+  REQUIRE(prt_scene_load_mesh(s, mary.c_str(), nullptr) == PRT_OK);
+  REQUIRE(scene_warnings(s) ==
+          std::vector<std::string>{mary + ": mtllib Marry.mtl not found: no albedo",
+                                   mary + ": 2 degenerate triangles (zero area or a repeated index) are not traced"});
+
+  // A failed load adds nothing.
+  prt_test::TempDir dir("warn");
+  prt_test::write_file(dir.file("bad.obj"), "v 0 0 0\nf 1 2 3\n");
+  CHECK(prt_scene_load_mesh(s, dir.file("bad.obj").c_str(), nullptr) == PRT_ERROR_BAD_INPUT);
+  CHECK(scene_warnings(s).size() == 2);
+
+  // One good and one degenerate triangle (a repeated index) from memory; an OBJ with a vertex
+  // on no face.
+  const float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+  const uint32_t idx[6] = {0, 1, 2, 1, 1, 3};
+  prt_mesh_desc m = {sizeof m};
+  m.positions = pos;
+  m.vertex_count = 4;
+  m.indices = idx;
+  m.triangle_count = 2;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  prt_test::write_file(dir.file("extra.obj"), "v 0 0 1\nv 1 0 1\nv 0 1 1\nv 5 5 5\nf 1 2 3\n");
+  REQUIRE(prt_scene_load_mesh(s, dir.file("extra.obj").c_str(), nullptr) == PRT_OK);
+  const auto w = scene_warnings(s);
+  REQUIRE(w.size() == 4);
+  CHECK(w[2] == "prt_mesh_desc: 1 degenerate triangles (zero area or a repeated index) are not traced");
+  CHECK(w[3] == dir.file("extra.obj") + ": 1 vertices on no face were dropped");
+  size_t count = 0;
+  REQUIRE(prt_scene_warning_count(s, &count) == PRT_OK);
+  const char* msg = "unchanged";
+  CHECK(prt_scene_warning(s, count, &msg) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(msg == nullptr);
+  CHECK(std::string(prt_last_error(ctx)) == "warning index 4 is out of range (the scene has 4)");
+  prt_scene_destroy(s);
 }

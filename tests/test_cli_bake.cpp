@@ -125,7 +125,8 @@ TEST_CASE("prt bake errors: one line naming the file or option, no output", "[cl
       {{"bake", "--mesh", mesh, "--env", env, "--sampler", "sobol", "-o", dir.path}, "--sampler"},
       {{"bake", "--mesh", mesh, "--env", env, "--samples", "0", "-o", dir.path}, "--samples"},
       {{"bake", "--mesh", mesh, "--env", env, "--type", "glossy", "-o", dir.path}, "--type"},
-      {{"bake", "--mesh", mesh, "--env", env, "-o", dir.file("no/such/dir")}, "no/such/dir"},
+      {{"bake", "--mesh", mesh, "--env", env, "-o", dir.file("no/such/dir")}, "no/such/dir: the output folder does not exist"},
+      {{"bake", "--mesh", mesh, "--env", env, "-o", dir.file("broken.xml")}, "broken.xml: the output folder"},
   };
   for (const auto& c : cases) {
     const auto r = run_cli(c.args);

@@ -102,6 +102,9 @@ TEST_CASE("misuse: calls without a context report NULL arguments on the thread",
   CHECK_FAILS(prt_scene_vertex_count(nullptr, &n), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   prt_scene_data sd = {sizeof sd};
   CHECK_FAILS(prt_scene_get_data(nullptr, &sd), PRT_ERROR_INVALID_ARGUMENT, nullptr);
+  const char* w = nullptr;
+  CHECK_FAILS(prt_scene_warning_count(nullptr, &n), PRT_ERROR_INVALID_ARGUMENT, nullptr);
+  CHECK_FAILS(prt_scene_warning(nullptr, 0, &w), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   prt_bake_desc bd = {sizeof bd};
   prt_transport* t = nullptr;
   CHECK_FAILS(prt_bake(nullptr, &bd, &t), PRT_ERROR_INVALID_ARGUMENT, nullptr);
@@ -295,6 +298,14 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
   CHECK_FAILS(prt_scene_get_data(s, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
   prt_scene_data small_data = {sizeof(prt_scene_data) - 1};
   CHECK_FAILS(prt_scene_get_data(s, &small_data), PRT_ERROR_INVALID_ARGUMENT, ctx);
+  CHECK_FAILS(prt_scene_warning_count(s, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
+  CHECK_FAILS(prt_scene_warning(s, 0, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
+  {
+    const char* w = "not reset";
+    CHECK_FAILS(prt_scene_warning(s, 0, &w), PRT_ERROR_INVALID_ARGUMENT, ctx);  // none yet
+    CHECK(w == nullptr);
+    CHECK_FAILS(prt_scene_warning(s, SIZE_MAX, &w), PRT_ERROR_INVALID_ARGUMENT, ctx);
+  }
 
   const float nan_pos[9] = {0, 0, 0, NAN, 0, 0, 0, 1, 0};
   const float bad_albedo[9] = {0.5f, 0.5f, 0.5f, 2, 0, 0, 0, 0, 0};

@@ -297,6 +297,26 @@ PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* ou
   });
 }
 
+PRT_API prt_status prt_scene_warning_count(const prt_scene* scene, size_t* count) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(count != nullptr, "count is NULL");
+    *count = scene->warnings.size();
+  });
+}
+
+PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const char** message) {
+  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  return guard(scene->ctx, [&] {
+    require(message != nullptr, "message is NULL");
+    *message = nullptr;
+    require(index < scene->warnings.size(),
+            "warning index " + std::to_string(index) + " is out of range (the scene has " +
+                std::to_string(scene->warnings.size()) + ")");
+    *message = scene->warnings[index].c_str();
+  });
+}
+
 PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out) {
   if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
   return guard(scene->ctx, [&] {

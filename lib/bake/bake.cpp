@@ -1,6 +1,7 @@
 #include "bake/bake.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -129,8 +130,9 @@ void report(const Options& o, double fraction) {
     fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
 }
 
-size_t g_hit_budget = kMaxStoredHitBytes;
-size_t hit_budget() { return g_hit_budget; }
+// A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
+std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
+size_t hit_budget() { return g_hit_budget.load(std::memory_order_relaxed); }
 
 // Samples of one chunk of vertices, packed per vertex: only non-zero weights, padded with
 // zero weights to a multiple of 8, in segments of `stride`.
@@ -497,6 +499,8 @@ std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_sc
   return t;
 }
 
-void set_hit_budget_for_tests(size_t bytes) { g_hit_budget = bytes ? bytes : kMaxStoredHitBytes; }
+void set_hit_budget_for_tests(size_t bytes) {
+  g_hit_budget.store(bytes ? bytes : kMaxStoredHitBytes, std::memory_order_relaxed);
+}
 
 }  // namespace prt

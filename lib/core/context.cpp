@@ -14,6 +14,7 @@ prt::cl::DeviceRef pick_device(const prt_context_desc& desc) {
 
 void on_embree_error(void* user, RTCError code, const char* message) {
   auto* ctx = static_cast<prt_context*>(user);
+  std::lock_guard<std::mutex> lock(ctx->embree_error_mutex);
   ctx->embree_error = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
 }
 
@@ -38,9 +39,14 @@ prt_context::~prt_context() {
 
 namespace prt {
 void check_embree(prt_context& ctx, const char* call) {
-  if (ctx.embree_error.empty() && rtcGetDeviceError(ctx.embree) == RTC_ERROR_NONE) return;
-  std::string msg = std::string(call) + " failed: " + ctx.embree_error;
-  ctx.embree_error.clear();
-  fail(PRT_ERROR_EMBREE, msg);
+  const RTCError code = rtcGetDeviceError(ctx.embree);
+  std::string recorded;
+  {
+    std::lock_guard<std::mutex> lock(ctx.embree_error_mutex);
+    recorded.swap(ctx.embree_error);
+  }
+  if (recorded.empty() && code == RTC_ERROR_NONE) return;
+  if (recorded.empty()) recorded = "Embree error " + std::to_string(int(code));
+  fail(PRT_ERROR_EMBREE, std::string(call) + " failed: " + recorded);
 }
 }  // namespace prt

@@ -4,6 +4,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <mutex>
 #include <string>
 
 #include "cl/runtime.hpp"
@@ -20,7 +21,9 @@ struct prt_context {
   prt_device_info device_info{};
   int threads = 0;  // host threads for ray casting; 0 = all cores
   std::string last_error;
-  // Set by Embree's error callback; read and cleared by check_embree().
+  // Set by Embree's error callback, which Embree may call from its tracing threads at once;
+  // read and cleared by check_embree(). Both hold embree_error_mutex.
+  std::mutex embree_error_mutex;
   std::string embree_error;
 };
 

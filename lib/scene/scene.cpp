@@ -134,6 +134,13 @@ uint32_t scene_add(prt_scene& s, const MeshData& m, const std::string& name) {
   for (uint32_t i : m.file_corners) s.file_corners.push_back(uint32_t(first + i));
   s.mesh_first_triangle.push_back(s.triangles.size() / 3);
   s.mesh_first_vertex.push_back(uint32_t(first));
+  for (const std::string& w : m.warnings) s.warnings.push_back(name + ": " + w);
+  if (m.degenerate_triangles)
+    s.warnings.push_back(name + ": " + std::to_string(m.degenerate_triangles) +
+                         " degenerate triangles (zero area or a repeated index) are not traced");
+  if (m.unused_vertices)
+    s.warnings.push_back(name + ": " + std::to_string(m.unused_vertices) +
+                         " vertices on no face were dropped");
   return uint32_t(first);
 }
 

@@ -33,6 +33,8 @@ struct prt_scene {
   // corner order of the homework's transport.txt.
   std::vector<uint32_t> file_corners;
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
+  // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
+  std::vector<std::string> warnings;
 
   size_t vertex_count() const { return positions.size() / 3; }
   double diagonal() const;

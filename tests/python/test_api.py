@@ -244,6 +244,20 @@ def test_scene_data_views_once_committed_copies_before(ctx):
     assert after.triangles.dtype == np.uint32 and after.has_albedo.dtype == np.bool_
 
 
+def test_scene_warnings_name_the_mesh(ctx):
+    scene = prt.Scene(ctx)
+    assert scene.warnings == []
+    scene.load_mesh(HOMEWORK_MESH)
+    assert scene.warnings == [
+        HOMEWORK_MESH + ": mtllib Marry.mtl not found: no albedo",
+        HOMEWORK_MESH + ": 2 degenerate triangles (zero area or a repeated index) are not traced"]
+    positions = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+    scene.add_mesh(positions, [[0, 1, 2], [0, 0, 1]])
+    assert scene.warnings[2] == ("prt_mesh_desc: 1 degenerate triangles (zero area or a repeated "
+                                 "index) are not traced")
+    assert len(scene.warnings) == 3
+
+
 def test_matching_arrays_are_passed_without_copies():
     positions, _ = quad()
     assert _api._rows(positions, "p")[0] is positions

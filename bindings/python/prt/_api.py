@@ -427,6 +427,21 @@ class Scene:
         return arrays
 
     @property
+    def warnings(self):
+        """prt_scene_warning: what loading the meshes dropped or repaired, as a list of str,
+        each starting with the mesh's path (e.g. "mary.obj: mtllib Marry.mtl not found: no
+        albedo"). Not errors."""
+        count = ffi.new("size_t *")
+        message = ffi.new("const char **")
+        out = []
+        with self.context._lock:
+            _check(lib.prt_scene_warning_count(self._ptr, count), self.context)
+            for i in range(count[0]):
+                _check(lib.prt_scene_warning(self._ptr, i, message), self.context)
+                out.append(ffi.string(message[0]).decode("utf-8", "replace"))
+        return out
+
+    @property
     def vertex_count(self):
         count = ffi.new("size_t *")
         with self.context._lock:
