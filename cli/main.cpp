@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_main.hpp"
 #include "common.hpp"
 
 using namespace prt_cli;
@@ -85,33 +86,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "prt: error: unknown command '%s' (expected light, bake, rotate or info; see prt --help)\n", argv[1]);
     return 1;
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::fprintf(stderr, "prt: error: %s (see prt --help)\n", msg.c_str());
-    return 1;
-  }
-
-  try {
+  if (const int status = parse_args(app, argc, argv, "prt"); status >= 0) return status;
+  return run_reporting_errors("prt", [&]() -> int {
     if (cmd_light->parsed()) return run_light(light, device);
     if (bake->cmd->parsed()) return bake->run();
     if (rotate->cmd->parsed()) return rotate->run();
     if (cmd_info->parsed()) return run_info();
-  } catch (const std::exception& e) {
-    std::string msg = e.what();
-    const size_t nl = msg.find('\n');
-    if (nl != std::string::npos) msg = msg.substr(0, nl);  // the first line; build logs follow
-    std::fprintf(stderr, "prt: error: %s\n", msg.c_str());
-    return 1;
-  }
-  return 1;
+    return 1;  // no subcommand (CLI11 requires one)
+  });
 }

@@ -12,6 +12,7 @@ endif()
 
 add_library(prt_render_common STATIC bake.cpp gl.cpp image_io.cpp options.cpp renderer.cpp)
 target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CLI11_INCLUDE_DIR}
+                           ${PROJECT_SOURCE_DIR}/cli  # cli_main.hpp: the one-line error contract
                            ${GLCOREARB_INCLUDE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 # stb_image_write's implementation comes from Debian's libstb.
 target_link_libraries(prt_render_common PUBLIC prt ${STB_LIBRARY})

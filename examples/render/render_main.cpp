@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bake.hpp"
+#include "cli_main.hpp"
 #include "gl.hpp"
 #include "image_io.hpp"
 #include "options.hpp"
@@ -113,26 +114,6 @@ int main(int argc, char** argv) {
   app.add_option("--fps", a.fps, "GIF frame rate (default 24)")->check(CLI::Range(1.0, 100.0));
   app.add_option("--msaa", a.msaa, "Multisample anti-aliasing samples (default 4; 1 = off)")
       ->check(CLI::Range(1, 64));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::fprintf(stderr, "prt-render: error: %s (see prt-render --help)\n", msg.c_str());
-    return 1;
-  }
-  try {
-    return run(a);
-  } catch (const std::exception& e) {
-    std::string msg = e.what();
-    const size_t nl = msg.find('\n');
-    if (nl != std::string::npos) msg = msg.substr(0, nl);
-    std::fprintf(stderr, "prt-render: error: %s\n", msg.c_str());
-    return 1;
-  }
+  if (const int status = prt_cli::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
+  return prt_cli::run_reporting_errors("prt-render", [&] { return run(a); });
 }

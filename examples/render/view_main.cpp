@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bake.hpp"
+#include "cli_main.hpp"
 #include "gl.hpp"
 #include "image_io.hpp"
 #include "options.hpp"
@@ -235,26 +236,6 @@ int main(int argc, char** argv) {
   Args a;
   add_common_options(app, a.common);
   app.add_option("--screenshot", a.screenshot, "Draw one frame into a hidden window, save it as PNG and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::fprintf(stderr, "prt-view: error: %s (see prt-view --help)\n", msg.c_str());
-    return 1;
-  }
-  try {
-    return run(a);
-  } catch (const std::exception& e) {
-    std::string msg = e.what();
-    const size_t nl = msg.find('\n');
-    if (nl != std::string::npos) msg = msg.substr(0, nl);
-    std::fprintf(stderr, "prt-view: error: %s\n", msg.c_str());
-    return 1;
-  }
+  if (const int status = prt_cli::parse_args(app, argc, argv, "prt-view"); status >= 0) return status;
+  return prt_cli::run_reporting_errors("prt-view", [&] { return run(a); });
 }
