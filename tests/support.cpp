@@ -85,4 +85,19 @@ void write_hdr(const std::string& path, int w, int h, const std::vector<float>& 
 std::string data_path(const std::string& rel) { return std::string(PRT_TEST_DATA) + "/" + rel; }
 std::string source_path(const std::string& rel) { return std::string(PRT_SOURCE_DIR) + "/" + rel; }
 
+std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc,
+                               int* channels) {
+  prt_transport* t = nullptr;
+  const prt_status s = prt_bake(scene, &desc, &t);
+  INFO(prt_last_error(ctx));
+  REQUIRE(s == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
+  std::vector<float> out(info.data, info.data + n);
+  if (channels) *channels = info.channels;
+  prt_transport_destroy(t);
+  return out;
+}
+
 }  // namespace prt_test

@@ -41,6 +41,11 @@ void write_file(const std::string& path, const std::string& bytes);
 // Writes a float RGB image as Radiance .hdr (through stb_image_write) for file-path tests.
 void write_hdr(const std::string& path, int w, int h, const std::vector<float>& rgb);
 
+// Bakes scene with desc and returns the transport's floats (vertex x channel x coefficient);
+// fails the test with the library's message. *channels (may be NULL) gets the channel count.
+std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc,
+                               int* channels = nullptr);
+
 std::string data_path(const std::string& rel);  // tests/data/<rel>
 std::string source_path(const std::string& rel);  // <repo>/<rel>
 

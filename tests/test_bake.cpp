@@ -79,17 +79,7 @@ struct Bake {
   }
   ~Bake() { prt_scene_destroy(scene); }
   std::vector<float> run(const prt_bake_desc& d, int* channels = nullptr) {
-    prt_transport* t = nullptr;
-    const prt_status s = prt_bake(scene, &d, &t);
-    INFO(prt_last_error(ctx));
-    REQUIRE(s == PRT_OK);
-    prt_transport_info info = {sizeof info};
-    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
-    const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
-    std::vector<float> out(info.data, info.data + n);
-    if (channels) *channels = info.channels;
-    prt_transport_destroy(t);
-    return out;
+    return prt_test::bake_floats(ctx, scene, d, channels);
   }
 };
 

@@ -33,18 +33,8 @@ prt_scene* triangle_scene(prt_context* ctx) {
   return s;
 }
 
-std::vector<float> bake(prt_context* ctx, prt_scene* s, prt_bake_desc d, int* channels = nullptr) {
-  prt_transport* t = nullptr;
-  const prt_status st = prt_bake(s, &d, &t);
-  INFO(prt_last_error(ctx));
-  REQUIRE(st == PRT_OK);
-  prt_transport_info info = {sizeof info};
-  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
-  const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
-  std::vector<float> v(info.data, info.data + n);
-  if (channels) *channels = info.channels;
-  prt_transport_destroy(t);
-  return v;
+std::vector<float> bake(prt_context* ctx, prt_scene* s, const prt_bake_desc& d, int* channels = nullptr) {
+  return prt_test::bake_floats(ctx, s, d, channels);
 }
 
 // Clamped-cosine band factors A_l (conventions section 3).

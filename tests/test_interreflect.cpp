@@ -65,16 +65,7 @@ struct GrooveBake {
     REQUIRE(prt_scene_commit(scene) == PRT_OK);
   }
   ~GrooveBake() { prt_scene_destroy(scene); }
-  std::vector<float> run(const prt_bake_desc& d) {
-    prt_transport* t = nullptr;
-    INFO(prt_last_error(ctx));
-    REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
-    prt_transport_info info = {sizeof info};
-    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
-    std::vector<float> out(info.data, info.data + info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order)));
-    prt_transport_destroy(t);
-    return out;
-  }
+  std::vector<float> run(const prt_bake_desc& d) { return prt_test::bake_floats(ctx, scene, d); }
   double probe_mean(const std::vector<float>& t, int coeffs = 1) const {
     double m = 0;
     for (uint32_t v : groove.probes) m += t[size_t(v) * size_t(coeffs)];
