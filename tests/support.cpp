@@ -100,4 +100,18 @@ std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bak
   return out;
 }
 
+std::vector<std::vector<double>> parse_light(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::vector<double> row;
+    double v;
+    while (ls >> v) row.push_back(v);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 }  // namespace prt_test

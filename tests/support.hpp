@@ -33,6 +33,9 @@ struct RunResult {
 // Runs the command-line tool with the given arguments (each shell-quoted).
 RunResult run_cli(const std::vector<std::string>& args);
 
+// The numbers of each line of a text (light.txt: one row of r g b per coefficient).
+std::vector<std::vector<double>> parse_light(const std::string& text);
+
 std::string read_file(const std::string& path);
 bool file_exists(const std::string& path);
 // Writes raw bytes to a file (for malformed inputs).

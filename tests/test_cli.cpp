@@ -9,23 +9,10 @@
 #include "prt.h"
 #include "support.hpp"
 
+using prt_test::parse_light;
 using prt_test::run_cli;
 
 namespace {
-
-std::vector<std::vector<double>> parse_light(const std::string& text) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::vector<double> row;
-    double v;
-    while (ls >> v) row.push_back(v);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 int count_lines(const std::string& s) {
   int n = 0;

@@ -17,6 +17,7 @@
 #include "sh/rotate.hpp"
 #include "support.hpp"
 
+using prt_test::parse_light;
 using prt_test::run_cli;
 
 namespace {
@@ -155,20 +156,6 @@ std::vector<double> quadrature_rotated(int order, int channels, const Mat3& r, c
     }
   }
   return out;
-}
-
-std::vector<std::vector<double>> parse_light(const std::string& text) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::vector<double> row;
-    double v;
-    while (ls >> v) row.push_back(v);
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 std::vector<double> flatten(const std::vector<std::vector<double>>& rows) {
