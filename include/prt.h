@@ -217,8 +217,8 @@ PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out);
 /* Destroys a scene. NULL is a no-op. */
 PRT_API void prt_scene_destroy(prt_scene* scene);
 
-/* A triangle mesh in caller memory (copied by prt_scene_add_mesh). Strides are in bytes;
- * 0 means packed (3 floats). */
+/* A triangle mesh in caller memory (copied by prt_scene_add_mesh). Strides are in bytes,
+ * multiples of 4 and at least 12; 0 means packed (3 floats). */
 typedef struct prt_mesh_desc {
   size_t size;
   const float* positions; /* vertex_count x 3, required, finite */

@@ -333,6 +333,12 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
   bad.push_back({"exceeds 2^32 - 1", m});
   m = triangle(), m.position_stride = 4;
   bad.push_back({"stride is smaller than 3 floats", m});
+  m = triangle(), m.position_stride = 13;
+  bad.push_back({"prt_mesh_desc: position_stride is 13, not a multiple of 4 (the size of a float)", m});
+  m = triangle(), m.normals = zero_normals, m.normal_stride = 14;
+  bad.push_back({"normal_stride is 14, not a multiple of 4", m});
+  m = triangle(), m.albedo = bad_albedo, m.albedo_stride = 15;
+  bad.push_back({"albedo_stride is 15, not a multiple of 4", m});
   m = triangle(), m.positions = nan_pos;
   bad.push_back({"vertex 1 has a non-finite position", m});
   m = triangle(), m.indices = out_of_range;

@@ -55,6 +55,14 @@ MeshData mesh_from_desc(const prt_mesh_desc& d) {
   const size_t as = d.albedo_stride ? d.albedo_stride : 3 * sizeof(float);
   if (ps < 3 * sizeof(float) || ns < 3 * sizeof(float) || as < 3 * sizeof(float))
     bad("a stride is smaller than 3 floats");
+  // Each row is read as floats, which must be aligned: a stride that is not a whole number of
+  // floats would make every other row a misaligned read.
+  const struct { size_t stride; const void* ptr; const char* field; } strides[3] = {
+      {ps, d.positions, "position_stride"}, {ns, d.normals, "normal_stride"}, {as, d.albedo, "albedo_stride"}};
+  for (const auto& s : strides)
+    if (s.ptr && s.stride % sizeof(float) != 0)
+      bad(std::string(s.field) + " is " + std::to_string(s.stride) + ", not a multiple of " +
+          std::to_string(sizeof(float)) + " (the size of a float)");
   // The last vertex's byte offset, (vertex_count - 1) * stride, must be a size_t: otherwise the
   // arrays could not exist and at() would wrap around instead of reading past them.
   checked_mul(d.vertex_count - 1, ps, "prt_mesh_desc.position_stride");
