@@ -8,9 +8,9 @@
 #endif
 
 // Six faces of w x w RGB texels (face-major, in prt_face order), a w x w table of exact texel
-// solid angles (the same for every face), and per face the axes X, Y, Z of
-// direction = X u + Y v + Z.
-__kernel void SUF(project_cube)(__global const float* rgb, __global const float* solid_angle,
+// solid angles (the same for every face; REAL, so the double variant gets them in double), and
+// per face the axes X, Y, Z of direction = X u + Y v + Z.
+__kernel void SUF(project_cube)(__global const float* rgb, __global const REAL* solid_angle,
                                 __global const float* axes, int w, int order, long per_item,
                                 __global const REAL* rec, __global acc_t* partial) {
   const size_t item = get_global_id(0);
@@ -45,7 +45,7 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
       const REAL dy = (REAL)a[1] * u + (REAL)a[4] * v + (REAL)a[7];
       const REAL dz = (REAL)a[2] * u + (REAL)a[5] * v + (REAL)a[8];
       const REAL inv = rsqrt(dx * dx + dy * dy + dz * dz);
-      const REAL da = (REAL)(solid_angle[rem] * live);
+      const REAL da = solid_angle[rem] * (REAL)live;
       lx[lane] = dx * inv;
       ly[lane] = dy * inv;
       lz[lane] = dz * inv;
@@ -79,7 +79,7 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
     dx *= inv;
     dy *= inv;
     dz *= inv;
-    const REAL da = (REAL)solid_angle[rem];
+    const REAL da = solid_angle[rem];
     SUF(sh_accumulate_rgb)(order, dx, dy, dz, (REAL)r * da, (REAL)g * da, (REAL)b * da, rec, acc);
   }
 #endif
@@ -87,7 +87,7 @@ __kernel void SUF(project_cube)(__global const float* rgb, __global const float*
 }
 
 // A W x H lat-long image (conventions section 2.2) with one solid angle per row.
-__kernel void SUF(project_latlong)(__global const float* rgb, __global const float* row_solid_angle,
+__kernel void SUF(project_latlong)(__global const float* rgb, __global const REAL* row_solid_angle,
                                    int width, int height, int order, long per_item,
                                    __global const REAL* rec, __global acc_t* partial) {
   const size_t item = get_global_id(0);
@@ -107,7 +107,7 @@ __kernel void SUF(project_latlong)(__global const float* rgb, __global const flo
     const REAL q = ((REAL)row + (REAL)0.5) / (REAL)height;
     const REAL cos_elev = sinpi(q), sin_elev = cospi(q);
     const REAL dx = cos_elev * cospi(s2), dz = cos_elev * sinpi(s2), dy = sin_elev;
-    const REAL da = (REAL)row_solid_angle[row];
+    const REAL da = row_solid_angle[row];
     SUF(sh_accumulate_rgb)(order, dx, dy, dz, (REAL)r * da, (REAL)g * da, (REAL)b * da, rec, acc);
   }
   PRT_ACC_END(partial, item, n, 3);

@@ -89,7 +89,9 @@ TEST_CASE("extremes: a constant sun of 1e6 projects to L00 exactly, at order 0 a
       for (size_t i = 0; i < c.size(); ++i) worst = std::max(worst, std::abs(c[i] - e[i]));
       INFO("float - double: " << worst / (4 * kPi * sun) << " per unit L and solid angle");
       CHECK(worst <= 1.2e-4 * 4 * kPi * sun);
-      CHECK(std::abs(e[0] / (sun * 2 * kSqrtPi) - 1) < 1e-6);
+      // In double the row solid angles (host double, to ~1e-16) sum to 4 pi and the 8192
+      // texels are summed in double: L00 is exact to rounding, ~1e-16 x sqrt(8192) ~ 1e-14.
+      CHECK(std::abs(e[0] / (sun * 2 * kSqrtPi) - 1) < 1e-13);
     }
   }
   // The same as a cube map of six 1e6 faces.
@@ -118,16 +120,17 @@ TEST_CASE("extremes: all the energy in one lat-long texel gives Y_k(dir) L dOmeg
   struct Case {
     int order;
     prt_precision p;
-    // Per unit of L dOmega: prt.h's float basis bounds; for double, the basis is within 1e-12
-    // but the solid angles reach the kernel as floats in both precisions (2^-24 relative).
+    // Per unit of L dOmega: prt.h's basis bounds (float: 1.2e-4 up to order 64; double:
+    // 1e-12). The double kernel gets the solid angles and computes the direction in double too,
+    // so nothing else rounds at float precision.
     double bound;
   };
   std::vector<Case> cases = {{0, PRT_PRECISION_FLOAT, 1e-6},   {2, PRT_PRECISION_FLOAT, 2e-5},
                              {8, PRT_PRECISION_FLOAT, 2e-5},   {16, PRT_PRECISION_FLOAT, 2e-5},
                              {PRT_MAX_ORDER, PRT_PRECISION_FLOAT, 1.2e-4}};
   if (has_fp64(ctx)) {
-    cases.push_back({8, PRT_PRECISION_DOUBLE, 1e-7});
-    cases.push_back({PRT_MAX_ORDER, PRT_PRECISION_DOUBLE, 1e-7});
+    cases.push_back({8, PRT_PRECISION_DOUBLE, 1e-12});
+    cases.push_back({PRT_MAX_ORDER, PRT_PRECISION_DOUBLE, 1e-12});
   }
   for (const Case& k : cases) {
     INFO("order " << k.order << (k.p == PRT_PRECISION_DOUBLE ? " double" : " float"));
@@ -159,19 +162,33 @@ TEST_CASE("extremes: all the energy in one cube texel gives Y_k(dir) L dOmega", 
   auto F = [](double a, double b) { return std::atan2(a * b, std::sqrt(a * a + b * b + 1)); };
   const double u0 = u - 1.0 / w, u1 = u + 1.0 / w, v0 = v - 1.0 / w, v1 = v + 1.0 / w;
   const double domega = F(u0, v0) - F(u0, v1) - F(u1, v0) + F(u1, v1);
-  for (int order : {1, 8, 16}) {
-    INFO("order " << order);
+  // Per unit L dOmega: prt.h's float basis bound up to order 16 (with float directions), and
+  // its double basis bound, 1e-12 (the double kernel also gets the solid angles in double).
+  struct Case {
+    int order;
+    prt_precision p;
+    double bound;
+  };
+  std::vector<Case> cases = {{1, PRT_PRECISION_FLOAT, 2e-5}, {8, PRT_PRECISION_FLOAT, 2e-5},
+                             {16, PRT_PRECISION_FLOAT, 2e-5}};
+  if (has_fp64(ctx)) {
+    cases.push_back({16, PRT_PRECISION_DOUBLE, 1e-12});
+    cases.push_back({PRT_MAX_ORDER, PRT_PRECISION_DOUBLE, 1e-12});
+  }
+  for (const Case& k : cases) {
+    INFO("order " << k.order << (k.p == PRT_PRECISION_DOUBLE ? " double" : " float"));
     prt_project_desc d = {sizeof d};
-    d.order = order;
-    std::vector<double> c(3 * size_t(prt_sh_count(order)));
+    d.order = k.order;
+    d.precision = k.p;
+    std::vector<double> c(3 * size_t(prt_sh_count(k.order)));
     REQUIRE(prt_env_project_cube(ctx, faces, &d, c.data()) == PRT_OK);
-    std::vector<double> y(size_t(prt_sh_count(order)));
-    REQUIRE(prt_sh_eval(order, dir[0], dir[1], dir[2], y.data()) == PRT_OK);
+    std::vector<double> y(size_t(prt_sh_count(k.order)));
+    REQUIRE(prt_sh_eval(k.order, dir[0], dir[1], dir[2], y.data()) == PRT_OK);
     double worst = 0;
     for (size_t i = 0; i < y.size(); ++i)
       for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(c[3 * i + size_t(ch)] - y[i] * L * domega));
     INFO("worst error per unit L dOmega: " << worst / (L * domega));
-    CHECK(worst <= 2e-5 * L * domega);
+    CHECK(worst <= k.bound * L * domega);
   }
 }
 

@@ -47,6 +47,14 @@ bool use_double(const cl::Runtime& rt, prt_precision p) {
   return true;
 }
 
+// The texel solid angles (computed in double on the host) in the kernel's REAL: rounding them
+// to float would cap a double projection at 2^-24 relative.
+cl::Mem solid_angle_buffer(const cl::Runtime& rt, const std::vector<double>& sa, bool dbl) {
+  if (dbl) return rt.buffer(CL_MEM_READ_ONLY, sa.size() * sizeof(double), sa.data());
+  const std::vector<float> f(sa.begin(), sa.end());
+  return rt.buffer(CL_MEM_READ_ONLY, f.size() * sizeof(float), f.data());
+}
+
 cl::Mem recurrence_buffer(const cl::Runtime& rt, int order, bool dbl) {
   const std::vector<double> rec = sh_recurrence(order);
   if (dbl) return rt.buffer(CL_MEM_READ_ONLY, rec.size() * sizeof(double), rec.data());
@@ -118,7 +126,6 @@ std::vector<double> project_cube(const cl::Runtime& rt, const Image faces[6],
   for (int f = 0; f < 6; ++f)
     std::copy(faces[f].rgb.begin(), faces[f].rgb.end(), rgb.begin() + f * face_texels * 3);
   const std::vector<double> sa = cube_solid_angles(w);
-  const std::vector<float> saf(sa.begin(), sa.end());
   std::vector<float> axes(54);
   for (int f = 0; f < 6; ++f) {
     const auto a = cube_axes(opt.layout, f);
@@ -126,7 +133,7 @@ std::vector<double> project_cube(const cl::Runtime& rt, const Image faces[6],
   }
 
   cl::Mem rgb_buf = rt.buffer(CL_MEM_READ_ONLY, rgb.size() * sizeof(float), rgb.data());
-  cl::Mem sa_buf = rt.buffer(CL_MEM_READ_ONLY, saf.size() * sizeof(float), saf.data());
+  cl::Mem sa_buf = solid_angle_buffer(rt, sa, dbl);
   cl::Mem axes_buf = rt.buffer(CL_MEM_READ_ONLY, axes.size() * sizeof(float), axes.data());
   std::string name;
   cl::Kernel k = rt.kernel(kernel_name("project_cube", dbl, name), opt.order);
@@ -143,9 +150,8 @@ std::vector<double> project_latlong(const cl::Runtime& rt, const Image& image,
   const bool dbl = use_double(rt, opt.precision);
   const size_t texels = checked_mul(size_t(image.width), size_t(image.height), "lat-long image");
   const std::vector<double> sa = latlong_row_solid_angles(image.width, image.height);
-  const std::vector<float> saf(sa.begin(), sa.end());
   cl::Mem rgb_buf = rt.buffer(CL_MEM_READ_ONLY, image.rgb.size() * sizeof(float), image.rgb.data());
-  cl::Mem sa_buf = rt.buffer(CL_MEM_READ_ONLY, saf.size() * sizeof(float), saf.data());
+  cl::Mem sa_buf = solid_angle_buffer(rt, sa, dbl);
   std::string name;
   cl::Kernel k = rt.kernel(kernel_name("project_latlong", dbl, name), opt.order);
   cl::set_arg(k, 0, rgb_buf);
