@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
 
   std::printf("Projection of a 6 x %d^2 cube map (random RGB), median of 3 runs\n", w);
   std::printf("device: %s / %s (%d compute units)\n\n", info.platform_name, info.device_name, info.compute_units);
-  std::printf("| order | prt (OpenCL, float basis) | prt (OpenCL, double basis) | C++ loop, 1 thread | speed-up (float) | max rel. diff (float) |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| order | prt (OpenCL, float basis) | prt (OpenCL, double basis) | C++ loop, 1 thread | speed-up (float) | max rel. diff (float) | max rel. diff (double) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   for (int order : {2, 8, 16}) {
     const int n = prt_sh_count(order);
     std::vector<double> ours(3 * size_t(n)), ours_d(3 * size_t(n)), ref;
@@ -84,9 +84,15 @@ int main(int argc, char** argv) {
     d.precision = PRT_PRECISION_DOUBLE;
     const double t_d = info.has_fp64 ? median_time(3, [&] { prt_env_project_cube(ctx, faces, &d, ours_d.data()); }) : 0.0;
     const double t_b = median_time(order >= 16 ? 1 : 3, [&] { ref = baseline(pix, w, order); });
-    double diff = 0;
-    for (size_t i = 0; i < ref.size(); ++i) diff = std::max(diff, std::abs(ours[i] - ref[i]) / std::abs(ref[0]));
-    std::printf("| %d | %.3f s | %.3f s | %.3f s | %.1fx | %.1e |\n", order, t_f, t_d, t_b, t_b / t_f, diff);
+    // Differences relative to L00 (the map's energy scale), against the double C++ loop.
+    double diff = 0, diff_d = 0;
+    for (size_t i = 0; i < ref.size(); ++i) {
+      diff = std::max(diff, std::abs(ours[i] - ref[i]) / std::abs(ref[0]));
+      diff_d = std::max(diff_d, std::abs(ours_d[i] - ref[i]) / std::abs(ref[0]));
+    }
+    char dd[32] = "-";
+    if (info.has_fp64) std::snprintf(dd, sizeof dd, "%.1e", diff_d);
+    std::printf("| %d | %.3f s | %.3f s | %.3f s | %.1fx | %.1e | %s |\n", order, t_f, t_d, t_b, t_b / t_f, diff, dd);
   }
   prt_context_destroy(ctx);
   return 0;
