@@ -36,6 +36,9 @@ TEST_CASE("prt bake prt.xml writes the homework's files for Mary", "[cli][bake]"
   const auto r = run_cli({"bake", prt_test::data_path("games202/prt.xml"), "-o", dir.path});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
+  // The loader's warnings reach stderr, naming the mesh; the bake goes on.
+  CHECK_THAT(r.err, Catch::Contains("prt: warning: ") && Catch::Contains("mary.obj: mtllib Marry.mtl not found: no albedo\n") &&
+                        Catch::Contains("mary.obj: 2 degenerate triangles"));
   // conventions section 4: 1 + 3 lines per triangle (10174 triangles), 9 values each, each
   // followed by one space.
   const auto t = lines_of(prt_test::read_file(dir.file("transport.txt")));
