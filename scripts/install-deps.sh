@@ -4,8 +4,9 @@ set -e
 PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
       opencl-clhpp-headers clinfo libembree-dev libopenmesh-dev libopenexr-dev catch2
       libstb-dev libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev libglfw3-dev
-      xvfb xauth clang libclang-rt-14-dev"
-# clang and libclang-rt-14-dev build the libFuzzer targets for scripts/fuzz-smoke.sh (CI runs it).
+      xvfb xauth clang libclang-rt-14-dev valgrind"
+# clang and libclang-rt-14-dev build the libFuzzer targets for scripts/fuzz-smoke.sh, valgrind
+# runs scripts/valgrind.sh: CI runs both after make test.
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
