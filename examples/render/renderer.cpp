@@ -134,6 +134,14 @@ void main() {
 }
 )";
 
+// A compile or link failure with the driver's log on one line: the tools print one error line.
+std::runtime_error gl_failure(const char* name, const char* what, const char* log) {
+  std::string msg = std::string("the ") + name + what + log;
+  for (char& c : msg)
+    if (c == '\n') c = ' ';
+  return std::runtime_error(msg);
+}
+
 GLuint compile(GLenum type, const std::string& src, const char* name) {
   GLuint s = gl.CreateShader(type);
   const char* p = src.c_str();
@@ -145,10 +153,7 @@ GLuint compile(GLenum type, const std::string& src, const char* name) {
     char log[4096] = {0};
     gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
     gl.DeleteShader(s);
-    std::string msg = std::string("the ") + name + " shader does not compile: " + log;
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    throw std::runtime_error(msg);
+    throw gl_failure(name, " shader does not compile: ", log);
   }
   return s;
 }
@@ -170,7 +175,7 @@ GLuint link(const std::string& header, const char* vs, const char* fs, const cha
     char log[4096] = {0};
     gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
     gl.DeleteProgram(p);
-    throw std::runtime_error(std::string("the ") + name + " program does not link: " + log);
+    throw gl_failure(name, " program does not link: ", log);
   }
   return p;
 }
