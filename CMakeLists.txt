@@ -60,6 +60,7 @@ add_library(prt_core STATIC
   lib/image/image.cpp
   lib/mesh/mesh.cpp
   lib/io/formats.cpp
+  lib/io/file.cpp
   lib/scene/scene.cpp
   lib/bake/sampler.cpp
   lib/bake/bake.cpp

@@ -14,12 +14,6 @@ namespace prt_cli {
 
 namespace {
 
-// The homework's scene file, as the library reads it: a C++ view used only by the CLI.
-struct XmlScene {
-  std::string type, cubemap, mesh;
-  int bounce = 1, samples = 100;
-};
-
 int progress_bar(void* user, double fraction) {
   auto* last = static_cast<int*>(user);
   const int pct = int(fraction * 100.0 + 0.5);
@@ -39,34 +33,38 @@ struct Bake final : BakeCommand {
   uint32_t samples = 0;
   uint64_t seed = 0;
   EnvOptions env_options;
-  bool layout_set = false, ldr_set = false;
-  CLI::Option *type_opt = nullptr, *samples_opt = nullptr, *bounces_opt = nullptr;
+  bool layout_set = false, ldr_set = false, progress = false;
+  CLI::Option *type_opt = nullptr, *samples_opt = nullptr, *bounces_opt = nullptr, *sampler_opt = nullptr,
+              *estimator_opt = nullptr, *seed_opt = nullptr;
 
   explicit Bake(CLI::App& app, std::string& dev) : device(dev) {
     cmd = app.add_subcommand("bake", "Bake per-vertex transport: from prt.xml, or from --mesh and --env");
     cmd->add_option("SCENE", scene_xml, "The homework's nori scene (prt.xml)");
     cmd->add_option("--mesh", mesh, "Mesh file (.obj .ply .off .stl)");
     cmd->add_option("--env", env, "Environment: cube-map folder or lat-long .exr/.hdr");
-    type_opt = cmd->add_option("--type", type, "unshadowed, shadowed or interreflection")
-                   ->check(CLI::IsMember({"unshadowed", "shadowed", "interreflection"}));
+    type_opt = cmd->add_option("--type", type, "unshadowed, shadowed or interreflected (alias: interreflection)")
+                   ->check(CLI::IsMember({"unshadowed", "shadowed", "interreflected", "interreflection"}));
     bounces_opt = cmd->add_option("--bounces", bounces, "Indirect bounces (interreflection)")->check(CLI::Range(0, 64));
     samples_opt = cmd->add_option("--samples", samples, "Directions per vertex (default 1024; prt.xml: PRTSampleCount)")
                       ->check(CLI::Range(1u, 1u << 26));
     cmd->add_option("--order,-l", order, "Highest SH band L")->check(CLI::Range(0, PRT_MAX_ORDER))->capture_default_str();
     cmd->add_option("--albedo", albedo, "Default albedo: R or R,G,B in [0, 1] (default 1)");
-    cmd->add_option("--sampler", sampler, "random, stratified or fibonacci (default fibonacci; prt.xml: stratified)")
+    sampler_opt = cmd->add_option("--sampler", sampler, "random, stratified or fibonacci (default fibonacci; prt.xml: stratified)")
         ->check(CLI::IsMember({"random", "stratified", "fibonacci"}));
-    cmd->add_option("--estimator", estimator, "plain or cv (control variate; the default)")
+    estimator_opt = cmd->add_option("--estimator", estimator, "plain or cv (control variate; the default)")
         ->check(CLI::IsMember({"default", "plain", "cv"}));
-    cmd->add_option("--seed", seed, "Random seed: the same seed gives the same bytes");
+    seed_opt = cmd->add_option("--seed", seed, "Random seed: the same seed gives the same bytes");
     add_env_options(cmd, env_options);
     cmd->get_option("--layout")->each([this](const std::string&) { layout_set = true; });
     cmd->get_option("--ldr")->each([this](const std::string&) { ldr_set = true; });
-    cmd->add_option("-o,--output", output, "Output folder (default: the cube-map folder for prt.xml, as the homework; else .)");
+    cmd->add_option("-o,--output", output,
+                    "Output folder, created if its parent exists (default: the cube-map folder for prt.xml, as the "
+                    "homework; else .)");
+    cmd->add_flag("--progress", progress, "Show each stage and a progress bar on stderr (default: when it is a terminal)");
     cmd->add_option("--device", device, "OpenCL device");
   }
 
-  static prt_transport_type parse_type(const std::string& t) {
+  static prt_transport_type parse_type(const std::string& t) {  // "interreflection" is an alias
     if (t == "unshadowed") return PRT_TRANSPORT_UNSHADOWED;
     if (t == "shadowed") return PRT_TRANSPORT_SHADOWED;
     return PRT_TRANSPORT_INTERREFLECTED;
@@ -90,7 +88,23 @@ struct Bake final : BakeCommand {
     for (int i = 0; i < 3; ++i) out[i] = v[size_t(i)];
   }
 
+  // Options that the chosen type would ignore are errors, not silently dropped.
+  void check_applies(prt_transport_type t) const {
+    const char* name = t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
+    if (*bounces_opt && t != PRT_TRANSPORT_INTERREFLECTED)
+      throw Failure(std::string("--bounces applies to --type interreflected only (this bake is ") + name + ")");
+    if (t == PRT_TRANSPORT_UNSHADOWED)
+      for (const CLI::Option* o : {samples_opt, sampler_opt, estimator_opt, seed_opt})
+        if (*o)
+          throw Failure(o->get_name() + " does not apply to unshadowed transport (its closed form casts no rays)");
+  }
+
+  void stage(const char* what) const {
+    if (progress) std::fprintf(stderr, "prt: %s\n", what);
+  }
+
   int run() override {
+    if (!progress) progress = isatty(2) != 0;
     prt_bake_desc d = {sizeof d};
     d.order = order;
     d.type = parse_type(type);
@@ -132,11 +146,21 @@ struct Bake final : BakeCommand {
       if (mesh.empty() || env.empty()) throw Failure("bake: give SCENE.xml, or both --mesh FILE and --env ENV");
       if (out_dir.empty()) out_dir = ".";
     }
+    check_applies(d.type);
     d.albedo[0] = rho[0], d.albedo[1] = rho[1], d.albedo[2] = rho[2];
 
+    // The output folder first: created when its parent exists, and checked that files can be
+    // created and renamed there, so that a bake never ends in "cannot write".
+    prt_output_set* raw_set = nullptr;
+    check(prt_output_set_create(ctx.get(), out_dir.c_str(), &raw_set), ctx.get());
+    std::unique_ptr<prt_output_set, decltype(&prt_output_set_destroy)> outputs(raw_set, prt_output_set_destroy);
+
+    stage(("projecting " + env_path).c_str());
     std::vector<double> light(3 * size_t(prt_sh_count(order)));
     check(prt_env_project_file(ctx.get(), env_path.c_str(), &p, light.data()), ctx.get());
+    print_context_warnings(ctx.get());
 
+    stage(("loading " + mesh_path).c_str());
     prt_scene* raw_scene = nullptr;
     check(prt_scene_create(ctx.get(), &raw_scene), ctx.get());
     std::unique_ptr<prt_scene, decltype(&prt_scene_destroy)> scene(raw_scene, prt_scene_destroy);
@@ -149,15 +173,14 @@ struct Bake final : BakeCommand {
       check(prt_scene_warning(scene.get(), i, &w), ctx.get());
       std::fprintf(stderr, "prt: warning: %s\n", w);
     }
+    size_t vertices = 0;
+    check(prt_scene_vertex_count(scene.get(), &vertices), ctx.get());
+    stage(("building the BVH (" + std::to_string(vertices) + " vertices)").c_str());
     check(prt_scene_commit(scene.get()), ctx.get());
 
-    {  // Checked after the inputs and before the bake, so that a long bake cannot end in "cannot write".
-      std::error_code ec;
-      if (!std::filesystem::is_directory(out_dir, ec))
-        throw Failure(out_dir + ": the output folder does not exist or is not a folder (-o)");
-    }
     int last = -1;
-    if (isatty(2)) {
+    if (progress) {
+      stage("baking");
       d.progress = progress_bar;
       d.progress_user = &last;
     }
@@ -171,24 +194,33 @@ struct Bake final : BakeCommand {
     prt_transport* rad = nullptr;
     check(prt_transport_apply_albedo(geometric.get(), scene.get(), d.albedo, &rad), ctx.get());
     std::unique_ptr<prt_transport, decltype(&prt_transport_destroy)> radiance(rad, prt_transport_destroy);
-    const std::string light_path = out_dir + "/light.txt", transport_path = out_dir + "/transport.txt",
-                      binary_path = out_dir + "/transport.prtt";
-    check(prt_light_write(ctx.get(), light.data(), order, light_path.c_str()), ctx.get());
     prt_transport_info ginfo = {sizeof ginfo};
     check(prt_transport_get(geometric.get(), &ginfo), nullptr);
-    std::string written = light_path + ", ";
+
+    // One set: every file is written to a temporary beside it, and the set replaces the old
+    // files together at commit (under a lock on the folder), or not at all.
+    stage(("writing " + out_dir).c_str());
+    auto staged = [&](const char* name) {
+      const char* path = nullptr;
+      check(prt_output_set_stage(outputs.get(), name, &path), ctx.get());
+      return std::string(path);
+    };
+    std::string written = out_dir + "/light.txt, ";
+    check(prt_light_write(ctx.get(), light.data(), order, staged("light.txt").c_str()), ctx.get());
     if (ginfo.channels == 1) {
-      check(prt_transport_write_homework(ctx.get(), geometric.get(), scene.get(), transport_path.c_str()), ctx.get());
-      written += transport_path + ", ";
+      check(prt_transport_write_homework(ctx.get(), geometric.get(), scene.get(), staged("transport.txt").c_str()),
+            ctx.get());
+      written += out_dir + "/transport.txt, ";
     } else {
       std::fprintf(stderr, "prt: note: no transport.txt (the homework's format has one channel; this coloured "
                            "interreflection has three: see transport.prtt)\n");
+      if (access((out_dir + "/transport.txt").c_str(), F_OK) == 0)
+        std::fprintf(stderr, "prt: warning: %s/transport.txt is left from another run\n", out_dir.c_str());
     }
-    check(prt_transport_write(ctx.get(), radiance.get(), binary_path.c_str()), ctx.get());
-    size_t vertices = 0;
-    prt_scene_vertex_count(scene.get(), &vertices);
-    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s%s\n", vertices, seconds, written.c_str(),
-                 binary_path.c_str());
+    check(prt_transport_write(ctx.get(), radiance.get(), staged("transport.prtt").c_str()), ctx.get());
+    check(prt_output_set_commit(outputs.get()), ctx.get());
+    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s%s/transport.prtt\n", vertices, seconds,
+                 written.c_str(), out_dir.c_str());
     return 0;
   }
 };

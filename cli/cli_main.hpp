@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -30,10 +32,13 @@ inline int parse_args(CLI::App& app, int argc, char** argv, const char* name) {
 
 // Returns body()'s exit status; an exception becomes one line "NAME: error: ..." (its first
 // line: an OpenCL build log may follow the message) and exit status 1.
+// Whatever went to stdout is checked too: a full disk or /dev/full is exit status 1 and one
+// error line naming stdout, never a silent exit 0 after a partial write.
 template <class Body>
 int run_reporting_errors(const char* name, Body&& body) {
+  int status = 1;
   try {
-    return body();
+    status = body();
   } catch (const std::exception& e) {
     std::string msg = e.what();
     const size_t nl = msg.find('\n');
@@ -41,6 +46,14 @@ int run_reporting_errors(const char* name, Body&& body) {
     std::fprintf(stderr, "%s: error: %s\n", name, msg.c_str());
     return 1;
   }
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+  const int err = errno;
+  if (std::fclose(stdout) != 0 || failed) {
+    std::fprintf(stderr, "%s: error: stdout: cannot write: %s\n", name, std::strerror(err ? err : errno ? errno : EIO));
+    return 1;
+  }
+  return status;
 }
 
 }  // namespace prt_cli

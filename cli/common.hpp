@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -30,6 +31,21 @@ inline ContextPtr make_context(const std::string& device) {
   check(prt_context_create(&desc, &ctx), nullptr);
   return ContextPtr(ctx, prt_context_destroy);
 }
+
+// The warnings the last call on ctx left (a lat-long image that is not 2:1), one line each.
+inline void print_context_warnings(const prt_context* ctx) {
+  size_t n = 0;
+  check(prt_context_warning_count(ctx, &n), nullptr);
+  for (size_t i = 0; i < n; ++i) {
+    const char* w = nullptr;
+    check(prt_context_warning(ctx, i, &w), nullptr);
+    std::fprintf(stderr, "prt: warning: %s\n", w);
+  }
+}
+
+// `-o FILE` for a text output: "-" (or no -o) is stdout, written through stdio and checked when
+// the tool ends (cli_main.hpp); anything else goes through the library's output rule.
+inline bool is_stdout(const std::string& output) { return output.empty() || output == "-"; }
 
 // The light.txt text of coefficients rgb[3k + c].
 inline std::string light_text(const std::vector<double>& rgb, int order) {

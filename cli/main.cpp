@@ -2,7 +2,11 @@
 // homework's light.txt; `prt bake` bakes per-vertex transport; `prt rotate` rotates a light.txt's
 // environment (cli/rotate.cpp); `prt info` lists the OpenCL devices. Errors: one line on stderr,
 // exit 1, no partial output file.
+#include <signal.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -33,7 +37,8 @@ int run_light(const LightArgs& a, const std::string& device) {
   desc.precision = a.env_options.precision;
   std::vector<double> rgb(3 * size_t(prt_sh_count(a.order)));
   check(prt_env_project_file(ctx.get(), a.env.c_str(), &desc, rgb.data()), ctx.get());
-  if (!a.output.empty()) {
+  print_context_warnings(ctx.get());
+  if (!is_stdout(a.output)) {
     check(prt_light_write(ctx.get(), rgb.data(), a.order, a.output.c_str()), ctx.get());
     return 0;
   }
@@ -46,7 +51,16 @@ int run_info() {
   std::printf("prt %s, SH orders 0..%d\n", prt_version(), PRT_MAX_ORDER);
   int count = 0;
   check(prt_device_count(&count), nullptr);
-  if (count == 0) std::printf("no OpenCL devices (is pocl-opencl-icd installed?)\n");
+  if (count == 0) {  // the same diagnosis as a bake's error: what is missing, and what brings it
+    prt_context* ctx = nullptr;
+    check(prt_context_create(nullptr, &ctx), nullptr);
+    prt_device_info info = {sizeof info};
+    const prt_status s = prt_context_device(ctx, &info);
+    const std::string why = prt_last_error(ctx);
+    prt_context_destroy(ctx);
+    if (s != PRT_OK) throw Failure(why);
+    throw Failure("no OpenCL devices");
+  }
   for (int i = 0; i < count; ++i) {
     prt_device_info info = {sizeof info};
     check(prt_device_get(i, &info), nullptr);
@@ -59,7 +73,29 @@ int run_info() {
 
 }  // namespace
 
+// SIGINT, SIGTERM, SIGHUP: remove this run's temporary files, say so on one line, exit 128+N.
+bool g_stderr_tty = false;
+extern "C" void on_signal(int sig) {
+  prt_remove_temporaries();
+  const char* msg = sig == SIGINT ? "prt: error: interrupted (SIGINT)\n"
+                    : sig == SIGTERM ? "prt: error: interrupted (SIGTERM)\n"
+                                     : "prt: error: interrupted (SIGHUP)\n";
+  if (g_stderr_tty) (void)!write(2, "\n", 1);
+  (void)!write(2, msg, std::strlen(msg));
+  _exit(128 + sig);
+}
+
+void install_signal_handlers() {
+  g_stderr_tty = isatty(2) != 0;
+  struct sigaction sa = {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&sa.sa_mask, sig);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
+
 int main(int argc, char** argv) {
+  install_signal_handlers();
   CLI::App app{"prt: Precomputed Radiance Transfer baker (see README.md)", "prt"};
   app.require_subcommand(1);
   app.set_version_flag("--version", prt_version());
@@ -74,7 +110,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, PRT_MAX_ORDER))
       ->capture_default_str();
   add_env_options(cmd_light, light.env_options);
-  cmd_light->add_option("-o,--output", light.output, "Output file (default: stdout)");
+  cmd_light->add_option("-o,--output", light.output, "Output file; - or none: stdout");
   cmd_light->add_option("--device", device, "OpenCL device (as above)");
 
   std::unique_ptr<BakeCommand> bake = add_bake(app, device);

@@ -21,7 +21,7 @@ struct Rotate final : BakeCommand {
     cmd->add_option("LIGHT", light, "The homework's light.txt, any order")->required();
     cmd->add_option("--axis", axis, "Rotation axis X,Y,Z (world axes; need not be unit length)")->required();
     cmd->add_option("--angle", angle, "Angle in degrees, counterclockwise seen from the axis' tip")->required();
-    cmd->add_option("-o,--output", output, "Output light.txt (default: stdout)");
+    cmd->add_option("-o,--output", output, "Output light.txt; - or none: stdout");
   }
 
   void parse_axis(double out[3]) const {
@@ -47,7 +47,7 @@ struct Rotate final : BakeCommand {
     check(prt_light_read(nullptr, light.c_str(), rgb.data(), rgb.size(), &order), nullptr);
     rgb.resize(3 * size_t(prt_sh_count(order)));
     check(prt_sh_rotate(order, 3, r, rgb.data(), rgb.data()), nullptr);
-    if (!output.empty()) {
+    if (!is_stdout(output)) {
       check(prt_light_write(nullptr, rgb.data(), order, output.c_str()), nullptr);
       return 0;
     }

@@ -109,9 +109,16 @@ typedef struct prt_context_desc {
   int threads;
 } prt_context_desc;
 
-/* Creates a context: picks the OpenCL device, builds the kernel program (embedded in the
- * library), creates the Embree device. desc may be NULL for all defaults. On failure *out is
- * NULL and prt_last_error(NULL) says why. */
+/* Creates a context and its Embree device. desc may be NULL for all defaults. A device named by
+ * desc->device or PRT_DEVICE must exist (else PRT_ERROR_DEVICE); otherwise the OpenCL device is
+ * looked for, and the kernel program (embedded in the library) built, only when the first call
+ * needs them. The calls that need an OpenCL device: the projections (prt_env_project_cube,
+ * _latlong, _file), prt_bake of shadowed or interreflected transport (or of unshadowed with
+ * monte_carlo_unshadowed), and prt_context_device. Everything else runs without one: unshadowed
+ * transport by its closed form, scenes, reading and writing files, rotation. Without a usable
+ * device those calls return PRT_ERROR_DEVICE, naming what is missing (an ICD, a writable PoCL
+ * kernel cache, the linker PoCL runs) and the package or setting that brings it. On failure *out
+ * is NULL and prt_last_error(NULL) says why. */
 PRT_API prt_status prt_context_create(const prt_context_desc* desc, prt_context** out);
 
 /* Destroys a context and everything it owns. NULL is a no-op. */
@@ -124,6 +131,12 @@ PRT_API const char* prt_last_error(const prt_context* ctx);
 
 /* The selected device, as prt_device_get describes it. */
 PRT_API prt_status prt_context_device(const prt_context* ctx, prt_device_info* info);
+
+/* What the last call on ctx found suspicious but not wrong, in order (a lat-long image that is
+ * not twice as wide as high: projected as given). Cleared as each call on ctx starts; these
+ * two calls do not clear them. The message is owned by ctx, valid until its next call. */
+PRT_API prt_status prt_context_warning_count(const prt_context* ctx, size_t* count);
+PRT_API prt_status prt_context_warning(const prt_context* ctx, size_t index, const char** message);
 
 /* ---------------------------------------------------------------------------------------
  * Spherical harmonics on the host (double precision)
@@ -356,7 +369,7 @@ PRT_API void prt_transport_destroy(prt_transport* t);
 PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
                                              const float albedo[3], prt_transport** out);
 
-/* Writes the binary transport file (docs/formats.md), atomically. */
+/* Writes the binary transport file (docs/formats.md), by the output rule below. */
 PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path);
 
 /* Reads a binary transport file; every field is validated. */
@@ -364,7 +377,7 @@ PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_tr
 
 /* Writes the homework's transport.txt (conventions section 4) for a transport baked from
  * `scene` in PRT_UNITS_GEOMETRIC: one line per triangle corner of the scene's meshes in their
- * file order. Atomic. */
+ * file order. Streamed (never held whole in memory), by the output rule below. */
 PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
                                                const prt_scene* scene, const char* path);
 
@@ -390,8 +403,55 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
 PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, size_t capacity,
                                     size_t* length);
 
-/* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`. Atomic. */
+/* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`, by the output rule
+ * below. */
 PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path);
+
+/* ---------------------------------------------------------------------------------------
+ * Writing outputs (docs/reliability.md section 10)
+ *
+ * Every call here that writes a file (prt_light_write, prt_transport_write,
+ * prt_transport_write_homework) follows one rule. A regular file, or a path that does not exist
+ * yet, is replaced atomically: the bytes go to a temporary file beside it (NAME.prt-tmp.PID.N),
+ * which is synced and renamed onto it, so readers see the old file or the new one. Symbolic links
+ * are followed: the link's final target is replaced and the link stays. This process's own
+ * descriptors (/dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N) are written to directly,
+ * and so is anything else that is not a regular file (a character device such as /dev/null, a
+ * FIFO). Every write, sync and close is checked (PRT_ERROR_IO naming the path: a full disk,
+ * /dev/full). On failure a replaced file is left as it was and the temporary is removed; writers
+ * also remove the temporaries of processes that no longer exist from the folder they write in.
+ * ------------------------------------------------------------------------------------- */
+
+/* A set of files that replace their old versions together (a bake's light.txt, transport.txt
+ * and transport.prtt): write each to the path prt_output_set_stage gives, then commit. */
+typedef struct prt_output_set prt_output_set;
+
+/* Prepares the output folder `dir`: creates it when its parent exists (one level, as mkdir),
+ * then checks that files can be created and renamed in it, so that a folder that cannot take
+ * the outputs fails now, before any work (PRT_ERROR_IO naming the folder and the reason). ctx
+ * may be NULL (the calling thread then keeps the message). */
+PRT_API prt_status prt_output_set_create(prt_context* ctx, const char* dir, prt_output_set** out);
+
+/* The temporary path to write output `name` (a file name in the folder, no '/') to, owned by the
+ * set. At most 64 names. */
+PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, const char** path);
+
+/* Moves every staged file onto its name, under an advisory lock on the folder (flock on
+ * DIR/.prt.lock) so that concurrent commits into one folder serialise: the folder then holds the
+ * whole set of one run. SIGINT, SIGTERM and SIGHUP are held back until the moves are done. If a
+ * move fails, the files this commit already replaced are put back (from hard-link backups) and
+ * PRT_ERROR_IO is returned: an existing file is replaced only together with the whole set. */
+PRT_API prt_status prt_output_set_commit(prt_output_set* set);
+
+/* Destroys a set; the staged files of a set that was not committed are removed (a failed run
+ * replaces nothing). NULL is a no-op. */
+PRT_API void prt_output_set_destroy(prt_output_set* set);
+
+/* Removes every temporary file this process's writers and output sets hold at the moment.
+ * Async-signal-safe: a SIGINT/SIGTERM handler calls it before _exit, so that an interrupted
+ * write leaves nothing behind. (SIGKILL cannot be handled: the next write into that folder
+ * removes what a dead process left.) */
+PRT_API void prt_remove_temporaries(void);
 
 /* ---------------------------------------------------------------------------------------
  * Rotating SH coefficients (docs/rotation.md)

@@ -197,7 +197,7 @@ TEST_CASE("concurrency: thread-local messages of calls without a context", "[con
 }
 
 TEST_CASE("concurrency: threads writing the same file at once leave one whole file", "[concurrency]") {
-  // write_file_atomic's temporary file is unique per call, not per process: with a per-process
+  // write_file's temporary file is unique per call, not per process: with a per-process
   // name, one writer would truncate another's temporary file and a partial file could be
   // renamed into place.
   prt_test::TempDir dir("concurrency-write");

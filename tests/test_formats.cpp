@@ -255,7 +255,7 @@ TEST_CASE("prt.xml: malformed scenes name the file, element and value", "[format
   SECTION("type outside the three") {
     bad(scene_xml(replace(kIntegrator, "shadowed", "ambient"), kMesh), PRT_ERROR_BAD_INPUT,
         at + "<string name=\"type\"> value \"ambient\" is not unshadowed, shadowed or "
-             "interreflection (line 4)");
+             "interreflected (or interreflection) (line 4)");
   }
   SECTION("non-integer PRTSampleCount") {
     std::string expected = at + "<integer name=\"PRTSampleCount\"> value \"abc\" is not an integer (line 6)";
@@ -590,7 +590,7 @@ TEST_CASE("binary transport: layout and round trip", "[formats]") {
   std::memcpy(&v1_c2_k4, bytes.data() + 32 + 4 * ((1 * 3 + 2) * 9 + 4), 4);
   CHECK(v1_c2_k4 == t.data[(1 * 3 + 2) * 9 + 4]);
 
-  prt::write_file_atomic(path, bytes);
+  prt::write_file(path, bytes);
   CHECK(prt_test::read_file(path) == bytes);
   prt::TransportFile back = prt::read_transport(path);
   CHECK(back.order == 2);
@@ -618,7 +618,7 @@ TEST_CASE("binary transport: layout and round trip", "[formats]") {
     g.channels = 1;
     g.vertex_count = 2;
     g.data.assign(2 * 65 * 65, 0.5f);
-    prt::write_file_atomic(path, prt::encode_transport(g));
+    prt::write_file(path, prt::encode_transport(g));
     prt::TransportFile gback = prt::read_transport(path);
     CHECK(gback.order == 64);
     CHECK(gback.data == g.data);
@@ -699,37 +699,37 @@ TEST_CASE("binary transport: every corrupted field is named", "[formats]") {
   require_error([&] { prt::read_transport(dir.path); }, PRT_ERROR_IO, dir.path + ": cannot read");
 }
 
-TEST_CASE("write_file_atomic: nothing partial ever remains", "[formats]") {
+TEST_CASE("write_file: nothing partial ever remains", "[formats]") {
   TempDir dir("formats-atomic");
 
   SECTION("a missing folder: IO, nothing created") {
     const std::string path = dir.file("no/such/folder/out.txt");
-    require_error([&] { prt::write_file_atomic(path, "data"); }, PRT_ERROR_IO,
+    require_error([&] { prt::write_file(path, "data"); }, PRT_ERROR_IO,
                   path + ": cannot write", path + ": ");
     CHECK(dir_entries(dir.path).empty());
   }
   SECTION("a path that is a folder: IO, the temporary is removed") {
     fs::create_directory(dir.file("sub"));
-    require_error([&] { prt::write_file_atomic(dir.file("sub"), "data"); }, PRT_ERROR_IO,
+    require_error([&] { prt::write_file(dir.file("sub"), "data"); }, PRT_ERROR_IO,
                   dir.file("sub") + ": cannot write");
     CHECK(dir_entries(dir.path) == std::vector<std::string>{"sub"});
     CHECK(fs::is_directory(dir.file("sub")));
   }
   SECTION("a new file, and an existing file replaced as a whole") {
     const std::string path = dir.file("light.txt");
-    prt::write_file_atomic(path, "first\n");
+    prt::write_file(path, "first\n");
     CHECK(prt_test::read_file(path) == "first\n");
     // A reader holding the old file keeps the old bytes: the new file is a different inode
     // renamed over it, never the old one truncated and rewritten.
     std::ifstream old_reader(path, std::ios::binary);
     REQUIRE(old_reader.good());
     std::string big(1 << 20, 'x');
-    prt::write_file_atomic(path, big);
+    prt::write_file(path, big);
     CHECK(prt_test::read_file(path) == big);
     std::string old_bytes((std::istreambuf_iterator<char>(old_reader)), std::istreambuf_iterator<char>());
     CHECK(old_bytes == "first\n");
     CHECK(dir_entries(dir.path) == std::vector<std::string>{"light.txt"});
-    prt::write_file_atomic(path, "");
+    prt::write_file(path, "");
     CHECK(prt_test::read_file(path).empty());
     CHECK(dir_entries(dir.path) == std::vector<std::string>{"light.txt"});
   }

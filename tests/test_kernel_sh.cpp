@@ -16,7 +16,7 @@ namespace {
 // Evaluates the kernel basis (channel R of sh_accumulate_rgb with v = (1, 0, 0)) at dirs.
 template <typename Real>
 std::vector<double> kernel_basis(prt_context* ctx, int order, const std::vector<double>& dirs) {
-  const prt::cl::Runtime& rt = ctx->runtime;
+  const prt::cl::Runtime& rt = ctx->runtime();
   const bool dbl = sizeof(Real) == sizeof(double);
   const size_t n = dirs.size() / 3, coeffs = size_t(prt::sh_count(order));
   const size_t slots = rt.has_fp64() ? 1 : 2;
@@ -88,7 +88,7 @@ TEST_CASE("kernel SH basis matches the host recurrence up to PRT_MAX_ORDER", "[s
     const double ef = max_error(kernel_basis<float>(ctx, c.order, dirs), dirs, c.order);
     INFO("order " << c.order << ": float kernel max error " << ef);
     CHECK(ef < c.float_bound);
-    if (ctx.ctx->runtime.has_fp64()) {
+    if (ctx.ctx->runtime().has_fp64()) {
       const double ed = max_error(kernel_basis<double>(ctx, c.order, dirs), dirs, c.order);
       INFO("order " << c.order << ": double kernel max error " << ed);
       // The same recurrence in double on the device: equal to rounding (fused multiply-adds

@@ -16,6 +16,7 @@
 #include "env/cube.hpp"
 #include "bake/bake.hpp"
 #include "env/project.hpp"
+#include "io/file.hpp"
 #include "io/formats.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/scene.hpp"
@@ -33,6 +34,7 @@ std::string& error_slot(prt_context* ctx) { return ctx ? ctx->last_error : g_thr
 template <typename F>
 prt_status guard(prt_context* ctx, F&& body) {
   std::string& slot = error_slot(ctx);
+  if (ctx) ctx->warnings.clear();
   try {
     body();
     slot.clear();
@@ -170,12 +172,32 @@ PRT_API const char* prt_last_error(const prt_context* ctx) {
   return ctx ? ctx->last_error.c_str() : g_thread_error.c_str();
 }
 
+PRT_API prt_status prt_context_warning_count(const prt_context* ctx, size_t* count) {
+  return guard(nullptr, [&] {
+    require(ctx != nullptr, "ctx is NULL");
+    require(count != nullptr, "count is NULL");
+    *count = ctx->warnings.size();
+  });
+}
+
+PRT_API prt_status prt_context_warning(const prt_context* ctx, size_t index, const char** message) {
+  return guard(nullptr, [&] {
+    require(ctx != nullptr, "ctx is NULL");
+    require(message != nullptr, "message is NULL");
+    *message = nullptr;
+    require(index < ctx->warnings.size(), "warning index " + std::to_string(index) +
+                                              " is out of range (the last call left " +
+                                              std::to_string(ctx->warnings.size()) + ")");
+    *message = ctx->warnings[index].c_str();
+  });
+}
+
 PRT_API prt_status prt_context_device(const prt_context* ctx, prt_device_info* info) {
   return guard(const_cast<prt_context*>(ctx), [&] {
     require(ctx != nullptr, "ctx is NULL");
     require(info != nullptr, "info is NULL");
     check_desc(info, sizeof(prt_device_info), "prt_device_info");
-    *info = ctx->device_info;
+    *info = const_cast<prt_context*>(ctx)->device();
   });
 }
 
@@ -211,7 +233,7 @@ PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[
       names[f] = std::string("face ") + prt::kFaceNames[f];
       images[f] = prt::image_from_view(faces[f], names[f]);
     }
-    copy_out(prt::project_cube(ctx->runtime, images, names, opt), out);
+    copy_out(prt::project_cube(ctx->runtime(), images, names, opt), out);
   });
 }
 
@@ -221,8 +243,10 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
   return guard(ctx, [&] {
     require(image != nullptr, "image is NULL");
     require(out != nullptr, "out is NULL");
-    const prt::ProjectOptions opt = project_options(desc, false);
-    copy_out(prt::project_latlong(ctx->runtime, prt::image_from_view(*image, "lat-long image"), opt), out);
+    prt::ProjectOptions opt = project_options(desc, false);
+    const std::string w = prt::latlong_aspect_warning("lat-long image", image->width, image->height);
+    if (!w.empty() && image->width > 0 && image->height > 0) ctx->warnings.push_back(w);
+    copy_out(prt::project_latlong(ctx->runtime(), prt::image_from_view(*image, "lat-long image"), opt), out);
   });
 }
 
@@ -232,8 +256,9 @@ PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
   return guard(ctx, [&] {
     require(path != nullptr, "path is NULL");
     require(out != nullptr, "out is NULL");
-    const prt::ProjectOptions opt = project_options(desc);
-    copy_out(prt::project_file(ctx->runtime, path, ldr_of(desc), opt), out);
+    prt::ProjectOptions opt = project_options(desc);
+    opt.warnings = &ctx->warnings;
+    copy_out(prt::project_file(ctx->runtime(), path, ldr_of(desc), opt), out);
   });
 }
 
@@ -371,7 +396,7 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
     f.vertex_count = t->vertex_count;
     f.units = uint32_t(t->units);
     f.data = t->data;
-    prt::write_file_atomic(path, prt::encode_transport(f));
+    prt::write_file(path, prt::encode_transport(f));
   });
 }
 
@@ -403,8 +428,10 @@ PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_tran
             "the transport has " + std::to_string(t->vertex_count) + " vertices but the scene " +
                 std::to_string(scene->vertex_count()));
     const size_t coeffs = size_t(prt::sh_count(t->order));
-    prt::write_file_atomic(path, prt::format_transport(t->vertex_count, scene->file_corners, t->data.data(),
-                                                       coeffs * size_t(t->channels), int(coeffs)));
+    prt::write_file(path, [&](prt::Sink& sink) {
+      prt::format_transport_to(sink, t->vertex_count, scene->file_corners, t->data.data(),
+                               coeffs * size_t(t->channels), int(coeffs));
+    });
   });
 }
 
@@ -454,7 +481,7 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
     require(path != nullptr, "path is NULL");
     require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
                                                       std::to_string(PRT_MAX_ORDER) + "]");
-    prt::write_file_atomic(path, prt::format_light(rgb, prt::sh_count(order)));
+    prt::write_file(path, prt::format_light(rgb, prt::sh_count(order)));
   });
 }
 
@@ -537,5 +564,46 @@ PRT_API prt_status prt_light_read(prt_context* ctx, const char* path, double* rg
     copy_out(v, rgb);
   });
 }
+
+struct prt_output_set {
+  prt_context* ctx = nullptr;
+  std::unique_ptr<prt::OutputSet> set;
+  std::vector<std::string> staged;  // keeps the strings prt_output_set_stage hands out
+};
+
+PRT_API prt_status prt_output_set_create(prt_context* ctx, const char* dir, prt_output_set** out) {
+  return guard(ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    require(dir != nullptr, "dir is NULL");
+    auto s = std::make_unique<prt_output_set>();
+    s->ctx = ctx;
+    s->set = std::make_unique<prt::OutputSet>(dir);
+    s->staged.reserve(64);
+    *out = s.release();
+  });
+}
+
+PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, const char** path) {
+  if (!set) return guard(nullptr, [] { require(false, "set is NULL"); });
+  return guard(set->ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    *path = nullptr;
+    require(name != nullptr && *name != '\0', "name is NULL or empty");
+    require(std::strchr(name, '/') == nullptr, std::string("name '") + name + "' is not a file name (it has a '/')");
+    require(set->staged.size() < 64, "an output set holds at most 64 files");
+    set->staged.push_back(set->set->stage(name));
+    *path = set->staged.back().c_str();
+  });
+}
+
+PRT_API prt_status prt_output_set_commit(prt_output_set* set) {
+  if (!set) return guard(nullptr, [] { require(false, "set is NULL"); });
+  return guard(set->ctx, [&] { set->set->commit(); });
+}
+
+PRT_API void prt_output_set_destroy(prt_output_set* set) { delete set; }
+
+PRT_API void prt_remove_temporaries(void) { prt::remove_temporaries_now(); }
 
 }  // extern "C"

@@ -80,7 +80,8 @@ Options validate(const prt_scene& s, const prt_bake_desc& d) {
   if (d.precision != PRT_PRECISION_FLOAT && d.precision != PRT_PRECISION_DOUBLE)
     bad("precision " + std::to_string(int(d.precision)) + " is not a prt_precision");
   o.dbl = d.precision == PRT_PRECISION_DOUBLE;
-  if (o.dbl && !s.ctx->runtime.has_fp64())
+  const bool closed_form_only = o.type == PRT_TRANSPORT_UNSHADOWED && !o.mc_unshadowed;  // needs no device
+  if (o.dbl && !closed_form_only && !s.ctx->runtime().has_fp64())
     fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.precision: double needs a device with cl_khr_fp64");
   o.progress = d.progress;
   o.progress_user = d.progress_user;
@@ -388,7 +389,7 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
     return t;
   }
 
-  const cl::Runtime& rt = s.ctx->runtime;
+  const cl::Runtime& rt = s.ctx->runtime();
   Chunk c;
   c.stride = int((o.samples + 7) & ~7u);
   const size_t per_chunk = std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / size_t(c.stride)));

@@ -1,7 +1,15 @@
 // Device enumeration and the selection rule of prt_context_desc::device / PRT_DEVICE.
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "cl/runtime.hpp"
 #include "core/error.hpp"
@@ -49,6 +57,79 @@ void copy_field(char* dst, size_t cap, const std::string& src) {
   std::snprintf(dst, cap, "%s", src.c_str());
 }
 
+// mkdir -p, then a probe file: "" when `dir` can hold files, else why not.
+std::string folder_problem(const std::string& dir) {
+  std::string prefix;
+  std::stringstream ss(dir);
+  std::string part;
+  if (!dir.empty() && dir[0] == '/') prefix = "/";
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    prefix += part;
+    struct stat st;
+    if (::stat(prefix.c_str(), &st) == 0) {
+      if (!S_ISDIR(st.st_mode)) return prefix + " is not a folder";
+    } else if (::mkdir(prefix.c_str(), 0777) != 0 && errno != EEXIST) {
+      return "cannot create " + prefix + ": " + std::strerror(errno);
+    }
+    prefix += "/";
+  }
+  const std::string probe = dir + "/.prt-probe." + std::to_string(long(getpid()));
+  std::ofstream f(probe);
+  if (!f) return "cannot create files in it: " + std::string(std::strerror(errno));
+  f.close();
+  std::remove(probe.c_str());
+  return {};
+}
+
+// Why clGetPlatformIDs found nothing, as far as can be told from outside the ICD loader.
+std::string explain_no_device() {
+  const char* vendors_env = std::getenv("OCL_ICD_VENDORS");
+  const std::string vendors = vendors_env && *vendors_env ? vendors_env : "/etc/OpenCL/vendors";
+  bool any_icd = false, pocl = false;
+  struct stat vst;
+  if (::stat(vendors.c_str(), &vst) == 0 && S_ISREG(vst.st_mode)) {
+    any_icd = true;
+    pocl = vendors.find("pocl") != std::string::npos;
+  } else if (DIR* d = ::opendir(vendors.c_str())) {
+    while (const dirent* e = ::readdir(d)) {
+      const std::string name = e->d_name;
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".icd") == 0) {
+        any_icd = true;
+        std::ifstream f(vendors + "/" + name);
+        std::string lib;
+        std::getline(f, lib);
+        if (lower(name + lib).find("pocl") != std::string::npos) pocl = true;
+      }
+    }
+    ::closedir(d);
+  }
+  if (!any_icd)
+    return "no OpenCL device found: no OpenCL driver (ICD) is registered in " + vendors +
+           " (install pocl-opencl-icd for the CPU)";
+  if (pocl) {
+    // PoCL refuses to start without its kernel cache folder (POCL_DEBUG: "Could not create top
+    // directory ... for cache").
+    const char* env = std::getenv("POCL_CACHE_DIR");
+    std::string dir, source;
+    if (env && *env) {
+      dir = env, source = "POCL_CACHE_DIR";
+    } else if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) {
+      dir = std::string(xdg) + "/pocl/kcache", source = "$XDG_CACHE_HOME/pocl/kcache";
+    } else if (const char* home = std::getenv("HOME"); home && *home) {
+      dir = std::string(home) + "/.cache/pocl/kcache", source = "$HOME/.cache/pocl/kcache";
+    }
+    if (!dir.empty()) {
+      const std::string why = folder_problem(dir);
+      if (!why.empty())
+        return "no OpenCL device found: PoCL cannot use its kernel cache folder " + dir + " (" + source +
+               "): " + why + "; set POCL_CACHE_DIR to a writable folder";
+    }
+  }
+  return "no OpenCL device found: the ICDs in " + vendors +
+         " report no platform (run clinfo, or set POCL_DEBUG=all for PoCL's reason)";
+}
+
 }  // namespace
 
 std::vector<DeviceRef> list_devices() {
@@ -87,9 +168,7 @@ void describe(const DeviceRef& ref, prt_device_info* info) {
 
 DeviceRef select_device(const std::string& spec, const std::string& source) {
   const std::vector<DeviceRef> all = list_devices();
-  if (all.empty())
-    fail(PRT_ERROR_DEVICE,
-         "no OpenCL device found (is an ICD such as pocl-opencl-icd installed?)");
+  if (all.empty()) fail(PRT_ERROR_DEVICE, explain_no_device());
   if (spec.empty()) {
     for (const auto& d : all)
       if (is_cpu(d.device)) return d;

@@ -1,5 +1,8 @@
 #include "cl/runtime.hpp"
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <string>
 
 #include "cl/kernel_files.hpp"
@@ -79,11 +82,35 @@ std::string build_log(cl_program program, cl_device_id device) {
   return log;
 }
 
+// An executable `name` in a folder of PATH (or of COMPILER_PATH, where clang's driver also looks).
+bool on_path(const std::string& name) {
+  for (const char* var : {"COMPILER_PATH", "PATH"}) {
+    const char* v = std::getenv(var);
+    if (!v) continue;
+    std::string list = v;
+    size_t start = 0;
+    while (start <= list.size()) {
+      size_t end = list.find(':', start);
+      if (end == std::string::npos) end = list.size();
+      const std::string dir = end > start ? list.substr(start, end - start) : ".";
+      if (::access((dir + "/" + name).c_str(), X_OK) == 0) return true;
+      start = end + 1;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 Runtime::Runtime(const DeviceRef& device) : device_(device) {
   prt_device_info info = {sizeof info};
   describe(device, &info);
+  // PoCL links each kernel with the system linker when it first runs it, through clang's driver,
+  // and aborts the whole process when there is none: found out here instead.
+  if (std::string(info.platform_name).find("Portable Computing Language") != std::string::npos && !on_path("ld"))
+    fail(PRT_ERROR_DEVICE, std::string("the OpenCL platform ") + info.platform_name +
+                               " (PoCL) links kernels with the linker ld, and there is none on PATH "
+                               "(install binutils: apt-get install binutils)");
   has_fp64_ = info.has_fp64 != 0;
   is_cpu_ = info.is_cpu != 0;
 

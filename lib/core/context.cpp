@@ -6,12 +6,6 @@
 
 namespace {
 
-prt::cl::DeviceRef pick_device(const prt_context_desc& desc) {
-  if (desc.device && *desc.device) return prt::cl::select_device(desc.device, "device");
-  const char* env = std::getenv("PRT_DEVICE");
-  return prt::cl::select_device(env ? env : "", "PRT_DEVICE");
-}
-
 void on_embree_error(void* user, RTCError code, const char* message) {
   auto* ctx = static_cast<prt_context*>(user);
   std::lock_guard<std::mutex> lock(ctx->embree_error_mutex);
@@ -20,10 +14,18 @@ void on_embree_error(void* user, RTCError code, const char* message) {
 
 }  // namespace
 
-prt_context::prt_context(const prt_context_desc& desc) : runtime(pick_device(desc)) {
-  device_info.size = sizeof device_info;
+prt_context::prt_context(const prt_context_desc& desc) {
   threads = desc.threads;
-  prt::cl::describe(runtime.device(), &device_info);
+  if (desc.device && *desc.device) {
+    device_spec_ = desc.device;
+    device_source_ = "device";
+  } else if (const char* env = std::getenv("PRT_DEVICE")) {
+    device_spec_ = env;
+    device_source_ = "PRT_DEVICE";
+  }
+  // A device that was asked for by name must exist: that is checked now. The default device
+  // (none named) is looked for when the first call needs one.
+  if (!device_spec_.empty()) resolve_device();
   const std::string config =
       desc.threads > 0 ? "threads=" + std::to_string(desc.threads) : std::string();
   embree = rtcNewDevice(config.c_str());
@@ -31,6 +33,28 @@ prt_context::prt_context(const prt_context_desc& desc) : runtime(pick_device(des
     prt::fail(PRT_ERROR_EMBREE, "rtcNewDevice failed: Embree error " +
                                     std::to_string(int(rtcGetDeviceError(nullptr))));
   rtcSetDeviceErrorFunction(embree, on_embree_error, this);
+}
+
+void prt_context::resolve_device() {
+  if (resolved_) return;
+  device_ref_ = prt::cl::select_device(device_spec_, device_source_);
+  device_info_ = prt_device_info{};
+  device_info_.size = sizeof device_info_;
+  prt::cl::describe(device_ref_, &device_info_);
+  resolved_ = true;
+}
+
+const prt_device_info& prt_context::device() {
+  resolve_device();
+  return device_info_;
+}
+
+prt::cl::Runtime& prt_context::runtime() {
+  if (!runtime_) {
+    resolve_device();
+    runtime_ = std::make_unique<prt::cl::Runtime>(device_ref_);
+  }
+  return *runtime_;
 }
 
 prt_context::~prt_context() {

@@ -204,7 +204,16 @@ std::vector<double> project_file(const cl::Runtime& rt, const std::string& path,
     }
     return project_cube(rt, faces, names, opt);
   }
-  return project_latlong(rt, load_image(path, ldr), opt);
+  const Image image = load_image(path, ldr);
+  const std::string w = latlong_aspect_warning(path, image.width, image.height);
+  if (!w.empty() && opt.warnings) opt.warnings->push_back(w);
+  return project_latlong(rt, image, opt);
+}
+
+std::string latlong_aspect_warning(const std::string& name, int width, int height) {
+  if (width == 2 * height) return {};
+  return name + ": a lat-long image is twice as wide as it is high, this one is " + std::to_string(width) +
+         "x" + std::to_string(height) + " (projected as given: each texel spans 2pi/width by pi/height)";
 }
 
 }  // namespace prt

@@ -15,7 +15,12 @@ struct ProjectOptions {
   int order = 2;
   prt_cube_layout layout = PRT_LAYOUT_GL;
   prt_precision precision = PRT_PRECISION_FLOAT;
+  // Where what is suspicious but not wrong goes (a lat-long image that is not 2:1); may be NULL.
+  std::vector<std::string>* warnings = nullptr;
 };
+
+// The warning for a lat-long image of width x height that is not twice as wide as high, or "".
+std::string latlong_aspect_warning(const std::string& name, int width, int height);
 
 // 3*(order+1)^2 coefficients, out[3k + c]. Faces are indexed by prt_face; `names` name each
 // face in errors (file paths, or "face posx").

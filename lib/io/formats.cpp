@@ -366,9 +366,10 @@ HomeworkScene read_homework_scene(const std::string& xml_path) {
   find_properties(x, integ, ip, 4);
   if (ip[0].node) {
     std::string t = ip[0].node.attribute("value").value();
+    if (t == "interreflected") t = "interreflection";  // prt's spelling, accepted as an alias
     if (t != "unshadowed" && t != "shadowed" && t != "interreflection")
       xml_fail(x, PRT_ERROR_BAD_INPUT, ip[0].node,
-               "value " + in_quotes(t) + " is not unshadowed, shadowed or interreflection");
+               "value " + in_quotes(t) + " is not unshadowed, shadowed or interreflected (or interreflection)");
     out.type = t;
   }
   if (ip[1].node) out.bounce = integer_property(x, ip[1].node, 0, "0 or more");
@@ -521,6 +522,13 @@ std::vector<double> read_light(const std::string& path, int* order) {
 
 std::string format_transport(size_t vertex_count, const std::vector<uint32_t>& file_corners,
                              const float* transport, size_t stride, int coeffs) {
+  StringSink sink;
+  format_transport_to(sink, vertex_count, file_corners, transport, stride, coeffs);
+  return sink.str();
+}
+
+void format_transport_to(Sink& out, size_t vertex_count, const std::vector<uint32_t>& file_corners,
+                         const float* transport, size_t stride, int coeffs) {
   if (coeffs < 0) fail(PRT_ERROR_INVALID_ARGUMENT, "format_transport: negative coefficient count");
   if (stride < static_cast<size_t>(coeffs))
     fail(PRT_ERROR_INVALID_ARGUMENT, "format_transport: stride " + std::to_string(stride) +
@@ -529,15 +537,12 @@ std::string format_transport(size_t vertex_count, const std::vector<uint32_t>& f
     fail(PRT_ERROR_INVALID_ARGUMENT, "format_transport: transport is NULL");
 
   // Each value takes at most 15 characters and a space; the put_g9 buffer margin is 24.
-  size_t per_line = checked_mul(static_cast<size_t>(coeffs), 16, "transport.txt") + 1;
-  size_t bytes = checked_mul(file_corners.size(), per_line, "transport.txt") + 32;
-  std::string out;
-  out.resize(bytes + 24);
-  char* p = &out[0];
+  const size_t per_line = checked_mul(static_cast<size_t>(coeffs), 16, "transport.txt") + 1 + 24;
   {
+    char* p = out.reserve(32);
     auto r = std::to_chars(p, p + 24, vertex_count);
-    p = r.ptr;
-    *p++ = '\n';
+    *r.ptr = '\n';
+    out.commit(size_t(r.ptr + 1 - p));
   }
   for (size_t i = 0; i < file_corners.size(); ++i) {
     size_t v = file_corners[i];
@@ -546,6 +551,8 @@ std::string format_transport(size_t vertex_count, const std::vector<uint32_t>& f
                                            " names vertex " + std::to_string(v) + " of " +
                                            std::to_string(vertex_count));
     const float* t = transport + v * stride;
+    char* const line = out.reserve(per_line);
+    char* p = line;
     for (int k = 0; k < coeffs; ++k) {
       float f = t[k];
       if (!std::isfinite(f))
@@ -555,9 +562,8 @@ std::string format_transport(size_t vertex_count, const std::vector<uint32_t>& f
       *p++ = ' ';
     }
     *p++ = '\n';
+    out.commit(size_t(p - line));
   }
-  out.resize(static_cast<size_t>(p - out.data()));
-  return out;
 }
 
 // -------------------------------------------------------------------------------------------------
@@ -710,47 +716,6 @@ TransportFile read_transport(const std::string& path) {
                std::to_string(i % coeffs) + " is not finite (" +
                (std::isnan(t.data[i]) ? "NaN" : "Inf") + ")");
   return t;
-}
-
-// -------------------------------------------------------------------------------------------------
-// Atomic write
-// -------------------------------------------------------------------------------------------------
-
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  // pid and a per-process sequence number: two threads (two contexts) writing the same path at
-  // once must not share a temporary file (one would truncate the other's, and a partial file
-  // could be renamed into place); the last rename wins with a whole file.
-  static std::atomic<unsigned long> sequence{0};
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(PRT_GETPID())) + "." +
-                          std::to_string(sequence.fetch_add(1));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) fail(PRT_ERROR_IO, path + ": cannot write (creating " + tmp + "): " + errno_text(errno));
-
-  bool failed = false;
-  int err = 0;
-  auto check = [&](bool ok) {
-    if (!ok && !failed) {
-      failed = true;
-      err = errno ? errno : EIO;
-    }
-  };
-  errno = 0;
-  if (!bytes.empty()) check(std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size());
-  if (!failed) check(std::fflush(f) == 0);
-#if !defined(_WIN32)
-  if (!failed && fsync(fileno(f)) != 0 && errno != EINVAL && errno != EROFS) check(false);
-#endif
-  check(std::fclose(f) == 0);
-  if (failed) {
-    std::remove(tmp.c_str());
-    fail(PRT_ERROR_IO, path + ": cannot write: " + errno_text(err));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);  // replaces an existing file atomically (POSIX rename)
-  if (ec) {
-    std::remove(tmp.c_str());
-    fail(PRT_ERROR_IO, path + ": cannot write (renaming " + tmp + "): " + ec.message());
-  }
 }
 
 }  // namespace prt

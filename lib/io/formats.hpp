@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/file.hpp"
+
 namespace prt {
 
 // The parts of a homework nori scene a bake needs. Paths are resolved relative to the xml.
@@ -37,6 +39,10 @@ std::vector<double> read_light(const std::string& path, int* order);
 // one space, %.9g.
 std::string format_transport(size_t vertex_count, const std::vector<uint32_t>& file_corners,
                              const float* transport, size_t stride, int coeffs);
+// The same text streamed into a sink, one line at a time (a 1M-vertex transport.txt is ~700 MB:
+// it is never held whole in memory).
+void format_transport_to(Sink& out, size_t vertex_count, const std::vector<uint32_t>& file_corners,
+                         const float* transport, size_t stride, int coeffs);
 
 // The binary transport file, little endian:
 //   bytes 0-3 "PRTT", u32 version (1), u32 order, u32 channels, u64 vertex_count,
@@ -54,8 +60,5 @@ std::string encode_transport(const TransportFile& t);
 // length with overflow checks, finite values) with errors naming the file and field.
 TransportFile read_transport(const std::string& path);
 
-// Writes bytes to path through a temporary file and rename: never a partial file. Throws
-// PRT_ERROR_IO naming the path.
-void write_file_atomic(const std::string& path, const std::string& bytes);
 
 }  // namespace prt
