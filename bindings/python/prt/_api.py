@@ -10,6 +10,7 @@ import dataclasses
 import operator
 import os
 import threading
+import warnings
 
 import numpy as np
 
@@ -143,16 +144,60 @@ def _triangles(a):
     return np.ascontiguousarray(arr)
 
 
-def _image(a, name):
-    """A prt_image over a float32 (h, w), (h, w, 1), (h, w, 3) or (h, w, 4) array, and the array
-    it points into. Rows may be strided (a crop of a bigger image); pixels within a row must be
-    packed, else the image is copied."""
+def _decode_curve(ldr, c):
+    """lib/image/image.cpp's decode_ldr, in double: code value fraction c -> linear radiance."""
+    if ldr == lib.PRT_LDR_SRGB:
+        return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4))
+    if ldr == lib.PRT_LDR_GAMMA22:
+        return np.power(c, 2.2)
+    return c
+
+
+_LDR_TABLES = {}
+
+
+def _ldr_table(ldr, bits):
+    """Code value -> float32 radiance, as the library decodes 8-bit and 16-bit PNG/JPEG pixels
+    (lib/image/image.cpp ldr_table): code / (2^bits - 1) in double, the curve, then float."""
+    key = (ldr, bits)
+    if key not in _LDR_TABLES:
+        codes = np.arange(1 << bits, dtype=np.float64) / float((1 << bits) - 1)
+        table = _decode_curve(ldr, codes).astype(np.float32)
+        table.flags.writeable = False
+        _LDR_TABLES[key] = table
+    return _LDR_TABLES[key]
+
+
+def _pixels(a, name, ldr):
+    """The pixel array as prt takes it: float16/32/64 as linear radiance (ldr must be None);
+    uint8 and uint16 decoded with `ldr` (None: srgb), as the library decodes PNG files. Any
+    other dtype is a TypeError naming it."""
+    arr = np.asarray(a)
+    kind, size = arr.dtype.kind, arr.dtype.itemsize
+    if kind == "f" and size in (2, 4, 8):
+        if ldr is not None:
+            raise ValueError("ldr=%r applies to uint8 and uint16 images only; %s is %s, which is "
+                             "linear radiance (leave ldr out)" % (ldr, name, arr.dtype.name))
+        return arr
+    if kind == "u" and size in (1, 2):
+        table = _ldr_table(_enum("ldr", "srgb" if ldr is None else ldr), 8 * size)
+        return table[arr]
+    raise TypeError("%s has pixel type %s; expected float16, float32 or float64 (linear radiance) "
+                    "or uint8 or uint16 (decoded with ldr=)" % (name, arr.dtype.name))
+
+
+def _image(a, name, ldr=None):
+    """A prt_image over a (h, w), (h, w, 1), (h, w, 3) or (h, w, 4) array (float32 used in place;
+    other floats converted; uint8/uint16 decoded, see _pixels), and the array it points into.
+    Rows may be strided (a crop of a bigger image); pixels within a row must be packed, else
+    the image is copied."""
     arr = np.asarray(a)
     if arr.ndim == 2:
         arr = arr[:, :, None]
     if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4):
         raise ValueError("%s must have shape (h, w), (h, w, 1), (h, w, 3) or (h, w, 4), got %s"
                          % (name, np.shape(a)))
+    arr = _pixels(arr, name, ldr)
     h, w, c = arr.shape
     f4 = np.dtype(np.float32)
     if not (arr.dtype == f4 and arr.flags.aligned and arr.strides[2] == 4 and arr.strides[1] == 4 * c
@@ -279,9 +324,12 @@ class Context:
         """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
         return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision)
 
-    def project_cube(self, faces, order=2, layout="gl", precision="float"):
-        """prt_env_project_cube: six float32 faces (posx, negx, posy, negy, posz, negz, or a dict
-        with those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4) linear radiance."""
+    def project_cube(self, faces, order=2, layout="gl", precision="float", ldr=None):
+        """prt_env_project_cube: six faces (posx, negx, posy, negy, posz, negz, or a dict with
+        those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4). float16/32/64 faces are
+        linear radiance (ldr must be left out); uint8 and uint16 faces are decoded as the
+        library decodes PNG files: ldr "srgb" (the default), "gamma2.2" or "linear", over
+        code / 255 or code / 65535. Other pixel types are a TypeError."""
         if isinstance(faces, dict):
             faces = [faces[k] for k in ("posx", "negx", "posy", "negy", "posz", "negz")]
         faces = list(faces)
@@ -290,15 +338,21 @@ class Context:
         images = ffi.new("prt_image[6]")
         keep = []  # the face arrays and their pointers, alive until the call returns
         for i, face in enumerate(faces):
-            fields, arr = _image(face, "face %d" % i)
+            fields, arr = _image(face, "face %d" % i, ldr)
             keep.append((fields["pixels"], arr))
             for k, v in fields.items():
                 setattr(images[i], k, v)
         return self._project(lib.prt_env_project_cube, images, order, layout, "srgb", precision)
 
-    def project_latlong(self, image, order=2, precision="float"):
-        """prt_env_project_latlong: one float32 equirectangular image (conventions §2.2)."""
-        fields, arr = _image(image, "image")
+    def project_latlong(self, image, order=2, precision="float", ldr=None):
+        """prt_env_project_latlong: one equirectangular image (conventions §2.2), pixel types
+        as project_cube. A width other than twice the height is projected as given (each
+        pixel's solid angle follows its row) but warns (UserWarning): it is most likely not a
+        lat-long map."""
+        fields, arr = _image(image, "image", ldr)
+        if fields["width"] != 2 * fields["height"]:
+            warnings.warn("lat-long image is %dx%d: its width is not twice its height"
+                          % (fields["width"], fields["height"]), stacklevel=2)
         img = ffi.new("prt_image *", fields)
         return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision)
 
