@@ -95,14 +95,29 @@ def _path(path):
     return b
 
 
-def _index(name, value, lo=None):
+_CTYPE_RANGE = {"int": (-2 ** 31, 2 ** 31 - 1), "uint32": (0, 2 ** 32 - 1), "uint64": (0, 2 ** 64 - 1)}
+
+
+def _index(name, value, lo=None, hi=None, ctype="int", strict=True):
+    """value as a Python int for a C `ctype` field or argument. Outside [lo, hi] (strict) or
+    outside what the C type holds (always: cffi would raise OverflowError) it is a ValueError
+    naming the option and its allowed range [lo, hi] (the C type's where not given). strict=False
+    leaves in-range-for-C values outside [lo, hi] to the library's own check (its message)."""
     try:
         v = operator.index(value)
     except TypeError:
         raise TypeError("%s must be an integer, not %r" % (name, value)) from None
-    if lo is not None and v < lo:
-        raise ValueError("%s must be >= %d, got %d" % (name, lo, v))
+    c_lo, c_hi = _CTYPE_RANGE[ctype]
+    lo = c_lo if lo is None else lo
+    hi = c_hi if hi is None else hi
+    if (strict and not lo <= v <= hi) or not c_lo <= v <= c_hi:
+        raise ValueError("%s must be in [%d, %d], got %d" % (name, lo, hi, v))
     return v
+
+
+def _order(order):
+    """A C int order; outside [0, MAX_ORDER] but within an int the library reports it."""
+    return _index("order", order, 0, MAX_ORDER, strict=False)
 
 
 def _pointer(ctype, arr):
@@ -219,7 +234,7 @@ def _coefficients(rgb, order=None):
         order = int(round(np.sqrt(arr.shape[0]))) - 1
         if (order + 1) ** 2 != arr.shape[0]:
             raise ValueError("%d rows is not (order+1)^2" % arr.shape[0])
-    order = _index("order", order)
+    order = _order(order)
     if lib.prt_sh_count(order) and lib.prt_sh_count(order) != arr.shape[0]:
         raise ValueError("order %d needs %d rows of coefficients, got %d"
                          % (order, lib.prt_sh_count(order), arr.shape[0]))
@@ -292,7 +307,7 @@ class Context:
 
     def __init__(self, device=None, threads=0):
         dev = ffi.new("char[]", device.encode()) if device is not None else ffi.NULL
-        desc = _desc("prt_context_desc", device=dev, threads=_index("threads", threads))
+        desc = _desc("prt_context_desc", device=dev, threads=_index("threads", threads, 0))
         out = ffi.new("prt_context **")
         _check(lib.prt_context_create(desc, out))
         self._ptr = ffi.gc(out[0], lib.prt_context_destroy)
@@ -313,7 +328,7 @@ class Context:
     # --- environment projection: each returns ((order+1)^2, 3) float64, out[k, c] = L_k of c.
 
     def _project(self, call, arg, order, layout, ldr, precision):
-        desc = _desc("prt_project_desc", order=_index("order", order), layout=_enum("layout", layout),
+        desc = _desc("prt_project_desc", order=_order(order), layout=_enum("layout", layout),
                      ldr=_enum("ldr", ldr), precision=_enum("precision", precision))
         out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
         with self._lock:
@@ -502,27 +517,64 @@ class Scene:
             _check(lib.prt_scene_vertex_count(self._ptr, count), self.context)
         return count[0]
 
-    def bake(self, order=2, type="shadowed", samples=1024, sampler="default", estimator="default",
-             seed=0, albedo=None, units="radiance", precision="float", bounces=0,
-             monte_carlo_unshadowed=False, ray_offset=0.0, progress=None):
+    def bake(self, order=2, type="shadowed", samples=None, sampler=None, estimator=None,
+             seed=None, albedo=None, units="radiance", precision=None, bounces=None,
+             monte_carlo_unshadowed=None, ray_offset=None, progress=None):
         """prt_bake on the committed scene; returns a Transport.
 
-        type: unshadowed, shadowed, interreflected; sampler: default, random, stratified,
-        fibonacci; estimator: default, plain, control_variate; units: radiance, geometric;
-        precision: float, double; albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices
-        without their own. progress(fraction) runs on the thread that called bake; returning True
-        cancels (Error PRT_ERROR_CANCELLED), raising cancels and the exception propagates from
-        bake(). Ctrl-C also cancels a bake (it raises KeyboardInterrupt)."""
+        type: unshadowed, shadowed, interreflected ("interreflection" is accepted too);
+        samples: directions per vertex, 1 .. 2^26 (not given: 1024); sampler: default,
+        random, stratified, fibonacci; estimator: default, plain, control_variate; seed: 0 ..
+        2^64-1 (not given: 0); units: radiance, geometric; precision: float, double (not given:
+        float); bounces: interreflected only, 0 .. 64 (not given: 1, as `prt bake`);
+        ray_offset: >= 0, a fraction of the scene's diagonal (not given or 0: the library's
+        1e-5); albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices without their own.
+
+        An option the chosen type does not use is a ValueError rather than silently ignored
+        (lib/bake/bake.cpp): bounces except for interreflected; monte_carlo_unshadowed except
+        for unshadowed; for unshadowed, estimator and ray_offset (no rays are traced), and
+        unless monte_carlo_unshadowed=True also samples, sampler, seed and precision (the
+        closed form). Out-of-range integers are ValueErrors naming the range.
+
+        progress(fraction) runs on the thread that called bake; returning True cancels (Error
+        PRT_ERROR_CANCELLED), raising cancels and the exception propagates from bake(). Ctrl-C
+        also cancels a bake (it raises KeyboardInterrupt)."""
+        kind = _enum("type", type)
+        given = {k: v for k, v in (("samples", samples), ("sampler", sampler), ("estimator", estimator),
+                                   ("seed", seed), ("precision", precision), ("bounces", bounces),
+                                   ("monte_carlo_unshadowed", monte_carlo_unshadowed),
+                                   ("ray_offset", ray_offset)) if v is not None}
+        name = _enum_name("type", kind)
+        unused = {}  # option -> why the library would not read it for this type
+        if kind != lib.PRT_TRANSPORT_INTERREFLECTED:
+            unused["bounces"] = "applies to type 'interreflected' only, not %r" % name
+        if kind != lib.PRT_TRANSPORT_UNSHADOWED:
+            unused["monte_carlo_unshadowed"] = "applies to type 'unshadowed' only, not %r" % name
+        else:
+            for k in ("estimator", "ray_offset"):
+                unused[k] = ("does not apply to type 'unshadowed', with or without "
+                             "monte_carlo_unshadowed (no rays are traced)")
+            if not given.get("monte_carlo_unshadowed"):
+                for k in ("samples", "sampler", "seed", "precision"):
+                    unused[k] = ("does not apply to type 'unshadowed' without monte_carlo_unshadowed=True "
+                                 "(the closed form samples nothing)")
+        for k in given:
+            if k in unused:
+                raise ValueError("%s %s: leave it out" % (k, unused[k]))
         if albedo is None:
             rho = (0.0, 0.0, 0.0)
         else:
             rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
-        desc = _desc("prt_bake_desc", order=_index("order", order), type=_enum("type", type),
-                     bounces=_index("bounces", bounces), samples=_index("samples", samples, 0),
-                     sampler=_enum("sampler", sampler), estimator=_enum("estimator", estimator),
-                     seed=_index("seed", seed, 0), monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
-                     albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset),
-                     precision=_enum("precision", precision))
+        desc = _desc("prt_bake_desc", order=_order(order), type=kind,
+                     bounces=_index("bounces", 1 if bounces is None else bounces, 0, 64)
+                     if kind == lib.PRT_TRANSPORT_INTERREFLECTED else 0,
+                     samples=0 if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
+                     sampler=_enum("sampler", sampler or "default"),
+                     estimator=_enum("estimator", estimator or "default"),
+                     seed=_index("seed", 0 if seed is None else seed, ctype="uint64"),
+                     monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
+                     albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset or 0.0),
+                     precision=_enum("precision", precision or "float"))
         raised = []
 
         # Always installed: Python runs signal handlers only while Python code runs, so this is
@@ -663,13 +715,13 @@ class Transport:
 
 def sh_count(order):
     """(order+1)^2, or 0 when order is outside [0, MAX_ORDER]."""
-    return lib.prt_sh_count(_index("order", order))
+    return lib.prt_sh_count(_order(order))
 
 
 def sh_eval(order, direction):
     """prt_sh_eval: the (order+1)^2 real SH basis functions (conventions §1) at a direction (3,)
     -> ((order+1)^2,), or at each row of an (n, 3) array -> (n, (order+1)^2). float64."""
-    order = _index("order", order)
+    order = _order(order)
     d = np.asarray(direction, np.float64)
     if d.shape[-1:] != (3,) or d.ndim > 2:
         raise ValueError("direction must have shape (3,) or (n, 3), got %s" % (d.shape,))
@@ -703,7 +755,7 @@ def sh_rotation_blocks(order, rotation):
     """prt_sh_rotation_matrix: M(R) as its band blocks, a list of (2l+1, 2l+1) float64 views
     into the one packed buffer the C call fills; block l rotates coefficients l^2..(l+1)^2-1.
     Rotating an environment by R gives L'(w) = L(R^-1 w), coefficients L' = M(R) L."""
-    order = _index("order", order)
+    order = _order(order)
     r = _rotation(rotation)
     packed = np.empty(max(lib.prt_sh_rotation_size(order), 1), np.float64)
     _check(lib.prt_sh_rotation_matrix(order, ffi.from_buffer("double[]", r), ffi.from_buffer("double[]", packed)))

@@ -8,7 +8,9 @@ transport.txt here: the C API writes it but has no reader).
     light, order = homework.read_light("out/light.txt")
 """
 import dataclasses
+import errno
 import os
+import tempfile
 
 import numpy as np
 
@@ -27,29 +29,70 @@ class BakeResult:
     files: dict                # {"light": path, "transport": path, "binary": path}
 
 
+def _output_folder(out_dir):
+    """Makes sure the bake can write into out_dir before it starts, as `prt bake` does: a missing
+    folder whose parent exists is created (one level, like mkdir); otherwise the error names the
+    folder. Writability is checked by creating and removing a probe file."""
+    if not os.path.isdir(out_dir):
+        if os.path.exists(out_dir):
+            raise NotADirectoryError(errno.ENOTDIR, "the output folder is not a folder", out_dir)
+        parent = os.path.dirname(os.path.abspath(out_dir))
+        if not os.path.isdir(parent):
+            raise FileNotFoundError(errno.ENOENT, "the output folder does not exist and neither does "
+                                    "its parent %s" % parent, out_dir)
+        try:
+            os.mkdir(out_dir)
+        except FileExistsError:  # made meanwhile by someone else: fine if it is a folder
+            if not os.path.isdir(out_dir):
+                raise
+        except OSError as e:
+            raise type(e)(e.errno, "cannot create the output folder: %s" % e.strerror, out_dir) from e
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".prt-write-check-", dir=out_dir)
+        os.close(fd)
+        os.remove(probe)
+    except OSError as e:
+        raise type(e)(e.errno, "cannot create files in the output folder: %s" % e.strerror, out_dir) from e
+
+
 def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, samples=None,
-         sampler="stratified", seed=0, albedo=None, layout="games202", ldr="gamma2.2",
+         sampler=None, seed=None, albedo=None, layout="games202", ldr="gamma2.2",
          precision="float", progress=None):
     """Bakes the homework's scene as `prt bake xml_path` does: the xml's type, bounce and
     PRTSampleCount unless given here; the homework's stratified sampler, games202 cube-map
     layout and gamma 2.2 decoding by default; geometric units. Writes light.txt, transport.txt
     (not for a three-channel transport: a coloured interreflection) and transport.prtt (albedo
     applied) into out_dir (default: the cube-map folder, as the homework does); returns a
-    BakeResult."""
+    BakeResult.
+
+    out_dir is checked before anything is baked: created when missing and its parent exists,
+    else FileNotFoundError (NotADirectoryError for a file) naming it; an OSError naming it when
+    no file can be created there. bounces, samples, sampler and seed given here go to
+    Scene.bake, which refuses those the type does not use (bounces except for interreflected;
+    for unshadowed, the sampling options); the xml's values and the defaults are passed only
+    where they apply."""
     ctx = ctx or prt.Context()
     hs = prt.read_homework_scene(ctx, xml_path)
     type = type or hs.type
+    kind = prt._enum("type", type)
     if albedo is None:
         albedo = hs.albedo if hs.albedo is not None else (1.0, 1.0, 1.0)
     out_dir = hs.cubemap if out_dir is None else os.fspath(out_dir)
+    _output_folder(out_dir)
+    options = {}  # what the bake reads for this type, as `prt bake` passes it
+    if kind == prt.lib.PRT_TRANSPORT_INTERREFLECTED:
+        options["bounces"] = hs.bounce
+    if kind != prt.lib.PRT_TRANSPORT_UNSHADOWED:
+        options.update(samples=hs.sample_count, sampler="stratified", seed=0, precision=precision)
+    given = {k: v for k, v in (("bounces", bounces), ("samples", samples), ("sampler", sampler),
+                               ("seed", seed)) if v is not None}
+    options.update(given)
     light = ctx.project_file(hs.cubemap, order=order, layout=layout, ldr=ldr, precision=precision)
     scene = prt.Scene(ctx)
     scene.load_mesh(hs.mesh)
     scene.commit()
-    transport = scene.bake(order=order, type=type, bounces=hs.bounce if bounces is None else bounces,
-                           samples=hs.sample_count if samples is None else samples, sampler=sampler,
-                           seed=seed, albedo=albedo, units="geometric", precision=precision,
-                           progress=progress)
+    transport = scene.bake(order=order, type=type, albedo=albedo, units="geometric", progress=progress,
+                           **options)
     radiance = transport.apply_albedo(scene, albedo)
     files = {"light": os.path.join(out_dir, "light.txt"), "transport": os.path.join(out_dir, "transport.txt"),
              "binary": os.path.join(out_dir, "transport.prtt")}
