@@ -21,6 +21,10 @@ globals().update(_STATUS)  # prt.OK, prt.ERROR_IO, ... (the prt_status values)
 
 __version__ = VERSION
 
+# After the names above: homework imports prt._api (never this package's names), so there is no
+# cycle, and `import prt` is enough for prt.homework.bake(...).
+from . import homework  # noqa: E402
+
 
 def version():
     """The library's version string (prt_version)."""
@@ -30,4 +34,4 @@ def version():
 __all__ = ["Context", "Error", "HomeworkScene", "MAX_ORDER", "STATUS", "Scene", "SceneData", "Transport",
            "VERSION", "devices", "light_format", "light_read", "light_write", "read_homework_scene",
            "rotation_axis_angle", "sh_count", "sh_eval", "sh_rotate", "sh_rotation_blocks",
-           "sh_rotation_matrix", "version"] + sorted(_STATUS)
+           "sh_rotation_matrix", "version", "homework"] + sorted(_STATUS)
