@@ -223,6 +223,74 @@ def _image(a, name, ldr=None):
     return img, arr
 
 
+def _albedo_rows(albedo, n):
+    """A grey value or (r, g, b) broadcast to (n, 3); (n, 3) rows as they are."""
+    arr = np.asarray(albedo)
+    if arr.ndim == 0 or arr.shape == (3,):
+        return np.broadcast_to(arr.astype(np.float32), (n, 3))
+    if arr.ndim == 1:
+        raise ValueError("albedo must be a grey value, (r, g, b) or (n, 3) rows, got shape %s" % (arr.shape,))
+    return arr
+
+
+def _colour_rows(c, what):
+    """trimesh colours (uint8 RGBA rows, or one row) -> linear float32 RGB: code / 255 in float,
+    as lib/mesh/mesh.cpp divides 8-bit vertex colours. Float colours are taken as they are."""
+    arr = np.asarray(c)
+    if arr.dtype == np.uint8:
+        return arr[..., :3].astype(np.float32) / np.float32(255)
+    if arr.dtype.kind == "f":
+        return arr[..., :3].astype(np.float32)
+    raise TypeError("%s has dtype %s; expected uint8 or float colours" % (what, arr.dtype.name))
+
+
+def _area_weighted_normals(positions, faces):
+    """Per-vertex sum of the adjacent triangles' (double) cross products, normalised; (0, 0, 1)
+    for a vertex without area (prt's rule for computed normals)."""
+    p = positions.astype(np.float64)
+    cross = np.cross(p[faces[:, 1]] - p[faces[:, 0]], p[faces[:, 2]] - p[faces[:, 0]])
+    acc = np.zeros_like(p)
+    for k in range(3):
+        np.add.at(acc, faces[:, k], cross)
+    length = np.linalg.norm(acc, axis=1, keepdims=True)
+    out = np.tile([0.0, 0.0, 1.0], (len(p), 1))
+    np.divide(acc, length, out=out, where=length > 0)
+    return out
+
+
+def _trimesh_arrays(part, normals, want_colours):
+    """positions, faces, normals or None, albedo or None for one trimesh geometry."""
+    positions = np.asarray(part.vertices)
+    faces = np.asarray(part.faces)
+    nrm = np.asarray(part.vertex_normals) if normals else None
+    visual = getattr(part, "visual", None) if want_colours else None
+    kind = getattr(visual, "kind", None)
+    if kind == "vertex":
+        return positions, faces, nrm, _colour_rows(visual.vertex_colors, "vertex_colors")
+    if kind == "texture":
+        material = getattr(visual, "material", None)
+        colour = getattr(material, "main_color", None)
+        if getattr(material, "image", None) is not None:
+            warnings.warn("add_trimesh: the mesh's texture is not sampled; its material colour "
+                          "is the albedo", stacklevel=3)
+        return positions, faces, nrm, None if colour is None else _colour_rows(colour, "main_color")
+    if kind != "face":
+        return positions, faces, nrm, None  # no colours (kind None), or a kind we do not know
+    # Face colours: one vertex per (vertex, colour) pair that a face uses.
+    palette, colour_of_face = np.unique(_colour_rows(visual.face_colors, "face_colors"), axis=0,
+                                        return_inverse=True)
+    colour_of_face = colour_of_face.reshape(-1)
+    faces = faces.astype(np.int64)
+    keys, new_faces = np.unique(faces * len(palette) + colour_of_face[:, None], return_inverse=True)
+    vertex, colour = keys // len(palette), keys % len(palette)
+    if len(keys) == len(np.unique(faces)):  # every vertex has one colour: nothing to split
+        albedo = np.ones((len(positions), 3), np.float32)  # unused vertices: any valid value
+        albedo[vertex] = palette[colour]
+        return positions, faces, nrm, albedo
+    nrm = (nrm if nrm is not None else _area_weighted_normals(positions, faces))[vertex]
+    return positions[vertex], new_faces.reshape(faces.shape), nrm, palette[colour]
+
+
 def _coefficients(rgb, order=None):
     """rgb as a C-contiguous float64 ((order+1)^2, 3) array; order inferred when None."""
     arr = np.ascontiguousarray(rgb, dtype=np.float64)
@@ -408,9 +476,10 @@ class Scene:
         return "<prt.Scene %d vertices>" % self.vertex_count
 
     def add_mesh(self, positions, indices, normals=None, albedo=None):
-        """prt_scene_add_mesh; returns the index of the mesh's first vertex. positions, normals,
-        albedo: (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); indices:
-        (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
+        """prt_scene_add_mesh; returns the index of the mesh's first vertex. positions, normals:
+        (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); albedo: None
+        (no albedo of its own: the bake's applies), a grey value, (r, g, b) or (n, 3), each in
+        [0, 1]; indices: (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
         pos, pos_stride = _rows(positions, "positions")
         n = pos.shape[0]
         tri = _triangles(indices)
@@ -423,7 +492,7 @@ class Scene:
             desc.normals = _pointer("float", nrm)
             keep.append(nrm)
         if albedo is not None:
-            alb, desc.albedo_stride = _rows(albedo, "albedo", n)
+            alb, desc.albedo_stride = _rows(_albedo_rows(albedo, n), "albedo", n)
             desc.albedo = _pointer("float", alb)
             keep.append(alb)
         first = ffi.new("uint32_t *")
@@ -441,6 +510,19 @@ class Scene:
 
     def add_trimesh(self, mesh, albedo=None, normals=False):
         """Adds a trimesh.Trimesh (or every geometry of a trimesh.Scene, transforms applied).
+
+        Albedo: `albedo` when given (a grey value, (r, g, b) or one row per vertex), else the
+        mesh's colours, as load_mesh reads a file's: vertex colours (trimesh's ColorVisuals,
+        uint8 RGBA) and face colours as code / 255, linear, like load_mesh's PLY/COFF colours (no
+        sRGB decode; alpha ignored); a material's colour (TextureVisuals: `material.main_color`,
+        which is the OBJ Kd * 255 for trimesh's OBJ loader, so the Kd back within 1/255, and
+        the glTF baseColorFactor) for every vertex; textures are not sampled (a warning).
+        trimesh gives a mesh with UVs but no material a default grey material (0.4): pass
+        albedo= to override it. A mesh without colours (trimesh's visual.kind None) has no
+        albedo of its own. Face colours split each vertex shared by faces of different colours
+        into one vertex per colour (as load_mesh does at material boundaries); their normals
+        stay those of the shared vertex (area-weighted over all its faces unless normals=True).
+
         normals=True passes trimesh's vertex normals; False lets prt compute area-weighted ones
         as load_mesh does. Note trimesh merges vertices on load unless process=False, so its
         vertex order is not prt's load_mesh order. Returns the first vertex index."""
@@ -452,8 +534,8 @@ class Scene:
             raise TypeError("expected a trimesh.Trimesh or trimesh.Scene, not %r" % type(mesh).__name__)
         first = None
         for part in parts:
-            f = self.add_mesh(np.asarray(part.vertices), np.asarray(part.faces),
-                              normals=np.asarray(part.vertex_normals) if normals else None, albedo=albedo)
+            positions, faces, nrm, colours = _trimesh_arrays(part, normals, albedo is None)
+            f = self.add_mesh(positions, faces, normals=nrm, albedo=colours if albedo is None else albedo)
             first = f if first is None else first
         return first if first is not None else self.vertex_count
 
