@@ -7,8 +7,6 @@ import zlib
 import numpy as np
 import pytest
 
-import prt
-
 from conftest import STUDIO
 
 FACES = ("posx", "negx", "posy", "negy", "posz", "negz")
