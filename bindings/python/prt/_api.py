@@ -10,6 +10,7 @@ import dataclasses
 import operator
 import os
 import threading
+import warnings
 
 import numpy as np
 
@@ -94,14 +95,29 @@ def _path(path):
     return b
 
 
-def _index(name, value, lo=None):
+_CTYPE_RANGE = {"int": (-2 ** 31, 2 ** 31 - 1), "uint32": (0, 2 ** 32 - 1), "uint64": (0, 2 ** 64 - 1)}
+
+
+def _index(name, value, lo=None, hi=None, ctype="int", strict=True):
+    """value as a Python int for a C `ctype` field or argument. Outside [lo, hi] (strict) or
+    outside what the C type holds (always: cffi would raise OverflowError) it is a ValueError
+    naming the option and its allowed range [lo, hi] (the C type's where not given). strict=False
+    leaves in-range-for-C values outside [lo, hi] to the library's own check (its message)."""
     try:
         v = operator.index(value)
     except TypeError:
         raise TypeError("%s must be an integer, not %r" % (name, value)) from None
-    if lo is not None and v < lo:
-        raise ValueError("%s must be >= %d, got %d" % (name, lo, v))
+    c_lo, c_hi = _CTYPE_RANGE[ctype]
+    lo = c_lo if lo is None else lo
+    hi = c_hi if hi is None else hi
+    if (strict and not lo <= v <= hi) or not c_lo <= v <= c_hi:
+        raise ValueError("%s must be in [%d, %d], got %d" % (name, lo, hi, v))
     return v
+
+
+def _order(order):
+    """A C int order; outside [0, MAX_ORDER] but within an int the library reports it."""
+    return _index("order", order, 0, MAX_ORDER, strict=False)
 
 
 def _pointer(ctype, arr):
@@ -143,16 +159,60 @@ def _triangles(a):
     return np.ascontiguousarray(arr)
 
 
-def _image(a, name):
-    """A prt_image over a float32 (h, w), (h, w, 1), (h, w, 3) or (h, w, 4) array, and the array
-    it points into. Rows may be strided (a crop of a bigger image); pixels within a row must be
-    packed, else the image is copied."""
+def _decode_curve(ldr, c):
+    """lib/image/image.cpp's decode_ldr, in double: code value fraction c -> linear radiance."""
+    if ldr == lib.PRT_LDR_SRGB:
+        return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4))
+    if ldr == lib.PRT_LDR_GAMMA22:
+        return np.power(c, 2.2)
+    return c
+
+
+_LDR_TABLES = {}
+
+
+def _ldr_table(ldr, bits):
+    """Code value -> float32 radiance, as the library decodes 8-bit and 16-bit PNG/JPEG pixels
+    (lib/image/image.cpp ldr_table): code / (2^bits - 1) in double, the curve, then float."""
+    key = (ldr, bits)
+    if key not in _LDR_TABLES:
+        codes = np.arange(1 << bits, dtype=np.float64) / float((1 << bits) - 1)
+        table = _decode_curve(ldr, codes).astype(np.float32)
+        table.flags.writeable = False
+        _LDR_TABLES[key] = table
+    return _LDR_TABLES[key]
+
+
+def _pixels(a, name, ldr):
+    """The pixel array as prt takes it: float16/32/64 as linear radiance (ldr must be None);
+    uint8 and uint16 decoded with `ldr` (None: srgb), as the library decodes PNG files. Any
+    other dtype is a TypeError naming it."""
+    arr = np.asarray(a)
+    kind, size = arr.dtype.kind, arr.dtype.itemsize
+    if kind == "f" and size in (2, 4, 8):
+        if ldr is not None:
+            raise ValueError("ldr=%r applies to uint8 and uint16 images only; %s is %s, which is "
+                             "linear radiance (leave ldr out)" % (ldr, name, arr.dtype.name))
+        return arr
+    if kind == "u" and size in (1, 2):
+        table = _ldr_table(_enum("ldr", "srgb" if ldr is None else ldr), 8 * size)
+        return table[arr]
+    raise TypeError("%s has pixel type %s; expected float16, float32 or float64 (linear radiance) "
+                    "or uint8 or uint16 (decoded with ldr=)" % (name, arr.dtype.name))
+
+
+def _image(a, name, ldr=None):
+    """A prt_image over a (h, w), (h, w, 1), (h, w, 3) or (h, w, 4) array (float32 used in place;
+    other floats converted; uint8/uint16 decoded, see _pixels), and the array it points into.
+    Rows may be strided (a crop of a bigger image); pixels within a row must be packed, else
+    the image is copied."""
     arr = np.asarray(a)
     if arr.ndim == 2:
         arr = arr[:, :, None]
     if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4):
         raise ValueError("%s must have shape (h, w), (h, w, 1), (h, w, 3) or (h, w, 4), got %s"
                          % (name, np.shape(a)))
+    arr = _pixels(arr, name, ldr)
     h, w, c = arr.shape
     f4 = np.dtype(np.float32)
     if not (arr.dtype == f4 and arr.flags.aligned and arr.strides[2] == 4 and arr.strides[1] == 4 * c
@@ -161,6 +221,74 @@ def _image(a, name):
     img = {"pixels": _pointer("float", arr), "width": w, "height": h, "channels": c,
            "row_stride": arr.strides[0]}
     return img, arr
+
+
+def _albedo_rows(albedo, n):
+    """A grey value or (r, g, b) broadcast to (n, 3); (n, 3) rows as they are."""
+    arr = np.asarray(albedo)
+    if arr.ndim == 0 or arr.shape == (3,):
+        return np.broadcast_to(arr.astype(np.float32), (n, 3))
+    if arr.ndim == 1:
+        raise ValueError("albedo must be a grey value, (r, g, b) or (n, 3) rows, got shape %s" % (arr.shape,))
+    return arr
+
+
+def _colour_rows(c, what):
+    """trimesh colours (uint8 RGBA rows, or one row) -> linear float32 RGB: code / 255 in float,
+    as lib/mesh/mesh.cpp divides 8-bit vertex colours. Float colours are taken as they are."""
+    arr = np.asarray(c)
+    if arr.dtype == np.uint8:
+        return arr[..., :3].astype(np.float32) / np.float32(255)
+    if arr.dtype.kind == "f":
+        return arr[..., :3].astype(np.float32)
+    raise TypeError("%s has dtype %s; expected uint8 or float colours" % (what, arr.dtype.name))
+
+
+def _area_weighted_normals(positions, faces):
+    """Per-vertex sum of the adjacent triangles' (double) cross products, normalised; (0, 0, 1)
+    for a vertex without area (prt's rule for computed normals)."""
+    p = positions.astype(np.float64)
+    cross = np.cross(p[faces[:, 1]] - p[faces[:, 0]], p[faces[:, 2]] - p[faces[:, 0]])
+    acc = np.zeros_like(p)
+    for k in range(3):
+        np.add.at(acc, faces[:, k], cross)
+    length = np.linalg.norm(acc, axis=1, keepdims=True)
+    out = np.tile([0.0, 0.0, 1.0], (len(p), 1))
+    np.divide(acc, length, out=out, where=length > 0)
+    return out
+
+
+def _trimesh_arrays(part, normals, want_colours):
+    """positions, faces, normals or None, albedo or None for one trimesh geometry."""
+    positions = np.asarray(part.vertices)
+    faces = np.asarray(part.faces)
+    nrm = np.asarray(part.vertex_normals) if normals else None
+    visual = getattr(part, "visual", None) if want_colours else None
+    kind = getattr(visual, "kind", None)
+    if kind == "vertex":
+        return positions, faces, nrm, _colour_rows(visual.vertex_colors, "vertex_colors")
+    if kind == "texture":
+        material = getattr(visual, "material", None)
+        colour = getattr(material, "main_color", None)
+        if getattr(material, "image", None) is not None:
+            warnings.warn("add_trimesh: the mesh's texture is not sampled; its material colour "
+                          "is the albedo", stacklevel=3)
+        return positions, faces, nrm, None if colour is None else _colour_rows(colour, "main_color")
+    if kind != "face":
+        return positions, faces, nrm, None  # no colours (kind None), or a kind we do not know
+    # Face colours: one vertex per (vertex, colour) pair that a face uses.
+    palette, colour_of_face = np.unique(_colour_rows(visual.face_colors, "face_colors"), axis=0,
+                                        return_inverse=True)
+    colour_of_face = colour_of_face.reshape(-1)
+    faces = faces.astype(np.int64)
+    keys, new_faces = np.unique(faces * len(palette) + colour_of_face[:, None], return_inverse=True)
+    vertex, colour = keys // len(palette), keys % len(palette)
+    if len(keys) == len(np.unique(faces)):  # every vertex has one colour: nothing to split
+        albedo = np.ones((len(positions), 3), np.float32)  # unused vertices: any valid value
+        albedo[vertex] = palette[colour]
+        return positions, faces, nrm, albedo
+    nrm = (nrm if nrm is not None else _area_weighted_normals(positions, faces))[vertex]
+    return positions[vertex], new_faces.reshape(faces.shape), nrm, palette[colour]
 
 
 def _coefficients(rgb, order=None):
@@ -174,7 +302,7 @@ def _coefficients(rgb, order=None):
         order = int(round(np.sqrt(arr.shape[0]))) - 1
         if (order + 1) ** 2 != arr.shape[0]:
             raise ValueError("%d rows is not (order+1)^2" % arr.shape[0])
-    order = _index("order", order)
+    order = _order(order)
     if lib.prt_sh_count(order) and lib.prt_sh_count(order) != arr.shape[0]:
         raise ValueError("order %d needs %d rows of coefficients, got %d"
                          % (order, lib.prt_sh_count(order), arr.shape[0]))
@@ -247,7 +375,7 @@ class Context:
 
     def __init__(self, device=None, threads=0):
         dev = ffi.new("char[]", device.encode()) if device is not None else ffi.NULL
-        desc = _desc("prt_context_desc", device=dev, threads=_index("threads", threads))
+        desc = _desc("prt_context_desc", device=dev, threads=_index("threads", threads, 0))
         out = ffi.new("prt_context **")
         _check(lib.prt_context_create(desc, out))
         self._ptr = ffi.gc(out[0], lib.prt_context_destroy)
@@ -268,7 +396,7 @@ class Context:
     # --- environment projection: each returns ((order+1)^2, 3) float64, out[k, c] = L_k of c.
 
     def _project(self, call, arg, order, layout, ldr, precision):
-        desc = _desc("prt_project_desc", order=_index("order", order), layout=_enum("layout", layout),
+        desc = _desc("prt_project_desc", order=_order(order), layout=_enum("layout", layout),
                      ldr=_enum("ldr", ldr), precision=_enum("precision", precision))
         out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
         with self._lock:
@@ -279,9 +407,12 @@ class Context:
         """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
         return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision)
 
-    def project_cube(self, faces, order=2, layout="gl", precision="float"):
-        """prt_env_project_cube: six float32 faces (posx, negx, posy, negy, posz, negz, or a dict
-        with those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4) linear radiance."""
+    def project_cube(self, faces, order=2, layout="gl", precision="float", ldr=None):
+        """prt_env_project_cube: six faces (posx, negx, posy, negy, posz, negz, or a dict with
+        those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4). float16/32/64 faces are
+        linear radiance (ldr must be left out); uint8 and uint16 faces are decoded as the
+        library decodes PNG files: ldr "srgb" (the default), "gamma2.2" or "linear", over
+        code / 255 or code / 65535. Other pixel types are a TypeError."""
         if isinstance(faces, dict):
             faces = [faces[k] for k in ("posx", "negx", "posy", "negy", "posz", "negz")]
         faces = list(faces)
@@ -290,15 +421,21 @@ class Context:
         images = ffi.new("prt_image[6]")
         keep = []  # the face arrays and their pointers, alive until the call returns
         for i, face in enumerate(faces):
-            fields, arr = _image(face, "face %d" % i)
+            fields, arr = _image(face, "face %d" % i, ldr)
             keep.append((fields["pixels"], arr))
             for k, v in fields.items():
                 setattr(images[i], k, v)
         return self._project(lib.prt_env_project_cube, images, order, layout, "srgb", precision)
 
-    def project_latlong(self, image, order=2, precision="float"):
-        """prt_env_project_latlong: one float32 equirectangular image (conventions §2.2)."""
-        fields, arr = _image(image, "image")
+    def project_latlong(self, image, order=2, precision="float", ldr=None):
+        """prt_env_project_latlong: one equirectangular image (conventions §2.2), pixel types
+        as project_cube. A width other than twice the height is projected as given (each
+        pixel's solid angle follows its row) but warns (UserWarning): it is most likely not a
+        lat-long map."""
+        fields, arr = _image(image, "image", ldr)
+        if fields["width"] != 2 * fields["height"]:
+            warnings.warn("lat-long image is %dx%d: its width is not twice its height"
+                          % (fields["width"], fields["height"]), stacklevel=2)
         img = ffi.new("prt_image *", fields)
         return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision)
 
@@ -339,9 +476,10 @@ class Scene:
         return "<prt.Scene %d vertices>" % self.vertex_count
 
     def add_mesh(self, positions, indices, normals=None, albedo=None):
-        """prt_scene_add_mesh; returns the index of the mesh's first vertex. positions, normals,
-        albedo: (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); indices:
-        (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
+        """prt_scene_add_mesh; returns the index of the mesh's first vertex. positions, normals:
+        (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); albedo: None
+        (no albedo of its own: the bake's applies), a grey value, (r, g, b) or (n, 3), each in
+        [0, 1]; indices: (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
         pos, pos_stride = _rows(positions, "positions")
         n = pos.shape[0]
         tri = _triangles(indices)
@@ -354,7 +492,7 @@ class Scene:
             desc.normals = _pointer("float", nrm)
             keep.append(nrm)
         if albedo is not None:
-            alb, desc.albedo_stride = _rows(albedo, "albedo", n)
+            alb, desc.albedo_stride = _rows(_albedo_rows(albedo, n), "albedo", n)
             desc.albedo = _pointer("float", alb)
             keep.append(alb)
         first = ffi.new("uint32_t *")
@@ -372,6 +510,19 @@ class Scene:
 
     def add_trimesh(self, mesh, albedo=None, normals=False):
         """Adds a trimesh.Trimesh (or every geometry of a trimesh.Scene, transforms applied).
+
+        Albedo: `albedo` when given (a grey value, (r, g, b) or one row per vertex), else the
+        mesh's colours, as load_mesh reads a file's: vertex colours (trimesh's ColorVisuals,
+        uint8 RGBA) and face colours as code / 255, linear, like load_mesh's PLY/COFF colours (no
+        sRGB decode; alpha ignored); a material's colour (TextureVisuals: `material.main_color`,
+        which is the OBJ Kd * 255 for trimesh's OBJ loader, so the Kd back within 1/255, and
+        the glTF baseColorFactor) for every vertex; textures are not sampled (a warning).
+        trimesh gives a mesh with UVs but no material a default grey material (0.4): pass
+        albedo= to override it. A mesh without colours (trimesh's visual.kind None) has no
+        albedo of its own. Face colours split each vertex shared by faces of different colours
+        into one vertex per colour (as load_mesh does at material boundaries); their normals
+        stay those of the shared vertex (area-weighted over all its faces unless normals=True).
+
         normals=True passes trimesh's vertex normals; False lets prt compute area-weighted ones
         as load_mesh does. Note trimesh merges vertices on load unless process=False, so its
         vertex order is not prt's load_mesh order. Returns the first vertex index."""
@@ -383,8 +534,8 @@ class Scene:
             raise TypeError("expected a trimesh.Trimesh or trimesh.Scene, not %r" % type(mesh).__name__)
         first = None
         for part in parts:
-            f = self.add_mesh(np.asarray(part.vertices), np.asarray(part.faces),
-                              normals=np.asarray(part.vertex_normals) if normals else None, albedo=albedo)
+            positions, faces, nrm, colours = _trimesh_arrays(part, normals, albedo is None)
+            f = self.add_mesh(positions, faces, normals=nrm, albedo=colours if albedo is None else albedo)
             first = f if first is None else first
         return first if first is not None else self.vertex_count
 
@@ -448,27 +599,64 @@ class Scene:
             _check(lib.prt_scene_vertex_count(self._ptr, count), self.context)
         return count[0]
 
-    def bake(self, order=2, type="shadowed", samples=1024, sampler="default", estimator="default",
-             seed=0, albedo=None, units="radiance", precision="float", bounces=0,
-             monte_carlo_unshadowed=False, ray_offset=0.0, progress=None):
+    def bake(self, order=2, type="shadowed", samples=None, sampler=None, estimator=None,
+             seed=None, albedo=None, units="radiance", precision=None, bounces=None,
+             monte_carlo_unshadowed=None, ray_offset=None, progress=None):
         """prt_bake on the committed scene; returns a Transport.
 
-        type: unshadowed, shadowed, interreflected; sampler: default, random, stratified,
-        fibonacci; estimator: default, plain, control_variate; units: radiance, geometric;
-        precision: float, double; albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices
-        without their own. progress(fraction) runs on the thread that called bake; returning True
-        cancels (Error PRT_ERROR_CANCELLED), raising cancels and the exception propagates from
-        bake(). Ctrl-C also cancels a bake (it raises KeyboardInterrupt)."""
+        type: unshadowed, shadowed, interreflected ("interreflection" is accepted too);
+        samples: directions per vertex, 1 .. 2^26 (not given: 1024); sampler: default,
+        random, stratified, fibonacci; estimator: default, plain, control_variate; seed: 0 ..
+        2^64-1 (not given: 0); units: radiance, geometric; precision: float, double (not given:
+        float); bounces: interreflected only, 0 .. 64 (not given: 1, as `prt bake`);
+        ray_offset: >= 0, a fraction of the scene's diagonal (not given or 0: the library's
+        1e-5); albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices without their own.
+
+        An option the chosen type does not use is a ValueError rather than silently ignored
+        (lib/bake/bake.cpp): bounces except for interreflected; monte_carlo_unshadowed except
+        for unshadowed; for unshadowed, estimator and ray_offset (no rays are traced), and
+        unless monte_carlo_unshadowed=True also samples, sampler, seed and precision (the
+        closed form). Out-of-range integers are ValueErrors naming the range.
+
+        progress(fraction) runs on the thread that called bake; returning True cancels (Error
+        PRT_ERROR_CANCELLED), raising cancels and the exception propagates from bake(). Ctrl-C
+        also cancels a bake (it raises KeyboardInterrupt)."""
+        kind = _enum("type", type)
+        given = {k: v for k, v in (("samples", samples), ("sampler", sampler), ("estimator", estimator),
+                                   ("seed", seed), ("precision", precision), ("bounces", bounces),
+                                   ("monte_carlo_unshadowed", monte_carlo_unshadowed),
+                                   ("ray_offset", ray_offset)) if v is not None}
+        name = _enum_name("type", kind)
+        unused = {}  # option -> why the library would not read it for this type
+        if kind != lib.PRT_TRANSPORT_INTERREFLECTED:
+            unused["bounces"] = "applies to type 'interreflected' only, not %r" % name
+        if kind != lib.PRT_TRANSPORT_UNSHADOWED:
+            unused["monte_carlo_unshadowed"] = "applies to type 'unshadowed' only, not %r" % name
+        else:
+            for k in ("estimator", "ray_offset"):
+                unused[k] = ("does not apply to type 'unshadowed', with or without "
+                             "monte_carlo_unshadowed (no rays are traced)")
+            if not given.get("monte_carlo_unshadowed"):
+                for k in ("samples", "sampler", "seed", "precision"):
+                    unused[k] = ("does not apply to type 'unshadowed' without monte_carlo_unshadowed=True "
+                                 "(the closed form samples nothing)")
+        for k in given:
+            if k in unused:
+                raise ValueError("%s %s: leave it out" % (k, unused[k]))
         if albedo is None:
             rho = (0.0, 0.0, 0.0)
         else:
             rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
-        desc = _desc("prt_bake_desc", order=_index("order", order), type=_enum("type", type),
-                     bounces=_index("bounces", bounces), samples=_index("samples", samples, 0),
-                     sampler=_enum("sampler", sampler), estimator=_enum("estimator", estimator),
-                     seed=_index("seed", seed, 0), monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
-                     albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset),
-                     precision=_enum("precision", precision))
+        desc = _desc("prt_bake_desc", order=_order(order), type=kind,
+                     bounces=_index("bounces", 1 if bounces is None else bounces, 0, 64)
+                     if kind == lib.PRT_TRANSPORT_INTERREFLECTED else 0,
+                     samples=0 if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
+                     sampler=_enum("sampler", sampler or "default"),
+                     estimator=_enum("estimator", estimator or "default"),
+                     seed=_index("seed", 0 if seed is None else seed, ctype="uint64"),
+                     monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
+                     albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset or 0.0),
+                     precision=_enum("precision", precision or "float"))
         raised = []
 
         # Always installed: Python runs signal handlers only while Python code runs, so this is
@@ -609,13 +797,13 @@ class Transport:
 
 def sh_count(order):
     """(order+1)^2, or 0 when order is outside [0, MAX_ORDER]."""
-    return lib.prt_sh_count(_index("order", order))
+    return lib.prt_sh_count(_order(order))
 
 
 def sh_eval(order, direction):
     """prt_sh_eval: the (order+1)^2 real SH basis functions (conventions §1) at a direction (3,)
     -> ((order+1)^2,), or at each row of an (n, 3) array -> (n, (order+1)^2). float64."""
-    order = _index("order", order)
+    order = _order(order)
     d = np.asarray(direction, np.float64)
     if d.shape[-1:] != (3,) or d.ndim > 2:
         raise ValueError("direction must have shape (3,) or (n, 3), got %s" % (d.shape,))
@@ -649,7 +837,7 @@ def sh_rotation_blocks(order, rotation):
     """prt_sh_rotation_matrix: M(R) as its band blocks, a list of (2l+1, 2l+1) float64 views
     into the one packed buffer the C call fills; block l rotates coefficients l^2..(l+1)^2-1.
     Rotating an environment by R gives L'(w) = L(R^-1 w), coefficients L' = M(R) L."""
-    order = _index("order", order)
+    order = _order(order)
     r = _rotation(rotation)
     packed = np.empty(max(lib.prt_sh_rotation_size(order), 1), np.float64)
     _check(lib.prt_sh_rotation_matrix(order, ffi.from_buffer("double[]", r), ffi.from_buffer("double[]", packed)))
