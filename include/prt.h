@@ -436,8 +436,8 @@ PRT_API prt_status prt_output_set_create(prt_context* ctx, const char* dir, prt_
  * set. At most 64 names. */
 PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, const char** path);
 
-/* Moves every staged file onto its name, under an advisory lock on the folder (flock on
- * DIR/.prt.lock) so that concurrent commits into one folder serialise: the folder then holds the
+/* Moves every staged file onto its name, under an advisory lock on the folder (flock on the
+ * folder itself) so that concurrent commits into one folder serialise: the folder then holds the
  * whole set of one run. SIGINT, SIGTERM and SIGHUP are held back until the moves are done. If a
  * move fails, the files this commit already replaced are put back (from hard-link backups) and
  * PRT_ERROR_IO is returned: an existing file is replaced only together with the whole set. */

@@ -51,11 +51,32 @@ static std::string quote(const std::string& s) {
   return q + "'";
 }
 
-RunResult run_cli(const std::vector<std::string>& args) {
+RunResult run_cli(const std::vector<std::string>& args) { return run_cli(args, {}); }
+
+RunResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& env,
+                  const std::string& stdout_to) {
   TempDir tmp("cli");
-  std::string cmd = quote(PRT_CLI);
+  std::string cmd;
+  for (const auto& e : env) {
+    const size_t eq = e.find('=');
+    cmd += e.substr(0, eq + 1) + quote(e.substr(eq + 1)) + " ";
+  }
+  cmd += quote(PRT_CLI);
   for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " >" + quote(tmp.file("out")) + " 2>" + quote(tmp.file("err")) + " </dev/null";
+  cmd += " >" + quote(stdout_to.empty() ? tmp.file("out") : stdout_to) + " 2>" + quote(tmp.file("err")) + " </dev/null";
+  int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  if (stdout_to.empty()) r.out = read_file(tmp.file("out"));
+  r.err = read_file(tmp.file("err"));
+  return r;
+}
+
+RunResult run_shell(const std::string& script) {
+  TempDir tmp("sh");
+  write_file(tmp.file("script.sh"), "PRT=" + quote(PRT_CLI) + "\n" + script + "\n");
+  const std::string cmd = "/bin/sh " + quote(tmp.file("script.sh")) + " >" + quote(tmp.file("out")) + " 2>" +
+                          quote(tmp.file("err")) + " </dev/null";
   int rc = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -63,6 +84,8 @@ RunResult run_cli(const std::vector<std::string>& args) {
   r.err = read_file(tmp.file("err"));
   return r;
 }
+
+std::string shell_quote(const std::string& s) { return quote(s); }
 
 std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

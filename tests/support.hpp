@@ -32,6 +32,14 @@ struct RunResult {
 };
 // Runs the command-line tool with the given arguments (each shell-quoted).
 RunResult run_cli(const std::vector<std::string>& args);
+// The same with `env` ("NAME=value" each) set for the tool, and stdout sent to the path
+// `stdout_to` instead of being captured (when not empty).
+RunResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& env,
+                  const std::string& stdout_to = "");
+// Runs a /bin/sh script; its stdout and stderr are captured. $PRT is the tool's path.
+RunResult run_shell(const std::string& script);
+// Shell-quotes one word.
+std::string shell_quote(const std::string& s);
 
 // The numbers of each line of a text (light.txt: one row of r g b per coefficient).
 std::vector<std::vector<double>> parse_light(const std::string& text);

@@ -212,8 +212,9 @@ std::vector<double> project_file(const cl::Runtime& rt, const std::string& path,
 
 std::string latlong_aspect_warning(const std::string& name, int width, int height) {
   if (width == 2 * height) return {};
-  return name + ": a lat-long image is twice as wide as it is high, this one is " + std::to_string(width) +
-         "x" + std::to_string(height) + " (projected as given: each texel spans 2pi/width by pi/height)";
+  return name + " is " + std::to_string(width) + "x" + std::to_string(height) +
+         ": a lat-long image's width is twice its height (projected as given: each texel spans "
+         "2pi/width by pi/height)";
 }
 
 }  // namespace prt

@@ -192,7 +192,7 @@ OutputTarget resolve_output(const std::string& path) {
       cur = (!link.empty() && link[0] == '/') ? link : join(dirname_of(cur), link);
       continue;
     }
-    if (!S_ISREG(st.st_mode)) {
+    if (!S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {  // a folder: the rename reports it
       t.kind = OutputTarget::kDirect;
       t.path = cur;
       return t;
@@ -361,14 +361,15 @@ void OutputSet::commit() {
     if (::stat(e.staged.c_str(), &st) != 0)
       fail(PRT_ERROR_INTERNAL, join(dir_, e.name) + ": staged output was not written (" + e.staged + ")");
   }
-  const std::string lock_path = join(dir_, ".prt.lock");
-  const int lock = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (lock < 0) fail(PRT_ERROR_IO, lock_path + ": cannot open the output folder's lock: " + errno_text(errno));
+  // The lock is the folder itself (flock on a descriptor of the folder), so no lock file is left
+  // among the outputs; flock is advisory: it orders prt's commits, not other programs' writes.
+  const int lock = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (lock < 0) fail(PRT_ERROR_IO, dir_ + ": cannot open the output folder to lock it: " + errno_text(errno));
   while (::flock(lock, LOCK_EX) != 0) {
     if (errno == EINTR) continue;
     const int e = errno;
     ::close(lock);
-    fail(PRT_ERROR_IO, lock_path + ": cannot lock the output folder: " + errno_text(e));
+    fail(PRT_ERROR_IO, dir_ + ": cannot lock the output folder: " + errno_text(e));
   }
   // The renames are not interrupted by the signals the tools clean up on: held back until done.
   sigset_t hold, old;
@@ -383,7 +384,31 @@ void OutputSet::commit() {
   std::vector<Undo> done;
   std::vector<std::string> backups;
   std::string error;
+  // Outputs that are not files (a link to /dev/null, a FIFO) first: they cannot be put back, so
+  // a failure there must come before any file is replaced. Copied from their temporary.
   for (const Entry& e : entries_) {
+    if (!error.empty() || e.target.kind == OutputTarget::kReplace) continue;
+    try {
+      std::string bytes;
+      const int fd = ::open(e.staged.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) fail(PRT_ERROR_IO, e.staged + ": cannot read back: " + errno_text(errno));
+      char buf[1 << 16];
+      for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+          ::close(fd);
+          fail(PRT_ERROR_IO, e.staged + ": cannot read back: " + errno_text(errno));
+        }
+        bytes.append(buf, size_t(n));
+      }
+      ::close(fd);
+      write_file(join(dir_, e.name), bytes);
+    } catch (const Error& x) {
+      error = x.what();
+    }
+  }
+  for (const Entry& e : entries_) {
+    if (!error.empty()) break;
     if (e.target.kind != OutputTarget::kReplace) continue;
     Undo u{e.target.path, {}};
     struct stat st;
@@ -406,28 +431,6 @@ void OutputSet::commit() {
     }
   }
   for (const std::string& b : backups) ::unlink(b.c_str());
-  // Outputs that are not files (a link to /dev/null, a FIFO): copied from their temporary.
-  for (const Entry& e : entries_) {
-    if (!error.empty() || e.target.kind == OutputTarget::kReplace) continue;
-    try {
-      std::string bytes;
-      const int fd = ::open(e.staged.c_str(), O_RDONLY | O_CLOEXEC);
-      if (fd < 0) fail(PRT_ERROR_IO, e.staged + ": cannot read back: " + errno_text(errno));
-      char buf[1 << 16];
-      for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) {
-          ::close(fd);
-          fail(PRT_ERROR_IO, e.staged + ": cannot read back: " + errno_text(errno));
-        }
-        bytes.append(buf, size_t(n));
-      }
-      ::close(fd);
-      write_file(join(dir_, e.name), bytes);
-    } catch (const Error& x) {
-      error = x.what();
-    }
-  }
   for (const Entry& e : entries_) ::unlink(e.staged.c_str());  // renamed ones are gone already
   for (int i = 0; i < kSlots; ++i) {
     if (g_slots[i].state.load() != 2) continue;

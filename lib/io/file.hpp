@@ -82,8 +82,8 @@ void remove_temporaries_now() noexcept;
 // The constructor prepares the folder: creates it when its parent exists (one level, as mkdir),
 // checks that files can be created and renamed there (so a read-only folder fails before any
 // work), and removes stale temporaries. stage() gives the temporary path where an output is
-// written (beside its final target, links followed); commit() takes an advisory lock (flock on
-// FOLDER/.prt.lock) so that concurrent runs into one folder serialise, and renames every staged
+// written (beside its final target, links followed); commit() takes an advisory lock (flock on the
+// folder itself) so that concurrent runs into one folder serialise, and renames every staged
 // file onto its target with SIGINT/SIGTERM/SIGHUP held back; if a rename fails, the targets
 // already replaced are put back from hard-link backups. Destroying an uncommitted set removes
 // its temporaries: a failed run replaces nothing.

@@ -401,6 +401,20 @@ class Context:
         out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
         with self._lock:
             _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self)
+            found = self._warnings()
+        for w in found:  # the library's warnings (a lat-long that is not 2:1), as Python warnings
+            warnings.warn(w, stacklevel=3)
+        return out
+
+    def _warnings(self):
+        """prt_context_warning_count / prt_context_warning: what the last call found suspicious."""
+        n = ffi.new("size_t *")
+        _check(lib.prt_context_warning_count(self._ptr, n))
+        out = []
+        for i in range(n[0]):
+            msg = ffi.new("const char **")
+            _check(lib.prt_context_warning(self._ptr, i, msg))
+            out.append(ffi.string(msg[0]).decode("utf-8", "replace"))
         return out
 
     def project_file(self, path, order=2, layout="gl", ldr="srgb", precision="float"):
@@ -433,9 +447,6 @@ class Context:
         pixel's solid angle follows its row) but warns (UserWarning): it is most likely not a
         lat-long map."""
         fields, arr = _image(image, "image", ldr)
-        if fields["width"] != 2 * fields["height"]:
-            warnings.warn("lat-long image is %dx%d: its width is not twice its height"
-                          % (fields["width"], fields["height"]), stacklevel=2)
         img = ffi.new("prt_image *", fields)
         return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision)
 
@@ -889,6 +900,66 @@ def light_format(rgb, order=None):
     buf = ffi.new("char[]", length[0] + 1)
     _check(lib.prt_light_format(ptr, order, buf, length[0] + 1, length))
     return ffi.string(buf, length[0]).decode()
+
+
+class OutputSet:
+    """prt_output_set: files that replace their old versions together, or not at all.
+
+        with prt.OutputSet(ctx, "out") as outs:       # creates "out" (one level), checks it
+            prt.light_write(ctx, light, 2, outs.stage("light.txt"))
+            t.write(outs.stage("transport.prtt"), ctx)
+        # committed at the end of the block (under a lock on the folder); on an exception
+        # nothing is replaced and the staged files are removed.
+    """
+
+    def __init__(self, ctx, folder):
+        self._ctx = ctx
+        p = ffi.new("prt_output_set **")
+        if ctx is None:
+            _check(lib.prt_output_set_create(ffi.NULL, _path(folder), p))
+        else:
+            with ctx._lock:
+                _check(lib.prt_output_set_create(ctx._ptr, _path(folder), p), ctx)
+        self._ptr = ffi.gc(p[0], lib.prt_output_set_destroy)
+        self.folder = os.fspath(folder)
+
+    def _call(self, fn, *args):
+        if self._ctx is None:
+            _check(fn(self._ptr, *args))
+        else:
+            with self._ctx._lock:
+                _check(fn(self._ptr, *args), self._ctx)
+
+    def stage(self, name):
+        """prt_output_set_stage: the temporary path to write output `name` to."""
+        out = ffi.new("const char **")
+        self._call(lib.prt_output_set_stage, os.fsencode(name), out)
+        return os.fsdecode(ffi.string(out[0]))
+
+    def commit(self):
+        """prt_output_set_commit: every staged file onto its name, together."""
+        self._call(lib.prt_output_set_commit)
+
+    def close(self):
+        """Removes the staged files of an uncommitted set (prt_output_set_destroy)."""
+        if self._ptr is not None:
+            ffi.release(self._ptr)
+            self._ptr = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        try:
+            if exc_type is None:
+                self.commit()
+        finally:
+            self.close()
+
+
+def remove_temporaries():
+    """prt_remove_temporaries: removes the temporary files this process's writers hold now."""
+    lib.prt_remove_temporaries()
 
 
 def light_write(ctx, rgb, order, path):

@@ -96,12 +96,15 @@ def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, sam
     radiance = transport.apply_albedo(scene, albedo)
     files = {"light": os.path.join(out_dir, "light.txt"), "transport": os.path.join(out_dir, "transport.txt"),
              "binary": os.path.join(out_dir, "transport.prtt")}
-    prt.light_write(ctx, light, order, files["light"])
-    if transport.channels == 1:
-        transport.write_homework(scene, files["transport"])
-    else:  # a coloured interreflection: the homework's format has one channel (as `prt bake`)
-        files["transport"] = None
-    radiance.write(files["binary"], ctx)
+    # One set, as `prt bake` writes it: each file staged beside its name, then all of them moved
+    # into place together (or, on any failure, none).
+    with prt.OutputSet(ctx, out_dir) as outputs:
+        prt.light_write(ctx, light, order, outputs.stage("light.txt"))
+        if transport.channels == 1:
+            transport.write_homework(scene, outputs.stage("transport.txt"))
+        else:  # a coloured interreflection: the homework's format has one channel (as `prt bake`)
+            files["transport"] = None
+        radiance.write(outputs.stage("transport.prtt"), ctx)
     return BakeResult(scene, light, transport, radiance, hs, files)
 
 
