@@ -1,10 +1,14 @@
 // The C API's context, device and status surface.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include <embree3/rtcore.h>
+
+#include "core/context.hpp"
 #include "prt.h"
 #include "support.hpp"
 
@@ -138,4 +142,68 @@ TEST_CASE("scene warnings: what loading dropped or repaired, named by mesh, in o
   CHECK(msg == nullptr);
   CHECK(std::string(prt_last_error(ctx)) == "warning index 4 is out of range (the scene has 4)");
   prt_scene_destroy(s);
+}
+
+namespace {
+
+// Embree's memory monitor on a context's device: the net bytes Embree holds (its buffers, BVH
+// nodes), and refusal of any one allocation of at least `refuse_from` bytes while armed (Embree
+// then fails the call with RTC_ERROR_OUT_OF_MEMORY).
+struct EmbreeMemory {
+  std::atomic<long long> net{0};
+  std::atomic<bool> armed{false};
+  long long refuse_from = 4096;
+  static bool monitor(void* user, ssize_t bytes, bool /*post*/) {
+    auto* m = static_cast<EmbreeMemory*>(user);
+    if (bytes > 0 && m->armed && bytes >= m->refuse_from) return false;
+    m->net += bytes;
+    return true;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a commit after a failed commit releases the first Embree scene", "[api][scene]") {
+  prt_test::Context ctx;
+  EmbreeMemory mem;
+  rtcSetDeviceMemoryMonitorFunction(ctx.ctx->embree, &EmbreeMemory::monitor, &mem);
+  // Mesh 0: one triangle (small buffers, allowed). Mesh 1: 2,000 vertices, whose vertex buffer
+  // (24 kB) is refused while armed, so the first commit fails after mesh 0's geometry is in
+  // the Embree scene.
+  const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const uint32_t tri_idx[3] = {0, 1, 2};
+  std::vector<float> big(3 * 2000);
+  for (size_t v = 0; v < 2000; ++v) {
+    big[3 * v] = float(v % 2);
+    big[3 * v + 1] = float(v / 2);
+    big[3 * v + 2] = 1.0f;
+  }
+  std::vector<uint32_t> big_idx;
+  for (uint32_t v = 0; v + 2 < 2000; v += 2)
+    big_idx.insert(big_idx.end(), {v, v + 1, v + 2, v + 1, v + 3, v + 2});
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = tri;
+  m.vertex_count = 3;
+  m.indices = tri_idx;
+  m.triangle_count = 1;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  m.positions = big.data();
+  m.vertex_count = 2000;
+  m.indices = big_idx.data();
+  m.triangle_count = big_idx.size() / 3;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+
+  mem.armed = true;
+  CHECK(prt_scene_commit(s) != PRT_OK);
+  CHECK_THAT(std::string(prt_last_error(ctx)), Catch::Contains("rtcSetNewGeometryBuffer"));
+  mem.armed = false;
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  CHECK(mem.net > 0);  // the committed scene's buffers and BVH
+  prt_scene_destroy(s);
+  // Everything Embree allocated for either commit is freed with the scene: the failed one's
+  // Embree scene (holding mesh 0's buffers) was released, not overwritten.
+  CHECK(mem.net == 0);
+  rtcSetDeviceMemoryMonitorFunction(ctx.ctx->embree, nullptr, nullptr);
 }

@@ -165,10 +165,18 @@ void scene_commit(prt_scene& s) {
       s.bbox_min[i] = std::min(s.bbox_min[i], s.positions[3 * v + i]);
       s.bbox_max[i] = std::max(s.bbox_max[i], s.positions[3 * v + i]);
     }
-  s.rtc = rtcNewScene(ctx.embree);
+  // Built into a local and only kept on success: a failed commit releases its Embree scene
+  // (with the geometries already attached), and a later commit starts afresh.
+  struct Owned {
+    RTCScene scene = nullptr;
+    ~Owned() {
+      if (scene) rtcReleaseScene(scene);
+    }
+  } rtc;
+  rtc.scene = rtcNewScene(ctx.embree);
   check_embree(ctx, "rtcNewScene");
-  rtcSetSceneFlags(s.rtc, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(s.rtc, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(rtc.scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(rtc.scene, RTC_BUILD_QUALITY_HIGH);
   for (size_t m = 0; m < s.mesh_first_vertex.size(); ++m) {
     const size_t t0 = s.mesh_first_triangle[m], t1 = s.mesh_first_triangle[m + 1];
     // Each geometry holds its own mesh's vertices; a hit (geomID, primID) maps back to the
@@ -189,12 +197,15 @@ void scene_commit(prt_scene& s) {
     std::memcpy(vb, s.positions.data() + 3 * v0, 3 * (v1 - v0) * sizeof(float));
     for (size_t i = 3 * t0; i < 3 * t1; ++i) ib[i - 3 * t0] = uint32_t(s.triangles[i] - v0);
     rtcCommitGeometry(g);
-    rtcAttachGeometryByID(s.rtc, g, unsigned(m));
+    rtcAttachGeometryByID(rtc.scene, g, unsigned(m));
     rtcReleaseGeometry(g);
     check_embree(ctx, "rtcAttachGeometry");
   }
-  rtcCommitScene(s.rtc);
+  rtcCommitScene(rtc.scene);
   check_embree(ctx, "rtcCommitScene");
+  if (s.rtc) rtcReleaseScene(s.rtc);
+  s.rtc = rtc.scene;
+  rtc.scene = nullptr;
   s.committed = true;
 }
 
