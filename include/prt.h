@@ -234,8 +234,11 @@ typedef struct prt_mesh_desc {
 } prt_mesh_desc;
 
 /* Adds a mesh; its vertices follow those of earlier meshes (*first_vertex, may be NULL, gets
- * the index of its first one). Meshes occlude each other. Degenerate triangles (repeated
- * index or zero area) are kept for the vertex order but never traced. */
+ * the index of its first one). Meshes occlude each other. A triangle is degenerate when two of
+ * its indices are equal or its area is <= 1e-12 d^2, d the diagonal of the bounding box of the
+ * vertices the triangles use; the rule is the same for mesh files (prt_scene_load_mesh).
+ * Degenerate triangles are kept in the corners (prt_scene_data) but never traced, with a scene
+ * warning; a mesh with no other triangle is PRT_ERROR_BAD_INPUT. */
 PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mesh,
                                       uint32_t* first_vertex);
 

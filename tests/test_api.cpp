@@ -144,6 +144,44 @@ TEST_CASE("scene warnings: what loading dropped or repaired, named by mesh, in o
   prt_scene_destroy(s);
 }
 
+TEST_CASE("one degenerate-triangle rule for files and prt_mesh_desc: a tiny area is not traced",
+          "[api][scene][mesh]") {
+  // Bounding box (0..1, 0..1, 0): d^2 = 2, so the threshold is area <= 2e-12. Triangle 1 has
+  // area 5e-13: not zero, but under the threshold, so neither path traces it.
+  const float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.5f, 1e-12f, 0};
+  const uint32_t idx[6] = {0, 1, 2, 0, 1, 3};
+  prt_test::TempDir dir("degenerate-rule");
+  prt_test::write_file(dir.file("tiny.obj"),
+                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.5 1e-12 0\nf 1 2 3\nf 1 2 4\n");
+  prt_test::Context ctx;
+  prt_scene* from_file = nullptr;
+  prt_scene* from_desc = nullptr;
+  REQUIRE(prt_scene_create(ctx, &from_file) == PRT_OK);
+  REQUIRE(prt_scene_create(ctx, &from_desc) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(from_file, dir.file("tiny.obj").c_str(), nullptr) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = pos;
+  m.vertex_count = 4;
+  m.indices = idx;
+  m.triangle_count = 2;
+  REQUIRE(prt_scene_add_mesh(from_desc, &m, nullptr) == PRT_OK);
+  for (const prt_scene* s : {from_file, from_desc}) {
+    prt_scene_data d = {sizeof d};
+    REQUIRE(prt_scene_get_data(s, &d) == PRT_OK);
+    CHECK(d.corner_triangle_count == 2);
+    REQUIRE(d.triangle_count == 1);
+    CHECK(std::vector<uint32_t>(d.triangles, d.triangles + 3) == std::vector<uint32_t>{0, 1, 2});
+  }
+  CHECK(scene_warnings(from_file) ==
+        std::vector<std::string>{dir.file("tiny.obj") +
+                                 ": 1 degenerate triangles (zero area or a repeated index) are not traced"});
+  CHECK(scene_warnings(from_desc) ==
+        std::vector<std::string>{
+            "prt_mesh_desc: 1 degenerate triangles (zero area or a repeated index) are not traced"});
+  prt_scene_destroy(from_file);
+  prt_scene_destroy(from_desc);
+}
+
 namespace {
 
 // Embree's memory monitor on a context's device: the net bytes Embree holds (its buffers, BVH

@@ -22,12 +22,10 @@
 // diagonal). A vertex with no non-degenerate triangle gets (0, 0, 1). area_weighted_normals()
 // does the same with each triangle as its own polygon.
 //
-// DEGENERATE TRIANGLES: a fan triangle is degenerate when two of its corners are the same file
-// vertex, or when its area |e1 x e2| / 2 (in double) is <= 1e-12 * d^2, d being the diagonal of
-// the bounding box of the vertices the faces use (so the test is scale-free; 1e-12 d^2 is the area
-// of a triangle with sides of about 1.4e-6 d, a few float ulps of the mesh size). Degenerate
-// triangles are kept in file_corners (the homework's transport.txt has a line per corner of them)
-// and left out of `triangles`; degenerate_triangles counts them. Faces with fewer than 3 corners
+// DEGENERATE TRIANGLES: whether a fan triangle is degenerate is decided by traceable_triangles()
+// (mesh.hpp, where the rule is written; prt_mesh_desc uses it too), with the file's vertex
+// indices. Degenerate triangles are kept in file_corners (the homework's transport.txt has a line
+// per corner of them) and left out of `triangles`; degenerate_triangles counts them. Faces with fewer than 3 corners
 // have no triangle at all: they are skipped, with a warning.
 //
 // UNUSED VERTICES: file vertices that no corner of file_corners uses are dropped (counted in
@@ -1234,31 +1232,13 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
     for (uint32_t k = b; k < e; ++k) used[m.corner_vertex[k]] = 1;
   }
 
-  // Degenerate test, scale-free: area <= 1e-12 * (bounding-box diagonal of the used vertices)^2.
-  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  for (size_t i = 0; i < nv; ++i) {
-    if (!used[i]) continue;
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], double(m.points[3 * i + size_t(k)]));
-      hi[k] = std::max(hi[k], double(m.points[3 * i + size_t(k)]));
-    }
-  }
-  const double d2 = (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                    (hi[2] - lo[2]) * (hi[2] - lo[2]);
-  const double min_area = 1e-12 * d2;
+  // Degenerate triangles (the rule is traceable_triangles', shared with prt_mesh_desc).
   const float* p = m.points.data();
-  std::vector<uint8_t> tri_ok(n_tris, 0);
-  for (size_t t = 0; t < n_tris; ++t) {
-    const uint32_t a = m.corner_vertex[tri_corner[3 * t]], b = m.corner_vertex[tri_corner[3 * t + 1]],
-                   c = m.corner_vertex[tri_corner[3 * t + 2]];
-    if (a == b || b == c || a == c) continue;
-    const double ax = double(p[3 * b]) - p[3 * a], ay = double(p[3 * b + 1]) - p[3 * a + 1],
-                 az = double(p[3 * b + 2]) - p[3 * a + 2];
-    const double bx = double(p[3 * c]) - p[3 * a], by = double(p[3 * c + 1]) - p[3 * a + 1],
-                 bz = double(p[3 * c + 2]) - p[3 * a + 2];
-    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
-    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
-    tri_ok[t] = area > min_area ? 1 : 0;
+  std::vector<uint8_t> tri_ok;
+  {
+    std::vector<uint32_t> tri_vertex(tri_corner.size());
+    for (size_t i = 0; i < tri_corner.size(); ++i) tri_vertex[i] = m.corner_vertex[tri_corner[i]];
+    tri_ok = traceable_triangles(p, tri_vertex.data(), n_tris);
   }
   size_t good = 0;
   for (uint8_t ok : tri_ok) good += ok;
@@ -1340,6 +1320,37 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
 }
 
 }  // namespace
+
+std::vector<uint8_t> traceable_triangles(const float* p, const uint32_t* corners,
+                                         size_t triangle_count) {
+  // Scale: the bounding box of the vertices the triangles use.
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (size_t i = 0; i < 3 * triangle_count; ++i) {
+    const float* v = p + 3 * size_t(corners[i]);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], double(v[k]));
+      hi[k] = std::max(hi[k], double(v[k]));
+    }
+  }
+  const double d2 = triangle_count == 0 ? 0.0
+                                        : (hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                                              (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                              (hi[2] - lo[2]) * (hi[2] - lo[2]);
+  const double min_area = 1e-12 * d2;
+  std::vector<uint8_t> ok(triangle_count, 0);
+  for (size_t t = 0; t < triangle_count; ++t) {
+    const uint32_t a = corners[3 * t], b = corners[3 * t + 1], c = corners[3 * t + 2];
+    if (a == b || b == c || a == c) continue;
+    const double ax = double(p[3 * b]) - p[3 * a], ay = double(p[3 * b + 1]) - p[3 * a + 1],
+                 az = double(p[3 * b + 2]) - p[3 * a + 2];
+    const double bx = double(p[3 * c]) - p[3 * a], by = double(p[3 * c + 1]) - p[3 * a + 1],
+                 bz = double(p[3 * c + 2]) - p[3 * a + 2];
+    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    ok[t] = area > min_area ? 1 : 0;
+  }
+  return ok;
+}
 
 std::vector<float> area_weighted_normals(const std::vector<float>& positions,
                                          const std::vector<uint32_t>& triangles) {

@@ -34,6 +34,16 @@ struct MeshData {
 // (unknown extension). Every message starts with the file path.
 MeshData load_mesh(const std::string& path);
 
+// THE DEGENERATE-TRIANGLE RULE, one for files (load_mesh) and prt_mesh_desc (mesh_from_desc):
+// triangle t, the vertex indices corners[3t .. 3t+2] into positions (3 floats per vertex), is
+// degenerate when two of its indices are equal, or when its area |e1 x e2| / 2, computed in
+// double, is <= 1e-12 * d^2, d being the diagonal of the bounding box of the vertices the
+// triangles use (scale-free: 1e-12 d^2 is the area of a triangle with sides of about 1.4e-6 d,
+// a few float ulps of the mesh size; an exactly flat triangle always is). Returns 1 for each
+// triangle to trace, 0 for each degenerate one. Indices must be valid.
+std::vector<uint8_t> traceable_triangles(const float* positions, const uint32_t* corners,
+                                         size_t triangle_count);
+
 // Area-weighted vertex normals of a triangle list; a vertex with no non-degenerate triangle
 // gets (0, 0, 1).
 std::vector<float> area_weighted_normals(const std::vector<float>& positions,

@@ -28,18 +28,6 @@ const float* at(const float* base, size_t stride, size_t i) {
   return reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + i * stride);
 }
 
-bool degenerate(const float* p, const uint32_t* t) {
-  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
-  const float* a = p + 3 * size_t(t[0]);
-  const float* b = p + 3 * size_t(t[1]);
-  const float* c = p + 3 * size_t(t[2]);
-  const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-  const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-  const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
-  return n[0] == 0 && n[1] == 0 && n[2] == 0;
-}
-
 }  // namespace
 
 MeshData mesh_from_desc(const prt_mesh_desc& d) {
@@ -82,8 +70,11 @@ MeshData mesh_from_desc(const prt_mesh_desc& d) {
     if (m.file_corners[i] >= d.vertex_count)
       bad("index " + std::to_string(m.file_corners[i]) + " of triangle " + std::to_string(i / 3) +
           " is not below vertex_count " + std::to_string(d.vertex_count));
+  // The degenerate-triangle rule of mesh files (traceable_triangles, lib/mesh/mesh.hpp).
+  const std::vector<uint8_t> ok =
+      traceable_triangles(m.positions.data(), m.file_corners.data(), d.triangle_count);
   for (size_t t = 0; t < d.triangle_count; ++t) {
-    if (degenerate(m.positions.data(), &m.file_corners[3 * t])) {
+    if (!ok[t]) {
       ++m.degenerate_triangles;
       continue;
     }
