@@ -243,7 +243,10 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
                                       uint32_t* first_vertex);
 
 /* Loads a mesh file (.obj .ply .off .stl; docs/conventions.md section 5 has the vertex
- * identity rule) and adds it as prt_scene_add_mesh does. */
+ * identity rule and the vertex order) and adds it as prt_scene_add_mesh does. The file's
+ * vertices come first, in file order: file vertex i is vertex *first_vertex + i (vertices on no
+ * face included) unless an earlier one merged with another by the identity rule; vertices split
+ * off a file vertex (a second normal or albedo) follow, in order of first use in the faces. */
 PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex);
 
 /* Builds the Embree BVH. Call after the last mesh and before baking. */
@@ -271,7 +274,7 @@ PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* ou
 
 /* What loading or adding meshes dropped or repaired without failing, in order, each starting
  * with the file path (or "prt_mesh_desc"): a material library not found ("no albedo"), faces
- * without a material colour, degenerate triangles not traced, unused vertices dropped, normals
+ * without a material colour, degenerate triangles not traced, vertices on no face, normals
  * computed where the file had bad ones. Not errors: the bake goes on; a tool should show them.
  * prt_scene_warning's *message is owned by the scene, valid until it is destroyed or a mesh is
  * added; index >= the count is PRT_ERROR_INVALID_ARGUMENT. */

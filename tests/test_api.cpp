@@ -134,7 +134,7 @@ TEST_CASE("scene warnings: what loading dropped or repaired, named by mesh, in o
   const auto w = scene_warnings(s);
   REQUIRE(w.size() == 4);
   CHECK(w[2] == "prt_mesh_desc: 1 degenerate triangles (zero area or a repeated index) are not traced");
-  CHECK(w[3] == dir.file("extra.obj") + ": 1 vertices on no face were dropped");
+  CHECK(w[3] == dir.file("extra.obj") + ": 1 vertices on no face are kept in place, not traced");
   size_t count = 0;
   REQUIRE(prt_scene_warning_count(s, &count) == PRT_OK);
   const char* msg = "unchanged";

@@ -110,10 +110,10 @@ TEST_CASE("cornell box: negative indices and fan triangulation - usemtl Kd is th
   REQUIRE(m.file_corners.size() == 3 * 36);
   REQUIRE(m.triangles.size() == 3 * 36);
   CHECK(m.degenerate_triangles == 0);
-  // 76 `v`, the front wall's 4 are used by no face. Every wall lists its own vertices, so the
-  // computed normals stay flat and nothing merges: 72 vertices.
+  // 76 `v`, the front wall's 4 are used by no face (kept in place). Every wall lists its own
+  // vertices, so the computed normals stay flat and nothing merges: 76 vertices, in file order.
   CHECK(m.unused_vertices == 4);
-  CHECK(m.positions.size() == 3 * 72);
+  CHECK(m.positions.size() == 3 * 76);
   CHECK(m.normals_computed);
   CHECK(m.warnings.empty());
   REQUIRE(m.albedo.size() == m.positions.size());
@@ -291,16 +291,34 @@ TEST_CASE("degenerate triangles stay in file_corners and leave triangles", "[mes
   CHECK(o.message.find("degenerate") != std::string::npos);
 }
 
-TEST_CASE("unused vertices are removed and the others renumbered", "[mesh]") {
+TEST_CASE("unused vertices are kept in place, so the others keep their indices", "[mesh]") {
   TempDir dir("mesh-unused");
   write_file(dir.file("u.obj"), "v 0 0 0\nv 1 0 0\nv 5 5 5\nv 0 1 0\nf 1 2 4\n");
   const MeshData m = prt::load_mesh(dir.file("u.obj"));
   CHECK(m.unused_vertices == 1);
-  REQUIRE(m.positions.size() == 9);
-  CHECK(m.file_corners == std::vector<uint32_t>{0, 1, 2});
-  CHECK(position(m, 2) == Vec{0, 1, 0});
-  for (uint32_t v = 0; v < 3; ++v) CHECK(position(m, v) != Vec{5, 5, 5});
+  REQUIRE(m.positions.size() == 12);
+  CHECK(m.file_corners == std::vector<uint32_t>{0, 1, 3});
+  CHECK(m.triangles == m.file_corners);
+  CHECK(position(m, 2) == Vec{5, 5, 5});
+  CHECK(position(m, 3) == Vec{0, 1, 0});
   CHECK(normal(m, 0) == Vec{0, 0, 1});
+  CHECK(normal(m, 2) == Vec{0, 0, 1});  // on no face: (0, 0, 1), the file has no normal for it
+
+  // PLY: a vertex on no face keeps the file's own normal and colour.
+  write_file(dir.file("u.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+             "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+             "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+             "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+             "0 0 0 0 0 1 255 255 255\n1 0 0 0 0 1 255 255 255\n5 5 5 0 3 0 0 255 0\n"
+             "0 1 0 0 0 1 255 255 255\n3 0 1 3\n");
+  const MeshData p = prt::load_mesh(dir.file("u.ply"));
+  CHECK(p.unused_vertices == 1);
+  REQUIRE(p.positions.size() == 12);
+  CHECK(p.file_corners == std::vector<uint32_t>{0, 1, 3});
+  CHECK(position(p, 2) == Vec{5, 5, 5});
+  CHECK(normal(p, 2) == Vec{0, 1, 0});
+  CHECK(albedo(p, 2) == Vec{0, 1, 0});
 }
 
 TEST_CASE("a zero normal in the file falls back to the area-weighted one", "[mesh]") {
@@ -618,4 +636,114 @@ TEST_CASE("meshes load from several threads at once", "[mesh]") {
       CHECK(got[i].positions.size() == 3 * 2501);
     }
   }
+}
+
+// ------------------------------------------------------------------------------------------
+// Vertex order (conventions section 5): vertex i is file vertex i wherever the identity rule
+// allows it; split vertices come after all the file's vertices, in order of first use.
+
+namespace {
+
+// Five file vertices whose first use in the faces (4 3 2 5 1, in OBJ's numbering) is not their
+// file order, and a sixth on no face, in the middle of the list.
+const Vec kOrderV[6] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {9, 9, 9}, {1, 1, 0}, {2, 0, 0}};
+// Faces as 0-based file indices; vertex 3 is on none of them.
+const int kOrderF[3][3] = {{4, 2, 1}, {5, 4, 1}, {0, 1, 2}};
+
+void check_file_order(const MeshData& m, const std::string& format) {
+  INFO(format);
+  REQUIRE(m.positions.size() == 3 * 6);
+  for (uint32_t i = 0; i < 6; ++i) CHECK(position(m, i) == kOrderV[i]);
+  REQUIRE(m.file_corners.size() == 9);
+  for (size_t t = 0; t < 3; ++t)
+    for (int k = 0; k < 3; ++k) CHECK(m.file_corners[3 * t + size_t(k)] == uint32_t(kOrderF[t][k]));
+  CHECK(m.triangles == m.file_corners);
+  CHECK(m.unused_vertices == 1);
+  // The vertex on no face keeps its place with a unit normal ((0, 0, 1): the file gives none).
+  CHECK(normal(m, 3) == Vec{0, 0, 1});
+  for (uint32_t i = 0; i < 6; ++i) CHECK(length(normal(m, i)) == Approx(1.0).margin(1e-6));
+}
+
+}  // namespace
+
+TEST_CASE("vertex order: vertex i is file vertex i in OBJ, PLY and OFF, unused ones kept", "[mesh]") {
+  TempDir dir("mesh-order");
+  std::string obj;
+  for (const Vec& p : kOrderV) obj += vertex_line(p);
+  for (const auto& f : kOrderF)
+    obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
+           std::to_string(f[2] + 1) + "\n";
+  write_file(dir.file("order.obj"), obj);
+  check_file_order(prt::load_mesh(dir.file("order.obj")), "obj");
+
+  std::string body;
+  for (const Vec& p : kOrderV)
+    body += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  std::string faces;
+  for (const auto& f : kOrderF)
+    faces += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  write_file(dir.file("order.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+             "property float z\nelement face 3\nproperty list uchar int vertex_indices\n"
+             "end_header\n" + body + faces);
+  check_file_order(prt::load_mesh(dir.file("order.ply")), "ply");
+  write_file(dir.file("order.off"), "OFF\n6 3 0\n" + body + faces);
+  check_file_order(prt::load_mesh(dir.file("order.off")), "off");
+
+  // Through the C API: the scene's rows are the file's vertices.
+  prt_test::Context ctx;
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(s, dir.file("order.obj").c_str(), nullptr) == PRT_OK);
+  prt_scene_data d = {sizeof d};
+  REQUIRE(prt_scene_get_data(s, &d) == PRT_OK);
+  REQUIRE(d.vertex_count == 6);
+  for (size_t i = 0; i < 6; ++i)
+    CHECK(Vec{d.positions[3 * i], d.positions[3 * i + 1], d.positions[3 * i + 2]} == kOrderV[i]);
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("vertex order: split vertices follow the file's, in order of first use", "[mesh]") {
+  TempDir dir("mesh-split");
+  // Two triangles folded along the edge 2-3, each with its own normal (a hard edge), listed
+  // so that first use differs from file order: v4 and v3 appear with normal 2 first, then v2
+  // and v3 again with normal 1. The file's 4 vertices keep their indices with the normal of
+  // their first corner; v3 and v2 with normal 1 are split vertices 4 and 5 (first use: the
+  // second face's corners in order, 3 then 2).
+  write_file(dir.file("split.obj"),
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+             "vn 0 0 1\nvn 1 0 0\n"
+             "f 4//2 3//2 2//2\n"
+             "f 1//1 3//1 2//1\n");
+  const MeshData m = prt::load_mesh(dir.file("split.obj"));
+  REQUIRE(m.positions.size() == 3 * 6);
+  const Vec file_v[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (uint32_t i = 0; i < 4; ++i) CHECK(position(m, i) == file_v[i]);
+  CHECK(normal(m, 0) == Vec{0, 0, 1});
+  for (uint32_t i = 1; i < 4; ++i) CHECK(normal(m, i) == Vec{1, 0, 0});
+  CHECK(position(m, 4) == file_v[2]);
+  CHECK(position(m, 5) == file_v[1]);
+  CHECK(normal(m, 4) == Vec{0, 0, 1});
+  CHECK(normal(m, 5) == Vec{0, 0, 1});
+  CHECK(m.file_corners == std::vector<uint32_t>{3, 2, 1, 0, 4, 5});
+}
+
+TEST_CASE("vertex order: STL vertices are its distinct points in order of first appearance", "[mesh]") {
+  TempDir dir("mesh-stl-order");
+  // OpenMesh merges equal points; a facet whose points coincide is dropped, but its points are
+  // vertices. Points in order of appearance: P=(0,0,0) Q=(1,0,0) S=(5,5,5) R=(0,1,0); the only
+  // face left uses R first, and S is on no face.
+  auto facet = [](const char* a, const char* b, const char* c) {
+    return std::string(" facet normal 0 0 1\n  outer loop\n   vertex ") + a + "\n   vertex " + b +
+           "\n   vertex " + c + "\n  endloop\n endfacet\n";
+  };
+  write_file(dir.file("o.stl"), "solid o\n" + facet("0 0 0", "0 0 0", "1 0 0") +
+                                    facet("5 5 5", "5 5 5", "5 5 5") +
+                                    facet("0 1 0", "0 0 0", "1 0 0") + "endsolid o\n");
+  const MeshData m = prt::load_mesh(dir.file("o.stl"));
+  REQUIRE(m.positions.size() == 3 * 4);
+  const Vec pts[4] = {{0, 0, 0}, {1, 0, 0}, {5, 5, 5}, {0, 1, 0}};
+  for (uint32_t i = 0; i < 4; ++i) CHECK(position(m, i) == pts[i]);
+  CHECK(m.file_corners == std::vector<uint32_t>{3, 0, 1});
+  CHECK(m.unused_vertices == 1);
 }

@@ -14,7 +14,17 @@
 // with the same normal is merged. Where normals are computed, they are computed per file vertex,
 // so the file's own sharing decides what is smooth: a cube written with 8 shared `v` has 8
 // vertices with diagonal normals, the Cornell box (every wall lists its own `v`) stays flat.
-// Vertices are numbered in order of first use by file_corners.
+//
+// VERTEX ORDER: first the file's vertices in file order, file vertex i as the triple of its first
+// corner (first in the order the fan triangles, in face order, use corners); then every other
+// triple of the corners (split vertices: a file vertex used with a second normal or albedo), in
+// order of first use by those corners. A triple is numbered once: a file vertex whose triple
+// equals an earlier one's (same position, normal and albedo: merged) takes no index, and the
+// later file vertices move down by one. So where no file vertex merges with an earlier one,
+// vertex i is file vertex i for every i below the file's vertex count, with its first corner's
+// normal and albedo, and the split vertices are numbered from the vertex count up. STL has no
+// shared vertices: OpenMesh's reader merges equal points, so its vertices are the distinct
+// points in order of first appearance in the file (points of a dropped facet included).
 //
 // AREA-WEIGHTED NORMALS (files without normals): each polygon adds its vector area (the sum of
 // the cross products of its non-degenerate fan triangles) to each of its distinct vertices, so
@@ -28,8 +38,12 @@
 // per corner of them) and left out of `triangles`; degenerate_triangles counts them. Faces with fewer than 3 corners
 // have no triangle at all: they are skipped, with a warning.
 //
-// UNUSED VERTICES: file vertices that no corner of file_corners uses are dropped (counted in
-// unused_vertices); the remaining vertices are renumbered.
+// UNUSED VERTICES: file vertices on no face of 3 or more corners are kept in their place
+// (counted in unused_vertices, for a warning), so that the indices of the others hold. They are
+// in no triangle, so they are never hit and never change another vertex's normal. Each gets the
+// file's own vertex normal where it has one (PLY, OFF; renormalised), else (0, 0, 1) (what
+// area_weighted_normals and prt_mesh_desc give a vertex on no triangle); and, when the mesh has
+// albedo, the file's vertex colour (PLY, COFF), else 1. A bake gives them a row like any vertex.
 //
 // ERRORS: a file that cannot be opened -> PRT_ERROR_IO (strerror); an extension other than .obj
 // .ply .off .stl -> PRT_ERROR_UNSUPPORTED; a non-finite position (any vertex, used or not) ->
@@ -118,6 +132,12 @@ struct FileMesh {
   std::vector<uint8_t> corner_has_normal;
   std::vector<float> corner_albedo;     // 3 per corner, or empty: no colour in the file
   std::vector<uint8_t> corner_has_albedo;
+  // Per file vertex, for the vertices on no face (which have no corner): the file's own vertex
+  // normal and colour (PLY, OFF), or empty.
+  std::vector<float> vertex_normal;     // 3 per file vertex
+  std::vector<uint8_t> vertex_has_normal;
+  std::vector<float> vertex_albedo;     // 3 per file vertex, clamped to [0, 1]
+  std::vector<uint8_t> vertex_has_albedo;
   int vertex_base = 0;                  // how the file numbers vertices (OBJ 1, others 0)
 };
 
@@ -1122,6 +1142,13 @@ FileMesh load_other(const std::string& path, const std::string& ext,
     if (without) warnings.push_back(std::to_string(without) + " corners have no colour: albedo 1");
     // Colours as read (8-bit values / 255, or floats) are clamped to [0, 1].
     for (float& x : m.corner_albedo) x = std::isfinite(x) ? std::min(1.0f, std::max(0.0f, x)) : 1.0f;
+    m.vertex_albedo = std::move(rec.vcolor);
+    m.vertex_has_albedo = std::move(rec.has_vcolor);
+    for (float& x : m.vertex_albedo) x = std::isfinite(x) ? std::min(1.0f, std::max(0.0f, x)) : 1.0f;
+  }
+  if (rec.any_vnormal) {
+    m.vertex_normal = std::move(rec.vnormal);
+    m.vertex_has_normal = std::move(rec.has_vnormal);
   }
   return m;
 }
@@ -1279,34 +1306,62 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
                        " corners have a zero, non-finite or missing normal in the file: "
                        "area-weighted normal used");
 
-  // The identity merge.
+  // The identity merge, numbered in file order (see VERTEX ORDER above).
   const bool has_albedo = !m.corner_albedo.empty();
   std::unordered_map<std::array<uint32_t, 9>, uint32_t, KeyHash> index;
   index.reserve(n_corners);
-  std::vector<uint32_t> corner_out(n_corners, std::numeric_limits<uint32_t>::max());
+  std::array<uint32_t, 9> key{};
+  auto number = [&](const float* pos, const float* nrm, const float* alb) {
+    for (int i = 0; i < 3; ++i) {
+      key[size_t(i)] = float_key(pos[i]);
+      key[size_t(3 + i)] = float_key(nrm[i]);
+      key[size_t(6 + i)] = alb ? float_key(alb[i]) : 0u;
+    }
+    auto ins = index.emplace(key, uint32_t(out.positions.size() / 3));
+    if (ins.second) {
+      out.positions.insert(out.positions.end(), pos, pos + 3);
+      out.normals.insert(out.normals.end(), nrm, nrm + 3);
+      if (alb) out.albedo.insert(out.albedo.end(), alb, alb + 3);
+    }
+    return ins.first->second;
+  };
+  const uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  // Each file vertex's first corner, in the order the fan triangles use corners.
+  std::vector<uint32_t> first_corner(nv, kNone);
+  for (uint32_t c : tri_corner)
+    if (first_corner[m.corner_vertex[c]] == kNone) first_corner[m.corner_vertex[c]] = c;
+  std::vector<uint32_t> corner_out(n_corners, kNone);
+  // 1. The file's vertices in file order.
+  const float kUp[3] = {0.0f, 0.0f, 1.0f}, kWhite[3] = {1.0f, 1.0f, 1.0f};
+  for (size_t v = 0; v < nv; ++v) {
+    const float* pos = &p[3 * v];
+    const uint32_t c = first_corner[v];
+    if (c != kNone) {
+      corner_out[c] = number(pos, &corner_n[3 * size_t(c)],
+                             has_albedo ? &m.corner_albedo[3 * size_t(c)] : nullptr);
+      continue;
+    }
+    // On no face: the file's vertex normal and colour where it has them.
+    float nrm[3] = {kUp[0], kUp[1], kUp[2]};
+    if (!m.vertex_normal.empty() && m.vertex_has_normal[v]) {
+      const double s3[3] = {m.vertex_normal[3 * v], m.vertex_normal[3 * v + 1],
+                            m.vertex_normal[3 * v + 2]};
+      if (!unit(s3, nrm)) std::copy(kUp, kUp + 3, nrm);
+    }
+    const float* alb = nullptr;
+    if (has_albedo)
+      alb = !m.vertex_albedo.empty() && m.vertex_has_albedo[v] ? &m.vertex_albedo[3 * v] : kWhite;
+    number(pos, nrm, alb);
+  }
+  // 2. The other triples (split vertices), in order of first use by the triangles' corners.
   out.file_corners.reserve(3 * n_tris);
   out.triangles.reserve(3 * good);
-  std::array<uint32_t, 9> key{};
   for (size_t t = 0; t < n_tris; ++t) {
     for (int k = 0; k < 3; ++k) {
       const uint32_t c = tri_corner[3 * t + size_t(k)];
-      if (corner_out[c] == std::numeric_limits<uint32_t>::max()) {
-        const float* pos = &p[3 * size_t(m.corner_vertex[c])];
-        const float* nrm = &corner_n[3 * size_t(c)];
-        const float* alb = has_albedo ? &m.corner_albedo[3 * size_t(c)] : nullptr;
-        for (int i = 0; i < 3; ++i) {
-          key[size_t(i)] = float_key(pos[i]);
-          key[size_t(3 + i)] = float_key(nrm[i]);
-          key[size_t(6 + i)] = alb ? float_key(alb[i]) : 0u;
-        }
-        auto ins = index.emplace(key, uint32_t(out.positions.size() / 3));
-        if (ins.second) {
-          out.positions.insert(out.positions.end(), pos, pos + 3);
-          out.normals.insert(out.normals.end(), nrm, nrm + 3);
-          if (alb) out.albedo.insert(out.albedo.end(), alb, alb + 3);
-        }
-        corner_out[c] = ins.first->second;
-      }
+      if (corner_out[c] == kNone)
+        corner_out[c] = number(&p[3 * size_t(m.corner_vertex[c])], &corner_n[3 * size_t(c)],
+                               has_albedo ? &m.corner_albedo[3 * size_t(c)] : nullptr);
       out.file_corners.push_back(corner_out[c]);
     }
     if (tri_ok[t])

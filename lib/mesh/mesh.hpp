@@ -9,7 +9,9 @@
 namespace prt {
 
 struct MeshData {
-  // Per vertex (see the identity rule in lib/mesh/mesh.cpp and docs/conventions.md section 5):
+  // Per vertex (see the identity rule and the vertex order in lib/mesh/mesh.cpp and
+  // docs/conventions.md section 5: file vertex i is vertex i unless an earlier one merged; split
+  // vertices follow the file's):
   std::vector<float> positions;  // 3 floats per vertex
   std::vector<float> normals;    // 3 floats per vertex, unit length
   std::vector<float> albedo;     // 3 floats per vertex (linear RGB in [0,1]), or empty: none in the file
@@ -20,8 +22,8 @@ struct MeshData {
   // included): 3 vertex indices each. The homework's transport.txt has one line per corner of
   // these (conventions section 4).
   std::vector<uint32_t> file_corners;
-  // What the loader dropped or repaired, for a warning: degenerate triangles, unused vertices
-  // removed, normals computed because the file had none.
+  // What the loader dropped or repaired, for a warning: degenerate triangles, vertices on no
+  // face (kept in place), normals computed because the file had none.
   size_t degenerate_triangles = 0;
   size_t unused_vertices = 0;
   bool normals_computed = false;

@@ -139,7 +139,7 @@ uint32_t scene_add(prt_scene& s, const MeshData& m, const std::string& name) {
                          " degenerate triangles (zero area or a repeated index) are not traced");
   if (m.unused_vertices)
     s.warnings.push_back(name + ": " + std::to_string(m.unused_vertices) +
-                         " vertices on no face were dropped");
+                         " vertices on no face are kept in place, not traced");
   return uint32_t(first);
 }
 
