@@ -1,10 +1,14 @@
 // The C API's context, device and status surface.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include <embree3/rtcore.h>
+
+#include "core/context.hpp"
 #include "prt.h"
 #include "support.hpp"
 
@@ -130,7 +134,7 @@ TEST_CASE("scene warnings: what loading dropped or repaired, named by mesh, in o
   const auto w = scene_warnings(s);
   REQUIRE(w.size() == 4);
   CHECK(w[2] == "prt_mesh_desc: 1 degenerate triangles (zero area or a repeated index) are not traced");
-  CHECK(w[3] == dir.file("extra.obj") + ": 1 vertices on no face were dropped");
+  CHECK(w[3] == dir.file("extra.obj") + ": 1 vertices on no face are kept in place, not traced");
   size_t count = 0;
   REQUIRE(prt_scene_warning_count(s, &count) == PRT_OK);
   const char* msg = "unchanged";
@@ -138,4 +142,106 @@ TEST_CASE("scene warnings: what loading dropped or repaired, named by mesh, in o
   CHECK(msg == nullptr);
   CHECK(std::string(prt_last_error(ctx)) == "warning index 4 is out of range (the scene has 4)");
   prt_scene_destroy(s);
+}
+
+TEST_CASE("one degenerate-triangle rule for files and prt_mesh_desc: a tiny area is not traced",
+          "[api][scene][mesh]") {
+  // Bounding box (0..1, 0..1, 0): d^2 = 2, so the threshold is area <= 2e-12. Triangle 1 has
+  // area 5e-13: not zero, but under the threshold, so neither path traces it.
+  const float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.5f, 1e-12f, 0};
+  const uint32_t idx[6] = {0, 1, 2, 0, 1, 3};
+  prt_test::TempDir dir("degenerate-rule");
+  prt_test::write_file(dir.file("tiny.obj"),
+                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.5 1e-12 0\nf 1 2 3\nf 1 2 4\n");
+  prt_test::Context ctx;
+  prt_scene* from_file = nullptr;
+  prt_scene* from_desc = nullptr;
+  REQUIRE(prt_scene_create(ctx, &from_file) == PRT_OK);
+  REQUIRE(prt_scene_create(ctx, &from_desc) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(from_file, dir.file("tiny.obj").c_str(), nullptr) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = pos;
+  m.vertex_count = 4;
+  m.indices = idx;
+  m.triangle_count = 2;
+  REQUIRE(prt_scene_add_mesh(from_desc, &m, nullptr) == PRT_OK);
+  for (const prt_scene* s : {from_file, from_desc}) {
+    prt_scene_data d = {sizeof d};
+    REQUIRE(prt_scene_get_data(s, &d) == PRT_OK);
+    CHECK(d.corner_triangle_count == 2);
+    REQUIRE(d.triangle_count == 1);
+    CHECK(std::vector<uint32_t>(d.triangles, d.triangles + 3) == std::vector<uint32_t>{0, 1, 2});
+  }
+  CHECK(scene_warnings(from_file) ==
+        std::vector<std::string>{dir.file("tiny.obj") +
+                                 ": 1 degenerate triangles (zero area or a repeated index) are not traced"});
+  CHECK(scene_warnings(from_desc) ==
+        std::vector<std::string>{
+            "prt_mesh_desc: 1 degenerate triangles (zero area or a repeated index) are not traced"});
+  prt_scene_destroy(from_file);
+  prt_scene_destroy(from_desc);
+}
+
+namespace {
+
+// Embree's memory monitor on a context's device: the net bytes Embree holds (its buffers, BVH
+// nodes), and refusal of any one allocation of at least `refuse_from` bytes while armed (Embree
+// then fails the call with RTC_ERROR_OUT_OF_MEMORY).
+struct EmbreeMemory {
+  std::atomic<long long> net{0};
+  std::atomic<bool> armed{false};
+  long long refuse_from = 4096;
+  static bool monitor(void* user, ssize_t bytes, bool /*post*/) {
+    auto* m = static_cast<EmbreeMemory*>(user);
+    if (bytes > 0 && m->armed && bytes >= m->refuse_from) return false;
+    m->net += bytes;
+    return true;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a commit after a failed commit releases the first Embree scene", "[api][scene]") {
+  prt_test::Context ctx;
+  EmbreeMemory mem;
+  rtcSetDeviceMemoryMonitorFunction(ctx.ctx->embree, &EmbreeMemory::monitor, &mem);
+  // Mesh 0: one triangle (small buffers, allowed). Mesh 1: 2,000 vertices, whose vertex buffer
+  // (24 kB) is refused while armed, so the first commit fails after mesh 0's geometry is in
+  // the Embree scene.
+  const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const uint32_t tri_idx[3] = {0, 1, 2};
+  std::vector<float> big(3 * 2000);
+  for (size_t v = 0; v < 2000; ++v) {
+    big[3 * v] = float(v % 2);
+    big[3 * v + 1] = float(v / 2);
+    big[3 * v + 2] = 1.0f;
+  }
+  std::vector<uint32_t> big_idx;
+  for (uint32_t v = 0; v + 2 < 2000; v += 2)
+    big_idx.insert(big_idx.end(), {v, v + 1, v + 2, v + 1, v + 3, v + 2});
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = tri;
+  m.vertex_count = 3;
+  m.indices = tri_idx;
+  m.triangle_count = 1;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  m.positions = big.data();
+  m.vertex_count = 2000;
+  m.indices = big_idx.data();
+  m.triangle_count = big_idx.size() / 3;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+
+  mem.armed = true;
+  CHECK(prt_scene_commit(s) != PRT_OK);
+  CHECK_THAT(std::string(prt_last_error(ctx)), Catch::Contains("rtcSetNewGeometryBuffer"));
+  mem.armed = false;
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  CHECK(mem.net > 0);  // the committed scene's buffers and BVH
+  prt_scene_destroy(s);
+  // Everything Embree allocated for either commit is freed with the scene: the failed one's
+  // Embree scene (holding mesh 0's buffers) was released, not overwritten.
+  CHECK(mem.net == 0);
+  rtcSetDeviceMemoryMonitorFunction(ctx.ctx->embree, nullptr, nullptr);
 }

@@ -9,7 +9,9 @@
 namespace prt {
 
 struct MeshData {
-  // Per vertex (see the identity rule in lib/mesh/mesh.cpp and docs/conventions.md section 5):
+  // Per vertex (see the identity rule and the vertex order in lib/mesh/mesh.cpp and
+  // docs/conventions.md section 5: file vertex i is vertex i unless an earlier one merged; split
+  // vertices follow the file's):
   std::vector<float> positions;  // 3 floats per vertex
   std::vector<float> normals;    // 3 floats per vertex, unit length
   std::vector<float> albedo;     // 3 floats per vertex (linear RGB in [0,1]), or empty: none in the file
@@ -20,8 +22,8 @@ struct MeshData {
   // included): 3 vertex indices each. The homework's transport.txt has one line per corner of
   // these (conventions section 4).
   std::vector<uint32_t> file_corners;
-  // What the loader dropped or repaired, for a warning: degenerate triangles, unused vertices
-  // removed, normals computed because the file had none.
+  // What the loader dropped or repaired, for a warning: degenerate triangles, vertices on no
+  // face (kept in place), normals computed because the file had none.
   size_t degenerate_triangles = 0;
   size_t unused_vertices = 0;
   bool normals_computed = false;
@@ -33,6 +35,16 @@ struct MeshData {
 // position naming the vertex, no triangles, index out of range), PRT_ERROR_UNSUPPORTED
 // (unknown extension). Every message starts with the file path.
 MeshData load_mesh(const std::string& path);
+
+// THE DEGENERATE-TRIANGLE RULE, one for files (load_mesh) and prt_mesh_desc (mesh_from_desc):
+// triangle t, the vertex indices corners[3t .. 3t+2] into positions (3 floats per vertex), is
+// degenerate when two of its indices are equal, or when its area |e1 x e2| / 2, computed in
+// double, is <= 1e-12 * d^2, d being the diagonal of the bounding box of the vertices the
+// triangles use (scale-free: 1e-12 d^2 is the area of a triangle with sides of about 1.4e-6 d,
+// a few float ulps of the mesh size; an exactly flat triangle always is). Returns 1 for each
+// triangle to trace, 0 for each degenerate one. Indices must be valid.
+std::vector<uint8_t> traceable_triangles(const float* positions, const uint32_t* corners,
+                                         size_t triangle_count);
 
 // Area-weighted vertex normals of a triangle list; a vertex with no non-degenerate triangle
 // gets (0, 0, 1).

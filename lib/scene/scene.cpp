@@ -28,18 +28,6 @@ const float* at(const float* base, size_t stride, size_t i) {
   return reinterpret_cast<const float*>(reinterpret_cast<const char*>(base) + i * stride);
 }
 
-bool degenerate(const float* p, const uint32_t* t) {
-  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
-  const float* a = p + 3 * size_t(t[0]);
-  const float* b = p + 3 * size_t(t[1]);
-  const float* c = p + 3 * size_t(t[2]);
-  const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-  const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-  const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
-  return n[0] == 0 && n[1] == 0 && n[2] == 0;
-}
-
 }  // namespace
 
 MeshData mesh_from_desc(const prt_mesh_desc& d) {
@@ -82,8 +70,11 @@ MeshData mesh_from_desc(const prt_mesh_desc& d) {
     if (m.file_corners[i] >= d.vertex_count)
       bad("index " + std::to_string(m.file_corners[i]) + " of triangle " + std::to_string(i / 3) +
           " is not below vertex_count " + std::to_string(d.vertex_count));
+  // The degenerate-triangle rule of mesh files (traceable_triangles, lib/mesh/mesh.hpp).
+  const std::vector<uint8_t> ok =
+      traceable_triangles(m.positions.data(), m.file_corners.data(), d.triangle_count);
   for (size_t t = 0; t < d.triangle_count; ++t) {
-    if (degenerate(m.positions.data(), &m.file_corners[3 * t])) {
+    if (!ok[t]) {
       ++m.degenerate_triangles;
       continue;
     }
@@ -148,7 +139,7 @@ uint32_t scene_add(prt_scene& s, const MeshData& m, const std::string& name) {
                          " degenerate triangles (zero area or a repeated index) are not traced");
   if (m.unused_vertices)
     s.warnings.push_back(name + ": " + std::to_string(m.unused_vertices) +
-                         " vertices on no face were dropped");
+                         " vertices on no face are kept in place, not traced");
   return uint32_t(first);
 }
 
@@ -165,10 +156,18 @@ void scene_commit(prt_scene& s) {
       s.bbox_min[i] = std::min(s.bbox_min[i], s.positions[3 * v + i]);
       s.bbox_max[i] = std::max(s.bbox_max[i], s.positions[3 * v + i]);
     }
-  s.rtc = rtcNewScene(ctx.embree);
+  // Built into a local and only kept on success: a failed commit releases its Embree scene
+  // (with the geometries already attached), and a later commit starts afresh.
+  struct Owned {
+    RTCScene scene = nullptr;
+    ~Owned() {
+      if (scene) rtcReleaseScene(scene);
+    }
+  } rtc;
+  rtc.scene = rtcNewScene(ctx.embree);
   check_embree(ctx, "rtcNewScene");
-  rtcSetSceneFlags(s.rtc, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(s.rtc, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(rtc.scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(rtc.scene, RTC_BUILD_QUALITY_HIGH);
   for (size_t m = 0; m < s.mesh_first_vertex.size(); ++m) {
     const size_t t0 = s.mesh_first_triangle[m], t1 = s.mesh_first_triangle[m + 1];
     // Each geometry holds its own mesh's vertices; a hit (geomID, primID) maps back to the
@@ -189,12 +188,15 @@ void scene_commit(prt_scene& s) {
     std::memcpy(vb, s.positions.data() + 3 * v0, 3 * (v1 - v0) * sizeof(float));
     for (size_t i = 3 * t0; i < 3 * t1; ++i) ib[i - 3 * t0] = uint32_t(s.triangles[i] - v0);
     rtcCommitGeometry(g);
-    rtcAttachGeometryByID(s.rtc, g, unsigned(m));
+    rtcAttachGeometryByID(rtc.scene, g, unsigned(m));
     rtcReleaseGeometry(g);
     check_embree(ctx, "rtcAttachGeometry");
   }
-  rtcCommitScene(s.rtc);
+  rtcCommitScene(rtc.scene);
   check_embree(ctx, "rtcCommitScene");
+  if (s.rtc) rtcReleaseScene(s.rtc);
+  s.rtc = rtc.scene;
+  rtc.scene = nullptr;
   s.committed = true;
 }
 
