@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -46,6 +48,14 @@ inline void print_context_warnings(const prt_context* ctx) {
 // `-o FILE` for a text output: "-" (or no -o) is stdout, written through stdio and checked when
 // the tool ends (cli_main.hpp); anything else goes through the library's output rule.
 inline bool is_stdout(const std::string& output) { return output.empty() || output == "-"; }
+
+// Writes text to stdout; a failed write is an error naming stdout and the reason (a later
+// fflush may no longer know it: stdio drops the buffer after a failed write).
+inline void write_stdout(const std::string& text) {
+  errno = 0;
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+    throw Failure(std::string("stdout: cannot write: ") + std::strerror(errno ? errno : EIO));
+}
 
 // The light.txt text of coefficients rgb[3k + c].
 inline std::string light_text(const std::vector<double>& rgb, int order) {

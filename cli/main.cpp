@@ -43,7 +43,7 @@ int run_light(const LightArgs& a, const std::string& device) {
     return 0;
   }
   const std::string text = light_text(rgb, a.order);
-  std::fwrite(text.data(), 1, text.size(), stdout);
+  write_stdout(text);
   return 0;
 }
 

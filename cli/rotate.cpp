@@ -52,7 +52,7 @@ struct Rotate final : BakeCommand {
       return 0;
     }
     const std::string text = light_text(rgb, order);
-    std::fwrite(text.data(), 1, text.size(), stdout);
+    write_stdout(text);
     return 0;
   }
 };

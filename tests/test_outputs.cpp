@@ -326,7 +326,7 @@ TEST_CASE("After a SIGKILL a rerun succeeds and removes what the dead process le
   const std::string mesh = octahedron(dir);
   const std::string out = dir.file("out");
   const auto killed = run_cli(bake_args(mesh, out), {"PRT_TEST_RAISE_DURING_WRITE=9"});
-  CHECK(killed.exit_code == -1);  // killed by the signal
+  CHECK(killed.exit_code == 128 + SIGKILL);  // the shell's status for a process killed by SIGKILL
   REQUIRE(has_temporary(out));     // SIGKILL cannot be cleaned up after
   // A temporary of a live process (this one) is not touched.
   const std::string live = out + "/light.txt.prt-tmp." + std::to_string(getpid()) + ".0";
@@ -353,7 +353,7 @@ TEST_CASE("Temporary names are recognised exactly", "[outputs]") {
 // 5. The output folder
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("-o DIR is created one level deep and checked before any work", "[outputs][cli]") {
+TEST_CASE("prt bake -o DIR is created one level deep and checked before any work", "[outputs][cli]") {
   prt_test::TempDir dir("out-dir");
   const std::string mesh = octahedron(dir);
   SECTION("a new folder whose parent exists is created") {
@@ -428,8 +428,8 @@ TEST_CASE("prt bake --progress names each stage: projecting, loading, BVH, bakin
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   size_t at = 0;
-  for (const std::string stage : {"prt: projecting " + kEnv, "prt: loading " + mesh, "prt: building the BVH (6 vertices)",
-                                  std::string("prt: baking"), "] 100%", "prt: writing " + dir.file("o")}) {
+  for (const std::string stage : {"prt: projecting " + kEnv, "prt: loading " + mesh, std::string("prt: building the BVH (6 vertices)"),
+                                  std::string("prt: baking"), std::string("] 100%"), "prt: writing " + dir.file("o")}) {
     const size_t found = r.err.find(stage, at);
     INFO(stage);
     CHECK(found != std::string::npos);
@@ -489,8 +489,8 @@ TEST_CASE("prt info with no device exits 1 with the bake's hint", "[outputs][cli
                                     "/nonexistent (install pocl-opencl-icd for the CPU)\n"));
   const auto bake = run_cli({"light", kEnv}, {"OCL_ICD_VENDORS=/nonexistent"});
   CHECK(bake.exit_code == 1);
-  CHECK(bake.err == "prt: error: no OpenCL driver (ICD) is registered in /nonexistent (install pocl-opencl-icd for the "
-                    "CPU)\n");
+  CHECK(bake.err == "prt: error: no OpenCL device found: no OpenCL driver (ICD) is registered in /nonexistent "
+                    "(install pocl-opencl-icd for the CPU)\n");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -527,7 +527,7 @@ TEST_CASE("A lat-long that is not 2:1 is projected with a context warning", "[ou
   CHECK_THAT(r.err, Catch::StartsWith("prt: warning: " + dir.file("square.hdr") + " is 16x16: a lat-long image's width"));
 }
 
-TEST_CASE("prt bake refuses options the type would ignore; interreflected is the one spelling", "[outputs][cli]") {
+TEST_CASE("prt bake refuses options the type would ignore, and interreflected is the one spelling", "[outputs][cli]") {
   prt_test::TempDir dir("out-options");
   const std::string mesh = octahedron(dir);
   auto with = [&](std::vector<std::string> extra) {
