@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(prt VERSION 0.1.0 LANGUAGES C CXX)
+project(prt VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -37,6 +37,10 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
+# The version macros of the public header, from project(): generated/prt_version.h, which prt.h
+# includes and which is installed beside it.
+configure_file(${CMAKE_SOURCE_DIR}/include/prt_version.h.in ${CMAKE_BINARY_DIR}/generated/prt_version.h @ONLY)
+
 # Kernel sources are embedded into the library, so an installed libprt needs no .cl files.
 file(GLOB PRT_KERNELS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
 set(PRT_KERNELS_CPP ${CMAKE_BINARY_DIR}/generated/kernels_embedded.cpp)
@@ -64,14 +68,15 @@ add_library(prt_core STATIC
   lib/bake/sampler.cpp
   lib/bake/bake.cpp
   ${PRT_KERNELS_CPP})
-target_include_directories(prt_core PUBLIC include lib PRIVATE ${STB_INCLUDE_DIR})
+target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads)
 
 add_library(prt SHARED lib/api/api.cpp)
 target_link_libraries(prt PRIVATE prt_core)
-target_include_directories(prt PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(prt PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
 target_compile_definitions(prt PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 set_target_properties(prt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -86,7 +91,7 @@ include(GNUInstallDirs)
 install(TARGETS prt EXPORT prtTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS prt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES include/prt.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/prt.h ${CMAKE_BINARY_DIR}/generated/prt_version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT prtTargets NAMESPACE prt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/prt)
 include(CMakePackageConfigHelpers)
 file(WRITE ${CMAKE_BINARY_DIR}/prtConfig.cmake "include(\${CMAKE_CURRENT_LIST_DIR}/prtTargets.cmake)\n")

@@ -15,12 +15,24 @@
  * code, the kernel build log, the file and pixel of a bad input. Read it with
  * prt_last_error(). Descriptor structs start with `size_t size` (set it to sizeof the struct);
  * every other field zero means its default, so `prt_context_desc d = { sizeof d };` is valid.
+ *
+ * Descriptor sizes: new fields are only ever appended to a struct, so a caller compiled against
+ * an older prt.h passes its own, smaller sizeof and still works. Any `size` from sizeof(size_t)
+ * up to this header's sizeof that ends on a field boundary (the start or end of a field, or the
+ * struct's sizeof) is accepted: the library reads min(size, sizeof) bytes into a zeroed struct,
+ * so the fields the caller lacks have their defaults; into out-structs (prt_device_info,
+ * prt_scene_data, prt_transport_info, prt_homework_scene) it writes only the fields within
+ * `size` and never past `size` bytes. A size below sizeof(size_t), one that cuts a field, or
+ * one above this header's sizeof (a caller newer than the library) is
+ * PRT_ERROR_INVALID_ARGUMENT naming the struct.
  */
 #ifndef PRT_H
 #define PRT_H
 
 #include <stddef.h>
 #include <stdint.h>
+
+#include "prt_version.h" /* PRT_VERSION_MAJOR, _MINOR, _PATCH (generated from CMakeLists.txt) */
 
 #if defined(_WIN32)
 #  if defined(PRT_BUILDING_LIBRARY)
@@ -36,9 +48,6 @@
 extern "C" {
 #endif
 
-#define PRT_VERSION_MAJOR 0
-#define PRT_VERSION_MINOR 1
-#define PRT_VERSION_PATCH 0
 /* The version as one number, major*10000 + minor*100 + patch. */
 #define PRT_VERSION_NUMBER (PRT_VERSION_MAJOR * 10000 + PRT_VERSION_MINOR * 100 + PRT_VERSION_PATCH)
 

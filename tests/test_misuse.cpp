@@ -1,5 +1,7 @@
 // API misuse: every prt.h entry point given NULL where a value is required, a handle in the
-// wrong state, a descriptor whose size is too small, or a value out of range must return a
+// wrong state, a descriptor whose size is not one prt.h accepts (below sizeof(size_t), cutting a
+// field, or above today's sizeof: tests/test_desc_size.cpp has the sizes that are accepted), or
+// a value out of range must return a
 // status (never PRT_OK, never a crash) and leave a non-empty message where the header says it
 // keeps one: on the context, or on the calling thread for calls without a valid context.
 #include <catch2/catch.hpp>
@@ -65,6 +67,11 @@ TEST_CASE("misuse: calls without a context report NULL arguments on the thread",
   CHECK_FAILS(prt_device_get(0, &small), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   small.size = 0;
   CHECK_FAILS(prt_device_get(0, &small), PRT_ERROR_INVALID_ARGUMENT, nullptr);
+  std::vector<unsigned char> big_info(sizeof(prt_device_info) + 1);
+  const size_t big_size = sizeof(prt_device_info) + 1;
+  std::memcpy(big_info.data(), &big_size, sizeof big_size);
+  CHECK_FAILS(prt_device_get(0, reinterpret_cast<prt_device_info*>(big_info.data())), PRT_ERROR_INVALID_ARGUMENT,
+              nullptr);
 
   CHECK_FAILS(prt_context_create(nullptr, nullptr), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   prt_context* ctx = reinterpret_cast<prt_context*>(&info);
@@ -72,6 +79,10 @@ TEST_CASE("misuse: calls without a context report NULL arguments on the thread",
   CHECK_FAILS(prt_context_create(&cd, &ctx), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   CHECK(ctx == nullptr);  // reset on failure
   cd = {0};
+  CHECK_FAILS(prt_context_create(&cd, &ctx), PRT_ERROR_INVALID_ARGUMENT, nullptr);
+  cd = {1};
+  CHECK_FAILS(prt_context_create(&cd, &ctx), PRT_ERROR_INVALID_ARGUMENT, nullptr);
+  cd = {sizeof cd + 1};  // a caller newer than the library
   CHECK_FAILS(prt_context_create(&cd, &ctx), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   cd = {sizeof cd};
   cd.threads = -1;
@@ -213,7 +224,7 @@ TEST_CASE("misuse: projection arguments, views and descriptors", "[misuse]") {
               PRT_ERROR_INVALID_ARGUMENT, ctx);
   CHECK_FAILS(prt_env_project_file(ctx, "/no/such/env.hdr", &d, out.data()), PRT_ERROR_IO, ctx);
 
-  for (size_t size : {size_t(0), size_t(1), sizeof d - 1}) {
+  for (size_t size : {size_t(0), size_t(1), sizeof d - 1, sizeof d + 1}) {
     prt_project_desc small = d;
     small.size = size;
     CHECK_FAILS(prt_env_project_cube(ctx, faces, &small, out.data()), PRT_ERROR_INVALID_ARGUMENT, ctx);
@@ -298,6 +309,8 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
   CHECK_FAILS(prt_scene_get_data(s, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
   prt_scene_data small_data = {sizeof(prt_scene_data) - 1};
   CHECK_FAILS(prt_scene_get_data(s, &small_data), PRT_ERROR_INVALID_ARGUMENT, ctx);
+  small_data.size = 1;
+  CHECK_FAILS(prt_scene_get_data(s, &small_data), PRT_ERROR_INVALID_ARGUMENT, ctx);
   CHECK_FAILS(prt_scene_warning_count(s, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
   CHECK_FAILS(prt_scene_warning(s, 0, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
   {
@@ -320,6 +333,8 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
   m.size = sizeof m - 1;
   bad.push_back({"prt_mesh_desc.size", m});
   m = triangle(), m.size = 0;
+  bad.push_back({"prt_mesh_desc.size", m});
+  m = triangle(), m.size = sizeof m + 1;
   bad.push_back({"prt_mesh_desc.size", m});
   m = triangle(), m.positions = nullptr;
   bad.push_back({"positions is NULL", m});
@@ -397,6 +412,8 @@ TEST_CASE("misuse: bake descriptors out of range", "[misuse]") {
   };
   add("prt_bake_desc.size", [](prt_bake_desc& d) { d.size = sizeof d - 1; });
   add("prt_bake_desc.size", [](prt_bake_desc& d) { d.size = 0; });
+  add("prt_bake_desc.size", [](prt_bake_desc& d) { d.size = 1; });
+  add("prt_bake_desc.size", [](prt_bake_desc& d) { d.size = sizeof d + 1; });
   add("order -1", [](prt_bake_desc& d) { d.order = -1; });
   add("order 65", [](prt_bake_desc& d) { d.order = PRT_MAX_ORDER + 1; });
   add("type 3", [](prt_bake_desc& d) { d.type = prt_transport_type(3); });
@@ -458,6 +475,8 @@ TEST_CASE("misuse: transports - get, albedo, files and the homework formats", "[
   prt_transport_info ti = {sizeof ti};
   CHECK_FAILS(prt_transport_get(geo, nullptr), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   prt_transport_info small = {sizeof small - 1};
+  CHECK_FAILS(prt_transport_get(geo, &small), PRT_ERROR_INVALID_ARGUMENT, nullptr);
+  small.size = 0;
   CHECK_FAILS(prt_transport_get(geo, &small), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   REQUIRE(prt_transport_get(geo, &ti) == PRT_OK);
   CHECK(ti.vertex_count == 3);

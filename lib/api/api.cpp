@@ -10,6 +10,7 @@
 #include <string>
 #include <tuple>
 
+#include "api/desc.hpp"
 #include "cl/runtime.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
@@ -25,6 +26,10 @@
 #include "sh/rotate.hpp"
 
 namespace {
+
+using prt::api::check_desc;
+using prt::api::read_desc;
+using prt::api::write_desc;
 
 thread_local std::string g_thread_error;
 
@@ -56,15 +61,6 @@ void require(bool ok, const std::string& what) {
   if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
 }
 
-// Checks a descriptor's size field: too small to hold the fields this version reads is an error.
-template <typename Desc>
-void check_desc(const Desc* d, size_t min_size, const char* name) {
-  if (d && d->size < min_size)
-    prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string(name) + ".size is " + std::to_string(d->size) +
-                                              " (expected sizeof(" + name + ") = " +
-                                              std::to_string(sizeof(Desc)) + ")");
-}
-
 // A C caller may store any int in a descriptor's enum field, but loading a value outside the
 // enumerators' range through the C++ enum type is undefined behaviour (UBSan's -fsanitize=enum
 // caught prt_cube_layout 7 and prt_sampler 4 here). So enum fields are read as ints, and checked,
@@ -87,10 +83,11 @@ E checked_enum(const E& field, int last, const std::string& what, const char* ty
 
 // `cube`: the layout matters (a cube map, or a file that may be a cube-map folder); the
 // lat-long call ignores it.
-prt::ProjectOptions project_options(const prt_project_desc* d, bool cube = true) {
-  check_desc(d, sizeof(prt_project_desc), "prt_project_desc");
+prt::ProjectOptions project_options(const prt_project_desc* desc, bool cube = true) {
   prt::ProjectOptions opt;
-  if (!d) return opt;
+  if (!desc) return opt;
+  const prt_project_desc pd = read_desc(desc);
+  const prt_project_desc* d = &pd;
   opt.order = d->order;
   if (cube) opt.layout = checked_enum(d->layout, PRT_LAYOUT_GAMES202, "layout", "prt_cube_layout");
   opt.precision = checked_enum(d->precision, PRT_PRECISION_DOUBLE, "precision", "prt_precision");
@@ -98,7 +95,7 @@ prt::ProjectOptions project_options(const prt_project_desc* d, bool cube = true)
 }
 
 prt_ldr_decode ldr_of(const prt_project_desc* d) {
-  const int ldr = d ? enum_int(d->ldr) : int(PRT_LDR_SRGB);
+  const int ldr = d ? enum_int(read_desc(d).ldr) : int(PRT_LDR_SRGB);
   require(ldr == PRT_LDR_SRGB || ldr == PRT_LDR_GAMMA22 || ldr == PRT_LDR_LINEAR,
           "prt_project_desc.ldr is " + std::to_string(ldr) + ", not a prt_ldr_decode");
   return prt_ldr_decode(ldr);
@@ -144,11 +141,13 @@ PRT_API prt_status prt_device_count(int* count) {
 PRT_API prt_status prt_device_get(int index, prt_device_info* info) {
   return guard(nullptr, [&] {
     require(info != nullptr, "info is NULL");
-    check_desc(info, sizeof(prt_device_info), "prt_device_info");
+    check_desc(info);
     const auto all = prt::cl::list_devices();
     require(index >= 0 && size_t(index) < all.size(),
             "device index " + std::to_string(index) + " is outside [0, " + std::to_string(all.size()) + ")");
-    prt::cl::describe(all[size_t(index)], info);
+    prt_device_info full = {sizeof full};
+    prt::cl::describe(all[size_t(index)], &full);
+    write_desc(info, full);
   });
 }
 
@@ -156,9 +155,9 @@ PRT_API prt_status prt_context_create(const prt_context_desc* desc, prt_context*
   return guard(nullptr, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    check_desc(desc, sizeof(prt_context_desc), "prt_context_desc");
+    check_desc(desc);
     prt_context_desc d = {sizeof d};
-    if (desc) d = *desc;
+    if (desc) d = read_desc(desc);
     require(d.threads >= 0, "prt_context_desc.threads is " + std::to_string(d.threads) + " (expected >= 0)");
     *out = new prt_context(d);
   });
@@ -174,8 +173,7 @@ PRT_API prt_status prt_context_device(const prt_context* ctx, prt_device_info* i
   return guard(const_cast<prt_context*>(ctx), [&] {
     require(ctx != nullptr, "ctx is NULL");
     require(info != nullptr, "info is NULL");
-    check_desc(info, sizeof(prt_device_info), "prt_device_info");
-    *info = ctx->device_info;
+    write_desc(info, ctx->device_info);
   });
 }
 
@@ -252,8 +250,7 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
   if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
   return guard(scene->ctx, [&] {
     require(mesh != nullptr, "mesh is NULL");
-    check_desc(mesh, sizeof(prt_mesh_desc), "prt_mesh_desc");
-    const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(*mesh), "prt_mesh_desc");
+    const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(read_desc(mesh)), "prt_mesh_desc");
     if (first_vertex) *first_vertex = first;
   });
 }
@@ -284,16 +281,18 @@ PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* ou
   if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
-    check_desc(out, sizeof(prt_scene_data), "prt_scene_data");
-    out->vertex_count = scene->vertex_count();
-    out->positions = scene->positions.data();
-    out->normals = scene->normals.data();
-    out->albedo = scene->albedo.data();
-    out->has_albedo = scene->has_albedo.data();
-    out->triangle_count = scene->triangles.size() / 3;
-    out->triangles = scene->triangles.data();
-    out->corner_triangle_count = scene->file_corners.size() / 3;
-    out->corners = scene->file_corners.data();
+    check_desc(out);
+    prt_scene_data d = {sizeof d};
+    d.vertex_count = scene->vertex_count();
+    d.positions = scene->positions.data();
+    d.normals = scene->normals.data();
+    d.albedo = scene->albedo.data();
+    d.has_albedo = scene->has_albedo.data();
+    d.triangle_count = scene->triangles.size() / 3;
+    d.triangles = scene->triangles.data();
+    d.corner_triangle_count = scene->file_corners.size() / 3;
+    d.corners = scene->file_corners.data();
+    write_desc(out, d);
   });
 }
 
@@ -322,10 +321,10 @@ PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_tra
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    check_desc(desc, sizeof(prt_bake_desc), "prt_bake_desc");
+    check_desc(desc);
     prt_bake_desc d = {sizeof d};
     d.order = 2;
-    if (desc) d = *desc;
+    if (desc) d = read_desc(desc);
     d.type = checked_enum(d.type, PRT_TRANSPORT_INTERREFLECTED, "prt_bake_desc.type", "prt_transport_type");
     d.sampler = checked_enum(d.sampler, PRT_SAMPLER_FIBONACCI, "prt_bake_desc.sampler", "prt_sampler");
     d.estimator = checked_enum(d.estimator, PRT_ESTIMATOR_CONTROL_VARIATE, "prt_bake_desc.estimator", "prt_estimator");
@@ -339,12 +338,14 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
   return guard(nullptr, [&] {
     require(t != nullptr, "transport is NULL");
     require(info != nullptr, "info is NULL");
-    check_desc(info, sizeof(prt_transport_info), "prt_transport_info");
-    info->order = t->order;
-    info->channels = t->channels;
-    info->units = t->units;
-    info->vertex_count = t->vertex_count;
-    info->data = t->data.data();
+    check_desc(info);
+    prt_transport_info d = {sizeof d};
+    d.order = t->order;
+    d.channels = t->channels;
+    d.units = t->units;
+    d.vertex_count = t->vertex_count;
+    d.data = t->data.data();
+    write_desc(info, d);
   });
 }
 
@@ -412,24 +413,25 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
   return guard(ctx, [&] {
     require(path != nullptr, "path is NULL");
     require(out != nullptr, "out is NULL");
-    check_desc(out, sizeof(prt_homework_scene), "prt_homework_scene");
+    check_desc(out);
     const prt::HomeworkScene hs = prt::read_homework_scene(path);
-    const size_t size = out->size;
-    *out = prt_homework_scene{};
-    out->size = size;
-    out->type = hs.type == "shadowed" ? PRT_TRANSPORT_SHADOWED
+    auto d = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
+    prt_homework_scene* full = d.get();
+    *full = prt_homework_scene{sizeof(prt_homework_scene)};
+    full->type = hs.type == "shadowed" ? PRT_TRANSPORT_SHADOWED
                 : hs.type == "interreflection" ? PRT_TRANSPORT_INTERREFLECTED
                                                : PRT_TRANSPORT_UNSHADOWED;
-    out->bounce = hs.bounce;
-    out->sample_count = hs.sample_count;
-    for (const auto& [src, dst, cap] : {std::tuple{&hs.cubemap, out->cubemap, sizeof out->cubemap},
-                                        std::tuple{&hs.mesh, out->mesh, sizeof out->mesh}}) {
+    full->bounce = hs.bounce;
+    full->sample_count = hs.sample_count;
+    for (const auto& [src, dst, cap] : {std::tuple{&hs.cubemap, full->cubemap, sizeof full->cubemap},
+                                        std::tuple{&hs.mesh, full->mesh, sizeof full->mesh}}) {
       if (src->size() >= cap)
         prt::fail(PRT_ERROR_UNSUPPORTED, std::string(path) + ": path longer than " + std::to_string(cap - 1) + " bytes: " + *src);
       std::memcpy(dst, src->c_str(), src->size() + 1);
     }
-    out->has_albedo = hs.has_albedo ? 1 : 0;
-    for (int i = 0; i < 3; ++i) out->albedo[i] = hs.albedo[i];
+    full->has_albedo = hs.has_albedo ? 1 : 0;
+    for (int i = 0; i < 3; ++i) full->albedo[i] = hs.albedo[i];
+    write_desc(out, *full);
   });
 }
 

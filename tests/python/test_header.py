@@ -7,7 +7,7 @@ import cffi
 import pytest
 
 import prt
-from prt import _api
+from prt import _api, _loader
 from prt._header import HeaderError, preprocess
 
 from conftest import REPO
@@ -19,7 +19,7 @@ def real_header():
 
 
 def test_cdef_accepts_the_real_header():
-    cdef, constants = preprocess(real_header())
+    cdef, constants = preprocess(real_header(), _loader.include_dirs(prt.header_path, prt.library_path))
     ffi = cffi.FFI()
     ffi.cdef(cdef)  # raises CDefError on anything cffi cannot parse
     assert constants["PRT_MAX_ORDER"] == 64 == prt.MAX_ORDER
@@ -95,6 +95,25 @@ def test_extern_c_guards_attributes_and_continuations():
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     assert ffi.sizeof("thing") > 0
+
+
+def test_quoted_includes_are_read_from_the_include_dirs(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    (tmp_path / "b" / "ver.h").write_text("#ifndef VER_H\n#define VER_H\n#define V_MAJOR 3 /* c */\n#endif\n")
+    text = '#include <stddef.h>\n#include "ver.h" /* generated */\n#include "ver.h"\n#define V (V_MAJOR * 100)\nint f(void);\n'
+    cdef, constants = preprocess(text, [str(tmp_path / "a"), str(tmp_path / "b")])
+    assert constants == {"V_MAJOR": 3, "V": 300}
+    cffi.FFI().cdef(cdef)
+    assert preprocess(text)[1] == {"V": 0}  # no include_dirs: dropped, as <...> always is
+    with pytest.raises(HeaderError, match="ver.h"):
+        preprocess(text, [str(tmp_path / "a")])
+
+
+def test_the_version_comes_from_the_generated_header():
+    assert '#include "prt_version.h"' in real_header()
+    assert "#define PRT_VERSION_MAJOR" not in real_header()  # one place: CMakeLists.txt
+    assert prt.VERSION == "0.2.0"
 
 
 def test_extern_c_without_a_guard_loses_its_brace():

@@ -4,10 +4,13 @@ cffi parses plain C declarations only: no preprocessor (except `#define NAME <in
 attributes, no `extern "C"`. `preprocess()` is a small preprocessor for exactly what a C header
 like prt.h uses: comments, line continuations, include guards, `#if/#ifdef/#ifndef/#elif/#else`
 over `defined(...)` and integers, object-like `#define`s (integer constants are kept as
-constants, export-attribute macros such as PRT_API are expanded to nothing) and `#include`
-(dropped: cffi knows size_t and the <stdint.h> types). It has no cffi dependency, so it is
-tested on its own (tests/python/test_header.py).
+constants, export-attribute macros such as PRT_API are expanded to nothing) and `#include`:
+`#include <...>` is dropped (cffi knows size_t and the <stdint.h> types); `#include "..."` is
+read in from `include_dirs` when they are given (prt.h includes the generated prt_version.h),
+else dropped too. It has no cffi dependency, so it is tested on its own
+(tests/python/test_header.py).
 """
+import os
 import re
 
 __all__ = ["preprocess", "HeaderError"]
@@ -34,6 +37,26 @@ def _strip_comments(text):
         return s
 
     return _TOKEN_OR_LITERAL.sub(keep_literals, text)
+
+
+_QUOTED_INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*"([^"\n]+)"[^\n]*$', re.M)
+
+
+def _expand_includes(text, include_dirs, depth=0):
+    """Replaces each `#include "name"` line by the text of the first include_dirs/name."""
+
+    def read(m):
+        name = m.group(1)
+        for d in include_dirs:
+            path = os.path.join(d, name)
+            if os.path.isfile(path):
+                if depth >= 16:
+                    raise HeaderError('#include "%s": includes nested too deep' % name)
+                with open(path, encoding="utf-8") as f:
+                    return _expand_includes(f.read(), include_dirs, depth + 1)
+        raise HeaderError('#include "%s": not found in %s' % (name, ", ".join(include_dirs) or "no folder"))
+
+    return _QUOTED_INCLUDE.sub(lambda m: read(m), text)
 
 
 def _logical_lines(text):
@@ -84,10 +107,13 @@ def _eval_int(expr, macros):
     return int(value)
 
 
-def preprocess(text):
+def preprocess(text, include_dirs=None):
     """Returns (cdef_text, constants): declarations cffi's cdef accepts, and the header's integer
     macros as a dict {name: int}, also emitted into cdef_text as `#define NAME value` so that
-    they appear on the loaded library (lib.PRT_MAX_ORDER)."""
+    they appear on the loaded library (lib.PRT_MAX_ORDER). include_dirs: the folders searched,
+    in order, for `#include "..."` (HeaderError when a file is in none); None drops them."""
+    if include_dirs is not None:
+        text = _expand_includes(text, list(include_dirs))
     text = _strip_comments(text)
     macros = {}  # name -> int, or the token string it expands to
     constants = {}

@@ -13,6 +13,10 @@ Lookup order (the first that exists wins; README.md, "Where the library comes fr
    the repository's ``include/prt.h``.
 
 ``PRT_INCLUDE`` (a file, or a folder holding prt.h) overrides the header in every case.
+
+prt.h includes ``prt_version.h``, which CMake generates: it is looked for beside prt.h (an
+installed prefix, the package), then in the ``generated/`` folder of the library's build
+folder, of ``PRT_BUILD_DIR``, and of the repository's ``build/`` (``include_dirs``).
 """
 import os
 import re
@@ -21,7 +25,7 @@ import warnings
 
 import cffi
 
-from ._header import preprocess
+from ._header import HeaderError, preprocess
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 _REPO = os.path.normpath(os.path.join(_HERE, "..", "..", ".."))
@@ -59,6 +63,20 @@ def _header_near(library):
         if os.path.isfile(c):
             return os.path.normpath(c)
     return os.path.normpath(candidates[0])
+
+
+def include_dirs(header, library=None):
+    """The folders searched for the files prt.h includes (prt_version.h), in order."""
+    dirs = [os.path.dirname(os.path.abspath(header))]
+    builds = [os.path.dirname(os.path.dirname(os.path.abspath(library)))] if library else []
+    if os.environ.get("PRT_BUILD_DIR"):
+        builds.append(os.environ["PRT_BUILD_DIR"])
+    builds.append(os.path.join(_REPO, "build"))
+    for b in builds:
+        g = os.path.normpath(os.path.join(b, "generated"))
+        if g not in dirs:
+            dirs.append(g)
+    return dirs
 
 
 def locate():
@@ -99,7 +117,11 @@ def load():
     except OSError as e:
         raise ImportError("prt: cannot read the header %s (found the library %s through %s): %s"
                           % (header, library, how, e)) from e
-    cdef, constants = preprocess(text)
+    try:
+        cdef, constants = preprocess(text, include_dirs(header, library))
+    except HeaderError as e:
+        raise ImportError("prt: cannot read the header %s (found the library %s through %s): %s"
+                          % (header, library, how, e)) from e
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     lib = ffi.dlopen(library)
