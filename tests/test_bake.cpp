@@ -333,7 +333,7 @@ TEST_CASE("bake misuse and cancellation", "[bake][errors]") {
   d.sampler = prt_sampler(9);
   CHECK(prt_bake(scene, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
   d = bake_desc(PRT_TRANSPORT_SHADOWED, 64);
-  d.size = 8;
+  d.size = sizeof(size_t) + 2;  // cuts `order` (sizes on a field boundary are accepted: [desc])
   CHECK(prt_bake(scene, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
   CHECK(t == nullptr);
 

@@ -556,6 +556,8 @@ prt::TransportFile sample_transport() {
   t.channels = 3;
   t.vertex_count = 5;
   t.units = 1;
+  t.type = PRT_TRANSPORT_INTERREFLECTED;
+  t.albedo[0] = 0.5f, t.albedo[1] = 0.25f, t.albedo[2] = 1.0f;
   t.data.resize(5 * 3 * 9);
   for (size_t i = 0; i < t.data.size(); ++i)
     t.data[i] = static_cast<float>(i) * 0.37f - 10.0f + (i == 7 ? 1e-30f : 0.0f);
@@ -576,18 +578,20 @@ TEST_CASE("binary transport: layout and round trip", "[formats]") {
   const std::string path = dir.file("t.prtt");
   prt::TransportFile t = sample_transport();
   std::string bytes = prt::encode_transport(t);
-  REQUIRE(bytes.size() == 32 + 5 * 3 * 9 * 4);
+  REQUIRE(bytes.size() == 48 + 5 * 3 * 9 * 4);
 
-  // The header, byte by byte, little endian.
-  const unsigned char header[32] = {'P', 'R', 'T', 'T', 1, 0, 0, 0, 2, 0, 0, 0, 3, 0, 0, 0,
-                                    5,   0,   0,   0,   0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
-  CHECK(std::memcmp(bytes.data(), header, 32) == 0);
+  // The header (version 2), byte by byte, little endian: type 2, albedo 0.5 (0x3f000000),
+  // 0.25 (0x3e800000), 1 (0x3f800000).
+  const unsigned char header[48] = {'P', 'R', 'T', 'T', 2, 0, 0, 0, 2, 0, 0, 0, 3, 0, 0, 0,
+                                    5,   0,   0,   0,   0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0,
+                                    0,   0,   0,   0x3f, 0, 0, 0x80, 0x3e, 0, 0, 0x80, 0x3f, 0, 0, 0, 0};
+  CHECK(std::memcmp(bytes.data(), header, 48) == 0);
   // The first float, -10.0f = 0xc1200000, little endian; [vertex][channel][k] order.
-  CHECK(static_cast<unsigned char>(bytes[32]) == 0x00);
-  CHECK(static_cast<unsigned char>(bytes[34]) == 0x20);
-  CHECK(static_cast<unsigned char>(bytes[35]) == 0xc1);
+  CHECK(static_cast<unsigned char>(bytes[48]) == 0x00);
+  CHECK(static_cast<unsigned char>(bytes[50]) == 0x20);
+  CHECK(static_cast<unsigned char>(bytes[51]) == 0xc1);
   float v1_c2_k4;
-  std::memcpy(&v1_c2_k4, bytes.data() + 32 + 4 * ((1 * 3 + 2) * 9 + 4), 4);
+  std::memcpy(&v1_c2_k4, bytes.data() + 48 + 4 * ((1 * 3 + 2) * 9 + 4), 4);
   CHECK(v1_c2_k4 == t.data[(1 * 3 + 2) * 9 + 4]);
 
   prt::write_file_atomic(path, bytes);
@@ -597,17 +601,37 @@ TEST_CASE("binary transport: layout and round trip", "[formats]") {
   CHECK(back.channels == 3);
   CHECK(back.vertex_count == 5);
   CHECK(back.units == 1);
+  CHECK(back.version == 2);
+  CHECK(back.type == PRT_TRANSPORT_INTERREFLECTED);
+  CHECK((back.albedo[0] == 0.5f && back.albedo[1] == 0.25f && back.albedo[2] == 1.0f));
   REQUIRE(back.data.size() == t.data.size());
   CHECK(std::memcmp(back.data.data(), t.data.data(), 4 * t.data.size()) == 0);
   CHECK(prt::encode_transport(back) == bytes);
 
+  SECTION("version 1: a 32-byte header without type and albedo, read and written again") {
+    prt::TransportFile v1 = t;
+    v1.version = 1;
+    const std::string b1 = prt::encode_transport(v1);
+    REQUIRE(b1.size() == 32 + 5 * 3 * 9 * 4);
+    unsigned char h1[32];
+    std::memcpy(h1, header, 32);
+    h1[4] = 1;
+    h1[28] = 0;  // reserved
+    CHECK(std::memcmp(b1.data(), h1, 32) == 0);
+    CHECK(b1.compare(32, std::string::npos, bytes, 48, std::string::npos) == 0);
+    write_file(path, b1);
+    prt::TransportFile back1 = prt::read_transport(path);
+    CHECK(back1.version == 1);
+    CHECK(back1.data == t.data);
+    CHECK(prt::encode_transport(back1) == b1);
+  }
   SECTION("empty and single-channel files") {
     prt::TransportFile e;
     e.order = 0;
     e.channels = 1;
     e.vertex_count = 0;
     std::string eb = prt::encode_transport(e);
-    CHECK(eb.size() == 32);
+    CHECK(eb.size() == 48);
     write_file(path, eb);
     prt::TransportFile eback = prt::read_transport(path);
     CHECK(eback.vertex_count == 0);
@@ -652,8 +676,8 @@ TEST_CASE("binary transport: every corrupted field is named", "[formats]") {
   b[3] = 'X';
   bad(b, PRT_ERROR_BAD_INPUT, path + ": magic is 50 52 54 58, not \"PRTT\"");
   b = good;
-  set_u32(b, 4, 2);
-  bad(b, PRT_ERROR_BAD_INPUT, path + ": version 2 is not supported");
+  set_u32(b, 4, 3);
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": version 3 is not supported");
   b = good;
   set_u32(b, 8, 65);
   bad(b, PRT_ERROR_BAD_INPUT, path + ": order 65 is above 64");
@@ -664,9 +688,22 @@ TEST_CASE("binary transport: every corrupted field is named", "[formats]") {
   set_u32(b, 24, 5);
   bad(b, PRT_ERROR_BAD_INPUT, path + ": units 5 is not 0 (radiance) or 1 (geometric)");
   b = good;
-  set_u32(b, 28, 7);
-  bad(b, PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes 28-31) is 7, not 0");
+  set_u32(b, 28, 3);
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": type 3 is not 0 (unshadowed), 1 (shadowed) or 2 (interreflected)");
+  b = good;
+  set_u32(b, 36, 0x3f800001);  // just above 1
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": albedo[1] 1.000000 is outside [0, 1]");
+  b = good;
+  set_u32(b, 32, 0xbf800000);  // -1
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": albedo[0] -1.000000 is outside [0, 1]");
+  b = good;
+  set_u32(b, 44, 7);
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes 44-47) is 7, not 0");
+  b = good;
+  set_u32(b, 4, 1);  // as version 1, bytes 28-31 are reserved
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes 28-31) is 2, not 0");
   bad(good.substr(0, 10), PRT_ERROR_BAD_INPUT, path + ": truncated header: 10 bytes, the header has 32");
+  bad(good.substr(0, 40), PRT_ERROR_BAD_INPUT, path + ": truncated header: 40 bytes, the version 2 header has 48");
   bad("", PRT_ERROR_BAD_INPUT, path + ": truncated header: 0 bytes");
   bad(good.substr(0, good.size() - 4), PRT_ERROR_BAD_INPUT,
       path + ": truncated data: 536 bytes after the header, vertex_count 5 needs 540");
@@ -683,7 +720,7 @@ TEST_CASE("binary transport: every corrupted field is named", "[formats]") {
   b = good;
   {
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    std::memcpy(&b[32 + 4 * ((3 * 3 + 1) * 9 + 4)], &nan, 4);  // little-endian host
+    std::memcpy(&b[48 + 4 * ((3 * 3 + 1) * 9 + 4)], &nan, 4);  // little-endian host
   }
   bad(b, PRT_ERROR_BAD_INPUT, path + ": vertex 3 channel 1 coefficient 4 is not finite (NaN)");
   b = good;

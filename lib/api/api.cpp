@@ -371,6 +371,9 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
     f.channels = uint32_t(t->channels);
     f.vertex_count = t->vertex_count;
     f.units = uint32_t(t->units);
+    f.version = t->type_known ? 2 : 1;  // read from a version 1 file: nothing more to record
+    f.type = uint32_t(t->type);
+    std::copy(t->albedo, t->albedo + 3, f.albedo);
     f.data = t->data;
     prt::write_file_atomic(path, prt::encode_transport(f));
   });
@@ -387,6 +390,9 @@ PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_tr
     t->channels = int(f.channels);
     t->units = prt_units(f.units);
     t->vertex_count = size_t(f.vertex_count);
+    t->type_known = f.version >= 2;
+    t->type = prt_transport_type(f.type);  // validated by read_transport
+    std::copy(f.albedo, f.albedo + 3, t->albedo);
     t->data = std::move(f.data);
     *out = t.release();
   });

@@ -1,6 +1,7 @@
 #include "bake/bake.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <cmath>
 #include <string>
@@ -374,6 +375,7 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   bool grey = true;
   const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
   auto t = new_transport(s, o.order, o.units, grey, o.type);
+  for (int c = 0; c < 3; ++c) t->albedo[c] = o.albedo[c];
   const size_t coeffs = size_t(sh_count(o.order));
   auto store = [&](size_t v, const std::vector<double>& g) { store_vertex(*t, albedo, v, g.data()); };
 
@@ -469,7 +471,12 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
 }
 
 std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_scene& s, const float albedo[3]) {
-  const bool inter = g.type == PRT_TRANSPORT_INTERREFLECTED;
+  const bool inter = g.type_known && g.type == PRT_TRANSPORT_INTERREFLECTED;
+  if (g.units == PRT_UNITS_GEOMETRIC && g.channels != 1 && !g.type_known)
+    fail(PRT_ERROR_INVALID_ARGUMENT,
+         "the transport was read from a version 1 .prtt, which records neither its type nor the albedo it "
+         "was baked with: a 3-channel geometric transport is interreflected, and the albedo given cannot be "
+         "checked against the bake's (bake it again, or write it with this prt, version 2)");
   if (g.units != PRT_UNITS_GEOMETRIC || (g.channels != 1 && !inter))
     fail(PRT_ERROR_INVALID_ARGUMENT, "the transport is not geometric (PRT_UNITS_GEOMETRIC)");
   if (g.vertex_count != s.vertex_count())
@@ -482,12 +489,26 @@ std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_sc
         fail(PRT_ERROR_INVALID_ARGUMENT, "albedo[" + std::to_string(c) + "] " + std::to_string(albedo[c]) + " is outside [0, 1]");
       fallback[c] = albedo[c];
     }
+  bool uses_fallback = false;  // some vertex has no albedo of its own
+  for (size_t v = 0; v < s.vertex_count(); ++v) uses_fallback = uses_fallback || !s.has_albedo[v];
+  if (inter && uses_fallback && (fallback[0] != g.albedo[0] || fallback[1] != g.albedo[1] || fallback[2] != g.albedo[2])) {
+    const auto rgb = [](const float* c) {
+      char b[96];
+      std::snprintf(b, sizeof b, "(%.9g, %.9g, %.9g)", double(c[0]), double(c[1]), double(c[2]));
+      return std::string(b);
+    };
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the interreflected transport was baked with albedo " + rgb(g.albedo) +
+                                         " but apply_albedo was given " + rgb(fallback) +
+                                         ": its bounces saw the bake's albedo, so pass that one");
+  }
   bool grey = true;
   const std::vector<float> a = vertex_albedo(s, fallback, &grey);
   if (inter && g.channels != (grey ? 1 : 3))
     fail(PRT_ERROR_INVALID_ARGUMENT, "an interreflected transport takes the albedo it was baked with (" +
                                          std::to_string(g.channels) + " channels)");
   auto t = new_transport(s, g.order, PRT_UNITS_RADIANCE, grey, g.type);
+  std::copy(g.albedo, g.albedo + 3, t->albedo);
+  t->type_known = g.type_known;
   const size_t coeffs = size_t(sh_count(g.order));
   for (size_t v = 0; v < g.vertex_count; ++v)
     for (int c = 0; c < t->channels; ++c) {

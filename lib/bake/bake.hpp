@@ -13,14 +13,21 @@ struct prt_transport {
   prt_units units = PRT_UNITS_RADIANCE;
   size_t vertex_count = 0;
   std::vector<float> data;  // [vertex][channel][k]
-  prt_transport_type type = PRT_TRANSPORT_UNSHADOWED;  // unknown (read from a file): unshadowed
+  prt_transport_type type = PRT_TRANSPORT_UNSHADOWED;
+  // The albedo the bake gave vertices without their own (prt_bake_desc.albedo, all 0 = 1): what
+  // an interreflected G's bounces saw, so what apply_albedo must be given.
+  float albedo[3] = {1, 1, 1};
+  // false when read from a version-1 .prtt, which records neither type nor albedo.
+  bool type_known = true;
 };
 
 namespace prt {
 
 std::unique_ptr<prt_transport> bake(prt_scene& scene, const prt_bake_desc& desc);
 
-// T = rho/pi * G for a geometric, non-interreflected transport (prt_transport_apply_albedo).
+// T = rho/pi * G for a geometric transport (prt_transport_apply_albedo): any albedo for an
+// unshadowed or shadowed one, the bake's for an interreflected one (checked where some vertex
+// has no albedo of its own); a 3-channel G of unknown type (version-1 file) is refused.
 std::unique_ptr<prt_transport> apply_albedo(const prt_transport& geometric, const prt_scene& scene,
                                             const float albedo[3]);
 

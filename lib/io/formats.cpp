@@ -270,8 +270,9 @@ void parse_albedo(const XmlContext& x, const pugi::xml_node& n, float out[3]) {
 // Binary transport
 // ---------------------------------------------------------------------------------------------
 
-constexpr size_t kHeaderBytes = 32;
-constexpr uint32_t kVersion = 1;
+constexpr size_t kHeaderBytesV1 = 32;
+constexpr size_t kHeaderBytes = 48;  // version 2
+size_t header_bytes(uint32_t version) { return version == 1 ? kHeaderBytesV1 : kHeaderBytes; }
 
 void put_u32(unsigned char* p, uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
@@ -566,6 +567,15 @@ std::string format_transport(size_t vertex_count, const std::vector<uint32_t>& f
 
 std::string encode_transport(const TransportFile& t) {
   const char* what = "encode_transport";
+  if (t.version != 1 && t.version != 2)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": version " + std::to_string(t.version) + " is not 1 or 2");
+  if (t.version == 2 && t.type > PRT_TRANSPORT_INTERREFLECTED)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": type " + std::to_string(t.type) + " is not 0, 1 or 2");
+  if (t.version == 2)
+    for (int c = 0; c < 3; ++c)
+      if (!(t.albedo[c] >= 0.0f && t.albedo[c] <= 1.0f))
+        fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": albedo[" + std::to_string(c) + "] " +
+                                             std::to_string(t.albedo[c]) + " is outside [0, 1]");
   if (t.order > PRT_MAX_ORDER)
     fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": order " + std::to_string(t.order) +
                                          " is above " + std::to_string(PRT_MAX_ORDER));
@@ -588,19 +598,30 @@ std::string encode_transport(const TransportFile& t) {
                " channel " + std::to_string(i / coeffs % t.channels) + " coefficient " +
                std::to_string(i % coeffs) + " is not finite");
 
+  const size_t head = header_bytes(t.version);
   size_t data_bytes = checked_mul(n, 4, what);
-  if (data_bytes > std::numeric_limits<size_t>::max() - kHeaderBytes)
+  if (data_bytes > std::numeric_limits<size_t>::max() - head)
     fail(PRT_ERROR_OVERFLOW, std::string(what) + ": file size overflows");
-  std::string out(kHeaderBytes + data_bytes, '\0');
+  std::string out(head + data_bytes, '\0');
   unsigned char* p = reinterpret_cast<unsigned char*>(&out[0]);
   std::memcpy(p, "PRTT", 4);
-  put_u32(p + 4, kVersion);
+  put_u32(p + 4, t.version);
   put_u32(p + 8, t.order);
   put_u32(p + 12, t.channels);
   put_u64(p + 16, t.vertex_count);
   put_u32(p + 24, t.units);
-  put_u32(p + 28, 0);
-  unsigned char* d = p + kHeaderBytes;
+  if (t.version == 1) {
+    put_u32(p + 28, 0);
+  } else {
+    put_u32(p + 28, t.type);
+    for (int c = 0; c < 3; ++c) {
+      uint32_t u;
+      std::memcpy(&u, &t.albedo[c], 4);
+      put_u32(p + 32 + 4 * c, u);
+    }
+    put_u32(p + 44, 0);
+  }
+  unsigned char* d = p + head;
   if (kLittleEndianHost) {
     if (n) std::memcpy(d, t.data.data(), data_bytes);
   } else {
@@ -627,12 +648,12 @@ TransportFile read_transport(const std::string& path) {
     fail(PRT_ERROR_IO, path + ": cannot read " + what + ": " + errno_text(errno));
   };
 
-  unsigned char h[kHeaderBytes];
-  size_t got = std::fread(h, 1, kHeaderBytes, f);
-  if (got < kHeaderBytes) {
+  unsigned char h[kHeaderBytes] = {};
+  size_t got = std::fread(h, 1, kHeaderBytesV1, f);
+  if (got < kHeaderBytesV1) {
     if (std::ferror(f)) read_fail("the header");
     fail(PRT_ERROR_BAD_INPUT, path + ": truncated header: " + std::to_string(got) +
-                                  " bytes, the header has " + std::to_string(kHeaderBytes));
+                                  " bytes, the header has " + std::to_string(kHeaderBytesV1));
   }
   if (std::memcmp(h, "PRTT", 4) != 0)
     fail(PRT_ERROR_BAD_INPUT, path + ": magic is " + hex_bytes(h, 4) +
@@ -643,10 +664,21 @@ TransportFile read_transport(const std::string& path) {
   t.channels = get_u32(h + 12);
   t.vertex_count = get_u64(h + 16);
   t.units = get_u32(h + 24);
-  uint32_t reserved = get_u32(h + 28);
-  if (version != kVersion)
+  if (version != 1 && version != 2)
     fail(PRT_ERROR_BAD_INPUT, path + ": version " + std::to_string(version) +
-                                  " is not supported (this prt reads version 1)");
+                                  " is not supported (this prt reads versions 1 and 2)");
+  t.version = version;
+  const size_t head = header_bytes(version);
+  if (version == 2) {
+    got = std::fread(h + kHeaderBytesV1, 1, head - kHeaderBytesV1, f);
+    if (got < head - kHeaderBytesV1) {
+      if (std::ferror(f)) read_fail("the header");
+      fail(PRT_ERROR_BAD_INPUT, path + ": truncated header: " + std::to_string(kHeaderBytesV1 + got) +
+                                    " bytes, the version 2 header has " + std::to_string(head));
+    }
+  }
+  const size_t reserved_at = version == 1 ? 28 : 44;
+  uint32_t reserved = get_u32(h + reserved_at);
   if (t.order > PRT_MAX_ORDER)
     fail(PRT_ERROR_BAD_INPUT, path + ": order " + std::to_string(t.order) + " is above " +
                                   std::to_string(PRT_MAX_ORDER));
@@ -656,9 +688,25 @@ TransportFile read_transport(const std::string& path) {
   if (t.units > 1)
     fail(PRT_ERROR_BAD_INPUT, path + ": units " + std::to_string(t.units) +
                                   " is not 0 (radiance) or 1 (geometric)");
+  if (version == 2) {
+    t.type = get_u32(h + 28);
+    if (t.type > PRT_TRANSPORT_INTERREFLECTED)
+      fail(PRT_ERROR_BAD_INPUT, path + ": type " + std::to_string(t.type) +
+                                    " is not 0 (unshadowed), 1 (shadowed) or 2 (interreflected)");
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t u = get_u32(h + 32 + 4 * c);
+      std::memcpy(&t.albedo[c], &u, 4);
+      if (!(t.albedo[c] >= 0.0f && t.albedo[c] <= 1.0f))
+        fail(PRT_ERROR_BAD_INPUT, path + ": albedo[" + std::to_string(c) + "] " + std::to_string(t.albedo[c]) +
+                                      " is outside [0, 1]");
+    }
+  } else {
+    t.type = 0;
+    t.albedo[0] = t.albedo[1] = t.albedo[2] = 0.0f;  // unknown
+  }
   if (reserved != 0)
-    fail(PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes 28-31) is " +
-                                  std::to_string(reserved) + ", not 0");
+    fail(PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes " + std::to_string(reserved_at) + "-" +
+                                  std::to_string(reserved_at + 3) + ") is " + std::to_string(reserved) + ", not 0");
 
   const std::string size_what = path + ": data size (vertex_count " +
                                 std::to_string(t.vertex_count) + " x channels " +
@@ -671,9 +719,9 @@ TransportFile read_transport(const std::string& path) {
   if (std::fseek(f, 0, SEEK_END) != 0) read_fail("the file length");
   long end = std::ftell(f);
   if (end < 0) read_fail("the file length");
-  if (static_cast<size_t>(end) < kHeaderBytes)
+  if (static_cast<size_t>(end) < head)
     fail(PRT_ERROR_BAD_INPUT, path + ": truncated header (the file shrank while reading)");
-  size_t remaining = static_cast<size_t>(end) - kHeaderBytes;
+  size_t remaining = static_cast<size_t>(end) - head;
   if (remaining < data_bytes)
     fail(PRT_ERROR_BAD_INPUT, path + ": truncated data: " + std::to_string(remaining) +
                                   " bytes after the header, vertex_count " +
@@ -684,7 +732,7 @@ TransportFile read_transport(const std::string& path) {
                                   " extra bytes after the data (vertex_count " +
                                   std::to_string(t.vertex_count) + " needs " +
                                   std::to_string(data_bytes) + ")");
-  if (std::fseek(f, static_cast<long>(kHeaderBytes), SEEK_SET) != 0) read_fail("the data");
+  if (std::fseek(f, static_cast<long>(head), SEEK_SET) != 0) read_fail("the data");
 
   t.data.resize(n);
   if (n) {

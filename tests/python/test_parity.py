@@ -44,9 +44,10 @@ def test_prtt_layout_is_the_documented_one(bunny, tmp_path):
     t = bunny.bake(order=1, samples=16, seed=2)
     t.write(tmp_path / "t.prtt")
     raw = read_bytes(tmp_path / "t.prtt")
-    magic, version, order, channels, vertices, units, reserved = struct.unpack("<4sIIIQII", raw[:32])
-    assert (magic, version, order, channels, vertices, units, reserved) == (b"PRTT", 1, 1, 1, t.vertex_count, 0, 0)
-    assert raw[32:] == t.data.astype("<f4").tobytes()
+    magic, version, order, channels, vertices, units, type_, r, g, b, reserved = struct.unpack("<4sIIIQIIfffI", raw[:48])
+    assert (magic, version, order, channels, vertices, units) == (b"PRTT", 2, 1, 1, t.vertex_count, 0)
+    assert (type_, r, g, b, reserved) == (1, 1.0, 1.0, 1.0, 0)  # shadowed (the default), albedo 1
+    assert raw[48:] == t.data.astype("<f4").tobytes()
 
 
 def test_homework_pipeline_equals_prt_bake_of_the_xml(ctx, cli, tmp_path):
