@@ -1,5 +1,6 @@
 #include "image_io.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -289,28 +290,37 @@ std::string encode_gif(const std::vector<std::vector<uint8_t>>& frames, int widt
 }
 
 PendingFiles::~PendingFiles() {
-  for (const auto& f : files_) std::remove(f.first.c_str());
+  for (const auto& s : sets_) prt_output_set_destroy(s.second);
 }
 
 void PendingFiles::add(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
-  FILE* f = std::fopen(tmp.c_str(), "wb");
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  prt_output_set* set = nullptr;
+  for (const auto& s : sets_)
+    if (s.first == dir) set = s.second;
+  if (!set) {
+    struct stat st;  // an image's folder must exist (output sets would create one level)
+    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw std::runtime_error(path + ": cannot write: no folder " + dir);
+    if (prt_output_set_create(nullptr, dir.c_str(), &set) != PRT_OK) throw std::runtime_error(prt_last_error(nullptr));
+    sets_.emplace_back(dir, set);
+  }
+  const char* staged = nullptr;
+  if (prt_output_set_stage(set, name.c_str(), &staged) != PRT_OK) throw std::runtime_error(prt_last_error(nullptr));
+  FILE* f = std::fopen(staged, "wb");
   if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  files_.emplace_back(tmp, path);
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  errno = 0;
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0;
   const int e = errno;
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": write failed: " + std::strerror(ok ? errno : e));
+  if (std::fclose(f) != 0 || !ok)
+    throw std::runtime_error(path + ": cannot write: " + std::strerror(ok ? errno : e ? e : EIO));
 }
 
 void PendingFiles::commit() {
-  for (size_t i = 0; i < files_.size(); ++i) {
-    if (std::rename(files_[i].first.c_str(), files_[i].second.c_str()) != 0) {
-      const std::string msg = files_[i].second + ": cannot rename into place: " + std::strerror(errno);
-      files_.erase(files_.begin(), files_.begin() + long(i));
-      throw std::runtime_error(msg);
-    }
-  }
-  files_.clear();
+  for (const auto& s : sets_)
+    if (prt_output_set_commit(s.second) != PRT_OK) throw std::runtime_error(prt_last_error(nullptr));
 }
 
 }  // namespace prt_render

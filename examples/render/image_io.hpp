@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "prt.h"
+
 namespace prt_render {
 
 // The exact sRGB transfer curve of a linear value in [0, 1] (clamped).
@@ -25,16 +27,21 @@ std::string encode_png(const std::vector<uint8_t>& rgb, int width, int height);
 // 256 (lossless), else 256 by median cut with 4x4 ordered dithering.
 std::string encode_gif(const std::vector<std::vector<uint8_t>>& frames, int width, int height, int delay_cs);
 
-// Output files written under temporary names and renamed into place by commit(), so a failed
-// run leaves none of them; without commit() the destructor removes the temporaries.
+// Output files written through the library's output sets (prt.h "Writing outputs"): each is
+// staged beside its name (links followed; a device or FIFO written directly) and moved into
+// place by commit(), one set per folder, so a failed run leaves none of them; without commit()
+// the destructor removes the temporaries.
 class PendingFiles {
  public:
+  PendingFiles() = default;
+  PendingFiles(const PendingFiles&) = delete;
+  PendingFiles& operator=(const PendingFiles&) = delete;
   ~PendingFiles();
   void add(const std::string& path, const std::string& bytes);  // throws naming the path
   void commit();
 
  private:
-  std::vector<std::pair<std::string, std::string>> files_;  // temporary, final
+  std::vector<std::pair<std::string, prt_output_set*>> sets_;  // folder, its set
 };
 
 }  // namespace prt_render
