@@ -11,15 +11,17 @@ missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
-[ -z "$missing" ] && exit 0
-echo "Installing:$missing"
-SUDO=""
-[ "$(id -u)" -ne 0 ] && SUDO=sudo
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+if [ -n "$missing" ]; then
+  echo "Installing:$missing"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+fi
 
-# The Python bindings' tests: numpy, cffi and pytest for the python3 on PATH (PyPI).
-if command -v python3 >/dev/null 2>&1 && ! python3 -c "import numpy, cffi, pytest" >/dev/null 2>&1; then
-  echo "Installing numpy cffi pytest for $(command -v python3)"
-  python3 -m pip install -q numpy cffi pytest || PIP_BREAK_SYSTEM_PACKAGES=1 python3 -m pip install -q numpy cffi pytest
+# The Python bindings' tests: numpy, cffi and pytest for the python3 on PATH (PyPI); trimesh
+# for Scene.add_trimesh's tests (tests/python/test_albedo.py).
+if command -v python3 >/dev/null 2>&1 && ! python3 -c "import numpy, cffi, pytest, trimesh" >/dev/null 2>&1; then
+  echo "Installing numpy cffi pytest trimesh for $(command -v python3)"
+  python3 -m pip install -q numpy cffi pytest trimesh || PIP_BREAK_SYSTEM_PACKAGES=1 python3 -m pip install -q numpy cffi pytest trimesh
 fi

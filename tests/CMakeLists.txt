@@ -43,6 +43,12 @@ foreach(src ${PRT_TEST_SOURCES})
   if(bad)
     message(FATAL_ERROR "${src}: a TEST_CASE name contains ';' (CTest would split it): ${bad}")
   endif()
+  # A name starting with '-' is read by Catch as an option ("-o ..." = write the report to a file
+  # and run every test): refuse it too.
+  file(STRINGS ${src} dash REGEX "TEST_CASE\\(\"-")
+  if(dash)
+    message(FATAL_ERROR "${src}: a TEST_CASE name starts with '-' (Catch would take it for an option): ${dash}")
+  endif()
 endforeach()
 
 # The Python bindings (bindings/python), through the library just built.
