@@ -257,9 +257,10 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
 
 /* Loads a mesh file (.obj .ply .off .stl; docs/conventions.md section 5 has the vertex
  * identity rule and the vertex order) and adds it as prt_scene_add_mesh does. The file's
- * vertices come first, in file order: file vertex i is vertex *first_vertex + i (vertices on no
- * face included) unless an earlier one merged with another by the identity rule; vertices split
- * off a file vertex (a second normal or albedo) follow, in order of first use in the faces. */
+ * vertices come first, in file order: file vertex i is vertex *first_vertex + i, always
+ * (vertices on no face included; two file vertices are never merged, even when identical);
+ * vertices split off a file vertex (a second normal or albedo) follow, in order of first use in
+ * the faces. */
 PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex);
 
 /* Builds the Embree BVH. Call after the last mesh and before baking. */

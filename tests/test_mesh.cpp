@@ -1,6 +1,7 @@
 // The mesh loader (lib/mesh/mesh.cpp): OBJ/PLY/OFF/STL through OpenMesh, the vertex identity
-// rule (distinct (position, normal, albedo) triples are distinct vertices), fan triangulation in
-// file order, degenerate triangles, unused vertices and the error paths.
+// rule (a file vertex is one vertex per distinct (normal, albedo) it is used with; two file
+// vertices are never merged), the vertex order, fan triangulation in file order, degenerate
+// triangles, unused vertices and the error paths.
 //
 // Data: tests/data/meshes (see its README) and the homework's tests/data/games202/mary.obj. The
 // small meshes are written by the tests into a temporary folder.
@@ -10,7 +11,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <random>
 #include <sstream>
@@ -111,7 +114,8 @@ TEST_CASE("cornell box: negative indices and fan triangulation - usemtl Kd is th
   REQUIRE(m.triangles.size() == 3 * 36);
   CHECK(m.degenerate_triangles == 0);
   // 76 `v`, the front wall's 4 are used by no face (kept in place). Every wall lists its own
-  // vertices, so the computed normals stay flat and nothing merges: 76 vertices, in file order.
+  // vertices, so the computed normals stay flat and each `v` has one normal and one colour (no
+  // split vertices): 76 vertices, in file order.
   CHECK(m.unused_vertices == 4);
   CHECK(m.positions.size() == 3 * 76);
   CHECK(m.normals_computed);
@@ -581,10 +585,10 @@ TEST_CASE("mary.obj: the homework's corner count - a missing Marry.mtl is a warn
   CHECK(m.albedo.empty());
   REQUIRE(m.warnings.size() == 1);
   CHECK(m.warnings[0] == "mtllib Marry.mtl not found: no albedo");
-  // 6794 distinct (position, normal) pairs. nori reports 7905: it keeps distinct v/vt/vn index
-  // triples, and the file lists 7419 `v` of which only 5519 positions are distinct (it repeats
-  // positions along seams, with the same normals), so merging by value gives fewer vertices.
-  CHECK(m.positions.size() == 3 * 6794);
+  // The file's 7419 `v` (1900 of them repeat an earlier one's position along seams, with the
+  // same normal: never merged) and 486 split vertices (a `v` used with a second `vn`): 7905,
+  // which is also nori's count of distinct v/vt/vn index triples.
+  CHECK(m.positions.size() == 3 * 7905);
 }
 
 TEST_CASE("area_weighted_normals weighs each triangle by its area", "[mesh]") {
@@ -639,8 +643,8 @@ TEST_CASE("meshes load from several threads at once", "[mesh]") {
 }
 
 // ------------------------------------------------------------------------------------------
-// Vertex order (conventions section 5): vertex i is file vertex i wherever the identity rule
-// allows it; split vertices come after all the file's vertices, in order of first use.
+// Vertex order (conventions section 5): vertex i is file vertex i, always (two file vertices
+// are never merged); split vertices come after all the file's vertices, in order of first use.
 
 namespace {
 
@@ -746,4 +750,140 @@ TEST_CASE("vertex order: STL vertices are its distinct points in order of first 
   for (uint32_t i = 0; i < 4; ++i) CHECK(position(m, i) == pts[i]);
   CHECK(m.file_corners == std::vector<uint32_t>{3, 0, 1});
   CHECK(m.unused_vertices == 1);
+}
+
+TEST_CASE("vertex order: identical file vertices are never merged in OBJ, PLY and OFF", "[mesh]") {
+  TempDir dir("mesh-identical");
+  // Six `v`, where v3 repeats v1 and v5 repeats v2 (same position; used with the same normal
+  // and the same material, so the same triple). Strict index identity: vertex i is file vertex
+  // i whatever the triples; only the corners of ONE file vertex with the same normal and albedo
+  // share a vertex (face 3 adds none), and a split belongs to its own file vertex (face 5's
+  // split of v3 is not face 4's split of v1).
+  const Vec file_v[6] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  write_file(dir.file("m.mtl"), "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
+  std::string obj = "mtllib m.mtl\n";
+  for (const Vec& v : file_v) obj += vertex_line(v);
+  obj += "vn 0 0 1\nvn 0 0 -1\nusemtl red\n"
+         "f 1//1 2//1 3//1\n"   // 0 1 2
+         "f 4//1 5//1 6//1\n"   // 3 4 5: v3, v5 are identical to v1, v2 and keep their own index
+         "f 2//1 5//1 6//1\n"   // 1 4 5: the same triples of the same file vertices, no new vertex
+         "f 1//2 3//2 2//2\n"   // splits of v0 v2 v1 (normal -z): 6 7 8
+         "f 4//2 6//2 5//2\n"   // splits of v3 v5 v4: 9 10 11 (equal to 8 and 7, not merged)
+         "usemtl blue\n"
+         "f 4//1 5//1 6//1\n";  // splits by albedo of v3 v4 v5: 12 13 14
+  write_file(dir.file("same.obj"), obj);
+  SECTION("OBJ: same v, vn and Kd") {
+    const MeshData m = prt::load_mesh(dir.file("same.obj"));
+    REQUIRE(m.positions.size() == 3 * (6 + 9));
+    for (uint32_t i = 0; i < 6; ++i) CHECK(position(m, i) == file_v[i]);
+    CHECK(m.file_corners ==
+          std::vector<uint32_t>{0, 1, 2, 3, 4, 5, 1, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14});
+    const uint32_t split_of[9] = {0, 2, 1, 3, 5, 4, 3, 4, 5};
+    for (uint32_t k = 0; k < 9; ++k) CHECK(position(m, 6 + k) == file_v[split_of[k]]);
+    REQUIRE(m.albedo.size() == m.positions.size());
+    for (uint32_t i = 0; i < 15; ++i) {
+      INFO("vertex " << i);
+      CHECK(normal(m, i) == (i >= 6 && i < 12 ? Vec{0, 0, -1} : Vec{0, 0, 1}));
+      CHECK(albedo(m, i) == (i >= 12 ? Vec{0, 0, 1} : Vec{1, 0, 0}));
+    }
+    CHECK(m.unused_vertices == 0);
+  }
+
+  // PLY and COFF: per-vertex normals and colours, so no splits; v3 and v5 repeat v1 and v2 in
+  // everything (position, normal, colour) and still keep their indices.
+  const char* rows[6] = {"0 0 0", "1 0 0", "0 1 0", "1 0 0", "1 1 0", "0 1 0"};
+  const std::string faces = "3 0 1 2\n3 3 4 5\n3 1 4 5\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "element face 3\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string coff = "COFF\n6 3 0\n";
+  for (const char* r : rows) {
+    ply += std::string(r) + " 0 0 1 255 0 0\n";
+    coff += std::string(r) + " 255 0 0 255\n";
+  }
+  write_file(dir.file("same.ply"), ply + faces);
+  write_file(dir.file("same.off"), coff + faces);
+  SECTION("PLY and COFF") {
+    for (const char* name : {"same.ply", "same.off"}) {
+      INFO(name);
+      const MeshData f = prt::load_mesh(dir.file(name));
+      CHECK(f.positions.size() == 3 * 6);  // the file's vertex count, no splits
+      if (f.positions.size() != 3 * 6 || f.albedo.size() != f.positions.size()) continue;
+      for (uint32_t i = 0; i < 6; ++i) {
+        CHECK(position(f, i) == file_v[i]);
+        CHECK(normal(f, i) == Vec{0, 0, 1});  // OFF: computed per file vertex, all faces face +z
+        CHECK(albedo(f, i) == Vec{1, 0, 0});
+      }
+      CHECK(f.file_corners == std::vector<uint32_t>{0, 1, 2, 3, 4, 5, 1, 4, 5});
+    }
+  }
+
+  SECTION("through the C API: the scene's rows are the file's vertices, then the splits") {
+    prt_test::Context ctx;
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    uint32_t first = 99;
+    REQUIRE(prt_scene_load_mesh(s, dir.file("same.obj").c_str(), &first) == PRT_OK);
+    CHECK(first == 0);
+    prt_scene_data d = {sizeof d};
+    REQUIRE(prt_scene_get_data(s, &d) == PRT_OK);
+    REQUIRE(d.vertex_count == 15);
+    for (size_t i = 0; i < 6; ++i)
+      CHECK(Vec{d.positions[3 * i], d.positions[3 * i + 1], d.positions[3 * i + 2]} == file_v[i]);
+    prt_scene_destroy(s);
+  }
+}
+
+TEST_CASE("vertex order: mary.obj's vertex i is its i-th `v` line, splits after", "[mesh]") {
+  // The homework's mesh repeats 1900 of its `v` along seams (same position and normal): they
+  // keep their indices, so arrays baked from it line up with the file's vertex list.
+  const std::string path = prt_test::data_path("games202/mary.obj");
+  std::ifstream in(path);
+  REQUIRE(in);
+  std::vector<Vec> v;
+  std::vector<uint32_t> corner_v;  // 0-based file vertex of each corner, in face order
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("v ", 0) == 0) {
+      Vec p;
+      REQUIRE(std::sscanf(line.c_str() + 2, "%f %f %f", &p[0], &p[1], &p[2]) == 3);
+      v.push_back(p);
+    } else if (line.rfind("f ", 0) == 0) {
+      std::istringstream f(line.substr(2));
+      std::string c;
+      int n = 0;
+      while (f >> c) {
+        corner_v.push_back(uint32_t(std::stoul(c.substr(0, c.find('/'))) - 1));  // all positive
+        ++n;
+      }
+      REQUIRE(n == 3);  // Mary is all triangles: corner k of the file is file_corners[k]
+    }
+  }
+  REQUIRE(v.size() == 7419);
+  MeshData m;
+  {
+    std::ostringstream err;
+    std::streambuf* old = std::cerr.rdbuf(err.rdbuf());
+    try {
+      m = prt::load_mesh(path);
+    } catch (...) {
+      std::cerr.rdbuf(old);
+      throw;
+    }
+    std::cerr.rdbuf(old);
+  }
+  REQUIRE(m.positions.size() == 3 * (v.size() + 486));
+  size_t wrong = 0;
+  for (uint32_t i = 0; i < v.size(); ++i) wrong += position(m, i) != v[i];
+  CHECK(wrong == 0);
+  // Every corner is its file vertex, or a split vertex (numbered after them) at its position.
+  REQUIRE(m.file_corners.size() == corner_v.size());
+  size_t misplaced = 0;
+  for (size_t k = 0; k < corner_v.size(); ++k) {
+    const uint32_t got = m.file_corners[k];
+    misplaced += got < v.size() ? got != corner_v[k] : position(m, got) != v[corner_v[k]];
+  }
+  CHECK(misplaced == 0);
 }

@@ -8,23 +8,24 @@
 //   albedo:   the corner's face material Kd (OBJ, usemtl + mtllib; a face without one gets 1,
 //             with a warning), or the vertex colour (PLY, COFF; 8-bit values / 255), clamped to
 //             [0, 1]; or none at all (albedo empty) when the file has no colour.
-// Distinct triples are distinct prt vertices, identical triples (exact float equality, -0 == +0)
-// are one vertex. So hard edges (`f 1//1 2//1 ...` with a different vn per face) and material
-// boundaries keep their own normals and albedo, and a smooth mesh whose file repeats a position
-// with the same normal is merged. Where normals are computed, they are computed per file vertex,
-// so the file's own sharing decides what is smooth: a cube written with 8 shared `v` has 8
+// The corners of ONE file vertex (one `v` line, one PLY/OFF vertex) with the same normal and
+// albedo (exact float equality, -0 == +0) are one prt vertex; each other (normal, albedo) it is
+// used with is a split vertex. Two file vertices are never merged, not even when their triples
+// are identical (a file that repeats a `v` line along a seam keeps both): the file's indices are
+// the scene's. So hard edges (`f 1//1 2//1 ...` with a different vn per face) and material
+// boundaries keep their own normals and albedo, and a smooth mesh that shares its `v` lines
+// stays one vertex per `v`. Where normals are computed, they are computed per file vertex, so
+// the file's own sharing decides what is smooth: a cube written with 8 shared `v` has 8
 // vertices with diagonal normals, the Cornell box (every wall lists its own `v`) stays flat.
 //
-// VERTEX ORDER: first the file's vertices in file order, file vertex i as the triple of its first
-// corner (first in the order the fan triangles, in face order, use corners); then every other
-// triple of the corners (split vertices: a file vertex used with a second normal or albedo), in
-// order of first use by those corners. A triple is numbered once: a file vertex whose triple
-// equals an earlier one's (same position, normal and albedo: merged) takes no index, and the
-// later file vertices move down by one. So where no file vertex merges with an earlier one,
-// vertex i is file vertex i for every i below the file's vertex count, with its first corner's
-// normal and albedo, and the split vertices are numbered from the vertex count up. STL has no
-// shared vertices: OpenMesh's reader merges equal points, so its vertices are the distinct
-// points in order of first appearance in the file (points of a dropped facet included).
+// VERTEX ORDER: vertex i is file vertex i for every i below the file's vertex count, always,
+// with the (normal, albedo) of its first corner (first in the order the fan triangles, in face
+// order, use corners). Then the split vertices (a file vertex used with a second normal or
+// albedo), numbered from the file's vertex count up in order of first use by those corners.
+// STL has no shared vertices: OpenMesh's reader merges equal points, so its vertices are the
+// distinct points in order of first appearance in the file (points of a dropped facet
+// included); their normals are computed per point and STL has no colour, so there are no split
+// vertices.
 //
 // AREA-WEIGHTED NORMALS (files without normals): each polygon adds its vector area (the sum of
 // the cross products of its non-degenerate fan triangles) to each of its distinct vertices, so
@@ -1200,7 +1201,7 @@ bool unit(const double* s, float* out) {
 }
 
 struct KeyHash {
-  size_t operator()(const std::array<uint32_t, 9>& k) const noexcept {
+  size_t operator()(const std::array<uint32_t, 7>& k) const noexcept {
     uint64_t h = 1469598103934665603ull;
     for (uint32_t x : k) {
       h ^= x;
@@ -1306,19 +1307,22 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
                        " corners have a zero, non-finite or missing normal in the file: "
                        "area-weighted normal used");
 
-  // The identity merge, numbered in file order (see VERTEX ORDER above).
+  // The identity rule, numbered in file order (see VERTEX ORDER above). The key is (file vertex,
+  // normal, albedo): corners of one file vertex with equal normal and albedo share a vertex, two
+  // file vertices never do.
   const bool has_albedo = !m.corner_albedo.empty();
-  std::unordered_map<std::array<uint32_t, 9>, uint32_t, KeyHash> index;
-  index.reserve(n_corners);
-  std::array<uint32_t, 9> key{};
-  auto number = [&](const float* pos, const float* nrm, const float* alb) {
+  std::unordered_map<std::array<uint32_t, 7>, uint32_t, KeyHash> index;
+  index.reserve(nv + n_corners / 4);
+  std::array<uint32_t, 7> key{};
+  auto number = [&](uint32_t v, const float* nrm, const float* alb) {
+    key[0] = v;
     for (int i = 0; i < 3; ++i) {
-      key[size_t(i)] = float_key(pos[i]);
-      key[size_t(3 + i)] = float_key(nrm[i]);
-      key[size_t(6 + i)] = alb ? float_key(alb[i]) : 0u;
+      key[size_t(1 + i)] = float_key(nrm[i]);
+      key[size_t(4 + i)] = alb ? float_key(alb[i]) : 0u;
     }
     auto ins = index.emplace(key, uint32_t(out.positions.size() / 3));
     if (ins.second) {
+      const float* pos = &p[3 * size_t(v)];
       out.positions.insert(out.positions.end(), pos, pos + 3);
       out.normals.insert(out.normals.end(), nrm, nrm + 3);
       if (alb) out.albedo.insert(out.albedo.end(), alb, alb + 3);
@@ -1331,13 +1335,12 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
   for (uint32_t c : tri_corner)
     if (first_corner[m.corner_vertex[c]] == kNone) first_corner[m.corner_vertex[c]] = c;
   std::vector<uint32_t> corner_out(n_corners, kNone);
-  // 1. The file's vertices in file order.
+  // 1. The file's vertices in file order: file vertex v is vertex v, always.
   const float kUp[3] = {0.0f, 0.0f, 1.0f}, kWhite[3] = {1.0f, 1.0f, 1.0f};
   for (size_t v = 0; v < nv; ++v) {
-    const float* pos = &p[3 * v];
     const uint32_t c = first_corner[v];
     if (c != kNone) {
-      corner_out[c] = number(pos, &corner_n[3 * size_t(c)],
+      corner_out[c] = number(uint32_t(v), &corner_n[3 * size_t(c)],
                              has_albedo ? &m.corner_albedo[3 * size_t(c)] : nullptr);
       continue;
     }
@@ -1351,7 +1354,7 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
     const float* alb = nullptr;
     if (has_albedo)
       alb = !m.vertex_albedo.empty() && m.vertex_has_albedo[v] ? &m.vertex_albedo[3 * v] : kWhite;
-    number(pos, nrm, alb);
+    number(uint32_t(v), nrm, alb);
   }
   // 2. The other triples (split vertices), in order of first use by the triangles' corners.
   out.file_corners.reserve(3 * n_tris);
@@ -1360,7 +1363,7 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
     for (int k = 0; k < 3; ++k) {
       const uint32_t c = tri_corner[3 * t + size_t(k)];
       if (corner_out[c] == kNone)
-        corner_out[c] = number(&p[3 * size_t(m.corner_vertex[c])], &corner_n[3 * size_t(c)],
+        corner_out[c] = number(m.corner_vertex[c], &corner_n[3 * size_t(c)],
                                has_albedo ? &m.corner_albedo[3 * size_t(c)] : nullptr);
       out.file_corners.push_back(corner_out[c]);
     }

@@ -10,8 +10,8 @@ namespace prt {
 
 struct MeshData {
   // Per vertex (see the identity rule and the vertex order in lib/mesh/mesh.cpp and
-  // docs/conventions.md section 5: file vertex i is vertex i unless an earlier one merged; split
-  // vertices follow the file's):
+  // docs/conventions.md section 5: file vertex i is vertex i, always; split vertices follow the
+  // file's):
   std::vector<float> positions;  // 3 floats per vertex
   std::vector<float> normals;    // 3 floats per vertex, unit length
   std::vector<float> albedo;     // 3 floats per vertex (linear RGB in [0,1]), or empty: none in the file
