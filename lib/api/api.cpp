@@ -496,19 +496,24 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
 // Rotations (docs/rotation.md). Checks rotation[9] (finite, orthonormal, det +1, each within
 // 1e-6) and writes its nearest rotation to out. Internal linkage.
 static void prt_rotation_checked_(const double* rotation, double out[9]) {
+  // Messages are built only on failure: this runs once per prt_sh_rotate, whose cost at order 2
+  // is a few hundred nanoseconds (bench_rotate).
   const auto g = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", v);
     return std::string(b);
   };
-  require(rotation != nullptr, "rotation is NULL");
+  if (!rotation) prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation is NULL");
   for (int i = 0; i < 9; ++i)
-    require(std::isfinite(rotation[i]), "rotation[" + std::to_string(i) + "] is not finite");
+    if (!std::isfinite(rotation[i]))
+      prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation[" + std::to_string(i) + "] is not finite");
   const double orth = prt::rotation_orthogonality_error(rotation);
-  require(orth <= 1e-6, "rotation is not orthonormal: max |R R^T - I| = " + g(orth) + " (allowed 1e-6)");
+  if (!(orth <= 1e-6))
+    prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation is not orthonormal: max |R R^T - I| = " + g(orth) + " (allowed 1e-6)");
   const double det = prt::rotation_determinant(rotation);
-  require(std::abs(det - 1.0) <= 1e-6, "rotation has determinant " + g(det) + ", not +1 within 1e-6" +
-                                           std::string(det < 0.0 ? " (a reflection, not a rotation)" : ""));
+  if (!(std::abs(det - 1.0) <= 1e-6))
+    prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation has determinant " + g(det) + ", not +1 within 1e-6" +
+                                              std::string(det < 0.0 ? " (a reflection, not a rotation)" : ""));
   prt::nearest_rotation(rotation, out);
 }
 
@@ -544,16 +549,16 @@ PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], d
 PRT_API prt_status prt_sh_rotate(int order, int channels, const double rotation[9], const double* in,
                                  double* out) {
   return guard(nullptr, [&] {
-    require(order >= 0 && order <= PRT_MAX_ORDER,
-            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
-    require(channels >= 1, "channels is " + std::to_string(channels) + " (expected >= 1)");
-    require(in != nullptr, "in is NULL");
-    require(out != nullptr, "out is NULL");
+    if (order < 0 || order > PRT_MAX_ORDER)
+      prt::fail(PRT_ERROR_INVALID_ARGUMENT,
+                "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    if (channels < 1)
+      prt::fail(PRT_ERROR_INVALID_ARGUMENT, "channels is " + std::to_string(channels) + " (expected >= 1)");
+    if (!in) prt::fail(PRT_ERROR_INVALID_ARGUMENT, "in is NULL");
+    if (!out) prt::fail(PRT_ERROR_INVALID_ARGUMENT, "out is NULL");
     double r[9];
     prt_rotation_checked_(rotation, r);
-    std::vector<double> blocks(prt::sh_rotation_size(order));
-    prt::sh_rotation_ir(order, r, blocks.data());
-    prt::sh_rotate(order, channels, blocks.data(), in, out);
+    prt::sh_rotate_by(order, channels, r, in, out);  // no whole matrix, no per-call scratch
   });
 }
 

@@ -343,4 +343,52 @@ void sh_rotate(int order, int channels, const double* blocks, const double* in, 
   }
 }
 
+void sh_rotate_by(int order, int channels, const double r[9], const double* in, double* out) {
+  const size_t C = size_t(channels);
+  for (size_t c = 0; c < C; ++c) out[c] = in[c];  // band 0: M = 1
+  if (order <= 0) return;
+  // Band l of M needs only band 1 and band l-1: two bands of scratch, not the whole matrix, and
+  // none allocated per call (on the stack up to order 4, else a per-thread buffer kept).
+  const size_t n_max = size_t(2 * order + 1);
+  const size_t need = 9 + 2 * n_max * n_max + n_max * C;
+  double local[9 + 2 * 81 + 9 * 4];
+  thread_local std::vector<double> kept;
+  double* scratch = local;
+  if (need > sizeof local / sizeof local[0]) {
+    if (kept.size() < need) kept.resize(need);
+    scratch = kept.data();
+  }
+  double* ir1 = scratch;
+  double* prev = ir1 + 9;
+  double* cur = prev + n_max * n_max;
+  double* band = cur + n_max * n_max;
+  const int p[3] = {1, 2, 0};  // Ivanic-Ruedenberg's band 1 basis (y, z, x), as sh_rotation_ir
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) ir1[3 * i + j] = r[3 * p[i] + p[j]];
+  const Band r1(ir1, 1);
+  // out band l = M_l in band l, with M_l = (-1)^(m+m') times their block: the same products,
+  // summed in the same order, as sh_rotation_ir followed by sh_rotate (the same bits).
+  auto apply = [&](const double* ir_block, int l) {
+    const size_t n = size_t(2 * l + 1), k0 = size_t(l) * size_t(l);
+    std::copy(in + C * k0, in + C * (k0 + n), band);
+    for (size_t i = 0; i < n; ++i)
+      for (size_t c = 0; c < C; ++c) {
+        double sum = 0.0;
+        for (size_t j = 0; j < n; ++j) {
+          const double m = ((i + j) & 1) ? -ir_block[i * n + j] : ir_block[i * n + j];
+          sum += m * band[j * C + c];
+        }
+        out[C * (k0 + i) + c] = sum;
+      }
+  };
+  apply(ir1, 1);
+  const double* last = ir1;
+  for (int l = 2; l <= order; ++l) {
+    ir_band(r1, Band(const_cast<double*>(last), l - 1), l, Band(cur, l));
+    apply(cur, l);
+    last = cur;
+    std::swap(prev, cur);
+  }
+}
+
 }  // namespace prt

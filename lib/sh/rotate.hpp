@@ -62,4 +62,9 @@ double sh_projection_condition(int l);
 // is read before it is written); other overlaps are not.
 void sh_rotate(int order, int channels, const double* blocks, const double* in, double* out);
 
+// sh_rotation_ir then sh_rotate (the same bits), without the whole matrix: each band's block is
+// built from the previous one and applied at once, in scratch that is not allocated per call.
+// r must be a rotation, as for sh_rotation_ir. in == out is allowed.
+void sh_rotate_by(int order, int channels, const double r[9], const double* in, double* out);
+
 }  // namespace prt
