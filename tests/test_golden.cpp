@@ -35,13 +35,72 @@ std::string hex(uint64_t h) {
   return b;
 }
 
+const std::string kTable = prt_test::data_path("golden/hashes.tsv");
+
+// The table's sections, by name prefix: "cli." rows are the command-line tool's (the CLI test
+// case below), "python." rows tests/python/test_golden.py's; every other row is the API's.
+const char* const kSections[] = {"cli.", "python."};
+
+bool in_section(const std::string& name, const std::string& section) {
+  if (!section.empty()) return name.compare(0, section.size(), section) == 0;
+  for (const char* s : kSections)
+    if (name.compare(0, std::strlen(s), s) == 0) return false;
+  return true;
+}
+
+std::map<std::string, std::string> read_table() {
+  std::ifstream f(kTable);
+  REQUIRE(f.good());
+  std::map<std::string, std::string> rows;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t tab = line.find('\t');
+    rows[line.substr(0, tab)] = line.substr(tab + 1);
+  }
+  return rows;
+}
+
 struct Golden {
   std::map<std::string, std::string> got;
   void add(const std::string& name, const void* data, size_t n) { got[name] = hex(fnv1a(data, n)); }
   void add(const std::string& name, const std::string& bytes) { add(name, bytes.data(), bytes.size()); }
-};
 
-const std::string kTable = prt_test::data_path("golden/hashes.tsv");
+  // Compares this section's rows of the table with what was hashed. PRT_UPDATE_GOLDEN=1
+  // rewrites this section's rows instead (the other sections' rows are kept as they are).
+  void compare(const std::string& section) const {
+    std::map<std::string, std::string> table = read_table();
+    for (const auto& [name, h] : got) REQUIRE(in_section(name, section));
+    if (const char* update = std::getenv("PRT_UPDATE_GOLDEN"); update && std::string(update) == "1") {
+      for (auto it = table.begin(); it != table.end();) it = in_section(it->first, section) ? table.erase(it) : ++it;
+      for (const auto& [name, h] : got) table[name] = h;
+      std::ofstream f(kTable);
+      f << "# FNV-1a 64 of each output's bytes (tests/test_golden.cpp); written by PRT_UPDATE_GOLDEN=1\n";
+      for (const auto& [name, h] : table) f << name << '\t' << h << '\n';
+      REQUIRE(f.good());
+      WARN("wrote " << got.size() << " hashes of section '" << section << "' to " << kTable);
+      return;
+    }
+    std::map<std::string, std::string> want;
+    for (const auto& [name, h] : table)
+      if (in_section(name, section)) want[name] = h;
+    std::vector<std::string> differ, missing, extra;
+    for (const auto& [name, h] : got) {
+      auto it = want.find(name);
+      if (it == want.end()) missing.push_back(name);
+      else if (it->second != h) differ.push_back(name);
+    }
+    for (const auto& [name, h] : want)
+      if (!got.count(name)) extra.push_back(name);
+    std::ostringstream msg;
+    for (const auto& n : differ) msg << "differs: " << n << "\n";
+    for (const auto& n : missing) msg << "not in the table: " << n << "\n";
+    for (const auto& n : extra) msg << "in the table but not produced: " << n << "\n";
+    INFO(msg.str());
+    CHECK(differ.empty());
+    CHECK(missing.empty());
+    CHECK(extra.empty());
+  }
+};
 
 void project(Golden& g, prt_context* ctx, const std::string& name, const std::string& path, int order,
              prt_cube_layout layout, prt_ldr_decode ldr, prt_precision precision) {
@@ -170,33 +229,55 @@ TEST_CASE("Every kind of output is byte-identical to the stored hashes", "[golde
     g.add("rotate.order8", out.data(), out.size() * sizeof(double));
   }
 
-  if (const char* update = std::getenv("PRT_UPDATE_GOLDEN"); update && std::string(update) == "1") {
-    std::ofstream f(kTable);
-    f << "# FNV-1a 64 of each output's bytes (tests/test_golden.cpp); written by PRT_UPDATE_GOLDEN=1\n";
-    for (const auto& [name, h] : g.got) f << name << '\t' << h << '\n';
-    REQUIRE(f.good());
-    WARN("wrote " << g.got.size() << " hashes to " << kTable);
-    return;
-  }
-  std::ifstream f(kTable);
-  REQUIRE(f.good());
-  std::map<std::string, std::string> want;
-  for (std::string line; std::getline(f, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t tab = line.find('\t');
-    want[line.substr(0, tab)] = line.substr(tab + 1);
-  }
-  std::vector<std::string> differ, missing;
-  for (const auto& [name, h] : g.got) {
-    auto it = want.find(name);
-    if (it == want.end()) missing.push_back(name);
-    else if (it->second != h) differ.push_back(name);
-  }
-  std::ostringstream msg;
-  for (const auto& n : differ) msg << "differs: " << n << "\n";
-  for (const auto& n : missing) msg << "not in the table: " << n << "\n";
-  INFO(msg.str());
-  CHECK(differ.empty());
-  CHECK(missing.empty());
-  CHECK(g.got.size() == want.size());
+  g.compare("");
+}
+
+// The command-line tool's outputs (issue 12: `prt bake` keeps its bytes when its policy moves
+// into the library): each output file's bytes and stdout, hashed. stderr holds the bake's time,
+// so it is not hashed; its shape is tested in test_cli_bake.cpp.
+TEST_CASE("The command-line tool's outputs are byte-identical to the stored hashes", "[golden]") {
+  Golden g;
+  const std::string xml = prt_test::data_path("games202/prt.xml");
+  const std::string cube = prt_test::data_path("games202/cubemap/Indoor");
+  const std::string mary = prt_test::data_path("games202/mary.obj");
+  const std::string cornell = prt_test::data_path("meshes/cornell_box.obj");
+  auto bake = [&](const std::string& name, std::vector<std::string> args) {
+    prt_test::TempDir dir("golden-cli");
+    args.insert(args.begin(), "bake");
+    args.push_back("-o");
+    args.push_back(dir.path);
+    const prt_test::RunResult r = prt_test::run_cli(args);
+    INFO(name << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    g.add(name + ".stdout", r.out);
+    for (const char* f : {"light.txt", "transport.txt", "transport.prtt"})
+      if (prt_test::file_exists(dir.file(f))) g.add(name + "." + f, prt_test::read_file(dir.file(f)));
+  };
+  // The homework's path: prt.xml (shadowed, 100 samples, stratified, games202, gamma 2.2).
+  bake("cli.bake.xml", {xml});
+  // Three channels: the coloured Cornell box interreflected (no transport.txt).
+  bake("cli.bake.cornell.interreflected.b2",
+       {"--mesh", cornell, "--env", cube, "--type", "interreflected", "--bounces", "2", "--samples", "64"});
+  // Shadowed from flags, with the CLI's defaults (fibonacci, gl layout, sRGB).
+  bake("cli.bake.mary.shadowed", {"--mesh", mary, "--env", cube, "--type", "shadowed", "--samples", "64", "--seed", "3"});
+  // The same through prt.xml with overrides.
+  bake("cli.bake.xml.overrides", {xml, "--type", "interreflected", "--bounces", "2", "--samples", "64", "--sampler",
+                                  "random", "--seed", "5", "--albedo", "0.5,0.6,0.7", "--order", "3"});
+
+  prt_test::TempDir dir("golden-cli");
+  const prt_test::RunResult light = prt_test::run_cli({"light", cube, "--order", "4"});
+  INFO(light.err);
+  REQUIRE(light.exit_code == 0);
+  g.add("cli.light.order4.stdout", light.out);
+  prt_test::write_file(dir.file("light.txt"), light.out);
+  const prt_test::RunResult rot =
+      prt_test::run_cli({"rotate", dir.file("light.txt"), "--axis", "0.3,1,-0.2", "--angle", "37"});
+  INFO(rot.err);
+  REQUIRE(rot.exit_code == 0);
+  g.add("cli.rotate.order4.stdout", rot.out);
+  const prt_test::RunResult rotf = prt_test::run_cli(
+      {"rotate", dir.file("light.txt"), "--axis", "0,0,1", "--angle", "90", "-o", dir.file("rotated.txt")});
+  REQUIRE(rotf.exit_code == 0);
+  g.add("cli.rotate.file", prt_test::read_file(dir.file("rotated.txt")));
+  g.compare("cli.");
 }
