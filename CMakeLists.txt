@@ -74,7 +74,7 @@ target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE 
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads)
 
-add_library(prt SHARED lib/api/api.cpp)
+add_library(prt SHARED lib/api/api.cpp lib/api/homework.cpp)
 target_link_libraries(prt PRIVATE prt_core)
 target_include_directories(prt PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
@@ -82,9 +82,15 @@ target_compile_definitions(prt PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 set_target_properties(prt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# What prt, prt-render and prt-view share: option values and the one-line error contract.
+add_library(prt_apps_common STATIC apps/common/args.cpp)
+target_include_directories(prt_apps_common PUBLIC apps/common ${CLI11_INCLUDE_DIR})
+target_link_libraries(prt_apps_common PUBLIC prt)
+target_compile_options(prt_apps_common PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+
 add_executable(prt_cli cli/main.cpp cli/bake.cpp cli/rotate.cpp)
-target_include_directories(prt_cli PRIVATE ${CLI11_INCLUDE_DIR} cli)
-target_link_libraries(prt_cli PRIVATE prt)
+target_include_directories(prt_cli PRIVATE cli)
+target_link_libraries(prt_cli PRIVATE prt prt_apps_common)
 target_compile_options(prt_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 set_target_properties(prt_cli PROPERTIES OUTPUT_NAME prt)
 
@@ -92,7 +98,7 @@ include(GNUInstallDirs)
 install(TARGETS prt EXPORT prtTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS prt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES include/prt.h ${CMAKE_BINARY_DIR}/generated/prt_version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/prt.h include/prt_homework.h include/prt.hpp ${CMAKE_BINARY_DIR}/generated/prt_version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT prtTargets NAMESPACE prt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/prt)
 include(CMakePackageConfigHelpers)
 file(WRITE ${CMAKE_BINARY_DIR}/prtConfig.cmake "include(\${CMAKE_CURRENT_LIST_DIR}/prtTargets.cmake)\n")

@@ -3,10 +3,8 @@
 // file of docs/formats.md, in radiance units: albedo/pi applied).
 #include <unistd.h>
 
-#include <chrono>
+#include <array>
 #include <cstdio>
-#include <filesystem>
-#include <sstream>
 
 #include "common.hpp"
 
@@ -70,157 +68,86 @@ struct Bake final : BakeCommand {
     return PRT_TRANSPORT_INTERREFLECTED;
   }
 
-  void parse_albedo(float out[3]) const {
-    out[0] = out[1] = out[2] = 1.0f;
-    if (albedo.empty()) return;
-    std::vector<float> v;
-    std::stringstream ss(albedo);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      char* end = nullptr;
-      const float f = std::strtof(item.c_str(), &end);
-      if (item.empty() || *end != '\0' || !(f >= 0.0f && f <= 1.0f))
-        throw Failure("--albedo '" + albedo + "': expected R or R,G,B with each in [0, 1]");
-      v.push_back(f);
-    }
-    if (v.size() == 1) v = {v[0], v[0], v[0]};
-    if (v.size() != 3) throw Failure("--albedo '" + albedo + "': expected R or R,G,B with each in [0, 1]");
-    for (int i = 0; i < 3; ++i) out[i] = v[size_t(i)];
-  }
-
-  // Options that the chosen type would ignore are errors, not silently dropped.
-  void check_applies(prt_transport_type t) const {
-    const char* name = t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
-    if (*bounces_opt && t != PRT_TRANSPORT_INTERREFLECTED)
+  // The library names its descriptor's fields; the tool names its options.
+  [[noreturn]] static void rejected(const prt_homework_bake_result& r) {
+    const char* name = r.type == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : r.type == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
+    if (r.rejected == PRT_HOMEWORK_SET_BOUNCES)
       throw Failure(std::string("--bounces applies to --type interreflected only (this bake is ") + name + ")");
-    if (t == PRT_TRANSPORT_UNSHADOWED)
-      for (const CLI::Option* o : {samples_opt, sampler_opt, estimator_opt, seed_opt})
-        if (*o)
-          throw Failure(o->get_name() + " does not apply to unshadowed transport (its closed form casts no rays)");
+    const char* opt = r.rejected == PRT_HOMEWORK_SET_SAMPLES     ? "--samples"
+                      : r.rejected == PRT_HOMEWORK_SET_SAMPLER   ? "--sampler"
+                      : r.rejected == PRT_HOMEWORK_SET_ESTIMATOR ? "--estimator"
+                                                                 : "--seed";
+    throw Failure(std::string(opt) + " does not apply to unshadowed transport (its closed form casts no rays)");
   }
 
-  void stage(const char* what) const {
-    if (progress) std::fprintf(stderr, "prt: %s\n", what);
+  static void on_message(void* user, prt_homework_message kind, const char* text) {
+    const bool progress = *static_cast<const bool*>(user);
+    if (kind == PRT_HOMEWORK_MESSAGE_STAGE) {
+      if (progress) std::fprintf(stderr, "prt: %s\n", text);
+    } else {
+      std::fprintf(stderr, "prt: %s: %s\n", kind == PRT_HOMEWORK_MESSAGE_WARNING ? "warning" : "note", text);
+    }
   }
 
+  // The homework's policy (its defaults for prt.xml, the checks, the files as one set) is the
+  // library's: prt_homework_bake (prt_homework.h). This passes what was given on the command line.
   int run() override {
     if (!progress) progress = isatty(2) != 0;
-    prt_bake_desc d = {sizeof d};
+    prt_homework_bake_desc d = {sizeof d};
     d.order = order;
-    d.type = parse_type(type);
-    d.bounces = bounces;
-    d.samples = samples;
-    d.seed = seed;
-    d.units = PRT_UNITS_GEOMETRIC;
-    d.sampler = sampler == "random" ? PRT_SAMPLER_RANDOM
-                : sampler == "stratified" ? PRT_SAMPLER_STRATIFIED
-                : sampler == "fibonacci" ? PRT_SAMPLER_FIBONACCI
-                                         : PRT_SAMPLER_DEFAULT;
-    d.estimator = estimator == "plain" ? PRT_ESTIMATOR_PLAIN : estimator == "cv" ? PRT_ESTIMATOR_CONTROL_VARIATE
-                                                                                : PRT_ESTIMATOR_DEFAULT;
-    float rho[3];
-    parse_albedo(rho);
-    prt_project_desc p = {sizeof p};
-    p.order = order;
-    p.layout = env_options.layout;
-    p.ldr = env_options.ldr;
-    p.precision = env_options.precision;
-    std::string mesh_path = mesh, env_path = env, out_dir = output;
-
-    ContextPtr ctx = make_context(device);
-    if (!scene_xml.empty()) {
-      if (!mesh.empty() || !env.empty()) throw Failure("bake: give either SCENE.xml or --mesh and --env, not both");
-      prt_homework_scene hs = {sizeof hs};
-      check(prt_homework_scene_read(ctx.get(), scene_xml.c_str(), &hs), ctx.get());
-      mesh_path = hs.mesh;
-      env_path = hs.cubemap;
-      if (!*type_opt) d.type = prt_transport_type(hs.type);
-      if (!*bounces_opt) d.bounces = hs.bounce;
-      if (!*samples_opt) d.samples = uint32_t(hs.sample_count);
-      if (d.sampler == PRT_SAMPLER_DEFAULT) d.sampler = PRT_SAMPLER_STRATIFIED;  // the homework's
-      if (!layout_set) p.layout = PRT_LAYOUT_GAMES202;
-      if (!ldr_set) p.ldr = PRT_LDR_GAMMA22;
-      if (albedo.empty() && hs.has_albedo) rho[0] = hs.albedo[0], rho[1] = hs.albedo[1], rho[2] = hs.albedo[2];
-      if (out_dir.empty()) out_dir = env_path;
-    } else {
-      if (mesh.empty() || env.empty()) throw Failure("bake: give SCENE.xml, or both --mesh FILE and --env ENV");
-      if (out_dir.empty()) out_dir = ".";
+    if (*type_opt) d.set |= PRT_HOMEWORK_SET_TYPE, d.type = parse_type(type);
+    if (*bounces_opt) d.set |= PRT_HOMEWORK_SET_BOUNCES, d.bounces = bounces;
+    if (*samples_opt) d.set |= PRT_HOMEWORK_SET_SAMPLES, d.samples = samples;
+    if (*seed_opt) d.set |= PRT_HOMEWORK_SET_SEED, d.seed = seed;
+    if (*sampler_opt) {
+      d.set |= PRT_HOMEWORK_SET_SAMPLER;
+      d.sampler = sampler == "random" ? PRT_SAMPLER_RANDOM : sampler == "stratified" ? PRT_SAMPLER_STRATIFIED
+                                                                                  : PRT_SAMPLER_FIBONACCI;
     }
-    check_applies(d.type);
-    d.albedo[0] = rho[0], d.albedo[1] = rho[1], d.albedo[2] = rho[2];
-
-    // The output folder first: created when its parent exists, and checked that files can be
-    // created and renamed there, so that a bake never ends in "cannot write".
-    prt_output_set* raw_set = nullptr;
-    check(prt_output_set_create(ctx.get(), out_dir.c_str(), &raw_set), ctx.get());
-    std::unique_ptr<prt_output_set, decltype(&prt_output_set_destroy)> outputs(raw_set, prt_output_set_destroy);
-
-    stage(("projecting " + env_path).c_str());
-    std::vector<double> light(3 * size_t(prt_sh_count(order)));
-    check(prt_env_project_file(ctx.get(), env_path.c_str(), &p, light.data()), ctx.get());
-    print_context_warnings(ctx.get());
-
-    stage(("loading " + mesh_path).c_str());
-    prt_scene* raw_scene = nullptr;
-    check(prt_scene_create(ctx.get(), &raw_scene), ctx.get());
-    std::unique_ptr<prt_scene, decltype(&prt_scene_destroy)> scene(raw_scene, prt_scene_destroy);
-    check(prt_scene_load_mesh(scene.get(), mesh_path.c_str(), nullptr), ctx.get());
-    // What the loader dropped or repaired (for Mary: its missing Marry.mtl): shown, not fatal.
-    size_t warnings = 0;
-    check(prt_scene_warning_count(scene.get(), &warnings), ctx.get());
-    for (size_t i = 0; i < warnings; ++i) {
-      const char* w = nullptr;
-      check(prt_scene_warning(scene.get(), i, &w), ctx.get());
-      std::fprintf(stderr, "prt: warning: %s\n", w);
+    if (*estimator_opt) {
+      d.set |= PRT_HOMEWORK_SET_ESTIMATOR;
+      d.estimator = estimator == "plain" ? PRT_ESTIMATOR_PLAIN : estimator == "cv" ? PRT_ESTIMATOR_CONTROL_VARIATE
+                                                                                  : PRT_ESTIMATOR_DEFAULT;
     }
-    size_t vertices = 0;
-    check(prt_scene_vertex_count(scene.get(), &vertices), ctx.get());
-    stage(("building the BVH (" + std::to_string(vertices) + " vertices)").c_str());
-    check(prt_scene_commit(scene.get()), ctx.get());
-
+    if (!albedo.empty()) {
+      const std::array<float, 3> rho = prt_apps::parse_albedo(albedo);
+      d.set |= PRT_HOMEWORK_SET_ALBEDO;
+      d.albedo[0] = rho[0], d.albedo[1] = rho[1], d.albedo[2] = rho[2];
+    }
+    if (layout_set) d.set |= PRT_HOMEWORK_SET_LAYOUT, d.layout = env_options.layout;
+    if (ldr_set) d.set |= PRT_HOMEWORK_SET_LDR, d.ldr = env_options.ldr;
+    d.precision = env_options.precision;  // the projection's; the transport kernel's stays float
+    d.output_dir = output.empty() ? nullptr : output.c_str();
+    d.message = on_message;
+    d.message_user = &progress;
     int last = -1;
     if (progress) {
-      stage("baking");
       d.progress = progress_bar;
       d.progress_user = &last;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    prt_transport* raw = nullptr;
-    check(prt_bake(scene.get(), &d, &raw), ctx.get());
-    std::unique_ptr<prt_transport, decltype(&prt_transport_destroy)> geometric(raw, prt_transport_destroy);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    // Radiance units for the binary file (albedo applied); the homework's files as it has them.
-    prt_transport* rad = nullptr;
-    check(prt_transport_apply_albedo(geometric.get(), scene.get(), d.albedo, &rad), ctx.get());
-    std::unique_ptr<prt_transport, decltype(&prt_transport_destroy)> radiance(rad, prt_transport_destroy);
-    prt_transport_info ginfo = {sizeof ginfo};
-    check(prt_transport_get(geometric.get(), &ginfo), nullptr);
-
-    // One set: every file is written to a temporary beside it, and the set replaces the old
-    // files together at commit (under a lock on the folder), or not at all.
-    stage(("writing " + out_dir).c_str());
-    auto staged = [&](const char* name) {
-      const char* path = nullptr;
-      check(prt_output_set_stage(outputs.get(), name, &path), ctx.get());
-      return std::string(path);
-    };
-    std::string written = out_dir + "/light.txt, ";
-    check(prt_light_write(ctx.get(), light.data(), order, staged("light.txt").c_str()), ctx.get());
-    if (ginfo.channels == 1) {
-      check(prt_transport_write_homework(ctx.get(), geometric.get(), scene.get(), staged("transport.txt").c_str()),
-            ctx.get());
-      written += out_dir + "/transport.txt, ";
+    prt::Context ctx = make_context(device);
+    if (!scene_xml.empty()) {
+      if (!mesh.empty() || !env.empty()) throw Failure("bake: give either SCENE.xml or --mesh and --env, not both");
+      d.scene_xml = scene_xml.c_str();
     } else {
-      std::fprintf(stderr, "prt: note: no transport.txt (the homework's format has one channel; this coloured "
-                           "interreflection has three: see transport.prtt)\n");
-      if (access((out_dir + "/transport.txt").c_str(), F_OK) == 0)
-        std::fprintf(stderr, "prt: warning: %s/transport.txt is left from another run\n", out_dir.c_str());
+      if (mesh.empty() || env.empty()) throw Failure("bake: give SCENE.xml, or both --mesh FILE and --env ENV");
+      d.mesh = mesh.c_str();
+      d.env = env.c_str();
     }
-    check(prt_transport_write(ctx.get(), radiance.get(), staged("transport.prtt").c_str()), ctx.get());
-    check(prt_output_set_commit(outputs.get()), ctx.get());
-    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s%s/transport.prtt\n", vertices, seconds,
-                 written.c_str(), out_dir.c_str());
+    prt_homework_bake_result failed = {sizeof failed};
+    prt::HomeworkBake b;
+    try {
+      b = prt::homework_bake(ctx.get(), d, &failed);
+    } catch (const prt::Error&) {
+      if (failed.rejected) rejected(failed);
+      throw;
+    }
+    const std::string dir = b.result.output_dir;
+    std::string written = dir + "/light.txt, ";
+    if (b.result.files & PRT_HOMEWORK_FILE_TRANSPORT_TXT) written += dir + "/transport.txt, ";
+    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s%s/transport.prtt\n", b.result.vertex_count,
+                 b.result.bake_seconds, written.c_str(), dir.c_str());
     return 0;
   }
 };

@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "prt.h"
+#include "args.hpp"  // apps/common
+#include "prt.hpp"
 
 namespace prt_cli {
 
@@ -20,29 +21,11 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline void check(prt_status s, const prt_context* ctx) {
-  if (s != PRT_OK) throw Failure(prt_last_error(ctx));
-}
-
-using ContextPtr = std::unique_ptr<prt_context, decltype(&prt_context_destroy)>;
-
-inline ContextPtr make_context(const std::string& device) {
-  prt_context_desc desc = {sizeof desc};
-  desc.device = device.empty() ? nullptr : device.c_str();
-  prt_context* ctx = nullptr;
-  check(prt_context_create(&desc, &ctx), nullptr);
-  return ContextPtr(ctx, prt_context_destroy);
-}
+inline prt::Context make_context(const std::string& device) { return prt::Context(device); }
 
 // The warnings the last call on ctx left (a lat-long image that is not 2:1), one line each.
-inline void print_context_warnings(const prt_context* ctx) {
-  size_t n = 0;
-  check(prt_context_warning_count(ctx, &n), nullptr);
-  for (size_t i = 0; i < n; ++i) {
-    const char* w = nullptr;
-    check(prt_context_warning(ctx, i, &w), nullptr);
-    std::fprintf(stderr, "prt: warning: %s\n", w);
-  }
+inline void print_context_warnings(const prt::Context& ctx) {
+  for (const std::string& w : ctx.warnings()) std::fprintf(stderr, "prt: warning: %s\n", w.c_str());
 }
 
 // `-o FILE` for a text output: "-" (or no -o) is stdout, written through stdio and checked when
@@ -58,14 +41,7 @@ inline void write_stdout(const std::string& text) {
 }
 
 // The light.txt text of coefficients rgb[3k + c].
-inline std::string light_text(const std::vector<double>& rgb, int order) {
-  size_t n = 0;
-  check(prt_light_format(rgb.data(), order, nullptr, 0, &n), nullptr);
-  std::string text(n + 1, '\0');
-  check(prt_light_format(rgb.data(), order, text.data(), text.size(), &n), nullptr);
-  text.resize(n);
-  return text;
-}
+inline std::string light_text(const std::vector<double>& rgb, int order) { return prt::light_text(rgb, order); }
 
 // Options shared by `light` and `bake`: how an environment map is read.
 struct EnvOptions {

@@ -14,6 +14,8 @@
 #include "common.hpp"
 
 using namespace prt_cli;
+using prt_apps::parse_args;
+using prt_apps::run_reporting_errors;
 
 namespace prt_cli {
 std::unique_ptr<BakeCommand> add_rotate(CLI::App& app);  // cli/rotate.cpp
@@ -29,17 +31,16 @@ struct LightArgs {
 };
 
 int run_light(const LightArgs& a, const std::string& device) {
-  ContextPtr ctx = make_context(device);
+  prt::Context ctx = make_context(device);
   prt_project_desc desc = {sizeof desc};
   desc.order = a.order;
   desc.layout = a.env_options.layout;
   desc.ldr = a.env_options.ldr;
   desc.precision = a.env_options.precision;
-  std::vector<double> rgb(3 * size_t(prt_sh_count(a.order)));
-  check(prt_env_project_file(ctx.get(), a.env.c_str(), &desc, rgb.data()), ctx.get());
-  print_context_warnings(ctx.get());
+  const std::vector<double> rgb = ctx.project_file(a.env, desc);
+  print_context_warnings(ctx);
   if (!is_stdout(a.output)) {
-    check(prt_light_write(ctx.get(), rgb.data(), a.order, a.output.c_str()), ctx.get());
+    prt::check(prt_light_write(ctx.get(), rgb.data(), a.order, a.output.c_str()), ctx.get());
     return 0;
   }
   const std::string text = light_text(rgb, a.order);
@@ -50,20 +51,15 @@ int run_light(const LightArgs& a, const std::string& device) {
 int run_info() {
   std::printf("prt %s, SH orders 0..%d\n", prt_version(), PRT_MAX_ORDER);
   int count = 0;
-  check(prt_device_count(&count), nullptr);
+  prt::check(prt_device_count(&count));
   if (count == 0) {  // the same diagnosis as a bake's error: what is missing, and what brings it
-    prt_context* ctx = nullptr;
-    check(prt_context_create(nullptr, &ctx), nullptr);
-    prt_device_info info = {sizeof info};
-    const prt_status s = prt_context_device(ctx, &info);
-    const std::string why = prt_last_error(ctx);
-    prt_context_destroy(ctx);
-    if (s != PRT_OK) throw Failure(why);
+    prt::Context ctx;
+    ctx.device();  // throws prt::Error with what is missing
     throw Failure("no OpenCL devices");
   }
   for (int i = 0; i < count; ++i) {
     prt_device_info info = {sizeof info};
-    check(prt_device_get(i, &info), nullptr);
+    prt::check(prt_device_get(i, &info));
     std::printf("%d:%d  %s / %s  [%s, %d compute units, fp64 %s]\n", info.platform_index,
                 info.device_index, info.platform_name, info.device_name,
                 info.is_cpu ? "cpu" : "non-cpu", info.compute_units, info.has_fp64 ? "yes" : "no");

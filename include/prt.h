@@ -391,28 +391,6 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
 
-/* Writes the homework's transport.txt (conventions section 4) for a transport baked from
- * `scene` in PRT_UNITS_GEOMETRIC: one line per triangle corner of the scene's meshes in their
- * file order. Streamed (never held whole in memory), by the output rule below. */
-PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
-                                               const prt_scene* scene, const char* path);
-
-/* What a bake needs from the homework's nori scene (prt.xml, conventions section 4). Paths are
- * resolved relative to the xml file. */
-typedef struct prt_homework_scene {
-  size_t size;
-  prt_transport_type type;  /* <string name="type">, default unshadowed */
-  int bounce;               /* <integer name="bounce">, default 1 */
-  int sample_count;         /* <integer name="PRTSampleCount">, default 100 */
-  char cubemap[4096];       /* <string name="cubemap"> folder */
-  char mesh[4096];          /* the <mesh type="obj"> filename */
-  int has_albedo;           /* <bsdf type="diffuse"><color name="albedo" .../> present */
-  float albedo[3];
-} prt_homework_scene;
-
-/* Reads prt.xml; errors name the file, the element and the value. */
-PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, prt_homework_scene* out);
-
 /* Formats the homework's light.txt for coefficients rgb[3k + c] of `order` into buf (NUL
  * terminated). *length (may be NULL) gets the text's length without the NUL; with buf NULL or
  * capacity too small, only *length is set (PRT_ERROR_INVALID_ARGUMENT when buf is too small). */
@@ -518,5 +496,10 @@ PRT_API prt_status prt_light_read(prt_context* ctx, const char* path, double* rg
 #ifdef __cplusplus
 }
 #endif
+
+/* The GAMES202 homework's prt.xml, transport.txt and bake policy (prt_homework_scene_read,
+ * prt_transport_write_homework, prt_transport_read_homework, prt_homework_bake): declared apart,
+ * included here so that code including only prt.h sees them. */
+#include "prt_homework.h"
 
 #endif /* PRT_H */

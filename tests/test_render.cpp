@@ -31,9 +31,9 @@
 
 #include "support.hpp"
 
-// The GIF encoder and sRGB helpers are unit-tested directly (the test binary does not link the
-// renderers' library; this file compiles them in).
-#include "../examples/render/image_io.cpp"
+// The GIF encoder and sRGB helpers are unit-tested directly, through the renderers' image
+// library (prt_render_image, examples/render/CMakeLists.txt).
+#include "image_io.hpp"
 
 using namespace prt_test;
 namespace fs = std::filesystem;

@@ -5,17 +5,25 @@ find_library(OSMESA_LIBRARY OSMesa)
 find_path(GLCOREARB_INCLUDE_DIR GL/glcorearb.h)
 find_package(glfw3 3.3 QUIET)
 
+# The image encoders (PNG, GIF, sRGB) and output files need no OpenGL: a library of their own,
+# which the tests link (tests/test_render.cpp tests the GIF encoder and sRGB directly).
+add_library(prt_render_image STATIC image_io.cpp)
+target_include_directories(prt_render_image PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(prt_render_image PUBLIC prt ${STB_LIBRARY})
+target_compile_options(prt_render_image PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+if(TARGET prt_tests)
+  target_link_libraries(prt_tests PRIVATE prt_render_image)
+endif()
+
 if(NOT GLCOREARB_INCLUDE_DIR)
   message(WARNING "GL/glcorearb.h not found (libgl-dev): prt-render and prt-view are not built")
   return()
 endif()
 
-add_library(prt_render_common STATIC bake.cpp gl.cpp image_io.cpp options.cpp renderer.cpp)
-target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CLI11_INCLUDE_DIR}
-                           ${PROJECT_SOURCE_DIR}/cli  # cli_main.hpp: the one-line error contract
-                           ${GLCOREARB_INCLUDE_DIR} PRIVATE ${STB_INCLUDE_DIR})
-# stb_image_write's implementation comes from Debian's libstb.
-target_link_libraries(prt_render_common PUBLIC prt ${STB_LIBRARY})
+add_library(prt_render_common STATIC bake.cpp gl.cpp options.cpp renderer.cpp)
+target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GLCOREARB_INCLUDE_DIR})
+# apps/common: option values and the one-line error contract shared with prt.
+target_link_libraries(prt_render_common PUBLIC prt prt_render_image prt_apps_common)
 target_compile_options(prt_render_common PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
 if(OSMESA_INCLUDE_DIR AND OSMESA_LIBRARY)

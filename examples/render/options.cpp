@@ -1,9 +1,9 @@
 #include "options.hpp"
 
-#include <cmath>
-#include <sstream>
+#include <array>
 #include <stdexcept>
-#include <vector>
+
+#include "args.hpp"  // apps/common
 
 namespace prt_render {
 
@@ -31,55 +31,20 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--rotate", o.rotate, "Turn the environment by this many degrees about +y (world up)");
   app.add_flag("--background", o.background, "Draw the environment behind the mesh (the light's SH, sum L_k Y_k(view ray))");
   app.add_option("--exposure", o.exposure, "Exposure in stops: radiance x 2^EV before the sRGB curve (default 0)");
-  app.add_option("--device", o.inputs.device, "OpenCL device for loading the mesh (as prt --device)");
+  prt_apps::add_device_option(&app, o.inputs.device, "OpenCL device for loading the mesh (as prt --device)");
   app.add_flag("--buffer", o.force_buffer, "Order 2 through buffer textures too, instead of the homework's mat3 attributes")
       ->group("");
 }
 
 Vec3 parse_vec3(const std::string& text, const char* option) {
-  std::vector<double> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (...) {
-      used = 0;
-    }
-    while (used < item.size() && item[used] == ' ') ++used;
-    if (item.empty() || used != item.size() || !std::isfinite(x))
-      throw std::runtime_error(std::string(option) + " \"" + text + "\": expected x,y,z (three numbers)");
-    v.push_back(x);
-  }
-  if (v.size() != 3 || text.back() == ',')
-    throw std::runtime_error(std::string(option) + " \"" + text + "\": expected x,y,z (three numbers)");
+  const std::array<double, 3> v = prt_apps::parse_vec3(text, option);
   return {v[0], v[1], v[2]};
 }
 
 void finish_inputs(CommonOptions& o) {
-  if (!o.albedo.empty()) {
-    std::vector<double> v;
-    std::stringstream s(o.albedo);
-    std::string item;
-    while (std::getline(s, item, ',')) {
-      size_t used = 0;
-      double x = -1;
-      try {
-        x = std::stod(item, &used);
-      } catch (...) {
-        used = 0;
-      }
-      if (used != item.size() || !(x >= 0 && x <= 1))
-        throw std::runtime_error("--albedo \"" + o.albedo + "\": expected R or R,G,B in [0, 1]");
-      v.push_back(x);
-    }
-    if (o.albedo.back() == ',') v.clear();
-    if (v.size() == 1) v = {v[0], v[0], v[0]};
-    if (v.size() != 3) throw std::runtime_error("--albedo \"" + o.albedo + "\": expected R or R,G,B in [0, 1]");
-    for (int c = 0; c < 3; ++c) o.inputs.albedo[c] = float(v[c]);
-  }
+  if (o.albedo.empty()) return;
+  const std::array<float, 3> rho = prt_apps::parse_albedo(o.albedo);
+  for (int c = 0; c < 3; ++c) o.inputs.albedo[c] = rho[size_t(c)];
 }
 
 void default_size(CommonOptions& o) {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bake.hpp"
-#include "cli_main.hpp"
+#include "cli_main.hpp"  // apps/common
 #include "gl.hpp"
 #include "image_io.hpp"
 #include "options.hpp"
@@ -114,6 +114,6 @@ int main(int argc, char** argv) {
   app.add_option("--fps", a.fps, "GIF frame rate (default 24)")->check(CLI::Range(1.0, 100.0));
   app.add_option("--msaa", a.msaa, "Multisample anti-aliasing samples (default 4; 1 = off)")
       ->check(CLI::Range(1, 64));
-  if (const int status = prt_cli::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
-  return prt_cli::run_reporting_errors("prt-render", [&] { return run(a); });
+  if (const int status = prt_apps::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
+  return prt_apps::run_reporting_errors("prt-render", [&] { return run(a); });
 }

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "bake.hpp"
-#include "cli_main.hpp"
+#include "cli_main.hpp"  // apps/common
 #include "gl.hpp"
 #include "image_io.hpp"
 #include "options.hpp"
@@ -236,6 +236,6 @@ int main(int argc, char** argv) {
   Args a;
   add_common_options(app, a.common);
   app.add_option("--screenshot", a.screenshot, "Draw one frame into a hidden window, save it as PNG and exit");
-  if (const int status = prt_cli::parse_args(app, argc, argv, "prt-view"); status >= 0) return status;
-  return prt_cli::run_reporting_errors("prt-view", [&] { return run(a); });
+  if (const int status = prt_apps::parse_args(app, argc, argv, "prt-view"); status >= 0) return status;
+  return prt_apps::run_reporting_errors("prt-view", [&] { return run(a); });
 }

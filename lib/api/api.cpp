@@ -107,6 +107,9 @@ void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.da
 
 }  // namespace
 
+// For the entry points of lib/api/homework.cpp: the same message slots.
+std::string& prt::api::error_slot(prt_context* ctx) { return ::error_slot(ctx); }
+
 extern "C" {
 
 PRT_API const char* prt_status_string(prt_status status) {

@@ -10,6 +10,10 @@
 
 namespace prt::api {
 
+// The last-error slot of ctx, or of the calling thread when ctx is NULL (lib/api/api.cpp), for
+// entry points outside api.cpp (lib/api/homework.cpp).
+std::string& error_slot(prt_context* ctx);
+
 // Descriptor sizes (prt.h's header comment). A caller built against an older prt.h passes its
 // own, smaller sizeof: any size from sizeof(size_t) to today's sizeof that ends on a field
 // boundary (the start or the end of a field, or sizeof itself) is accepted; the fields it does

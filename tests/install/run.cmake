@@ -5,7 +5,8 @@ foreach(step
     "${CMAKE_COMMAND};--install;${BUILD};--prefix;${prefix}"
     "${CMAKE_COMMAND};-S;${SRC};-B;${work};-DCMAKE_PREFIX_PATH=${prefix}"
     "${CMAKE_COMMAND};--build;${work}"
-    "${work}/consumer")
+    "${work}/consumer"
+    "${work}/consumer_cpp")
   execute_process(COMMAND ${step} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "install consumer step failed (${rc}): ${step}")

@@ -57,11 +57,11 @@ def test_homework_pipeline_equals_prt_bake_of_the_xml(ctx, cli, tmp_path):
     result = homework.bake(HOMEWORK_XML, out_dir=out, ctx=ctx)
     for name in ("light.txt", "transport.txt", "transport.prtt"):
         assert read_bytes(out / name) == read_bytes(tmp_path / name), name
-    count, corners = homework.read_transport_txt(out / "transport.txt")
-    assert count == result.scene.vertex_count and corners.shape[1] == 9
-    # 9 significant digits give every float32 back exactly.
-    expected = result.transport.data[result.scene.data.corners.ravel(), 0, :]
-    assert np.array_equal(corners.astype(np.float32), expected)
+    back = homework.read_transport_txt(out / "transport.txt", result.scene)
+    assert back.vertex_count == result.scene.vertex_count and back.data.shape[1:] == (1, 9)
+    # 9 significant digits give every float32 back exactly (vertices on no corner read as 0).
+    used = np.unique(result.scene.data.corners.ravel())
+    assert np.array_equal(back.data[used].view(np.uint32), result.transport.data[used].view(np.uint32))
 
 
 def write_hdr(path, rgbe):

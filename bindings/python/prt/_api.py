@@ -483,6 +483,17 @@ class Scene:
         self.context = ctx
         self._committed = False
 
+    @classmethod
+    def _adopt(cls, ctx, raw, committed=True):
+        """A Scene owning `raw`, a prt_scene made in ctx (prt_homework_bake's kept scene)."""
+        if raw == ffi.NULL:
+            raise Error(lib.PRT_ERROR_INTERNAL, "prt returned no scene")
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(raw, lambda p, _ctx=ctx._ptr, _destroy=lib.prt_scene_destroy: _destroy(p))
+        self.context = ctx
+        self._committed = committed
+        return self
+
     def __repr__(self):
         return "<prt.Scene %d vertices>" % self.vertex_count
 
@@ -770,6 +781,18 @@ class Transport:
                 _check(lib.prt_transport_read(ctx._ptr, _path(path), out), ctx)
         return cls._adopt(out[0])
 
+    @classmethod
+    def read_homework(cls, path, scene):
+        """prt_transport_read_homework: the homework's transport.txt, for the vertices of `scene`
+        (the scene it was baked from: its corners map lines to vertices, and a vertex's corners
+        must agree). One channel, geometric units. Errors name the file and line (Error
+        PRT_ERROR_BAD_INPUT, PRT_ERROR_IO)."""
+        ctx = scene.context
+        out = ffi.new("prt_transport **")
+        with ctx._lock:
+            _check(lib.prt_transport_read_homework(ctx._ptr, _path(path), scene._ptr, out), ctx)
+        return cls._adopt(out[0])
+
     def write_homework(self, scene, path):
         """prt_transport_write_homework: the homework's transport.txt for a geometric-units
         transport baked from `scene` (one line per triangle corner)."""
@@ -997,6 +1020,109 @@ class HomeworkScene:
     cubemap: str
     mesh: str
     albedo: tuple = None
+
+
+_HOMEWORK_SET = {name: getattr(lib, "PRT_HOMEWORK_SET_" + name.upper())
+                 for name in ("type", "bounces", "samples", "sampler", "estimator", "seed", "albedo", "layout", "ldr")}
+
+
+class HomeworkBakeError(Error):
+    """prt_homework_bake failed: `stage` is where ("settings", "output_dir", "project", "load",
+    "bake", "write") and `rejected` the setting the type does not use (None if not that)."""
+
+    def __init__(self, status, message, stage, rejected):
+        super().__init__(status, message)
+        self.stage = stage
+        self.rejected = rejected
+
+
+_STAGES = ("settings", "output_dir", "project", "load", "bake", "write", "done")
+
+
+def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=None, type=None, bounces=None,
+                  samples=None, sampler=None, estimator=None, seed=None, albedo=None, layout=None, ldr=None,
+                  precision="float", transport_precision="float", progress=None, messages=None):
+    """prt_homework_bake: the homework's bake policy (prt_homework.h), as `prt bake` runs it.
+    Settings left None take the xml's value or the library's default. Returns a dict: light
+    ((order+1)^2, 3) float64, scene (committed), transport (geometric), radiance, files (the
+    names written), output_dir, vertex_count, bake_seconds, channels, type, warnings (the
+    warning texts, also passed to messages(kind, text) with the stage and note texts when given).
+    Raises HomeworkBakeError (a prt.Error) naming the stage and any rejected setting."""
+    keep = []  # the strings the descriptor points to
+    def cstr(v):
+        if v is None:
+            return ffi.NULL
+        c = ffi.new("char[]", _path(v))
+        keep.append(c)
+        return c
+    desc = _desc("prt_homework_bake_desc", order=_order(order), keep=1,
+                 precision=_enum("precision", precision),
+                 transport_precision=_enum("precision", transport_precision))
+    desc.scene_xml, desc.mesh, desc.env, desc.output_dir = cstr(scene_xml), cstr(mesh), cstr(env), cstr(output_dir)
+    given = {"type": None if type is None else _enum("type", type),
+             "bounces": None if bounces is None else _index("bounces", bounces, 0, 64),
+             "samples": None if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
+             "sampler": None if sampler is None else _enum("sampler", sampler),
+             "estimator": None if estimator is None else _enum("estimator", estimator),
+             "seed": None if seed is None else _index("seed", seed, ctype="uint64"),
+             "layout": None if layout is None else _enum("layout", layout),
+             "ldr": None if ldr is None else _enum("ldr", ldr)}
+    for name, value in given.items():
+        if value is not None:
+            desc.set |= _HOMEWORK_SET[name]
+            setattr(desc, name, value)
+    if albedo is not None:
+        desc.set |= _HOMEWORK_SET["albedo"]
+        desc.albedo = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
+    light = np.zeros((lib.prt_sh_count(desc.order), 3), np.float64)
+    desc.light = ffi.cast("double *", light.ctypes.data)
+    raised, warnings = [], []
+
+    def on_progress(_user, fraction):  # as Scene.bake's: Ctrl-C and exceptions cancel
+        return 1 if progress is not None and progress(fraction) else 0
+
+    def on_error(_type, value, _traceback):
+        raised.append(value)
+        return 1
+
+    def on_message(_user, kind, text):
+        text = ffi.string(text).decode("utf-8", "replace")
+        if kind == lib.PRT_HOMEWORK_MESSAGE_WARNING:
+            warnings.append(text)
+        if messages is not None:
+            messages({lib.PRT_HOMEWORK_MESSAGE_STAGE: "stage", lib.PRT_HOMEWORK_MESSAGE_WARNING: "warning"}.get(
+                kind, "note"), text)
+
+    def on_message_error(_type, value, _traceback):
+        raised.append(value)
+
+    progress_cb = ffi.callback("prt_progress_fn", on_progress, error=1, onerror=on_error)
+    message_cb = ffi.callback("prt_homework_message_fn", on_message, onerror=on_message_error)
+    desc.progress = progress_cb
+    desc.message = message_cb
+    result = _desc("prt_homework_bake_result")
+    with ctx._lock:
+        status = lib.prt_homework_bake(ctx._ptr, desc, result)
+        message = ffi.string(lib.prt_last_error(ctx._ptr)).decode("utf-8", "replace")
+    try:
+        if status == lib.PRT_OK:
+            scene = Scene._adopt(ctx, result.scene)
+            transport = Transport._adopt(result.transport)
+            radiance = Transport._adopt(result.radiance)
+        if raised:
+            raise raised[0]
+        if status != lib.PRT_OK:
+            rejected = [k for k, bit in _HOMEWORK_SET.items() if bit == result.rejected]
+            raise HomeworkBakeError(status, message, _STAGES[result.stage], rejected[0] if rejected else None)
+    finally:
+        raised.clear()
+    names = [n for bit, n in ((lib.PRT_HOMEWORK_FILE_LIGHT, "light.txt"),
+                              (lib.PRT_HOMEWORK_FILE_TRANSPORT_TXT, "transport.txt"),
+                              (lib.PRT_HOMEWORK_FILE_PRTT, "transport.prtt")) if result.files & bit]
+    return {"light": light, "scene": scene, "transport": transport, "radiance": radiance, "files": names,
+            "output_dir": os.fsdecode(ffi.string(result.output_dir)), "vertex_count": result.vertex_count,
+            "bake_seconds": result.bake_seconds, "channels": result.channels,
+            "type": _enum_name("type", result.type), "warnings": warnings}
 
 
 def read_homework_scene(ctx, path):

@@ -42,18 +42,25 @@ def _strip_comments(text):
 _QUOTED_INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*"([^"\n]+)"[^\n]*$', re.M)
 
 
-def _expand_includes(text, include_dirs, depth=0):
-    """Replaces each `#include "name"` line by the text of the first include_dirs/name."""
+def _expand_includes(text, include_dirs, depth=0, seen=None):
+    """Replaces each `#include "name"` line by the text of the first include_dirs/name. Each file
+    is read in once (as its include guard would have it): prt.h includes prt_homework.h, which
+    includes prt.h."""
+    seen = set() if seen is None else seen
 
     def read(m):
         name = m.group(1)
         for d in include_dirs:
             path = os.path.join(d, name)
             if os.path.isfile(path):
+                key = os.path.realpath(path)
+                if key in seen:
+                    return ""
+                seen.add(key)
                 if depth >= 16:
                     raise HeaderError('#include "%s": includes nested too deep' % name)
                 with open(path, encoding="utf-8") as f:
-                    return _expand_includes(f.read(), include_dirs, depth + 1)
+                    return _expand_includes(f.read(), include_dirs, depth + 1, seen)
         raise HeaderError('#include "%s": not found in %s' % (name, ", ".join(include_dirs) or "no folder"))
 
     return _QUOTED_INCLUDE.sub(lambda m: read(m), text)

@@ -1,7 +1,7 @@
 """The GAMES202 homework pipeline on top of the thin binding: prt.xml -> light.txt,
 transport.txt and transport.prtt, exactly as `prt bake SCENE.xml` writes them (same defaults,
-same bytes), plus readers for the homework's two text files (light.txt through the C API,
-transport.txt here: the C API writes it but has no reader).
+same bytes: both run prt_homework_bake), plus readers for the homework's two text files
+(prt_light_read and prt_transport_read_homework).
 
     from prt import homework
     result = homework.bake("scenes/prt.xml", out_dir="out")   # files as `prt bake` writes them
@@ -10,7 +10,6 @@ transport.txt here: the C API writes it but has no reader).
 import dataclasses
 import errno
 import os
-import tempfile
 
 import numpy as np
 
@@ -29,83 +28,57 @@ class BakeResult:
     files: dict                # {"light": path, "transport": path, "binary": path}
 
 
-def _output_folder(out_dir):
-    """Makes sure the bake can write into out_dir before it starts, as `prt bake` does: a missing
-    folder whose parent exists is created (one level, like mkdir); otherwise the error names the
-    folder. Writability is checked by creating and removing a probe file."""
-    if not os.path.isdir(out_dir):
-        if os.path.exists(out_dir):
-            raise NotADirectoryError(errno.ENOTDIR, "the output folder is not a folder", out_dir)
-        parent = os.path.dirname(os.path.abspath(out_dir))
-        if not os.path.isdir(parent):
-            raise FileNotFoundError(errno.ENOENT, "the output folder does not exist and neither does "
-                                    "its parent %s" % parent, out_dir)
-        try:
-            os.mkdir(out_dir)
-        except FileExistsError:  # made meanwhile by someone else: fine if it is a folder
-            if not os.path.isdir(out_dir):
-                raise
-        except OSError as e:
-            raise type(e)(e.errno, "cannot create the output folder: %s" % e.strerror, out_dir) from e
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".prt-write-check-", dir=out_dir)
-        os.close(fd)
-        os.remove(probe)
-    except OSError as e:
-        raise type(e)(e.errno, "cannot create files in the output folder: %s" % e.strerror, out_dir) from e
+def _folder_error(e, out_dir):
+    """The library's output-folder error as the OSError subclass a Python caller expects (and a
+    prt.Error still: status and message as the library gave them)."""
+    if not os.path.exists(out_dir) and not os.path.isdir(os.path.dirname(os.path.abspath(out_dir))):
+        base, code = FileNotFoundError, errno.ENOENT
+    elif os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        base, code = NotADirectoryError, errno.ENOTDIR
+    else:
+        base, code = OSError, errno.EACCES
+    cls = type("OutputFolderError", (prt.HomeworkBakeError, base), {})
+    err = cls.__new__(cls)
+    OSError.__init__(err, code, e.message, out_dir)
+    err.status, err.status_name, err.message = e.status, e.status_name, e.message
+    err.stage, err.rejected = e.stage, e.rejected
+    return err
 
 
 def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, samples=None,
          sampler=None, seed=None, albedo=None, layout="games202", ldr="gamma2.2",
          precision="float", progress=None):
-    """Bakes the homework's scene as `prt bake xml_path` does: the xml's type, bounce and
-    PRTSampleCount unless given here; the homework's stratified sampler, games202 cube-map
-    layout and gamma 2.2 decoding by default; geometric units. Writes light.txt, transport.txt
-    (not for a three-channel transport: a coloured interreflection) and transport.prtt (albedo
-    applied) into out_dir (default: the cube-map folder, as the homework does); returns a
-    BakeResult.
+    """Bakes the homework's scene as `prt bake xml_path` does, through the same library call
+    (prt_homework_bake, prt_homework.h): the xml's type, bounce and PRTSampleCount unless given
+    here; the homework's stratified sampler, games202 cube-map layout and gamma 2.2 decoding by
+    default; geometric units. Writes light.txt, transport.txt (not for a three-channel
+    transport: a coloured interreflection) and transport.prtt (albedo applied) into out_dir
+    (default: the cube-map folder, as the homework does) as one set; returns a BakeResult.
+    precision is the projection's and the transport kernel's.
 
     out_dir is checked before anything is baked: created when missing and its parent exists,
     else FileNotFoundError (NotADirectoryError for a file) naming it; an OSError naming it when
-    no file can be created there. bounces, samples, sampler and seed given here go to
-    Scene.bake, which refuses those the type does not use (bounces except for interreflected;
-    for unshadowed, the sampling options); the xml's values and the defaults are passed only
-    where they apply."""
+    no file can be created there (each also a prt.Error with the library's message). bounces,
+    samples, sampler and seed given here that the type does not use are a ValueError (bounces
+    except for interreflected; for unshadowed, the sampling options)."""
     ctx = ctx or prt.Context()
     hs = prt.read_homework_scene(ctx, xml_path)
-    type = type or hs.type
-    kind = prt._enum("type", type)
-    if albedo is None:
-        albedo = hs.albedo if hs.albedo is not None else (1.0, 1.0, 1.0)
-    out_dir = hs.cubemap if out_dir is None else os.fspath(out_dir)
-    _output_folder(out_dir)
-    options = {}  # what the bake reads for this type, as `prt bake` passes it
-    if kind == prt.lib.PRT_TRANSPORT_INTERREFLECTED:
-        options["bounces"] = hs.bounce
-    if kind != prt.lib.PRT_TRANSPORT_UNSHADOWED:
-        options.update(samples=hs.sample_count, sampler="stratified", seed=0, precision=precision)
-    given = {k: v for k, v in (("bounces", bounces), ("samples", samples), ("sampler", sampler),
-                               ("seed", seed)) if v is not None}
-    options.update(given)
-    light = ctx.project_file(hs.cubemap, order=order, layout=layout, ldr=ldr, precision=precision)
-    scene = prt.Scene(ctx)
-    scene.load_mesh(hs.mesh)
-    scene.commit()
-    transport = scene.bake(order=order, type=type, albedo=albedo, units="geometric", progress=progress,
-                           **options)
-    radiance = transport.apply_albedo(scene, albedo)
-    files = {"light": os.path.join(out_dir, "light.txt"), "transport": os.path.join(out_dir, "transport.txt"),
-             "binary": os.path.join(out_dir, "transport.prtt")}
-    # One set, as `prt bake` writes it: each file staged beside its name, then all of them moved
-    # into place together (or, on any failure, none).
-    with prt.OutputSet(ctx, out_dir) as outputs:
-        prt.light_write(ctx, light, order, outputs.stage("light.txt"))
-        if transport.channels == 1:
-            transport.write_homework(scene, outputs.stage("transport.txt"))
-        else:  # a coloured interreflection: the homework's format has one channel (as `prt bake`)
-            files["transport"] = None
-        radiance.write(outputs.stage("transport.prtt"), ctx)
-    return BakeResult(scene, light, transport, radiance, hs, files)
+    try:
+        r = prt.homework_bake(ctx, order=order, scene_xml=xml_path, output_dir=out_dir, type=type,
+                              bounces=bounces, samples=samples, sampler=sampler, seed=seed, albedo=albedo,
+                              layout=layout, ldr=ldr, precision=precision, transport_precision=precision,
+                              progress=progress)
+    except prt.HomeworkBakeError as e:
+        if e.rejected is not None:
+            raise ValueError("%s %s: leave it out" % (e.rejected, e.message.split(" ", 1)[1])) from e
+        if e.stage == "output_dir":
+            raise _folder_error(e, hs.cubemap if out_dir is None else os.fspath(out_dir)) from None
+        raise
+    folder = r["output_dir"]
+    files = {"light": os.path.join(folder, "light.txt"),
+             "transport": os.path.join(folder, "transport.txt") if "transport.txt" in r["files"] else None,
+             "binary": os.path.join(folder, "transport.prtt")}
+    return BakeResult(r["scene"], r["light"], r["transport"], r["radiance"], hs, files)
 
 
 def read_light(path):
@@ -113,13 +86,8 @@ def read_light(path):
     return prt.light_read(None, path)
 
 
-def read_transport_txt(path):
-    """Reads transport.txt: returns (vertex_count, corners) with corners an (3 * triangles,
-    (order+1)^2) float64 array, one row per triangle corner in the OBJ's face order."""
-    with open(path, encoding="ascii") as f:
-        first = f.readline()
-        vertex_count = int(first)
-        rows = [line.split() for line in f if line.strip()]
-    if len(rows) % 3:
-        raise ValueError("%s: %d corner lines is not a multiple of 3" % (path, len(rows)))
-    return vertex_count, np.array(rows, np.float64).reshape(len(rows), -1)
+def read_transport_txt(path, scene):
+    """Reads transport.txt for the vertices of `scene` (the scene it was baked from), through
+    prt_transport_read_homework: a prt.Transport, one channel, geometric units. Errors name the
+    file and line (prt.Error PRT_ERROR_BAD_INPUT)."""
+    return prt.Transport.read_homework(path, scene)

@@ -1,5 +1,5 @@
-// The command-line contract shared by prt, prt-render and prt-view: CLI11 parsing, --help and
-// --version, and every failure as exit status 1 with one line "NAME: error: MESSAGE" on stderr.
+// The command-line contract shared by prt, prt-render and prt-view (apps/common): CLI11 parsing,
+// --help and --version, and every failure as exit status 1 with one line "NAME: error: MESSAGE" on stderr.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,7 +10,7 @@
 #include <exception>
 #include <string>
 
-namespace prt_cli {
+namespace prt_apps {
 
 // Parses argv into app. Returns -1 when the program should go on, else its exit status: 0
 // after --help or --version (CLI11 prints them), 1 after a parse error, which it reports on
@@ -56,4 +56,4 @@ int run_reporting_errors(const char* name, Body&& body) {
   return status;
 }
 
-}  // namespace prt_cli
+}  // namespace prt_apps

@@ -1,0 +1,176 @@
+/*
+ * prt_homework.h - the GAMES202 homework's files and bake policy, beside prt.h.
+ *
+ * What is specific to the homework (its nori scene prt.xml, its transport.txt, and the way its
+ * skeleton bakes: stratified samples, its cube-map face table, gamma 2.2, the outputs in the
+ * cube-map folder) is declared here, apart from the general API, as zstd keeps zdict.h apart.
+ * prt.h includes this header at its end, so code that includes only prt.h still sees all of it;
+ * this header includes prt.h. The conventions of prt.h hold here too (descriptor sizes, zero =
+ * default, prt_last_error, the output rule).
+ */
+#ifndef PRT_HOMEWORK_H
+#define PRT_HOMEWORK_H
+
+#include "prt.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Writes the homework's transport.txt (conventions section 4) for a transport baked from
+ * `scene` in PRT_UNITS_GEOMETRIC: one line per triangle corner of the scene's meshes in their
+ * file order. Streamed (never held whole in memory), by the output rule (prt.h). */
+PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
+                                               const prt_scene* scene, const char* path);
+
+/* Reads the homework's transport.txt (what prt_transport_write_homework writes) back into a
+ * transport of `scene`'s vertices: line 1 the vertex count, which must be the scene's, then one
+ * line per triangle corner of the scene (prt_scene_data's corners, in order) of (L+1)^2 numbers,
+ * L <= PRT_MAX_ORDER, the same count on every line. Every corner of a vertex must give it the
+ * same numbers (bit for bit, as written; a vertex on no corner gets zeros). The result has one
+ * channel, PRT_UNITS_GEOMETRIC, and no recorded type or albedo (as a version 1 .prtt). Written
+ * with %.9g, every float reads back exactly. A wrong count, a number that is not one (or not a
+ * finite float) and corners that disagree are PRT_ERROR_BAD_INPUT naming the file and the line;
+ * a file that cannot be read is PRT_ERROR_IO. ctx may be NULL: the message is then the calling
+ * thread's. */
+PRT_API prt_status prt_transport_read_homework(prt_context* ctx, const char* path, const prt_scene* scene,
+                                              prt_transport** out);
+
+/* What a bake needs from the homework's nori scene (prt.xml, conventions section 4). Paths are
+ * resolved relative to the xml file. */
+typedef struct prt_homework_scene {
+  size_t size;
+  prt_transport_type type;  /* <string name="type">, default unshadowed */
+  int bounce;               /* <integer name="bounce">, default 1 */
+  int sample_count;         /* <integer name="PRTSampleCount">, default 100 */
+  char cubemap[4096];       /* <string name="cubemap"> folder */
+  char mesh[4096];          /* the <mesh type="obj"> filename */
+  int has_albedo;           /* <bsdf type="diffuse"><color name="albedo" .../> present */
+  float albedo[3];
+} prt_homework_scene;
+
+/* Reads prt.xml; errors name the file, the element and the value. */
+PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, prt_homework_scene* out);
+
+/* ---------------------------------------------------------------------------------------
+ * The homework's bake, as `prt bake` runs it (and prt.homework.bake in Python)
+ * ------------------------------------------------------------------------------------- */
+
+/* Bits of prt_homework_bake_desc.set: the settings the caller gives. A setting whose bit is not
+ * set is not read; it takes the xml's value, else the default below. */
+#define PRT_HOMEWORK_SET_TYPE 1
+#define PRT_HOMEWORK_SET_BOUNCES 2
+#define PRT_HOMEWORK_SET_SAMPLES 4
+#define PRT_HOMEWORK_SET_SAMPLER 8
+#define PRT_HOMEWORK_SET_ESTIMATOR 16
+#define PRT_HOMEWORK_SET_SEED 32
+#define PRT_HOMEWORK_SET_ALBEDO 64
+#define PRT_HOMEWORK_SET_LAYOUT 128
+#define PRT_HOMEWORK_SET_LDR 256
+
+/* Bits of prt_homework_bake_result.files: the files written (into output_dir, as one set). */
+#define PRT_HOMEWORK_FILE_LIGHT 1         /* light.txt */
+#define PRT_HOMEWORK_FILE_TRANSPORT_TXT 2 /* transport.txt (one channel only) */
+#define PRT_HOMEWORK_FILE_PRTT 4          /* transport.prtt (radiance units: albedo/pi applied) */
+
+/* What prt_homework_bake reports as it goes, to prt_homework_bake_desc.message. */
+typedef enum prt_homework_message {
+  PRT_HOMEWORK_MESSAGE_STAGE = 0,   /* a stage begins: "projecting ENV", "loading MESH", "building
+                                       the BVH (N vertices)", "baking", "writing DIR" */
+  PRT_HOMEWORK_MESSAGE_WARNING = 1, /* a context or scene warning (prt_context_warning,
+                                       prt_scene_warning), or "DIR/transport.txt is left from
+                                       another run" when a three-channel bake writes none */
+  PRT_HOMEWORK_MESSAGE_NOTE = 2     /* "no transport.txt (...)": a three-channel bake */
+} prt_homework_message;
+
+/* Called on the calling thread, in order, with a message owned by the library (valid during the
+ * call). It must not call into the same context. */
+typedef void (*prt_homework_message_fn)(void* user, prt_homework_message kind, const char* text);
+
+/* The stages of prt_homework_bake, in order (prt_homework_bake_result.stage). */
+typedef enum prt_homework_stage {
+  PRT_HOMEWORK_STAGE_SETTINGS = 0,   /* the descriptor and prt.xml */
+  PRT_HOMEWORK_STAGE_OUTPUT_DIR = 1, /* prt_output_set_create on the output folder */
+  PRT_HOMEWORK_STAGE_PROJECT = 2,    /* the light, prt_env_project_file */
+  PRT_HOMEWORK_STAGE_LOAD = 3,       /* the mesh, prt_scene_load_mesh and prt_scene_commit */
+  PRT_HOMEWORK_STAGE_BAKE = 4,       /* prt_bake and prt_transport_apply_albedo */
+  PRT_HOMEWORK_STAGE_WRITE = 5,      /* the files, and the set's commit */
+  PRT_HOMEWORK_STAGE_DONE = 6
+} prt_homework_stage;
+
+typedef struct prt_homework_bake_desc {
+  size_t size;
+  /* The scene: the homework's prt.xml, or (scene_xml NULL) a mesh file and an environment (a
+   * cube-map folder or a lat-long file), as prt_scene_load_mesh and prt_env_project_file read
+   * them. One of the two forms, not both. */
+  const char* scene_xml;
+  const char* mesh;
+  const char* env;
+  /* The output folder, created when its parent exists (prt_output_set_create). NULL: the
+   * cube-map folder for scene_xml (as the homework), else ".". */
+  const char* output_dir;
+  uint32_t set;               /* PRT_HOMEWORK_SET_* bits: which of the settings below are given */
+  int order;                  /* highest band, 0..PRT_MAX_ORDER (always read; 0 is order 0) */
+  /* Default: the xml's type; shadowed for mesh and env. */
+  prt_transport_type type;
+  /* Interreflected only (0..64; set for another type: PRT_ERROR_INVALID_ARGUMENT). Default: the
+   * xml's bounce, else 1. */
+  int bounces;
+  /* Not for unshadowed, as sampler, estimator and seed (set for unshadowed:
+   * PRT_ERROR_INVALID_ARGUMENT: its closed form casts no rays). Default: the xml's
+   * PRTSampleCount, else prt_bake's 1024. */
+  uint32_t samples;
+  prt_sampler sampler;        /* default: the homework's stratified for the xml, else prt_bake's */
+  prt_estimator estimator;    /* default: prt_bake's */
+  uint64_t seed;              /* default 0 */
+  float albedo[3];            /* default: the xml's <bsdf> albedo, else 1, 1, 1; each in [0, 1] */
+  prt_cube_layout layout;     /* default: PRT_LAYOUT_GAMES202 for the xml, else PRT_LAYOUT_GL */
+  prt_ldr_decode ldr;         /* default: PRT_LDR_GAMMA22 for the xml, else PRT_LDR_SRGB */
+  prt_precision precision;    /* the light's projection (always read) */
+  prt_precision transport_precision; /* the transport kernel's (always read) */
+  prt_progress_fn progress;   /* as prt_bake_desc.progress (the bake stage) */
+  void* progress_user;
+  prt_homework_message_fn message; /* NULL: no messages */
+  void* message_user;
+  /* NULL, or 3 (order+1)^2 doubles: get the light's coefficients rgb[3k + c] (light.txt's). */
+  double* light;
+  /* 1: on success, the result's scene, transport and radiance are the bake's, handed to the
+   * caller (who destroys them, the scene before its context). 0: they are destroyed. */
+  int keep;
+} prt_homework_bake_desc;
+
+typedef struct prt_homework_bake_result {
+  size_t size;                /* sizeof(prt_homework_bake_result), set by the caller */
+  prt_homework_stage stage;   /* the stage reached; on failure, the one that failed */
+  /* On PRT_ERROR_INVALID_ARGUMENT for a setting the type does not use: its PRT_HOMEWORK_SET_ bit
+   * (bounces first, then samples, sampler, estimator, seed), so that a tool can name its own
+   * option; else 0. */
+  uint32_t rejected;
+  prt_transport_type type;    /* the type baked (known from PRT_HOMEWORK_STAGE_OUTPUT_DIR on) */
+  int channels;               /* of the geometric transport: 1, or 3 (a coloured interreflection) */
+  size_t vertex_count;        /* the scene's (from PRT_HOMEWORK_STAGE_BAKE on) */
+  double bake_seconds;        /* the time prt_bake took */
+  uint32_t files;             /* PRT_HOMEWORK_FILE_* bits of the files written */
+  size_t warning_count;       /* the PRT_HOMEWORK_MESSAGE_WARNING messages (with or without a callback) */
+  char output_dir[4096];      /* the folder written (from PRT_HOMEWORK_STAGE_OUTPUT_DIR on) */
+  prt_scene* scene;           /* with desc->keep, on success: the committed scene; else NULL */
+  prt_transport* transport;   /* ... the transport in PRT_UNITS_GEOMETRIC, as transport.txt */
+  prt_transport* radiance;    /* ... with albedo applied, as transport.prtt */
+} prt_homework_bake_result;
+
+/* Bakes the homework's way, all of what `prt bake` does: reads prt.xml (or takes mesh and env),
+ * applies the settings given over the xml's and the defaults above, prepares the output folder
+ * (before any work), projects the light, loads the mesh and commits it, bakes in
+ * PRT_UNITS_GEOMETRIC, applies the albedo, and writes light.txt, transport.txt (one channel
+ * only: a coloured interreflection has three, and the homework's format one) and transport.prtt
+ * (radiance units) into the folder as one set (prt_output_set): either all of them replace the
+ * old files or none does. result (may be NULL) is always written, on failure too (zero but for
+ * stage, rejected and what was known by then). ctx is required. */
+PRT_API prt_status prt_homework_bake(prt_context* ctx, const prt_homework_bake_desc* desc,
+                                     prt_homework_bake_result* result);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PRT_HOMEWORK_H */

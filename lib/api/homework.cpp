@@ -1,0 +1,432 @@
+// The C boundary of prt_homework.h's newer entry points: the homework's bake policy
+// (prt_homework_bake: what `prt bake` and prt.homework.bake run) and the transport.txt reader.
+// prt_homework_bake is built on the public calls of prt.h, each of which leaves its own message
+// in the context when it fails; this file adds the messages of its own checks.
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <fstream>
+#include <sstream>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "api/desc.hpp"
+#include "bake/bake.hpp"
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "core/checked.hpp"
+#include "prt.h"
+
+namespace prt::api {
+
+#define F_(f) PRT_DESC_FIELD(S_, f)
+#define S_ prt_homework_bake_desc
+PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), F_(set), F_(order), F_(type),
+                F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed), F_(albedo), F_(layout), F_(ldr),
+                F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
+                F_(message_user), F_(light), F_(keep));
+#undef S_
+#define S_ prt_homework_bake_result
+PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
+                F_(files), F_(warning_count), F_(output_dir), F_(scene), F_(transport), F_(radiance));
+#undef S_
+#undef F_
+static_assert(desc_layout_complete<prt_homework_bake_desc>() && desc_layout_complete<prt_homework_bake_result>(),
+              "a descriptor's field table (DescLayout) does not match prt_homework.h");
+
+}  // namespace prt::api
+
+namespace {
+
+using prt::api::read_desc;
+
+// A public call failed: its message is in the slot already.
+struct Reported {
+  prt_status status;
+};
+
+void check(prt_status s) {
+  if (s != PRT_OK) throw Reported{s};
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
+}
+
+template <typename F>
+prt_status guard(prt_context* ctx, F&& body) {
+  std::string& slot = prt::api::error_slot(ctx);
+  if (ctx) ctx->warnings.clear();
+  try {
+    body();
+    slot.clear();
+    return PRT_OK;
+  } catch (const Reported& r) {
+    return r.status;
+  } catch (const prt::Error& e) {
+    slot = e.what();
+    return e.status();
+  } catch (const std::bad_alloc&) {
+    slot = "out of host memory";
+    return PRT_ERROR_OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    slot = std::string("internal error: ") + e.what();
+    return PRT_ERROR_INTERNAL;
+  } catch (...) {
+    slot = "internal error: unknown exception";
+    return PRT_ERROR_INTERNAL;
+  }
+}
+
+// Enum fields are read as ints (a C caller may store any int: see api.cpp's enum_int).
+template <typename E>
+int enum_int(const E& field) {
+  static_assert(sizeof(E) == sizeof(int), "prt.h's enums are int-sized");
+  int v;
+  std::memcpy(&v, &field, sizeof v);
+  return v;
+}
+
+const char* type_name(prt_transport_type t) {
+  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
+}
+
+struct Handles {
+  prt_output_set* set = nullptr;
+  prt_scene* scene = nullptr;
+  prt_transport* geometric = nullptr;
+  prt_transport* radiance = nullptr;
+  ~Handles() {
+    prt_transport_destroy(radiance);
+    prt_transport_destroy(geometric);
+    prt_scene_destroy(scene);
+    prt_output_set_destroy(set);
+  }
+};
+
+void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_result& r) {
+  auto say = [&](prt_homework_message kind, const std::string& text) {
+    if (kind == PRT_HOMEWORK_MESSAGE_WARNING) ++r.warning_count;
+    if (in.message) in.message(in.message_user, kind, text.c_str());
+  };
+  const bool xml = in.scene_xml != nullptr;
+  require(!(xml && (in.mesh || in.env)), "prt_homework_bake_desc: give scene_xml, or mesh and env, not both");
+  require(xml || (in.mesh && in.env), "prt_homework_bake_desc: give scene_xml, or both mesh and env");
+  require(in.set < 2 * PRT_HOMEWORK_SET_LDR,
+          "prt_homework_bake_desc.set " + std::to_string(in.set) + " has bits that are no PRT_HOMEWORK_SET_");
+  require(prt_sh_count(in.order) > 0, "prt_homework_bake_desc.order " + std::to_string(in.order) + " is outside 0.." +
+                                          std::to_string(PRT_MAX_ORDER));
+  const int type_in = enum_int(in.type);
+  if (in.set & PRT_HOMEWORK_SET_TYPE)
+    require(type_in >= 0 && type_in <= PRT_TRANSPORT_INTERREFLECTED,
+            "prt_homework_bake_desc.type " + std::to_string(type_in) + " is not a prt_transport_type");
+
+  // The defaults: the homework's for prt.xml (its settings, the stratified sampler, its cube-map
+  // table and gamma 2.2, the outputs in the cube-map folder), prt_bake's otherwise.
+  prt_bake_desc d = {sizeof d};
+  d.order = in.order;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.bounces = 1;
+  d.units = PRT_UNITS_GEOMETRIC;
+  prt_project_desc p = {sizeof p};
+  p.order = in.order;
+  p.precision = in.precision;
+  float rho[3] = {1.0f, 1.0f, 1.0f};
+  std::string mesh, env, out_dir;
+  if (xml) {
+    auto hs = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
+    *hs = prt_homework_scene{sizeof(prt_homework_scene)};
+    check(prt_homework_scene_read(ctx, in.scene_xml, hs.get()));
+    mesh = hs->mesh;
+    env = hs->cubemap;
+    d.type = hs->type;
+    d.bounces = hs->bounce;
+    d.samples = uint32_t(hs->sample_count);
+    d.sampler = PRT_SAMPLER_STRATIFIED;
+    p.layout = PRT_LAYOUT_GAMES202;
+    p.ldr = PRT_LDR_GAMMA22;
+    if (hs->has_albedo) rho[0] = hs->albedo[0], rho[1] = hs->albedo[1], rho[2] = hs->albedo[2];
+    out_dir = env;
+  } else {
+    mesh = in.mesh;
+    env = in.env;
+    out_dir = ".";
+  }
+  if (in.output_dir) out_dir = in.output_dir;
+  require(out_dir.size() < sizeof r.output_dir,
+          "prt_homework_bake_desc.output_dir is longer than " + std::to_string(sizeof r.output_dir - 1) + " bytes");
+  const uint32_t set = in.set;
+  if (set & PRT_HOMEWORK_SET_TYPE) d.type = prt_transport_type(type_in);
+  if (set & PRT_HOMEWORK_SET_BOUNCES) d.bounces = in.bounces;
+  if (set & PRT_HOMEWORK_SET_SAMPLES) d.samples = in.samples;
+  if (set & PRT_HOMEWORK_SET_SAMPLER) std::memcpy(&d.sampler, &in.sampler, sizeof d.sampler);
+  if (set & PRT_HOMEWORK_SET_ESTIMATOR) std::memcpy(&d.estimator, &in.estimator, sizeof d.estimator);
+  if (set & PRT_HOMEWORK_SET_SEED) d.seed = in.seed;
+  if (set & PRT_HOMEWORK_SET_ALBEDO) rho[0] = in.albedo[0], rho[1] = in.albedo[1], rho[2] = in.albedo[2];
+  if (set & PRT_HOMEWORK_SET_LAYOUT) std::memcpy(&p.layout, &in.layout, sizeof p.layout);
+  if (set & PRT_HOMEWORK_SET_LDR) std::memcpy(&p.ldr, &in.ldr, sizeof p.ldr);
+  std::memcpy(&d.precision, &in.transport_precision, sizeof d.precision);
+  r.type = d.type;
+
+  // Settings that the type would ignore are errors, not silently dropped.
+  if ((set & PRT_HOMEWORK_SET_BOUNCES) && d.type != PRT_TRANSPORT_INTERREFLECTED) {
+    r.rejected = PRT_HOMEWORK_SET_BOUNCES;
+    prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.bounces applies to interreflected "
+                                                      "transport only (this bake is ") + type_name(d.type) + ")");
+  }
+  if (d.type == PRT_TRANSPORT_UNSHADOWED) {
+    const std::pair<uint32_t, const char*> sampling[] = {{PRT_HOMEWORK_SET_SAMPLES, "samples"},
+                                                         {PRT_HOMEWORK_SET_SAMPLER, "sampler"},
+                                                         {PRT_HOMEWORK_SET_ESTIMATOR, "estimator"},
+                                                         {PRT_HOMEWORK_SET_SEED, "seed"}};
+    for (const auto& [bit, name] : sampling)
+      if (set & bit) {
+        r.rejected = bit;
+        prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.") + name +
+                                                  " does not apply to unshadowed transport (its closed form casts "
+                                                  "no rays)");
+      }
+  }
+  d.albedo[0] = rho[0], d.albedo[1] = rho[1], d.albedo[2] = rho[2];
+
+  // The output folder first: created when its parent exists, and checked that files can be
+  // created and renamed there, so that a bake never ends in "cannot write".
+  Handles h;
+  r.stage = PRT_HOMEWORK_STAGE_OUTPUT_DIR;
+  check(prt_output_set_create(ctx, out_dir.c_str(), &h.set));
+  std::memcpy(r.output_dir, out_dir.c_str(), out_dir.size() + 1);
+
+  r.stage = PRT_HOMEWORK_STAGE_PROJECT;
+  say(PRT_HOMEWORK_MESSAGE_STAGE, "projecting " + env);
+  std::vector<double> light(3 * size_t(prt_sh_count(in.order)));
+  check(prt_env_project_file(ctx, env.c_str(), &p, light.data()));
+  size_t n = 0;
+  check(prt_context_warning_count(ctx, &n));
+  for (size_t i = 0; i < n; ++i) {
+    const char* w = nullptr;
+    check(prt_context_warning(ctx, i, &w));
+    say(PRT_HOMEWORK_MESSAGE_WARNING, w);
+  }
+
+  r.stage = PRT_HOMEWORK_STAGE_LOAD;
+  say(PRT_HOMEWORK_MESSAGE_STAGE, "loading " + mesh);
+  check(prt_scene_create(ctx, &h.scene));
+  check(prt_scene_load_mesh(h.scene, mesh.c_str(), nullptr));
+  // What the loader dropped or repaired (for Mary: its missing Marry.mtl): shown, not fatal.
+  check(prt_scene_warning_count(h.scene, &n));
+  for (size_t i = 0; i < n; ++i) {
+    const char* w = nullptr;
+    check(prt_scene_warning(h.scene, i, &w));
+    say(PRT_HOMEWORK_MESSAGE_WARNING, w);
+  }
+  check(prt_scene_vertex_count(h.scene, &r.vertex_count));
+  say(PRT_HOMEWORK_MESSAGE_STAGE, "building the BVH (" + std::to_string(r.vertex_count) + " vertices)");
+  check(prt_scene_commit(h.scene));
+
+  r.stage = PRT_HOMEWORK_STAGE_BAKE;
+  say(PRT_HOMEWORK_MESSAGE_STAGE, "baking");
+  d.progress = in.progress;
+  d.progress_user = in.progress_user;
+  const auto t0 = std::chrono::steady_clock::now();
+  check(prt_bake(h.scene, &d, &h.geometric));
+  r.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Radiance units for the binary file (albedo applied); the homework's files as it has them.
+  check(prt_transport_apply_albedo(h.geometric, h.scene, d.albedo, &h.radiance));
+  prt_transport_info info = {sizeof info};
+  check(prt_transport_get(h.geometric, &info));
+  r.channels = info.channels;
+
+  // One set: every file is written to a temporary beside it, and the set replaces the old
+  // files together at commit (under a lock on the folder), or not at all.
+  r.stage = PRT_HOMEWORK_STAGE_WRITE;
+  say(PRT_HOMEWORK_MESSAGE_STAGE, "writing " + out_dir);
+  auto staged = [&](const char* name) {
+    const char* path = nullptr;
+    check(prt_output_set_stage(h.set, name, &path));
+    return std::string(path);
+  };
+  uint32_t files = PRT_HOMEWORK_FILE_LIGHT | PRT_HOMEWORK_FILE_PRTT;
+  check(prt_light_write(ctx, light.data(), in.order, staged("light.txt").c_str()));
+  if (info.channels == 1) {
+    check(prt_transport_write_homework(ctx, h.geometric, h.scene, staged("transport.txt").c_str()));
+    files |= PRT_HOMEWORK_FILE_TRANSPORT_TXT;
+  } else {
+    say(PRT_HOMEWORK_MESSAGE_NOTE, "no transport.txt (the homework's format has one channel; this coloured "
+                                   "interreflection has three: see transport.prtt)");
+    if (access((out_dir + "/transport.txt").c_str(), F_OK) == 0)
+      say(PRT_HOMEWORK_MESSAGE_WARNING, out_dir + "/transport.txt is left from another run");
+  }
+  check(prt_transport_write(ctx, h.radiance, staged("transport.prtt").c_str()));
+  check(prt_output_set_commit(h.set));
+  r.files = files;
+  r.stage = PRT_HOMEWORK_STAGE_DONE;
+  if (in.light) std::memcpy(in.light, light.data(), light.size() * sizeof(double));
+  if (in.keep) {
+    r.scene = h.scene, r.transport = h.geometric, r.radiance = h.radiance;
+    h.scene = nullptr, h.geometric = nullptr, h.radiance = nullptr;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// transport.txt
+
+int order_of_count(size_t n) {
+  for (int l = 0; l <= PRT_MAX_ORDER; ++l)
+    if (size_t(l + 1) * size_t(l + 1) == n) return l;
+  return -1;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) prt::fail(PRT_ERROR_IO, path + ": cannot open: " + std::strerror(errno));
+  std::ostringstream s;
+  s << f.rdbuf();
+  if (f.bad()) prt::fail(PRT_ERROR_IO, path + ": cannot read: " + std::strerror(errno ? errno : EIO));
+  return s.str();
+}
+
+bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+std::unique_ptr<prt_transport> read_homework(const std::string& path, const prt_scene* scene) {
+  prt_scene_data data = {sizeof data};
+  check(prt_scene_get_data(scene, &data));
+  const std::string text = read_text(path);
+  auto bad = [&](size_t line, const std::string& what) {
+    prt::fail(PRT_ERROR_BAD_INPUT, path + " line " + std::to_string(line) + ": " + what);
+  };
+  size_t pos = 0, line_no = 0;
+  // One line's tokens, [begin, end) each; false at the end of the text.
+  std::vector<std::pair<const char*, const char*>> tokens;
+  auto next_line = [&]() {
+    tokens.clear();
+    if (pos >= text.size()) return false;
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line_no;
+    const char* p = text.data() + pos;
+    const char* e = text.data() + end;
+    pos = end + 1;
+    while (true) {
+      while (p < e && blank(*p)) ++p;
+      if (p == e) break;
+      const char* t = p;
+      while (p < e && !blank(*p)) ++p;
+      tokens.emplace_back(t, p);
+    }
+    return true;
+  };
+  if (!next_line() || tokens.empty()) prt::fail(PRT_ERROR_BAD_INPUT, path + " line 1: expected the vertex count");
+  unsigned long long count = 0;
+  {
+    const auto [t, e] = tokens[0];
+    const auto res = std::from_chars(t, e, count);
+    if (tokens.size() != 1 || res.ec != std::errc() || res.ptr != e)
+      bad(1, "expected the vertex count, got \"" + std::string(tokens[0].first, tokens.back().second) + "\"");
+  }
+  if (count != data.vertex_count)
+    bad(1, "the vertex count is " + std::to_string(count) + ", but the scene has " +
+               std::to_string(data.vertex_count) + " vertices (was it baked from this scene?)");
+  const size_t corners = 3 * data.corner_triangle_count;
+  auto t = std::make_unique<prt_transport>();
+  t->channels = 1;
+  t->units = PRT_UNITS_GEOMETRIC;
+  t->vertex_count = data.vertex_count;
+  t->type_known = false;
+  size_t coeffs = 0;
+  std::vector<size_t> first_line;  // per vertex: the line that gave it its numbers (0: none yet)
+  std::vector<float> row;
+  for (size_t c = 0; c < corners; ++c) {
+    if (!next_line()) bad(line_no + 1, "end of file: " + std::to_string(c) + " corner lines, but the scene has " +
+                                          std::to_string(corners) + " corners (3 per triangle; was it baked from it?)");
+    if (tokens.empty()) bad(line_no, "empty line");
+    if (c == 0) {
+      coeffs = tokens.size();
+      const int order = order_of_count(coeffs);
+      if (order < 0)
+        bad(line_no, std::to_string(coeffs) + " coefficients is not (L+1)^2 for an order L <= " +
+                         std::to_string(PRT_MAX_ORDER));
+      t->order = order;
+      t->data.assign(prt::checked_mul(data.vertex_count, coeffs, "transport.txt"), 0.0f);
+      first_line.assign(data.vertex_count, 0);
+      row.resize(coeffs);
+    } else if (tokens.size() != coeffs) {
+      bad(line_no, std::to_string(tokens.size()) + " coefficients, but line 2 has " + std::to_string(coeffs));
+    }
+    for (size_t k = 0; k < coeffs; ++k) {
+      const char* b = tokens[k].first;
+      const char* e = tokens[k].second;
+      if (b < e && *b == '+') ++b;
+      float v = 0;
+      const auto res = std::from_chars(b, e, v);
+      if (res.ec != std::errc() || res.ptr != e || !std::isfinite(v))
+        bad(line_no, "\"" + std::string(tokens[k].first, e) + "\" is not a finite number");
+      row[k] = v;
+    }
+    const uint32_t v = data.corners[c];
+    float* dst = t->data.data() + size_t(v) * coeffs;
+    if (first_line[v] == 0) {
+      std::memcpy(dst, row.data(), coeffs * sizeof(float));
+      first_line[v] = line_no;
+    } else if (std::memcmp(dst, row.data(), coeffs * sizeof(float)) != 0) {
+      bad(line_no, "corner " + std::to_string(c) + " gives vertex " + std::to_string(v) +
+                       " other numbers than line " + std::to_string(first_line[v]) +
+                       " (a vertex's corners must agree: was it baked from this scene?)");
+    }
+  }
+  while (next_line())
+    if (!tokens.empty())
+      bad(line_no, "more than the " + std::to_string(corners) + " corner lines of the scene's " +
+                       std::to_string(data.corner_triangle_count) + " triangles (was it baked from this scene?)");
+  if (corners == 0) prt::fail(PRT_ERROR_BAD_INPUT, path + ": the scene has no triangles");
+  return t;
+}
+
+}  // namespace
+
+extern "C" {
+
+PRT_API prt_status prt_homework_bake(prt_context* ctx, const prt_homework_bake_desc* desc,
+                                     prt_homework_bake_result* result) {
+  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  auto r = std::make_unique<prt_homework_bake_result>();  // 4 KiB: not on the stack
+  std::memset(r.get(), 0, sizeof *r);
+  r->size = sizeof *r;
+  const prt_status s = guard(ctx, [&] {
+    if (result) prt::api::desc_size(result);
+    require(desc != nullptr, "desc is NULL");
+    const prt_homework_bake_desc d = read_desc(desc);
+    require(!d.keep || (result && result->size >= offsetof(prt_homework_bake_result, radiance) + sizeof result->radiance),
+            "prt_homework_bake_desc.keep needs a result that has the scene, transport and radiance fields");
+    bake(ctx, d, *r);
+  });
+  if (result) {
+    // Written on failure too; a bad size was refused above and leaves the struct as it was.
+    bool ok = true;
+    try {
+      prt::api::desc_size(result);
+    } catch (...) {
+      ok = false;
+    }
+    if (ok) prt::api::write_desc(result, *r);
+  }
+  return s;
+}
+
+PRT_API prt_status prt_transport_read_homework(prt_context* ctx, const char* path, const prt_scene* scene,
+                                              prt_transport** out) {
+  return guard(ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    require(path != nullptr, "path is NULL");
+    require(scene != nullptr, "scene is NULL");
+    *out = read_homework(path, scene).release();
+  });
+}
+
+}  // extern "C"
