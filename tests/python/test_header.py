@@ -35,7 +35,22 @@ def test_the_binding_reads_the_repository_header():
 
 
 def declared_functions():
-    return re.findall(r"\bPRT_API\b[^;(]*?\b(prt_\w+)\s*\(", real_header())
+    """prt.h's functions and those of the headers it includes from its folder (prt_homework.h)."""
+    text = real_header()
+    folder = os.path.dirname(prt.header_path)
+    for name in re.findall(r'^\s*#\s*include\s*"([^"]+)"', text, re.M):
+        if os.path.isfile(os.path.join(folder, name)):
+            with open(os.path.join(folder, name), encoding="utf-8") as f:
+                text += f.read()
+    return re.findall(r"\bPRT_API\b[^;(]*?\b(prt_\w+)\s*\(", text)
+
+
+def test_the_homework_header_is_read_with_prt_h():
+    names = declared_functions()
+    for name in ("prt_homework_bake", "prt_transport_read_homework", "prt_homework_scene_read",
+                 "prt_transport_write_homework"):
+        assert name in names
+    assert prt.lib.PRT_HOMEWORK_SET_LDR == 256
 
 
 def test_every_declared_function_is_loaded_and_bound():
