@@ -18,7 +18,7 @@
 
 #include "bake/sampler.hpp"
 #include "core/context.hpp"
-#include "prt.h"
+#include "prt.hpp"
 #include "scene/scene.hpp"
 
 namespace {
@@ -26,12 +26,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-void check(prt_status s, const prt_context* ctx) {
-  if (s != PRT_OK) {
-    std::fprintf(stderr, "bench_bake: %s\n", prt_last_error(ctx));
-    std::exit(1);
-  }
-}
+using prt::check;  // prt.hpp: throws prt::Error, reported by main()
 
 struct Result {
   std::vector<float> t;
@@ -108,7 +103,7 @@ double raw_embree(const prt_scene& s, uint32_t n, size_t* rays_out) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   const std::string mesh = argc > 1 ? argv[1] : PRT_SOURCE_DIR "/tests/data/meshes/bunny_5k.obj";
   const std::string out = argc > 2 ? argv[2] : PRT_SOURCE_DIR "/bench/results";
   prt_context* ctx = nullptr;
@@ -201,4 +196,7 @@ int main(int argc, char** argv) {
   }
   prt_context_destroy(ctx);
   return 0;
+} catch (const prt::Error& e) {
+  std::fprintf(stderr, "bench_bake: %s\n", e.what());
+  return 1;
 }
