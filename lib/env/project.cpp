@@ -211,7 +211,7 @@ std::vector<double> project_file(const cl::Runtime& rt, const std::string& path,
 }
 
 std::string latlong_aspect_warning(const std::string& name, int width, int height) {
-  if (width == 2 * height) return {};
+  if (int64_t(width) == 2 * int64_t(height)) return {};  // 64-bit: heights up to INT_MAX reach here
   return name + " is " + std::to_string(width) + "x" + std::to_string(height) +
          ": a lat-long image's width is twice its height (projected as given: each texel spans "
          "2pi/width by pi/height)";
