@@ -1,6 +1,7 @@
 #include "env/project.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 
