@@ -63,8 +63,13 @@ add_library(prt_core STATIC
   lib/env/cube.cpp
   lib/image/image.cpp
   lib/mesh/mesh.cpp
-  lib/io/formats.cpp
+  lib/io/homework_xml.cpp
+  lib/io/light_txt.cpp
+  lib/io/transport_txt.cpp
+  lib/io/prtt.cpp
   lib/io/file.cpp
+  lib/common/read_file.cpp
+  lib/common/text.cpp
   lib/scene/scene.cpp
   lib/bake/sampler.cpp
   lib/bake/bake.cpp

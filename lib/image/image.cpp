@@ -20,6 +20,8 @@
 #include <ImfInputFile.h>
 #include <stb_image.h>
 
+#include "common/read_file.hpp"
+#include "common/text.hpp"
 #include "core/error.hpp"
 
 namespace prt {
@@ -40,11 +42,7 @@ std::string lower_extension(const std::string& path) {
   size_t slash = path.find_last_of("/\\");
   size_t dot = path.find_last_of('.');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot);
-  for (char& c : ext) {
-    if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
-  }
-  return ext;
+  return to_lower(path.substr(dot));
 }
 
 // Width * height * 3 as a size_t. A file's header can claim any size, so a product that does
@@ -240,14 +238,10 @@ Image load_exr(const std::string& path) {
 // R * 2^(E - 136), so valid files decode to the same bits as stbi_loadf gives (the tests
 // check this), and the supported layouts are stb_image's too ("-Y h +X w" only).
 
-std::vector<unsigned char> read_all(const std::string& path, FILE* f) {
-  std::vector<unsigned char> bytes;
-  unsigned char chunk[1 << 16];
-  size_t n;
-  while ((n = std::fread(chunk, 1, sizeof chunk, f)) > 0) {
-    bytes.insert(bytes.end(), chunk, chunk + n);
-  }
-  if (std::ferror(f)) {
+// The rest of f, from where it stands.
+std::string read_all(const std::string& path, FILE* f) {
+  std::string bytes;
+  if (!read_to_end(f, bytes)) {
     fail(PRT_ERROR_IO, path + ": cannot read file (" + std::strerror(errno) + ")");
   }
   return bytes;
@@ -337,8 +331,9 @@ const char* read_scanline(Cursor& in, int width, unsigned char* rgbe) {
 }
 
 Image load_radiance(const std::string& path, FILE* f) {
-  const std::vector<unsigned char> bytes = read_all(path, f);
-  Cursor in{bytes.data(), bytes.data() + bytes.size()};
+  const std::string text = read_all(path, f);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  Cursor in{bytes, bytes + text.size()};
   long long width = 0, height = 0;
   read_radiance_header(path, in, &width, &height);
   checked_float_count(path, width, height);
@@ -421,13 +416,15 @@ Image load_ldr(const std::string& path, FILE* f, prt_ldr_decode ldr) {
   // before reading (found by fuzz/fuzz_ldr). Every chunk must lie within the file.
   unsigned char sig[8];
   if (std::fread(sig, 1, 8, f) == 8 && std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0) {
-    const std::vector<unsigned char> bytes = read_all(path, f);  // after the signature
+    const std::string text = read_all(path, f);  // after the signature
+    const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+    const size_t size = text.size();
     size_t at = 0;
-    for (int chunk = 0; at < bytes.size(); ++chunk) {
-      if (bytes.size() - at < 12) break;  // a truncated tail: stb_image reports it
+    for (int chunk = 0; at < size; ++chunk) {
+      if (size - at < 12) break;  // a truncated tail: stb_image reports it
       const size_t len = (size_t(bytes[at]) << 24) | (size_t(bytes[at + 1]) << 16) |
                          (size_t(bytes[at + 2]) << 8) | size_t(bytes[at + 3]);
-      if (len > bytes.size() - at - 12)
+      if (len > size - at - 12)
         fail(PRT_ERROR_BAD_INPUT, path + ": cannot decode image (PNG chunk " + std::to_string(chunk) +
                                       " claims " + std::to_string(len) + " bytes, past the end of the file)");
       if (std::memcmp(&bytes[at + 4], "IEND", 4) == 0) break;

@@ -4,17 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "common/math.hpp"
 #include "core/error.hpp"
 #include "sh/sh.hpp"
 
 namespace prt {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The cofactor matrix of r: cof(r) = det(r) r^-T.
 void cofactor3(const double r[9], double out[9]) {
@@ -251,6 +251,26 @@ void nearest_rotation(const double r[9], double out[9]) {
     if (change < 1e-17) break;
   }
   std::copy(x, x + 9, out);
+}
+
+void checked_rotation(const double* rotation, double out[9]) {
+  const auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) fail(PRT_ERROR_INVALID_ARGUMENT, what);
+  };
+  require(rotation != nullptr, "rotation is NULL");
+  for (int i = 0; i < 9; ++i)
+    require(std::isfinite(rotation[i]), "rotation[" + std::to_string(i) + "] is not finite");
+  const double orth = rotation_orthogonality_error(rotation);
+  require(orth <= 1e-6, "rotation is not orthonormal: max |R R^T - I| = " + g(orth) + " (allowed 1e-6)");
+  const double det = rotation_determinant(rotation);
+  require(std::abs(det - 1.0) <= 1e-6, "rotation has determinant " + g(det) + ", not +1 within 1e-6" +
+                                           std::string(det < 0.0 ? " (a reflection, not a rotation)" : ""));
+  nearest_rotation(rotation, out);
 }
 
 void rotation_axis_angle(double x, double y, double z, double degrees, double out[9]) {

@@ -42,6 +42,11 @@ double rotation_determinant(const double r[9]);
 // for r within ~1e-3 of one; an exact rotation comes back unchanged up to rounding.
 void nearest_rotation(const double r[9], double out[9]);
 
+// A caller's rotation (docs/rotation.md): checks rotation[9] (not NULL, finite, orthonormal and
+// det +1, each within 1e-6) and writes its nearest rotation to out. PRT_ERROR_INVALID_ARGUMENT
+// saying what is wrong otherwise.
+void checked_rotation(const double* rotation, double out[9]);
+
 // Right-handed rotation by `degrees` about the unit axis (x, y, z) (Rodrigues' formula), with
 // sin and cos exact at multiples of 90 degrees.
 void rotation_axis_angle(double x, double y, double z, double degrees, double out[9]);

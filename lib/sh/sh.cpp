@@ -2,10 +2,11 @@
 
 #include <cmath>
 
+#include "common/math.hpp"
+
 namespace prt {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSqrt2 = 1.41421356237309504880;
 }  // namespace
 

@@ -1,0 +1,303 @@
+// The binary transport file (docs/formats.md describes every rule implemented here).
+#include "io/prtt.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "bake/bake.hpp"  // struct prt_transport
+#include "common/checked.hpp"
+#include "core/error.hpp"
+#include "io/file.hpp"
+
+namespace prt {
+namespace {
+
+#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
+constexpr bool kLittleEndianHost = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+#elif defined(_WIN32)
+constexpr bool kLittleEndianHost = true;
+#else
+constexpr bool kLittleEndianHost = false;  // the portable byte-by-byte path
+#endif
+
+constexpr size_t kHeaderBytesV1 = 32;
+constexpr size_t kHeaderBytes = 48;  // version 2
+size_t header_bytes(uint32_t version) { return version == 1 ? kHeaderBytesV1 : kHeaderBytes; }
+
+void put_u32(unsigned char* p, uint32_t v) {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
+}
+void put_u64(unsigned char* p, uint64_t v) {
+  for (int i = 0; i < 8; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
+}
+uint32_t get_u32(const unsigned char* p) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(p[i]) << (8 * i);
+  return v;
+}
+uint64_t get_u64(const unsigned char* p) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(p[i]) << (8 * i);
+  return v;
+}
+
+// vertex_count * channels * (order+1)^2, the number of floats; PRT_ERROR_OVERFLOW naming `what`.
+size_t transport_floats(uint64_t vertex_count, uint32_t channels, uint32_t order,
+                        const std::string& what) {
+  if (vertex_count > std::numeric_limits<size_t>::max())
+    fail(PRT_ERROR_OVERFLOW, what + ": vertex_count " + std::to_string(vertex_count) +
+                                 " does not fit in memory sizes");
+  size_t coeffs = static_cast<size_t>(order + 1) * (order + 1);
+  size_t n = checked_mul(static_cast<size_t>(vertex_count), channels, what.c_str());
+  return checked_mul(n, coeffs, what.c_str());
+}
+
+std::string hex_bytes(const unsigned char* p, size_t n) {
+  static const char* digits = "0123456789abcdef";
+  std::string s;
+  for (size_t i = 0; i < n; ++i) {
+    if (i) s += ' ';
+    s += digits[p[i] >> 4];
+    s += digits[p[i] & 15];
+  }
+  return s;
+}
+
+std::string errno_text(int e) { return std::strerror(e); }
+
+}  // namespace
+
+std::string encode_transport(const TransportFile& t) {
+  const char* what = "encode_transport";
+  if (t.version != 1 && t.version != 2)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": version " + std::to_string(t.version) + " is not 1 or 2");
+  if (t.version == 2 && t.type > PRT_TRANSPORT_INTERREFLECTED)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": type " + std::to_string(t.type) + " is not 0, 1 or 2");
+  if (t.version == 2)
+    for (int c = 0; c < 3; ++c)
+      if (!(t.albedo[c] >= 0.0f && t.albedo[c] <= 1.0f))
+        fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": albedo[" + std::to_string(c) + "] " +
+                                             std::to_string(t.albedo[c]) + " is outside [0, 1]");
+  if (t.order > PRT_MAX_ORDER)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": order " + std::to_string(t.order) +
+                                         " is above " + std::to_string(PRT_MAX_ORDER));
+  if (t.channels != 1 && t.channels != 3)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": channels " +
+                                         std::to_string(t.channels) + " is not 1 or 3");
+  if (t.units > 1)
+    fail(PRT_ERROR_INVALID_ARGUMENT,
+         std::string(what) + ": units " + std::to_string(t.units) + " is not 0 or 1");
+  size_t n = transport_floats(t.vertex_count, t.channels, t.order, what);
+  if (t.data.size() != n)
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": data has " +
+                                         std::to_string(t.data.size()) + " floats, the header " +
+                                         std::to_string(n));
+  size_t coeffs = static_cast<size_t>(t.order + 1) * (t.order + 1);
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(t.data[i]))
+      fail(PRT_ERROR_INVALID_ARGUMENT,
+           std::string(what) + ": vertex " + std::to_string(i / (coeffs * t.channels)) +
+               " channel " + std::to_string(i / coeffs % t.channels) + " coefficient " +
+               std::to_string(i % coeffs) + " is not finite");
+
+  const size_t head = header_bytes(t.version);
+  size_t data_bytes = checked_mul(n, 4, what);
+  if (data_bytes > std::numeric_limits<size_t>::max() - head)
+    fail(PRT_ERROR_OVERFLOW, std::string(what) + ": file size overflows");
+  std::string out(head + data_bytes, '\0');
+  unsigned char* p = reinterpret_cast<unsigned char*>(&out[0]);
+  std::memcpy(p, "PRTT", 4);
+  put_u32(p + 4, t.version);
+  put_u32(p + 8, t.order);
+  put_u32(p + 12, t.channels);
+  put_u64(p + 16, t.vertex_count);
+  put_u32(p + 24, t.units);
+  if (t.version == 1) {
+    put_u32(p + 28, 0);
+  } else {
+    put_u32(p + 28, t.type);
+    for (int c = 0; c < 3; ++c) {
+      uint32_t u;
+      std::memcpy(&u, &t.albedo[c], 4);
+      put_u32(p + 32 + 4 * c, u);
+    }
+    put_u32(p + 44, 0);
+  }
+  unsigned char* d = p + head;
+  if (kLittleEndianHost) {
+    if (n) std::memcpy(d, t.data.data(), data_bytes);
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      uint32_t u;
+      std::memcpy(&u, &t.data[i], 4);
+      put_u32(d + 4 * i, u);
+    }
+  }
+  return out;
+}
+
+TransportFile read_transport(const std::string& path) {
+  static_assert(sizeof(float) == 4 && std::numeric_limits<float>::is_iec559,
+                "the transport file stores IEEE-754 binary32");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) fail(PRT_ERROR_IO, path + ": cannot open: " + errno_text(errno));
+  struct Closer {
+    std::FILE* f;
+    ~Closer() { std::fclose(f); }
+  } closer{f};
+
+  auto read_fail = [&](const char* what) {
+    fail(PRT_ERROR_IO, path + ": cannot read " + what + ": " + errno_text(errno));
+  };
+
+  unsigned char h[kHeaderBytes] = {};
+  size_t got = std::fread(h, 1, kHeaderBytesV1, f);
+  if (got < kHeaderBytesV1) {
+    if (std::ferror(f)) read_fail("the header");
+    fail(PRT_ERROR_BAD_INPUT, path + ": truncated header: " + std::to_string(got) +
+                                  " bytes, the header has " + std::to_string(kHeaderBytesV1));
+  }
+  if (std::memcmp(h, "PRTT", 4) != 0)
+    fail(PRT_ERROR_BAD_INPUT, path + ": magic is " + hex_bytes(h, 4) +
+                                  ", not \"PRTT\" (50 52 54 54): not a prt transport file");
+  TransportFile t;
+  uint32_t version = get_u32(h + 4);
+  t.order = get_u32(h + 8);
+  t.channels = get_u32(h + 12);
+  t.vertex_count = get_u64(h + 16);
+  t.units = get_u32(h + 24);
+  if (version != 1 && version != 2)
+    fail(PRT_ERROR_BAD_INPUT, path + ": version " + std::to_string(version) +
+                                  " is not supported (this prt reads versions 1 and 2)");
+  t.version = version;
+  const size_t head = header_bytes(version);
+  if (version == 2) {
+    got = std::fread(h + kHeaderBytesV1, 1, head - kHeaderBytesV1, f);
+    if (got < head - kHeaderBytesV1) {
+      if (std::ferror(f)) read_fail("the header");
+      fail(PRT_ERROR_BAD_INPUT, path + ": truncated header: " + std::to_string(kHeaderBytesV1 + got) +
+                                    " bytes, the version 2 header has " + std::to_string(head));
+    }
+  }
+  const size_t reserved_at = version == 1 ? 28 : 44;
+  uint32_t reserved = get_u32(h + reserved_at);
+  if (t.order > PRT_MAX_ORDER)
+    fail(PRT_ERROR_BAD_INPUT, path + ": order " + std::to_string(t.order) + " is above " +
+                                  std::to_string(PRT_MAX_ORDER));
+  if (t.channels != 1 && t.channels != 3)
+    fail(PRT_ERROR_BAD_INPUT,
+         path + ": channels " + std::to_string(t.channels) + " is not 1 or 3");
+  if (t.units > 1)
+    fail(PRT_ERROR_BAD_INPUT, path + ": units " + std::to_string(t.units) +
+                                  " is not 0 (radiance) or 1 (geometric)");
+  if (version == 2) {
+    t.type = get_u32(h + 28);
+    if (t.type > PRT_TRANSPORT_INTERREFLECTED)
+      fail(PRT_ERROR_BAD_INPUT, path + ": type " + std::to_string(t.type) +
+                                    " is not 0 (unshadowed), 1 (shadowed) or 2 (interreflected)");
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t u = get_u32(h + 32 + 4 * c);
+      std::memcpy(&t.albedo[c], &u, 4);
+      if (!(t.albedo[c] >= 0.0f && t.albedo[c] <= 1.0f))
+        fail(PRT_ERROR_BAD_INPUT, path + ": albedo[" + std::to_string(c) + "] " + std::to_string(t.albedo[c]) +
+                                      " is outside [0, 1]");
+    }
+  } else {
+    t.type = 0;
+    t.albedo[0] = t.albedo[1] = t.albedo[2] = 0.0f;  // unknown
+  }
+  if (reserved != 0)
+    fail(PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes " + std::to_string(reserved_at) + "-" +
+                                  std::to_string(reserved_at + 3) + ") is " + std::to_string(reserved) + ", not 0");
+
+  const std::string size_what = path + ": data size (vertex_count " +
+                                std::to_string(t.vertex_count) + " x channels " +
+                                std::to_string(t.channels) + " x (order+1)^2 " +
+                                std::to_string((t.order + 1) * (t.order + 1)) + " x 4 bytes)";
+  size_t n = transport_floats(t.vertex_count, t.channels, t.order, size_what);
+  size_t data_bytes = checked_mul(n, 4, size_what.c_str());
+
+  // The remaining length, without reading it into memory first.
+  if (std::fseek(f, 0, SEEK_END) != 0) read_fail("the file length");
+  long end = std::ftell(f);
+  if (end < 0) read_fail("the file length");
+  if (static_cast<size_t>(end) < head)
+    fail(PRT_ERROR_BAD_INPUT, path + ": truncated header (the file shrank while reading)");
+  size_t remaining = static_cast<size_t>(end) - head;
+  if (remaining < data_bytes)
+    fail(PRT_ERROR_BAD_INPUT, path + ": truncated data: " + std::to_string(remaining) +
+                                  " bytes after the header, vertex_count " +
+                                  std::to_string(t.vertex_count) + " needs " +
+                                  std::to_string(data_bytes));
+  if (remaining > data_bytes)
+    fail(PRT_ERROR_BAD_INPUT, path + ": " + std::to_string(remaining - data_bytes) +
+                                  " extra bytes after the data (vertex_count " +
+                                  std::to_string(t.vertex_count) + " needs " +
+                                  std::to_string(data_bytes) + ")");
+  if (std::fseek(f, static_cast<long>(head), SEEK_SET) != 0) read_fail("the data");
+
+  t.data.resize(n);
+  if (n) {
+    if (std::fread(t.data.data(), 4, n, f) != n) {
+      if (std::ferror(f)) read_fail("the data");
+      fail(PRT_ERROR_BAD_INPUT, path + ": truncated data (the file shrank while reading)");
+    }
+    if (!kLittleEndianHost) {
+      for (size_t i = 0; i < n; ++i) {
+        unsigned char b[4];
+        std::memcpy(b, &t.data[i], 4);
+        uint32_t u = get_u32(b);
+        std::memcpy(&t.data[i], &u, 4);
+      }
+    }
+  }
+  size_t coeffs = static_cast<size_t>(t.order + 1) * (t.order + 1);
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(t.data[i]))
+      fail(PRT_ERROR_BAD_INPUT,
+           path + ": vertex " + std::to_string(i / (coeffs * t.channels)) + " channel " +
+               std::to_string(i / coeffs % t.channels) + " coefficient " +
+               std::to_string(i % coeffs) + " is not finite (" +
+               (std::isnan(t.data[i]) ? "NaN" : "Inf") + ")");
+  return t;
+}
+
+TransportFile transport_file_of(const prt_transport& t) {
+  TransportFile f;
+  f.order = uint32_t(t.order);
+  f.channels = uint32_t(t.channels);
+  f.vertex_count = t.vertex_count;
+  f.units = uint32_t(t.units);
+  f.version = t.type_known ? 2 : 1;  // read from a version 1 file: nothing more to record
+  f.type = uint32_t(t.type);
+  std::copy(t.albedo, t.albedo + 3, f.albedo);
+  f.data = t.data;
+  return f;
+}
+
+std::unique_ptr<prt_transport> transport_of_file(TransportFile&& f) {
+  auto t = std::make_unique<prt_transport>();
+  t->order = int(f.order);
+  t->channels = int(f.channels);
+  t->units = prt_units(f.units);
+  t->vertex_count = size_t(f.vertex_count);
+  t->type_known = f.version >= 2;
+  t->type = prt_transport_type(f.type);  // validated by read_transport
+  std::copy(f.albedo, f.albedo + 3, t->albedo);
+  t->data = std::move(f.data);
+  return t;
+}
+
+void write_transport_file(const std::string& path, const prt_transport& t) {
+  write_file(path, encode_transport(transport_file_of(t)));
+}
+
+std::unique_ptr<prt_transport> read_transport_file(const std::string& path) {
+  return transport_of_file(read_transport(path));
+}
+
+}  // namespace prt
