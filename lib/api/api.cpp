@@ -3,12 +3,10 @@
 // last error message. No exception leaves this file.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <new>
 #include <string>
-#include <tuple>
 
 #include "api/desc.hpp"
 #include "cl/runtime.hpp"
@@ -61,6 +59,17 @@ prt_status guard(prt_context* ctx, F&& body) {
 
 void require(bool ok, const std::string& what) {
   if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
+}
+
+// A NULL handle, so no context to report into: "<what> is NULL" in the thread's error slot.
+prt_status null_handle(const char* what) {
+  return guard(nullptr, [what] { require(false, std::string(what) + " is NULL"); });
+}
+
+// "order N is outside [0, PRT_MAX_ORDER]" unless order is in it.
+void require_order(int order) {
+  require(order >= 0 && order <= PRT_MAX_ORDER,
+          "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
 }
 
 // A C caller may store any int in a descriptor's enum field, but loading a value outside the
@@ -205,8 +214,7 @@ PRT_API int prt_sh_count(int order) {
 
 PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* out) {
   return guard(nullptr, [&] {
-    require(order >= 0 && order <= PRT_MAX_ORDER,
-            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     require(out != nullptr, "out is NULL");
     require(std::isfinite(x) && std::isfinite(y) && std::isfinite(z), "direction must be finite");
     // Scale by the largest component first, so that no square overflows or underflows.
@@ -220,7 +228,7 @@ PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* 
 
 PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[6],
                                         const prt_project_desc* desc, double* out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(faces != nullptr, "faces is NULL");
     require(out != nullptr, "out is NULL");
@@ -237,7 +245,7 @@ PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[
 
 PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* image,
                                            const prt_project_desc* desc, double* out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(image != nullptr, "image is NULL");
     require(out != nullptr, "out is NULL");
@@ -250,7 +258,7 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
 
 PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
                                         const prt_project_desc* desc, double* out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(path != nullptr, "path is NULL");
     require(out != nullptr, "out is NULL");
@@ -261,7 +269,7 @@ PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
 }
 
 PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
@@ -272,7 +280,7 @@ PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out) {
 PRT_API void prt_scene_destroy(prt_scene* scene) { delete scene; }
 
 PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mesh, uint32_t* first_vertex) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(mesh != nullptr, "mesh is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(read_desc(mesh)), "prt_mesh_desc");
@@ -281,7 +289,7 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
 }
 
 PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(path != nullptr, "path is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::load_mesh(path), path);
@@ -290,12 +298,12 @@ PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint3
 }
 
 PRT_API prt_status prt_scene_commit(prt_scene* scene) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] { prt::scene_commit(*scene); });
 }
 
 PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(count != nullptr, "count is NULL");
     *count = scene->vertex_count();
@@ -303,7 +311,7 @@ PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count)
 }
 
 PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* out) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
     check_desc(out);
@@ -322,7 +330,7 @@ PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* ou
 }
 
 PRT_API prt_status prt_scene_warning_count(const prt_scene* scene, size_t* count) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(count != nullptr, "count is NULL");
     *count = scene->warnings.size();
@@ -330,7 +338,7 @@ PRT_API prt_status prt_scene_warning_count(const prt_scene* scene, size_t* count
 }
 
 PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const char** message) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(message != nullptr, "message is NULL");
     *message = nullptr;
@@ -342,7 +350,7 @@ PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const
 }
 
 PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
@@ -378,7 +386,7 @@ PRT_API void prt_transport_destroy(prt_transport* t) { delete t; }
 
 PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
                                              const float albedo[3], prt_transport** out) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(geometric != nullptr, "transport is NULL");
     require(out != nullptr, "out is NULL");
@@ -391,16 +399,7 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
   return guard(ctx, [&] {
     require(t != nullptr, "transport is NULL");
     require(path != nullptr, "path is NULL");
-    prt::TransportFile f;
-    f.order = uint32_t(t->order);
-    f.channels = uint32_t(t->channels);
-    f.vertex_count = t->vertex_count;
-    f.units = uint32_t(t->units);
-    f.version = t->type_known ? 2 : 1;  // read from a version 1 file: nothing more to record
-    f.type = uint32_t(t->type);
-    std::copy(t->albedo, t->albedo + 3, f.albedo);
-    f.data = t->data;
-    prt::write_file(path, prt::encode_transport(f));
+    prt::write_transport_file(path, *t);
   });
 }
 
@@ -409,17 +408,7 @@ PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_tr
     require(path != nullptr, "path is NULL");
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    prt::TransportFile f = prt::read_transport(path);
-    auto t = std::make_unique<prt_transport>();
-    t->order = int(f.order);
-    t->channels = int(f.channels);
-    t->units = prt_units(f.units);
-    t->vertex_count = size_t(f.vertex_count);
-    t->type_known = f.version >= 2;
-    t->type = prt_transport_type(f.type);  // validated by read_transport
-    std::copy(f.albedo, f.albedo + 3, t->albedo);
-    t->data = std::move(f.data);
-    *out = t.release();
+    *out = prt::read_transport_file(path).release();
   });
 }
 
@@ -448,22 +437,8 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
     require(out != nullptr, "out is NULL");
     check_desc(out);
     const prt::HomeworkScene hs = prt::read_homework_scene(path);
-    auto d = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
-    prt_homework_scene* full = d.get();
-    *full = prt_homework_scene{sizeof(prt_homework_scene)};
-    full->type = hs.type == "shadowed" ? PRT_TRANSPORT_SHADOWED
-                : hs.type == "interreflection" ? PRT_TRANSPORT_INTERREFLECTED
-                                               : PRT_TRANSPORT_UNSHADOWED;
-    full->bounce = hs.bounce;
-    full->sample_count = hs.sample_count;
-    for (const auto& [src, dst, cap] : {std::tuple{&hs.cubemap, full->cubemap, sizeof full->cubemap},
-                                        std::tuple{&hs.mesh, full->mesh, sizeof full->mesh}}) {
-      if (src->size() >= cap)
-        prt::fail(PRT_ERROR_UNSUPPORTED, std::string(path) + ": path longer than " + std::to_string(cap - 1) + " bytes: " + *src);
-      std::memcpy(dst, src->c_str(), src->size() + 1);
-    }
-    full->has_albedo = hs.has_albedo ? 1 : 0;
-    for (int i = 0; i < 3; ++i) full->albedo[i] = hs.albedo[i];
+    auto full = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
+    prt::homework_scene_to_c(hs, path, *full);
     write_desc(out, *full);
   });
 }
@@ -472,8 +447,7 @@ PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, siz
                                     size_t* length) {
   return guard(nullptr, [&] {
     require(rgb != nullptr, "rgb is NULL");
-    require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
-                                                      std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     const std::string text = prt::format_light(rgb, prt::sh_count(order));
     if (length) *length = text.size();
     if (!buf) return;
@@ -487,29 +461,9 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
   return guard(ctx, [&] {
     require(rgb != nullptr, "rgb is NULL");
     require(path != nullptr, "path is NULL");
-    require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
-                                                      std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     prt::write_file(path, prt::format_light(rgb, prt::sh_count(order)));
   });
-}
-
-// Rotations (docs/rotation.md). Checks rotation[9] (finite, orthonormal, det +1, each within
-// 1e-6) and writes its nearest rotation to out. Internal linkage.
-static void prt_rotation_checked_(const double* rotation, double out[9]) {
-  const auto g = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return std::string(b);
-  };
-  require(rotation != nullptr, "rotation is NULL");
-  for (int i = 0; i < 9; ++i)
-    require(std::isfinite(rotation[i]), "rotation[" + std::to_string(i) + "] is not finite");
-  const double orth = prt::rotation_orthogonality_error(rotation);
-  require(orth <= 1e-6, "rotation is not orthonormal: max |R R^T - I| = " + g(orth) + " (allowed 1e-6)");
-  const double det = prt::rotation_determinant(rotation);
-  require(std::abs(det - 1.0) <= 1e-6, "rotation has determinant " + g(det) + ", not +1 within 1e-6" +
-                                           std::string(det < 0.0 ? " (a reflection, not a rotation)" : ""));
-  prt::nearest_rotation(rotation, out);
 }
 
 PRT_API prt_status prt_rotation_axis_angle(double x, double y, double z, double degrees, double out[9]) {
@@ -532,11 +486,10 @@ PRT_API int prt_sh_rotation_size(int order) {
 
 PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], double* out) {
   return guard(nullptr, [&] {
-    require(order >= 0 && order <= PRT_MAX_ORDER,
-            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     require(out != nullptr, "out is NULL");
     double r[9];
-    prt_rotation_checked_(rotation, r);
+    prt::checked_rotation(rotation, r);
     prt::sh_rotation_ir(order, r, out);
   });
 }
@@ -544,13 +497,12 @@ PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], d
 PRT_API prt_status prt_sh_rotate(int order, int channels, const double rotation[9], const double* in,
                                  double* out) {
   return guard(nullptr, [&] {
-    require(order >= 0 && order <= PRT_MAX_ORDER,
-            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     require(channels >= 1, "channels is " + std::to_string(channels) + " (expected >= 1)");
     require(in != nullptr, "in is NULL");
     require(out != nullptr, "out is NULL");
     double r[9];
-    prt_rotation_checked_(rotation, r);
+    prt::checked_rotation(rotation, r);
     std::vector<double> blocks(prt::sh_rotation_size(order));
     prt::sh_rotation_ir(order, r, blocks.data());
     prt::sh_rotate(order, channels, blocks.data(), in, out);
@@ -593,7 +545,7 @@ PRT_API prt_status prt_output_set_create(prt_context* ctx, const char* dir, prt_
 }
 
 PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, const char** path) {
-  if (!set) return guard(nullptr, [] { require(false, "set is NULL"); });
+  if (!set) return null_handle("set");
   return guard(set->ctx, [&] {
     require(path != nullptr, "path is NULL");
     *path = nullptr;
@@ -606,7 +558,7 @@ PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, c
 }
 
 PRT_API prt_status prt_output_set_commit(prt_output_set* set) {
-  if (!set) return guard(nullptr, [] { require(false, "set is NULL"); });
+  if (!set) return null_handle("set");
   return guard(set->ctx, [&] { set->set->commit(); });
 }
 
