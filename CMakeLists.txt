@@ -62,7 +62,14 @@ add_library(prt_core STATIC
   lib/env/project.cpp
   lib/env/cube.cpp
   lib/image/image.cpp
-  lib/mesh/mesh.cpp
+  lib/mesh/load.cpp
+  lib/mesh/obj.cpp
+  lib/mesh/layout_check.cpp
+  lib/mesh/ply_off_stl.cpp
+  lib/mesh/openmesh_import.cpp
+  lib/mesh/identity.cpp
+  lib/mesh/geometry.cpp
+  lib/mesh/from_desc.cpp
   lib/io/homework_xml.cpp
   lib/io/light_txt.cpp
   lib/io/transport_txt.cpp

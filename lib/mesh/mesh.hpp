@@ -6,10 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "prt.h"
+
 namespace prt {
 
 struct MeshData {
-  // Per vertex (see the identity rule and the vertex order in lib/mesh/mesh.cpp and
+  // Per vertex (see the identity rule and the vertex order in lib/mesh/identity.cpp and
   // docs/conventions.md section 5: file vertex i is vertex i, always; split vertices follow the
   // file's):
   std::vector<float> positions;  // 3 floats per vertex
@@ -35,6 +37,11 @@ struct MeshData {
 // position naming the vertex, no triangles, index out of range), PRT_ERROR_UNSUPPORTED
 // (unknown extension). Every message starts with the file path.
 MeshData load_mesh(const std::string& path);
+
+// Copies a caller's prt_mesh_desc into MeshData form, validating every field
+// (PRT_ERROR_INVALID_ARGUMENT "prt_mesh_desc: ..."); normals computed with
+// area_weighted_normals where it has none (lib/mesh/from_desc.cpp).
+MeshData mesh_from_desc(const prt_mesh_desc& desc);
 
 // THE DEGENERATE-TRIANGLE RULE, one for files (load_mesh) and prt_mesh_desc (mesh_from_desc):
 // triangle t, the vertex indices corners[3t .. 3t+2] into positions (3 floats per vertex), is

@@ -48,9 +48,6 @@ struct MeshData;
 // `name` names it in errors. Returns the first vertex's index.
 uint32_t scene_add(prt_scene& scene, const MeshData& mesh, const std::string& name);
 
-// Copies a caller's prt_mesh_desc into MeshData form, validating every field.
-MeshData mesh_from_desc(const prt_mesh_desc& desc);
-
 // Builds the Embree BVH over all meshes.
 void scene_commit(prt_scene& scene);
 
