@@ -1,6 +1,6 @@
-// The homework's light.txt (lib/io/formats.cpp).
+// The homework's light.txt (lib/io/light_txt.cpp).
 #include "fuzz_common.hpp"
-#include "io/formats.hpp"
+#include "io/light_txt.hpp"
 #include "prt.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

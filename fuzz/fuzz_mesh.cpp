@@ -1,4 +1,4 @@
-// Mesh loading (lib/mesh/mesh.cpp, through OpenMesh): the first byte picks the extension
+// Mesh loading (lib/mesh/, load_mesh, through OpenMesh): the first byte picks the extension
 // (.obj .ply .off .stl), the rest is the file.
 #include "fuzz_common.hpp"
 #include "mesh/mesh.hpp"

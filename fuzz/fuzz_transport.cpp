@@ -1,9 +1,9 @@
-// The binary transport file (.prtt, lib/io/formats.cpp): read, and what reads re-encodes to
+// The binary transport file (.prtt, lib/io/prtt.cpp): read, and what reads re-encodes to
 // the same bytes.
 #include <cstring>
 
 #include "fuzz_common.hpp"
-#include "io/formats.hpp"
+#include "io/prtt.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = prt_fuzz::write_input("in.prtt", data, size);

@@ -1,6 +1,6 @@
-// The homework's prt.xml (lib/io/formats.cpp, pugixml).
+// The homework's prt.xml (lib/io/homework_xml.cpp, pugixml).
 #include "fuzz_common.hpp"
-#include "io/formats.hpp"
+#include "io/homework_xml.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = prt_fuzz::write_input("prt.xml", data, size);
