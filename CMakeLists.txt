@@ -62,6 +62,9 @@ add_library(prt_core STATIC
   lib/env/project.cpp
   lib/env/cube.cpp
   lib/image/image.cpp
+  lib/image/exr.cpp
+  lib/image/hdr.cpp
+  lib/image/ldr.cpp
   lib/mesh/load.cpp
   lib/mesh/obj.cpp
   lib/mesh/layout_check.cpp
