@@ -1,6 +1,6 @@
-// The C boundary: every prt.h entry point. Each one validates its arguments, runs the C++ core
-// inside guard(), which turns exceptions into a prt_status and the context's (or the thread's)
-// last error message. No exception leaves this file.
+// The C boundary: every prt.h entry point. Each one validates its arguments and runs the C++
+// core inside guard() (api/boundary.hpp), which turns exceptions into a prt_status and the
+// context's (or the thread's) last error message. No exception leaves this file.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -8,7 +8,9 @@
 #include <new>
 #include <string>
 
+#include "api/boundary.hpp"
 #include "api/desc.hpp"
+#include "api/options.hpp"
 #include "cl/runtime.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
@@ -30,87 +32,14 @@ using prt::api::check_desc;
 using prt::api::read_desc;
 using prt::api::write_desc;
 
-thread_local std::string g_thread_error;
-
-std::string& error_slot(prt_context* ctx) { return ctx ? ctx->last_error : g_thread_error; }
-
-template <typename F>
-prt_status guard(prt_context* ctx, F&& body) {
-  std::string& slot = error_slot(ctx);
-  if (ctx) ctx->warnings.clear();
-  try {
-    body();
-    slot.clear();
-    return PRT_OK;
-  } catch (const prt::Error& e) {
-    slot = e.what();
-    return e.status();
-  } catch (const std::bad_alloc&) {
-    slot = "out of host memory";
-    return PRT_ERROR_OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    slot = std::string("internal error: ") + e.what();
-    return PRT_ERROR_INTERNAL;
-  } catch (...) {
-    slot = "internal error: unknown exception";
-    return PRT_ERROR_INTERNAL;
-  }
-}
-
-void require(bool ok, const std::string& what) {
-  if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
-}
-
-// A NULL handle, so no context to report into: "<what> is NULL" in the thread's error slot.
-prt_status null_handle(const char* what) {
-  return guard(nullptr, [what] { require(false, std::string(what) + " is NULL"); });
-}
-
-// "order N is outside [0, PRT_MAX_ORDER]" unless order is in it.
-void require_order(int order) {
-  require(order >= 0 && order <= PRT_MAX_ORDER,
-          "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
-}
-
-// A C caller may store any int in a descriptor's enum field, but loading a value outside the
-// enumerators' range through the C++ enum type is undefined behaviour (UBSan's -fsanitize=enum
-// caught prt_cube_layout 7 and prt_sampler 4 here). So enum fields are read as ints, and checked,
-// before anything loads them as enums.
-template <typename E>
-int enum_int(const E& field) {
-  static_assert(sizeof(E) == sizeof(int), "prt.h's enums are int-sized");
-  int v;
-  std::memcpy(&v, &field, sizeof v);
-  return v;
-}
-
-template <typename E>
-E checked_enum(const E& field, int last, const std::string& what, const char* type) {
-  const int v = enum_int(field);
-  if (v < 0 || v > last)
-    prt::fail(PRT_ERROR_INVALID_ARGUMENT, what + " " + std::to_string(v) + " is not a " + type);
-  return E(v);
-}
-
-// `cube`: the layout matters (a cube map, or a file that may be a cube-map folder); the
-// lat-long call ignores it.
-prt::ProjectOptions project_options(const prt_project_desc* desc, bool cube = true) {
-  prt::ProjectOptions opt;
-  if (!desc) return opt;
-  const prt_project_desc pd = read_desc(desc);
-  const prt_project_desc* d = &pd;
-  opt.order = d->order;
-  if (cube) opt.layout = checked_enum(d->layout, PRT_LAYOUT_GAMES202, "layout", "prt_cube_layout");
-  opt.precision = checked_enum(d->precision, PRT_PRECISION_DOUBLE, "precision", "prt_precision");
-  return opt;
-}
-
-prt_ldr_decode ldr_of(const prt_project_desc* d) {
-  const int ldr = d ? enum_int(read_desc(d).ldr) : int(PRT_LDR_SRGB);
-  require(ldr == PRT_LDR_SRGB || ldr == PRT_LDR_GAMMA22 || ldr == PRT_LDR_LINEAR,
-          "prt_project_desc.ldr is " + std::to_string(ldr) + ", not a prt_ldr_decode");
-  return prt_ldr_decode(ldr);
-}
+using prt::api::g_thread_error;
+using prt::api::guard;
+using prt::api::bake_desc_of;
+using prt::api::ldr_of;
+using prt::api::null_handle;
+using prt::api::project_options;
+using prt::api::require;
+using prt::api::require_order;
 
 void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.data(), v.size() * sizeof(double)); }
 
@@ -354,16 +283,7 @@ PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_tra
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    check_desc(desc);
-    prt_bake_desc d = {sizeof d};
-    d.order = 2;
-    if (desc) d = read_desc(desc);
-    d.type = checked_enum(d.type, PRT_TRANSPORT_INTERREFLECTED, "prt_bake_desc.type", "prt_transport_type");
-    d.sampler = checked_enum(d.sampler, PRT_SAMPLER_FIBONACCI, "prt_bake_desc.sampler", "prt_sampler");
-    d.estimator = checked_enum(d.estimator, PRT_ESTIMATOR_CONTROL_VARIATE, "prt_bake_desc.estimator", "prt_estimator");
-    d.units = checked_enum(d.units, PRT_UNITS_GEOMETRIC, "prt_bake_desc.units", "prt_units");
-    d.precision = checked_enum(d.precision, PRT_PRECISION_DOUBLE, "prt_bake_desc.precision", "prt_precision");
-    *out = prt::bake(*scene, d).release();
+    *out = prt::bake(*scene, bake_desc_of(desc)).release();
   });
 }
 
