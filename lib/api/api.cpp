@@ -1,16 +1,16 @@
-// The C boundary: every prt.h entry point. Each one validates its arguments, runs the C++ core
-// inside guard(), which turns exceptions into a prt_status and the context's (or the thread's)
-// last error message. No exception leaves this file.
+// The C boundary: every prt.h entry point. Each one validates its arguments and runs the C++
+// core inside guard() (api/boundary.hpp), which turns exceptions into a prt_status and the
+// context's (or the thread's) last error message. No exception leaves this file.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <new>
 #include <string>
-#include <tuple>
 
+#include "api/boundary.hpp"
 #include "api/desc.hpp"
+#include "api/options.hpp"
 #include "cl/runtime.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
@@ -32,83 +32,18 @@ using prt::api::check_desc;
 using prt::api::read_desc;
 using prt::api::write_desc;
 
-thread_local std::string g_thread_error;
-
-std::string& error_slot(prt_context* ctx) { return ctx ? ctx->last_error : g_thread_error; }
-
-template <typename F>
-prt_status guard(prt_context* ctx, F&& body) {
-  std::string& slot = error_slot(ctx);
-  if (ctx) ctx->warnings.clear();
-  try {
-    body();
-    slot.clear();
-    return PRT_OK;
-  } catch (const prt::Error& e) {
-    slot = e.what();
-    return e.status();
-  } catch (const std::bad_alloc&) {
-    slot = "out of host memory";
-    return PRT_ERROR_OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    slot = std::string("internal error: ") + e.what();
-    return PRT_ERROR_INTERNAL;
-  } catch (...) {
-    slot = "internal error: unknown exception";
-    return PRT_ERROR_INTERNAL;
-  }
-}
-
-void require(bool ok, const std::string& what) {
-  if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
-}
-
-// A C caller may store any int in a descriptor's enum field, but loading a value outside the
-// enumerators' range through the C++ enum type is undefined behaviour (UBSan's -fsanitize=enum
-// caught prt_cube_layout 7 and prt_sampler 4 here). So enum fields are read as ints, and checked,
-// before anything loads them as enums.
-template <typename E>
-int enum_int(const E& field) {
-  static_assert(sizeof(E) == sizeof(int), "prt.h's enums are int-sized");
-  int v;
-  std::memcpy(&v, &field, sizeof v);
-  return v;
-}
-
-template <typename E>
-E checked_enum(const E& field, int last, const std::string& what, const char* type) {
-  const int v = enum_int(field);
-  if (v < 0 || v > last)
-    prt::fail(PRT_ERROR_INVALID_ARGUMENT, what + " " + std::to_string(v) + " is not a " + type);
-  return E(v);
-}
-
-// `cube`: the layout matters (a cube map, or a file that may be a cube-map folder); the
-// lat-long call ignores it.
-prt::ProjectOptions project_options(const prt_project_desc* desc, bool cube = true) {
-  prt::ProjectOptions opt;
-  if (!desc) return opt;
-  const prt_project_desc pd = read_desc(desc);
-  const prt_project_desc* d = &pd;
-  opt.order = d->order;
-  if (cube) opt.layout = checked_enum(d->layout, PRT_LAYOUT_GAMES202, "layout", "prt_cube_layout");
-  opt.precision = checked_enum(d->precision, PRT_PRECISION_DOUBLE, "precision", "prt_precision");
-  return opt;
-}
-
-prt_ldr_decode ldr_of(const prt_project_desc* d) {
-  const int ldr = d ? enum_int(read_desc(d).ldr) : int(PRT_LDR_SRGB);
-  require(ldr == PRT_LDR_SRGB || ldr == PRT_LDR_GAMMA22 || ldr == PRT_LDR_LINEAR,
-          "prt_project_desc.ldr is " + std::to_string(ldr) + ", not a prt_ldr_decode");
-  return prt_ldr_decode(ldr);
-}
+using prt::api::g_thread_error;
+using prt::api::guard;
+using prt::api::bake_desc_of;
+using prt::api::ldr_of;
+using prt::api::null_handle;
+using prt::api::project_options;
+using prt::api::require;
+using prt::api::require_order;
 
 void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.data(), v.size() * sizeof(double)); }
 
 }  // namespace
-
-// For the entry points of lib/api/homework.cpp: the same message slots.
-std::string& prt::api::error_slot(prt_context* ctx) { return ::error_slot(ctx); }
 
 extern "C" {
 
@@ -208,8 +143,7 @@ PRT_API int prt_sh_count(int order) {
 
 PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* out) {
   return guard(nullptr, [&] {
-    require(order >= 0 && order <= PRT_MAX_ORDER,
-            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     require(out != nullptr, "out is NULL");
     require(std::isfinite(x) && std::isfinite(y) && std::isfinite(z), "direction must be finite");
     // Scale by the largest component first, so that no square overflows or underflows.
@@ -223,7 +157,7 @@ PRT_API prt_status prt_sh_eval(int order, double x, double y, double z, double* 
 
 PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[6],
                                         const prt_project_desc* desc, double* out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(faces != nullptr, "faces is NULL");
     require(out != nullptr, "out is NULL");
@@ -240,7 +174,7 @@ PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[
 
 PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* image,
                                            const prt_project_desc* desc, double* out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(image != nullptr, "image is NULL");
     require(out != nullptr, "out is NULL");
@@ -253,7 +187,7 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
 
 PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
                                         const prt_project_desc* desc, double* out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(path != nullptr, "path is NULL");
     require(out != nullptr, "out is NULL");
@@ -264,7 +198,7 @@ PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
 }
 
 PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out) {
-  if (!ctx) return guard(nullptr, [] { require(false, "ctx is NULL"); });
+  if (!ctx) return null_handle("ctx");
   return guard(ctx, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
@@ -275,7 +209,7 @@ PRT_API prt_status prt_scene_create(prt_context* ctx, prt_scene** out) {
 PRT_API void prt_scene_destroy(prt_scene* scene) { delete scene; }
 
 PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mesh, uint32_t* first_vertex) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(mesh != nullptr, "mesh is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(read_desc(mesh)), "prt_mesh_desc");
@@ -284,7 +218,7 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
 }
 
 PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(path != nullptr, "path is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::load_mesh(path), path);
@@ -293,12 +227,12 @@ PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint3
 }
 
 PRT_API prt_status prt_scene_commit(prt_scene* scene) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] { prt::scene_commit(*scene); });
 }
 
 PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(count != nullptr, "count is NULL");
     *count = scene->vertex_count();
@@ -306,7 +240,7 @@ PRT_API prt_status prt_scene_vertex_count(const prt_scene* scene, size_t* count)
 }
 
 PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* out) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
     check_desc(out);
@@ -325,7 +259,7 @@ PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* ou
 }
 
 PRT_API prt_status prt_scene_warning_count(const prt_scene* scene, size_t* count) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(count != nullptr, "count is NULL");
     *count = scene->warnings.size();
@@ -333,7 +267,7 @@ PRT_API prt_status prt_scene_warning_count(const prt_scene* scene, size_t* count
 }
 
 PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const char** message) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(message != nullptr, "message is NULL");
     *message = nullptr;
@@ -345,20 +279,11 @@ PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const
 }
 
 PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    check_desc(desc);
-    prt_bake_desc d = {sizeof d};
-    d.order = 2;
-    if (desc) d = read_desc(desc);
-    d.type = checked_enum(d.type, PRT_TRANSPORT_INTERREFLECTED, "prt_bake_desc.type", "prt_transport_type");
-    d.sampler = checked_enum(d.sampler, PRT_SAMPLER_FIBONACCI, "prt_bake_desc.sampler", "prt_sampler");
-    d.estimator = checked_enum(d.estimator, PRT_ESTIMATOR_CONTROL_VARIATE, "prt_bake_desc.estimator", "prt_estimator");
-    d.units = checked_enum(d.units, PRT_UNITS_GEOMETRIC, "prt_bake_desc.units", "prt_units");
-    d.precision = checked_enum(d.precision, PRT_PRECISION_DOUBLE, "prt_bake_desc.precision", "prt_precision");
-    *out = prt::bake(*scene, d).release();
+    *out = prt::bake(*scene, bake_desc_of(desc)).release();
   });
 }
 
@@ -381,7 +306,7 @@ PRT_API void prt_transport_destroy(prt_transport* t) { delete t; }
 
 PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
                                              const float albedo[3], prt_transport** out) {
-  if (!scene) return guard(nullptr, [] { require(false, "scene is NULL"); });
+  if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {
     require(geometric != nullptr, "transport is NULL");
     require(out != nullptr, "out is NULL");
@@ -394,16 +319,7 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
   return guard(ctx, [&] {
     require(t != nullptr, "transport is NULL");
     require(path != nullptr, "path is NULL");
-    prt::TransportFile f;
-    f.order = uint32_t(t->order);
-    f.channels = uint32_t(t->channels);
-    f.vertex_count = t->vertex_count;
-    f.units = uint32_t(t->units);
-    f.version = t->type_known ? 2 : 1;  // read from a version 1 file: nothing more to record
-    f.type = uint32_t(t->type);
-    std::copy(t->albedo, t->albedo + 3, f.albedo);
-    f.data = t->data;
-    prt::write_file(path, prt::encode_transport(f));
+    prt::write_transport_file(path, *t);
   });
 }
 
@@ -412,17 +328,7 @@ PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_tr
     require(path != nullptr, "path is NULL");
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    prt::TransportFile f = prt::read_transport(path);
-    auto t = std::make_unique<prt_transport>();
-    t->order = int(f.order);
-    t->channels = int(f.channels);
-    t->units = prt_units(f.units);
-    t->vertex_count = size_t(f.vertex_count);
-    t->type_known = f.version >= 2;
-    t->type = prt_transport_type(f.type);  // validated by read_transport
-    std::copy(f.albedo, f.albedo + 3, t->albedo);
-    t->data = std::move(f.data);
-    *out = t.release();
+    *out = prt::read_transport_file(path).release();
   });
 }
 
@@ -451,22 +357,8 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
     require(out != nullptr, "out is NULL");
     check_desc(out);
     const prt::HomeworkScene hs = prt::read_homework_scene(path);
-    auto d = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
-    prt_homework_scene* full = d.get();
-    *full = prt_homework_scene{sizeof(prt_homework_scene)};
-    full->type = hs.type == "shadowed" ? PRT_TRANSPORT_SHADOWED
-                : hs.type == "interreflection" ? PRT_TRANSPORT_INTERREFLECTED
-                                               : PRT_TRANSPORT_UNSHADOWED;
-    full->bounce = hs.bounce;
-    full->sample_count = hs.sample_count;
-    for (const auto& [src, dst, cap] : {std::tuple{&hs.cubemap, full->cubemap, sizeof full->cubemap},
-                                        std::tuple{&hs.mesh, full->mesh, sizeof full->mesh}}) {
-      if (src->size() >= cap)
-        prt::fail(PRT_ERROR_UNSUPPORTED, std::string(path) + ": path longer than " + std::to_string(cap - 1) + " bytes: " + *src);
-      std::memcpy(dst, src->c_str(), src->size() + 1);
-    }
-    full->has_albedo = hs.has_albedo ? 1 : 0;
-    for (int i = 0; i < 3; ++i) full->albedo[i] = hs.albedo[i];
+    auto full = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
+    prt::homework_scene_to_c(hs, path, *full);
     write_desc(out, *full);
   });
 }
@@ -475,8 +367,7 @@ PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, siz
                                     size_t* length) {
   return guard(nullptr, [&] {
     require(rgb != nullptr, "rgb is NULL");
-    require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
-                                                      std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     const std::string text = prt::format_light(rgb, prt::sh_count(order));
     if (length) *length = text.size();
     if (!buf) return;
@@ -490,34 +381,9 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
   return guard(ctx, [&] {
     require(rgb != nullptr, "rgb is NULL");
     require(path != nullptr, "path is NULL");
-    require(order >= 0 && order <= PRT_MAX_ORDER, "order " + std::to_string(order) + " is outside [0, " +
-                                                      std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     prt::write_file(path, prt::format_light(rgb, prt::sh_count(order)));
   });
-}
-
-// Rotations (docs/rotation.md). Checks rotation[9] (finite, orthonormal, det +1, each within
-// 1e-6) and writes its nearest rotation to out. Internal linkage.
-static void prt_rotation_checked_(const double* rotation, double out[9]) {
-  // Messages are built only on failure: this runs once per prt_sh_rotate, whose cost at order 2
-  // is a few hundred nanoseconds (bench_rotate).
-  const auto g = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return std::string(b);
-  };
-  if (!rotation) prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation is NULL");
-  for (int i = 0; i < 9; ++i)
-    if (!std::isfinite(rotation[i]))
-      prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation[" + std::to_string(i) + "] is not finite");
-  const double orth = prt::rotation_orthogonality_error(rotation);
-  if (!(orth <= 1e-6))
-    prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation is not orthonormal: max |R R^T - I| = " + g(orth) + " (allowed 1e-6)");
-  const double det = prt::rotation_determinant(rotation);
-  if (!(std::abs(det - 1.0) <= 1e-6))
-    prt::fail(PRT_ERROR_INVALID_ARGUMENT, "rotation has determinant " + g(det) + ", not +1 within 1e-6" +
-                                              std::string(det < 0.0 ? " (a reflection, not a rotation)" : ""));
-  prt::nearest_rotation(rotation, out);
 }
 
 PRT_API prt_status prt_rotation_axis_angle(double x, double y, double z, double degrees, double out[9]) {
@@ -540,11 +406,10 @@ PRT_API int prt_sh_rotation_size(int order) {
 
 PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], double* out) {
   return guard(nullptr, [&] {
-    require(order >= 0 && order <= PRT_MAX_ORDER,
-            "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
     require(out != nullptr, "out is NULL");
     double r[9];
-    prt_rotation_checked_(rotation, r);
+    prt::checked_rotation(rotation, r);
     prt::sh_rotation_ir(order, r, out);
   });
 }
@@ -552,15 +417,15 @@ PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], d
 PRT_API prt_status prt_sh_rotate(int order, int channels, const double rotation[9], const double* in,
                                  double* out) {
   return guard(nullptr, [&] {
-    if (order < 0 || order > PRT_MAX_ORDER)
-      prt::fail(PRT_ERROR_INVALID_ARGUMENT,
-                "order " + std::to_string(order) + " is outside [0, " + std::to_string(PRT_MAX_ORDER) + "]");
+    require_order(order);
+    // Checked without building a message unless one fails: at order 2 the whole call costs a few
+    // hundred nanoseconds (bench_rotate).
     if (channels < 1)
       prt::fail(PRT_ERROR_INVALID_ARGUMENT, "channels is " + std::to_string(channels) + " (expected >= 1)");
     if (!in) prt::fail(PRT_ERROR_INVALID_ARGUMENT, "in is NULL");
     if (!out) prt::fail(PRT_ERROR_INVALID_ARGUMENT, "out is NULL");
     double r[9];
-    prt_rotation_checked_(rotation, r);
+    prt::checked_rotation(rotation, r);
     prt::sh_rotate_by(order, channels, r, in, out);  // no whole matrix, no per-call scratch
   });
 }
@@ -601,7 +466,7 @@ PRT_API prt_status prt_output_set_create(prt_context* ctx, const char* dir, prt_
 }
 
 PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, const char** path) {
-  if (!set) return guard(nullptr, [] { require(false, "set is NULL"); });
+  if (!set) return null_handle("set");
   return guard(set->ctx, [&] {
     require(path != nullptr, "path is NULL");
     *path = nullptr;
@@ -614,7 +479,7 @@ PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, c
 }
 
 PRT_API prt_status prt_output_set_commit(prt_output_set* set) {
-  if (!set) return guard(nullptr, [] { require(false, "set is NULL"); });
+  if (!set) return null_handle("set");
   return guard(set->ctx, [&] { set->set->commit(); });
 }
 

@@ -16,6 +16,7 @@
 #include <system_error>
 #include <vector>
 
+#include "api/boundary.hpp"
 #include "api/desc.hpp"
 #include "bake/bake.hpp"
 #include "core/context.hpp"
