@@ -45,9 +45,9 @@ volatile double g_sink = 0;
 int main() {
   std::printf("# bench_rotate: one environment's SH (3 channels), rotated by a new rotation each call\n\n");
 #ifdef PRT_HAVE_GOOGLE_SH
-  std::printf("| order | prt_sh_rotate ns | faults/call | google Create+Apply(Array3f) ns | google Create+3 Apply(double) ns | prt / google (Array3f) |\n|---|---|---|---|---|---|\n");
+  std::printf("| order | prt_sh_rotate ns | faults/call | whole matrix (a vector per call) + apply ns | faults/call | google Create+Apply(Array3f) ns | google Create+3 Apply(double) ns | prt / google (Array3f) |\n|---|---|---|---|---|---|---|---|\n");
 #else
-  std::printf("| order | prt_sh_rotate ns | faults/call |\n|---|---|---|\n");
+  std::printf("| order | prt_sh_rotate ns | faults/call | whole matrix (a vector per call) + apply ns | faults/call |\n|---|---|---|---|---|\n");
 #endif
   for (int order : {2, 8, 32}) {
     const int n = prt_sh_count(order);
@@ -68,6 +68,28 @@ int main() {
         },
         calls);
     const double faults = double(minor_faults() - f0) / (15.0 * calls);
+    // What prt_sh_rotate did before this change: the whole matrix into a vector allocated per call,
+    // then applied band by band.
+    const long f1 = minor_faults();
+    const double matrix = median_ns(
+        [&](int i) {
+          std::vector<double> blocks(size_t(prt_sh_rotation_size(order)));
+          prt_sh_rotation_matrix(order, &rotations[9 * size_t(i % 64)], blocks.data());
+          size_t off = 0;
+          for (int l = 0; l <= order; ++l) {
+            const size_t n = size_t(2 * l + 1), k0 = size_t(l) * size_t(l);
+            for (size_t a = 0; a < n; ++a)
+              for (size_t c = 0; c < 3; ++c) {
+                double sum = 0.0;
+                for (size_t b = 0; b < n; ++b) sum += blocks[off + a * n + b] * in[3 * (k0 + b) + c];
+                out[3 * (k0 + a) + c] = sum;
+              }
+            off += n * n;
+          }
+          g_sink = g_sink + out[0];
+        },
+        calls);
+    const double matrix_faults = double(minor_faults() - f1) / (15.0 * calls);
 #ifdef PRT_HAVE_GOOGLE_SH
     std::vector<Eigen::Quaterniond> quats;
     for (int i = 0; i < 64; ++i) {
@@ -96,9 +118,10 @@ int main() {
           g_sink = g_sink + gcout[0];
         },
         calls);
-    std::printf("| %d | %.0f | %.2f | %.0f | %.0f | %.2f |\n", order, ours, faults, google3, googled, ours / google3);
+    std::printf("| %d | %.0f | %.2f | %.0f | %.2f | %.0f | %.0f | %.2f |\n", order, ours, faults, matrix, matrix_faults, google3,
+                googled, ours / google3);
 #else
-    std::printf("| %d | %.0f | %.2f |\n", order, ours, faults);
+    std::printf("| %d | %.0f | %.2f | %.0f | %.2f |\n", order, ours, faults, matrix, matrix_faults);
 #endif
   }
   return 0;
