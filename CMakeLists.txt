@@ -54,8 +54,12 @@ add_custom_command(
 
 # Everything but the C boundary, as a static library the tests can also reach.
 add_library(prt_core STATIC
-  lib/cl/device.cpp
-  lib/cl/runtime.cpp
+  lib/compute/engine.cpp
+  lib/compute/host/engine.cpp
+  lib/compute/opencl/device.cpp
+  lib/compute/opencl/runtime.cpp
+  lib/compute/opencl/engine.cpp
+  lib/trace/trace.cpp
   lib/core/context.cpp
   lib/sh/sh.cpp
   lib/sh/rotate.cpp
@@ -67,6 +71,9 @@ add_library(prt_core STATIC
   lib/io/file.cpp
   lib/scene/scene.cpp
   lib/bake/sampler.cpp
+  lib/bake/options.cpp
+  lib/bake/samples.cpp
+  lib/bake/albedo.cpp
   lib/bake/bake.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR})

@@ -20,6 +20,7 @@
 #include "core/context.hpp"
 #include "prt.h"
 #include "scene/scene.hpp"
+#include "trace/embree.hpp"
 
 namespace {
 
@@ -100,7 +101,7 @@ double raw_embree(const prt_scene& s, uint32_t n, size_t* rays_out) {
       rtcInitIntersectContext(&ictx);
       ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
       for (size_t v = i; v < verts; v += threads)
-        rtcOccluded1M(s.rtc, &ictx, rays[v].data(), unsigned(rays[v].size()), sizeof(RTCRay));
+        rtcOccluded1M(prt::trace::embree_scene(*s.bvh), &ictx, rays[v].data(), unsigned(rays[v].size()), sizeof(RTCRay));
     });
   for (auto& t : pool) t.join();
   return since(t0);

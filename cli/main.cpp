@@ -68,6 +68,17 @@ int run_info() {
                 info.device_index, info.platform_name, info.device_name,
                 info.is_cpu ? "cpu" : "non-cpu", info.compute_units, info.has_fp64 ? "yes" : "no");
   }
+  // The host reference engine (--device host, PRT_DEVICE=host), always there.
+  prt_context_desc desc = {sizeof desc};
+  desc.device = "host";
+  prt_context* host = nullptr;
+  check(prt_context_create(&desc, &host), nullptr);
+  prt_device_info info = {sizeof info};
+  const prt_status s = prt_context_device(host, &info);
+  prt_context_destroy(host);
+  check(s, nullptr);
+  std::printf("host  %s / %s  [cpu, %d compute units, fp64 yes]\n", info.platform_name, info.device_name,
+              info.compute_units);
   return 0;
 }
 
@@ -101,7 +112,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", prt_version());
   std::string device;
   app.add_option("--device", device,
-                 "OpenCL device: cpu, gpu, P:D or part of its name (default: $PRT_DEVICE, else the first CPU)");
+                 "OpenCL device: cpu, gpu, P:D or part of its name, or host (default: $PRT_DEVICE, else the first CPU)");
 
   LightArgs light;
   CLI::App* cmd_light = app.add_subcommand("light", "Project an environment map onto SH; write light.txt");

@@ -1,6 +1,8 @@
 // Shared preamble of every prt kernel. The host compiles the program once per context with
 // -DPRT_HAS_FP64=1 when the device has cl_khr_fp64, and instantiates each REAL-generic file
-// (sh.cl, project.cl) once for float (suffix _f) and, with fp64, once for double (_d).
+// (sh.cl, project.cl, transport.cl) once for float (suffix _f) and, with fp64, once for double
+// (_d); gather.cl is not REAL-generic and comes once, last. The host side of every kernel is
+// lib/compute/opencl/engine.cpp, which decodes the acc_t sums below in one place.
 #ifdef PRT_HAS_FP64
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 // Sums over millions of texels or samples accumulate in double: a float sum of 6 x 1024^2
@@ -10,14 +12,16 @@ typedef double acc_t;
 #define PRT_ACC_ADD(acc, i, stride, value) ((acc)[i] += (acc_t)(value))
 #else
 // Without fp64: compensated (Kahan) float sums; the compensation term lives `stride` slots on.
+// The locals' names must not be those of any caller's `value` expression (sh.cl's emitters pass
+// `y_ * vr`: a local y_ here would read itself uninitialised).
 typedef float acc_t;
 #define PRT_ACC_SLOTS 2
-#define PRT_ACC_ADD(acc, i, stride, value)           \
-  do {                                               \
-    const float y_ = (float)(value) - (acc)[(i) + (stride)]; \
-    const float t_ = (acc)[i] + y_;                  \
-    (acc)[(i) + (stride)] = (t_ - (acc)[i]) - y_;    \
-    (acc)[i] = t_;                                   \
+#define PRT_ACC_ADD(acc, i, stride, value)                              \
+  do {                                                                  \
+    const float prt_kahan_y_ = (float)(value) - (acc)[(i) + (stride)];  \
+    const float prt_kahan_t_ = (acc)[i] + prt_kahan_y_;                 \
+    (acc)[(i) + (stride)] = (prt_kahan_t_ - (acc)[i]) - prt_kahan_y_;   \
+    (acc)[i] = prt_kahan_t_;                                            \
   } while (0)
 #endif
 

@@ -6,11 +6,10 @@
 #include <string>
 #include <vector>
 
-#include <embree3/rtcore.h>
-
 #include "core/context.hpp"
 #include "prt.h"
 #include "support.hpp"
+#include "trace/embree.hpp"
 
 TEST_CASE("status names are stable and static", "[api]") {
   CHECK(std::string(prt_status_string(PRT_OK)) == "PRT_OK");
@@ -204,7 +203,7 @@ struct EmbreeMemory {
 TEST_CASE("a commit after a failed commit releases the first Embree scene", "[api][scene]") {
   prt_test::Context ctx;
   EmbreeMemory mem;
-  rtcSetDeviceMemoryMonitorFunction(ctx.ctx->embree, &EmbreeMemory::monitor, &mem);
+  rtcSetDeviceMemoryMonitorFunction(prt::trace::embree_device(*ctx.ctx->tracer), &EmbreeMemory::monitor, &mem);
   // Mesh 0: one triangle (small buffers, allowed). Mesh 1: 2,000 vertices, whose vertex buffer
   // (24 kB) is refused while armed, so the first commit fails after mesh 0's geometry is in
   // the Embree scene.
@@ -243,5 +242,5 @@ TEST_CASE("a commit after a failed commit releases the first Embree scene", "[ap
   // Everything Embree allocated for either commit is freed with the scene: the failed one's
   // Embree scene (holding mesh 0's buffers) was released, not overwritten.
   CHECK(mem.net == 0);
-  rtcSetDeviceMemoryMonitorFunction(ctx.ctx->embree, nullptr, nullptr);
+  rtcSetDeviceMemoryMonitorFunction(prt::trace::embree_device(*ctx.ctx->tracer), nullptr, nullptr);
 }

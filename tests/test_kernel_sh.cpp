@@ -16,36 +16,7 @@ namespace {
 // Evaluates the kernel basis (channel R of sh_accumulate_rgb with v = (1, 0, 0)) at dirs.
 template <typename Real>
 std::vector<double> kernel_basis(prt_context* ctx, int order, const std::vector<double>& dirs) {
-  const prt::cl::Runtime& rt = ctx->runtime();
-  const bool dbl = sizeof(Real) == sizeof(double);
-  const size_t n = dirs.size() / 3, coeffs = size_t(prt::sh_count(order));
-  const size_t slots = rt.has_fp64() ? 1 : 2;
-  const std::vector<Real> d(dirs.begin(), dirs.end());
-  const std::vector<double> rec64 = prt::sh_recurrence(order);
-  const std::vector<Real> rec(rec64.begin(), rec64.end());
-  prt::cl::Mem dbuf = rt.buffer(CL_MEM_READ_ONLY, d.size() * sizeof(Real), d.data());
-  prt::cl::Mem rbuf = rt.buffer(CL_MEM_READ_ONLY, rec.size() * sizeof(Real), rec.data());
-  const size_t acc_bytes = rt.has_fp64() ? sizeof(double) : sizeof(float);
-  prt::cl::Mem out = rt.buffer(CL_MEM_WRITE_ONLY, n * slots * 3 * coeffs * acc_bytes);
-  prt::cl::Kernel k = rt.kernel(dbl ? "sh_eval_d" : "sh_eval_f");
-  prt::cl::set_arg(k, 0, cl_int(order));
-  prt::cl::set_arg(k, 1, dbuf);
-  prt::cl::set_arg(k, 2, rbuf);
-  prt::cl::set_arg(k, 3, out);
-  rt.run(k, n);
-  std::vector<double> basis(n * coeffs);
-  if (rt.has_fp64()) {
-    std::vector<double> host(n * 3 * coeffs);
-    rt.read(out, host.size() * sizeof(double), host.data());
-    for (size_t i = 0; i < n; ++i)
-      for (size_t c = 0; c < coeffs; ++c) basis[i * coeffs + c] = host[(i * coeffs + c) * 3];
-  } else {
-    std::vector<float> host(n * 6 * coeffs);
-    rt.read(out, host.size() * sizeof(float), host.data());
-    for (size_t i = 0; i < n; ++i)
-      for (size_t c = 0; c < coeffs; ++c) basis[i * coeffs + c] = host[i * 6 * coeffs + c * 3];
-  }
-  return basis;
+  return ctx->engine().sh_basis(order, dirs, sizeof(Real) == sizeof(double));
 }
 
 std::vector<double> test_directions() {
@@ -72,7 +43,7 @@ double max_error(const std::vector<double>& basis, const std::vector<double>& di
 
 }  // namespace
 
-TEST_CASE("kernel SH basis matches the host recurrence up to PRT_MAX_ORDER", "[sh][kernel]") {
+TEST_CASE("kernel SH basis matches the host recurrence up to PRT_MAX_ORDER", "[sh][kernel][opencl]") {
   prt_test::Context ctx;
   const auto dirs = test_directions();
   // The float recurrence loses accuracy slowly with l (each band multiplies in a few rounding
@@ -88,7 +59,7 @@ TEST_CASE("kernel SH basis matches the host recurrence up to PRT_MAX_ORDER", "[s
     const double ef = max_error(kernel_basis<float>(ctx, c.order, dirs), dirs, c.order);
     INFO("order " << c.order << ": float kernel max error " << ef);
     CHECK(ef < c.float_bound);
-    if (ctx.ctx->runtime().has_fp64()) {
+    if (ctx.ctx->engine().has_fp64()) {
       const double ed = max_error(kernel_basis<double>(ctx, c.order, dirs), dirs, c.order);
       INFO("order " << c.order << ": double kernel max error " << ed);
       // The same recurrence in double on the device: equal to rounding (fused multiply-adds

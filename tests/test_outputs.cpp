@@ -478,7 +478,7 @@ TEST_CASE("An unusable POCL_CACHE_DIR is named, not reported as a missing ICD", 
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::EndsWith("prt: error: no OpenCL device found: PoCL cannot use its kernel cache folder " +
                                       cache + " (POCL_CACHE_DIR): " + dir.file("file") +
-                                      " is not a folder; set POCL_CACHE_DIR to a writable folder\n"));
+                                      " is not a folder; set POCL_CACHE_DIR to a writable folder (or set PRT_DEVICE=host to compute on the host)\n"));
   }
 }
 
@@ -486,11 +486,11 @@ TEST_CASE("prt info with no device exits 1 with the bake's hint", "[outputs][cli
   const auto r = run_cli({"info"}, {"OCL_ICD_VENDORS=/nonexistent"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::EndsWith("prt: error: no OpenCL device found: no OpenCL driver (ICD) is registered in "
-                                    "/nonexistent (install pocl-opencl-icd for the CPU)\n"));
+                                    "/nonexistent (install pocl-opencl-icd for the CPU) (or set PRT_DEVICE=host to compute on the host)\n"));
   const auto bake = run_cli({"light", kEnv}, {"OCL_ICD_VENDORS=/nonexistent"});
   CHECK(bake.exit_code == 1);
   CHECK(bake.err == "prt: error: no OpenCL device found: no OpenCL driver (ICD) is registered in /nonexistent "
-                    "(install pocl-opencl-icd for the CPU)\n");
+                    "(install pocl-opencl-icd for the CPU) (or set PRT_DEVICE=host to compute on the host)\n");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -11,7 +11,7 @@
 #include <tuple>
 
 #include "api/desc.hpp"
-#include "cl/runtime.hpp"
+#include "compute/engine.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
@@ -136,7 +136,7 @@ PRT_API const char* prt_version(void) {
 PRT_API prt_status prt_device_count(int* count) {
   return guard(nullptr, [&] {
     require(count != nullptr, "count is NULL");
-    *count = int(prt::cl::list_devices().size());
+    *count = prt::compute::opencl_device_count();
   });
 }
 
@@ -144,11 +144,8 @@ PRT_API prt_status prt_device_get(int index, prt_device_info* info) {
   return guard(nullptr, [&] {
     require(info != nullptr, "info is NULL");
     check_desc(info);
-    const auto all = prt::cl::list_devices();
-    require(index >= 0 && size_t(index) < all.size(),
-            "device index " + std::to_string(index) + " is outside [0, " + std::to_string(all.size()) + ")");
     prt_device_info full = {sizeof full};
-    prt::cl::describe(all[size_t(index)], &full);
+    prt::compute::opencl_device_info(index, &full);  // checks the index
     write_desc(info, full);
   });
 }
@@ -231,7 +228,7 @@ PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[
       names[f] = std::string("face ") + prt::kFaceNames[f];
       images[f] = prt::image_from_view(faces[f], names[f]);
     }
-    copy_out(prt::project_cube(ctx->runtime(), images, names, opt), out);
+    copy_out(prt::project_cube(ctx->engine(), images, names, opt), out);
   });
 }
 
@@ -244,7 +241,7 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
     prt::ProjectOptions opt = project_options(desc, false);
     const std::string w = prt::latlong_aspect_warning("lat-long image", image->width, image->height);
     if (!w.empty() && image->width > 0 && image->height > 0) ctx->warnings.push_back(w);
-    copy_out(prt::project_latlong(ctx->runtime(), prt::image_from_view(*image, "lat-long image"), opt), out);
+    copy_out(prt::project_latlong(ctx->engine(), prt::image_from_view(*image, "lat-long image"), opt), out);
   });
 }
 
@@ -256,7 +253,7 @@ PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
     require(out != nullptr, "out is NULL");
     prt::ProjectOptions opt = project_options(desc);
     opt.warnings = &ctx->warnings;
-    copy_out(prt::project_file(ctx->runtime(), path, ldr_of(desc), opt), out);
+    copy_out(prt::project_file(ctx->engine(), path, ldr_of(desc), opt), out);
   });
 }
 

@@ -1,5 +1,7 @@
 // Per-vertex transport (conventions section 3): the closed form where one exists, Monte Carlo
-// with Embree's visibility rays and the OpenCL transport_sum kernel where not.
+// where not, with visibility rays from lib/trace and the sums on the context's compute engine
+// (lib/compute). Files: options.cpp (validation), samples.cpp (samples and rays of a chunk),
+// albedo.cpp (albedo, storage, apply_albedo), bake.cpp (orchestration).
 #pragma once
 
 #include <memory>

@@ -1,11 +1,11 @@
-// Environment projection onto SH (conventions §2) through the OpenCL kernels in
-// kernels/project.cl.
+// Environment projection onto SH (conventions §2): the texel tables here, the sums on a compute
+// engine (compute::Engine::project_cube / project_latlong).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "cl/runtime.hpp"
+#include "compute/engine.hpp"
 #include "image/image.hpp"
 #include "prt.h"
 
@@ -24,13 +24,13 @@ std::string latlong_aspect_warning(const std::string& name, int width, int heigh
 
 // 3*(order+1)^2 coefficients, out[3k + c]. Faces are indexed by prt_face; `names` name each
 // face in errors (file paths, or "face posx").
-std::vector<double> project_cube(const cl::Runtime& rt, const Image faces[6],
+std::vector<double> project_cube(const compute::Engine& engine, const Image faces[6],
                                  const std::string names[6], const ProjectOptions& opt);
-std::vector<double> project_latlong(const cl::Runtime& rt, const Image& image,
+std::vector<double> project_latlong(const compute::Engine& engine, const Image& image,
                                     const ProjectOptions& opt);
 
 // A cube-map folder (six posx..negz images) or one lat-long image file.
-std::vector<double> project_file(const cl::Runtime& rt, const std::string& path,
+std::vector<double> project_file(const compute::Engine& engine, const std::string& path,
                                  prt_ldr_decode ldr, const ProjectOptions& opt);
 
 }  // namespace prt

@@ -10,10 +10,6 @@
 #include "core/error.hpp"
 #include "mesh/mesh.hpp"
 
-prt_scene::~prt_scene() {
-  if (rtc) rtcReleaseScene(rtc);
-}
-
 double prt_scene::diagonal() const {
   double d2 = 0;
   for (int i = 0; i < 3; ++i) d2 += double(bbox_max[i] - bbox_min[i]) * (bbox_max[i] - bbox_min[i]);
@@ -156,47 +152,10 @@ void scene_commit(prt_scene& s) {
       s.bbox_min[i] = std::min(s.bbox_min[i], s.positions[3 * v + i]);
       s.bbox_max[i] = std::max(s.bbox_max[i], s.positions[3 * v + i]);
     }
-  // Built into a local and only kept on success: a failed commit releases its Embree scene
-  // (with the geometries already attached), and a later commit starts afresh.
-  struct Owned {
-    RTCScene scene = nullptr;
-    ~Owned() {
-      if (scene) rtcReleaseScene(scene);
-    }
-  } rtc;
-  rtc.scene = rtcNewScene(ctx.embree);
-  check_embree(ctx, "rtcNewScene");
-  rtcSetSceneFlags(rtc.scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(rtc.scene, RTC_BUILD_QUALITY_HIGH);
-  for (size_t m = 0; m < s.mesh_first_vertex.size(); ++m) {
-    const size_t t0 = s.mesh_first_triangle[m], t1 = s.mesh_first_triangle[m + 1];
-    // Each geometry holds its own mesh's vertices; a hit (geomID, primID) maps back to the
-    // global triangle mesh_first_triangle[geomID] + primID.
-    const size_t v0 = s.mesh_first_vertex[m];
-    const size_t v1 = m + 1 < s.mesh_first_vertex.size() ? s.mesh_first_vertex[m + 1] : s.vertex_count();
-    RTCGeometry g = rtcNewGeometry(ctx.embree, RTC_GEOMETRY_TYPE_TRIANGLE);
-    check_embree(ctx, "rtcNewGeometry");
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), v1 - v0));
-    auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(uint32_t), t1 - t0));
-    if (!vb || !ib) {
-      rtcReleaseGeometry(g);
-      check_embree(ctx, "rtcSetNewGeometryBuffer");
-      fail(PRT_ERROR_OUT_OF_MEMORY, "rtcSetNewGeometryBuffer failed");
-    }
-    std::memcpy(vb, s.positions.data() + 3 * v0, 3 * (v1 - v0) * sizeof(float));
-    for (size_t i = 3 * t0; i < 3 * t1; ++i) ib[i - 3 * t0] = uint32_t(s.triangles[i] - v0);
-    rtcCommitGeometry(g);
-    rtcAttachGeometryByID(rtc.scene, g, unsigned(m));
-    rtcReleaseGeometry(g);
-    check_embree(ctx, "rtcAttachGeometry");
-  }
-  rtcCommitScene(rtc.scene);
-  check_embree(ctx, "rtcCommitScene");
-  if (s.rtc) rtcReleaseScene(s.rtc);
-  s.rtc = rtc.scene;
-  rtc.scene = nullptr;
+  // Built into a local and only kept on success: a failed commit leaves nothing behind, and a
+  // later commit starts afresh.
+  s.bvh = std::make_unique<trace::Scene>(*ctx.tracer, s.positions, s.triangles, s.mesh_first_triangle,
+                                         s.mesh_first_vertex);
   s.committed = true;
 }
 

@@ -1,22 +1,22 @@
-// A scene: meshes flattened into one vertex array (the rows of a bake) and their Embree BVH.
+// A scene: meshes flattened into one vertex array (the rows of a bake) and their BVH (lib/trace).
 #pragma once
 
-#include <embree3/rtcore.h>
-
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "prt.h"
+#include "trace/trace.hpp"
 
 struct prt_scene {
   explicit prt_scene(prt_context* owner) : ctx(owner) {}
-  ~prt_scene();
+  ~prt_scene() = default;
   prt_scene(const prt_scene&) = delete;
   prt_scene& operator=(const prt_scene&) = delete;
 
   prt_context* ctx;
-  RTCScene rtc = nullptr;
+  std::unique_ptr<prt::trace::Scene> bvh;  // made by scene_commit
   bool committed = false;
 
   // Per vertex over all meshes, in the order they were added.
@@ -24,7 +24,7 @@ struct prt_scene {
   std::vector<float> normals;          // 3 per vertex, unit (or 0,0,1 for a vertex on no triangle)
   std::vector<float> albedo;           // 3 per vertex; meaningful where has_albedo
   std::vector<uint8_t> has_albedo;     // 1 per vertex
-  // Triangles that can be hit (global vertex indices), grouped by mesh; the Embree geometry
+  // Triangles that can be hit (global vertex indices), grouped by mesh; the BVH geometry
   // of mesh i holds triangles [mesh_first_triangle[i], mesh_first_triangle[i+1]).
   std::vector<uint32_t> triangles;
   std::vector<size_t> mesh_first_triangle = {0};
@@ -51,7 +51,7 @@ uint32_t scene_add(prt_scene& scene, const MeshData& mesh, const std::string& na
 // Copies a caller's prt_mesh_desc into MeshData form, validating every field.
 MeshData mesh_from_desc(const prt_mesh_desc& desc);
 
-// Builds the Embree BVH over all meshes.
+// Builds the BVH over all meshes (trace::Scene).
 void scene_commit(prt_scene& scene);
 
 }  // namespace prt

@@ -77,4 +77,4 @@ def test_closed_form_work_needs_no_opencl_device(tmp_path):
     r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == ("PRT_ERROR_DEVICE no OpenCL device found: no OpenCL driver (ICD) is registered "
-                                "in /nonexistent (install pocl-opencl-icd for the CPU)")
+                                "in /nonexistent (install pocl-opencl-icd for the CPU) (or set PRT_DEVICE=host to compute on the host)")

@@ -1,5 +1,7 @@
-// The OpenCL layer: device enumeration and selection, one checked path for every OpenCL call,
-// and RAII holders for the objects a context owns. Nothing here leaks into prt.h.
+// The OpenCL layer of the OpenCL engine (engine.hpp): device enumeration and selection
+// (device.cpp), one checked path for every OpenCL call, RAII holders, and the runtime of one
+// engine: context, queue and the program cache (the embedded kernels, built once, and per SH
+// order specialised builds). Nothing here leaks out of lib/compute/opencl/.
 #pragma once
 
 #define CL_TARGET_OPENCL_VERSION 120
@@ -72,11 +74,12 @@ using Program = Handle<cl_program, clReleaseProgram>;
 using Kernel = Handle<cl_kernel, clReleaseKernel>;
 using Mem = Handle<cl_mem, clReleaseMemObject>;
 
-// Everything one prt_context needs from OpenCL: a context and an in-order queue on one device,
-// and the program built from the embedded kernel sources.
+// Everything one engine needs from OpenCL: a context and an in-order queue on one device, and
+// the program built from the embedded kernel sources. use_fp64 = false builds the program as
+// for a device without cl_khr_fp64 (tests of the compensated float sums).
 class Runtime {
  public:
-  explicit Runtime(const DeviceRef& device);
+  explicit Runtime(const DeviceRef& device, bool use_fp64 = true);
 
   const DeviceRef& device() const { return device_; }
   bool has_fp64() const { return has_fp64_; }

@@ -1,4 +1,5 @@
-// Device enumeration and the selection rule of prt_context_desc::device / PRT_DEVICE.
+// OpenCL device enumeration and the selection rule of prt_context_desc::device / PRT_DEVICE
+// (after compute::select_backend has taken "host").
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "cl/runtime.hpp"
+#include "compute/opencl/runtime.hpp"
 #include "core/error.hpp"
 
 namespace prt::cl {
@@ -168,7 +169,8 @@ void describe(const DeviceRef& ref, prt_device_info* info) {
 
 DeviceRef select_device(const std::string& spec, const std::string& source) {
   const std::vector<DeviceRef> all = list_devices();
-  if (all.empty()) fail(PRT_ERROR_DEVICE, explain_no_device());
+  // The host engine needs no driver: say so, without choosing it silently.
+  if (all.empty()) fail(PRT_ERROR_DEVICE, explain_no_device() + " (or set PRT_DEVICE=host to compute on the host)");
   if (spec.empty()) {
     for (const auto& d : all)
       if (is_cpu(d.device)) return d;

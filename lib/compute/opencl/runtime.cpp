@@ -1,11 +1,11 @@
-#include "cl/runtime.hpp"
+#include "compute/opencl/runtime.hpp"
 
 #include <unistd.h>
 
 #include <cstdlib>
 #include <string>
 
-#include "cl/kernel_files.hpp"
+#include "compute/opencl/kernel_files.hpp"
 #include "core/error.hpp"
 
 namespace prt::cl {
@@ -102,7 +102,7 @@ bool on_path(const std::string& name) {
 
 }  // namespace
 
-Runtime::Runtime(const DeviceRef& device) : device_(device) {
+Runtime::Runtime(const DeviceRef& device, bool use_fp64) : device_(device) {
   prt_device_info info = {sizeof info};
   describe(device, &info);
   // PoCL links each kernel with the system linker when it first runs it, through clang's driver,
@@ -111,7 +111,7 @@ Runtime::Runtime(const DeviceRef& device) : device_(device) {
     fail(PRT_ERROR_DEVICE, std::string("the OpenCL platform ") + info.platform_name +
                                " (PoCL) links kernels with the linker ld, and there is none on PATH "
                                "(install binutils: apt-get install binutils)");
-  has_fp64_ = info.has_fp64 != 0;
+  has_fp64_ = use_fp64 && info.has_fp64 != 0;
   is_cpu_ = info.is_cpu != 0;
 
   cl_int err = CL_SUCCESS;

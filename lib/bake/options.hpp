@@ -1,0 +1,35 @@
+// The options of one bake: prt_bake_desc validated, defaults resolved, the ray offset made
+// absolute.
+#pragma once
+
+#include <cstdint>
+
+#include "prt.h"
+
+namespace prt {
+
+struct BakeOptions {
+  int order;
+  int bounces;
+  prt_transport_type type;
+  uint32_t samples;  // effective
+  prt_sampler sampler;
+  prt_estimator estimator;
+  uint64_t seed;
+  bool mc_unshadowed;
+  float albedo[3];
+  prt_units units;
+  double offset;  // absolute
+  bool dbl;
+  prt_progress_fn progress;
+  void* progress_user;
+
+  // Whether the transport is the closed form alone (no rays, no device).
+  bool closed_form_only() const { return type == PRT_TRANSPORT_UNSHADOWED && !mc_unshadowed; }
+};
+
+// Throws PRT_ERROR_INVALID_ARGUMENT naming the bad field; PRT_ERROR_UNSUPPORTED for double on
+// an engine without fp64 (which asks the context for its engine only when rays are needed).
+BakeOptions validate_bake(prt_scene& scene, const prt_bake_desc& desc);
+
+}  // namespace prt

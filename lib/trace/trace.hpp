@@ -1,0 +1,93 @@
+// Ray casting over a scene: the Embree device of a context, the BVH of a scene, and the two ray
+// streams the bake casts (occlusion, and closest hits for interreflection), with the ray-offset
+// rule. This folder is the only code of prt that includes or calls Embree. It is written against
+// Embree 3 (Debian 12 ships 3.13); a move to Embree 4's API (rtcIntersect1M/rtcOccluded1M and
+// RTCIntersectContext replaced by rtcIntersect1/rtcOccluded1 with RTCIntersectArguments, no
+// rtcSetDeviceMemoryMonitorFunction change) touches only lib/trace/. This header names no
+// Embree type: embree.hpp gives the raw handles to tests and benchmarks.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace prt::trace {
+
+// One per prt_context: the ray tracer's device, with `threads` worker threads (0 = all cores).
+class Device {
+ public:
+  explicit Device(int threads);
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  // Throws PRT_ERROR_EMBREE "<call> failed: <message>" when the device recorded an error since
+  // the last check (its error callback may be called from tracing threads at once).
+  void check(const char* call);
+
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The origin of a vertex's rays: p + offset * n, per coordinate in double then rounded to float
+// (the ray-offset rule; offset is absolute). Rays start at t = 0 and are unbounded.
+struct Origin {
+  const float* p;  // 3
+  const float* n;  // 3, unit
+  double offset;
+};
+
+// A closest hit: the global triangle index (kMissed for none) and the barycentrics of the hit
+// point, P = (1-u-v) P0 + u P1 + v P2.
+struct Hit {
+  uint32_t triangle;
+  float u, v;
+};
+constexpr uint32_t kMissed = 0xffffffffu;
+
+// Per-thread scratch of the ray streams (reused across vertices).
+class Stream {
+ public:
+  Stream();
+  ~Stream();
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The BVH over a scene's triangles. Mesh i holds triangles [mesh_first_triangle[i],
+// mesh_first_triangle[i+1]) of `triangles` (3 global vertex indices each) and vertices
+// [mesh_first_vertex[i], mesh_first_vertex[i+1] or the end) of `positions`; a hit maps back to
+// its global triangle index. Throws (PRT_ERROR_EMBREE, PRT_ERROR_OUT_OF_MEMORY) and leaves
+// nothing behind when the build fails.
+class Scene {
+ public:
+  Scene(Device& device, const std::vector<float>& positions, const std::vector<uint32_t>& triangles,
+        const std::vector<size_t>& mesh_first_triangle, const std::vector<uint32_t>& mesh_first_vertex);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  // Rays from `o` toward (x[k], y[k], z[k]) for k = which[0 .. count), incoherent, in that
+  // order: blocked[i] = 1 when ray i hits anything, else 0. Thread-safe (one Stream per thread);
+  // errors are recorded on the device (Device::check).
+  void occluded(const Origin& o, const float* x, const float* y, const float* z, const uint32_t* which,
+                size_t count, Stream& stream, uint8_t* blocked) const;
+  // The same rays' closest hits.
+  void closest(const Origin& o, const float* x, const float* y, const float* z, const uint32_t* which,
+               size_t count, Stream& stream, Hit* hits) const;
+
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace prt::trace
