@@ -65,7 +65,7 @@ typedef enum prt_status {
   PRT_ERROR_IO = 3,               /* a file could not be opened, read or written */
   PRT_ERROR_BAD_INPUT = 4,        /* a file or buffer has malformed content (bad pixel, size) */
   PRT_ERROR_UNSUPPORTED = 5,      /* a format, option or device capability that is not supported */
-  PRT_ERROR_DEVICE = 6,           /* an OpenCL call failed, or no OpenCL device matched */
+  PRT_ERROR_DEVICE = 6,           /* a compute-device call failed (OpenCL), or no device matched */
   PRT_ERROR_KERNEL_BUILD = 7,     /* the kernel program failed to build; the message has the log */
   PRT_ERROR_EMBREE = 8,           /* Embree reported an error */
   PRT_ERROR_CANCELLED = 9,        /* a progress callback asked to stop */
@@ -87,10 +87,10 @@ typedef struct prt_context prt_context;
 
 typedef struct prt_device_info {
   size_t size;           /* sizeof(prt_device_info), set by the caller */
-  int platform_index;    /* OpenCL platform index */
-  int device_index;      /* device index within its platform */
-  int is_cpu;            /* 1 for CL_DEVICE_TYPE_CPU */
-  int has_fp64;          /* 1 when the device supports cl_khr_fp64 */
+  int platform_index;    /* OpenCL platform index; -1 for the host engine */
+  int device_index;      /* device index within its platform; -1 for the host engine */
+  int is_cpu;            /* 1 for CL_DEVICE_TYPE_CPU and for the host engine */
+  int has_fp64;          /* 1 when the device supports cl_khr_fp64 (always for the host engine) */
   int compute_units;
   char platform_name[128];
   char device_name[128];
@@ -109,10 +109,12 @@ PRT_API prt_status prt_device_get(int index, prt_device_info* info);
 
 typedef struct prt_context_desc {
   size_t size;
-  /* Which OpenCL device to use. NULL: the PRT_DEVICE environment variable, and when that is
-   * unset or empty, the first CPU device (PoCL), else the first device of any type.
+  /* Which compute device to use. NULL: the PRT_DEVICE environment variable, and when that is
+   * unset or empty, the first CPU OpenCL device (PoCL), else the first device of any type.
    * Accepted forms: "cpu", "gpu", "P:D" (platform and device indices, as `prt info` lists
-   * them), or a case-insensitive substring of "platform name / device name". */
+   * them), or a case-insensitive substring of "platform name / device name"; or "host": prt's
+   * host reference engine (plain C++ in double, needs no OpenCL; platform "prt", device "host
+   * reference engine", indices -1). The host engine is never chosen unless named. */
   const char* device;
   /* Number of host threads for Embree; 0 = all cores. */
   int threads;
@@ -186,7 +188,8 @@ typedef enum prt_ldr_decode {
 } prt_ldr_decode;
 
 /* Floating-point type of the SH evaluation inside the kernels. Sums are always accumulated in
- * double when the device has fp64 (compensated float otherwise). */
+ * double when the device has fp64 (compensated float otherwise). The host engine evaluates and
+ * sums in double for both. */
 typedef enum prt_precision {
   PRT_PRECISION_FLOAT = 0, /* default */
   PRT_PRECISION_DOUBLE = 1 /* needs a device with cl_khr_fp64 */

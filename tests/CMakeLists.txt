@@ -23,6 +23,12 @@ catch_discover_tests(prt_tests
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")
 
+# The whole suite but the tests about OpenCL itself ([opencl]: kernels against the host engine,
+# PoCL failures, device listing, golden hashes of PoCL's float bits) on the host reference
+# engine: PRT_DEVICE=host must pass everything else.
+add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
+
 # A C99 compile test of the public header, as a C program linked against the shared library.
 add_executable(header_c99 header_c99.c)
 target_link_libraries(header_c99 PRIVATE prt)
@@ -58,4 +64,9 @@ if(Python3_FOUND)
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings PROPERTIES
     ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  # The same on the host engine, but the tests marked opencl.
+  add_test(NAME python_bindings_host
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not opencl" ${CMAKE_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_bindings_host PROPERTIES
+    ENVIRONMENT "PRT_DEVICE=host;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endif()

@@ -21,7 +21,7 @@ TEST_CASE("status names are stable and static", "[api]") {
   CHECK(PRT_VERSION_NUMBER == 200);
 }
 
-TEST_CASE("the default context runs on PoCL's CPU device", "[api]") {
+TEST_CASE("the default context runs on PoCL's CPU device", "[api][opencl]") {
   prt_test::Context ctx;
   prt_device_info info = {sizeof info};
   REQUIRE(prt_context_device(ctx, &info) == PRT_OK);
@@ -37,7 +37,7 @@ TEST_CASE("the default context runs on PoCL's CPU device", "[api]") {
   CHECK(prt_device_count(nullptr) == PRT_ERROR_INVALID_ARGUMENT);
 }
 
-TEST_CASE("device selection by descriptor and by PRT_DEVICE", "[api]") {
+TEST_CASE("device selection by descriptor and by PRT_DEVICE", "[api][opencl]") {
   prt_context* ctx = nullptr;
   for (const char* spec : {"cpu", "0:0", "portable", "POCL"}) {
     prt_context_desc d = {sizeof d};

@@ -174,9 +174,12 @@ TEST_CASE("desc size: out-structs are written only within their size", "[api][de
   prt_test::Context ctx;
 
   // prt_device_info without device_version.
-  prt_device_info full = {sizeof full};
-  REQUIRE(prt_context_device(ctx, &full) == PRT_OK);
+  // (The context's device and device 0 differ under PRT_DEVICE=host: each is compared to itself.)
+  prt_device_info full_ctx = {sizeof full_ctx}, full_listed = {sizeof full_listed};
+  REQUIRE(prt_context_device(ctx, &full_ctx) == PRT_OK);
+  REQUIRE(prt_device_get(0, &full_listed) == PRT_OK);
   for (int which = 0; which < 2; ++which) {
+    const prt_device_info& full = which == 0 ? full_ctx : full_listed;
     Guarded<prt_device_info> g(offsetof(prt_device_info, device_version));
     REQUIRE((which == 0 ? prt_context_device(ctx, g.get()) : prt_device_get(0, g.get())) == PRT_OK);
     CHECK(g.untouched_past_size());

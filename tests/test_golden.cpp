@@ -95,7 +95,7 @@ void bake(Golden& g, prt_context* ctx, const prt_test::TempDir& dir, const Scene
 
 }  // namespace
 
-TEST_CASE("Every kind of output is byte-identical to the stored hashes", "[golden]") {
+TEST_CASE("Every kind of output is byte-identical to the stored hashes", "[golden][opencl]") {
   prt_test::Context ctx;
   prt_test::TempDir dir("golden");
   Golden g;

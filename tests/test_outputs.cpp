@@ -441,7 +441,7 @@ TEST_CASE("prt bake --progress names each stage: projecting, loading, BVH, bakin
 // 7-9. OpenCL and PoCL failures
 // ---------------------------------------------------------------------------------------------
 
-TEST_CASE("No ld on PATH: PRT_ERROR_DEVICE naming binutils, never an abort", "[outputs][cli][device]") {
+TEST_CASE("No ld on PATH: PRT_ERROR_DEVICE naming binutils, never an abort", "[outputs][cli][device][opencl]") {
   prt_test::TempDir dir("out-nold");
   fs::create_directory(dir.file("cache"));  // an empty kernel cache: PoCL would have to link
   const auto r = run_cli({"light", kEnv}, {"PATH=" + dir.file("bin"), "POCL_CACHE_DIR=" + dir.file("cache")});
@@ -450,7 +450,7 @@ TEST_CASE("No ld on PATH: PRT_ERROR_DEVICE naming binutils, never an abort", "[o
                  "ld, and there is none on PATH (install binutils: apt-get install binutils)\n");
 }
 
-TEST_CASE("No ld on PATH through the C API: the call fails, the caller goes on", "[outputs][device]") {
+TEST_CASE("No ld on PATH through the C API: the call fails, the caller goes on", "[outputs][device][opencl]") {
   const char* old = std::getenv("PATH");
   const std::string saved = old ? old : "";
   prt_context* ctx = nullptr;
@@ -468,7 +468,7 @@ TEST_CASE("No ld on PATH through the C API: the call fails, the caller goes on",
   prt_context_destroy(ctx);
 }
 
-TEST_CASE("An unusable POCL_CACHE_DIR is named, not reported as a missing ICD", "[outputs][cli][device]") {
+TEST_CASE("An unusable POCL_CACHE_DIR is named, not reported as a missing ICD", "[outputs][cli][device][opencl]") {
   prt_test::TempDir dir("out-cache");
   prt_test::write_file(dir.file("file"), "x");
   const std::string cache = dir.file("file/cache");
@@ -482,7 +482,7 @@ TEST_CASE("An unusable POCL_CACHE_DIR is named, not reported as a missing ICD", 
   }
 }
 
-TEST_CASE("prt info with no device exits 1 with the bake's hint", "[outputs][cli][device]") {
+TEST_CASE("prt info with no device exits 1 with the bake's hint", "[outputs][cli][device][opencl]") {
   const auto r = run_cli({"info"}, {"OCL_ICD_VENDORS=/nonexistent"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::EndsWith("prt: error: no OpenCL device found: no OpenCL driver (ICD) is registered in "

@@ -23,6 +23,14 @@ os.makedirs(os.environ["POCL_CACHE_DIR"], exist_ok=True)
 
 import prt  # noqa: E402  (fails here, with the lookup order in the message, when libprt is missing)
 
+
+
+def pytest_configure(config):
+    # Tests about OpenCL itself (devices, driver diagnostics): CTest's python_bindings_host runs
+    # the rest with PRT_DEVICE=host (-m "not opencl").
+    config.addinivalue_line("markers", "opencl: needs the OpenCL engine (left out under PRT_DEVICE=host)")
+
+
 TEST_DATA = os.path.join(REPO, "tests", "data")
 BUNNY = os.path.join(TEST_DATA, "meshes", "bunny_5k.obj")
 STUDIO = os.path.join(REPO, "data", "env", "studio.exr")

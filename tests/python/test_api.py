@@ -381,6 +381,7 @@ def test_threads_can_share_a_context(ctx, bunny):
 
 # --- the rest of the surface ---------------------------------------------------------------------
 
+@pytest.mark.opencl  # about OpenCL itself: left out of the PRT_DEVICE=host run
 def test_devices_and_context_info(ctx):
     devices = prt.devices()
     assert devices and ctx.device in devices

@@ -49,6 +49,7 @@ def test_homework_bake_writes_its_files_as_one_set(tmp_path, ctx):
     assert sorted(os.listdir(out)) == ["light.txt", "transport.prtt"]
 
 
+@pytest.mark.opencl  # about OpenCL itself: left out of the PRT_DEVICE=host run
 def test_closed_form_work_needs_no_opencl_device(tmp_path):
     """With no OpenCL driver at all: unshadowed bakes, files and rotation work; a projection
     fails with PRT_ERROR_DEVICE and the package to install. A fresh interpreter, since the ICD
