@@ -50,8 +50,8 @@ double bound(bool dbl, int order) { return (dbl ? 1e-13 : 1e-6) * (order + 1); }
 // sums) the same device built as if it had no fp64.
 struct Engines {
   std::unique_ptr<Engine> host = prt::compute::make_host_engine();
-  std::unique_ptr<Engine> cl = prt::compute::opencl::select("", "device")->make(0);
-  std::unique_ptr<Engine> cl32 = prt::compute::opencl::make_engine_without_fp64();
+  std::unique_ptr<Engine> cl = prt::compute::select_opencl_backend("", "device")->make(0);
+  std::unique_ptr<Engine> cl32 = prt::compute::make_opencl_engine_without_fp64();
   // Engine, basis in double, label.
   std::vector<std::tuple<const Engine*, bool, const char*>> cases() const {
     std::vector<std::tuple<const Engine*, bool, const char*>> c = {{cl.get(), false, "float"},

@@ -31,7 +31,7 @@ std::unique_ptr<Backend> select_backend(const std::string& spec, const std::stri
   std::string want = spec;
   std::transform(want.begin(), want.end(), want.begin(), [](unsigned char c) { return std::tolower(c); });
   if (want == "host") return host::backend();
-  return opencl::select(spec, source);
+  return select_opencl_backend(spec, source);
 }
 
 }  // namespace prt::compute

@@ -207,17 +207,17 @@ class ClBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> select(const std::string& spec, const std::string& source) {
-  return std::make_unique<ClBackend>(cl::select_device(spec, source));
-}
-
-std::unique_ptr<Engine> make_engine_without_fp64() {
-  return ClBackend(cl::select_device("", "device")).make_without_fp64();
-}
-
 }  // namespace prt::compute::opencl
 
 namespace prt::compute {
+
+std::unique_ptr<Backend> select_opencl_backend(const std::string& spec, const std::string& source) {
+  return std::make_unique<opencl::ClBackend>(cl::select_device(spec, source));
+}
+
+std::unique_ptr<Engine> make_opencl_engine_without_fp64() {
+  return opencl::ClBackend(cl::select_device("", "device")).make_without_fp64();
+}
 
 int opencl_device_count() { return int(cl::list_devices().size()); }
 
