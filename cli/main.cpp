@@ -64,6 +64,11 @@ int run_info() {
                 info.device_index, info.platform_name, info.device_name,
                 info.is_cpu ? "cpu" : "non-cpu", info.compute_units, info.has_fp64 ? "yes" : "no");
   }
+  // The host reference engine (--device host, PRT_DEVICE=host), always there.
+  prt::Context host("host");
+  const prt_device_info info = host.device();
+  std::printf("host  %s / %s  [cpu, %d compute units, fp64 yes]\n", info.platform_name, info.device_name,
+              info.compute_units);
   return 0;
 }
 
@@ -97,7 +102,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", prt_version());
   std::string device;
   app.add_option("--device", device,
-                 "OpenCL device: cpu, gpu, P:D or part of its name (default: $PRT_DEVICE, else the first CPU)");
+                 "OpenCL device: cpu, gpu, P:D or part of its name, or host (default: $PRT_DEVICE, else the first CPU)");
 
   LightArgs light;
   CLI::App* cmd_light = app.add_subcommand("light", "Project an environment map onto SH; write light.txt");

@@ -154,7 +154,7 @@ void bake(Golden& g, prt_context* ctx, const prt_test::TempDir& dir, const Scene
 
 }  // namespace
 
-TEST_CASE("Every kind of output is byte-identical to the stored hashes", "[golden]") {
+TEST_CASE("Every kind of output is byte-identical to the stored hashes", "[golden][opencl]") {
   prt_test::Context ctx;
   prt_test::TempDir dir("golden");
   Golden g;
@@ -235,7 +235,7 @@ TEST_CASE("Every kind of output is byte-identical to the stored hashes", "[golde
 // The command-line tool's outputs (issue 12: `prt bake` keeps its bytes when its policy moves
 // into the library): each output file's bytes and stdout, hashed. stderr holds the bake's time,
 // so it is not hashed; its shape is tested in test_cli_bake.cpp.
-TEST_CASE("The command-line tool's outputs are byte-identical to the stored hashes", "[golden]") {
+TEST_CASE("The command-line tool's outputs are byte-identical to the stored hashes", "[golden][opencl]") {
   Golden g;
   const std::string xml = prt_test::data_path("games202/prt.xml");
   const std::string cube = prt_test::data_path("games202/cubemap/Indoor");

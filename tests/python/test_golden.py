@@ -5,6 +5,8 @@ PRT_UPDATE_GOLDEN=1 rewrites these rows only, keeping the others: only at a comm
 are known good, never to make a refactor pass."""
 import os
 
+import pytest
+
 from prt import homework
 
 from conftest import HOMEWORK_XML, REPO, read_bytes
@@ -31,6 +33,7 @@ def read_table():
     return rows
 
 
+@pytest.mark.opencl  # the stored hashes are of PoCL's kernels (tests/test_golden.cpp)
 def test_homework_bake_files_are_byte_identical_to_the_stored_hashes(ctx, tmp_path):
     got = {}
     cases = {
