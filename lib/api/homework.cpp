@@ -21,7 +21,7 @@
 #include "bake/bake.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
-#include "core/checked.hpp"
+#include "common/checked.hpp"
 #include "prt.h"
 
 namespace prt::api {

@@ -4,16 +4,14 @@
 #include <cstdio>
 #include <string>
 
-#include "core/checked.hpp"
+#include "common/checked.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "common/math.hpp"
 
 namespace prt {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 std::vector<float> vertex_albedo(const prt_scene& s, const float fallback[3], bool* grey) {
   std::vector<float> a(s.albedo.size());

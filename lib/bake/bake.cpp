@@ -11,17 +11,17 @@
 #include "bake/options.hpp"
 #include "bake/samples.hpp"
 #include "compute/engine.hpp"
-#include "core/checked.hpp"
+#include "common/checked.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "common/math.hpp"
 
 namespace prt {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void report(const BakeOptions& o, double fraction) {
   if (o.progress && o.progress(o.progress_user, fraction) != 0)

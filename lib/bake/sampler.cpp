@@ -1,4 +1,5 @@
 #include "bake/sampler.hpp"
+#include "common/math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,6 @@ namespace prt {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // splitmix64: a well-mixed 64-bit hash, used to seed a per-vertex stream.
 uint64_t mix(uint64_t x) {

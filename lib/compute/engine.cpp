@@ -6,6 +6,7 @@
 #include "compute/host/engine.hpp"
 #include "compute/opencl/engine.hpp"
 #include "sh/sh.hpp"
+#include "common/text.hpp"
 
 namespace prt::compute {
 
@@ -29,7 +30,7 @@ Split projection_split(size_t texels, int order, bool fp64) {
 
 std::unique_ptr<Backend> select_backend(const std::string& spec, const std::string& source) {
   std::string want = spec;
-  std::transform(want.begin(), want.end(), want.begin(), [](unsigned char c) { return std::tolower(c); });
+  want = to_lower(want);
   if (want == "host") return host::backend();
   return select_opencl_backend(spec, source);
 }

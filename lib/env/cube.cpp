@@ -1,4 +1,5 @@
 #include "env/cube.hpp"
+#include "common/math.hpp"
 
 #include <cmath>
 
@@ -8,7 +9,6 @@ const char* const kFaceNames[6] = {"posx", "negx", "posy", "negy", "posz", "negz
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Indexed by prt_face. GL: the OpenGL/Direct3D table, e.g. posx = (1, -v, -u).
 constexpr double kGl[6][9] = {

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/checked.hpp"
+#include "common/checked.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
 #include "sh/sh.hpp"
+#include "common/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -75,7 +76,7 @@ std::vector<double> project_latlong(const compute::Engine& engine, const Image& 
 namespace {
 
 bool is_image_extension(std::string ext) {
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  ext = to_lower(ext);
   return ext == ".jpg" || ext == ".jpeg" || ext == ".png" || ext == ".hdr" || ext == ".exr";
 }
 

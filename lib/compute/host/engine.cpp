@@ -7,10 +7,11 @@
 #include <thread>
 #include <vector>
 
-#include "core/checked.hpp"
+#include "common/checked.hpp"
 #include "core/error.hpp"
 #include "prt_version.h"
 #include "sh/sh.hpp"
+#include "common/math.hpp"
 
 namespace prt::compute {
 
@@ -18,7 +19,6 @@ namespace host {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSqrt2 = 1.41421356237309504880;
 
 // EMIT(k, Y_k) for every coefficient of `order` at the unit direction (x, y, z): the recurrence

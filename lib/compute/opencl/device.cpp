@@ -14,6 +14,7 @@
 
 #include "compute/opencl/runtime.hpp"
 #include "core/error.hpp"
+#include "common/text.hpp"
 
 namespace prt::cl {
 
@@ -50,7 +51,7 @@ bool is_gpu(cl_device_id d) {
 }
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  s = to_lower(s);
   return s;
 }
 
