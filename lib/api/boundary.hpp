@@ -21,6 +21,12 @@ inline std::string& error_slot(prt_context* ctx) { return ctx ? ctx->last_error 
 
 // Runs body, turning what it throws into a prt_status and the message into ctx's last error
 // (the thread's without a context); a success clears it. ctx's warnings are cleared first.
+// A public call made from inside another failed: its message is in the slot already
+// (lib/api/homework.cpp builds on the public calls).
+struct Reported {
+  prt_status status;
+};
+
 template <typename F>
 prt_status guard(prt_context* ctx, F&& body) {
   std::string& slot = error_slot(ctx);
@@ -29,6 +35,8 @@ prt_status guard(prt_context* ctx, F&& body) {
     body();
     slot.clear();
     return PRT_OK;
+  } catch (const Reported& r) {
+    return r.status;
   } catch (const prt::Error& e) {
     slot = e.what();
     return e.status();

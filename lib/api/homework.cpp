@@ -47,51 +47,13 @@ namespace {
 
 using prt::api::read_desc;
 
-// A public call failed: its message is in the slot already.
-struct Reported {
-  prt_status status;
-};
+using prt::api::enum_int;
+using prt::api::guard;
+using prt::api::Reported;
+using prt::api::require;
 
-void check(prt_status s) {
+void check(prt_status s) {  // a public call's failure: its message is in the slot already
   if (s != PRT_OK) throw Reported{s};
-}
-
-void require(bool ok, const std::string& what) {
-  if (!ok) prt::fail(PRT_ERROR_INVALID_ARGUMENT, what);
-}
-
-template <typename F>
-prt_status guard(prt_context* ctx, F&& body) {
-  std::string& slot = prt::api::error_slot(ctx);
-  if (ctx) ctx->warnings.clear();
-  try {
-    body();
-    slot.clear();
-    return PRT_OK;
-  } catch (const Reported& r) {
-    return r.status;
-  } catch (const prt::Error& e) {
-    slot = e.what();
-    return e.status();
-  } catch (const std::bad_alloc&) {
-    slot = "out of host memory";
-    return PRT_ERROR_OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    slot = std::string("internal error: ") + e.what();
-    return PRT_ERROR_INTERNAL;
-  } catch (...) {
-    slot = "internal error: unknown exception";
-    return PRT_ERROR_INTERNAL;
-  }
-}
-
-// Enum fields are read as ints (a C caller may store any int: see api.cpp's enum_int).
-template <typename E>
-int enum_int(const E& field) {
-  static_assert(sizeof(E) == sizeof(int), "prt.h's enums are int-sized");
-  int v;
-  std::memcpy(&v, &field, sizeof v);
-  return v;
 }
 
 const char* type_name(prt_transport_type t) {
