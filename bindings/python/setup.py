@@ -62,7 +62,8 @@ def _version():
     header = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(header)
     with open(_header(), encoding="utf-8") as f:
-        c = header.preprocess(f.read(), [os.path.dirname(version_header)])[1]
+        # prt.h's own folder (prt_homework.h), then the generated prt_version.h's.
+        c = header.preprocess(f.read(), [os.path.dirname(os.path.abspath(_header())), os.path.dirname(version_header)])[1]
     return "%d.%d.%d" % (c["PRT_VERSION_MAJOR"], c["PRT_VERSION_MINOR"], c["PRT_VERSION_PATCH"])
 
 
