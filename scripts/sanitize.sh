@@ -40,8 +40,15 @@ export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 status=0
-SEPARATE='^(python_bindings|install_consumer|prt-render.*|prt-view.*|render .*)$'
-(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE") || status=1
+# LSAN_DTLS: a test whose process LeakSanitizer cannot scan. GCC 12's LSan crashes at exit
+# ("Tracer caught signal 11" after "DTLS 10 at 0x...1839-0x...293b", a garbage range) on a
+# dlopen()ed module's dynamic TLS in glibc 2.36 when this process reads an OpenEXR file before
+# PoCL starts (the OpenCL runtime is made on first use). A crash of the leak checker itself, not
+# of prt: it runs with ASan and UBSan on and leak checking off.
+LSAN_DTLS="^prt light writes light.txt equal to the C API's projection\$"
+SEPARATE='^(python_bindings|python_bindings_host|install_consumer|prt-render.*|prt-view.*|render .*)$'
+(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$LSAN_DTLS") || status=1
+(cd "$BUILD" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -R "$LSAN_DTLS") || status=1
 
 # The renderers' tests, leak checking off (Mesa).
 if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q 'Total Tests: [1-9]'); then
@@ -53,5 +60,5 @@ fi
 ASAN_LIB=$(${CC:-cc} -print-file-name=libasan.so)
 UBSAN_LIB=$(${CC:-cc} -print-file-name=libubsan.so)
 (cd "$BUILD" && LD_PRELOAD="$ASAN_LIB $UBSAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-   ctest --output-on-failure -R '^python_bindings$') || status=1
+   ctest --output-on-failure -R '^(python_bindings|python_bindings_host)$') || status=1
 exit $status

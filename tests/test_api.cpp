@@ -202,11 +202,10 @@ struct EmbreeMemory {
 
 TEST_CASE("a commit after a failed commit releases the first Embree scene", "[api][scene]") {
   prt_test::Context ctx;
+  // Embree's memory monitor counts the bytes Embree holds (it refuses nothing here); the first
+  // commit fails after mesh 0's geometry is in its Embree scene (trace's test hook).
   EmbreeMemory mem;
   rtcSetDeviceMemoryMonitorFunction(prt::trace::embree_device(*ctx.ctx->tracer), &EmbreeMemory::monitor, &mem);
-  // Mesh 0: one triangle (small buffers, allowed). Mesh 1: 2,000 vertices, whose vertex buffer
-  // (24 kB) is refused while armed, so the first commit fails after mesh 0's geometry is in
-  // the Embree scene.
   const float tri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   const uint32_t tri_idx[3] = {0, 1, 2};
   std::vector<float> big(3 * 2000);
@@ -232,15 +231,15 @@ TEST_CASE("a commit after a failed commit releases the first Embree scene", "[ap
   m.triangle_count = big_idx.size() / 3;
   REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
 
-  mem.armed = true;
-  CHECK(prt_scene_commit(s) != PRT_OK);
-  CHECK_THAT(std::string(prt_last_error(ctx)), Catch::Contains("rtcSetNewGeometryBuffer"));
-  mem.armed = false;
+  prt::trace::fail_next_build_for_tests(true);
+  CHECK(prt_scene_commit(s) == PRT_ERROR_EMBREE);
+  CHECK_THAT(std::string(prt_last_error(ctx)), Catch::Contains("test hook"));
+  CHECK(mem.net == 0);  // the failed build's Embree scene, with mesh 0's buffers, is released
   REQUIRE(prt_scene_commit(s) == PRT_OK);
   CHECK(mem.net > 0);  // the committed scene's buffers and BVH
   prt_scene_destroy(s);
-  // Everything Embree allocated for either commit is freed with the scene: the failed one's
-  // Embree scene (holding mesh 0's buffers) was released, not overwritten.
+  // Everything Embree allocated for either commit is freed with the scene (LeakSanitizer checks
+  // the objects the monitor does not count).
   CHECK(mem.net == 0);
   rtcSetDeviceMemoryMonitorFunction(prt::trace::embree_device(*ctx.ctx->tracer), nullptr, nullptr);
 }

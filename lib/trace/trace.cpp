@@ -1,5 +1,6 @@
 #include "trace/trace.hpp"
 
+#include <atomic>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -62,6 +63,12 @@ struct Stream::Impl {
 Stream::Stream() : impl_(std::make_unique<Impl>()) {}
 Stream::~Stream() = default;
 
+namespace {
+std::atomic<bool> g_fail_next_build{false};
+}  // namespace
+
+void fail_next_build_for_tests(bool fail) { g_fail_next_build.store(fail); }
+
 struct Scene::Impl {
   RTCScene scene = nullptr;
   std::vector<size_t> mesh_first_triangle;
@@ -104,6 +111,7 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
     rtcAttachGeometryByID(impl_->scene, g, unsigned(m));
     rtcReleaseGeometry(g);
     device.check("rtcAttachGeometry");
+    if (m == 0 && g_fail_next_build.exchange(false)) fail(PRT_ERROR_EMBREE, "rtcCommitScene failed: test hook");
   }
   rtcCommitScene(impl_->scene);
   device.check("rtcCommitScene");

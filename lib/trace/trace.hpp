@@ -90,4 +90,10 @@ class Scene {
   std::unique_ptr<Impl> impl_;
 };
 
+// Tests: when set, the next Scene build fails (PRT_ERROR_EMBREE) after its first mesh is in the
+// Embree scene, to check that a failed build leaves nothing behind (tests/test_api.cpp). Failing
+// Embree itself (a memory monitor refusing allocations) exercises Embree 3.13's own error paths,
+// which keep allocations of rtcNewDevice alive (LeakSanitizer), so the tests fail it here instead.
+void fail_next_build_for_tests(bool fail);
+
 }  // namespace prt::trace
