@@ -509,8 +509,8 @@ TEST_CASE("A lat-long that is not 2:1 is projected with a context warning", "[ou
   REQUIRE(n == 1);
   const char* w = nullptr;
   REQUIRE(prt_context_warning(ctx, 0, &w) == PRT_OK);
-  CHECK(std::string(w) == "lat-long image is 16x16: a lat-long image's width is twice its height (projected as given: "
-                          "each texel spans 2pi/width by pi/height)");
+  CHECK(std::string(w) == "lat-long image is 16x16, not 2:1 as a lat-long image is (its width twice its height); "
+                          "projected as given, each texel spanning 2pi/width by pi/height");
   CHECK(prt_context_warning(ctx, 1, &w) == PRT_ERROR_INVALID_ARGUMENT);
   // The next call clears them; a 2:1 image leaves none.
   std::vector<float> px2(32 * 16 * 3, 1.0f);
@@ -524,7 +524,7 @@ TEST_CASE("A lat-long that is not 2:1 is projected with a context warning", "[ou
   prt_test::write_hdr(dir.file("square.hdr"), 16, 16, px);
   const auto r = run_cli({"light", dir.file("square.hdr")});
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.err, Catch::StartsWith("prt: warning: " + dir.file("square.hdr") + " is 16x16: a lat-long image's width"));
+  CHECK_THAT(r.err, Catch::StartsWith("prt: warning: " + dir.file("square.hdr") + " is 16x16, not 2:1 as a lat-long image is"));
 }
 
 TEST_CASE("prt bake refuses options the type would ignore, and interreflected is the one spelling", "[outputs][cli]") {

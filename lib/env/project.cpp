@@ -125,8 +125,8 @@ std::vector<double> project_file(const compute::Engine& engine, const std::strin
 std::string latlong_aspect_warning(const std::string& name, int width, int height) {
   if (int64_t(width) == 2 * int64_t(height)) return {};  // 64-bit: heights up to INT_MAX reach here
   return name + " is " + std::to_string(width) + "x" + std::to_string(height) +
-         ": a lat-long image's width is twice its height (projected as given: each texel spans "
-         "2pi/width by pi/height)";
+         ", not 2:1 as a lat-long image is (its width twice its height); projected as given, each "
+         "texel spanning 2pi/width by pi/height";
 }
 
 }  // namespace prt
