@@ -87,6 +87,26 @@ RunResult run_shell(const std::string& script) {
 
 std::string shell_quote(const std::string& s) { return quote(s); }
 
+prt_mesh_desc triangle_desc() {
+  static const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  static const uint32_t indices[3] = {0, 1, 2};
+  prt_mesh_desc m = {sizeof m};
+  m.positions = positions;
+  m.vertex_count = 3;
+  m.indices = indices;
+  m.triangle_count = 1;
+  return m;
+}
+
+prt_scene* triangle_scene(prt_context* ctx) {
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  const prt_mesh_desc m = triangle_desc();
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  return s;
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::ostringstream ss;

@@ -57,6 +57,11 @@ void write_hdr(const std::string& path, int w, int h, const std::vector<float>& 
 std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc,
                                int* channels = nullptr);
 
+// One triangle (0,0,0) (1,0,0) (0,1,0), normal +z, nothing above it: a prt_mesh_desc over static
+// arrays, and a committed scene of ctx holding it (prt_scene_destroy it).
+prt_mesh_desc triangle_desc();
+prt_scene* triangle_scene(prt_context* ctx);
+
 std::string data_path(const std::string& rel);  // tests/data/<rel>
 std::string source_path(const std::string& rel);  // <repo>/<rel>
 

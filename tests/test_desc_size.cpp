@@ -16,27 +16,6 @@
 
 namespace {
 
-const float kTri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-const uint32_t kTriIdx[3] = {0, 1, 2};
-
-prt_mesh_desc triangle() {
-  prt_mesh_desc m = {sizeof m};
-  m.positions = kTri;
-  m.vertex_count = 3;
-  m.indices = kTriIdx;
-  m.triangle_count = 1;
-  return m;
-}
-
-prt_scene* committed_triangle(prt_context* ctx) {
-  prt_scene* s = nullptr;
-  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  const prt_mesh_desc m = triangle();
-  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
-  REQUIRE(prt_scene_commit(s) == PRT_OK);
-  return s;
-}
-
 int cancel_always(void*, double) { return 1; }
 
 // An out-struct in a buffer filled with a guard byte beyond `size`, as an older caller's
@@ -72,7 +51,7 @@ struct Guarded {
 
 TEST_CASE("desc size: a prt_bake_desc without its last fields bakes with their defaults", "[api][desc]") {
   prt_test::Context ctx;
-  prt_scene* s = committed_triangle(ctx);
+  prt_scene* s = prt_test::triangle_scene(ctx);
   prt_bake_desc full = {sizeof full};
   full.order = 1;
   full.type = PRT_TRANSPORT_SHADOWED;
@@ -157,10 +136,10 @@ TEST_CASE("desc size: context, projection and mesh descriptors accept every fiel
   // prt_mesh_desc without triangle_count: no triangles, as with triangle_count = 0.
   prt_scene* s = nullptr;
   REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  prt_mesh_desc zero = triangle();
+  prt_mesh_desc zero = prt_test::triangle_desc();
   zero.triangle_count = 0;
   const prt_status want_status = prt_scene_add_mesh(s, &zero, nullptr);
-  prt_mesh_desc m = triangle();
+  prt_mesh_desc m = prt_test::triangle_desc();
   m.size = offsetof(prt_mesh_desc, triangle_count);
   CHECK(prt_scene_add_mesh(s, &m, nullptr) == want_status);
   m.size = offsetof(prt_mesh_desc, triangle_count) + 3;
@@ -199,7 +178,7 @@ TEST_CASE("desc size: out-structs are written only within their size", "[api][de
   }
 
   // prt_scene_data without corners, prt_transport_info without data.
-  prt_scene* s = committed_triangle(ctx);
+  prt_scene* s = prt_test::triangle_scene(ctx);
   {
     Guarded<prt_scene_data> g(offsetof(prt_scene_data, corners));
     REQUIRE(prt_scene_get_data(s, g.get()) == PRT_OK);

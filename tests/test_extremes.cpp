@@ -17,22 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 const double kSqrtPi = std::sqrt(kPi);
 
-const float kTri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};  // normal +z, nothing above it
-const uint32_t kTriIdx[3] = {0, 1, 2};
-
-prt_scene* triangle_scene(prt_context* ctx) {
-  prt_scene* s = nullptr;
-  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  prt_mesh_desc m = {sizeof m};
-  m.positions = kTri;
-  m.vertex_count = 3;
-  m.indices = kTriIdx;
-  m.triangle_count = 1;
-  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
-  REQUIRE(prt_scene_commit(s) == PRT_OK);
-  return s;
-}
-
 std::vector<float> bake(prt_context* ctx, prt_scene* s, const prt_bake_desc& d, int* channels = nullptr) {
   return prt_test::bake_floats(ctx, s, d, channels);
 }
@@ -225,7 +209,7 @@ TEST_CASE("extremes: float and double projection agree within prt.h's bounds at 
 
 TEST_CASE("extremes: bakes at order 0 and PRT_MAX_ORDER, 1 sample, a one-triangle mesh", "[extremes]") {
   prt_test::Context ctx;
-  prt_scene* s = triangle_scene(ctx);
+  prt_scene* s = prt_test::triangle_scene(ctx);
   prt_bake_desc d = {sizeof d};
   d.units = PRT_UNITS_GEOMETRIC;
   for (int order : {0, PRT_MAX_ORDER}) {
@@ -276,7 +260,7 @@ TEST_CASE("extremes: bakes at order 0 and PRT_MAX_ORDER, 1 sample, a one-triangl
 
 TEST_CASE("extremes: 10^7 samples on a one-triangle mesh, shadowed = unshadowed within the estimator's error", "[extremes]") {
   prt_test::Context ctx;
-  prt_scene* s = triangle_scene(ctx);
+  prt_scene* s = prt_test::triangle_scene(ctx);
   prt_bake_desc d = {sizeof d};
   d.order = 2;
   d.units = PRT_UNITS_GEOMETRIC;

@@ -27,27 +27,6 @@ namespace {
     CHECK_FALSE(m_.empty());                                                        \
   } while (0)
 
-const float kTri[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-const uint32_t kTriIdx[3] = {0, 1, 2};
-
-prt_mesh_desc triangle() {
-  prt_mesh_desc m = {sizeof m};
-  m.positions = kTri;
-  m.vertex_count = 3;
-  m.indices = kTriIdx;
-  m.triangle_count = 1;
-  return m;
-}
-
-// A committed one-triangle scene of ctx.
-prt_scene* committed_scene(prt_context* ctx) {
-  prt_scene* s = nullptr;
-  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  const prt_mesh_desc m = triangle();
-  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
-  REQUIRE(prt_scene_commit(s) == PRT_OK);
-  return s;
-}
 
 const double kIdentity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
 
@@ -97,7 +76,8 @@ TEST_CASE("misuse: calls without a context report NULL arguments on the thread",
   // Null handles of every other kind.
   double out[3 * 9];
   prt_project_desc pd = {sizeof pd};
-  prt_image img = {kTri, 1, 1, 3, 0};
+  const float pixel[3] = {0, 0, 0};
+  prt_image img = {pixel, 1, 1, 3, 0};
   prt_image faces[6] = {img, img, img, img, img, img};
   CHECK_FAILS(prt_env_project_cube(nullptr, faces, &pd, out), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   CHECK_FAILS(prt_env_project_latlong(nullptr, &img, &pd, out), PRT_ERROR_INVALID_ARGUMENT, nullptr);
@@ -105,7 +85,7 @@ TEST_CASE("misuse: calls without a context report NULL arguments on the thread",
   prt_scene* scene = nullptr;
   CHECK_FAILS(prt_scene_create(nullptr, &scene), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   prt_scene_destroy(nullptr);
-  const prt_mesh_desc m = triangle();
+  const prt_mesh_desc m = prt_test::triangle_desc();
   CHECK_FAILS(prt_scene_add_mesh(nullptr, &m, nullptr), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   CHECK_FAILS(prt_scene_load_mesh(nullptr, "x.obj", nullptr), PRT_ERROR_INVALID_ARGUMENT, nullptr);
   CHECK_FAILS(prt_scene_commit(nullptr), PRT_ERROR_INVALID_ARGUMENT, nullptr);
@@ -329,43 +309,43 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
     prt_mesh_desc m;
   };
   std::vector<Bad> bad;
-  prt_mesh_desc m = triangle();
+  prt_mesh_desc m = prt_test::triangle_desc();
   m.size = sizeof m - 1;
   bad.push_back({"prt_mesh_desc.size", m});
-  m = triangle(), m.size = 0;
+  m = prt_test::triangle_desc(), m.size = 0;
   bad.push_back({"prt_mesh_desc.size", m});
-  m = triangle(), m.size = sizeof m + 1;
+  m = prt_test::triangle_desc(), m.size = sizeof m + 1;
   bad.push_back({"prt_mesh_desc.size", m});
-  m = triangle(), m.positions = nullptr;
+  m = prt_test::triangle_desc(), m.positions = nullptr;
   bad.push_back({"positions is NULL", m});
-  m = triangle(), m.indices = nullptr;
+  m = prt_test::triangle_desc(), m.indices = nullptr;
   bad.push_back({"indices is NULL", m});
-  m = triangle(), m.vertex_count = 0;
+  m = prt_test::triangle_desc(), m.vertex_count = 0;
   bad.push_back({"vertex_count is 0", m});
-  m = triangle(), m.triangle_count = 0;
+  m = prt_test::triangle_desc(), m.triangle_count = 0;
   bad.push_back({"triangle_count is 0", m});
-  m = triangle(), m.vertex_count = size_t(1) << 33;
+  m = prt_test::triangle_desc(), m.vertex_count = size_t(1) << 33;
   bad.push_back({"exceeds 2^32 - 1", m});
-  m = triangle(), m.position_stride = 4;
+  m = prt_test::triangle_desc(), m.position_stride = 4;
   bad.push_back({"stride is smaller than 3 floats", m});
-  m = triangle(), m.position_stride = 13;
+  m = prt_test::triangle_desc(), m.position_stride = 13;
   bad.push_back({"prt_mesh_desc: position_stride is 13, not a multiple of 4 (the size of a float)", m});
-  m = triangle(), m.normals = zero_normals, m.normal_stride = 14;
+  m = prt_test::triangle_desc(), m.normals = zero_normals, m.normal_stride = 14;
   bad.push_back({"normal_stride is 14, not a multiple of 4", m});
-  m = triangle(), m.albedo = bad_albedo, m.albedo_stride = 15;
+  m = prt_test::triangle_desc(), m.albedo = bad_albedo, m.albedo_stride = 15;
   bad.push_back({"albedo_stride is 15, not a multiple of 4", m});
-  m = triangle(), m.positions = nan_pos;
+  m = prt_test::triangle_desc(), m.positions = nan_pos;
   bad.push_back({"vertex 1 has a non-finite position", m});
-  m = triangle(), m.indices = out_of_range;
+  m = prt_test::triangle_desc(), m.indices = out_of_range;
   bad.push_back({"index 3 of triangle 0", m});
-  m = triangle(), m.albedo = bad_albedo;
+  m = prt_test::triangle_desc(), m.albedo = bad_albedo;
   bad.push_back({"vertex 1 has albedo", m});
-  m = triangle(), m.normals = zero_normals;
+  m = prt_test::triangle_desc(), m.normals = zero_normals;
   bad.push_back({"vertex 1 has a zero or non-finite normal", m});
   // A stride whose offsets cannot be formed in size_t: an overflow, not a wrapped read.
-  m = triangle(), m.position_stride = std::numeric_limits<size_t>::max() / 2 + 1;
+  m = prt_test::triangle_desc(), m.position_stride = std::numeric_limits<size_t>::max() / 2 + 1;
   bad.push_back({"overflows", m});
-  m = triangle(), m.normals = zero_normals, m.normal_stride = std::numeric_limits<size_t>::max() / 2 + 1;
+  m = prt_test::triangle_desc(), m.normals = zero_normals, m.normal_stride = std::numeric_limits<size_t>::max() / 2 + 1;
   bad.push_back({"overflows", m});
   for (const Bad& b : bad) {
     uint32_t first = 77;
@@ -382,9 +362,9 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
 
   // Degenerate-only meshes are refused; a good one goes in, then the scene is committed once.
   const float line[9] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
-  m = triangle(), m.positions = line;
+  m = prt_test::triangle_desc(), m.positions = line;
   CHECK_FAILS(prt_scene_add_mesh(s, &m, nullptr), PRT_ERROR_BAD_INPUT, ctx);
-  m = triangle();
+  m = prt_test::triangle_desc();
   REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
   REQUIRE(prt_scene_commit(s) == PRT_OK);
   CHECK_FAILS(prt_scene_commit(s), PRT_ERROR_INVALID_ARGUMENT, ctx);
@@ -398,7 +378,7 @@ TEST_CASE("misuse: scenes in the wrong state and bad mesh descriptors", "[misuse
 
 TEST_CASE("misuse: bake descriptors out of range", "[misuse]") {
   prt_test::Context ctx;
-  prt_scene* s = committed_scene(ctx);
+  prt_scene* s = prt_test::triangle_scene(ctx);
   prt_transport* t = nullptr;
   CHECK_FAILS(prt_bake(s, nullptr, nullptr), PRT_ERROR_INVALID_ARGUMENT, ctx);
   prt_bake_desc good = {sizeof good};
@@ -462,7 +442,7 @@ TEST_CASE("misuse: bake descriptors out of range", "[misuse]") {
 TEST_CASE("misuse: transports - get, albedo, files and the homework formats", "[misuse]") {
   prt_test::Context ctx;
   prt_test::TempDir dir("misuse");
-  prt_scene* s = committed_scene(ctx);
+  prt_scene* s = prt_test::triangle_scene(ctx);
   prt_bake_desc bd = {sizeof bd};
   bd.order = 2;
   bd.units = PRT_UNITS_GEOMETRIC;
