@@ -71,6 +71,13 @@ inline double ir_p(const Band& r1, const Band& prev, int l, int i, int a, int b)
   return r1(i, 0) * prev(a, b);
 }
 
+// Band 1 in Ivanic-Ruedenberg's basis (y, z, x): the permuted R.
+void ir_band1(const double r[9], double out[9]) {
+  const int p[3] = {1, 2, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out[3 * i + j] = r[3 * p[i] + p[j]];
+}
+
 void ir_band(const Band& r1, const Band& prev, int l, const Band& out) {
   for (int m = -l; m <= l; ++m) {
     const int am = std::abs(m);
@@ -290,9 +297,7 @@ void sh_rotation_ir(int order, const double r[9], double* out) {
   // Band 1 in Ivanic-Ruedenberg's basis (y, z, x), then bands 2..order from it.
   std::vector<double> ir(sh_rotation_size(order) - 1);  // bands 1..order, their basis
   double* ir1 = ir.data();
-  const int p[3] = {1, 2, 0};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) ir1[3 * i + j] = r[3 * p[i] + p[j]];
+  ir_band1(r, ir1);
   const Band r1(ir1, 1);
   for (int l = 2; l <= order; ++l)
     ir_band(r1, Band(ir1 + sh_rotation_offset(l - 1) - 1, l - 1), l, Band(ir1 + sh_rotation_offset(l) - 1, l));
@@ -383,9 +388,7 @@ void sh_rotate_by(int order, int channels, const double r[9], const double* in, 
   double* prev = ir1 + 9;
   double* cur = prev + n_max * n_max;
   double* band = cur + n_max * n_max;
-  const int p[3] = {1, 2, 0};  // Ivanic-Ruedenberg's band 1 basis (y, z, x), as sh_rotation_ir
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) ir1[3 * i + j] = r[3 * p[i] + p[j]];
+  ir_band1(r, ir1);
   const Band r1(ir1, 1);
   // out band l = M_l in band l, with M_l = (-1)^(m+m') times their block: the same products,
   // summed in the same order, as sh_rotation_ir followed by sh_rotate (the same bits).
