@@ -318,10 +318,13 @@ typedef enum prt_transport_type {
 } prt_transport_type;
 
 typedef enum prt_sampler {
-  PRT_SAMPLER_DEFAULT = 0,    /* the one with the lowest error per second (bench/): fibonacci */
+  PRT_SAMPLER_DEFAULT = 0,    /* the one with the lowest error per second (bench/results/adaptive.md) */
   PRT_SAMPLER_RANDOM = 1,     /* uniform on the sphere */
   PRT_SAMPLER_STRATIFIED = 2, /* the homework's floor(sqrt N)^2 jittered cells in (cos t, phi) */
-  PRT_SAMPLER_FIBONACCI = 3   /* spherical Fibonacci, randomly rotated per vertex */
+  PRT_SAMPLER_FIBONACCI = 3,  /* spherical Fibonacci over the sphere, randomly rotated per vertex */
+  PRT_SAMPLER_HEMISPHERE = 4, /* spherical Fibonacci over the normal's hemisphere, uniform in
+                                 solid angle, 8 independent random shifts (randomised QMC) */
+  PRT_SAMPLER_COSINE = 5      /* the same, cosine-weighted */
 } prt_sampler;
 
 typedef enum prt_estimator {
@@ -346,7 +349,9 @@ typedef struct prt_bake_desc {
   int order;                 /* highest band, 0..PRT_MAX_ORDER */
   prt_transport_type type;
   int bounces;               /* interreflection only, 0..64 */
-  uint32_t samples;          /* directions per vertex over the sphere; 0 = 1024 */
+  uint32_t samples;          /* directions per vertex (over the sphere for the sphere samplers,
+                                the hemisphere for the hemisphere ones); 0 = 1024; with
+                                target_error, the per-vertex cap (0 = 65536) */
   prt_sampler sampler;
   prt_estimator estimator;
   uint64_t seed;             /* same seed, same bytes; another seed, another estimate */
@@ -358,6 +363,13 @@ typedef struct prt_bake_desc {
   prt_precision precision;   /* SH evaluation in the transport kernel (sums are double) */
   prt_progress_fn progress;
   void* progress_user;
+  /* Appended in 0.3 (older callers' smaller `size` leaves them 0): */
+  double target_error;       /* > 0 (shadowed, interreflected): the cheapest bake whose estimated
+                                relative RMS error (prt_bake_stats) is <= this; a pilot of
+                                min_samples per vertex, then more where the error is. 0 = none */
+  uint32_t min_samples;      /* the pilot's samples per vertex with target_error; 0 = 64 */
+  size_t first_vertex;       /* bake only vertices [first_vertex, first_vertex + vertex_count): */
+  size_t vertex_count;       /* the rows equal those of the whole bake; 0 = to the last vertex */
 } prt_bake_desc;
 
 typedef struct prt_transport prt_transport;
@@ -373,9 +385,35 @@ typedef struct prt_transport_info {
   size_t vertex_count;
   const float* data;     /* [vertex][channel][k], vertex_count*channels*(order+1)^2 floats,
                             owned by the transport */
+  /* Appended in 0.3: */
+  const float* std_error;/* the estimated standard error of each value of data, same layout
+                            (0 where exact); NULL when not known (read from a file without an
+                            error map) */
 } prt_transport_info;
 
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info);
+
+/* What a bake did and the error it left (docs/accuracy.md). */
+typedef struct prt_bake_stats {
+  size_t size;
+  prt_transport_type type;
+  int order;
+  size_t vertices;
+  size_t exact_vertices;     /* solved without rays: the closed form, or no geometry in the
+                                normal's half-space */
+  uint64_t rays;             /* rays cast, all passes and bounces */
+  uint32_t samples_min;      /* directions per vertex over the vertices that drew any (0 when */
+  uint32_t samples_max;      /* none did) */
+  double samples_mean;
+  double estimated_error;    /* relative RMS error of the transport, sqrt(sum var)/sqrt(sum T^2);
+                                0 when every vertex is exact; -1 when not known (read from file) */
+  double target_error;       /* prt_bake_desc.target_error; 0 = none */
+  int bounces;
+  int passes;                /* sampling passes (1 without target_error) */
+  double bake_seconds;       /* prt_bake's own time; 0 when read from a file */
+} prt_bake_stats;
+
+PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);
 
 /* Destroys a transport. NULL is a no-op. */
 PRT_API void prt_transport_destroy(prt_transport* t);

@@ -295,7 +295,19 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
     d.units = t->units;
     d.vertex_count = t->vertex_count;
     d.data = t->data.data();
+    d.std_error = t->std_error.empty() ? nullptr : t->std_error.data();
     write_desc(info, d);
+  });
+}
+
+PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats) {
+  return guard(nullptr, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(stats != nullptr, "stats is NULL");
+    check_desc(stats);
+    prt_bake_stats d = t->stats;
+    d.size = sizeof d;
+    write_desc(stats, d);
   });
 }
 

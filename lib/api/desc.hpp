@@ -53,10 +53,15 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(vertex_count), F_(positions), F_(normals), F_(a
 #define S_ prt_bake_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(type), F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed),
                 F_(monte_carlo_unshadowed), F_(albedo), F_(units), F_(ray_offset), F_(precision), F_(progress),
-                F_(progress_user));
+                F_(progress_user), F_(target_error), F_(min_samples), F_(first_vertex), F_(vertex_count));
 #undef S_
 #define S_ prt_transport_info
-PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data));
+PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data), F_(std_error));
+#undef S_
+#define S_ prt_bake_stats
+PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(order), F_(vertices), F_(exact_vertices), F_(rays), F_(samples_min),
+                F_(samples_max), F_(samples_mean), F_(estimated_error), F_(target_error), F_(bounces), F_(passes),
+                F_(bake_seconds));
 #undef S_
 #define S_ prt_homework_scene
 PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(bounce), F_(sample_count), F_(cubemap), F_(mesh), F_(has_albedo),
@@ -78,7 +83,8 @@ constexpr bool desc_layout_complete() {
 static_assert(desc_layout_complete<prt_device_info>() && desc_layout_complete<prt_context_desc>() &&
                   desc_layout_complete<prt_project_desc>() && desc_layout_complete<prt_mesh_desc>() &&
                   desc_layout_complete<prt_scene_data>() && desc_layout_complete<prt_bake_desc>() &&
-                  desc_layout_complete<prt_transport_info>() && desc_layout_complete<prt_homework_scene>(),
+                  desc_layout_complete<prt_transport_info>() && desc_layout_complete<prt_homework_scene>() &&
+                  desc_layout_complete<prt_bake_stats>(),
               "a descriptor's field table (DescLayout) does not match prt.h");
 
 // Checks a descriptor's size field; returns the bytes of the struct the caller has.

@@ -36,7 +36,7 @@ inline prt_bake_desc bake_desc_of(const prt_bake_desc* desc) {
   d.order = 2;
   if (desc) d = read_desc(desc);
   d.type = checked_enum(d.type, PRT_TRANSPORT_INTERREFLECTED, "prt_bake_desc.type", "prt_transport_type");
-  d.sampler = checked_enum(d.sampler, PRT_SAMPLER_FIBONACCI, "prt_bake_desc.sampler", "prt_sampler");
+  d.sampler = checked_enum(d.sampler, PRT_SAMPLER_COSINE, "prt_bake_desc.sampler", "prt_sampler");
   d.estimator = checked_enum(d.estimator, PRT_ESTIMATOR_CONTROL_VARIATE, "prt_bake_desc.estimator", "prt_estimator");
   d.units = checked_enum(d.units, PRT_UNITS_GEOMETRIC, "prt_bake_desc.units", "prt_units");
   d.precision = checked_enum(d.precision, PRT_PRECISION_DOUBLE, "prt_bake_desc.precision", "prt_precision");

@@ -21,6 +21,12 @@ struct prt_transport {
   float albedo[3] = {1, 1, 1};
   // false when read from a version-1 .prtt, which records neither type nor albedo.
   bool type_known = true;
+  // The standard error of each value of data, same layout; empty when not known (read from a
+  // file without an error map).
+  std::vector<float> std_error;
+  // What the bake did (prt_transport_stats); for a transport read from a file, what the file
+  // records (estimated_error -1 when it has no error map).
+  prt_bake_stats stats = {sizeof(prt_bake_stats)};
 };
 
 namespace prt {
