@@ -90,6 +90,7 @@ add_library(prt_core STATIC
   lib/bake/samples.cpp
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
+  lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)

@@ -12,8 +12,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "bake/sampler.hpp"
@@ -63,18 +65,19 @@ double rms(const std::vector<float>& a, const std::vector<float>& ref) {
   return std::sqrt(s / double(a.size()));
 }
 
-// Embree alone on the rays a shadowed bake of n samples casts (same directions, offsets and
-// cosine test), on all cores: the ceiling for the bake's ray throughput.
-double raw_embree(const prt_scene& s, uint32_t n, size_t* rays_out) {
+// Embree alone on the rays a shadowed bake of n samples with `sampler` casts (same directions,
+// offsets and cosine test), on all cores: the ceiling for the bake's ray throughput.
+double raw_embree(const prt_scene& s, prt_sampler sampler, uint32_t n, size_t* rays_out) {
   const size_t verts = s.vertex_count();
   const double offset = 1e-5 * s.diagonal();  // the bake's default
   std::vector<std::vector<RTCRay>> rays(verts);
   size_t total = 0;
-  std::vector<float> x(n), y(n), z(n);
+  std::vector<float> x(n), y(n), z(n), c(n);
   for (size_t v = 0; v < verts; ++v) {
-    prt::sample_directions(PRT_SAMPLER_FIBONACCI, n, 1, v, x.data(), y.data(), z.data());
     const float* p = &s.positions[3 * v];
     const float* nn = &s.normals[3 * v];
+    if (prt::hemisphere_sampler(sampler)) prt::hemisphere_directions(sampler, n, 1, v, nn, x.data(), y.data(), z.data(), c.data());
+    else prt::sample_directions(sampler, n, 1, v, x.data(), y.data(), z.data());
     for (uint32_t k = 0; k < n; ++k) {
       if (!(nn[0] * x[k] + nn[1] * y[k] + nn[2] * z[k] > 0)) continue;
       RTCRay r{};
@@ -117,7 +120,10 @@ int main(int argc, char** argv) try {
   prt_scene_vertex_count(scene, &verts);
   std::printf("mesh: %s (%zu vertices), shadowed transport at order 2\n\n", mesh.c_str(), verts);
 
+  // PRT_BENCH_THROUGHPUT=1: section 3 alone (while working on the ray path).
+  const bool only_throughput = std::getenv("PRT_BENCH_THROUGHPUT") != nullptr;
   // 1. The trade.
+  if (!only_throughput) {
   const uint32_t ref_n = 1u << 18;
   const Result ref = bake(ctx, scene, PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_CONTROL_VARIATE, ref_n, PRT_PRECISION_DOUBLE, 0, 99);
   double ref_scale = 0;
@@ -167,15 +173,25 @@ int main(int argc, char** argv) try {
     std::printf("| %.0e | %.5f |\n", double(off), occluded / double(verts));
   }
 
-  // 3. Throughput against Embree alone.
+  }  // sections 1 and 2
+
+  // 3. Throughput against Embree alone: the default bake (cosine hemisphere, control variate)
+  // and the plain estimator on prt 0.2's sphere sampler (which sums every unoccluded sample).
   const uint32_t tn = 4096;
-  size_t rays = 0;
-  const double t_raw = raw_embree(*scene, tn, &rays);
-  const Result r = bake(ctx, scene, PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_PLAIN, tn, PRT_PRECISION_FLOAT);
-  std::printf("\nthroughput at %u samples: %zu rays; Embree rtcOccluded1M alone %.3f s (%.1f Mrays/s); "
-              "whole bake %.3f s (%.1f Mrays/s, %.0f%% of Embree's rate)\n",
-              tn, rays, t_raw, rays / t_raw / 1e6, r.seconds, rays / r.seconds / 1e6, 100.0 * t_raw / r.seconds);
+  for (const auto& [label, sampler, est] : {std::tuple{"default (cosine hemisphere, control variate)", PRT_SAMPLER_COSINE, PRT_ESTIMATOR_CONTROL_VARIATE},
+                                           std::tuple{"sphere fibonacci, plain", PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_PLAIN}}) {
+    size_t rays = 0;
+    const double t_raw = raw_embree(*scene, sampler, tn, &rays);
+    const Result r = bake(ctx, scene, sampler, est, tn, PRT_PRECISION_FLOAT);
+    std::printf("\nthroughput at %u samples, %s: %zu rays; Embree rtcOccluded1M alone %.3f s (%.1f Mrays/s); "
+                "whole bake %.3f s (%.1f Mrays/s, %.0f%% of Embree's rate)\n",
+                tn, label, rays, t_raw, rays / t_raw / 1e6, r.seconds, rays / r.seconds / 1e6, 100.0 * t_raw / r.seconds);
+  }
   prt_scene_destroy(scene);
+  if (only_throughput) {
+    prt_context_destroy(ctx);
+    return 0;
+  }
 
   // 4. The homework scene, as `prt bake prt.xml` does it (minus writing files).
   prt_homework_scene hs = {sizeof hs};

@@ -323,7 +323,7 @@ typedef enum prt_sampler {
   PRT_SAMPLER_STRATIFIED = 2, /* the homework's floor(sqrt N)^2 jittered cells in (cos t, phi) */
   PRT_SAMPLER_FIBONACCI = 3,  /* spherical Fibonacci over the sphere, randomly rotated per vertex */
   PRT_SAMPLER_HEMISPHERE = 4, /* spherical Fibonacci over the normal's hemisphere, uniform in
-                                 solid angle, 8 independent random shifts (randomised QMC) */
+                                 solid angle, 4 independent random shifts (randomised QMC) */
   PRT_SAMPLER_COSINE = 5      /* the same, cosine-weighted */
 } prt_sampler;
 

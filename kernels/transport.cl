@@ -1,7 +1,8 @@
 // Per-vertex transport sums S_k(v) = sum_s w_s Y_k(d_s) (conventions section 3). The host
 // casts the rays (Embree) and packs, per vertex, only the samples with a non-zero weight
-// (cosine times visibility, or times occlusion for the control variate) into a segment of
-// `stride` slots, padded with zero weights to a multiple of 8; count[v] says how many are used.
+// (cosine times visibility, or times occlusion for the control variate) into a segment
+// [offsets[v], offsets[v+1]), padded with zero weights to a multiple of 8; count[v] says how
+// many are used.
 #ifndef REAL
 #define REAL float
 #define SUF(name) name##_f
@@ -9,13 +10,13 @@
 
 __kernel void SUF(transport_sum)(__global const float* dx, __global const float* dy,
                                  __global const float* dz, __global const float* w,
-                                 __global const int* count, int stride, int order,
+                                 __global const int* count, __global const uint* offsets, int order,
                                  __global const REAL* rec, __global acc_t* sums) {
   const size_t v = get_global_id(0);
   order = PRT_ORDER(order);
   const int n = (order + 1) * (order + 1);
   PRT_ACC_BEGIN(sums, v, n, 1);
-  const size_t base = v * (size_t)stride;
+  const size_t base = offsets[v];
   const int used = count[v];
 #ifdef PRT_VECTOR_PATH
   double8 acc8[PRT_NCOEF];

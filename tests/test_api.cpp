@@ -17,8 +17,8 @@ TEST_CASE("status names are stable and static", "[api]") {
   CHECK(std::string(prt_status_string(PRT_ERROR_INTERNAL)) == "PRT_ERROR_INTERNAL");
   CHECK(std::string(prt_status_string(prt_status(999))) == "PRT_UNKNOWN_STATUS");
   CHECK(PRT_ERROR_OVERFLOW == 10);  // values are part of the ABI
-  CHECK(std::string(prt_version()) == "0.2.0");
-  CHECK(PRT_VERSION_NUMBER == 200);
+  CHECK(std::string(prt_version()) == "0.3.0");
+  CHECK(PRT_VERSION_NUMBER == 300);
 }
 
 TEST_CASE("the default context runs on PoCL's CPU device", "[api][opencl]") {

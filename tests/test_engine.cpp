@@ -152,7 +152,9 @@ TEST_CASE("OpenCL transport sums match the host engine", "[engine][opencl]") {
       }
     }
   }
-  const prt::compute::TransportInput in{x.data(), y.data(), z.data(), w.data(), used.data(), count, stride};
+  std::vector<uint32_t> offsets(count + 1);
+  for (size_t v = 0; v <= count; ++v) offsets[v] = uint32_t(v * stride);
+  const prt::compute::TransportInput in{x.data(), y.data(), z.data(), w.data(), used.data(), offsets.data(), count};
   for (int order : {0, 2, 8, 16, 17}) {
     const size_t coeffs = size_t(prt::sh_count(order));
     const std::vector<double> ref = e.host->transport_sums(in, order, true);

@@ -402,7 +402,14 @@ TEST_CASE("misuse: bake descriptors out of range", "[misuse]") {
   add("bounces -1", [](prt_bake_desc& d) { d.type = PRT_TRANSPORT_INTERREFLECTED, d.bounces = -1; });
   add("samples 67108865", [](prt_bake_desc& d) { d.samples = (uint32_t(1) << 26) + 1; });
   add("samples 4294967295", [](prt_bake_desc& d) { d.samples = std::numeric_limits<uint32_t>::max(); });
-  add("sampler 4", [](prt_bake_desc& d) { d.sampler = prt_sampler(4); });
+  add("sampler 6", [](prt_bake_desc& d) { d.sampler = prt_sampler(6); });
+  add("target_error", [](prt_bake_desc& d) { d.target_error = -1e-3; });
+  add("target_error", [](prt_bake_desc& d) { d.target_error = NAN; });
+  add("target_error", [](prt_bake_desc& d) { d.target_error = 1.0; });
+  add("min_samples applies with target_error only", [](prt_bake_desc& d) { d.min_samples = 64; });
+  add("min_samples 4096 exceeds samples", [](prt_bake_desc& d) { d.type = PRT_TRANSPORT_SHADOWED, d.target_error = 1e-2, d.samples = 1024, d.min_samples = 4096; });
+  add("first_vertex", [](prt_bake_desc& d) { d.first_vertex = size_t(1) << 40; });
+  add("vertex_count", [](prt_bake_desc& d) { d.vertex_count = size_t(1) << 40; });
   add("estimator 3", [](prt_bake_desc& d) { d.estimator = prt_estimator(3); });
   add("albedo[1]", [](prt_bake_desc& d) { d.albedo[0] = 0.5f, d.albedo[1] = -0.5f; });
   add("albedo[2]", [](prt_bake_desc& d) { d.albedo[2] = NAN; });

@@ -1,32 +1,33 @@
-// The bake's orchestration (conventions section 3): the closed form where one exists; else,
-// chunk by chunk, samples and rays (samples.cpp, lib/trace), the transport sums on the compute
-// engine, the control variate, and for interreflection the bounces' gathers.
+// The bake's orchestration (conventions section 3, docs/accuracy.md): the closed form where one
+// exists (unshadowed, and vertices whose normal half-space holds no geometry); else, chunk by
+// chunk, samples and rays (samples.cpp, lib/trace), the transport sums on the compute engine,
+// the control variate and the error estimate; with a target error, passes that add samples
+// where the error is; for interreflection the bounces' gathers.
 #include "bake/bake.hpp"
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
 #include <thread>
 
 #include "bake/albedo.hpp"
+#include "bake/exact.hpp"
 #include "bake/options.hpp"
+#include "bake/sampler.hpp"
 #include "bake/samples.hpp"
-#include "compute/engine.hpp"
 #include "common/checked.hpp"
+#include "common/math.hpp"
+#include "compute/engine.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
-#include "common/math.hpp"
 
 namespace prt {
 
 namespace {
-
-
-void report(const BakeOptions& o, double fraction) {
-  if (o.progress && o.progress(o.progress_user, fraction) != 0)
-    fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
-}
 
 // A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
 std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
@@ -42,107 +43,444 @@ void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y
   }
 }
 
+// The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
+double variance_of_mean(const double* x, size_t stride, size_t r) {
+  double mean = 0;
+  for (size_t i = 0; i < r; ++i) mean += x[i * stride];
+  mean /= double(r);
+  double s = 0;
+  for (size_t i = 0; i < r; ++i) s += (x[i * stride] - mean) * (x[i * stride] - mean);
+  return s / (double(r) * double(r - 1));
+}
+
+using Clock = std::chrono::steady_clock;
+
+// One bake's state over the vertices it samples, [base, base + count) of the scene.
+class Baker {
+ public:
+  Baker(prt_scene& s, const BakeOptions& o, size_t base, size_t count, prt_transport& t)
+      : s_(s), o_(o), base_(base), count_(count), t_(t) {
+    albedo_ = vertex_albedo(s, o.albedo, &grey_);
+    coeffs_ = size_t(sh_count(o.order));
+    nch_ = grey_ ? 1 : 3;
+    channels_ = size_t(t.channels);
+    data_.assign(count * channels_ * coeffs_, 0.0f);
+    var_.assign(data_.size(), 0.0f);
+    samples_.assign(count, 0);
+    pass_.assign(count, 0);
+    rays_.assign(count, 0);
+    const unsigned hw = std::thread::hardware_concurrency();
+    threads_ = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : hw);
+    if (o.bounces > 0) prev_.assign(checked_mul(s.vertex_count(), size_t(nch_) * coeffs_, "interreflection"), 0.0f);
+  }
+
+  void run();
+
+ private:
+  void report(double fraction) {
+    fraction = std::max(fraction, last_progress_);
+    last_progress_ = fraction;
+    if (o_.progress && o_.progress(o_.progress_user, fraction) != 0)
+      fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+  }
+  // The output scale of channel c of vertex v: 1 in geometric units, rho/pi in radiance units.
+  double scale(size_t v, int c) const {
+    return t_.units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo_[3 * v + size_t(c)] / kPi;
+  }
+  // Stores geometric transport g and its per-coefficient variance of vertex v.
+  void store(size_t v, const double* g, const double* var) {
+    const size_t i = v - base_;
+    for (size_t c = 0; c < channels_; ++c) {
+      const double sc = scale(v, int(c));
+      for (size_t k = 0; k < coeffs_; ++k) {
+        data_[(i * channels_ + c) * coeffs_ + k] = float(sc * g[k]);
+        var_[(i * channels_ + c) * coeffs_ + k] = float(sc * sc * var[k]);
+      }
+    }
+    for (int c = 0; c < nch_ && o_.bounces > 0; ++c)
+      for (size_t k = 0; k < coeffs_; ++k)
+        prev_[v * size_t(nch_) * coeffs_ + size_t(c) * coeffs_ + k] = float(albedo_[3 * v + size_t(c)] / kPi * g[k]);
+  }
+  // Samples the vertices of `plan` (vertex, samples), grouped by sample count.
+  void sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1);
+  // The sum of the variances of vertex i's values (output units).
+  double vertex_variance(size_t i) const {
+    double v = 0;
+    for (size_t j = 0; j < channels_ * coeffs_; ++j) v += double(var_[i * channels_ * coeffs_ + j]);
+    return v;
+  }
+  // The estimated relative RMS error over the sampled vertices.
+  double estimated_error() const;
+  void bounces();
+  std::vector<uint32_t> allocate(double alpha) const;
+
+  prt_scene& s_;
+  const BakeOptions& o_;
+  size_t base_, count_;
+  prt_transport& t_;
+  std::vector<float> albedo_;
+  bool grey_ = true;
+  size_t coeffs_ = 0, channels_ = 1;
+  int nch_ = 1;
+  unsigned threads_ = 1;
+  double last_progress_ = 0;
+
+ public:
+  std::vector<float> data_, var_;  // [vertex - base][channel][k]; var in output units squared
+  std::vector<uint32_t> samples_;  // 0 = exact
+  std::vector<uint32_t> pass_;     // the pass that sampled the vertex last
+  std::vector<uint64_t> rays_;     // per vertex, all passes
+  std::vector<float> prev_;        // interreflection: T_{b-1} of every vertex, rho/pi applied
+  std::vector<VertexHits> hits_;   // interreflection: per sampled vertex, while they fit
+  bool keep_hits_ = false;
+  size_t hit_bytes_ = 0;
+  uint64_t bounce_rays_ = 0;
+  size_t exact_ = 0;
+  int passes_ = 0;
+};
+
+void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
+  const compute::Engine& engine = s_.ctx->engine();
+  std::map<uint32_t, std::vector<uint32_t>> levels;  // samples -> vertices, in vertex order
+  for (const auto& [v, n] : plan) levels[n].push_back(v);
+  size_t done = 0;
+  std::vector<double> y(coeffs_), closed(coeffs_), g(coeffs_), var(coeffs_), est(kReplicates * coeffs_);
+  const bool cv = o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  const size_t rows = size_t(rows_per_vertex(o_));
+  Chunk c;
+  for (const auto& [n, vertices] : levels) {
+    const size_t cap = chunk_capacity(o_, n);
+    for (size_t first = 0; first < vertices.size(); first += cap) {
+      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
+      c.samples = n;
+      c.pass = pass;
+      trace_chunk(s_, o_, c, threads_);
+      // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
+      const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
+      std::vector<double> bsums;
+      if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
+      const double w = row_scale(o_, n);
+      for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const size_t v = c.vertex[i];
+        if (cv) closed_form(s_, v, o_.order, y, closed);
+        if (hemi) {
+          // Each replicate's estimate of the summed part, their mean, and its variance.
+          for (size_t r = 0; r < rows; ++r)
+            for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
+          for (size_t k = 0; k < coeffs_; ++k) {
+            double sum = 0;
+            for (size_t r = 0; r < rows; ++r) sum += sums[(i * rows + r) * coeffs_ + k];
+            const double part = w / double(rows) * sum;
+            g[k] = cv ? closed[k] - part : part;
+            var[k] = variance_of_mean(&est[k], coeffs_, rows);
+          }
+        } else {
+          // As prt 0.2 summed it; the batches (sample k in batch k mod R) give the variance.
+          for (size_t k = 0; k < coeffs_; ++k) g[k] = cv ? closed[k] - w * sums[i * coeffs_ + k] : w * sums[i * coeffs_ + k];
+          for (uint32_t b = 0; b < kReplicates; ++b) {
+            const uint32_t mb = n / kReplicates + (b < n % kReplicates ? 1 : 0);
+            const double wb = mb ? w * double(n) / double(mb) : 0.0;
+            for (size_t k = 0; k < coeffs_; ++k) est[b * coeffs_ + k] = wb * bsums[(i * kReplicates + b) * coeffs_ + k];
+          }
+          for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
+        }
+        store(v, g.data(), var.data());
+        samples_[v - base_] = n;
+        pass_[v - base_] = pass;
+        rays_[v - base_] += c.rays[i];
+        if (keep_hits_) {
+          VertexHits& h = hits_[v - base_];
+          hit_bytes_ = hit_bytes_ - h.bytes() + c.hits[i].bytes();
+          h = std::move(c.hits[i]);
+        }
+      }
+      if (keep_hits_ && hit_bytes_ > hit_budget()) {
+        keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
+        std::vector<VertexHits>().swap(hits_);
+      }
+      done += c.vertex.size();
+      report(p0 + (p1 - p0) * double(done) / double(plan.size()));
+    }
+  }
+}
+
+double Baker::estimated_error() const {
+  double v = 0, t = 0;
+  for (size_t i = 0; i < data_.size(); ++i) v += double(var_[i]), t += double(data_[i]) * data_[i];
+  return t > 0 ? std::sqrt(v / t) : (v > 0 ? INFINITY : 0.0);
+}
+
+// The next pass's samples per vertex: n_v = clamp(mu a_v^(1/(1+alpha))) with a_v = var_v
+// n_v^alpha (the vertex's variance model var(n) = a_v n^-alpha), which minimises sum n_v
+// subject to sum a_v n_v^-alpha = E^2 sum T^2; mu by bisection (clamping makes it a
+// water-filling). Counts only grow, rounded up to the sampler's granularity.
+std::vector<uint32_t> Baker::allocate(double alpha) const {
+  double total = 0;
+  for (float d : data_) total += double(d) * d;
+  // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
+  const double budget = 0.81 * o_.target_error * o_.target_error * total;
+  std::vector<double> a(count_, 0.0);
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  for (size_t i = 0; i < count_; ++i) {
+    if (samples_[i] == 0) continue;
+    double v = vertex_variance(i);
+    if (v == 0) {
+      // No sample of the vertex fell in the summed part (no ray was blocked, say): the
+      // replicates agree, yet a part as small as one sample may have been missed. For the
+      // allocation only (the estimate stays the replicates'), count it as one sample of
+      // weight 1/2 in each value: (K/n)^2 / 4 each, K/n the weight of one sample.
+      const double one = row_scale(o_, samples_[i]) / (hemi ? kReplicates : 1);
+      double sc2 = 0;
+      for (size_t c = 0; c < channels_; ++c) sc2 += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
+      v = sc2 * double(coeffs_) * one * one / 4;
+    }
+    a[i] = v * std::pow(double(samples_[i]), alpha);
+  }
+  const double lo_n = double(o_.min_samples), hi_n = double(o_.samples);
+  auto n_of = [&](size_t i, double log_mu) {
+    const double n = a[i] > 0 ? std::exp(log_mu + std::log(a[i]) / (1 + alpha)) : lo_n;
+    return std::clamp(n, std::max(lo_n, double(samples_[i])), hi_n);
+  };
+  auto variance = [&](double log_mu) {
+    double v = 0;
+    for (size_t i = 0; i < count_; ++i)
+      if (a[i] > 0) v += a[i] * std::pow(n_of(i, log_mu), -alpha);
+    return v;
+  };
+  double lo = -60, hi = 60;  // log mu
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (variance(mid) > budget ? lo : hi) = mid;
+  }
+  std::vector<uint32_t> n(count_, 0);
+  for (size_t i = 0; i < count_; ++i) {
+    if (samples_[i] == 0) continue;
+    const double want = n_of(i, hi);
+    const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
+    uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
+    q = std::min<uint64_t>(q, o_.samples);
+    n[i] = std::max(samples_[i], effective_samples(o_.sampler, uint32_t(q)));
+    if (n[i] > o_.samples) n[i] = samples_[i];
+  }
+  return n;
+}
+
+void Baker::bounces() {
+  const compute::Engine& engine = s_.ctx->engine();
+  const size_t row = size_t(nch_) * coeffs_;
+  const size_t rows = size_t(rows_per_vertex(o_));
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels;  // (samples, pass) -> vertices
+  for (size_t i = 0; i < count_; ++i)
+    if (samples_[i] > 0) levels[{samples_[i], pass_[i]}].push_back(uint32_t(base_ + i));
+  const std::unique_ptr<compute::Resident> tri = engine.resident(s_.triangles.data(), s_.triangles.size());
+  std::vector<float> next(prev_.size());
+  std::vector<double> h(kReplicates * row);
+  Chunk c;
+  for (int b = 1; b <= o_.bounces; ++b) {
+    std::fill(next.begin(), next.end(), 0.0f);
+    const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev_.data(), prev_.size());
+    size_t done = 0;
+    for (const auto& [level, vertices] : levels) {
+      const uint32_t n = level.first;
+      const size_t cap = chunk_capacity(o_, n);
+      for (size_t first = 0; first < vertices.size(); first += cap) {
+        c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
+        std::vector<const VertexHits*> list;
+        if (!keep_hits_) {
+          c.samples = n;
+          c.pass = level.second;
+          trace_chunk(s_, o_, c, threads_);
+          for (uint32_t r : c.rays) bounce_rays_ += r;
+          for (const VertexHits& vh : c.hits) list.push_back(&vh);
+        } else {
+          for (uint32_t v : c.vertex) list.push_back(&hits_[v - base_]);
+        }
+        const ChunkHits hits = flatten(list);
+        // One bounce's gather: per row, the sum of w * interpolated T_prev.
+        const std::vector<double> gathered = engine.gather(hits.input(), *tri, *prev_buf, int(row));
+        const double w = row_scale(o_, n);
+        for (size_t i = 0; i < c.vertex.size(); ++i) {
+          const size_t v = c.vertex[i], li = v - base_;
+          for (size_t r = 0; r < rows; ++r)
+            for (size_t j = 0; j < row; ++j) h[r * row + j] = w * gathered[(i * rows + r) * row + j];
+          for (int ch = 0; ch < nch_; ++ch) {
+            const double rho = albedo_[3 * v + size_t(ch)];
+            for (size_t k = 0; k < coeffs_; ++k) {
+              const size_t j = size_t(ch) * coeffs_ + k;
+              double hk = 0;  // H_b, the mean over the rows
+              for (size_t r = 0; r < rows; ++r) hk += h[r * row + j];
+              hk /= double(rows);
+              const double tb = rho / kPi * hk;  // T_b
+              next[v * row + j] = float(tb);
+              float& out = data_[(li * channels_ + size_t(ch)) * coeffs_ + k];
+              const bool geometric = t_.units == PRT_UNITS_GEOMETRIC;
+              out = float(double(out) + (geometric ? hk : tb));
+              if (hemi) {
+                // The bounce's own sampling variance, added to the direct one's (their
+                // covariance, negative as more occlusion lowers the direct term and raises the
+                // bounce, is left out: the sum over-estimates).
+                const double sc = geometric ? 1.0 : rho / kPi;
+                var_[(li * channels_ + size_t(ch)) * coeffs_ + k] += float(sc * sc * variance_of_mean(&h[j], row, rows));
+              }
+            }
+          }
+        }
+        done += c.vertex.size();
+        report((double(b) + double(done) / double(std::max<size_t>(1, count_ - exact_))) / (1.0 + o_.bounces));
+      }
+    }
+    prev_.swap(next);
+  }
+}
+
+void Baker::run() {
+  std::vector<double> y(coeffs_), g(coeffs_), zero(coeffs_, 0.0);
+  report(0.0);
+  // Exact vertices: the closed form, no rays (the control variate's occluded part is empty).
+  std::vector<uint8_t> exact;
+  if (o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE)
+    exact = open_hemisphere_vertices(s_.positions, s_.normals, base_, count_, 0.5 * o_.offset, threads_);
+  std::vector<std::pair<uint32_t, uint32_t>> plan;
+  const bool adaptive = o_.target_error > 0;
+  const uint32_t first_n = adaptive ? o_.min_samples : o_.samples;
+  for (size_t i = 0; i < count_; ++i) {
+    if (!exact.empty() && exact[i]) {
+      closed_form(s_, base_ + i, o_.order, y, g);
+      store(base_ + i, g.data(), zero.data());
+      ++exact_;
+    } else {
+      plan.emplace_back(uint32_t(base_ + i), first_n);
+    }
+  }
+  keep_hits_ = o_.bounces > 0;
+  if (keep_hits_) hits_.resize(count_), hit_bytes_ = count_ * sizeof(VertexHits);
+  const double direct_share = 1.0 / (1.0 + o_.bounces);
+  sample(plan, 0, 0.0, adaptive ? 0.5 * direct_share : direct_share);
+  passes_ = 1;
+  if (adaptive) {
+    // Convergence of the variance with n: 1 for independent samples; ~1.5 for the QMC
+    // samplers (bench/results/adaptive.md) on the first step, then fitted to the passes.
+    double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.5;
+    constexpr int kMaxPasses = 6;
+    while (passes_ < kMaxPasses && estimated_error() > o_.target_error) {
+      const std::vector<uint32_t> n = allocate(alpha);
+      // The pass after the pilot samples every vertex again, from an independent stream: the
+      // pilot only chooses the counts, so the estimates (and their error) do not depend on the
+      // choice they made. Later passes sample again the vertices whose count grew.
+      std::vector<std::pair<uint32_t, uint32_t>> more;
+      std::vector<double> before;
+      std::vector<uint32_t> n_before;
+      for (size_t i = 0; i < count_; ++i)
+        if (samples_[i] > 0 && (passes_ == 1 || n[i] > samples_[i])) {
+          more.emplace_back(uint32_t(base_ + i), n[i]);
+          before.push_back(vertex_variance(i));
+          n_before.push_back(samples_[i]);
+        }
+      if (more.empty()) break;  // every vertex at the cap
+      const double f0 = 1.0 - std::pow(0.5, passes_), f1 = 1.0 - std::pow(0.5, passes_ + 1);
+      sample(more, uint32_t(passes_), f0 * direct_share, f1 * direct_share);
+      ++passes_;
+      // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices
+      // sampled again (with more samples).
+      double after = 0;
+      std::vector<size_t> grew;
+      for (size_t j = 0; j < more.size(); ++j)
+        if (more[j].second > n_before[j]) grew.push_back(j), after += vertex_variance(more[j].first - base_);
+      auto predicted = [&](double a) {
+        double p = 0;
+        for (size_t j : grew) p += before[j] * std::pow(double(n_before[j]) / more[j].second, a);
+        return p;
+      };
+      double lo = 0.5, hi = 2.5;
+      if (after > 0 && predicted(lo) > after && predicted(hi) < after) {
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (predicted(mid) > after ? lo : hi) = mid;
+        }
+        alpha = 0.5 * (lo + hi);
+      }
+    }
+  }
+  if (o_.bounces > 0) bounces();
+  report(1.0);
+}
+
 }  // namespace
 
 std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
+  const auto t0 = Clock::now();
   const BakeOptions o = validate_bake(s, d);
   bool grey = true;
   const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
   auto t = new_transport(s, o.order, o.units, grey, o.type);
   for (int c = 0; c < 3; ++c) t->albedo[c] = o.albedo[c];
   const size_t coeffs = size_t(sh_count(o.order));
-  auto store = [&](size_t v, const std::vector<double>& g) { store_vertex(*t, albedo, v, g.data()); };
-
-  std::vector<double> y(coeffs), g(coeffs);
-  report(o, 0.0);
+  const size_t row = size_t(t->channels) * coeffs;
+  // The output rows, and the vertices sampled: all of them for interreflection (the bounces
+  // gather from every vertex), else the output's.
+  t->vertex_count = o.vertex_count;
+  t->data.assign(checked_mul(o.vertex_count, row, "transport"), 0.0f);
+  t->std_error.assign(t->data.size(), 0.0f);
+  prt_bake_stats& st = t->stats;
+  st.type = o.type;
+  st.order = o.order;
+  st.vertices = o.vertex_count;
+  st.target_error = o.target_error;
+  st.bounces = o.bounces;
+  st.passes = 1;
   if (o.closed_form_only()) {
-    for (size_t v = 0; v < t->vertex_count; ++v) {  // no rays where a closed form exists
-      closed_form(s, v, o.order, y, g);
-      store(v, g);
+    std::vector<double> y(coeffs), g(coeffs);
+    if (o.progress && o.progress(o.progress_user, 0.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+    for (size_t i = 0; i < o.vertex_count; ++i) {  // no rays where a closed form exists
+      closed_form(s, o.first_vertex + i, o.order, y, g);
+      for (size_t c = 0; c < size_t(t->channels); ++c) {
+        const double sc = t->units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo[3 * (o.first_vertex + i) + c] / kPi;
+        for (size_t k = 0; k < coeffs; ++k) t->data[i * row + c * coeffs + k] = float(sc * g[k]);
+      }
     }
-    report(o, 1.0);
+    if (o.progress && o.progress(o.progress_user, 1.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+    st.exact_vertices = o.vertex_count;
+    st.estimated_error = 0;
+    st.bake_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return t;
   }
-
-  const compute::Engine& engine = s.ctx->engine();
-  Chunk c;
-  c.stride = int((o.samples + 7) & ~7u);
-  const size_t per_chunk = std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / size_t(c.stride)));
-  const unsigned threads = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : std::thread::hardware_concurrency());
-  const double weight = 4.0 * kPi / o.samples;  // uniform density on the sphere
-  const bool cv = o.type != PRT_TRANSPORT_UNSHADOWED && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
-  const size_t chunks = (t->vertex_count + per_chunk - 1) / per_chunk;
-  const double passes = 1.0 + o.bounces;
-
-  // Bounces gather from T_{b-1} of every vertex, per channel: prev[v][c][k], T in radiance
-  // units (rho/pi applied), whatever the output's units.
-  const int nch = grey ? 1 : 3;
-  const size_t row = size_t(nch) * coeffs;
-  std::vector<float> prev;
-  if (o.bounces > 0) prev.resize(checked_mul(t->vertex_count, row, "interreflection"));
-  // Hits are kept for the bounces while they fit in kMaxStoredHitBytes; past that each bounce
-  // traces its chunk again, with the same seeds, so it gets the same hits.
-  std::vector<ChunkHits> stored;
-  bool keep_hits = o.bounces > 0;
-  size_t stored_bytes = 0;
-
-  for (size_t ci = 0; ci < chunks; ++ci) {
-    trace_chunk(s, o, c, ci * per_chunk, std::min(per_chunk, t->vertex_count - ci * per_chunk), threads);
-    // S_k(v) = sum over the packed samples of w Y_k(d), in double.
-    const std::vector<double> sums = engine.transport_sums(c.input(), o.order, o.dbl);
-    for (size_t i = 0; i < c.count; ++i) {
-      const size_t v = c.first + i;
-      if (cv) {
-        closed_form(s, v, o.order, y, g);
-        for (size_t k = 0; k < coeffs; ++k) g[k] -= weight * sums[i * coeffs + k];
-      } else {
-        for (size_t k = 0; k < coeffs; ++k) g[k] = weight * sums[i * coeffs + k];
-      }
-      store(v, g);
-      for (int ch = 0; ch < nch && o.bounces > 0; ++ch)
-        for (size_t k = 0; k < coeffs; ++k) prev[v * row + size_t(ch) * coeffs + k] = float(albedo[3 * v + size_t(ch)] / kPi * g[k]);
-    }
-    if (keep_hits) {
-      stored.push_back(flatten(c));
-      stored_bytes += stored.back().bytes();
-      if (stored_bytes > hit_budget()) keep_hits = false, stored.clear(), stored.shrink_to_fit();
-    }
-    report(o, double(ci + 1) / double(chunks) / passes);
+  const bool all = o.bounces > 0;
+  const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
+  Baker b(s, o, base, count, *t);
+  b.run();
+  const size_t off = (o.first_vertex - base) * row;
+  std::copy(b.data_.begin() + long(off), b.data_.begin() + long(off + t->data.size()), t->data.begin());
+  double var = 0, sq = 0;
+  for (size_t j = 0; j < t->data.size(); ++j) {
+    const double v = b.var_[off + j];
+    var += v;
+    sq += double(t->data[j]) * t->data[j];
+    t->std_error[j] = float(std::sqrt(v));
   }
-
-  if (o.bounces > 0) {
-    const std::unique_ptr<compute::Resident> tri = engine.resident(s.triangles.data(), s.triangles.size());
-    std::vector<float> next(prev.size());
-    for (int b = 1; b <= o.bounces; ++b) {
-      const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev.data(), prev.size());
-      for (size_t ci = 0; ci < chunks; ++ci) {
-        const size_t first = ci * per_chunk, count = std::min(per_chunk, t->vertex_count - first);
-        ChunkHits traced;
-        if (!keep_hits) {
-          trace_chunk(s, o, c, first, count, threads);
-          traced = flatten(c);
-        }
-        const ChunkHits& h = keep_hits ? stored[ci] : traced;
-        // One bounce's gather: sum of w * interpolated T_prev per vertex.
-        const std::vector<double> gathered = engine.gather(h.input(), *tri, *prev_buf, int(row));
-        for (size_t i = 0; i < count; ++i) {
-          const size_t v = first + i;
-          for (int ch = 0; ch < nch; ++ch) {
-            const double rho = albedo[3 * v + size_t(ch)];
-            for (size_t k = 0; k < coeffs; ++k) {
-              const double hk = weight * gathered[i * row + size_t(ch) * coeffs + k];  // H_b
-              const double tb = rho / kPi * hk;                                       // T_b
-              next[v * row + size_t(ch) * coeffs + k] = float(tb);
-              float& out = t->data[(v * size_t(t->channels) + size_t(ch)) * coeffs + k];
-              out = float(double(out) + (t->units == PRT_UNITS_GEOMETRIC ? hk : tb));
-            }
-          }
-        }
-        report(o, (b + double(ci + 1) / double(chunks)) / passes);
-      }
-      prev.swap(next);
+  st.estimated_error = sq > 0 ? std::sqrt(var / sq) : 0.0;
+  uint64_t rays = b.bounce_rays_, total = 0;
+  uint32_t lo = 0, hi = 0;
+  size_t drawn = 0;
+  for (size_t i = 0; i < count; ++i) rays += b.rays_[i];
+  for (size_t i = o.first_vertex - base; i < o.first_vertex - base + o.vertex_count; ++i) {
+    const uint32_t n = b.samples_[i];
+    if (n == 0) {
+      ++st.exact_vertices;
+      continue;
     }
+    lo = drawn ? std::min(lo, n) : n, hi = std::max(hi, n), total += n, ++drawn;
   }
+  st.rays = rays;
+  st.samples_min = lo, st.samples_max = hi;
+  st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
+  st.passes = b.passes_;
+  if (o.target_error > 0 && st.estimated_error > o.target_error)
+    s.ctx->warnings.push_back("prt_bake: the estimated error " + std::to_string(st.estimated_error) +
+                              " is above target_error " + std::to_string(o.target_error) + " with every vertex at " +
+                              std::to_string(o.samples) + " samples (the cap, prt_bake_desc.samples): raise it");
+  st.bake_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return t;
 }
 

@@ -17,7 +17,11 @@ namespace {
 // Measured on bunny_5k (bench_bake): below ~1e-8 x diagonal rays hit their own surface (93%
 // occluded at 1e-9); 1e-7 .. 1e-5 agree to 5e-5; by 1e-3 real occluders are skipped.
 constexpr float kDefaultRayOffset = 1e-5f;
+// The sampler with the lowest error per second (bench/results/adaptive.md).
+constexpr prt_sampler kDefaultSampler = PRT_SAMPLER_COSINE;
 constexpr uint32_t kDefaultSamples = 1024;
+constexpr uint32_t kDefaultCap = 65536;       // samples per vertex with target_error
+constexpr uint32_t kDefaultMinSamples = 64;   // the pilot
 constexpr uint32_t kMaxSamples = uint32_t(1) << 26;
 
 }  // namespace
@@ -36,11 +40,31 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   o.bounces = d.type == PRT_TRANSPORT_INTERREFLECTED ? d.bounces : 0;
   if (d.samples > kMaxSamples)
     bad("samples " + std::to_string(d.samples) + " exceeds " + std::to_string(kMaxSamples));
-  if (d.sampler < PRT_SAMPLER_DEFAULT || d.sampler > PRT_SAMPLER_FIBONACCI)
+  if (d.sampler < PRT_SAMPLER_DEFAULT || d.sampler > PRT_SAMPLER_COSINE)
     bad("sampler " + std::to_string(int(d.sampler)) + " is not a prt_sampler");
-  o.sampler = d.sampler == PRT_SAMPLER_DEFAULT ? PRT_SAMPLER_FIBONACCI : d.sampler;
-  o.samples = effective_samples(o.sampler, d.samples ? d.samples : kDefaultSamples);
+  o.sampler = d.sampler == PRT_SAMPLER_DEFAULT ? kDefaultSampler : d.sampler;
+  if (!(d.target_error >= 0) || !std::isfinite(d.target_error) || d.target_error >= 1)
+    bad("target_error " + std::to_string(d.target_error) + " must be 0 (none) or in (0, 1)");
+  o.target_error = d.target_error;
+  const bool adaptive = d.target_error > 0;
+  if (adaptive && d.type == PRT_TRANSPORT_UNSHADOWED && !d.monte_carlo_unshadowed)
+    bad("target_error applies to shadowed and interreflected bakes (the unshadowed closed form is exact)");
+  if (!adaptive && d.min_samples) bad("min_samples applies with target_error only");
+  o.samples = effective_samples(o.sampler, d.samples ? d.samples : adaptive ? kDefaultCap : kDefaultSamples);
   if (o.samples == 0) bad("samples " + std::to_string(d.samples) + " gives no stratified cell");
+  if (d.min_samples > kMaxSamples) bad("min_samples " + std::to_string(d.min_samples) + " exceeds " + std::to_string(kMaxSamples));
+  o.min_samples = effective_samples(o.sampler, d.min_samples ? d.min_samples : kDefaultMinSamples);
+  if (o.min_samples == 0) bad("min_samples " + std::to_string(d.min_samples) + " gives no stratified cell");
+  if (adaptive && o.min_samples > o.samples)
+    bad("min_samples " + std::to_string(d.min_samples) + " exceeds samples (the cap) " + std::to_string(o.samples));
+  const size_t verts = s.vertex_count();
+  if (d.first_vertex > verts || (d.first_vertex == verts && verts > 0))
+    bad("first_vertex " + std::to_string(d.first_vertex) + " is past the scene's " + std::to_string(verts) + " vertices");
+  o.first_vertex = d.first_vertex;
+  o.vertex_count = d.vertex_count ? d.vertex_count : verts - d.first_vertex;
+  if (o.vertex_count > verts - d.first_vertex)
+    bad("vertex_count " + std::to_string(d.vertex_count) + " from first_vertex " + std::to_string(d.first_vertex) +
+        " is past the scene's " + std::to_string(verts) + " vertices");
   if (d.estimator < PRT_ESTIMATOR_DEFAULT || d.estimator > PRT_ESTIMATOR_CONTROL_VARIATE)
     bad("estimator " + std::to_string(int(d.estimator)) + " is not a prt_estimator");
   o.estimator = d.estimator == PRT_ESTIMATOR_DEFAULT ? PRT_ESTIMATOR_CONTROL_VARIATE : d.estimator;

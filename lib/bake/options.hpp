@@ -23,6 +23,9 @@ struct BakeOptions {
   bool dbl;
   prt_progress_fn progress;
   void* progress_user;
+  double target_error;  // 0 = none; else samples is the cap
+  uint32_t min_samples; // the pilot (effective), with target_error
+  size_t first_vertex, vertex_count;  // the output rows (resolved: vertex_count > 0 unless the scene is empty)
 
   // Whether the transport is the closed form alone (no rays, no device).
   bool closed_form_only() const { return type == PRT_TRANSPORT_UNSHADOWED && !mc_unshadowed; }

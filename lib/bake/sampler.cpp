@@ -20,7 +20,9 @@ uint64_t mix(uint64_t x) {
 // A small counter-based generator: uniform doubles in [0, 1) with 53 random bits.
 struct Stream {
   uint64_t state;
-  Stream(uint64_t seed, uint64_t vertex) : state(mix(mix(seed) ^ (vertex * 0xd1b54a32d192ed03ull))) {}
+  // pass 0 is prt 0.2's stream; a target-error bake's later passes draw independent ones.
+  Stream(uint64_t seed, uint64_t vertex, uint64_t pass)
+      : state(mix(mix(seed) ^ (vertex * 0xd1b54a32d192ed03ull) ^ (pass * 0x8cb92ba72f3d8dd7ull))) {}
   double next() {
     state = mix(state);
     return double(state >> 11) * 0x1.0p-53;
@@ -46,7 +48,12 @@ void random_rotation(Stream& rng, double r[9]) {
 
 }  // namespace
 
+bool hemisphere_sampler(prt_sampler sampler) {
+  return sampler == PRT_SAMPLER_HEMISPHERE || sampler == PRT_SAMPLER_COSINE;
+}
+
 uint32_t effective_samples(prt_sampler sampler, uint32_t n) {
+  if (hemisphere_sampler(sampler)) return std::max(kReplicates, (n + kReplicates - 1) / kReplicates * kReplicates);
   if (sampler != PRT_SAMPLER_STRATIFIED) return n;
   uint32_t m = uint32_t(std::sqrt(double(n)));
   while (uint64_t(m + 1) * (m + 1) <= n) ++m;
@@ -55,8 +62,8 @@ uint32_t effective_samples(prt_sampler sampler, uint32_t n) {
 }
 
 void sample_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t vertex, float* x,
-                       float* y, float* z) {
-  Stream rng(seed, vertex);
+                       float* y, float* z, uint64_t pass) {
+  Stream rng(seed, vertex, pass);
   switch (sampler) {
     case PRT_SAMPLER_RANDOM:
       for (uint32_t i = 0; i < n; ++i) {
@@ -91,6 +98,40 @@ void sample_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t 
         z[i] = float(r[6] * px + r[7] * py + r[8] * cz);
       }
       return;
+    }
+  }
+}
+
+void hemisphere_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t vertex, const float normal[3],
+                           float* x, float* y, float* z, float* cosine, uint64_t pass) {
+  Stream rng(seed, vertex, pass);
+  // The frame of the normal (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+  const double nx = normal[0], ny = normal[1], nz = normal[2];
+  const double sign = std::copysign(1.0, nz);
+  const double a = -1.0 / (sign + nz), b = nx * ny * a;
+  const double tx = 1 + sign * nx * nx * a, ty = sign * b, tz = -sign * nx;
+  const double bx = b, by = sign + ny * ny * a, bz = -ny;
+  const bool cosine_weighted = sampler == PRT_SAMPLER_COSINE;
+  const uint32_t m = n / kReplicates;
+  const double golden = 0.61803398874989484820;  // 1/phi
+  // phi advances by 2 pi / phi per point: its cosine and sine by one complex product.
+  const double step_c = std::cos(2 * kPi * golden), step_s = std::sin(2 * kPi * golden);
+  for (uint32_t r = 0; r < kReplicates; ++r) {
+    const double u0 = rng.next(), u1 = rng.next();
+    double c = std::cos(2 * kPi * u1), s = std::sin(2 * kPi * u1);
+    for (uint32_t i = 0; i < m; ++i) {
+      const double u = (double(i) + u0) / m;
+      const double cz = cosine_weighted ? std::sqrt(1 - u) : 1 - u;
+      const double st = std::sqrt(std::max(0.0, 1 - cz * cz));
+      const double px = st * c, py = st * s;
+      const size_t j = size_t(r) * m + i;
+      x[j] = float(tx * px + bx * py + nx * cz);
+      y[j] = float(ty * px + by * py + ny * cz);
+      z[j] = float(tz * px + bz * py + nz * cz);
+      cosine[j] = float(cz);
+      const double c2 = c * step_c - s * step_s;
+      s = s * step_c + c * step_s;
+      c = c2;
     }
   }
 }

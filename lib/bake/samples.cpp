@@ -4,7 +4,9 @@
 #include <exception>
 #include <thread>
 
+#include "bake/bake.hpp"
 #include "bake/sampler.hpp"
+#include "common/math.hpp"
 #include "core/context.hpp"
 #include "scene/scene.hpp"
 #include "trace/trace.hpp"
@@ -13,95 +15,182 @@ namespace prt {
 
 namespace {
 
-// Samples the vertices [begin, end) of the chunk and packs their weights.
-void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t begin, size_t end) {
-  const uint32_t n = o.samples;
-  std::vector<float> sx(n), sy(n), sz(n);
+int round8(uint32_t n) { return int((n + 7) & ~7u); }
+
+
+struct Scratch {
+  std::vector<float> sx, sy, sz, cosine;
   std::vector<uint32_t> ray_sample;
   std::vector<uint8_t> blocked;
   std::vector<trace::Hit> hits;
-  ray_sample.reserve(n);
+  std::vector<Packed> batch;
   trace::Stream stream;
+};
+
+// Casts the rays of samples ray_sample[0 .. rays) from vertex v: blocked[r] (and, for
+// interreflection, hits[r]) per ray.
+void cast(const prt_scene& s, const BakeOptions& o, size_t v, Scratch& w, size_t rays, bool closest) {
+  const trace::Origin origin{&s.positions[3 * v], &s.normals[3 * v], o.offset};
+  w.blocked.resize(rays);
+  if (rays == 0) return;
+  if (closest) {
+    w.hits.resize(rays);
+    s.bvh->closest(origin, w.sx.data(), w.sy.data(), w.sz.data(), w.ray_sample.data(), rays, w.stream, w.hits.data());
+    for (size_t r = 0; r < rays; ++r) w.blocked[r] = w.hits[r].triangle != trace::kMissed;
+  } else {
+    s.bvh->occluded(origin, w.sx.data(), w.sy.data(), w.sz.data(), w.ray_sample.data(), rays, w.stream, w.blocked.data());
+  }
+}
+
+// Samples vertices [begin, end) of the chunk and packs their weights into `main` and
+// `batches` (this thread's part of the chunk's).
+void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t begin, size_t end, Packed& main,
+                     Packed& batches) {
+  const uint32_t n = c.samples;
+  Scratch w;
+  w.sx.resize(n), w.sy.resize(n), w.sz.resize(n), w.cosine.resize(n);
+  w.ray_sample.reserve(n);
   const bool trace = o.type != PRT_TRANSPORT_UNSHADOWED;
   const bool occluded_part = trace && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
+  const bool closest = trace && o.bounces > 0;
+  const bool hemi = hemisphere_sampler(o.sampler);
+  const int rows = rows_per_vertex(o);
   for (size_t i = begin; i < end; ++i) {
-    const size_t v = c.first + i;
-    sample_directions(o.sampler, n, o.seed, v, sx.data(), sy.data(), sz.data());
+    const size_t v = c.vertex[i];
     const float* nn = &s.normals[3 * v];
-    ray_sample.clear();
-    const size_t base = i * size_t(c.stride);
-    int used = 0;
-    auto pack = [&](uint32_t k, float cosine) {
-      c.x[base + used] = sx[k], c.y[base + used] = sy[k], c.z[base + used] = sz[k];
-      c.w[base + used] = cosine;
-      ++used;
-    };
-    for (uint32_t k = 0; k < n; ++k) {
-      const float cosine = nn[0] * sx[k] + nn[1] * sy[k] + nn[2] * sz[k];
-      if (!(cosine > 0.0f)) continue;  // rays only where the cosine is positive
-      if (trace) ray_sample.push_back(k);
-      else pack(k, cosine);
-    }
-    const trace::Origin origin{&s.positions[3 * v], nn, o.offset};
-    const size_t rays = ray_sample.size();
-    if (trace && rays > 0 && o.bounces > 0) {
-      // Closest hits: occlusion for the direct term, and where the next bounce gathers from.
-      hits.resize(rays);
-      s.bvh->closest(origin, sx.data(), sy.data(), sz.data(), ray_sample.data(), rays, stream, hits.data());
-      auto& list = c.hits[i];
-      list.clear();
-      for (size_t r = 0; r < rays; ++r) {
-        const bool hit = hits[r].triangle != trace::kMissed;
-        const uint32_t k = ray_sample[r];
-        const float cosine = nn[0] * sx[k] + nn[1] * sy[k] + nn[2] * sz[k];
-        if (hit) list.push_back({hits[r].triangle, hits[r].u, hits[r].v, cosine});
-        if (hit == occluded_part) pack(k, cosine);
-      }
-    } else if (trace && rays > 0) {
-      blocked.resize(rays);
-      s.bvh->occluded(origin, sx.data(), sy.data(), sz.data(), ray_sample.data(), rays, stream, blocked.data());
-      for (size_t r = 0; r < rays; ++r) {
-        if ((blocked[r] != 0) != occluded_part) continue;
-        const uint32_t k = ray_sample[r];
-        pack(k, nn[0] * sx[k] + nn[1] * sy[k] + nn[2] * sz[k]);
+    w.ray_sample.clear();
+    // The samples that count (weight > 0), and which of them are rays.
+    if (hemi) {
+      hemisphere_directions(o.sampler, n, o.seed, v, nn, w.sx.data(), w.sy.data(), w.sz.data(), w.cosine.data(), c.pass);
+      if (trace)
+        for (uint32_t k = 0; k < n; ++k) w.ray_sample.push_back(k);
+    } else {
+      sample_directions(o.sampler, n, o.seed, v, w.sx.data(), w.sy.data(), w.sz.data(), c.pass);
+      for (uint32_t k = 0; k < n; ++k) {
+        w.cosine[k] = nn[0] * w.sx[k] + nn[1] * w.sy[k] + nn[2] * w.sz[k];
+        if (!(w.cosine[k] > 0.0f)) w.cosine[k] = 0.0f;  // rays only where the cosine is positive
+        else if (trace) w.ray_sample.push_back(k);
       }
     }
-    for (int k = used; k < ((used + 7) & ~7); ++k) c.x[base + k] = 0, c.y[base + k] = 0, c.z[base + k] = 1, c.w[base + k] = 0;
-    c.used[i] = used;
+    const size_t rays = w.ray_sample.size();
+    cast(s, o, v, w, rays, closest);
+    c.rays[i] = uint32_t(rays);
+    // A sample is packed when it is in the part the estimator sums: the occluded part (control
+    // variate), the unoccluded part (plain), or every sample (no rays).
+    const float unit = o.sampler == PRT_SAMPLER_COSINE ? 1.0f : -1.0f;  // -1: the weight is the cosine
+    auto weight = [&](uint32_t k) { return unit > 0 ? unit : w.cosine[k]; };
+    VertexHits* vh = closest ? &c.hits[i] : nullptr;
+    if (vh) vh->hits.clear(), vh->row_end.assign(size_t(rows), 0);
+    if (hemi) {
+      const uint32_t m = n / kReplicates;
+      for (int r = 0; r < rows; ++r) {
+        for (uint32_t k = uint32_t(r) * m; k < uint32_t(r + 1) * m; ++k) {
+          const bool blocked = trace && w.blocked[k];
+          if (vh && blocked) vh->hits.push_back({w.hits[k].triangle, w.hits[k].u, w.hits[k].v, weight(k)});
+          if (!trace || blocked == occluded_part) main.add(w.sx[k], w.sy[k], w.sz[k], weight(k));
+        }
+        main.end_row();
+        if (vh) vh->row_end[size_t(r)] = uint32_t(vh->hits.size());
+      }
+    } else {
+      size_t r = 0;  // the next ray
+      w.batch.resize(kReplicates);
+      for (Packed& b : w.batch) b.clear();
+      for (uint32_t k = 0; k < n; ++k) {
+        if (!(w.cosine[k] > 0.0f)) continue;
+        bool blocked = false;
+        if (trace) {
+          blocked = w.blocked[r] != 0;
+          if (vh && blocked) vh->hits.push_back({w.hits[r].triangle, w.hits[r].u, w.hits[r].v, w.cosine[k]});
+          ++r;
+        }
+        if (trace && blocked != occluded_part) continue;
+        main.add(w.sx[k], w.sy[k], w.sz[k], w.cosine[k]);
+        w.batch[k % kReplicates].add(w.sx[k], w.sy[k], w.sz[k], w.cosine[k]);
+      }
+      main.end_row();
+      for (Packed& b : w.batch) b.end_row(), batches.append(b);
+      if (vh) vh->row_end[0] = uint32_t(vh->hits.size());
+    }
   }
 }
 
 }  // namespace
 
-ChunkHits flatten(const Chunk& c) {
+void Packed::clear() {
+  x.clear(), y.clear(), z.clear(), w.clear(), used.clear();
+  offsets.assign(1, 0);
+}
+
+void Packed::end_row() {
+  const size_t begin = offsets.back(), n = x.size() - begin;
+  used.push_back(int(n));
+  const size_t padded = begin + ((n + 7) & ~size_t(7));
+  x.resize(padded, 0.0f), y.resize(padded, 0.0f), z.resize(padded, 1.0f), w.resize(padded, 0.0f);
+  offsets.push_back(uint32_t(padded));
+}
+
+void Packed::append(const Packed& p) {
+  const uint32_t base = offsets.back();
+  x.insert(x.end(), p.x.begin(), p.x.end()), y.insert(y.end(), p.y.begin(), p.y.end());
+  z.insert(z.end(), p.z.begin(), p.z.end()), w.insert(w.end(), p.w.begin(), p.w.end());
+  used.insert(used.end(), p.used.begin(), p.used.end());
+  for (size_t i = 1; i < p.offsets.size(); ++i) offsets.push_back(base + p.offsets[i]);
+}
+
+int rows_per_vertex(const BakeOptions& o) { return hemisphere_sampler(o.sampler) ? int(kReplicates) : 1; }
+
+double row_scale(const BakeOptions& o, uint32_t n) {
+  switch (o.sampler) {
+    case PRT_SAMPLER_COSINE: return kPi / (n / kReplicates);      // density cos/pi; w = 1
+    case PRT_SAMPLER_HEMISPHERE: return 2 * kPi / (n / kReplicates);  // density 1/(2 pi); w = cos
+    default: return 4 * kPi / n;                                   // density 1/(4 pi); w = cos
+  }
+}
+
+ChunkHits flatten(const std::vector<const VertexHits*>& vertices) {
   ChunkHits h;
   h.offsets.push_back(0);
-  for (const auto& list : c.hits) {
-    for (const FirstHit& x : list) {
-      h.triangle.push_back(x.triangle);
-      h.u.push_back(x.u);
-      h.v.push_back(x.v);
-      h.w.push_back(x.w);
+  for (const VertexHits* vh : vertices) {
+    uint32_t begin = 0;
+    for (uint32_t end : vh->row_end) {
+      for (uint32_t j = begin; j < end; ++j) {
+        const FirstHit& x = vh->hits[j];
+        h.triangle.push_back(x.triangle);
+        h.u.push_back(x.u);
+        h.v.push_back(x.v);
+        h.w.push_back(x.w);
+      }
+      h.offsets.push_back(uint32_t(h.triangle.size()));
+      begin = end;
     }
-    h.offsets.push_back(uint32_t(h.triangle.size()));
   }
   return h;
 }
 
-void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t first, size_t count, unsigned threads) {
-  c.first = first;
-  c.count = count;
-  const size_t slots = c.count * size_t(c.stride);
-  c.x.resize(slots), c.y.resize(slots), c.z.resize(slots), c.w.resize(slots);
-  c.used.assign(c.count, 0);
-  c.hits.assign(o.bounces > 0 ? c.count : 0, {});
+size_t chunk_capacity(const BakeOptions& o, uint32_t n) {
+  const size_t rows = size_t(rows_per_vertex(o));
+  const size_t per_vertex = hemisphere_sampler(o.sampler) ? rows * size_t(round8(n / kReplicates))
+                                                           : size_t(round8(n)) + kReplicates * size_t(round8((n + kReplicates - 1) / kReplicates));
+  return std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / per_vertex));
+}
+
+void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned threads) {
+  const size_t count = c.vertex.size();
+  const uint32_t n = c.samples;
+  (void)n;
+  c.main.clear();
+  c.batches.clear();
+  c.hits.assign(o.bounces > 0 ? count : 0, {});
+  c.rays.assign(count, 0);
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> errors(threads);
-  const size_t step = (c.count + threads - 1) / threads;
-  for (unsigned i = 0; i < threads && i * step < c.count; ++i)
+  std::vector<Packed> main(threads), batches(threads);
+  const size_t step = (count + threads - 1) / threads;
+  for (unsigned i = 0; i < threads && i * step < count; ++i)
     pool.emplace_back([&, i] {
       try {
-        sample_vertices(s, o, c, i * step, std::min(c.count, (i + 1) * step));
+        sample_vertices(s, o, c, i * step, std::min(count, (i + 1) * step), main[i], batches[i]);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -109,6 +198,8 @@ void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t firs
   for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
+  // The threads' parts in vertex order: the same rows whatever the thread count.
+  for (unsigned i = 0; i < threads; ++i) c.main.append(main[i]), c.batches.append(batches[i]);
   s.ctx->tracer->check("rtcIntersect1M/rtcOccluded1M");
 }
 

@@ -1,6 +1,11 @@
 // The samples of one chunk of vertices: directions from the sampler, rays cast through
-// lib/trace where visibility matters, and the samples with a non-zero weight packed per vertex
+// lib/trace where visibility matters, and the samples with a non-zero weight packed per row
 // for compute::Engine::transport_sums; for interreflection, each vertex's first hits.
+//
+// Rows: a hemisphere sampler's vertex has kReplicates rows, one per randomisation (the error
+// estimate is their spread); a sphere sampler's vertex has one row (the estimate, summed as in
+// prt 0.2, so its bytes are kept) plus kReplicates batch rows (sample k in batch k mod R) for
+// its error estimate.
 #pragma once
 
 #include <cstdint>
@@ -14,25 +19,50 @@ namespace prt {
 struct FirstHit {
   uint32_t triangle;  // global triangle index (prt_scene::triangles)
   float u, v;         // barycentrics: P = (1-u-v) P0 + u P1 + v P2
-  float w;            // the cosine at the vertex the ray left
+  float w;            // the sample's weight: the cosine at the vertex (1 for COSINE)
 };
 
-// Samples packed per vertex: only non-zero weights, padded with zero weights to a multiple of
-// 8, in segments of `stride`.
-struct Chunk {
-  size_t first = 0, count = 0;
-  int stride = 0;
-  std::vector<float> x, y, z, w;
-  std::vector<int> used;
-  std::vector<std::vector<FirstHit>> hits;  // per vertex, interreflection only
+// One vertex's first hits, row by row: row r holds hits [row_end[r-1], row_end[r]).
+struct VertexHits {
+  std::vector<FirstHit> hits;
+  std::vector<uint32_t> row_end;
+  size_t bytes() const { return sizeof(FirstHit) * hits.size() + 4 * row_end.size() + sizeof *this; }
+};
 
+// Samples packed per row, back to back: only the samples the estimator sums, each row padded
+// with zero weights to a multiple of 8 (row r holds slots [offsets[r], offsets[r+1])).
+struct Packed {
+  std::vector<float> x, y, z, w;
+  std::vector<int> used;            // per row
+  std::vector<uint32_t> offsets{0};  // rows + 1
+  void clear();
+  // Appends a row of n samples (padded), one sample at a time through add().
+  void add(float dx, float dy, float dz, float dw) { x.push_back(dx), y.push_back(dy), z.push_back(dz), w.push_back(dw); }
+  void end_row();
+  void append(const Packed& p);  // p's rows after this one's
   compute::TransportInput input() const {
-    return {x.data(), y.data(), z.data(), w.data(), used.data(), count, stride};
+    return {x.data(), y.data(), z.data(), w.data(), used.data(), offsets.data(), used.size()};
   }
 };
 
-// The first hits of a chunk's occluded rays in CSR form: vertex i has hits
-// [offsets[i], offsets[i+1]).
+// A chunk: vertices that draw the same number of directions.
+struct Chunk {
+  std::vector<uint32_t> vertex;  // global vertex indices
+  uint32_t samples = 0;          // directions per vertex (effective)
+  uint32_t pass = 0;             // the sampler's stream (a target-error bake's pass)
+  Packed main;                   // rows_per_vertex(o) rows per vertex
+  Packed batches;                // sphere samplers: kReplicates batch rows per vertex
+  std::vector<VertexHits> hits;  // per vertex, interreflection only
+  std::vector<uint32_t> rays;    // per vertex: rays cast
+};
+
+// The rows of `main` per vertex.
+int rows_per_vertex(const BakeOptions& o);
+// The weight that turns a row sum into the row's estimate for a vertex of n directions
+// (the sum over the row's samples of w Y_k): the solid angle per sample over the density.
+double row_scale(const BakeOptions& o, uint32_t n);
+
+// The first hits of a chunk's rows in CSR form: row i has hits [offsets[i], offsets[i+1]).
 struct ChunkHits {
   std::vector<uint32_t> offsets, triangle;
   std::vector<float> u, v, w;
@@ -42,10 +72,14 @@ struct ChunkHits {
   }
 };
 
-ChunkHits flatten(const Chunk& c);
+ChunkHits flatten(const std::vector<const VertexHits*>& vertices);
 
-// Samples vertices [first, first + count) on `threads` threads: the ranges are fixed, each
-// thread writes only its own vertices' slots, so the result does not depend on the count.
-void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t first, size_t count, unsigned threads);
+// The largest chunk (vertices) for n directions per vertex, within kMaxChunkSamples.
+size_t chunk_capacity(const BakeOptions& o, uint32_t n);
+
+// Samples the chunk's vertices (c.vertex, c.samples set) on `threads` threads: the ranges are
+// fixed, each thread writes only its own vertices' slots, so the result does not depend on the
+// count.
+void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned threads);
 
 }  // namespace prt

@@ -21,8 +21,8 @@
 //    the 8 lane sums are added as ((l0+l1)+(l2+l3))+((l4+l5)+(l6+l7)); otherwise (lat-long,
 //    higher orders) the run is summed in order, skipping black texels. Y_k is the recurrence of
 //    lib/sh/sh.hpp on the table sh_recurrence(order), evaluated at the texel's direction.
-//  transport_sums: S_k(v) = sum over the packed samples s < used[v] of w_s Y_k(d_s), in sample
-//    order; for order <= kMaxLaneOrder on an fp64 engine, sample s goes to lane s % 8 (the
+//  transport_sums: S_k(v) = sum over the packed samples s < used[v] of row v (slots
+//    [offsets[v], offsets[v+1]), a multiple of 8) of w_s Y_k(d_s), in sample order; for order <= kMaxLaneOrder on an fp64 engine, sample s goes to lane s % 8 (the
 //    segment's zero-weight padding up to a multiple of 8 included) and the lanes are added as
 //    above.
 //  gather: out[v][j] = sum over the hits h of v, in stored order, of
@@ -73,13 +73,14 @@ struct LatLongInput {
   int width, height;
 };
 
-// Per vertex, `stride` sample slots: directions and weights, count[v] of them used, padded
-// with zero weights (direction (0, 0, 1)) to a multiple of 8.
+// Per row (a vertex, or one replicate of a vertex), sample slots [offsets[v], offsets[v+1]):
+// directions and weights, used[v] of them used, padded with zero weights (direction
+// (0, 0, 1)) to a multiple of 8; every offset is a multiple of 8.
 struct TransportInput {
-  const float *x, *y, *z, *w;  // count * stride each
+  const float *x, *y, *z, *w;  // offsets[count] each
   const int* used;             // count
+  const uint32_t* offsets;     // count + 1
   size_t count;
-  int stride;
 };
 
 // The first hits of a chunk's vertices in CSR form: vertex i has hits [offsets[i], offsets[i+1]).

@@ -304,12 +304,13 @@ def test_projection_output_is_float64_rows(ctx):
 def test_every_bake_option_reaches_the_library(ctx, bunny):
     base = dict(order=2, samples=32, seed=4)
     reference = bunny.bake(**base).data
-    differs = [dict(seed=5), dict(sampler="random"), dict(sampler="stratified"), dict(estimator="plain"),
+    differs = [dict(seed=5), dict(sampler="random"), dict(sampler="stratified"), dict(sampler="fibonacci"),
+               dict(sampler="hemisphere"), dict(estimator="plain"),
                dict(type="unshadowed", monte_carlo_unshadowed=True), dict(units="geometric"),
                dict(albedo=0.5), dict(ray_offset=1e-2), dict(samples=64)]
     for extra in differs:
         assert not np.array_equal(bunny.bake(**{**base, **extra}).data, reference), extra
-    same = [dict(sampler="fibonacci"), dict(estimator="control_variate"), dict(albedo=(1, 1, 1))]
+    same = [dict(sampler="cosine"), dict(estimator="control_variate"), dict(albedo=(1, 1, 1))]
     for extra in same:
         assert np.array_equal(bunny.bake(**{**base, **extra}).data, reference), extra
     if ctx.device["has_fp64"]:

@@ -150,7 +150,7 @@ class HostEngine final : public Engine {
       std::vector<double> acc((lanes ? kLanes : 1) * coeffs);
       for (size_t v = first; v < last; ++v) {
         std::fill(acc.begin(), acc.end(), 0.0);
-        const size_t base = v * size_t(in.stride);
+        const size_t base = in.offsets[v];
         const int used = in.used[v];
         // The vector kernel reads whole groups of 8, the zero-weight padding included.
         const int n = lanes ? (used + kLanes - 1) / kLanes * kLanes : used;

@@ -91,12 +91,13 @@ class ClEngine final : public Engine {
 
   std::vector<double> transport_sums(const TransportInput& in, int order, bool dbl) const override {
     const size_t coeffs = size_t(sh_count(order));
-    const size_t total = in.count * size_t(in.stride);
+    const size_t total = in.offsets[in.count];
     cl::Mem bx = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.x);
     cl::Mem by = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.y);
     cl::Mem bz = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.z);
     cl::Mem bw = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.w);
     cl::Mem bu = rt_.buffer(CL_MEM_READ_ONLY, in.count * sizeof(int), in.used);
+    cl::Mem bo = rt_.buffer(CL_MEM_READ_ONLY, (in.count + 1) * sizeof(uint32_t), in.offsets);
     cl::Mem rec = recurrence_buffer(rt_, order, dbl);
     cl::Mem sums = rt_.buffer(CL_MEM_WRITE_ONLY, sum_bytes(rt_, in.count, coeffs, "transport sums"));
     cl::Kernel k = rt_.kernel(variant("transport_sum", dbl).c_str(), order);
@@ -105,7 +106,7 @@ class ClEngine final : public Engine {
     cl::set_arg(k, 2, bz);
     cl::set_arg(k, 3, bw);
     cl::set_arg(k, 4, bu);
-    cl::set_arg(k, 5, cl_int(in.stride));
+    cl::set_arg(k, 5, bo);
     cl::set_arg(k, 6, cl_int(order));
     cl::set_arg(k, 7, rec);
     cl::set_arg(k, 8, sums);
