@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace prt {
 
@@ -113,25 +114,35 @@ void hemisphere_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint6
   const double bx = b, by = sign + ny * ny * a, bz = -ny;
   const bool cosine_weighted = sampler == PRT_SAMPLER_COSINE;
   const uint32_t m = n / kReplicates;
-  const double golden = 0.61803398874989484820;  // 1/phi
-  // phi advances by 2 pi / phi per point: its cosine and sine by one complex product.
-  const double step_c = std::cos(2 * kPi * golden), step_s = std::sin(2 * kPi * golden);
+  // cos and sin of 2 pi frac(i / phi), i < m: the same for every vertex, so kept per thread.
+  thread_local std::vector<double> tc, ts;
+  if (tc.size() != m) {
+    const double golden = 0.61803398874989484820;  // 1/phi
+    tc.resize(m), ts.resize(m);
+    for (uint32_t i = 0; i < m; ++i) {
+      const double f = double(i) * golden;
+      tc[i] = std::cos(2 * kPi * (f - std::floor(f)));
+      ts[i] = std::sin(2 * kPi * (f - std::floor(f)));
+    }
+  }
   for (uint32_t r = 0; r < kReplicates; ++r) {
     const double u0 = rng.next(), u1 = rng.next();
-    double c = std::cos(2 * kPi * u1), s = std::sin(2 * kPi * u1);
+    const double cu = std::cos(2 * kPi * u1), su = std::sin(2 * kPi * u1);
+    float* xr = x + size_t(r) * m;
+    float* yr = y + size_t(r) * m;
+    float* zr = z + size_t(r) * m;
+    float* cr = cosine + size_t(r) * m;
     for (uint32_t i = 0; i < m; ++i) {
       const double u = (double(i) + u0) / m;
+      // cos theta, and sin theta = sqrt(1 - cos^2) without the cancellation near the pole.
       const double cz = cosine_weighted ? std::sqrt(1 - u) : 1 - u;
-      const double st = std::sqrt(std::max(0.0, 1 - cz * cz));
+      const double st = cosine_weighted ? std::sqrt(u) : std::sqrt(u * (2 - u));
+      const double c = tc[i] * cu - ts[i] * su, s = ts[i] * cu + tc[i] * su;  // phi + 2 pi u1
       const double px = st * c, py = st * s;
-      const size_t j = size_t(r) * m + i;
-      x[j] = float(tx * px + bx * py + nx * cz);
-      y[j] = float(ty * px + by * py + ny * cz);
-      z[j] = float(tz * px + bz * py + nz * cz);
-      cosine[j] = float(cz);
-      const double c2 = c * step_c - s * step_s;
-      s = s * step_c + c * step_s;
-      c = c2;
+      xr[i] = float(tx * px + bx * py + nx * cz);
+      yr[i] = float(ty * px + by * py + ny * cz);
+      zr[i] = float(tz * px + bz * py + nz * cz);
+      cr[i] = float(cz);
     }
   }
 }

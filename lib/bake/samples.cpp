@@ -29,16 +29,17 @@ struct Scratch {
 
 // Casts the rays of samples ray_sample[0 .. rays) from vertex v: blocked[r] (and, for
 // interreflection, hits[r]) per ray.
-void cast(const prt_scene& s, const BakeOptions& o, size_t v, Scratch& w, size_t rays, bool closest) {
+void cast(const prt_scene& s, const BakeOptions& o, size_t v, Scratch& w, size_t rays, bool closest, bool all) {
   const trace::Origin origin{&s.positions[3 * v], &s.normals[3 * v], o.offset};
+  const uint32_t* which = all ? nullptr : w.ray_sample.data();  // all: every sample is a ray
   w.blocked.resize(rays);
   if (rays == 0) return;
   if (closest) {
     w.hits.resize(rays);
-    s.bvh->closest(origin, w.sx.data(), w.sy.data(), w.sz.data(), w.ray_sample.data(), rays, w.stream, w.hits.data());
+    s.bvh->closest(origin, w.sx.data(), w.sy.data(), w.sz.data(), which, rays, w.stream, w.hits.data());
     for (size_t r = 0; r < rays; ++r) w.blocked[r] = w.hits[r].triangle != trace::kMissed;
   } else {
-    s.bvh->occluded(origin, w.sx.data(), w.sy.data(), w.sz.data(), w.ray_sample.data(), rays, w.stream, w.blocked.data());
+    s.bvh->occluded(origin, w.sx.data(), w.sy.data(), w.sz.data(), which, rays, w.stream, w.blocked.data());
   }
 }
 
@@ -62,8 +63,7 @@ void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t 
     // The samples that count (weight > 0), and which of them are rays.
     if (hemi) {
       hemisphere_directions(o.sampler, n, o.seed, v, nn, w.sx.data(), w.sy.data(), w.sz.data(), w.cosine.data(), c.pass);
-      if (trace)
-        for (uint32_t k = 0; k < n; ++k) w.ray_sample.push_back(k);
+      if (trace) w.ray_sample.resize(n);  // every direction is a ray (cast() needs only the count)
     } else {
       sample_directions(o.sampler, n, o.seed, v, w.sx.data(), w.sy.data(), w.sz.data(), c.pass);
       for (uint32_t k = 0; k < n; ++k) {
@@ -73,7 +73,7 @@ void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t 
       }
     }
     const size_t rays = w.ray_sample.size();
-    cast(s, o, v, w, rays, closest);
+    cast(s, o, v, w, rays, closest, hemi);
     c.rays[i] = uint32_t(rays);
     // A sample is packed when it is in the part the estimator sums: the occluded part (control
     // variate), the unoccluded part (plain), or every sample (no rays).

@@ -134,7 +134,7 @@ void make_rays(const Origin& o, const float* x, const float* y, const float* z, 
     RTCRay& r = at(i);
     r = RTCRay{};
     r.org_x = ox, r.org_y = oy, r.org_z = oz;
-    const uint32_t k = which[i];
+    const uint32_t k = which ? which[i] : uint32_t(i);
     r.dir_x = x[k], r.dir_y = y[k], r.dir_z = z[k];
     r.tnear = 0.0f;
     r.tfar = std::numeric_limits<float>::infinity();

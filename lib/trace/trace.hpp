@@ -74,8 +74,8 @@ class Scene {
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
-  // Rays from `o` toward (x[k], y[k], z[k]) for k = which[0 .. count), incoherent, in that
-  // order: blocked[i] = 1 when ray i hits anything, else 0. Thread-safe (one Stream per thread);
+  // Rays from `o` toward (x[k], y[k], z[k]) for k = which[0 .. count) (which NULL: k = 0 ..
+  // count), incoherent, in that order: blocked[i] = 1 when ray i hits anything, else 0. Thread-safe (one Stream per thread);
   // errors are recorded on the device (Device::check).
   void occluded(const Origin& o, const float* x, const float* y, const float* z, const uint32_t* which,
                 size_t count, Stream& stream, uint8_t* blocked) const;
