@@ -90,10 +90,13 @@ add_library(prt_core STATIC
   lib/bake/samples.cpp
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
+  lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+# exact.cpp's pruning bound is rounding-safe only without fused multiply-adds (see the file).
+set_source_files_properties(lib/bake/exact.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads)
 
 add_library(prt SHARED lib/api/api.cpp lib/api/homework.cpp)

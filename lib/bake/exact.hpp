@@ -1,0 +1,37 @@
+// "Exact" vertices: those whose shadowed transport needs no rays, because nothing of the scene
+// lies in the open half-space above their tangent plane.
+//
+// A vertex p with unit normal n is exact when every scene point q has (q - p).n <= eps, i.e. p
+// attains the scene's support function max_q q.n within eps in its own normal direction. Over
+// triangles that maximum is attained at vertices, so q ranges over the vertex positions. A ray
+// of the bake starts at p + offset n into a direction d with d.n > 0, so every point x on it has
+// (x - p).n >= offset: with eps < offset (the bake uses eps = offset / 2) no such ray can hit
+// anything, and the shadowed transport of p is the closed-form unshadowed one.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace prt {
+
+// flags[i] = 1 when vertex `first + i` is exact, for i in [0, count): when for every vertex q of
+// `positions`, exact_height(q, p, n) <= eps, with p and n the position and normal of vertex
+// `first + i`. positions and normals: 3 floats per vertex, the same size, a multiple of 3.
+// Exactly the flags of the O(V^2) brute force over exact_height (the pruning is rounding-safe),
+// deterministic and independent of thread count. threads: 0 = all cores.
+// Conservative where it cannot certify: a vertex whose position or normal is not finite, or whose
+// normal is zero, gets 0; a non-finite position anywhere makes every flag 0; a NaN eps too.
+// The vertices need not lie on a traced triangle: every position counts as scene geometry.
+// Cost: a BVH over the positions, O(V log V), then a branch-and-bound query per vertex (a vertex
+// is usually refuted at once; an exact one descends only near itself).
+// Throws prt::Error (PRT_ERROR_INVALID_ARGUMENT) on mismatched sizes or a range past the end.
+std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& positions, const std::vector<float>& normals,
+                                              size_t first, size_t count, double eps, unsigned threads);
+
+// The height of q above the tangent plane of (p, n): (q - p).n in double, evaluated exactly as
+// open_hemisphere_vertices does: ((q0-p0) n0 + (q1-p1) n1) + (q2-p2) n2, no fused multiply-add.
+// For brute-force checks of its flags.
+double exact_height(const float* q, const float* p, const float* n);
+
+}  // namespace prt
