@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "bake/exact.hpp"
@@ -312,6 +313,64 @@ TEST_CASE("exact vertices: degenerate inputs", "[exact]") {
   CHECK_THROWS_AS(prt::open_hemisphere_vertices(one.p, one.n, 0, 2, 1e-5, 0), prt::Error);
   CHECK_THROWS_AS(prt::open_hemisphere_vertices(one.p, one.n, 2, 0, 1e-5, 0), prt::Error);
   CHECK_THROWS_AS(prt::open_hemisphere_vertices(one.p, one.n, 1, SIZE_MAX, 1e-5, 0), prt::Error);
+}
+
+// Knife-edge scenes against the brute force: surfaces with noise of the order of eps (many
+// neighbours within rounding of the threshold), far from the origin, mixed scales, random clouds.
+TEST_CASE("exact vertices: noisy and awkward scenes as the brute force", "[exact]") {
+  std::mt19937_64 rng(20240611);
+  auto uni = [&] { return double(rng() >> 11) * 0x1p-53; };  // [0, 1), the same on every platform
+  auto check = [&](const Cloud& c, double eps, const char* what) {
+    INFO(what);
+    const auto f = prt::open_hemisphere_vertices(c.p, c.n, 0, c.size(), eps, 0);
+    CHECK(f == brute_force(c.p, c.n, eps));
+    CHECK(prt::open_hemisphere_vertices(c.p, c.n, 0, c.size(), eps, 1) == f);
+    return ones(f);
+  };
+  for (int round = 0; round < 3; ++round) {
+    const double scale = round == 0 ? 1 : round == 1 ? 1e-3 : 50;
+    const double ox = round == 2 ? 1000 : 0, oy = round == 1 ? -3 : 0, oz = round == 2 ? 200 : 0;
+    const double eps = 0.5e-5 * 2 * std::sqrt(3.0) * scale;
+    // A sphere whose radius wobbles by about its nearest neighbours' drop below the tangent plane.
+    Cloud sph;
+    for (int i = 0; i < 2500; ++i) {
+      const double z = 2 * uni() - 1, ph = 2 * kPi * uni(), r = std::sqrt(1 - z * z);
+      const double x = r * std::cos(ph), y = r * std::sin(ph), rad = scale * (1 + 3e-4 * (uni() - 0.5));
+      sph.add(ox + rad * x, oy + rad * y, oz + rad * z, x, y, z);
+    }
+    const size_t es = check(sph, eps, "noisy sphere");
+    // A cylinder (its tangent planes touch it along lines), noisy, with caps.
+    Cloud cyl;
+    for (int i = 0; i < 2000; ++i) {
+      const double ph = 2 * kPi * uni(), z = 4 * uni() - 2, rad = scale * (1 + 4e-5 * (uni() - 0.5));
+      cyl.add(ox + rad * std::cos(ph), oy + rad * std::sin(ph), oz + scale * z, std::cos(ph), std::sin(ph), 0);
+    }
+    for (int i = 0; i < 400; ++i) {
+      const double r = std::sqrt(uni()) * scale, ph = 2 * kPi * uni(), zs = i % 2 ? 2 : -2;
+      cyl.add(ox + r * std::cos(ph), oy + r * std::sin(ph), oz + scale * zs, 0, 0, zs);
+    }
+    const size_t ec = check(cyl, eps, "noisy cylinder");
+    // A plane with noise of +-eps and normals tilted by ~1e-5.
+    Cloud pl;
+    for (int i = 0; i < 2500; ++i)
+      pl.add(ox + scale * (4 * uni() - 2), oy + scale * (4 * uni() - 2), oz + 2 * eps * (uni() - 0.5),
+             1e-5 * (uni() - 0.5), 1e-5 * (uni() - 0.5), 1);
+    const size_t ep = check(pl, eps, "noisy plane");
+    // A random cloud with random normals; two clusters of very different sizes.
+    Cloud cl;
+    for (int i = 0; i < 2000; ++i) {
+      const double sz = i % 3 ? scale : scale * 1e-3;
+      cl.add(ox + sz * uni(), oy + sz * uni(), oz + sz * uni(), uni() - 0.5, uni() - 0.5, uni() - 0.5);
+    }
+    const size_t er = check(cl, eps, "random cloud");
+    std::printf("exact vertices, knife-edge round %d: sphere %zu/2500, cylinder %zu/2400, plane %zu/2500, cloud %zu/2000\n",
+                round, es, ec, ep, er);
+    // Other eps: none, tiny, coarse.
+    for (double e : {0.0, eps * 1e-6, eps * 30}) {
+      check(sph, e, "noisy sphere, other eps");
+      check(pl, e, "noisy plane, other eps");
+    }
+  }
 }
 
 // A ~1M-vertex sphere: all exact. Measured at 1,000,002 vertices on 2 cores (Release): see

@@ -1,21 +1,27 @@
 // Exact vertices (exact.hpp): a BVH over the vertex positions and, per vertex, a branch-and-bound
 // search for a point above its tangent plane.
 //
-// A node's bound on (q - p).n over its points q takes the smaller of two: the box, (c - p).n +
-// sum_i e_i |n_i| (c, e: the box's centre and half extent), and a slab along the node's mean
-// normal m, (c - p).n + max_q (q - c).m + sum_i e_i |n_i - m_i|. The box alone is loose by about
-// the node's size s, so on a convex surface a query visits every node within ~sqrt(s R) of p
-// (R the curvature radius): O(sqrt V) per exact vertex, seconds at 1M vertices. Near p the slab
-// is loose only by s |n - m| ~ s d / R (d the node's distance), which keeps O(1) nodes per level:
-// O(log V) per vertex.
+// The bound of a node. Each node has an orthonormal frame (m, T1, T2) at a centre c (m: the mean
+// of its points' normals, or its box's thinnest axis), in which a point is q = c + h m + w1 T1 +
+// w2 T2, and a paraboloid fitted to its points (least squares, then made to hold for all of them):
+//     b + beta.w + sum_k mu-_k w_k^2  <=  h  <=  a + beta.w - sum_k mu+_k w_k^2,   |w_k| <= rho_k
+// (T1, T2 the principal directions of the fit, mu+ and mu- its curvatures of either sign, >= 0).
+// For a query (p, n), with C = n.m and s_k = n.T_k, (q - p).n = (c - p).n + C h + s.w is then at
+// most (c - p).n + C a + sum_k g(C mu+_k, s_k + C beta_k, rho_k) when C >= 0 (b and |C| mu- when
+// C < 0), g(mu, sigma, rho) = max over |w| <= rho of sigma w - mu w^2, in closed form. This is
+// exact on planes, spheres and cylinders and tight to third order on smooth surfaces: a query
+// visits O(log V) nodes. (A box bound, centre.n + extent.|n|, is loose by the node's size: on a
+// sphere a query then visits O(sqrt V) nodes, and on a cylinder, whose tangent plane touches it
+// along a line, every node along the line: seconds at 1M vertices.)
 //
-// Rounding safety: the bound is raised by 1e-12 (1 + |n|_1) (sum_i |c_i - p_i| + sum_i e_i), some
-// thousand times the worst rounding of the bound and of exact_height at those magnitudes, so a
-// node is skipped only when none of its points has exact_height(q, p, n) > eps as computed: the
-// flags are exactly those of the brute force. (The margin is ~1e-12 x the scene's size, far below
-// eps; it costs no extra descent in practice.) exact_height is evaluated in one fixed order
-// (lib CMakeLists builds this file with -ffp-contract=off), so the brute force over it agrees
-// bit for bit.
+// Rounding safety: the bound is raised by kMargin (1 + |n|_1) (sum_i |c0_i - p_i| + e0_i) (c0,
+// e0: the root box's centre and half extent), which bounds the magnitude of every term of every
+// node's bound, at 1e-10 some thousands of times their worst rounding (the curvatures are clamped
+// so that mu rho^2 stays within the node's size), so a node is skipped only when none of its
+// points has exact_height(q, p, n) > eps as computed: the flags are exactly those of the brute
+// force. (The margin is ~1e-9 x the scene's size, far below eps.) exact_height is evaluated in one
+// fixed order (lib CMakeLists builds this file with -ffp-contract=off), so the brute force over
+// it agrees bit for bit.
 #include "bake/exact.hpp"
 
 #include <algorithm>
@@ -31,86 +37,257 @@ namespace prt {
 namespace {
 
 constexpr uint32_t kLeafSize = 8;
-// Vertices per work item of a thread; the flags do not depend on it.
+// Vertices (and nodes) per work item of a thread; the results do not depend on it.
 constexpr size_t kChunk = 2048;
-constexpr double kMargin = 1e-12;
+constexpr double kMargin = 1e-10;
+// Points of a node used for its least-squares fit (evenly strided); the bound holds for all.
+constexpr uint32_t kFitPoints = 64;
 
+// 128 bytes: the frame in double (its orthonormality is part of the bound), the rest in float,
+// rounded outward.
 struct Node {
-  double c[3], e[3];  // box centre and half extent
-  double m[3];        // the mean of the points' normals (0 when none is finite)
-  double smax;        // max over the points of (q - c).m
+  double m[3], t1[3], t2[3];
+  float c[3];
+  float a, b;           // the paraboloids' offsets
+  float beta[2];        // their slope along T1, T2
+  float kappa[2];       // curvature along T1, T2: mu+ = max(kappa, 0), mu- = max(-kappa, 0)
+  float rho[2];         // >= max |w_k| over the points
   uint32_t begin, count;  // points [begin, begin + count) in BVH order
   uint32_t left;          // children left, left + 1; 0 for a leaf (the root is never a child)
+};
+
+struct Point {
+  float x[3];
+  uint32_t id;
 };
 
 struct Bvh {
   std::vector<Node> nodes;
   std::vector<double> x, y, z;  // the points in BVH order
+  std::vector<uint32_t> id;     // their vertex indices
+  double c0[3] = {0, 0, 0}, e0[3] = {0, 0, 0};  // the root box
 };
 
-Bvh build(const std::vector<float>& positions, const std::vector<float>& normals) {
+float round_up(double v) {
+  float f = float(v);
+  if (double(f) < v) f = std::nextafter(f, INFINITY);
+  return f;
+}
+float round_down(double v) {
+  float f = float(v);
+  if (double(f) > v) f = std::nextafter(f, -INFINITY);
+  return f;
+}
+
+double dot3(const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+
+// Solves the symmetric 6 x 6 system A x = y (Gaussian elimination, partial pivoting); false when
+// it is singular to working precision.
+bool solve6(double A[6][6], double y[6], double x[6]) {
+  for (int i = 0; i < 6; ++i) {
+    int piv = i;
+    for (int r = i + 1; r < 6; ++r)
+      if (std::abs(A[r][i]) > std::abs(A[piv][i])) piv = r;
+    if (!(std::abs(A[piv][i]) > 1e-12)) return false;
+    if (piv != i) {
+      std::swap(A[piv], A[i]);
+      std::swap(y[piv], y[i]);
+    }
+    for (int r = i + 1; r < 6; ++r) {
+      const double f = A[r][i] / A[i][i];
+      for (int k = i; k < 6; ++k) A[r][k] -= f * A[i][k];
+      y[r] -= f * y[i];
+    }
+  }
+  for (int i = 5; i >= 0; --i) {
+    double v = y[i];
+    for (int k = i + 1; k < 6; ++k) v -= A[i][k] * x[k];
+    x[i] = v / A[i][i];
+  }
+  return true;
+}
+
+// The frame and paraboloids of one node (see the top of the file).
+void fit_node(Node& node, const Bvh& b, const double normal_sum[3], const float lo[3], const float hi[3]) {
+  const uint32_t begin = node.begin, count = node.count;
+  double c[3], e[3];
+  for (int i = 0; i < 3; ++i) {
+    node.c[i] = float(0.5 * (double(lo[i]) + double(hi[i])));
+    c[i] = node.c[i];
+    e[i] = std::max(double(hi[i]) - c[i], c[i] - double(lo[i]));
+  }
+  // m: the mean normal where the normals agree, else the box's thinnest axis.
+  double m[3] = {normal_sum[0], normal_sum[1], normal_sum[2]};
+  double ml = std::sqrt(dot3(m, m));
+  if (!(ml > 0.25 * count)) {
+    int thin = 0;
+    for (int i = 1; i < 3; ++i)
+      if (e[i] < e[thin]) thin = i;
+    m[0] = m[1] = m[2] = 0, m[thin] = 1, ml = 1;
+  }
+  for (double& v : m) v /= ml;
+  // A tangent basis (u1, u2) of m.
+  double u1[3] = {0, -m[2], m[1]};
+  if (std::abs(m[0]) > 0.5) u1[0] = -m[1], u1[1] = m[0], u1[2] = 0;
+  const double l1 = std::sqrt(dot3(u1, u1));
+  for (double& v : u1) v /= l1;
+  const double u2[3] = {m[1] * u1[2] - m[2] * u1[1], m[2] * u1[0] - m[0] * u1[2], m[0] * u1[1] - m[1] * u1[0]};
+  const double radius = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  const double inv_r = radius > 0 ? 1 / radius : 0;
+
+  // Least squares of h ~ alpha + beta.w + w' K w over (some of) the points, w scaled by 1/radius.
+  double A[6][6] = {}, y[6] = {}, sol[6] = {};
+  const uint32_t stride = std::max<uint32_t>(1, count / kFitPoints);
+  for (uint32_t k = begin; k < begin + count; k += stride) {
+    const double d[3] = {b.x[k] - c[0], b.y[k] - c[1], b.z[k] - c[2]};
+    const double h = dot3(d, m), w1 = dot3(d, u1) * inv_r, w2 = dot3(d, u2) * inv_r;
+    const double f[6] = {1, w1, w2, w1 * w1, w1 * w2, w2 * w2};
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) A[i][j] += f[i] * f[j];
+      y[i] += f[i] * h * inv_r;
+    }
+  }
+  double trace = 0;
+  for (int i = 0; i < 6; ++i) trace += A[i][i];
+  for (int i = 0; i < 6; ++i) A[i][i] += 1e-9 * trace;  // a touch of ridge: degenerate point sets
+  double beta_u[2] = {0, 0}, K[3] = {0, 0, 0};  // K: k11, k12, k22 in the (u1, u2) basis, unscaled
+  if (radius > 0 && solve6(A, y, sol)) {
+    beta_u[0] = sol[1], beta_u[1] = sol[2];
+    K[0] = sol[3] * inv_r, K[1] = 0.5 * sol[4] * inv_r, K[2] = sol[5] * inv_r;
+  }
+  // Principal directions: the eigenvectors of K; T1 = cos u1 + sin u2, T2 = -sin u1 + cos u2.
+  const double th = 0.5 * std::atan2(2 * K[1], K[0] - K[2]);
+  const double cs = std::cos(th), sn = std::sin(th);
+  double eig[2] = {cs * cs * K[0] + 2 * cs * sn * K[1] + sn * sn * K[2], sn * sn * K[0] - 2 * cs * sn * K[1] + cs * cs * K[2]};
+  const double beta[2] = {cs * beta_u[0] + sn * beta_u[1], -sn * beta_u[0] + cs * beta_u[1]};
+  for (int i = 0; i < 3; ++i) {
+    node.m[i] = m[i];
+    node.t1[i] = cs * u1[i] + sn * u2[i];
+    node.t2[i] = -sn * u1[i] + cs * u2[i];
+  }
+  // Curvatures clamped to |kappa| radius^2 <= 2 radius (|kappa| rho^2 <= 2 radius for any rho) and
+  // slopes to 16, so that every term of the bound stays within ~20 x the node's size (the margin).
+  const double lim = radius > 1e-30 ? 2 * inv_r : 0.0;
+  for (int k = 0; k < 2; ++k) {
+    node.beta[k] = std::isfinite(beta[k]) && radius > 1e-30 ? float(std::max(-16.0, std::min(16.0, beta[k]))) : 0.0f;
+    const double kap = std::isfinite(eig[k]) ? -eig[k] : 0.0;  // h = -w' K w
+    node.kappa[k] = float(std::max(-lim, std::min(lim, kap)));
+  }
+  const double k1 = node.kappa[0], k2 = node.kappa[1], b1 = node.beta[0], b2 = node.beta[1];
+  const double p1 = std::max(k1, 0.0), p2 = std::max(k2, 0.0), n1 = std::max(-k1, 0.0), n2 = std::max(-k2, 0.0);
+  double rho[2] = {0, 0}, amax = -INFINITY, bmin = INFINITY;
+  for (uint32_t k = begin; k < begin + count; ++k) {
+    const double d[3] = {b.x[k] - c[0], b.y[k] - c[1], b.z[k] - c[2]};
+    const double h = dot3(d, node.m), w1 = dot3(d, node.t1), w2 = dot3(d, node.t2);
+    rho[0] = std::max(rho[0], std::abs(w1)), rho[1] = std::max(rho[1], std::abs(w2));
+    const double lin = h - (b1 * w1 + b2 * w2), q1 = w1 * w1, q2 = w2 * w2;
+    amax = std::max(amax, lin + (p1 * q1 + p2 * q2));
+    bmin = std::min(bmin, lin - (n1 * q1 + n2 * q2));
+  }
+  node.rho[0] = round_up(rho[0]), node.rho[1] = round_up(rho[1]);
+  node.a = round_up(amax);
+  node.b = round_down(bmin);
+  if (!std::isfinite(node.a) || !std::isfinite(node.b) || !std::isfinite(node.rho[0]) || !std::isfinite(node.rho[1])) {
+    // Out of float range: a node never skipped (its bound is +inf or NaN).
+    node.a = INFINITY, node.b = -INFINITY;
+  }
+}
+
+// Runs f(i) for i in [0, n) on `threads` threads (the caller one of them), `chunk` at a time.
+template <class F>
+void parallel_for(size_t n, unsigned threads, size_t chunk, const F& f) {
+  const size_t chunks = (n + chunk - 1) / chunk;
+  const unsigned t = unsigned(std::min<size_t>(threads, chunks));
+  std::atomic<size_t> next{0};
+  auto run = [&] {
+    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
+      for (size_t i = c * chunk, end = std::min(n, (c + 1) * chunk); i < end; ++i) f(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < t; ++k) {
+    try {
+      pool.emplace_back(run);
+    } catch (...) {
+      break;  // fewer threads: the calling thread takes what is left
+    }
+  }
+  run();
+  for (auto& th : pool) th.join();
+}
+
+Bvh build(const std::vector<float>& positions, const std::vector<float>& normals, unsigned threads) {
   const size_t n = positions.size() / 3;
   Bvh b;
   if (n == 0) return b;
-  std::vector<uint32_t> perm(n);
-  for (size_t i = 0; i < n; ++i) perm[i] = uint32_t(i);
-  b.nodes.reserve(n / 2 + 1);
+  std::vector<Point> pts(n);
+  for (size_t i = 0; i < n; ++i)
+    pts[i] = Point{{positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]}, uint32_t(i)};
+  // The tree's shape depends on n alone (median splits: a node of c points has children of c / 2
+  // and c - c / 2), so it is laid out first, breadth-first (parents before children, each level
+  // contiguous); then each level's nodes are split in parallel, their point ranges disjoint.
   auto fresh = [](uint32_t begin, uint32_t count) {
     Node node{};
     node.begin = begin, node.count = count;
     return node;
   };
+  b.nodes.reserve(n / 2 + 2);
   b.nodes.push_back(fresh(0, uint32_t(n)));
-  std::vector<uint32_t> todo = {0};
-  while (!todo.empty()) {
-    const uint32_t ni = todo.back();
-    todo.pop_back();
+  std::vector<uint8_t> depth = {0};
+  std::vector<size_t> levels = {0};  // the first node of each level, then the end
+  for (size_t ni = 0; ni < b.nodes.size(); ++ni) {
+    if (depth[ni] != depth[levels.back()]) levels.push_back(ni);
     const uint32_t begin = b.nodes[ni].begin, count = b.nodes[ni].count;
-    double lo[3], hi[3], m[3] = {0, 0, 0};
-    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = double(positions[3 * size_t(perm[begin]) + a]);
-    for (uint32_t k = begin; k < begin + count; ++k) {
-      const float* q = &positions[3 * size_t(perm[k])];
-      const float* nq = &normals[3 * size_t(perm[k])];
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], double(q[a])), hi[a] = std::max(hi[a], double(q[a]));
-      if (std::isfinite(nq[0]) && std::isfinite(nq[1]) && std::isfinite(nq[2]))
-        for (int a = 0; a < 3; ++a) m[a] += nq[a];
-    }
-    const double ml = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-    Node& node = b.nodes[ni];
-    for (int a = 0; a < 3; ++a) {
-      node.c[a] = 0.5 * (lo[a] + hi[a]);
-      node.e[a] = std::max(hi[a] - node.c[a], node.c[a] - lo[a]);
-      node.m[a] = ml > 1e-6 * count ? m[a] / ml : 0.0;
-    }
-    node.smax = -INFINITY;
-    for (uint32_t k = begin; k < begin + count; ++k) {
-      const float* q = &positions[3 * size_t(perm[k])];
-      node.smax = std::max(node.smax, ((q[0] - node.c[0]) * node.m[0] + (q[1] - node.c[1]) * node.m[1]) +
-                                          (q[2] - node.c[2]) * node.m[2]);
-    }
     if (count <= kLeafSize) continue;
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
-      if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
-    const uint32_t half = count / 2;
-    // Ties broken by index: the same tree whatever the standard library's nth_element does.
-    std::nth_element(perm.begin() + begin, perm.begin() + begin + half, perm.begin() + begin + count,
-                     [&](uint32_t u, uint32_t v) {
-                       const float fu = positions[3 * size_t(u) + axis], fv = positions[3 * size_t(v) + axis];
-                       return fu < fv || (fu == fv && u < v);
-                     });
-    const uint32_t left = uint32_t(b.nodes.size());
-    b.nodes[ni].left = left;
-    b.nodes.push_back(fresh(begin, half));
-    b.nodes.push_back(fresh(begin + half, count - half));
-    todo.push_back(left + 1);
-    todo.push_back(left);
+    b.nodes[ni].left = uint32_t(b.nodes.size());
+    b.nodes.push_back(fresh(begin, count / 2));
+    b.nodes.push_back(fresh(begin + count / 2, count - count / 2));
+    depth.push_back(uint8_t(depth[ni] + 1)), depth.push_back(uint8_t(depth[ni] + 1));
   }
-  b.x.resize(n), b.y.resize(n), b.z.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    const float* q = &positions[3 * size_t(perm[k])];
-    b.x[k] = q[0], b.y[k] = q[1], b.z[k] = q[2];
+  levels.push_back(b.nodes.size());
+  std::vector<float> boxes(6 * b.nodes.size());  // lo, hi per node, for the fit
+  for (size_t l = 0; l + 1 < levels.size(); ++l)
+    parallel_for(levels[l + 1] - levels[l], threads, 1, [&](size_t k) {
+      const size_t ni = levels[l] + k;
+      const uint32_t begin = b.nodes[ni].begin, count = b.nodes[ni].count;
+      float* lo = &boxes[6 * ni];
+      float* hi = lo + 3;
+      for (int a = 0; a < 3; ++a) lo[a] = hi[a] = pts[begin].x[a];
+      for (uint32_t j = begin + 1; j < begin + count; ++j)
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], pts[j].x[a]), hi[a] = std::max(hi[a], pts[j].x[a]);
+      if (!b.nodes[ni].left) return;
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (double(hi[a]) - lo[a] > double(hi[axis]) - lo[axis]) axis = a;
+      // Ties broken by index: the same tree whatever the standard library's nth_element does.
+      std::nth_element(pts.begin() + begin, pts.begin() + begin + count / 2, pts.begin() + begin + count,
+                       [axis](const Point& u, const Point& v) {
+                         return u.x[axis] < v.x[axis] || (u.x[axis] == v.x[axis] && u.id < v.id);
+                       });
+    });
+  b.x.resize(n), b.y.resize(n), b.z.resize(n), b.id.resize(n);
+  for (size_t k = 0; k < n; ++k) b.x[k] = pts[k].x[0], b.y[k] = pts[k].x[1], b.z[k] = pts[k].x[2], b.id[k] = pts[k].id;
+  pts = {};
+  for (int a = 0; a < 3; ++a) {
+    b.c0[a] = 0.5 * (double(boxes[a]) + double(boxes[3 + a]));
+    b.e0[a] = 0.5 * (double(boxes[3 + a]) - double(boxes[a]));
   }
+  // The sums of the (finite) normals, bottom-up.
+  std::vector<double> sum(3 * b.nodes.size(), 0.0);
+  for (size_t ni = b.nodes.size(); ni-- > 0;) {
+    const Node& node = b.nodes[ni];
+    double* s = &sum[3 * ni];
+    if (node.left) {
+      for (int a = 0; a < 3; ++a) s[a] = sum[3 * node.left + a] + sum[3 * (node.left + 1) + a];
+      continue;
+    }
+    for (uint32_t k = node.begin; k < node.begin + node.count; ++k) {
+      const float* nq = &normals[3 * size_t(b.id[k])];
+      if (std::isfinite(nq[0]) && std::isfinite(nq[1]) && std::isfinite(nq[2]))
+        for (int a = 0; a < 3; ++a) s[a] += nq[a];
+    }
+  }
+  parallel_for(b.nodes.size(), threads, 256,
+               [&](size_t ni) { fit_node(b.nodes[ni], b, &sum[3 * ni], &boxes[6 * ni], &boxes[6 * ni + 3]); });
   return b;
 }
 
@@ -118,25 +295,37 @@ inline double height(double qx, double qy, double qz, const double p[3], const d
   return ((qx - p[0]) * n[0] + (qy - p[1]) * n[1]) + (qz - p[2]) * n[2];
 }
 
-// >= height(q) as computed for every point q of the node (see the top of the file); nf is
-// kMargin (1 + |n|_1).
-inline double bound(const Node& node, const double p[3], const double n[3], double nf) {
-  double dc = 0, box = 0, slab = node.smax, scale = 0;
-  for (int a = 0; a < 3; ++a) {
-    const double d = node.c[a] - p[a];
-    dc += d * n[a];
-    box += node.e[a] * std::abs(n[a]);
-    slab += node.e[a] * std::abs(n[a] - node.m[a]);
-    scale += std::abs(d) + node.e[a];
-  }
-  return dc + std::min(box, slab) + nf * scale;
+// max over |w| <= rho of sigma w - mu w^2 (mu >= 0).
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline double g(double mu, double sigma, double rho) {
+  const double as = std::abs(sigma);
+  return mu > 0 && as < 2 * mu * rho ? sigma * sigma / (4 * mu) : as * rho - mu * rho * rho;
+}
+
+// >= height(q) - margin for every point q of the node (see the top of the file).
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline double bound(const Node& node, const double p[3], const double n[3]) {
+  const double dc = (double(node.c[0]) - p[0]) * n[0] + (double(node.c[1]) - p[1]) * n[1] + (double(node.c[2]) - p[2]) * n[2];
+  const double C = dot3(n, node.m), s1 = dot3(n, node.t1), s2 = dot3(n, node.t2);
+  const double sg1 = s1 + C * double(node.beta[0]), sg2 = s2 + C * double(node.beta[1]);
+  const double k1 = node.kappa[0], k2 = node.kappa[1];
+  if (C >= 0)
+    return dc + C * double(node.a) + g(C * std::max(k1, 0.0), sg1, node.rho[0]) + g(C * std::max(k2, 0.0), sg2, node.rho[1]);
+  return dc + C * double(node.b) + g(-C * std::max(-k1, 0.0), sg1, node.rho[0]) + g(-C * std::max(-k2, 0.0), sg2, node.rho[1]);
 }
 
 // Whether some point has height > eps (or a NaN height) above the plane of (p, n).
 bool refuted(const Bvh& b, const double p[3], const double n[3], double eps) {
   if (b.nodes.empty()) return false;
-  const double nf = kMargin * (1 + std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]));
-  if (bound(b.nodes[0], p, n, nf) <= eps) return false;
+  double scale = 0;
+  for (int a = 0; a < 3; ++a) scale += std::abs(b.c0[a] - p[a]) + b.e0[a];
+  // A node is skipped when bound + margin <= eps.
+  const double t = eps - kMargin * (1 + std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2])) * scale;
+  if (bound(b.nodes[0], p, n) <= t) return false;
   // The tree halves the point count at every level: depth <= 32, and a depth-first search holds
   // at most one pending sibling per level.
   uint32_t stack[72];
@@ -149,8 +338,8 @@ bool refuted(const Bvh& b, const double p[3], const double n[3], double eps) {
         if (!(height(b.x[k], b.y[k], b.z[k], p, n) <= eps)) return true;
       continue;
     }
-    const double bl = bound(b.nodes[node.left], p, n, nf), br = bound(b.nodes[node.left + 1], p, n, nf);
-    const bool ol = !(bl <= eps), orr = !(br <= eps);
+    const double bl = bound(b.nodes[node.left], p, n), br = bound(b.nodes[node.left + 1], p, n);
+    const bool ol = !(bl <= t), orr = !(br <= t);
     // The child with the larger bound on top: it holds the likeliest refuting point.
     if (ol && orr) {
       if (bl >= br) stack[sp++] = node.left + 1, stack[sp++] = node.left;
@@ -191,35 +380,18 @@ std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& position
   for (float v : positions)
     if (!std::isfinite(v)) return flags;
 
-  const Bvh bvh = build(positions, normals);
-  auto work = [&](size_t lo, size_t hi) {
-    for (size_t i = lo; i < hi; ++i) {
-      const float* pf = &positions[3 * (first + i)];
-      const float* nf = &normals[3 * (first + i)];
-      if (!finite3(nf) || (nf[0] == 0 && nf[1] == 0 && nf[2] == 0)) continue;
-      const double p[3] = {pf[0], pf[1], pf[2]}, n[3] = {nf[0], nf[1], nf[2]};
-      flags[i] = refuted(bvh, p, n, eps) ? 0 : 1;
-    }
-  };
-
-  const size_t chunks = (count + kChunk - 1) / kChunk;
-  unsigned t = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-  t = unsigned(std::min<size_t>(t, chunks));
-  std::atomic<size_t> next{0};
-  auto run = [&] {
-    for (size_t c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-      work(c * kChunk, std::min(count, (c + 1) * kChunk));
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < t; ++k) {
-    try {
-      pool.emplace_back(run);
-    } catch (...) {
-      break;  // fewer threads: the calling thread takes what is left
-    }
-  }
-  run();
-  for (auto& th : pool) th.join();
+  const unsigned t = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  const Bvh bvh = build(positions, normals, t);
+  // Queries in BVH order (neighbours after one another, so their searches share cached nodes),
+  // each flag written once at its own index: the same flags for any thread count.
+  parallel_for(vertices, t, kChunk, [&](size_t k) {
+    const size_t v = bvh.id[k];
+    if (v < first || v - first >= count) return;
+    const float* nf = &normals[3 * v];
+    if (!finite3(nf) || (nf[0] == 0 && nf[1] == 0 && nf[2] == 0)) return;
+    const double p[3] = {bvh.x[k], bvh.y[k], bvh.z[k]}, n[3] = {nf[0], nf[1], nf[2]};
+    flags[v - first] = refuted(bvh, p, n, eps) ? 0 : 1;
+  });
   return flags;
 }
 
