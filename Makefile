@@ -33,6 +33,7 @@ bench: deps
 	$(BUILD)/bin/bench_project | tee bench/results/project.md
 	$(BUILD)/bin/bench_bake | tee bench/results/bake.md
 	$(BUILD)/bin/bench_rotate | tee bench/results/rotate.md
+	$(BUILD)/bin/bench_exact | tee bench/results/exact.md
 	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png
 
 clean:

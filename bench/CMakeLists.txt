@@ -1,4 +1,4 @@
-foreach(b bench_project bench_bake bench_interreflect bench_memory)
+foreach(b bench_project bench_bake bench_interreflect bench_memory bench_exact)
   add_executable(${b} ${b}.cpp ${CMAKE_SOURCE_DIR}/lib/api/api.cpp)
   target_link_libraries(${b} PRIVATE prt_core)
   target_compile_definitions(${b} PRIVATE PRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

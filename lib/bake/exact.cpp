@@ -9,10 +9,11 @@
 // For a query (p, n), with C = n.m and s_k = n.T_k, (q - p).n = (c - p).n + C h + s.w is then at
 // most (c - p).n + C a + sum_k g(C mu+_k, s_k + C beta_k, rho_k) when C >= 0 (b and |C| mu- when
 // C < 0), g(mu, sigma, rho) = max over |w| <= rho of sigma w - mu w^2, in closed form. This is
-// exact on planes, spheres and cylinders and tight to third order on smooth surfaces: a query
-// visits O(log V) nodes. (A box bound, centre.n + extent.|n|, is loose by the node's size: on a
-// sphere a query then visits O(sqrt V) nodes, and on a cylinder, whose tangent plane touches it
-// along a line, every node along the line: seconds at 1M vertices.)
+// exact on planes and loose by O(s^3) on smooth surfaces (s the node's size), so an exact vertex
+// visits O(log V) nodes: ~20-40 at 1M vertices on spheres, ellipsoids, tori and cylinders. (A box
+// or slab bound is loose by O(s) or O(s^2): on a sphere a query then visits O(sqrt V) nodes, ~75
+// at 1M, and on a cylinder, whose tangent plane touches it along a whole line, every node along
+// the line: O(V^1.5) in all.)
 //
 // Rounding safety: the bound is raised by kMargin (1 + |n|_1) (sum_i |c0_i - p_i| + e0_i) (c0,
 // e0: the root box's centre and half extent), which bounds the magnitude of every term of every
@@ -36,7 +37,7 @@ namespace prt {
 
 namespace {
 
-constexpr uint32_t kLeafSize = 8;
+constexpr uint32_t kLeafSize = 16;
 // Vertices (and nodes) per work item of a thread; the results do not depend on it.
 constexpr size_t kChunk = 2048;
 constexpr double kMargin = 1e-10;
@@ -143,10 +144,12 @@ void fit_node(Node& node, const Bvh& b, const double normal_sum[3], const float 
     const double h = dot3(d, m), w1 = dot3(d, u1) * inv_r, w2 = dot3(d, u2) * inv_r;
     const double f[6] = {1, w1, w2, w1 * w1, w1 * w2, w2 * w2};
     for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < 6; ++j) A[i][j] += f[i] * f[j];
+      for (int j = i; j < 6; ++j) A[i][j] += f[i] * f[j];
       y[i] += f[i] * h * inv_r;
     }
   }
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < i; ++j) A[i][j] = A[j][i];
   double trace = 0;
   for (int i = 0; i < 6; ++i) trace += A[i][i];
   for (int i = 0; i < 6; ++i) A[i][i] += 1e-9 * trace;  // a touch of ridge: degenerate point sets

@@ -18,13 +18,17 @@ namespace prt {
 // flags[i] = 1 when vertex `first + i` is exact, for i in [0, count): when for every vertex q of
 // `positions`, exact_height(q, p, n) <= eps, with p and n the position and normal of vertex
 // `first + i`. positions and normals: 3 floats per vertex, the same size, a multiple of 3.
-// Exactly the flags of the O(V^2) brute force over exact_height (the pruning is rounding-safe),
-// deterministic and independent of thread count. threads: 0 = all cores.
-// Conservative where it cannot certify: a vertex whose position or normal is not finite, or whose
-// normal is zero, gets 0; a non-finite position anywhere makes every flag 0; a NaN eps too.
+// For finite positions and non-zero finite normals, exactly the flags of the O(V^2) brute force
+// over exact_height (the pruning is rounding-safe, see exact.cpp); deterministic and independent
+// of thread count. threads: 0 = all cores.
+// Conservative where it cannot certify: a vertex whose normal is not finite or is zero gets 0; a
+// non-finite position anywhere makes every flag 0; so does a NaN eps (eps < 0: none is exact,
+// the vertex itself is at height 0).
 // The vertices need not lie on a traced triangle: every position counts as scene geometry.
-// Cost: a BVH over the positions, O(V log V), then a branch-and-bound query per vertex (a vertex
-// is usually refuted at once; an exact one descends only near itself).
+// Cost: a BVH over all the positions (O(V log V), built on every call: call it once for the
+// whole range rather than per chunk), then a branch-and-bound query per vertex of the range (a
+// vertex is usually refuted at once; an exact one descends only near itself): ~1 s of one core
+// at 1M vertices, half of it the BVH; ~80 bytes per vertex while it runs.
 // Throws prt::Error (PRT_ERROR_INVALID_ARGUMENT) on mismatched sizes or a range past the end.
 std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& positions, const std::vector<float>& normals,
                                               size_t first, size_t count, double eps, unsigned threads);
