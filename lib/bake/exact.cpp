@@ -44,7 +44,7 @@ constexpr double kMargin = 1e-10;
 // Points of a node used for its least-squares fit (evenly strided); the bound holds for all.
 constexpr uint32_t kFitPoints = 64;
 
-// 128 bytes: the frame in double (its orthonormality is part of the bound), the rest in float,
+// 136 bytes: the frame in double (its orthonormality is part of the bound), the rest in float,
 // rounded outward.
 struct Node {
   double m[3], t1[3], t2[3];
@@ -54,7 +54,8 @@ struct Node {
   float kappa[2];       // curvature along T1, T2: mu+ = max(kappa, 0), mu- = max(-kappa, 0)
   float rho[2];         // >= max |w_k| over the points
   uint32_t begin, count;  // points [begin, begin + count) in BVH order
-  uint32_t left;          // children left, left + 1; 0 for a leaf (the root is never a child)
+  uint32_t first;         // children [first, first + children); the root is never a child
+  uint32_t children;      // 2 to 4; 0 for a leaf
 };
 
 struct Point {
@@ -225,39 +226,37 @@ Bvh build(const std::vector<float>& positions, const std::vector<float>& normals
   std::vector<Point> pts(n);
   for (size_t i = 0; i < n; ++i)
     pts[i] = Point{{positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]}, uint32_t(i)};
-  // The tree's shape depends on n alone (median splits: a node of c points has children of c / 2
-  // and c - c / 2), so it is laid out first, breadth-first (parents before children, each level
-  // contiguous); then each level's nodes are split in parallel, their point ranges disjoint.
-  auto fresh = [](uint32_t begin, uint32_t count) {
-    Node node{};
-    node.begin = begin, node.count = count;
-    return node;
+  // A binary tree of median splits along the longest axis of each box. Its shape depends on n
+  // alone (a node of c points has children of c / 2 and c - c / 2), so it is laid out first,
+  // breadth-first (parents before children, each level contiguous); then each level's nodes are
+  // split in parallel, their point ranges disjoint.
+  struct Split {
+    uint32_t begin, count, left;  // left = 0: a leaf
+    uint8_t depth;
   };
-  b.nodes.reserve(n / 2 + 2);
-  b.nodes.push_back(fresh(0, uint32_t(n)));
-  std::vector<uint8_t> depth = {0};
+  std::vector<Split> bin = {{0, uint32_t(n), 0, 0}};
+  bin.reserve(n / 4 + 2);
   std::vector<size_t> levels = {0};  // the first node of each level, then the end
-  for (size_t ni = 0; ni < b.nodes.size(); ++ni) {
-    if (depth[ni] != depth[levels.back()]) levels.push_back(ni);
-    const uint32_t begin = b.nodes[ni].begin, count = b.nodes[ni].count;
-    if (count <= kLeafSize) continue;
-    b.nodes[ni].left = uint32_t(b.nodes.size());
-    b.nodes.push_back(fresh(begin, count / 2));
-    b.nodes.push_back(fresh(begin + count / 2, count - count / 2));
-    depth.push_back(uint8_t(depth[ni] + 1)), depth.push_back(uint8_t(depth[ni] + 1));
+  for (size_t ni = 0; ni < bin.size(); ++ni) {
+    if (bin[ni].depth != bin[levels.back()].depth) levels.push_back(ni);
+    const Split sp = bin[ni];
+    if (sp.count <= kLeafSize) continue;
+    bin[ni].left = uint32_t(bin.size());
+    bin.push_back({sp.begin, sp.count / 2, 0, uint8_t(sp.depth + 1)});
+    bin.push_back({sp.begin + sp.count / 2, sp.count - sp.count / 2, 0, uint8_t(sp.depth + 1)});
   }
-  levels.push_back(b.nodes.size());
-  std::vector<float> boxes(6 * b.nodes.size());  // lo, hi per node, for the fit
+  levels.push_back(bin.size());
+  std::vector<float> boxes(6 * bin.size());  // lo, hi per binary node
   for (size_t l = 0; l + 1 < levels.size(); ++l)
     parallel_for(levels[l + 1] - levels[l], threads, 1, [&](size_t k) {
       const size_t ni = levels[l] + k;
-      const uint32_t begin = b.nodes[ni].begin, count = b.nodes[ni].count;
+      const uint32_t begin = bin[ni].begin, count = bin[ni].count;
       float* lo = &boxes[6 * ni];
       float* hi = lo + 3;
       for (int a = 0; a < 3; ++a) lo[a] = hi[a] = pts[begin].x[a];
       for (uint32_t j = begin + 1; j < begin + count; ++j)
         for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], pts[j].x[a]), hi[a] = std::max(hi[a], pts[j].x[a]);
-      if (!b.nodes[ni].left) return;
+      if (!bin[ni].left) return;
       int axis = 0;
       for (int a = 1; a < 3; ++a)
         if (double(hi[a]) - lo[a] > double(hi[axis]) - lo[axis]) axis = a;
@@ -274,13 +273,41 @@ Bvh build(const std::vector<float>& positions, const std::vector<float>& normals
     b.c0[a] = 0.5 * (double(boxes[a]) + double(boxes[3 + a]));
     b.e0[a] = 0.5 * (double(boxes[3 + a]) - double(boxes[a]));
   }
+  // The searched tree: every other level of the binary one (children are grandchildren, or a
+  // child that is a leaf), so half the nodes to fit and to pop.
+  std::vector<uint32_t> of;  // the binary node of each node
+  of.reserve(bin.size() / 2 + 2);
+  auto fresh = [&](uint32_t bi) {
+    Node node{};
+    node.begin = bin[bi].begin, node.count = bin[bi].count;
+    b.nodes.push_back(node);
+    of.push_back(bi);
+  };
+  b.nodes.reserve(bin.size() / 2 + 2);
+  fresh(0);
+  for (size_t ni = 0; ni < b.nodes.size(); ++ni) {
+    const Split& sp = bin[of[ni]];
+    if (!sp.left) continue;
+    b.nodes[ni].first = uint32_t(b.nodes.size());
+    for (uint32_t c = sp.left; c < sp.left + 2; ++c) {
+      if (!bin[c].left) {
+        fresh(c);
+      } else {
+        fresh(bin[c].left);
+        fresh(bin[c].left + 1);
+      }
+    }
+    b.nodes[ni].children = uint32_t(b.nodes.size() - b.nodes[ni].first);
+  }
+  bin = {};
   // The sums of the (finite) normals, bottom-up.
   std::vector<double> sum(3 * b.nodes.size(), 0.0);
   for (size_t ni = b.nodes.size(); ni-- > 0;) {
     const Node& node = b.nodes[ni];
     double* s = &sum[3 * ni];
-    if (node.left) {
-      for (int a = 0; a < 3; ++a) s[a] = sum[3 * node.left + a] + sum[3 * (node.left + 1) + a];
+    if (node.children) {
+      for (uint32_t c = node.first; c < node.first + node.children; ++c)
+        for (int a = 0; a < 3; ++a) s[a] += sum[3 * c + a];
       continue;
     }
     for (uint32_t k = node.begin; k < node.begin + node.count; ++k) {
@@ -289,8 +316,9 @@ Bvh build(const std::vector<float>& positions, const std::vector<float>& normals
         for (int a = 0; a < 3; ++a) s[a] += nq[a];
     }
   }
-  parallel_for(b.nodes.size(), threads, 256,
-               [&](size_t ni) { fit_node(b.nodes[ni], b, &sum[3 * ni], &boxes[6 * ni], &boxes[6 * ni + 3]); });
+  parallel_for(b.nodes.size(), threads, 256, [&](size_t ni) {
+    fit_node(b.nodes[ni], b, &sum[3 * ni], &boxes[6 * size_t(of[ni])], &boxes[6 * size_t(of[ni]) + 3]);
+  });
   return b;
 }
 
@@ -329,29 +357,31 @@ bool refuted(const Bvh& b, const double p[3], const double n[3], double eps) {
   // A node is skipped when bound + margin <= eps.
   const double t = eps - kMargin * (1 + std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2])) * scale;
   if (bound(b.nodes[0], p, n) <= t) return false;
-  // The tree halves the point count at every level: depth <= 32, and a depth-first search holds
-  // at most one pending sibling per level.
-  uint32_t stack[72];
+  // The binary tree halves the point count at every level: depth <= 32, 16 levels here, and a
+  // depth-first search holds at most 3 pending siblings per level.
+  uint32_t stack[64];
   int sp = 0;
   stack[sp++] = 0;
   while (sp > 0) {
     const Node& node = b.nodes[stack[--sp]];
-    if (node.left == 0) {
+    if (node.children == 0) {
       for (uint32_t k = node.begin; k < node.begin + node.count; ++k)
         if (!(height(b.x[k], b.y[k], b.z[k], p, n) <= eps)) return true;
       continue;
     }
-    const double bl = bound(b.nodes[node.left], p, n), br = bound(b.nodes[node.left + 1], p, n);
-    const bool ol = !(bl <= t), orr = !(br <= t);
-    // The child with the larger bound on top: it holds the likeliest refuting point.
-    if (ol && orr) {
-      if (bl >= br) stack[sp++] = node.left + 1, stack[sp++] = node.left;
-      else stack[sp++] = node.left, stack[sp++] = node.left + 1;
-    } else if (ol) {
-      stack[sp++] = node.left;
-    } else if (orr) {
-      stack[sp++] = node.left + 1;
+    // The open children, pushed by increasing bound: the largest (the likeliest to hold a
+    // refuting point) is searched first.
+    double bd[4];
+    uint32_t id[4];
+    int open = 0;
+    for (uint32_t c = node.first; c < node.first + node.children; ++c) {
+      const double v = bound(b.nodes[c], p, n);
+      if (v <= t) continue;
+      int j = open++;
+      for (; j > 0 && bd[j - 1] > v; --j) bd[j] = bd[j - 1], id[j] = id[j - 1];
+      bd[j] = v, id[j] = c;
     }
+    for (int j = 0; j < open; ++j) stack[sp++] = id[j];
   }
   return false;
 }

@@ -28,7 +28,7 @@ namespace prt {
 // Cost: a BVH over all the positions (O(V log V), built on every call: call it once for the
 // whole range rather than per chunk), then a branch-and-bound query per vertex of the range (a
 // vertex is usually refuted at once; an exact one descends only near itself): ~1 s of one core
-// at 1M vertices, half of it the BVH; ~80 bytes per vertex while it runs.
+// at 1M vertices, half of it the BVH; ~65 bytes per vertex while it runs.
 // Throws prt::Error (PRT_ERROR_INVALID_ARGUMENT) on mismatched sizes or a range past the end.
 std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& positions, const std::vector<float>& normals,
                                               size_t first, size_t count, double eps, unsigned threads);
