@@ -373,8 +373,9 @@ TEST_CASE("exact vertices: noisy and awkward scenes as the brute force", "[exact
   }
 }
 
-// A ~1M-vertex sphere: all exact. Measured at 1,000,002 vertices on 2 cores (Release): see
-// bench/results/exact.md (bench_exact); this test asserts no time.
+// A ~1M-vertex sphere: all exact. On the 2-core build machine (Release) this call takes ~0.5 s
+// on 2 threads, ~0.9 s on one, ~0.3 s of it the BVH (bench/results/exact.md, bench_exact); the
+// test asserts no time.
 TEST_CASE("exact vertices: a 1M-vertex sphere, all exact", "[exact]") {
   Cloud c;
   c.p.reserve(3 * 1000002), c.n.reserve(3 * 1000002);
