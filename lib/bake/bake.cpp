@@ -360,9 +360,11 @@ void Baker::run() {
   sample(plan, 0, 0.0, adaptive ? 0.5 * direct_share : direct_share);
   passes_ = 1;
   if (adaptive) {
-    // Convergence of the variance with n: 1 for independent samples; ~1.5 for the QMC
-    // samplers (bench/results/adaptive.md) on the first step, then fitted to the passes.
-    double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.5;
+    // Convergence of the variance with n, var ~ n^-alpha: 1 for independent samples; for the
+    // QMC samplers 1.6 from the pilot to the next pass (measured on bunny_5k and Mary, whose
+    // fixed-N bakes give 1.5 between 256 and 4096 samples and a little more from the pilot's
+    // 64: bench/results/adaptive.md), then fitted to the passes.
+    double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
     constexpr int kMaxPasses = 6;
     while (passes_ < kMaxPasses && estimated_error() > o_.target_error) {
       const std::vector<uint32_t> n = allocate(alpha);
