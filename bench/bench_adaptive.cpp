@@ -110,7 +110,7 @@ int main(int argc, char** argv) try {
   }
   if (meshes.empty())
     meshes = {PRT_SOURCE_DIR "/tests/data/meshes/bunny_5k.obj", PRT_SOURCE_DIR "/tests/data/games202/mary.obj",
-              PRT_SOURCE_DIR "/tests/data/meshes/cornell_box.obj"};
+              PRT_SOURCE_DIR "/tests/data/meshes/cornell_box_tess.obj", PRT_SOURCE_DIR "/tests/data/meshes/teapot_1k.obj"};
   prt_context* ctx = nullptr;
   check(prt_context_create(nullptr, &ctx), nullptr);
   std::FILE* csv = std::fopen((out + "/adaptive.csv").c_str(), "w");

@@ -178,6 +178,7 @@ int main(int argc, char** argv) try {
   // 3. Throughput against Embree alone: the default bake (cosine hemisphere, control variate)
   // and the plain estimator on prt 0.2's sphere sampler (which sums every unoccluded sample).
   const uint32_t tn = 4096;
+  bake(ctx, scene, PRT_SAMPLER_COSINE, PRT_ESTIMATOR_CONTROL_VARIATE, 8, PRT_PRECISION_FLOAT);  // the engine is made
   for (const auto& [label, sampler, est] : {std::tuple{"default (cosine hemisphere, control variate)", PRT_SAMPLER_COSINE, PRT_ESTIMATOR_CONTROL_VARIATE},
                                            std::tuple{"sphere fibonacci, plain", PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_PLAIN}}) {
     size_t rays = 0;
