@@ -429,6 +429,13 @@ PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, co
 /* Writes the binary transport file (docs/formats.md), by the output rule below. */
 PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path);
 
+/* Writes the binary transport file with its error map (docs/formats.md: flags bit 0, then the
+ * standard error of each value after the data), by the output rule below, as prt_transport_write
+ * does otherwise. prt_transport_read of it gives std_error back (prt_transport_info) and
+ * prt_bake_stats.estimated_error recomputed from it. A transport without std_error (NULL in
+ * prt_transport_info), or read from a version 1 file, is PRT_ERROR_INVALID_ARGUMENT. */
+PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_transport* t, const char* path);
+
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
 

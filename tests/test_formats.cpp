@@ -697,8 +697,10 @@ TEST_CASE("binary transport: every corrupted field is named", "[formats]") {
   set_u32(b, 32, 0xbf800000);  // -1
   bad(b, PRT_ERROR_BAD_INPUT, path + ": albedo[0] -1.000000 is outside [0, 1]");
   b = good;
-  set_u32(b, 44, 7);
-  bad(b, PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes 44-47) is 7, not 0");
+  set_u32(b, 44, 7);  // bit 0 is the error map's; the others are not defined
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": flags (bytes 44-47) is 7: bits 0x6 are not defined");
+  set_u32(b, 44, 0x80000000u);
+  bad(b, PRT_ERROR_BAD_INPUT, path + ": flags (bytes 44-47) is 2147483648: bits 0x80000000 are not defined");
   b = good;
   set_u32(b, 4, 1);  // as version 1, bytes 28-31 are reserved
   bad(b, PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes 28-31) is 2, not 0");

@@ -43,6 +43,29 @@ using prt::api::require_order;
 
 void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.data(), v.size() * sizeof(double)); }
 
+// What apply_albedo leaves to its caller: the bake's stats, and the standard errors scaled as the
+// values are (T = rho/pi G with rho/pi >= 0, so se(T) = rho/pi se(G)): apply_albedo itself of a
+// transport whose values are G's standard errors. The estimated error is then that of T (the same
+// as G's unless the albedo varies over the vertices). Only what apply_albedo did not fill.
+void carry_errors(const prt_transport& g, const prt_scene& scene, const float albedo[3], prt_transport& t) {
+  if (t.std_error.empty() && !g.std_error.empty()) {
+    prt_transport e;
+    e.order = g.order;
+    e.channels = g.channels;
+    e.units = g.units;
+    e.vertex_count = g.vertex_count;
+    e.type = g.type;
+    std::copy(g.albedo, g.albedo + 3, e.albedo);
+    e.type_known = g.type_known;
+    e.data = g.std_error;
+    t.std_error = std::move(prt::apply_albedo(e, scene, albedo)->data);
+  }
+  if (t.stats.vertices == 0 && g.stats.vertices != 0) {
+    t.stats = g.stats;
+    if (!t.std_error.empty()) t.stats.estimated_error = prt::estimated_error_of(t.data, t.std_error);
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -320,7 +343,9 @@ PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, co
     require(geometric != nullptr, "transport is NULL");
     require(out != nullptr, "out is NULL");
     *out = nullptr;
-    *out = prt::apply_albedo(*geometric, *scene, albedo).release();
+    std::unique_ptr<prt_transport> t = prt::apply_albedo(*geometric, *scene, albedo);
+    carry_errors(*geometric, *scene, albedo, *t);
+    *out = t.release();
   });
 }
 
@@ -329,6 +354,14 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
     require(t != nullptr, "transport is NULL");
     require(path != nullptr, "path is NULL");
     prt::write_transport_file(path, *t);
+  });
+}
+
+PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_transport* t, const char* path) {
+  return guard(ctx, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(path != nullptr, "path is NULL");
+    prt::write_transport_file(path, *t, true);
   });
 }
 

@@ -104,11 +104,27 @@ std::string encode_transport(const TransportFile& t) {
                " channel " + std::to_string(i / coeffs % t.channels) + " coefficient " +
                std::to_string(i % coeffs) + " is not finite");
 
+  const bool error_map = t.error_map;
+  if (error_map) {
+    if (t.version != 2)
+      fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": a version 1 file has no error map");
+    if (t.std_error.size() != n)
+      fail(PRT_ERROR_INVALID_ARGUMENT, std::string(what) + ": the error map has " + std::to_string(t.std_error.size()) +
+                                           " floats, the data " + std::to_string(n));
+    for (size_t i = 0; i < n; ++i)
+      if (!(std::isfinite(t.std_error[i]) && t.std_error[i] >= 0.0f))
+        fail(PRT_ERROR_INVALID_ARGUMENT,
+             std::string(what) + ": error map (std_error) vertex " + std::to_string(i / (coeffs * t.channels)) +
+                 " channel " + std::to_string(i / coeffs % t.channels) + " coefficient " + std::to_string(i % coeffs) +
+                 " is " + std::to_string(t.std_error[i]) + ", not finite and >= 0");
+  }
+
   const size_t head = header_bytes(t.version);
   size_t data_bytes = checked_mul(n, 4, what);
-  if (data_bytes > std::numeric_limits<size_t>::max() - head)
+  const size_t body_bytes = checked_mul(data_bytes, error_map ? 2 : 1, what);
+  if (body_bytes > std::numeric_limits<size_t>::max() - head)
     fail(PRT_ERROR_OVERFLOW, std::string(what) + ": file size overflows");
-  std::string out(head + data_bytes, '\0');
+  std::string out(head + body_bytes, '\0');
   unsigned char* p = reinterpret_cast<unsigned char*>(&out[0]);
   std::memcpy(p, "PRTT", 4);
   put_u32(p + 4, t.version);
@@ -125,18 +141,21 @@ std::string encode_transport(const TransportFile& t) {
       std::memcpy(&u, &t.albedo[c], 4);
       put_u32(p + 32 + 4 * c, u);
     }
-    put_u32(p + 44, 0);
+    put_u32(p + 44, error_map ? kPrttFlagErrorMap : 0);
   }
-  unsigned char* d = p + head;
-  if (kLittleEndianHost) {
-    if (n) std::memcpy(d, t.data.data(), data_bytes);
-  } else {
-    for (size_t i = 0; i < n; ++i) {
-      uint32_t u;
-      std::memcpy(&u, &t.data[i], 4);
-      put_u32(d + 4 * i, u);
+  auto put_floats = [&](unsigned char* d, const std::vector<float>& v) {
+    if (kLittleEndianHost) {
+      if (n) std::memcpy(d, v.data(), data_bytes);
+    } else {
+      for (size_t i = 0; i < n; ++i) {
+        uint32_t u;
+        std::memcpy(&u, &v[i], 4);
+        put_u32(d + 4 * i, u);
+      }
     }
-  }
+  };
+  put_floats(p + head, t.data);
+  if (error_map) put_floats(p + head + data_bytes, t.std_error);
   return out;
 }
 
@@ -210,9 +229,23 @@ TransportFile read_transport(const std::string& path) {
     t.type = 0;
     t.albedo[0] = t.albedo[1] = t.albedo[2] = 0.0f;  // unknown
   }
-  if (reserved != 0)
-    fail(PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes " + std::to_string(reserved_at) + "-" +
-                                  std::to_string(reserved_at + 3) + ") is " + std::to_string(reserved) + ", not 0");
+  // Version 1: reserved, 0. Version 2: flags, of which bit 0 (an error map follows the data) is
+  // the only one defined.
+  bool error_map = false;
+  if (version == 1) {
+    if (reserved != 0)
+      fail(PRT_ERROR_BAD_INPUT, path + ": reserved field (bytes " + std::to_string(reserved_at) + "-" +
+                                    std::to_string(reserved_at + 3) + ") is " + std::to_string(reserved) + ", not 0");
+  } else {
+    if ((reserved & ~kPrttFlagErrorMap) != 0) {
+      char bits[16];
+      std::snprintf(bits, sizeof bits, "0x%x", unsigned(reserved & ~kPrttFlagErrorMap));
+      fail(PRT_ERROR_BAD_INPUT, path + ": flags (bytes 44-47) is " + std::to_string(reserved) + ": bits " + bits +
+                                    " are not defined (bit 0 is the only flag: an error map follows the data)");
+    }
+    error_map = (reserved & kPrttFlagErrorMap) != 0;
+  }
+  t.error_map = error_map;
 
   const std::string size_what = path + ": data size (vertex_count " +
                                 std::to_string(t.vertex_count) + " x channels " +
@@ -233,40 +266,84 @@ TransportFile read_transport(const std::string& path) {
                                   " bytes after the header, vertex_count " +
                                   std::to_string(t.vertex_count) + " needs " +
                                   std::to_string(data_bytes));
-  if (remaining > data_bytes)
-    fail(PRT_ERROR_BAD_INPUT, path + ": " + std::to_string(remaining - data_bytes) +
+  remaining -= data_bytes;
+  if (error_map) {  // as many bytes again: the error map
+    if (remaining < data_bytes)
+      fail(PRT_ERROR_BAD_INPUT, path + ": truncated error map (flags bit 0): " + std::to_string(remaining) +
+                                    " bytes after the data, vertex_count " + std::to_string(t.vertex_count) +
+                                    " needs " + std::to_string(data_bytes));
+    if (remaining > data_bytes)
+      fail(PRT_ERROR_BAD_INPUT, path + ": " + std::to_string(remaining - data_bytes) +
+                                    " extra bytes after the error map (vertex_count " +
+                                    std::to_string(t.vertex_count) + " needs " + std::to_string(data_bytes) + ")");
+  } else if (remaining > 0) {
+    fail(PRT_ERROR_BAD_INPUT, path + ": " + std::to_string(remaining) +
                                   " extra bytes after the data (vertex_count " +
                                   std::to_string(t.vertex_count) + " needs " +
                                   std::to_string(data_bytes) + ")");
+  }
   if (std::fseek(f, static_cast<long>(head), SEEK_SET) != 0) read_fail("the data");
 
-  t.data.resize(n);
-  if (n) {
-    if (std::fread(t.data.data(), 4, n, f) != n) {
-      if (std::ferror(f)) read_fail("the data");
-      fail(PRT_ERROR_BAD_INPUT, path + ": truncated data (the file shrank while reading)");
+  auto read_floats = [&](std::vector<float>& v, const char* what) {
+    v.resize(n);
+    if (!n) return;
+    if (std::fread(v.data(), 4, n, f) != n) {
+      if (std::ferror(f)) read_fail(what);
+      fail(PRT_ERROR_BAD_INPUT, path + ": truncated " + what + " (the file shrank while reading)");
     }
     if (!kLittleEndianHost) {
       for (size_t i = 0; i < n; ++i) {
         unsigned char b[4];
-        std::memcpy(b, &t.data[i], 4);
+        std::memcpy(b, &v[i], 4);
         uint32_t u = get_u32(b);
-        std::memcpy(&t.data[i], &u, 4);
+        std::memcpy(&v[i], &u, 4);
       }
     }
-  }
+  };
+  read_floats(t.data, "data");
   size_t coeffs = static_cast<size_t>(t.order + 1) * (t.order + 1);
+  auto where = [&](size_t i) {
+    return "vertex " + std::to_string(i / (coeffs * t.channels)) + " channel " + std::to_string(i / coeffs % t.channels) +
+           " coefficient " + std::to_string(i % coeffs);
+  };
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(t.data[i]))
-      fail(PRT_ERROR_BAD_INPUT,
-           path + ": vertex " + std::to_string(i / (coeffs * t.channels)) + " channel " +
-               std::to_string(i / coeffs % t.channels) + " coefficient " +
-               std::to_string(i % coeffs) + " is not finite (" +
-               (std::isnan(t.data[i]) ? "NaN" : "Inf") + ")");
+      fail(PRT_ERROR_BAD_INPUT, path + ": " + where(i) + " is not finite (" + (std::isnan(t.data[i]) ? "NaN" : "Inf") + ")");
+  if (error_map) {
+    read_floats(t.std_error, "error map");
+    for (size_t i = 0; i < n; ++i) {
+      const float e = t.std_error[i];
+      if (!std::isfinite(e))
+        fail(PRT_ERROR_BAD_INPUT, path + ": error map (std_error) " + where(i) + " is not finite (" +
+                                      (std::isnan(e) ? "NaN" : "Inf") + ")");
+      if (e < 0.0f)
+        fail(PRT_ERROR_BAD_INPUT, path + ": error map (std_error) " + where(i) + " is negative (" +
+                                      std::to_string(e) + "): a standard error is >= 0");
+    }
+  }
   return t;
 }
 
-TransportFile transport_file_of(const prt_transport& t) {
+double estimated_error_of(const std::vector<float>& data, const std::vector<float>& std_error) {
+  if (std_error.size() != data.size()) return -1.0;
+  double var = 0.0, sq = 0.0;
+  for (float e : std_error) var += double(e) * double(e);
+  for (float d : data) sq += double(d) * double(d);
+  if (var == 0.0) return 0.0;
+  if (!(sq > 0.0) || !std::isfinite(var) || !std::isfinite(sq)) return -1.0;
+  return std::sqrt(var) / std::sqrt(sq);
+}
+
+TransportFile transport_file_of(const prt_transport& t, bool error_map) {
+  if (error_map && t.std_error.empty() && !t.data.empty())
+    fail(PRT_ERROR_INVALID_ARGUMENT,
+         "the transport has no std_error (standard errors) to write as an error map: it was read from a file "
+         "without one, or made by a call that does not estimate them");
+  if (error_map && !t.type_known)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport was read from a version 1 .prtt, which has no error map");
+  if (error_map && t.std_error.size() != t.data.size())
+    fail(PRT_ERROR_INTERNAL, "the transport's std_error has " + std::to_string(t.std_error.size()) +
+                                 " values, its data " + std::to_string(t.data.size()));
   TransportFile f;
   f.order = uint32_t(t.order);
   f.channels = uint32_t(t.channels);
@@ -276,6 +353,8 @@ TransportFile transport_file_of(const prt_transport& t) {
   f.type = uint32_t(t.type);
   std::copy(t.albedo, t.albedo + 3, f.albedo);
   f.data = t.data;
+  f.error_map = error_map;
+  if (error_map) f.std_error = t.std_error;
   return f;
 }
 
@@ -289,11 +368,19 @@ std::unique_ptr<prt_transport> transport_of_file(TransportFile&& f) {
   t->type = prt_transport_type(f.type);  // validated by read_transport
   std::copy(f.albedo, f.albedo + 3, t->albedo);
   t->data = std::move(f.data);
+  const bool error_map = f.error_map;
+  t->std_error = std::move(f.std_error);
+  // What the file records of the bake: no rays, samples or times; the error from the map.
+  t->stats = prt_bake_stats{sizeof(prt_bake_stats)};
+  t->stats.type = t->type;  // 0 for a version 1 file, which does not record it
+  t->stats.order = t->order;
+  t->stats.vertices = t->vertex_count;
+  t->stats.estimated_error = error_map ? estimated_error_of(t->data, t->std_error) : -1.0;
   return t;
 }
 
-void write_transport_file(const std::string& path, const prt_transport& t) {
-  write_file(path, encode_transport(transport_file_of(t)));
+void write_transport_file(const std::string& path, const prt_transport& t, bool error_map) {
+  write_file(path, encode_transport(transport_file_of(t, error_map)));
 }
 
 std::unique_ptr<prt_transport> read_transport_file(const std::string& path) {
