@@ -1,12 +1,17 @@
 // `prt bake`: per-vertex transport from the homework's prt.xml or from flags. Writes
 // DIR/light.txt and DIR/transport.txt as the homework does, and DIR/transport.prtt (the binary
 // file of docs/formats.md, in radiance units: albedo/pi applied).
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "common.hpp"
+#include "report.hpp"
 
 namespace prt_cli {
 
@@ -24,16 +29,31 @@ int progress_bar(void* user, double fraction) {
   return 0;
 }
 
+// The folder and file name of an output path ("report.json" is ./report.json).
+std::pair<std::string, std::string> split_path(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return {".", path};
+  return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
+}
+
+bool same_folder(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 struct Bake final : BakeCommand {
   std::string& device;
-  std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo;
+  std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report;
   int order = 2, bounces = 1;
-  uint32_t samples = 0;
+  uint32_t samples = 0, min_samples = 0;
   uint64_t seed = 0;
+  double target_error = 0;
   EnvOptions env_options;
-  bool layout_set = false, ldr_set = false, progress = false;
+  bool layout_set = false, ldr_set = false, progress = false, error_map = false;
   CLI::Option *type_opt = nullptr, *samples_opt = nullptr, *bounces_opt = nullptr, *sampler_opt = nullptr,
-              *estimator_opt = nullptr, *seed_opt = nullptr;
+              *estimator_opt = nullptr, *seed_opt = nullptr, *target_opt = nullptr, *min_samples_opt = nullptr;
+  // The whole command's time, for the report: from here (before parsing) to just before writing it.
+  const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
   explicit Bake(CLI::App& app, std::string& dev) : device(dev) {
     cmd = app.add_subcommand("bake", "Bake per-vertex transport: from prt.xml, or from --mesh and --env");
@@ -43,12 +63,38 @@ struct Bake final : BakeCommand {
     type_opt = cmd->add_option("--type", type, "unshadowed, shadowed or interreflected (alias: interreflection)")
                    ->check(CLI::IsMember({"unshadowed", "shadowed", "interreflected", "interreflection"}));
     bounces_opt = cmd->add_option("--bounces", bounces, "Indirect bounces (interreflection)")->check(CLI::Range(0, 64));
-    samples_opt = cmd->add_option("--samples", samples, "Directions per vertex (default 1024; prt.xml: PRTSampleCount)")
+    samples_opt = cmd->add_option("--samples", samples,
+                                  "Directions per vertex (default 1024; prt.xml: PRTSampleCount); with --target-error, "
+                                  "the most per vertex (default 65536)")
                       ->check(CLI::Range(1u, 1u << 26));
+    target_opt = cmd->add_option("--target-error", target_error,
+                                 "Bake until the estimated relative RMS error of the transport is at most E (> 0; "
+                                 "shadowed and interreflected): a pilot of --min-samples per vertex, then more where "
+                                 "the error is")
+                     ->check(CLI::Validator(
+                         [](std::string& text) -> std::string {
+                           char* end = nullptr;
+                           const double v = std::strtod(text.c_str(), &end);
+                           if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
+                             return "'" + text + "' is not a number > 0";
+                           return "";
+                         },
+                         "E > 0"));
+    min_samples_opt = cmd->add_option("--min-samples", min_samples,
+                                      "With --target-error: the pilot's directions per vertex (default 64)")
+                          ->check(CLI::Range(1u, 1u << 26));
+    cmd->add_option("--report", report,
+                    "Also write a JSON report of the bake (type, rays, samples, estimated error, times; docs/formats.md) "
+                    "to FILE, with the other outputs (into the output folder together when FILE is in it)");
+    cmd->add_flag("--error-map", error_map,
+                  "Write transport.prtt with its error map: the standard error of every value (docs/formats.md; "
+                  "prt-render --show error draws it)");
     cmd->add_option("--order,-l", order, "Highest SH band L")->check(CLI::Range(0, PRT_MAX_ORDER))->capture_default_str();
     cmd->add_option("--albedo", albedo, "Default albedo: R or R,G,B in [0, 1] (default 1)");
-    sampler_opt = cmd->add_option("--sampler", sampler, "random, stratified or fibonacci (default fibonacci; prt.xml: stratified)")
-        ->check(CLI::IsMember({"random", "stratified", "fibonacci"}));
+    sampler_opt = cmd->add_option("--sampler", sampler,
+                                  "random, stratified, fibonacci, hemisphere or cosine (default: prt's default sampler, "
+                                  "PRT_SAMPLER_DEFAULT; prt.xml: stratified)")
+        ->check(CLI::IsMember({"random", "stratified", "fibonacci", "hemisphere", "cosine"}));
     estimator_opt = cmd->add_option("--estimator", estimator, "plain or cv (control variate; the default)")
         ->check(CLI::IsMember({"default", "plain", "cv"}));
     seed_opt = cmd->add_option("--seed", seed, "Random seed: the same seed gives the same bytes");
@@ -73,7 +119,13 @@ struct Bake final : BakeCommand {
     const char* name = r.type == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : r.type == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
     if (r.rejected == PRT_HOMEWORK_SET_BOUNCES)
       throw Failure(std::string("--bounces applies to --type interreflected only (this bake is ") + name + ")");
-    const char* opt = r.rejected == PRT_HOMEWORK_SET_SAMPLES     ? "--samples"
+    if (r.rejected == PRT_HOMEWORK_SET_TARGET_ERROR)
+      throw Failure("--target-error does not apply to unshadowed transport (its closed form is exact: there is no "
+                    "error to target)");
+    if (r.rejected == PRT_HOMEWORK_SET_MIN_SAMPLES && r.type != PRT_TRANSPORT_UNSHADOWED)
+      throw Failure("--min-samples applies with --target-error only (the pilot's samples per vertex)");
+    const char* opt = r.rejected == PRT_HOMEWORK_SET_MIN_SAMPLES ? "--min-samples"
+                      : r.rejected == PRT_HOMEWORK_SET_SAMPLES   ? "--samples"
                       : r.rejected == PRT_HOMEWORK_SET_SAMPLER   ? "--sampler"
                       : r.rejected == PRT_HOMEWORK_SET_ESTIMATOR ? "--estimator"
                                                                  : "--seed";
@@ -101,9 +153,15 @@ struct Bake final : BakeCommand {
     if (*seed_opt) d.set |= PRT_HOMEWORK_SET_SEED, d.seed = seed;
     if (*sampler_opt) {
       d.set |= PRT_HOMEWORK_SET_SAMPLER;
-      d.sampler = sampler == "random" ? PRT_SAMPLER_RANDOM : sampler == "stratified" ? PRT_SAMPLER_STRATIFIED
-                                                                                  : PRT_SAMPLER_FIBONACCI;
+      d.sampler = sampler == "random"       ? PRT_SAMPLER_RANDOM
+                  : sampler == "stratified" ? PRT_SAMPLER_STRATIFIED
+                  : sampler == "hemisphere" ? PRT_SAMPLER_HEMISPHERE
+                  : sampler == "cosine"     ? PRT_SAMPLER_COSINE
+                                            : PRT_SAMPLER_FIBONACCI;
     }
+    if (*target_opt) d.set |= PRT_HOMEWORK_SET_TARGET_ERROR, d.target_error = target_error;
+    if (*min_samples_opt) d.set |= PRT_HOMEWORK_SET_MIN_SAMPLES, d.min_samples = min_samples;
+    d.error_map = error_map ? 1 : 0;
     if (*estimator_opt) {
       d.set |= PRT_HOMEWORK_SET_ESTIMATOR;
       d.estimator = estimator == "plain" ? PRT_ESTIMATOR_PLAIN : estimator == "cv" ? PRT_ESTIMATOR_CONTROL_VARIATE
@@ -135,20 +193,138 @@ struct Bake final : BakeCommand {
       d.mesh = mesh.c_str();
       d.env = env.c_str();
     }
+    // --report: its folder is prepared now, before any work (created when its parent exists, and
+    // checked). The file joins the bake's own set when it is in the output folder; elsewhere it is
+    // staged into a set of its own, written before the bake's files are committed and moved into
+    // place right after them.
+    Report rep;
+    rep.self = this;
+    if (!report.empty()) {
+      std::tie(rep.folder, rep.name) = split_path(report);
+      if (rep.name.empty() || rep.name == "." || rep.name == "..")
+        throw Failure("--report '" + report + "': expected a file name, not a folder");
+      rep.own = std::make_unique<prt::OutputSet>(nullptr, rep.folder);
+      d.outputs = on_outputs;
+      d.outputs_user = &rep;
+    }
     prt_homework_bake_result failed = {sizeof failed};
     prt::HomeworkBake b;
     try {
       b = prt::homework_bake(ctx.get(), d, &failed);
-    } catch (const prt::Error&) {
+    } catch (const prt::Error& e) {
+      if (!rep.error.empty()) throw Failure(rep.error);
       if (failed.rejected) rejected(failed);
+      const std::string field = "prt_homework_bake_desc.error_map: ";  // the library names its field
+      if (std::string(e.what()).rfind(field, 0) == 0) throw Failure("--error-map: " + std::string(e.what()).substr(field.size()));
       throw;
     }
+    if (rep.in_own) rep.own->commit();
     const std::string dir = b.result.output_dir;
+    std::fprintf(stderr, "%s\n", summary(b.result).c_str());
     std::string written = dir + "/light.txt, ";
     if (b.result.files & PRT_HOMEWORK_FILE_TRANSPORT_TXT) written += dir + "/transport.txt, ";
-    std::fprintf(stderr, "prt: baked %zu vertices in %.3f s; wrote %s%s/transport.prtt\n", b.result.vertex_count,
-                 b.result.bake_seconds, written.c_str(), dir.c_str());
+    written += dir + "/transport.prtt";
+    if (b.result.files & PRT_HOMEWORK_FILE_ERROR_MAP) written += " (with its error map)";
+    if (!report.empty()) written += ", " + report;
+    std::fprintf(stderr, "prt: wrote %s\n", written.c_str());
     return 0;
+  }
+
+  // The stats of the bake; prt_bake fills them (vertices 0: it did not, and nothing is known).
+  static bool stats_known(const prt_homework_bake_result& r) { return r.stats.vertices != 0 || r.vertex_count == 0; }
+
+  std::string summary(const prt_homework_bake_result& r) const {
+    prt_bake_stats s = r.stats;
+    if (!stats_known(r)) s.estimated_error = -1;
+    if (s.target_error <= 0 && *target_opt) s.target_error = target_error;
+    return summary_line(r.type, order, r.vertex_count, s, s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds);
+  }
+
+  std::string report_json(const prt_homework_bake_result& r) const {
+    const prt_bake_stats& s = r.stats;
+    const bool known = stats_known(r);
+    JsonObject j;
+    j.string("prt_version", prt_version());
+    j.string("type", type_name(r.type));
+    j.integer("order", order);
+    j.integer("vertices", uint64_t(r.vertex_count));
+    j.integer("exact_vertices", uint64_t(s.exact_vertices));
+    j.integer("rays", uint64_t(s.rays));
+    j.integer("samples_min", uint64_t(s.samples_min));
+    j.number("samples_mean", s.samples_mean);
+    j.integer("samples_max", uint64_t(s.samples_max));
+    if (known && s.estimated_error >= 0)
+      j.number("estimated_error", s.estimated_error);
+    else
+      j.null("estimated_error");
+    if (*target_opt)
+      j.number("target_error", target_error);
+    else
+      j.null("target_error");
+    j.integer("bounces", s.bounces);
+    j.integer("passes", s.passes);
+    j.number("bake_seconds", s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds);
+    j.string("sampler", *sampler_opt ? sampler : scene_xml.empty() ? "default" : "stratified");
+    j.string("estimator", *estimator_opt ? estimator : "default");
+    j.integer("seed", uint64_t(*seed_opt ? seed : 0));
+    if (*samples_opt)
+      j.integer("samples", uint64_t(samples));
+    else
+      j.null("samples");
+    if (*min_samples_opt)
+      j.integer("min_samples", uint64_t(min_samples));
+    else
+      j.null("min_samples");
+    j.string_or_null("scene", scene_xml.empty() ? nullptr : scene_xml.c_str());
+    j.string_or_null("mesh", mesh.empty() ? nullptr : mesh.c_str());
+    j.string_or_null("env", env.empty() ? nullptr : env.c_str());
+    j.string("output_dir", r.output_dir);
+    j.boolean("error_map", (r.files & PRT_HOMEWORK_FILE_ERROR_MAP) != 0);
+    std::string files = "[" + JsonObject::quote("light.txt");
+    if (r.files & PRT_HOMEWORK_FILE_TRANSPORT_TXT) files += ", " + JsonObject::quote("transport.txt");
+    files += ", " + JsonObject::quote("transport.prtt") + "]";
+    j.raw("files", files);
+    // Last, measured as late as it can be: the whole command up to writing this file.
+    j.number("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    return j.text();
+  }
+
+  struct Report {
+    const Bake* self = nullptr;
+    std::string folder, name;
+    std::unique_ptr<prt::OutputSet> own;  // the report's folder, when it is not the output folder
+    bool in_own = false;
+    std::string error;  // what went wrong writing it
+  };
+
+  static prt_status on_outputs(void* user, prt_output_set* set, const prt_homework_bake_result* r,
+                               const prt_transport*, const prt_transport*) {
+    auto* rep = static_cast<Report*>(user);
+    const std::string shown = rep->self->report;
+    try {
+      std::string staged;
+      if (same_folder(rep->folder, r->output_dir)) {
+        for (const char* mine : {"light.txt", "transport.txt", "transport.prtt"})
+          if (rep->name == mine)
+            throw Failure("--report " + shown + " would replace the bake's own " + std::string(r->output_dir) + "/" +
+                          mine);
+        const char* path = nullptr;
+        const prt_status s = prt_output_set_stage(set, rep->name.c_str(), &path);
+        if (s != PRT_OK) return s;  // the message is the context's
+        staged = path;
+      } else {
+        staged = rep->own->stage(rep->name);
+        rep->in_own = true;
+      }
+      write_staged(staged, rep->self->report_json(*r), shown);
+      return PRT_OK;
+    } catch (const prt::Error& e) {
+      rep->error = e.what();
+      return e.status();
+    } catch (const std::exception& e) {
+      rep->error = e.what();
+      return PRT_ERROR_IO;
+    }
   }
 };
 

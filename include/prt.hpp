@@ -168,9 +168,28 @@ class Transport {
     return {i.data, i.vertex_count * size_t(i.channels) * size_t(prt_sh_count(i.order))};
   }
 
+  // The standard error of each value of data(), same layout; empty when not known
+  // (has_std_error() false: read from a file without an error map).
+  bool has_std_error() const { return info().std_error != nullptr; }
+  View<const float> std_error() const {
+    const prt_transport_info i = info();
+    if (!i.std_error) return {};
+    return {i.std_error, i.vertex_count * size_t(i.channels) * size_t(prt_sh_count(i.order))};
+  }
+  // prt_transport_stats: what the bake did and the error it left.
+  prt_bake_stats stats() const {
+    prt_bake_stats s = {sizeof s};
+    check(prt_transport_stats(get(), &s), nullptr);
+    return s;
+  }
+
   // prt_transport_write: the binary .prtt file. ctx may be NULL.
   void write(prt_context* ctx, const std::string& path) const {
     check(prt_transport_write(ctx, get(), path.c_str()), ctx);
+  }
+  // prt_transport_write_error_map: the .prtt file with its error map (std_error). ctx may be NULL.
+  void write_error_map(prt_context* ctx, const std::string& path) const {
+    check(prt_transport_write_error_map(ctx, get(), path.c_str()), ctx);
   }
   void write_homework(prt_context* ctx, const Scene& scene, const std::string& path) const;
   Transport apply_albedo(const Scene& scene, const float albedo[3] = nullptr) const;

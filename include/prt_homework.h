@@ -67,11 +67,14 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
 #define PRT_HOMEWORK_SET_ALBEDO 64
 #define PRT_HOMEWORK_SET_LAYOUT 128
 #define PRT_HOMEWORK_SET_LDR 256
+#define PRT_HOMEWORK_SET_TARGET_ERROR 512  /* appended in 0.3 */
+#define PRT_HOMEWORK_SET_MIN_SAMPLES 1024
 
 /* Bits of prt_homework_bake_result.files: the files written (into output_dir, as one set). */
 #define PRT_HOMEWORK_FILE_LIGHT 1         /* light.txt */
 #define PRT_HOMEWORK_FILE_TRANSPORT_TXT 2 /* transport.txt (one channel only) */
 #define PRT_HOMEWORK_FILE_PRTT 4          /* transport.prtt (radiance units: albedo/pi applied) */
+#define PRT_HOMEWORK_FILE_ERROR_MAP 8     /* transport.prtt holds the error map (desc error_map) */
 
 /* What prt_homework_bake reports as it goes, to prt_homework_bake_desc.message. */
 typedef enum prt_homework_message {
@@ -97,6 +100,22 @@ typedef enum prt_homework_stage {
   PRT_HOMEWORK_STAGE_WRITE = 5,      /* the files, and the set's commit */
   PRT_HOMEWORK_STAGE_DONE = 6
 } prt_homework_stage;
+
+struct prt_homework_bake_result;
+
+/* Called at PRT_HOMEWORK_STAGE_WRITE, after the bake's files are staged into `set` and before the
+ * set is committed, so that a caller's own outputs (a report) join the set: stage each with
+ * prt_output_set_stage(set, ...) and write it there; they replace their old versions together
+ * with light.txt, transport.txt and transport.prtt, or none does. `result` is the result so far
+ * (type, vertex_count, bake_seconds, stats, output_dir, and in files the files staged);
+ * `transport` is the bake in PRT_UNITS_GEOMETRIC, `radiance` with the albedo applied
+ * (prt_transport_stats, prt_transport_get). Return PRT_OK to go on; any other status fails
+ * prt_homework_bake with it (and nothing is replaced): with the message a failed call left in
+ * the context, else one that names the callback. It may call prt_output_set_stage and the calls
+ * that take no context; not others on the same context. */
+typedef prt_status (*prt_homework_outputs_fn)(void* user, prt_output_set* set,
+                                              const struct prt_homework_bake_result* result,
+                                              const prt_transport* transport, const prt_transport* radiance);
 
 typedef struct prt_homework_bake_desc {
   size_t size;
@@ -137,14 +156,28 @@ typedef struct prt_homework_bake_desc {
   /* 1: on success, the result's scene, transport and radiance are the bake's, handed to the
    * caller (who destroys them, the scene before its context). 0: they are destroyed. */
   int keep;
+  /* Appended in 0.3 (an older caller's smaller size leaves them 0): */
+  /* PRT_HOMEWORK_SET_TARGET_ERROR: prt_bake_desc.target_error, finite and > 0; not for
+   * unshadowed. With it, samples is the per-vertex cap: when samples is not given, prt_bake's
+   * (not the xml's PRTSampleCount). */
+  double target_error;
+  /* PRT_HOMEWORK_SET_MIN_SAMPLES: prt_bake_desc.min_samples (>= 1), with target_error only (else
+   * PRT_ERROR_INVALID_ARGUMENT, rejected = PRT_HOMEWORK_SET_MIN_SAMPLES). */
+  uint32_t min_samples;
+  /* 1: transport.prtt holds its error map (prt_transport_write_error_map); a bake that estimated
+   * no standard errors is then PRT_ERROR_INVALID_ARGUMENT at PRT_HOMEWORK_STAGE_WRITE. 0: none,
+   * the file as prt_transport_write writes it. */
+  int error_map;
+  prt_homework_outputs_fn outputs; /* NULL: no outputs of the caller's */
+  void* outputs_user;
 } prt_homework_bake_desc;
 
 typedef struct prt_homework_bake_result {
   size_t size;                /* sizeof(prt_homework_bake_result), set by the caller */
   prt_homework_stage stage;   /* the stage reached; on failure, the one that failed */
   /* On PRT_ERROR_INVALID_ARGUMENT for a setting the type does not use: its PRT_HOMEWORK_SET_ bit
-   * (bounces first, then samples, sampler, estimator, seed), so that a tool can name its own
-   * option; else 0. */
+   * (bounces first, then samples, sampler, estimator, seed, target_error, min_samples; then
+   * min_samples without target_error), so that a tool can name its own option; else 0. */
   uint32_t rejected;
   prt_transport_type type;    /* the type baked (known from PRT_HOMEWORK_STAGE_OUTPUT_DIR on) */
   int channels;               /* of the geometric transport: 1, or 3 (a coloured interreflection) */
@@ -156,6 +189,9 @@ typedef struct prt_homework_bake_result {
   prt_scene* scene;           /* with desc->keep, on success: the committed scene; else NULL */
   prt_transport* transport;   /* ... the transport in PRT_UNITS_GEOMETRIC, as transport.txt */
   prt_transport* radiance;    /* ... with albedo applied, as transport.prtt */
+  /* Appended in 0.3: */
+  prt_bake_stats stats;       /* the bake's (prt_transport_stats of the geometric transport), from
+                                 PRT_HOMEWORK_STAGE_BAKE's end on; zero before */
 } prt_homework_bake_result;
 
 /* Bakes the homework's way, all of what `prt bake` does: reads prt.xml (or takes mesh and env),
@@ -163,8 +199,9 @@ typedef struct prt_homework_bake_result {
  * (before any work), projects the light, loads the mesh and commits it, bakes in
  * PRT_UNITS_GEOMETRIC, applies the albedo, and writes light.txt, transport.txt (one channel
  * only: a coloured interreflection has three, and the homework's format one) and transport.prtt
- * (radiance units) into the folder as one set (prt_output_set): either all of them replace the
- * old files or none does. result (may be NULL) is always written, on failure too (zero but for
+ * (radiance units; with its error map when desc->error_map is 1), and what desc->outputs stages,
+ * into the folder as one set (prt_output_set): either all of them replace the old files or none
+ * does. result (may be NULL) is always written, on failure too (zero but for
  * stage, rejected and what was known by then). ctx is required. */
 PRT_API prt_status prt_homework_bake(prt_context* ctx, const prt_homework_bake_desc* desc,
                                      prt_homework_bake_result* result);

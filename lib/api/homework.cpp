@@ -31,11 +31,12 @@ namespace prt::api {
 PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), F_(set), F_(order), F_(type),
                 F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed), F_(albedo), F_(layout), F_(ldr),
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
-                F_(message_user), F_(light), F_(keep));
+                F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
+                F_(outputs_user));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
-                F_(files), F_(warning_count), F_(output_dir), F_(scene), F_(transport), F_(radiance));
+                F_(files), F_(warning_count), F_(output_dir), F_(scene), F_(transport), F_(radiance), F_(stats));
 #undef S_
 #undef F_
 static_assert(desc_layout_complete<prt_homework_bake_desc>() && desc_layout_complete<prt_homework_bake_result>(),
@@ -81,7 +82,7 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   const bool xml = in.scene_xml != nullptr;
   require(!(xml && (in.mesh || in.env)), "prt_homework_bake_desc: give scene_xml, or mesh and env, not both");
   require(xml || (in.mesh && in.env), "prt_homework_bake_desc: give scene_xml, or both mesh and env");
-  require(in.set < 2 * PRT_HOMEWORK_SET_LDR,
+  require(in.set < 2 * PRT_HOMEWORK_SET_MIN_SAMPLES,
           "prt_homework_bake_desc.set " + std::to_string(in.set) + " has bits that are no PRT_HOMEWORK_SET_");
   require(prt_sh_count(in.order) > 0, "prt_homework_bake_desc.order " + std::to_string(in.order) + " is outside 0.." +
                                           std::to_string(PRT_MAX_ORDER));
@@ -131,6 +132,18 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   if (set & PRT_HOMEWORK_SET_SAMPLER) std::memcpy(&d.sampler, &in.sampler, sizeof d.sampler);
   if (set & PRT_HOMEWORK_SET_ESTIMATOR) std::memcpy(&d.estimator, &in.estimator, sizeof d.estimator);
   if (set & PRT_HOMEWORK_SET_SEED) d.seed = in.seed;
+  if (set & PRT_HOMEWORK_SET_TARGET_ERROR) {
+    require(std::isfinite(in.target_error) && in.target_error > 0,
+            "prt_homework_bake_desc.target_error " + std::to_string(in.target_error) + " is not a finite number > 0");
+    d.target_error = in.target_error;
+    if (!(set & PRT_HOMEWORK_SET_SAMPLES)) d.samples = 0;  // the cap: prt_bake's, not PRTSampleCount
+  }
+  if (set & PRT_HOMEWORK_SET_MIN_SAMPLES) {
+    require(in.min_samples >= 1, "prt_homework_bake_desc.min_samples is 0, not >= 1");
+    d.min_samples = in.min_samples;
+  }
+  require(in.error_map == 0 || in.error_map == 1,
+          "prt_homework_bake_desc.error_map " + std::to_string(in.error_map) + " is not 0 or 1");
   if (set & PRT_HOMEWORK_SET_ALBEDO) rho[0] = in.albedo[0], rho[1] = in.albedo[1], rho[2] = in.albedo[2];
   if (set & PRT_HOMEWORK_SET_LAYOUT) std::memcpy(&p.layout, &in.layout, sizeof p.layout);
   if (set & PRT_HOMEWORK_SET_LDR) std::memcpy(&p.ldr, &in.ldr, sizeof p.ldr);
@@ -147,7 +160,9 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     const std::pair<uint32_t, const char*> sampling[] = {{PRT_HOMEWORK_SET_SAMPLES, "samples"},
                                                          {PRT_HOMEWORK_SET_SAMPLER, "sampler"},
                                                          {PRT_HOMEWORK_SET_ESTIMATOR, "estimator"},
-                                                         {PRT_HOMEWORK_SET_SEED, "seed"}};
+                                                         {PRT_HOMEWORK_SET_SEED, "seed"},
+                                                         {PRT_HOMEWORK_SET_TARGET_ERROR, "target_error"},
+                                                         {PRT_HOMEWORK_SET_MIN_SAMPLES, "min_samples"}};
     for (const auto& [bit, name] : sampling)
       if (set & bit) {
         r.rejected = bit;
@@ -155,6 +170,11 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
                                                   " does not apply to unshadowed transport (its closed form casts "
                                                   "no rays)");
       }
+  }
+  if ((set & PRT_HOMEWORK_SET_MIN_SAMPLES) && !(set & PRT_HOMEWORK_SET_TARGET_ERROR)) {
+    r.rejected = PRT_HOMEWORK_SET_MIN_SAMPLES;
+    prt::fail(PRT_ERROR_INVALID_ARGUMENT, "prt_homework_bake_desc.min_samples applies with target_error only (the "
+                                          "pilot's samples per vertex)");
   }
   d.albedo[0] = rho[0], d.albedo[1] = rho[1], d.albedo[2] = rho[2];
 
@@ -204,6 +224,8 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   prt_transport_info info = {sizeof info};
   check(prt_transport_get(h.geometric, &info));
   r.channels = info.channels;
+  r.stats = prt_bake_stats{sizeof r.stats};
+  check(prt_transport_stats(h.geometric, &r.stats));
 
   // One set: every file is written to a temporary beside it, and the set replaces the old
   // files together at commit (under a lock on the folder), or not at all.
@@ -225,7 +247,28 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     if (access((out_dir + "/transport.txt").c_str(), F_OK) == 0)
       say(PRT_HOMEWORK_MESSAGE_WARNING, out_dir + "/transport.txt is left from another run");
   }
-  check(prt_transport_write(ctx, h.radiance, staged("transport.prtt").c_str()));
+  if (in.error_map) {
+    prt_transport_info ri = {sizeof ri};
+    check(prt_transport_get(h.radiance, &ri));
+    if (!ri.std_error && ri.vertex_count > 0)
+      prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.error_map: this ") + type_name(d.type) +
+                                                " bake estimated no standard errors to write as an error map");
+    check(prt_transport_write_error_map(ctx, h.radiance, staged("transport.prtt").c_str()));
+    files |= PRT_HOMEWORK_FILE_ERROR_MAP;
+  } else {
+    check(prt_transport_write(ctx, h.radiance, staged("transport.prtt").c_str()));
+  }
+  if (in.outputs) {
+    auto so_far = std::make_unique<prt_homework_bake_result>(r);  // 4 KiB: not on the stack
+    so_far->files = files;
+    const prt_status s = in.outputs(in.outputs_user, h.set, so_far.get(), h.geometric, h.radiance);
+    if (s != PRT_OK) {
+      if (!prt::api::error_slot(ctx).empty()) throw Reported{s};
+      const int v = enum_int(s);
+      prt::fail(v > 0 && v <= PRT_ERROR_INTERNAL ? s : PRT_ERROR_INTERNAL,
+                std::string("prt_homework_bake_desc.outputs returned ") + prt_status_string(s));
+    }
+  }
   check(prt_output_set_commit(h.set));
   r.files = files;
   r.stage = PRT_HOMEWORK_STAGE_DONE;
@@ -347,6 +390,9 @@ std::unique_ptr<prt_transport> read_homework(const std::string& path, const prt_
       bad(line_no, "more than the " + std::to_string(corners) + " corner lines of the scene's " +
                        std::to_string(data.corner_triangle_count) + " triangles (was it baked from this scene?)");
   if (corners == 0) prt::fail(PRT_ERROR_BAD_INPUT, path + ": the scene has no triangles");
+  t->stats.order = t->order;  // what the file records: no type, rays nor errors
+  t->stats.vertices = t->vertex_count;
+  t->stats.estimated_error = -1.0;
   return t;
 }
 
