@@ -31,8 +31,9 @@
 
 #include "support.hpp"
 
-// The GIF encoder and sRGB helpers are unit-tested directly, through the renderers' image
-// library (prt_render_image, examples/render/CMakeLists.txt).
+// The GIF encoder, sRGB helpers and the error map's false colours and legend are unit-tested
+// directly, through the renderers' image library (prt_render_image, examples/render/CMakeLists.txt).
+#include "false_colour.hpp"
 #include "image_io.hpp"
 
 using namespace prt_test;
@@ -320,6 +321,29 @@ void write_prtt(const SceneFiles& s, int order, int channels, int units, const s
         const float f = make_transport(v, c, k);
         b.append(reinterpret_cast<const char*>(&f), 4);
       }
+  write_file(path, b);
+}
+
+// A version 2 .prtt with an error map (docs/formats.md): the transport of write_prtt, and the
+// standard error se(v) for every channel and coefficient of vertex v.
+template <class Se>
+void write_prtt_error_map(const SceneFiles& s, int order, const std::string& path, Se se) {
+  std::string b("PRTT", 4);
+  auto u32 = [&](uint32_t v) { b.append(reinterpret_cast<const char*>(&v), 4); };
+  auto f32 = [&](float f) { b.append(reinterpret_cast<const char*>(&f), 4); };
+  u32(2);
+  u32(uint32_t(order));
+  u32(1);
+  const uint64_t vc = s.vertex_count;
+  b.append(reinterpret_cast<const char*>(&vc), 8);
+  u32(0);  // radiance
+  u32(PRT_TRANSPORT_SHADOWED);
+  f32(1), f32(1), f32(1);
+  u32(1);  // flags: an error map follows the data
+  for (size_t v = 0; v < vc; ++v)
+    for (int k = 0; k < prt_sh_count(order); ++k) f32(make_transport(v, 0, k));
+  for (size_t v = 0; v < vc; ++v)
+    for (int k = 0; k < prt_sh_count(order); ++k) f32(float(se(v)));
   write_file(path, b);
 }
 
@@ -663,11 +687,183 @@ TEST_CASE("prt-render: bad inputs exit 1 with one line and write nothing", "[ren
   CHECK(dir_entries(s.dir.path) == before);
 }
 
+TEST_CASE("prt-render --show error: the error map in false colour, with its legend", "[render][error_map]") {
+  // The quad's four vertices have a small error, the slanted triangle's three a large one, so each
+  // triangle has one colour: viridis(0) (dark blue) for the quad, viridis(1) (yellow) for the
+  // triangle. The legend is drawn over its own opaque panel at the right edge.
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  const double low = 0.002, high = 0.05;
+  auto se = [&](size_t v) { return v >= 4 ? high : low; };
+  write_prtt_error_map(s, 2, s.dir.file("err.prtt"), se);
+  const View view{kView.eye, kView.target, kView.up, kView.fov_y_deg, 240, 180};
+  const std::string out = s.dir.file("err.png");
+  RunResult r = render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                               s.dir.file("err.prtt"), "--show", "error", "-o", out},
+                              view.args()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.empty());
+  const Image im = read_png(out);
+  REQUIRE(im.w == 240);
+  REQUIRE(im.h == 180);
+
+  // Per vertex: sqrt of the sum over the 9 coefficients of se^2 = 3 se. t = 0 on the quad, 1 on
+  // the triangle; the reference carries t through the trace.
+  const double lo = 3 * float(low), hi = 3 * float(high);
+  RefMesh ref;
+  for (uint32_t v : s.corners) {
+    ref.corner_pos.push_back(s.positions[v]);
+    const double t = v >= 4 ? 1.0 : 0.0;
+    ref.colour.push_back({t, t, t});
+  }
+  const prt_render::LegendLayout legend = prt_render::legend_layout(im.w, im.h, "std error");
+  int checked[2] = {0, 0}, max_diff = 0;
+  for (int y = 0; y < im.h; ++y)
+    for (int x = 0; x < legend.panel_x0; ++x) {
+      double t[3];
+      if (trace(ref, view.eye, view.ray(x, y), kMargin, t) != Hit::clear) continue;
+      const std::array<uint8_t, 3> want = prt_render::viridis(t[0]);
+      for (int c = 0; c < 3; ++c) max_diff = std::max(max_diff, std::abs(int(im.at(x, y)[c]) - int(want[size_t(c)])));
+      ++checked[t[0] > 0.5 ? 1 : 0];
+    }
+  INFO("quad pixels " << checked[0] << ", triangle pixels " << checked[1]);
+  CHECK(checked[0] > 500);
+  CHECK(checked[1] > 500);
+  CHECK(max_diff <= 1);
+  // The larger error is the hotter colour: yellow over dark blue.
+  const std::array<uint8_t, 3> cold = prt_render::viridis(0), hot = prt_render::viridis(1);
+  CHECK(int(hot[0]) + hot[1] > int(cold[0]) + cold[1] + 300);
+
+  // The legend: the panel region is exactly what draw_legend gives for [lo, hi] (the bar, its
+  // frame, the title and the labels 0.006, 0.078 and 0.15), whatever lies behind it.
+  CHECK(prt_render::legend_label(lo) == "0.006");
+  CHECK(prt_render::legend_label(hi) == "0.15");
+  std::vector<uint8_t> expect(im.rgb.size(), 0);
+  prt_render::draw_legend(expect, im.w, im.h, lo, hi, "std error");
+  int panel_diff = 0, white = 0;
+  for (int y = legend.panel_y0; y < legend.panel_y1; ++y)
+    for (int x = legend.panel_x0; x < legend.panel_x1; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = 3 * (size_t(y) * size_t(im.w) + size_t(x)) + size_t(c);
+        panel_diff = std::max(panel_diff, std::abs(int(im.rgb[i]) - int(expect[i])));
+        white += c == 0 && x < legend.bar_x0 - 2 && im.rgb[i] == 255;
+      }
+  CHECK(panel_diff == 0);
+  CHECK(white > 40);  // the labels' pixels
+  // The bar runs from the maximum's colour at the top to the minimum's at the bottom.
+  const int bx = (legend.bar_x0 + legend.bar_x1) / 2;
+  for (int c = 0; c < 3; ++c) {
+    CHECK(im.at(bx, legend.bar_y0)[c] == hot[size_t(c)]);
+    CHECK(im.at(bx, legend.bar_y1 - 1)[c] == cold[size_t(c)]);
+  }
+  // Another range gives other labels: the legend shows the file's numbers.
+  std::vector<uint8_t> other(im.rgb.size(), 0);
+  prt_render::draw_legend(other, im.w, im.h, lo, 2 * hi, "std error");
+  CHECK(other != expect);
+}
+
+TEST_CASE("prt-render --show error: a transport without an error map is an error naming the file", "[render][error_map]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_transport_txt(s, 2, s.dir.file("transport.txt"));
+  write_prtt(s, 2, 1, 0, s.dir.file("v1.prtt"));
+  write_prtt_error_map(s, 2, s.dir.file("map.prtt"), [](size_t) { return 0.01; });
+  // The same file without its map (flags 0, ending after the data): as prt_transport_write writes it.
+  prt_transport* t = nullptr;
+  REQUIRE(prt_transport_read(nullptr, s.dir.file("map.prtt").c_str(), &t) == PRT_OK);
+  REQUIRE(prt_transport_write(nullptr, t, s.dir.file("nomap.prtt").c_str()) == PRT_OK);
+  prt_transport_destroy(t);
+  const std::vector<std::string> before = dir_entries(s.dir.path);
+  for (const char* f : {"transport.txt", "v1.prtt", "nomap.prtt"}) {
+    RunResult r = render({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport", s.dir.file(f), "--show",
+                          "error", "-o", s.dir.file("out.png")});
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err == "prt-render: error: " + s.dir.file(f) + ": has no error map: bake with --error-map\n");
+    CHECK(dir_entries(s.dir.path) == before);
+  }
+  // Options that do not apply to the map, and an unknown --show.
+  const std::vector<std::string> base = {"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                                         s.dir.file("map.prtt"), "-o", s.dir.file("out.png")};
+  for (const auto& [more, expect] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--show", "error", "--background"}, "--background does not apply to --show error"},
+           {{"--show", "error", "--exposure", "1"}, "--exposure does not apply to --show error"},
+           {{"--show", "variance"}, "--show"}}) {
+    RunResult r = render(concat(base, more));
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(one_error_line(r, "prt-render"));
+    CHECK_THAT(r.err, Catch::Contains(expect));
+    CHECK(dir_entries(s.dir.path) == before);
+  }
+  // And the shading of a file with a map is the shading of the same file without it.
+  REQUIRE(render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport", s.dir.file("map.prtt"),
+                         "-o", s.dir.file("a.png")},
+                        kView.args()))
+              .exit_code == 0);
+  REQUIRE(render(concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport", s.dir.file("nomap.prtt"),
+                         "-o", s.dir.file("b.png")},
+                        kView.args()))
+              .exit_code == 0);
+  CHECK(read_file(s.dir.file("a.png")) == read_file(s.dir.file("b.png")));
+}
+
+TEST_CASE("render false colour: viridis, the sRGB inverse and the legend's text", "[render][error_map]") {
+  using namespace prt_render;
+  // The table's ends and middle (matplotlib's viridis entries 0, 128 and 255, 8-bit).
+  CHECK(viridis(0) == std::array<uint8_t, 3>{68, 1, 84});
+  CHECK(viridis(128.0 / 255) == std::array<uint8_t, 3>{33, 145, 140});
+  CHECK(viridis(1) == std::array<uint8_t, 3>{253, 231, 37});
+  CHECK(viridis(-1) == viridis(0));
+  CHECK(viridis(2) == viridis(1));
+  CHECK(viridis(std::nan("")) == viridis(0));
+  // Perceptually ordered: lightness (here the sum of the codes' linear values) grows with t.
+  double last = -1;
+  for (int i = 0; i <= 64; ++i) {
+    const std::array<uint8_t, 3> c = viridis(i / 64.0);
+    const double l = 0.2126 * srgb_decode(c[0]) + 0.7152 * srgb_decode(c[1]) + 0.0722 * srgb_decode(c[2]);
+    CHECK(l > last);
+    last = l;
+  }
+  for (int code = 0; code < 256; ++code) CHECK(srgb8(srgb_decode(uint8_t(code))) == code);
+  CHECK(legend_label(0) == "0");
+  CHECK(legend_label(0.0123456) == "0.012");
+  CHECK(legend_label(2.5e-7) == "2.5e-07");
+  // Text: pixels in the colour asked, within the width it reports, nothing for "".
+  const int w = 80, h = 20;
+  std::vector<uint8_t> img(size_t(w) * h * 3, 0);
+  CHECK(draw_text(img, w, h, 2, 2, "", 1, {255, 0, 0}) == 0);
+  CHECK(std::count(img.begin(), img.end(), 255) == 0);
+  const int tw = draw_text(img, w, h, 2, 2, "0.15", 1, {255, 0, 0});
+  CHECK(tw == text_width("0.15", 1));
+  int lit = 0, outside = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (img[3 * (size_t(y) * w + x)] == 255) {
+        ++lit;
+        outside += x < 2 || x >= 2 + tw || y < 2 || y >= 2 + 12;
+      }
+  CHECK(lit > 10);
+  CHECK(outside == 0);
+  // Twice the scale: four times the pixels.
+  std::vector<uint8_t> big(size_t(w) * 40 * 3, 0);
+  draw_text(big, w, 40, 2, 2, "0.15", 2, {255, 0, 0});
+  CHECK(std::count(big.begin(), big.end(), 255) == 4 * lit);
+  // A legend in a tiny image is clipped, never written out of bounds.
+  std::vector<uint8_t> tiny(3 * 4 * 3, 0);
+  draw_legend(tiny, 4, 3, 0, 1, "std error");
+  CHECK(tiny.size() == 36);
+}
+
 TEST_CASE("prt-render and prt-view: --help", "[render]") {
   RunResult r = render({"--help"});
   CHECK(r.exit_code == 0);
   CHECK(r.out.find("--homework-camera") != std::string::npos);
   CHECK(r.out.find("--frames") != std::string::npos);
+  CHECK(r.out.find("--show") != std::string::npos);
   REQUIRE(file_exists(view_exe()));  // built by examples/render (libglfw3-dev)
   r = run_program(view_exe(), {"--help"});
   CHECK(r.exit_code == 0);

@@ -5,9 +5,10 @@ find_library(OSMESA_LIBRARY OSMesa)
 find_path(GLCOREARB_INCLUDE_DIR GL/glcorearb.h)
 find_package(glfw3 3.3 QUIET)
 
-# The image encoders (PNG, GIF, sRGB) and output files need no OpenGL: a library of their own,
-# which the tests link (tests/test_render.cpp tests the GIF encoder and sRGB directly).
-add_library(prt_render_image STATIC image_io.cpp)
+# The image encoders (PNG, GIF, sRGB), the false colours and legend of --show error, and output
+# files need no OpenGL: a library of their own, which the tests link (tests/test_render.cpp tests
+# the GIF encoder, sRGB and the legend directly).
+add_library(prt_render_image STATIC image_io.cpp false_colour.cpp)
 target_include_directories(prt_render_image PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(prt_render_image PUBLIC prt ${STB_LIBRARY})
 target_compile_options(prt_render_image PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

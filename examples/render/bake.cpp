@@ -57,6 +57,17 @@ Bake load_bake(const BakeInputs& in) {
   b.geometric = info.units == PRT_UNITS_GEOMETRIC;  // the homework's transport.txt holds T pi / rho
   b.rows = info.vertex_count;
   const prt::View<const float> table = t.data();
+  if (t.has_std_error()) {
+    const prt::View<const float> se = t.std_error();
+    const size_t per_row = size_t(info.channels) * size_t(prt_sh_count(info.order));
+    b.has_error_map = true;
+    b.vertex_error.assign(b.rows, 0.0);
+    for (size_t r = 0; r < b.rows; ++r) {
+      double sum = 0;
+      for (size_t i = 0; i < per_row; ++i) sum += double(se[r * per_row + i]) * double(se[r * per_row + i]);
+      b.vertex_error[r] = std::sqrt(sum);
+    }
+  }
 
   // Keep the bands both sides have: sum_k L_k T_k over the common ones.
   b.order = std::min(b.transport_order, b.light_order);

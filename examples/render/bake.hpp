@@ -35,6 +35,11 @@ struct Bake {
   std::vector<double> light;       // 3 (light_order+1)^2, rgb[3k + c] (the file's, unrotated)
   Vec3 lo, hi;                     // bounding box of the positions
   bool geometric = false;          // the transport needed albedo/pi
+  // The .prtt's error map (docs/formats.md), per transport row: sqrt of the sum over channels and
+  // all (transport_order+1)^2 coefficients of the standard error squared, in the file's units
+  // (absolute, not relative to the transport). Empty without an error map (has_error_map false).
+  bool has_error_map = false;
+  std::vector<double> vertex_error;
 };
 
 // Loads and validates everything; throws std::runtime_error with a one-line message naming the

@@ -2,6 +2,8 @@
 // animated GIF. Errors: one line on stderr, exit status 1, no output file.
 #include <GL/osmesa.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -10,6 +12,7 @@
 
 #include "bake.hpp"
 #include "cli_main.hpp"  // apps/common
+#include "false_colour.hpp"
 #include "gl.hpp"
 #include "image_io.hpp"
 #include "options.hpp"
@@ -27,7 +30,27 @@ struct Args {
   int frames = 0;
   double fps = 24;
   int msaa = 4;
+  std::string show = "shading";
+  bool exposure_given = false;
 };
+
+// --show error: each corner's colour from its vertex's error (vertex_error), viridis over
+// [lo, hi], the range over the vertices drawn; as linear RGB, so that the sRGB output gives the
+// map's codes back.
+std::vector<float> error_colours(const Bake& bake, double* lo, double* hi) {
+  *lo = INFINITY, *hi = -INFINITY;
+  for (size_t i = 0; i < bake.corners; ++i) {
+    const double e = bake.vertex_error[bake.row[i]];
+    *lo = std::min(*lo, e), *hi = std::max(*hi, e);
+  }
+  std::vector<float> rgb(3 * bake.corners);
+  for (size_t i = 0; i < bake.corners; ++i) {
+    const double e = bake.vertex_error[bake.row[i]];
+    const std::array<uint8_t, 3> c = viridis(*hi > *lo ? (e - *lo) / (*hi - *lo) : 0.5);
+    for (int k = 0; k < 3; ++k) rgb[3 * i + size_t(k)] = float(srgb_decode(c[size_t(k)]));
+  }
+  return rgb;
+}
 
 GLProc osmesa_proc(const char* name) { return reinterpret_cast<GLProc>(OSMesaGetProcAddress(name)); }
 
@@ -68,11 +91,18 @@ int run(Args& a) {
   finish_inputs(a.common);
   default_size(a.common);
   const int w = a.common.width, h = a.common.height;
+  const bool show_error = a.show == "error";
+  if (show_error && a.common.background) throw std::runtime_error("--background does not apply to --show error");
+  if (show_error && a.exposure_given) throw std::runtime_error("--exposure does not apply to --show error");
   const Bake bake = load_bake(a.common.inputs);
+  if (show_error && !bake.has_error_map)
+    throw std::runtime_error(a.common.inputs.transport + ": has no error map: bake with --error-map");
   const Camera camera = make_camera(a.common, bake, w, h);
 
   OSMesa osmesa;
   Renderer renderer(bake, a.common.force_buffer);
+  double lo = 0, hi = 0;
+  if (show_error) renderer.set_corner_colours(error_colours(bake, &lo, &hi));
   OffscreenTarget target(w, h, a.msaa);
   DrawOptions draw;
   draw.background = a.common.background;
@@ -86,7 +116,8 @@ int run(Args& a) {
     renderer.set_light(angle == 0 ? bake.light : rotate_light_y(bake.light, bake.light_order, angle));
     target.bind();
     renderer.draw(camera, w, h, draw);
-    std::vector<uint8_t> rgb = to_srgb8(target.read(), w, h, exposure);
+    std::vector<uint8_t> rgb = to_srgb8(target.read(), w, h, show_error ? 1.0 : exposure);
+    if (show_error) draw_legend(rgb, w, h, lo, hi, "std error");
     if (!a.output.empty())
       files.add(a.frames > 0 ? frame_name(a.output, i, frames) : a.output, encode_png(rgb, w, h));
     if (!a.gif.empty()) gif_frames.push_back(std::move(rgb));
@@ -114,6 +145,12 @@ int main(int argc, char** argv) {
   app.add_option("--fps", a.fps, "GIF frame rate (default 24)")->check(CLI::Range(1.0, 100.0));
   app.add_option("--msaa", a.msaa, "Multisample anti-aliasing samples (default 4; 1 = off)")
       ->check(CLI::Range(1, 64));
+  app.add_option("--show", a.show,
+                 "shading (the default: light x transport) or error: each vertex's standard error from the .prtt's "
+                 "error map (prt bake --error-map), sqrt of the sum over channels and coefficients of se^2, as "
+                 "viridis false colour over the range of the vertices drawn, with a legend")
+      ->check(CLI::IsMember({"shading", "error"}));
   if (const int status = prt_apps::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
+  a.exposure_given = app.count("--exposure") > 0;
   return prt_apps::run_reporting_errors("prt-render", [&] { return run(a); });
 }

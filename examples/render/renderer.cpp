@@ -74,6 +74,18 @@ vec4 encode(vec3 c) {
 }
 )";
 
+// set_corner_colours: the colour of each corner as it is (in the scale attribute's place).
+const char* kColourVertex = R"(
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aScale;
+uniform mat4 uViewProj;
+out vec3 vColor;
+void main() {
+  vColor = aScale;
+  gl_Position = uViewProj * vec4(aPosition, 1.0);
+}
+)";
+
 const char* kMeshFragment = R"(
 in vec3 vColor;
 void main() { fragColor = encode(vColor); }
@@ -188,6 +200,7 @@ Renderer::Renderer(const Bake& bake, bool force_buffer) : bake_(bake) {
                              "\n#define CHANNELS " + std::to_string(bake.channels) + "\n";
   mesh_program_ = link(header, kMeshVertex, kMeshFragment, "mesh");
   bg_program_ = link(header, kBackgroundVertex, kBackgroundFragment, "background");
+  colour_program_ = link(header, kColourVertex, kMeshFragment, "false-colour");
 
   gl.GenVertexArrays(1, &vao_);
   gl.GenVertexArrays(1, &empty_vao_);
@@ -250,6 +263,7 @@ Renderer::Renderer(const Bake& bake, bool force_buffer) : bake_(bake) {
 Renderer::~Renderer() {
   gl.DeleteProgram(mesh_program_);
   gl.DeleteProgram(bg_program_);
+  gl.DeleteProgram(colour_program_);
   gl.DeleteVertexArrays(1, &vao_);
   gl.DeleteVertexArrays(1, &empty_vao_);
   gl.DeleteBuffers(4, buffers_);
@@ -277,6 +291,15 @@ void Renderer::set_light(const std::vector<double>& rgb) {
     gl.UseProgram(0);
   }
   check_gl("uploading the light");
+}
+
+void Renderer::set_corner_colours(const std::vector<float>& rgb) {
+  if (rgb.size() != 3 * bake_.corners) throw std::runtime_error("set_corner_colours: wrong colour count");
+  gl.BindBuffer(GL_ARRAY_BUFFER, buffers_[1]);
+  gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(rgb.size() * sizeof(float)), rgb.data(), GL_STATIC_DRAW);
+  gl.BindBuffer(GL_ARRAY_BUFFER, 0);
+  colours_ = true;
+  check_gl("uploading the corner colours");
 }
 
 void Renderer::draw(const Camera& camera, int width, int height, const DrawOptions& o) {
@@ -311,11 +334,12 @@ void Renderer::draw(const Camera& camera, int width, int height, const DrawOptio
   double znear, zfar;
   clip_planes(camera, centre_, radius_, &znear, &zfar);
   const Mat4 vp = multiply(projection_matrix(camera, aspect, znear, zfar), view_matrix(camera));
-  gl.UseProgram(mesh_program_);
-  gl.UniformMatrix4fv(gl.GetUniformLocation(mesh_program_, "uViewProj"), 1, GL_FALSE, vp.data());
-  gl.Uniform1f(gl.GetUniformLocation(mesh_program_, "uExposure"), o.exposure);
-  gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uEncode"), o.encode_srgb ? 1 : 0);
-  if (!mat3_) {
+  const GLuint program = colours_ ? colour_program_ : mesh_program_;
+  gl.UseProgram(program);
+  gl.UniformMatrix4fv(gl.GetUniformLocation(program, "uViewProj"), 1, GL_FALSE, vp.data());
+  gl.Uniform1f(gl.GetUniformLocation(program, "uExposure"), o.exposure);
+  gl.Uniform1i(gl.GetUniformLocation(program, "uEncode"), o.encode_srgb ? 1 : 0);
+  if (!mat3_ && !colours_) {
     gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uTransport"), 0);
     gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uLight"), 1);
     gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uCount"), prt_sh_count(bake_.order));

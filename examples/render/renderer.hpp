@@ -40,13 +40,18 @@ class Renderer {
   // Uploads light coefficients rgb[3k + c] of the bake's light order (already rotated).
   void set_light(const std::vector<double>& rgb);
 
+  // From now on draws the mesh in these colours instead of its shading: linear RGB per corner
+  // (3 floats each, interpolated across the triangles), unlit; the light is not used.
+  void set_corner_colours(const std::vector<float>& rgb);
+
   // Draws into the bound framebuffer (viewport 0, 0, width, height).
   void draw(const Camera& camera, int width, int height, const DrawOptions& options);
 
  private:
   const Bake& bake_;
   bool mat3_ = false;
-  GLuint mesh_program_ = 0, bg_program_ = 0;
+  GLuint mesh_program_ = 0, bg_program_ = 0, colour_program_ = 0;
+  bool colours_ = false;  // set_corner_colours: buffers_[1] holds the colours
   GLuint vao_ = 0, empty_vao_ = 0;
   GLuint buffers_[4] = {0, 0, 0, 0};  // positions, scale, transport attributes or rows, transport table
   GLuint transport_tex_ = 0, light_tex_ = 0, light_buf_ = 0;
