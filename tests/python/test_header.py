@@ -128,7 +128,9 @@ def test_quoted_includes_are_read_from_the_include_dirs(tmp_path):
 def test_the_version_comes_from_the_generated_header():
     assert '#include "prt_version.h"' in real_header()
     assert "#define PRT_VERSION_MAJOR" not in real_header()  # one place: CMakeLists.txt
-    assert prt.VERSION == "0.2.0"
+    with open(os.path.join(REPO, "CMakeLists.txt"), encoding="utf-8") as f:
+        declared = re.search(r"project\(prt VERSION (\d+\.\d+\.\d+)", f.read()).group(1)
+    assert prt.VERSION == declared  # the library's, the header's and CMakeLists.txt's agree
 
 
 def test_extern_c_without_a_guard_loses_its_brace():

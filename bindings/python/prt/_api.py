@@ -59,7 +59,8 @@ _ENUMS = {
                         interreflected="PRT_TRANSPORT_INTERREFLECTED",
                         interreflection="PRT_TRANSPORT_INTERREFLECTED"),
     "sampler": _enum_table(default="PRT_SAMPLER_DEFAULT", random="PRT_SAMPLER_RANDOM",
-                           stratified="PRT_SAMPLER_STRATIFIED", fibonacci="PRT_SAMPLER_FIBONACCI"),
+                           stratified="PRT_SAMPLER_STRATIFIED", fibonacci="PRT_SAMPLER_FIBONACCI",
+                           hemisphere="PRT_SAMPLER_HEMISPHERE", cosine="PRT_SAMPLER_COSINE"),
     "estimator": _enum_table(default="PRT_ESTIMATOR_DEFAULT", plain="PRT_ESTIMATOR_PLAIN",
                              control_variate="PRT_ESTIMATOR_CONTROL_VARIATE",
                              cv="PRT_ESTIMATOR_CONTROL_VARIATE"),
@@ -623,12 +624,17 @@ class Scene:
 
     def bake(self, order=2, type="shadowed", samples=None, sampler=None, estimator=None,
              seed=None, albedo=None, units="radiance", precision=None, bounces=None,
-             monte_carlo_unshadowed=None, ray_offset=None, progress=None):
+             monte_carlo_unshadowed=None, ray_offset=None, progress=None, target_error=None,
+             min_samples=None):
         """prt_bake on the committed scene; returns a Transport.
 
         type: unshadowed, shadowed, interreflected ("interreflection" is accepted too);
-        samples: directions per vertex, 1 .. 2^26 (not given: 1024); sampler: default,
-        random, stratified, fibonacci; estimator: default, plain, control_variate; seed: 0 ..
+        samples: directions per vertex, 1 .. 2^26 (not given: 1024; with target_error, the most
+        per vertex, not given: the library's 65536); sampler: default, random, stratified,
+        fibonacci, hemisphere, cosine; estimator: default, plain, control_variate; target_error:
+        a finite number > 0, the estimated relative RMS error to reach (Transport.stats) by a
+        pilot of min_samples per vertex (1 .. 2^26, not given: 64; only with target_error) and
+        more where the error is (shadowed and interreflected only); seed: 0 ..
         2^64-1 (not given: 0); units: radiance, geometric; precision: float, double (not given:
         float); bounces: interreflected only, 0 .. 64 (not given: 1, as `prt bake`);
         ray_offset: >= 0, a fraction of the scene's diagonal (not given or 0: the library's
@@ -647,7 +653,8 @@ class Scene:
         given = {k: v for k, v in (("samples", samples), ("sampler", sampler), ("estimator", estimator),
                                    ("seed", seed), ("precision", precision), ("bounces", bounces),
                                    ("monte_carlo_unshadowed", monte_carlo_unshadowed),
-                                   ("ray_offset", ray_offset)) if v is not None}
+                                   ("ray_offset", ray_offset), ("target_error", target_error),
+                                   ("min_samples", min_samples)) if v is not None}
         name = _enum_name("type", kind)
         unused = {}  # option -> why the library would not read it for this type
         if kind != lib.PRT_TRANSPORT_INTERREFLECTED:
@@ -655,6 +662,8 @@ class Scene:
         if kind != lib.PRT_TRANSPORT_UNSHADOWED:
             unused["monte_carlo_unshadowed"] = "applies to type 'unshadowed' only, not %r" % name
         else:
+            unused["target_error"] = unused["min_samples"] = (
+                "applies to types 'shadowed' and 'interreflected' only (the unshadowed closed form is exact)")
             for k in ("estimator", "ray_offset"):
                 unused[k] = ("does not apply to type 'unshadowed', with or without "
                              "monte_carlo_unshadowed (no rays are traced)")
@@ -662,9 +671,15 @@ class Scene:
                 for k in ("samples", "sampler", "seed", "precision"):
                     unused[k] = ("does not apply to type 'unshadowed' without monte_carlo_unshadowed=True "
                                  "(the closed form samples nothing)")
+        if "min_samples" in given and "target_error" not in given:
+            unused.setdefault("min_samples", "applies with target_error only (the pilot's samples per vertex)")
         for k in given:
             if k in unused:
                 raise ValueError("%s %s: leave it out" % (k, unused[k]))
+        if target_error is not None:
+            target_error = float(target_error)
+            if not (np.isfinite(target_error) and target_error > 0):
+                raise ValueError("target_error must be a finite number > 0, got %r" % (target_error,))
         if albedo is None:
             rho = (0.0, 0.0, 0.0)
         else:
@@ -678,7 +693,10 @@ class Scene:
                      seed=_index("seed", 0 if seed is None else seed, ctype="uint64"),
                      monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
                      albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset or 0.0),
-                     precision=_enum("precision", precision or "float"))
+                     precision=_enum("precision", precision or "float"),
+                     target_error=0.0 if target_error is None else target_error,
+                     min_samples=0 if min_samples is None else _index("min_samples", min_samples, 1, 2 ** 26,
+                                                                      "uint32"))
         raised = []
 
         # Always installed: Python runs signal handlers only while Python code runs, so this is
@@ -730,10 +748,16 @@ def _view(owner, pointer, shape, dtype):
     return np.asarray(_View(owner, pointer, shape, dtype.str))
 
 
+_STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
+                 "estimated_error", "target_error", "bounces", "passes", "bake_seconds")
+
+
 class Transport:
     """prt_transport: per-vertex transport. `data` is a read-only (vertex_count, channels,
     (order+1)^2) float32 numpy view over the C buffer (no copy), valid as long as it is
-    referenced, even after the Transport itself is dropped."""
+    referenced, even after the Transport itself is dropped. `std_error` is the estimated standard
+    error of each value of `data`, a view of the same shape, or None when not known (a transport
+    read from a file without an error map)."""
 
     def __init__(self):
         raise TypeError("Transports come from Scene.bake, Transport.read or Transport.apply_albedo")
@@ -752,7 +776,27 @@ class Transport:
         self.vertex_count = info.vertex_count
         shape = (info.vertex_count, info.channels, lib.prt_sh_count(info.order))
         self.data = _view(self._ptr, info.data, shape, "<f4")
+        self.std_error = None if info.std_error == ffi.NULL else _view(self._ptr, info.std_error, shape, "<f4")
         return self
+
+    @property
+    def stats(self):
+        """prt_transport_stats: what the bake did and the error it left, as a dict of the
+        prt_bake_stats fields: type (a string), order, vertices, exact_vertices, rays,
+        samples_min, samples_max, samples_mean, estimated_error (the relative RMS error
+        sqrt(sum se^2) / sqrt(sum T^2); None when not known: read from a file without an error
+        map), target_error (None when the bake had none), bounces, passes, bake_seconds (0 when
+        read from a file)."""
+        st = _desc("prt_bake_stats")
+        _check(lib.prt_transport_stats(self._ptr, st))
+        out = {"type": _enum_name("type", st.type)}
+        for name in _STATS_FIELDS:
+            out[name] = getattr(st, name)
+        if out["estimated_error"] < 0:
+            out["estimated_error"] = None
+        if out["target_error"] == 0:
+            out["target_error"] = None
+        return out
 
     def __repr__(self):
         return "<prt.Transport order %d, %d channel(s), %s, %d vertices>" % (
@@ -762,13 +806,16 @@ class Transport:
     def coefficient_count(self):
         return lib.prt_sh_count(self.order)
 
-    def write(self, path, ctx=None):
-        """prt_transport_write: the binary .prtt file (docs/formats.md), atomically."""
+    def write(self, path, ctx=None, error_map=False):
+        """prt_transport_write: the binary .prtt file (docs/formats.md), atomically. With
+        error_map=True, prt_transport_write_error_map: the file holds std_error too (an Error
+        PRT_ERROR_INVALID_ARGUMENT when it is None)."""
+        call = lib.prt_transport_write_error_map if error_map else lib.prt_transport_write
         if ctx is None:
-            _check(lib.prt_transport_write(ffi.NULL, self._ptr, _path(path)))
+            _check(call(ffi.NULL, self._ptr, _path(path)))
         else:
             with ctx._lock:
-                _check(lib.prt_transport_write(ctx._ptr, self._ptr, _path(path)), ctx)
+                _check(call(ctx._ptr, self._ptr, _path(path)), ctx)
 
     @classmethod
     def read(cls, ctx, path):
@@ -1023,7 +1070,8 @@ class HomeworkScene:
 
 
 _HOMEWORK_SET = {name: getattr(lib, "PRT_HOMEWORK_SET_" + name.upper())
-                 for name in ("type", "bounces", "samples", "sampler", "estimator", "seed", "albedo", "layout", "ldr")}
+                 for name in ("type", "bounces", "samples", "sampler", "estimator", "seed", "albedo", "layout", "ldr",
+                              "target_error", "min_samples")}
 
 
 class HomeworkBakeError(Error):
@@ -1041,13 +1089,17 @@ _STAGES = ("settings", "output_dir", "project", "load", "bake", "write", "done")
 
 def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=None, type=None, bounces=None,
                   samples=None, sampler=None, estimator=None, seed=None, albedo=None, layout=None, ldr=None,
-                  precision="float", transport_precision="float", progress=None, messages=None):
+                  precision="float", transport_precision="float", progress=None, messages=None,
+                  target_error=None, min_samples=None, error_map=False):
     """prt_homework_bake: the homework's bake policy (prt_homework.h), as `prt bake` runs it.
-    Settings left None take the xml's value or the library's default. Returns a dict: light
-    ((order+1)^2, 3) float64, scene (committed), transport (geometric), radiance, files (the
-    names written), output_dir, vertex_count, bake_seconds, channels, type, warnings (the
-    warning texts, also passed to messages(kind, text) with the stage and note texts when given).
-    Raises HomeworkBakeError (a prt.Error) naming the stage and any rejected setting."""
+    Settings left None take the xml's value or the library's default; target_error and
+    min_samples as in Scene.bake; error_map=True writes transport.prtt with its error map.
+    Returns a dict: light ((order+1)^2, 3) float64, scene (committed), transport (geometric),
+    radiance, files (the names written), error_map (whether transport.prtt has one),
+    output_dir, vertex_count, bake_seconds, channels, type, stats (the bake's, as
+    Transport.stats), warnings (the warning texts, also passed to messages(kind, text) with the
+    stage and note texts when given). Raises HomeworkBakeError (a prt.Error) naming the stage
+    and any rejected setting."""
     keep = []  # the strings the descriptor points to
     def cstr(v):
         if v is None:
@@ -1066,7 +1118,11 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
              "estimator": None if estimator is None else _enum("estimator", estimator),
              "seed": None if seed is None else _index("seed", seed, ctype="uint64"),
              "layout": None if layout is None else _enum("layout", layout),
-             "ldr": None if ldr is None else _enum("ldr", ldr)}
+             "ldr": None if ldr is None else _enum("ldr", ldr),
+             "target_error": None if target_error is None else float(target_error),
+             "min_samples": None if min_samples is None else _index("min_samples", min_samples, 1, 2 ** 26,
+                                                                     "uint32")}
+    desc.error_map = 1 if error_map else 0
     for name, value in given.items():
         if value is not None:
             desc.set |= _HOMEWORK_SET[name]
@@ -1120,9 +1176,10 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                               (lib.PRT_HOMEWORK_FILE_TRANSPORT_TXT, "transport.txt"),
                               (lib.PRT_HOMEWORK_FILE_PRTT, "transport.prtt")) if result.files & bit]
     return {"light": light, "scene": scene, "transport": transport, "radiance": radiance, "files": names,
+            "error_map": bool(result.files & lib.PRT_HOMEWORK_FILE_ERROR_MAP),
             "output_dir": os.fsdecode(ffi.string(result.output_dir)), "vertex_count": result.vertex_count,
             "bake_seconds": result.bake_seconds, "channels": result.channels,
-            "type": _enum_name("type", result.type), "warnings": warnings}
+            "type": _enum_name("type", result.type), "stats": transport.stats, "warnings": warnings}
 
 
 def read_homework_scene(ctx, path):

@@ -133,7 +133,9 @@ def load():
         raise ImportError("prt: %s is version %s but %s declares %s; point PRT_INCLUDE at the "
                           "header it was built from" % (library, library_version, header, header_version))
     missing = []
-    for name in sorted(set(re.findall(r"\b(prt_\w+)\s*\(", cdef))):
+    # Function names: a name before "(", but not a return type before "(*" (the callback types,
+    # `typedef prt_status (*prt_homework_outputs_fn)(...)`).
+    for name in sorted(set(re.findall(r"\b(prt_\w+)\s*\((?!\s*\*)", cdef))):
         try:
             getattr(lib, name)
         except AttributeError:

@@ -47,14 +47,16 @@ def _folder_error(e, out_dir):
 
 def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, samples=None,
          sampler=None, seed=None, albedo=None, layout="games202", ldr="gamma2.2",
-         precision="float", progress=None):
+         precision="float", progress=None, target_error=None, min_samples=None, error_map=False):
     """Bakes the homework's scene as `prt bake xml_path` does, through the same library call
     (prt_homework_bake, prt_homework.h): the xml's type, bounce and PRTSampleCount unless given
     here; the homework's stratified sampler, games202 cube-map layout and gamma 2.2 decoding by
     default; geometric units. Writes light.txt, transport.txt (not for a three-channel
     transport: a coloured interreflection) and transport.prtt (albedo applied) into out_dir
     (default: the cube-map folder, as the homework does) as one set; returns a BakeResult.
-    precision is the projection's and the transport kernel's.
+    precision is the projection's and the transport kernel's. target_error and min_samples are
+    Scene.bake's (with target_error, samples is the per-vertex cap and the xml's PRTSampleCount
+    does not apply); error_map=True writes transport.prtt with its error map (std_error).
 
     out_dir is checked before anything is baked: created when missing and its parent exists,
     else FileNotFoundError (NotADirectoryError for a file) naming it; an OSError naming it when
@@ -67,7 +69,8 @@ def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, sam
         r = prt.homework_bake(ctx, order=order, scene_xml=xml_path, output_dir=out_dir, type=type,
                               bounces=bounces, samples=samples, sampler=sampler, seed=seed, albedo=albedo,
                               layout=layout, ldr=ldr, precision=precision, transport_precision=precision,
-                              progress=progress)
+                              progress=progress, target_error=target_error, min_samples=min_samples,
+                              error_map=error_map)
     except prt.HomeworkBakeError as e:
         if e.rejected is not None:
             raise ValueError("%s %s: leave it out" % (e.rejected, e.message.split(" ", 1)[1])) from e
