@@ -105,7 +105,8 @@ struct prt_homework_bake_result;
 
 /* Called at PRT_HOMEWORK_STAGE_WRITE, after the bake's files are staged into `set` and before the
  * set is committed, so that a caller's own outputs (a report) join the set: stage each with
- * prt_output_set_stage(set, ...) and write it there; they replace their old versions together
+ * prt_output_set_stage(set, ...) under a name other than the bake's three (a name staged twice
+ * lands as its last staging) and write it there; they replace their old versions together
  * with light.txt, transport.txt and transport.prtt, or none does. `result` is the result so far
  * (type, vertex_count, bake_seconds, stats, output_dir, and in files the files staged);
  * `transport` is the bake in PRT_UNITS_GEOMETRIC, `radiance` with the albedo applied

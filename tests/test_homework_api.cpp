@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -295,4 +296,177 @@ TEST_CASE("prt.hpp: exceptions carry status and message, handles free and move",
     set.commit();
   }
   CHECK(prt::Transport::read(nullptr, dir.file("t.prtt")).vertex_count() == 4);
+}
+
+namespace {
+
+// What an outputs callback saw, and what it does: stage `name` into the set and write `text`.
+struct Extra {
+  std::string name = "extra.txt", text = "extra\n";
+  prt_status fail_with = PRT_OK;  // return this instead, writing nothing
+  int calls = 0;
+  std::string output_dir;
+  uint32_t files = 0;
+  size_t vertex_count = 0, stats_vertices = 99;
+  int radiance_units = -1, geometric_units = -1;
+  static prt_status on(void* user, prt_output_set* set, const prt_homework_bake_result* r, const prt_transport* g,
+                       const prt_transport* rad) {
+    auto* e = static_cast<Extra*>(user);
+    ++e->calls;
+    e->output_dir = r->output_dir;
+    e->files = r->files;
+    e->vertex_count = r->vertex_count;
+    e->stats_vertices = r->stats.vertices;
+    prt_transport_info i = {sizeof i};
+    if (prt_transport_get(g, &i) == PRT_OK) e->geometric_units = i.units;
+    if (prt_transport_get(rad, &i) == PRT_OK) e->radiance_units = i.units;
+    if (e->fail_with != PRT_OK) return e->fail_with;
+    const char* path = nullptr;
+    const prt_status s = prt_output_set_stage(set, e->name.c_str(), &path);
+    if (s != PRT_OK) return s;
+    prt_test::write_file(path, e->text);
+    return PRT_OK;
+  }
+};
+
+prt_homework_bake_desc quad_desc(const std::string& mesh, const std::string& out) {
+  static const std::string env = prt_test::source_path("data/env/studio.exr");
+  prt_homework_bake_desc d = {sizeof d};
+  d.mesh = mesh.c_str();
+  d.env = env.c_str();
+  d.order = 1;
+  d.set = PRT_HOMEWORK_SET_SAMPLES;
+  d.samples = 16;
+  d.output_dir = out.c_str();
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("prt_homework_bake: the outputs callback's files join the bake's set", "[homework][report]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("hw-outputs");
+  const std::string mesh = quad_obj(dir), out = dir.file("out");
+  Extra e;
+  prt_homework_bake_desc d = quad_desc(mesh, out);
+  d.outputs = Extra::on;
+  d.outputs_user = &e;
+  prt_homework_bake_result res = {sizeof res};
+  REQUIRE(prt_homework_bake(ctx.get(), &d, &res) == PRT_OK);
+  CHECK(e.calls == 1);
+  CHECK(e.output_dir == out);
+  CHECK(e.files == (PRT_HOMEWORK_FILE_LIGHT | PRT_HOMEWORK_FILE_TRANSPORT_TXT | PRT_HOMEWORK_FILE_PRTT));
+  CHECK(e.vertex_count == 4);
+  CHECK(e.geometric_units == PRT_UNITS_GEOMETRIC);
+  CHECK(e.radiance_units == PRT_UNITS_RADIANCE);
+  CHECK(prt_test::read_file(dir.file("out/extra.txt")) == "extra\n");
+  // result.stats: the geometric transport's (prt_transport_stats), whatever prt_bake filled.
+  CHECK(res.stats.size == sizeof(prt_bake_stats));
+  CHECK(e.stats_vertices == res.stats.vertices);
+
+  // A failing callback fails the bake and replaces nothing: with the message of the call that
+  // failed inside it, or one that names the callback.
+  prt_test::write_file(dir.file("out/light.txt"), "old\n");
+  e.name = "x/y";  // not a file name: prt_output_set_stage refuses, and its message is the bake's
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(res.stage == PRT_HOMEWORK_STAGE_WRITE);
+  CHECK(res.files == 0);
+  CHECK(std::string(prt_last_error(ctx.get())) == "name 'x/y' is not a file name (it has a '/')");
+  CHECK(prt_test::read_file(dir.file("out/light.txt")) == "old\n");
+  e.name = "extra.txt";
+  e.fail_with = PRT_ERROR_IO;
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_IO);
+  CHECK(std::string(prt_last_error(ctx.get())) == "prt_homework_bake_desc.outputs returned PRT_ERROR_IO");
+  CHECK(prt_test::read_file(dir.file("out/light.txt")) == "old\n");
+  CHECK(prt_test::read_file(dir.file("out/extra.txt")) == "extra\n");
+}
+
+TEST_CASE("prt_homework_bake: target_error, min_samples and error_map", "[homework][report]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("hw-target");
+  const std::string mesh = quad_obj(dir), out = dir.file("out");
+  prt_homework_bake_result res = {sizeof res};
+  prt_homework_bake_desc d = quad_desc(mesh, out);
+  // Refused for unshadowed (named by its bit), without a target, or out of range.
+  d.set = PRT_HOMEWORK_SET_TYPE | PRT_HOMEWORK_SET_TARGET_ERROR;
+  d.type = PRT_TRANSPORT_UNSHADOWED;
+  d.target_error = 0.01;
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(res.rejected == PRT_HOMEWORK_SET_TARGET_ERROR);
+  CHECK_THAT(prt_last_error(ctx.get()), Catch::StartsWith("prt_homework_bake_desc.target_error does not apply to unshadowed"));
+  d.set = PRT_HOMEWORK_SET_MIN_SAMPLES;
+  d.min_samples = 8;
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(res.rejected == PRT_HOMEWORK_SET_MIN_SAMPLES);
+  CHECK_THAT(prt_last_error(ctx.get()), Catch::StartsWith("prt_homework_bake_desc.min_samples applies with target_error only"));
+  d.set = PRT_HOMEWORK_SET_TARGET_ERROR;
+  for (double bad : {0.0, -1.0, std::nan(""), double(INFINITY)}) {
+    d.target_error = bad;
+    CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+    CHECK_THAT(prt_last_error(ctx.get()), Catch::Contains("is not a finite number > 0"));
+    CHECK(res.rejected == 0);
+  }
+  d.set = PRT_HOMEWORK_SET_TARGET_ERROR | PRT_HOMEWORK_SET_MIN_SAMPLES;
+  d.target_error = 0.2;
+  d.min_samples = 0;
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(prt_last_error(ctx.get()), Catch::Contains("min_samples is 0"));
+  d.set = 2048;
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(prt_last_error(ctx.get()), Catch::Contains("has bits that are no PRT_HOMEWORK_SET_"));
+  d.set = 0;
+  d.error_map = 2;
+  CHECK(prt_homework_bake(ctx.get(), &d, &res) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(prt_last_error(ctx.get()), Catch::Contains("error_map 2 is not 0 or 1"));
+  CHECK_FALSE(prt_test::file_exists(out + "/light.txt"));
+
+  // error_map: the file has the radiance transport's errors, or (a bake that estimates none)
+  // the bake fails at the write stage, naming the field, writing nothing.
+  d = quad_desc(mesh, out);
+  d.error_map = 1;
+  d.keep = 1;
+  const prt_status s = prt_homework_bake(ctx.get(), &d, &res);
+  if (s != PRT_OK) {
+    CHECK(s == PRT_ERROR_INVALID_ARGUMENT);
+    CHECK(res.stage == PRT_HOMEWORK_STAGE_WRITE);
+    CHECK(std::string(prt_last_error(ctx.get())) ==
+          "prt_homework_bake_desc.error_map: this shadowed bake estimated no standard errors to write as an error map");
+    CHECK_FALSE(prt_test::file_exists(out + "/transport.prtt"));
+    return;
+  }
+  CHECK((res.files & PRT_HOMEWORK_FILE_ERROR_MAP) != 0);
+  prt::Transport rad(res.radiance), geo(res.transport);
+  prt::Scene scene(ctx.get(), res.scene);
+  REQUIRE(rad.has_std_error());
+  const prt::Transport back = prt::Transport::read(ctx.get(), out + "/transport.prtt");
+  REQUIRE(back.has_std_error());
+  CHECK(std::memcmp(back.std_error().data(), rad.std_error().data(), rad.std_error().size() * 4) == 0);
+}
+
+TEST_CASE("prt.hpp: Transport::std_error, stats and write_error_map", "[homework][error_map]") {
+  prt_test::TempDir dir("hpp-errmap");
+  // A file with an error map, by hand (docs/formats.md): 2 vertices, order 0, one channel.
+  std::string b("PRTT", 4);
+  auto u32 = [&](uint32_t v) { b.append(reinterpret_cast<const char*>(&v), 4); };
+  auto f32 = [&](float f) { b.append(reinterpret_cast<const char*>(&f), 4); };
+  u32(2), u32(0), u32(1), u32(2), u32(0), u32(0), u32(PRT_TRANSPORT_SHADOWED);  // vertex_count: two u32
+  f32(1), f32(1), f32(1), u32(1);
+  f32(0.5f), f32(0.25f), f32(0.03f), f32(0.04f);
+  prt_test::write_file(dir.file("m.prtt"), b);
+  const prt::Transport t = prt::Transport::read(nullptr, dir.file("m.prtt"));
+  REQUIRE(t.has_std_error());
+  REQUIRE(t.std_error().size() == 2);
+  CHECK(t.std_error()[0] == 0.03f);
+  CHECK(t.std_error()[1] == 0.04f);
+  const prt_bake_stats st = t.stats();
+  CHECK(st.vertices == 2);
+  CHECK(st.estimated_error == Approx(0.05 / std::sqrt(0.25 + 0.0625)).epsilon(1e-6));
+  t.write_error_map(nullptr, dir.file("back.prtt"));
+  CHECK(prt_test::read_file(dir.file("back.prtt")) == b);
+  t.write(nullptr, dir.file("plain.prtt"));
+  const prt::Transport p = prt::Transport::read(nullptr, dir.file("plain.prtt"));
+  CHECK_FALSE(p.has_std_error());
+  CHECK(p.std_error().empty());
+  CHECK(p.stats().estimated_error == -1);
+  CHECK_THROWS_AS(p.write_error_map(nullptr, dir.file("x.prtt")), prt::Error);
 }

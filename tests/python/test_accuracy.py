@@ -192,3 +192,37 @@ def test_prt_bake_target_error_with_unshadowed_is_refused(tmp_path, cli_path):
     assert r.returncode == 1
     assert r.stderr.decode().startswith("prt: error: --target-error does not apply to unshadowed transport")
     assert os.listdir(tmp_path) == []
+
+
+def test_homework_bake_takes_target_error_min_samples_and_error_map(tmp_path, ctx):
+    from conftest import HOMEWORK_XML
+    from prt import homework
+    r = prt._api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "a", samples=16,
+                               target_error=0.2, min_samples=8)
+    assert r["error_map"] is False
+    assert set(r["stats"]) >= {"type", "estimated_error", "rays", "samples_mean"}
+    assert r["files"] == ["light.txt", "transport.txt", "transport.prtt"]
+    # Refused where the type has no error to target, naming the setting; nothing written.
+    with pytest.raises(prt._api.HomeworkBakeError) as e:
+        prt._api.homework_bake(ctx, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "b", type="unshadowed",
+                               target_error=0.1)
+    assert e.value.rejected == "target_error" and e.value.stage == "settings"
+    with pytest.raises(prt._api.HomeworkBakeError) as e:
+        prt._api.homework_bake(ctx, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "b", min_samples=4)
+    assert e.value.rejected == "min_samples"
+    assert not (tmp_path / "b").exists()
+    with pytest.raises(ValueError, match="target_error does not apply to unshadowed transport"):
+        homework.bake(HOMEWORK_XML, out_dir=tmp_path / "c", ctx=ctx, type="unshadowed", target_error=0.1)
+    # error_map: the file holds the radiance transport's errors, or the bake (one that estimates
+    # none) fails at the write stage, writing nothing.
+    try:
+        r = prt._api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "d", samples=16,
+                                   error_map=True)
+    except prt._api.HomeworkBakeError as e:
+        assert e.stage == "write"
+        assert "error_map: this shadowed bake estimated no standard errors" in e.message
+        assert not (tmp_path / "d" / "transport.prtt").exists()
+        return
+    assert r["error_map"] is True
+    back = prt.Transport.read(ctx, tmp_path / "d" / "transport.prtt")
+    np.testing.assert_array_equal(back.std_error, r["radiance"].std_error)
