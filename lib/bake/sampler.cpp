@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace prt {
 
@@ -20,7 +21,9 @@ uint64_t mix(uint64_t x) {
 // A small counter-based generator: uniform doubles in [0, 1) with 53 random bits.
 struct Stream {
   uint64_t state;
-  Stream(uint64_t seed, uint64_t vertex) : state(mix(mix(seed) ^ (vertex * 0xd1b54a32d192ed03ull))) {}
+  // pass 0 is prt 0.2's stream; a target-error bake's later passes draw independent ones.
+  Stream(uint64_t seed, uint64_t vertex, uint64_t pass)
+      : state(mix(mix(seed) ^ (vertex * 0xd1b54a32d192ed03ull) ^ (pass * 0x8cb92ba72f3d8dd7ull))) {}
   double next() {
     state = mix(state);
     return double(state >> 11) * 0x1.0p-53;
@@ -46,7 +49,12 @@ void random_rotation(Stream& rng, double r[9]) {
 
 }  // namespace
 
+bool hemisphere_sampler(prt_sampler sampler) {
+  return sampler == PRT_SAMPLER_HEMISPHERE || sampler == PRT_SAMPLER_COSINE;
+}
+
 uint32_t effective_samples(prt_sampler sampler, uint32_t n) {
+  if (hemisphere_sampler(sampler)) return std::max(kReplicates, (n + kReplicates - 1) / kReplicates * kReplicates);
   if (sampler != PRT_SAMPLER_STRATIFIED) return n;
   uint32_t m = uint32_t(std::sqrt(double(n)));
   while (uint64_t(m + 1) * (m + 1) <= n) ++m;
@@ -55,8 +63,8 @@ uint32_t effective_samples(prt_sampler sampler, uint32_t n) {
 }
 
 void sample_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t vertex, float* x,
-                       float* y, float* z) {
-  Stream rng(seed, vertex);
+                       float* y, float* z, uint64_t pass) {
+  Stream rng(seed, vertex, pass);
   switch (sampler) {
     case PRT_SAMPLER_RANDOM:
       for (uint32_t i = 0; i < n; ++i) {
@@ -91,6 +99,50 @@ void sample_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t 
         z[i] = float(r[6] * px + r[7] * py + r[8] * cz);
       }
       return;
+    }
+  }
+}
+
+void hemisphere_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t vertex, const float normal[3],
+                           float* x, float* y, float* z, float* cosine, uint64_t pass) {
+  Stream rng(seed, vertex, pass);
+  // The frame of the normal (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+  const double nx = normal[0], ny = normal[1], nz = normal[2];
+  const double sign = std::copysign(1.0, nz);
+  const double a = -1.0 / (sign + nz), b = nx * ny * a;
+  const double tx = 1 + sign * nx * nx * a, ty = sign * b, tz = -sign * nx;
+  const double bx = b, by = sign + ny * ny * a, bz = -ny;
+  const bool cosine_weighted = sampler == PRT_SAMPLER_COSINE;
+  const uint32_t m = n / kReplicates;
+  // cos and sin of 2 pi frac(i / phi), i < m: the same for every vertex, so kept per thread.
+  thread_local std::vector<double> tc, ts;
+  if (tc.size() != m) {
+    const double golden = 0.61803398874989484820;  // 1/phi
+    tc.resize(m), ts.resize(m);
+    for (uint32_t i = 0; i < m; ++i) {
+      const double f = double(i) * golden;
+      tc[i] = std::cos(2 * kPi * (f - std::floor(f)));
+      ts[i] = std::sin(2 * kPi * (f - std::floor(f)));
+    }
+  }
+  for (uint32_t r = 0; r < kReplicates; ++r) {
+    const double u0 = rng.next(), u1 = rng.next();
+    const double cu = std::cos(2 * kPi * u1), su = std::sin(2 * kPi * u1);
+    float* xr = x + size_t(r) * m;
+    float* yr = y + size_t(r) * m;
+    float* zr = z + size_t(r) * m;
+    float* cr = cosine + size_t(r) * m;
+    for (uint32_t i = 0; i < m; ++i) {
+      const double u = (double(i) + u0) / m;
+      // cos theta, and sin theta = sqrt(1 - cos^2) without the cancellation near the pole.
+      const double cz = cosine_weighted ? std::sqrt(1 - u) : 1 - u;
+      const double st = cosine_weighted ? std::sqrt(u) : std::sqrt(u * (2 - u));
+      const double c = tc[i] * cu - ts[i] * su, s = ts[i] * cu + tc[i] * su;  // phi + 2 pi u1
+      const double px = st * c, py = st * s;
+      xr[i] = float(tx * px + bx * py + nx * cz);
+      yr[i] = float(ty * px + by * py + ny * cz);
+      zr[i] = float(tz * px + bz * py + nz * cz);
+      cr[i] = float(cz);
     }
   }
 }
