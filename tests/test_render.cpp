@@ -811,6 +811,81 @@ TEST_CASE("prt-render --show error: a transport without an error map is an error
   CHECK(read_file(s.dir.file("a.png")) == read_file(s.dir.file("b.png")));
 }
 
+TEST_CASE("prt bake --error-map then prt-render --show error: the bake's errors drawn", "[render][error_map]") {
+  // A real bake's error map, drawn, against the CPU: each corner's colour is viridis of its
+  // vertex's sqrt(sum se^2) over [min, max] of the vertices drawn, interpolated in linear RGB.
+  TempDir dir("render-errmap-bake");
+  const std::string mesh = data_path("meshes/bunny_5k.obj");
+  RunResult b = run_cli({"bake", "--mesh", mesh, "--env", source_path("data/env/studio.exr"), "--samples", "32",
+                         "--error-map", "-o", dir.path});
+  INFO(b.err);
+  REQUIRE(b.exit_code == 0);
+
+  Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(scene, mesh.c_str(), nullptr) == PRT_OK);
+  prt_scene_data d = {sizeof d};
+  REQUIRE(prt_scene_get_data(scene, &d) == PRT_OK);
+  prt_transport* t = nullptr;
+  REQUIRE(prt_transport_read(ctx, dir.file("transport.prtt").c_str(), &t) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  REQUIRE(info.std_error != nullptr);
+  const size_t per = size_t(info.channels) * size_t(prt_sh_count(info.order));
+  std::vector<double> err(info.vertex_count);
+  for (size_t v = 0; v < info.vertex_count; ++v) {
+    double s2 = 0;
+    for (size_t i = 0; i < per; ++i) s2 += double(info.std_error[v * per + i]) * info.std_error[v * per + i];
+    err[v] = std::sqrt(s2);
+  }
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < 3 * d.corner_triangle_count; ++i) lo = std::min(lo, err[d.corners[i]]), hi = std::max(hi, err[d.corners[i]]);
+  REQUIRE(hi > lo);
+  RefMesh ref;
+  V3 box_lo{1e9, 1e9, 1e9}, box_hi{-1e9, -1e9, -1e9};
+  for (size_t i = 0; i < 3 * d.corner_triangle_count; ++i) {
+    const uint32_t v = d.corners[i];
+    const V3 p{d.positions[3 * v], d.positions[3 * v + 1], d.positions[3 * v + 2]};
+    ref.corner_pos.push_back(p);
+    box_lo = {std::min(box_lo.x, p.x), std::min(box_lo.y, p.y), std::min(box_lo.z, p.z)};
+    box_hi = {std::max(box_hi.x, p.x), std::max(box_hi.y, p.y), std::max(box_hi.z, p.z)};
+    const std::array<uint8_t, 3> c = prt_render::viridis((err[v] - lo) / (hi - lo));
+    ref.colour.push_back({prt_render::srgb_decode(c[0]), prt_render::srgb_decode(c[1]), prt_render::srgb_decode(c[2])});
+  }
+  prt_transport_destroy(t);
+  prt_scene_destroy(scene);
+
+  const V3 centre = (box_lo + box_hi) * 0.5, ext = box_hi - box_lo;
+  const double diag = std::sqrt(dot3(ext, ext));
+  const View view{centre + V3{0.1 * diag, 0.05 * diag, 2.2 * diag}, centre, {0, 1, 0}, 35, 200, 150};
+  const std::string out = dir.file("err.png");
+  RunResult r = render(concat({"--mesh", mesh, "--light", dir.file("light.txt"), "--transport",
+                               dir.file("transport.prtt"), "--show", "error", "--msaa", "1", "-o", out},
+                              view.args()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Image im = read_png(out);
+  const prt_render::LegendLayout legend = prt_render::legend_layout(im.w, im.h, "std error");
+  int pixels = 0, max_diff = 0;
+  double sum = 0;
+  for (int y = 0; y < im.h; ++y)
+    for (int x = 0; x < legend.panel_x0; ++x) {
+      double col[3];
+      if (trace(ref, view.eye, view.ray(x, y), 0.02, col) != Hit::clear) continue;
+      ++pixels;
+      for (int c = 0; c < 3; ++c) {
+        const int diff = std::abs(int(im.at(x, y)[c]) - code_ref(col[c]));
+        max_diff = std::max(max_diff, diff);
+        sum += diff;
+      }
+    }
+  INFO(pixels << " pixels, max diff " << max_diff << ", mean " << sum / (3.0 * std::max(pixels, 1)));
+  CHECK(pixels > 300);
+  CHECK(max_diff <= 1);
+  CHECK(sum / (3.0 * pixels) < 0.1);
+}
+
 TEST_CASE("render false colour: viridis, the sRGB inverse and the legend's text", "[render][error_map]") {
   using namespace prt_render;
   // The table's ends and middle (matplotlib's viridis entries 0, 128 and 255, 8-bit).
