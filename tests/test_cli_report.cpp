@@ -6,6 +6,8 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -176,14 +178,14 @@ TEST_CASE("prt bake --target-error and --min-samples: values and conflicts", "[c
 }
 
 TEST_CASE("prt bake --sampler hemisphere and cosine are PRT_SAMPLER_HEMISPHERE and _COSINE", "[cli][bake][report]") {
-  // prt_bake takes them, and the bake is the one the C API gives; or (a library whose bake does not
-  // have them yet) refuses them, naming the value the tool passed.
+  // The tool's bake is the C API's with that sampler: transport.txt is its geometric transport.
   prt_test::Context ctx;
   prt_scene* scene = nullptr;
   REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
   REQUIRE(prt_scene_load_mesh(scene, bunny().c_str(), nullptr) == PRT_OK);
   REQUIRE(prt_scene_commit(scene) == PRT_OK);
   prt_test::TempDir dir("hemi");
+  std::vector<std::string> texts;
   for (const auto& [name, value] : {std::pair{"hemisphere", PRT_SAMPLER_HEMISPHERE}, std::pair{"cosine", PRT_SAMPLER_COSINE}}) {
     prt_bake_desc d = {sizeof d};
     d.order = 2;
@@ -192,29 +194,23 @@ TEST_CASE("prt bake --sampler hemisphere and cosine are PRT_SAMPLER_HEMISPHERE a
     d.sampler = value;
     d.units = PRT_UNITS_GEOMETRIC;
     prt_transport* t = nullptr;
-    const prt_status s = prt_bake(scene, &d, &t);
+    REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
     const auto r = run_cli(bake_args(dir.path, {"--samples", "16", "--sampler", name, "--report", dir.file("report.json")}));
     INFO(name << ": " << r.err);
-    if (s != PRT_OK) {
-      WARN("prt_bake does not take sampler " << name << " yet: " << prt_last_error(ctx));
-      CHECK(r.exit_code == 1);
-      CHECK_THAT(r.err, Catch::Contains("sampler " + std::to_string(int(value))));
-      continue;
-    }
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(prt_test::read_file(dir.file("report.json")), Catch::Contains(std::string("\"sampler\": \"") + name + "\""));
-    // transport.txt is the geometric bake: the C API's.
     REQUIRE(prt_transport_write_homework(ctx, t, scene, dir.file("api.txt").c_str()) == PRT_OK);
-    CHECK(prt_test::read_file(dir.file("api.txt")) == prt_test::read_file(dir.file("transport.txt")));
+    texts.push_back(prt_test::read_file(dir.file("transport.txt")));
+    CHECK(prt_test::read_file(dir.file("api.txt")) == texts.back());
     prt_transport_destroy(t);
   }
+  CHECK(texts[0] != texts[1]);  // two samplers, two estimates
   prt_scene_destroy(scene);
 }
 
 TEST_CASE("prt bake --error-map writes transport.prtt with the bake's standard errors", "[cli][bake][report]") {
-  // Whether this library's prt_bake estimates standard errors decides what --error-map must do:
-  // write them (the file has the map, equal to the bake's), or fail naming the flag, writing
-  // nothing.
+  // The file has the map: the standard errors of the C API's bake with the same settings, with
+  // the albedo applied (rho = 1: se / pi), and the estimated error the report and the summary give.
   prt_test::Context ctx;
   prt_scene* scene = nullptr;
   REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
@@ -224,24 +220,20 @@ TEST_CASE("prt bake --error-map writes transport.prtt with the bake's standard e
   d.order = 2;
   d.type = PRT_TRANSPORT_SHADOWED;
   d.samples = 16;
-  prt_transport* t = nullptr;
-  REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
-  prt_transport_info info = {sizeof info};
-  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
-  const bool estimates = info.std_error != nullptr;
-  prt_transport_destroy(t);
-  prt_scene_destroy(scene);
+  d.units = PRT_UNITS_GEOMETRIC;
+  prt_transport* geo = nullptr;
+  REQUIRE(prt_bake(scene, &d, &geo) == PRT_OK);
+  prt_transport* rad = nullptr;
+  REQUIRE(prt_transport_apply_albedo(geo, scene, nullptr, &rad) == PRT_OK);
+  prt_transport_info want = {sizeof want};
+  REQUIRE(prt_transport_get(rad, &want) == PRT_OK);
+  REQUIRE(want.std_error != nullptr);
+  prt_bake_stats geo_stats = {sizeof geo_stats};
+  REQUIRE(prt_transport_stats(geo, &geo_stats) == PRT_OK);
 
   prt_test::TempDir dir("errmap-cli");
   const auto r = run_cli(bake_args(dir.path, {"--samples", "16", "--error-map", "--report", dir.file("report.json")}));
   INFO(r.err);
-  if (!estimates) {
-    WARN("prt_bake gives no std_error yet: --error-map must refuse");
-    CHECK(r.exit_code == 1);
-    CHECK(r.err == "prt: error: --error-map: this shadowed bake estimated no standard errors to write as an error map\n");
-    CHECK(no_outputs(dir.path));
-    return;
-  }
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("/transport.prtt (with its error map)"));
   const std::string bytes = prt_test::read_file(dir.file("transport.prtt"));
@@ -249,12 +241,25 @@ TEST_CASE("prt bake --error-map writes transport.prtt with the bake's standard e
   CHECK(uint8_t(bytes[44]) == 1);
   prt_transport* back = nullptr;
   REQUIRE(prt_transport_read(ctx, dir.file("transport.prtt").c_str(), &back) == PRT_OK);
+  prt_transport_info info = {sizeof info};
   REQUIRE(prt_transport_get(back, &info) == PRT_OK);
   REQUIRE(info.std_error != nullptr);
-  CHECK(bytes.size() == 48 + 2 * 4 * info.vertex_count * size_t(info.channels) * 9);
+  const size_t n = info.vertex_count * size_t(info.channels) * 9;
+  CHECK(bytes.size() == 48 + 2 * 4 * n);
+  CHECK(std::memcmp(info.std_error, want.std_error, 4 * n) == 0);
   prt_bake_stats st = {sizeof st};
   REQUIRE(prt_transport_stats(back, &st) == PRT_OK);
-  CHECK(st.estimated_error >= 0);
-  CHECK_THAT(prt_test::read_file(dir.file("report.json")), Catch::Contains("\"error_map\": true"));
+  CHECK(st.estimated_error > 0);
+  CHECK(st.estimated_error == Approx(geo_stats.estimated_error).epsilon(1e-4));  // rho = 1: the same relative error
+  const std::string json = prt_test::read_file(dir.file("report.json"));
+  CHECK_THAT(json, Catch::Contains("\"error_map\": true"));
+  char est[64];
+  std::snprintf(est, sizeof est, "\"estimated_error\": %.17g,", geo_stats.estimated_error);
+  CHECK_THAT(json, Catch::Contains(est));
+  std::snprintf(est, sizeof est, "estimated error %.1e,", geo_stats.estimated_error);
+  CHECK_THAT(r.err, Catch::Contains(est));
   prt_transport_destroy(back);
+  prt_transport_destroy(rad);
+  prt_transport_destroy(geo);
+  prt_scene_destroy(scene);
 }

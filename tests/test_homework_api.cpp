@@ -420,27 +420,26 @@ TEST_CASE("prt_homework_bake: target_error, min_samples and error_map", "[homewo
   CHECK_THAT(prt_last_error(ctx.get()), Catch::Contains("error_map 2 is not 0 or 1"));
   CHECK_FALSE(prt_test::file_exists(out + "/light.txt"));
 
-  // error_map: the file has the radiance transport's errors, or (a bake that estimates none)
-  // the bake fails at the write stage, naming the field, writing nothing.
+  // error_map: the file has the radiance transport's errors; the result's stats are the bake's,
+  // with the target passed through.
   d = quad_desc(mesh, out);
   d.error_map = 1;
   d.keep = 1;
-  const prt_status s = prt_homework_bake(ctx.get(), &d, &res);
-  if (s != PRT_OK) {
-    CHECK(s == PRT_ERROR_INVALID_ARGUMENT);
-    CHECK(res.stage == PRT_HOMEWORK_STAGE_WRITE);
-    CHECK(std::string(prt_last_error(ctx.get())) ==
-          "prt_homework_bake_desc.error_map: this shadowed bake estimated no standard errors to write as an error map");
-    CHECK_FALSE(prt_test::file_exists(out + "/transport.prtt"));
-    return;
-  }
+  d.set |= PRT_HOMEWORK_SET_TARGET_ERROR | PRT_HOMEWORK_SET_MIN_SAMPLES;
+  d.target_error = 0.3;
+  d.min_samples = 8;
+  REQUIRE(prt_homework_bake(ctx.get(), &d, &res) == PRT_OK);
   CHECK((res.files & PRT_HOMEWORK_FILE_ERROR_MAP) != 0);
+  CHECK(res.stats.vertices == 4);
+  CHECK(res.stats.target_error == 0.3);
+  CHECK(res.stats.type == PRT_TRANSPORT_SHADOWED);
   prt::Transport rad(res.radiance), geo(res.transport);
   prt::Scene scene(ctx.get(), res.scene);
   REQUIRE(rad.has_std_error());
   const prt::Transport back = prt::Transport::read(ctx.get(), out + "/transport.prtt");
   REQUIRE(back.has_std_error());
   CHECK(std::memcmp(back.std_error().data(), rad.std_error().data(), rad.std_error().size() * 4) == 0);
+  CHECK(geo.stats().estimated_error == res.stats.estimated_error);
 }
 
 TEST_CASE("prt.hpp: Transport::std_error, stats and write_error_map", "[homework][error_map]") {

@@ -90,19 +90,19 @@ def test_bake_stats_and_the_new_options(bunny):
 
 def test_bake_passes_target_error_and_the_samplers_to_the_library(bunny):
     """What the library does with them is its own (lib/bake); what arrives is what was asked:
-    a bake that honours target_error reports it back in its stats, and a sampler the library
-    does not know yet is refused by the library naming its value."""
-    try:
-        t = bunny.bake(order=1, type="shadowed", samples=64, target_error=0.2, min_samples=16)
-    except prt.Error as e:
-        pytest.fail("target_error=0.2: %s" % e)
-    if t.stats["target_error"] is not None:
-        assert t.stats["target_error"] == 0.2
-    for name, value in (("hemisphere", 4), ("cosine", 5)):
-        try:
-            bunny.bake(order=1, type="shadowed", samples=16, sampler=name)
-        except prt.Error as e:
-            assert "sampler %d" % value in e.message
+    the target comes back in the stats, the bake's errors as std_error."""
+    t = bunny.bake(order=1, type="shadowed", samples=256, target_error=0.2, min_samples=16)
+    s = t.stats
+    assert s["target_error"] == 0.2
+    assert s["type"] == "shadowed" and s["vertices"] == bunny.vertex_count
+    assert t.std_error is not None and t.std_error.shape == t.data.shape
+    assert 0 <= s["estimated_error"] <= 0.2
+    want = math.sqrt(float(np.sum(t.std_error.astype(np.float64) ** 2))) / math.sqrt(
+        float(np.sum(t.data.astype(np.float64) ** 2)))
+    assert s["estimated_error"] == pytest.approx(want, rel=1e-3)
+    hemi = bunny.bake(order=1, type="shadowed", samples=16, sampler="hemisphere")
+    cos = bunny.bake(order=1, type="shadowed", samples=16, sampler="cosine")
+    assert not np.array_equal(hemi.data, cos.data)
 
 
 def run_cli(cli_path, *args):
@@ -213,16 +213,9 @@ def test_homework_bake_takes_target_error_min_samples_and_error_map(tmp_path, ct
     assert not (tmp_path / "b").exists()
     with pytest.raises(ValueError, match="target_error does not apply to unshadowed transport"):
         homework.bake(HOMEWORK_XML, out_dir=tmp_path / "c", ctx=ctx, type="unshadowed", target_error=0.1)
-    # error_map: the file holds the radiance transport's errors, or the bake (one that estimates
-    # none) fails at the write stage, writing nothing.
-    try:
-        r = prt._api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "d", samples=16,
-                                   error_map=True)
-    except prt._api.HomeworkBakeError as e:
-        assert e.stage == "write"
-        assert "error_map: this shadowed bake estimated no standard errors" in e.message
-        assert not (tmp_path / "d" / "transport.prtt").exists()
-        return
+    # error_map: the file holds the radiance transport's errors.
+    r = prt._api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "d", samples=16,
+                               error_map=True)
     assert r["error_map"] is True
     back = prt.Transport.read(ctx, tmp_path / "d" / "transport.prtt")
     np.testing.assert_array_equal(back.std_error, r["radiance"].std_error)
