@@ -263,3 +263,21 @@ TEST_CASE("prt bake --error-map writes transport.prtt with the bake's standard e
   prt_transport_destroy(geo);
   prt_scene_destroy(scene);
 }
+
+TEST_CASE("prt bake shows the bake's own warnings: a target out of reach within --samples", "[cli][bake][report]") {
+  prt_test::TempDir dir("cap");
+  const auto r = run_cli(bake_args(dir.path, {"--target-error", "1e-6", "--samples", "64", "--min-samples", "32"}));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::vector<std::string> lines = lines_of(r.err);
+  size_t warning = lines.size(), summary = lines.size();
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].rfind("prt: warning: prt_bake: the estimated error ", 0) == 0 &&
+        lines[i].find("above target_error") != std::string::npos)
+      warning = i;
+    if (lines[i].rfind("prt: shadowed order 2: ", 0) == 0) summary = i;
+  }
+  CHECK(warning < lines.size());
+  CHECK(summary < lines.size());
+  CHECK(warning < summary);  // as the bake found it, then the summary
+}

@@ -219,6 +219,14 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   const auto t0 = std::chrono::steady_clock::now();
   check(prt_bake(h.scene, &d, &h.geometric));
   r.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // What the bake found (a target_error it could not reach within the cap), before the next call
+  // clears it.
+  check(prt_context_warning_count(ctx, &n));
+  for (size_t i = 0; i < n; ++i) {
+    const char* w = nullptr;
+    check(prt_context_warning(ctx, i, &w));
+    say(PRT_HOMEWORK_MESSAGE_WARNING, w);
+  }
   // Radiance units for the binary file (albedo applied); the homework's files as it has them.
   check(prt_transport_apply_albedo(h.geometric, h.scene, d.albedo, &h.radiance));
   prt_transport_info info = {sizeof info};
