@@ -158,7 +158,9 @@ int main(int argc, char** argv) try {
       std::fflush(stdout);
     };
     const std::vector<uint32_t> ns = quick ? std::vector<uint32_t>{256, 1024, 4096} : std::vector<uint32_t>{256, 1024, 4096, 16384};
-    for (uint32_t n : ns) row("homework (stratified, plain)", n, 0, bake(ctx, scene, PRT_SAMPLER_STRATIFIED, PRT_ESTIMATOR_PLAIN, n, 0));
+    std::vector<uint32_t> hw = ns;
+    if (!quick) hw.push_back(65536);  // the homework needs more to reach 1e-3
+    for (uint32_t n : hw) row("homework (stratified, plain)", n, 0, bake(ctx, scene, PRT_SAMPLER_STRATIFIED, PRT_ESTIMATOR_PLAIN, n, 0));
     for (uint32_t n : ns) row("prt 0.2 (sphere fibonacci, cv)", n, 0, bake(ctx, scene, PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
     for (uint32_t n : ns) row("hemisphere fibonacci, cv", n, 0, bake(ctx, scene, PRT_SAMPLER_HEMISPHERE, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
     for (uint32_t n : ns) row("cosine fibonacci, cv", n, 0, bake(ctx, scene, PRT_SAMPLER_COSINE, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
