@@ -111,6 +111,15 @@ int main(int argc, char** argv) try {
   if (meshes.empty())
     meshes = {PRT_SOURCE_DIR "/tests/data/meshes/bunny_5k.obj", PRT_SOURCE_DIR "/tests/data/games202/mary.obj",
               PRT_SOURCE_DIR "/tests/data/meshes/cornell_box_tess.obj", PRT_SOURCE_DIR "/tests/data/meshes/teapot_1k.obj"};
+  std::printf("# bench_adaptive: accuracy as the knob\n\n"
+              "Written by `make bench` (bench/bench_adaptive.cpp; plot: bench/results/adaptive.png, data: adaptive.csv).\n"
+              "Shadowed transport, order 2, geometric units, on this project's 2-core machine (PoCL CPU device). True\n"
+              "error: relative RMS against a 2^18-sample reference (cosine, control variate, double, another seed).\n"
+              "Estimated: the bake's own estimate (prt_bake_stats.estimated_error). Rays: all passes. Exact: vertices\n"
+              "solved without rays. The times to an error are log-log interpolated between measured points; the\n"
+              "last column is the homework method's time over this method's, measured in the same run. The ideal\n"
+              "allocation gain is what a perfect per-vertex allocation could save over equal counts, from a fixed\n"
+              "1024-sample bake's per-vertex variances (docs/accuracy.md).\n");
   prt_context* ctx = nullptr;
   check(prt_context_create(nullptr, &ctx), nullptr);
   std::FILE* csv = std::fopen((out + "/adaptive.csv").c_str(), "w");
@@ -160,10 +169,10 @@ int main(int argc, char** argv) try {
     const std::vector<uint32_t> ns = quick ? std::vector<uint32_t>{256, 1024, 4096} : std::vector<uint32_t>{256, 1024, 4096, 16384};
     std::vector<uint32_t> hw = ns;
     if (!quick) hw.push_back(65536);  // the homework needs more to reach 1e-3
-    for (uint32_t n : hw) row("homework (stratified, plain)", n, 0, bake(ctx, scene, PRT_SAMPLER_STRATIFIED, PRT_ESTIMATOR_PLAIN, n, 0));
-    for (uint32_t n : ns) row("prt 0.2 (sphere fibonacci, cv)", n, 0, bake(ctx, scene, PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
-    for (uint32_t n : ns) row("hemisphere fibonacci, cv", n, 0, bake(ctx, scene, PRT_SAMPLER_HEMISPHERE, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
-    for (uint32_t n : ns) row("cosine fibonacci, cv", n, 0, bake(ctx, scene, PRT_SAMPLER_COSINE, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
+    for (uint32_t n : hw) row("homework: stratified/plain", n, 0, bake(ctx, scene, PRT_SAMPLER_STRATIFIED, PRT_ESTIMATOR_PLAIN, n, 0));
+    for (uint32_t n : ns) row("prt 0.2: sphere fibonacci/cv", n, 0, bake(ctx, scene, PRT_SAMPLER_FIBONACCI, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
+    for (uint32_t n : ns) row("hemisphere fibonacci/cv", n, 0, bake(ctx, scene, PRT_SAMPLER_HEMISPHERE, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
+    for (uint32_t n : ns) row("cosine fibonacci/cv", n, 0, bake(ctx, scene, PRT_SAMPLER_COSINE, PRT_ESTIMATOR_CONTROL_VARIATE, n, 0));
     {
       // What a perfect allocation could save over equal counts, from a fixed bake's per-vertex
       // variances a_v n^-alpha: V (sum a)^(1/alpha) / (sum a^(1/(1+alpha)))^((1+alpha)/alpha).
@@ -184,7 +193,7 @@ int main(int argc, char** argv) try {
     for (double e : {3e-2, 1e-2, 3e-3, 1e-3})
       row("target error (default)", 0, e, bake(ctx, scene, PRT_SAMPLER_DEFAULT, PRT_ESTIMATOR_DEFAULT, 0, e));
     std::printf("\n| method | time to 1e-2 (s) | time to 3e-3 (s) | time to 1e-3 (s) | homework / this at 3e-3 |\n|---|---|---|---|---|\n");
-    const double hw3 = time_to(curves["homework (stratified, plain)"], 3e-3);
+    const double hw3 = time_to(curves["homework: stratified/plain"], 3e-3);
     for (const auto& [method, pts] : curves) {
       const double a = time_to(pts, 1e-2), b = time_to(pts, 3e-3), c = time_to(pts, 1e-3);
       std::printf("| %s | %.3f | %.3f | %.3f | %.1fx |\n", method.c_str(), a, b, c, hw3 / b);

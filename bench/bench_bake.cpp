@@ -34,6 +34,7 @@ using prt::check;  // prt.hpp: throws prt::Error, reported by main()
 struct Result {
   std::vector<float> t;
   double seconds;
+  uint64_t rays = 0;  // what the bake cast (exact vertices cast none)
 };
 
 Result bake(prt_context* ctx, prt_scene* scene, prt_sampler sampler, prt_estimator est, uint32_t n,
@@ -55,6 +56,9 @@ Result bake(prt_context* ctx, prt_scene* scene, prt_sampler sampler, prt_estimat
   prt_transport_info info = {sizeof info};
   prt_transport_get(t, &info);
   Result r{std::vector<float>(info.data, info.data + info.vertex_count * 9), s};
+  prt_bake_stats st = {sizeof st};
+  prt_transport_stats(t, &st);
+  r.rays = st.rays;
   prt_transport_destroy(t);
   return r;
 }
@@ -184,9 +188,12 @@ int main(int argc, char** argv) try {
     size_t rays = 0;
     const double t_raw = raw_embree(*scene, sampler, tn, &rays);
     const Result r = bake(ctx, scene, sampler, est, tn, PRT_PRECISION_FLOAT);
-    std::printf("\nthroughput at %u samples, %s: %zu rays; Embree rtcOccluded1M alone %.3f s (%.1f Mrays/s); "
-                "whole bake %.3f s (%.1f Mrays/s, %.0f%% of Embree's rate)\n",
-                tn, label, rays, t_raw, rays / t_raw / 1e6, r.seconds, rays / r.seconds / 1e6, 100.0 * t_raw / r.seconds);
+    // The bake casts no rays from exact vertices: its rate is of the rays it cast.
+    const double raw_rate = rays / t_raw, bake_rate = double(r.rays) / r.seconds;
+    std::printf("\nthroughput at %u samples, %s: Embree rtcOccluded1M alone %zu rays in %.3f s (%.1f Mrays/s); "
+                "whole bake %llu rays in %.3f s (%.1f Mrays/s, %.0f%% of Embree's rate)\n",
+                tn, label, rays, t_raw, raw_rate / 1e6, (unsigned long long)r.rays, r.seconds, bake_rate / 1e6,
+                100.0 * bake_rate / raw_rate);
   }
   prt_scene_destroy(scene);
   if (only_throughput) {
