@@ -318,3 +318,28 @@ TEST_CASE("A convex mesh bakes shadowed in zero rays and equals unshadowed bit f
   CHECK(*std::max_element(sh.se.begin(), sh.se.end()) == 0.0f);
   prt_scene_destroy(s);
 }
+
+// Interreflection (2 bounces, albedo 0.8): the estimate adds each bounce's own variance to the
+// direct term's (docs/accuracy.md); against a 2^16-sample reference of every vertex (its own
+// error ~(1024/65536)^0.75 ~ 4% of the checked bake's) it is within 1.5x of the true error.
+TEST_CASE("The error estimate is honest for interreflection", "[accuracy][opencl]") {
+  prt_test::Context ctx;
+  prt_scene* s = load(ctx, "meshes/teapot_1k.obj");
+  prt_bake_desc d = shadowed(1u << 16);
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.bounces = 2;
+  d.albedo[0] = d.albedo[1] = d.albedo[2] = 0.8f;
+  d.seed = 99;
+  const Baked ref = bake(ctx, s, d);
+  d.samples = 1024;
+  d.seed = 7;
+  const Baked b = bake(ctx, s, d);
+  double err = 0, norm = 0;
+  for (size_t j = 0; j < b.data.size(); ++j)
+    err += (double(b.data[j]) - ref.data[j]) * (double(b.data[j]) - ref.data[j]), norm += double(ref.data[j]) * ref.data[j];
+  const double true_error = std::sqrt(err / norm);
+  INFO("true " << true_error << ", estimated " << b.stats.estimated_error);
+  CHECK(true_error < 1.5 * b.stats.estimated_error);
+  CHECK(b.stats.estimated_error < 1.5 * true_error);
+  prt_scene_destroy(s);
+}
