@@ -387,8 +387,9 @@ typedef struct prt_transport_info {
                             owned by the transport */
   /* Appended in 0.3: */
   const float* std_error;/* the estimated standard error of each value of data, same layout
-                            (0 where exact); NULL when not known (read from a file without an
-                            error map) */
+                            (0 where exact): unbiased for the hemisphere samplers, 1.5-4x too
+                            large for the sphere ones (docs/accuracy.md); NULL when not known
+                            (read from a file without an error map) */
 } prt_transport_info;
 
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info);
