@@ -45,6 +45,7 @@ struct Bake final : BakeCommand {
   std::string& device;
   std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report;
   int order = 2, bounces = 1;
+  std::string bounces_text;
   uint32_t samples = 0, min_samples = 0;
   uint64_t seed = 0;
   double target_error = 0;
@@ -62,7 +63,20 @@ struct Bake final : BakeCommand {
     cmd->add_option("--env", env, "Environment: cube-map folder or lat-long .exr/.hdr");
     type_opt = cmd->add_option("--type", type, "unshadowed, shadowed or interreflected (alias: interreflection)")
                    ->check(CLI::IsMember({"unshadowed", "shadowed", "interreflected", "interreflection"}));
-    bounces_opt = cmd->add_option("--bounces", bounces, "Indirect bounces (interreflection)")->check(CLI::Range(0, 64));
+    bounces_opt = cmd->add_option("--bounces", bounces_text,
+                                  "Indirect bounces (interreflection): 0..64, or auto with --target-error (as many as the "
+                                  "target needs)")
+                      ->check([](const std::string& v) -> std::string {
+                        if (v == "auto") return "";
+                        try {
+                          size_t used = 0;
+                          const int b = std::stoi(v, &used);
+                          if (used == v.size() && b >= 0 && b <= 64) return "";
+                        } catch (...) {
+                        }
+                        return "--bounces: " + v + " is neither 0..64 nor auto";
+                      })
+                      ->each([this](const std::string& v) { bounces = v == "auto" ? PRT_BOUNCES_AUTO : std::stoi(v); });
     samples_opt = cmd->add_option("--samples", samples,
                                   "Directions per vertex (default 1024; prt.xml: PRTSampleCount); with --target-error, "
                                   "the most per vertex (default 65536)")
@@ -262,6 +276,10 @@ struct Bake final : BakeCommand {
     else
       j.null("target_error");
     j.integer("bounces", s.bounces);
+    if (s.bounce_tail >= 0)
+      j.number("bounce_tail", s.bounce_tail);
+    else
+      j.null("bounce_tail");
     j.integer("passes", s.passes);
     j.number("bake_seconds", s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds);
     j.string("sampler", *sampler_opt ? sampler : scene_xml.empty() ? "default" : "stratified");

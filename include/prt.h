@@ -344,11 +344,16 @@ typedef enum prt_units {
  * PRT_ERROR_CANCELLED and no result). It must not call into the same context. */
 typedef int (*prt_progress_fn)(void* user, double fraction);
 
+/* prt_bake_desc.bounces: add bounces until the estimated tail of the series plus the sampling
+ * error is within target_error (docs/accuracy.md). */
+#define PRT_BOUNCES_AUTO (-1)
+
 typedef struct prt_bake_desc {
   size_t size;
   int order;                 /* highest band, 0..PRT_MAX_ORDER */
   prt_transport_type type;
-  int bounces;               /* interreflection only, 0..64 */
+  int bounces;               /* interreflection only, 0..64, or PRT_BOUNCES_AUTO with
+                                target_error: as many as the target needs, up to 64 */
   uint32_t samples;          /* directions per vertex (over the sphere for the sphere samplers,
                                 the hemisphere for the hemisphere ones); 0 = 1024; with
                                 target_error, the per-vertex cap (0 = 65536) */
@@ -412,6 +417,11 @@ typedef struct prt_bake_stats {
   int bounces;
   int passes;                /* sampling passes (1 without target_error) */
   double bake_seconds;       /* prt_bake's own time; 0 when read from a file */
+  /* Appended in 0.3 after the fields above: */
+  double bounce_tail;        /* interreflection: the estimated relative RMS of the bounces not
+                                done, extrapolated geometrically from the last two; 0 when the
+                                series is done (no albedo, or nothing occluded); -1 when fewer
+                                than 2 bounces were done or not known */
 } prt_bake_stats;
 
 PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);

@@ -47,7 +47,11 @@ status=0
 # of prt: it runs with ASan and UBSan on and leak checking off.
 LSAN_DTLS="^prt light writes light.txt equal to the C API's projection\$"
 SEPARATE='^(python_bindings|python_bindings_host|install_consumer|prt-render.*|prt-view.*|render .*)$'
-(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$LSAN_DTLS") || status=1
+# HEAVY: the numerical oracles that bake 2^16-2^18 samples per vertex (docs/accuracy.md). They
+# run the code paths of the smaller [accuracy] and [interreflect] tests that stay here, and took
+# 35-45 s each under ASan (a third of this script); `make test` runs them.
+HEAVY='^(The error estimate is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum)$'
+(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$LSAN_DTLS|$HEAVY") || status=1
 (cd "$BUILD" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -R "$LSAN_DTLS") || status=1
 
 # The renderers' tests, leak checking off (Mesa).

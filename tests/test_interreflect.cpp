@@ -254,3 +254,131 @@ TEST_CASE("Cornell box: MTL colours give three channels and the walls bleed onto
   prt_transport_destroy(t);
   prt_scene_destroy(scene);
 }
+
+// PRT_BOUNCES_AUTO against an enclosure whose infinite-bounce answer is known (issue: what the
+// light requires, 3). Inside a sphere of radius R every point sees every area element dA of the
+// sphere with the same form factor dA / (4 pi R^2). Cut a polar cap of half-angle c away (the
+// opening, a fraction F = (1 - cos c)/2 of the sphere): under a constant environment each
+// interior point receives the same direct light, T_0 = rho Y00 F (radiance units, k = 00), and
+// each bounce gathers the mean of the last over the remaining fraction 1 - F:
+// T_b = (rho (1 - F))^b T_0, so T = rho Y00 F / (1 - rho (1 - F)), a geometric series. The
+// facets of the tessellated sphere (80 x 40) keep it to about 1%.
+TEST_CASE("Bounces chosen for a spherical cavity reach the infinite sum", "[interreflect][oracle]") {
+  const int rings = 40, segs = 80;
+  const double cap = 50.0 * kPi / 180;  // the opening, about the +y pole
+  std::vector<float> p, n;
+  std::vector<uint32_t> idx;
+  // Rings from theta = cap to pi: the opening is the cap theta < cap.
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segs; ++j) {
+      const double t = cap + (kPi - cap) * i / rings, ph = 2 * kPi * j / segs;
+      const double v[3] = {std::sin(t) * std::cos(ph), std::cos(t), std::sin(t) * std::sin(ph)};
+      for (double c : v) p.push_back(float(c)), n.push_back(float(-c));  // normals inward
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segs; ++j) {
+      const uint32_t a = uint32_t(i * segs + j), b = uint32_t(i * segs + (j + 1) % segs), c = a + segs, d = b + segs;
+      idx.insert(idx.end(), {a, c, b, b, c, d});
+    }
+  prt_test::Context ctx;
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  prt_mesh_desc m = {sizeof m};
+  m.positions = p.data();
+  m.normals = n.data();
+  m.vertex_count = p.size() / 3;
+  m.indices = idx.data();
+  m.triangle_count = idx.size() / 3;
+  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  const double F = (1 - std::cos(cap)) / 2;
+  int last = 0;
+  for (double rho : {0.3, 0.5, 0.9}) {
+    prt_bake_desc d = {sizeof d};
+    d.order = 0;
+    d.type = PRT_TRANSPORT_INTERREFLECTED;
+    d.bounces = PRT_BOUNCES_AUTO;
+    d.target_error = 1e-2;
+    d.albedo[0] = d.albedo[1] = d.albedo[2] = float(rho);
+    prt_transport* t = nullptr;
+    REQUIRE(prt_bake(s, &d, &t) == PRT_OK);
+    prt_transport_info info = {sizeof info};
+    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+    prt_bake_stats st = {sizeof st};
+    REQUIRE(prt_transport_stats(t, &st) == PRT_OK);
+    // Away from the rim (the last ring rows and the bottom pole row are fine; the rim's vertices
+    // see a polygonal opening).
+    double mean = 0;
+    size_t count = 0;
+    for (int i = 4; i <= rings; ++i)
+      for (int j = 0; j < segs; ++j) mean += info.data[size_t(i * segs + j)], ++count;
+    mean /= double(count);
+    const double exact = rho * kY00 * F / (1 - rho * (1 - F));
+    // Bounces needed for a geometric tail r^(B+1)/(1-r) <= 1e-2 of the sum (r = rho (1 - F)).
+    const double r = rho * (1 - F);
+    INFO("rho " << rho << ": " << st.bounces << " bounces, tail " << st.bounce_tail << ", " << st.samples_mean << " samples, " << st.bake_seconds << " s, estimated error "
+                << st.estimated_error << ", mean T00 " << mean << ", exact " << exact << ", r " << r);
+    CHECK(std::abs(mean / exact - 1) <= 1e-2 + 1e-2);  // the target, plus the facets' ~1%
+    CHECK(st.bounce_tail >= 0);
+    CHECK(st.bounce_tail + st.estimated_error <= 1e-2);
+    CHECK(st.bounces > last);  // a brighter cavity needs more bounces
+    // The tail relative to the sum is r^(B+1): the estimate extrapolated from the last two
+    // bounces matches it, the count reaches the target, and one bounce fewer would not have.
+    CHECK(st.bounce_tail == Approx(std::pow(r, st.bounces + 1)).epsilon(0.1));
+    CHECK(std::pow(r, st.bounces + 1) <= 1e-2);
+    CHECK(std::pow(r, st.bounces) + st.estimated_error > 0.8e-2);
+    last = st.bounces;
+    prt_transport_destroy(t);
+  }
+  CHECK(last >= 12);  // rho = 0.9: r = 0.74, r^13 = 2e-2
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("PRT_BOUNCES_AUTO does no bounce where nothing is occluded or nothing reflects", "[interreflect]") {
+  prt_test::Context ctx;
+  prt_scene* s = prt_test::triangle_scene(ctx);
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.bounces = PRT_BOUNCES_AUTO;
+  d.target_error = 1e-2;
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake(s, &d, &t) == PRT_OK);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(t, &st) == PRT_OK);
+  CHECK(st.bounces == 0);
+  CHECK(st.bounce_tail == 0);
+  CHECK(st.rays == 0);  // every vertex of a lone triangle is exact
+  prt_transport_destroy(t);
+  // Without a target the count cannot be chosen.
+  d.target_error = 0;
+  CHECK(prt_bake(s, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(std::string(prt_last_error(ctx)).find("PRT_BOUNCES_AUTO") != std::string::npos);
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("prt bake --bounces auto chooses them with --target-error and reports the tail", "[interreflect][cli]") {
+  prt_test::TempDir dir("bounces-auto");
+  const std::string mesh = prt_test::data_path("meshes/cornell_box.obj"), env = prt_test::source_path("data/env/studio.exr");
+  const auto r = prt_test::run_cli({"bake", "--mesh", mesh, "--env", env, "--type", "interreflected", "--bounces", "auto",
+                                    "--target-error", "3e-2", "--albedo", "0.7", "--report", dir.file("r.json"), "-o",
+                                    dir.path});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string json = prt_test::read_file(dir.file("r.json"));
+  INFO(json);
+  CHECK(json.find("\"bounces\": 0,") == std::string::npos);  // the box is closed enough to need some
+  CHECK(json.find("\"bounce_tail\": null") == std::string::npos);
+  CHECK(json.find("\"bounce_tail\": ") != std::string::npos);
+  // Without a target the count cannot be chosen: a clear error, nothing written.
+  prt_test::TempDir empty("bounces-auto-bad");
+  const auto bad = prt_test::run_cli({"bake", "--mesh", mesh, "--env", env, "--type", "interreflected", "--bounces",
+                                      "auto", "-o", empty.path});
+  CHECK(bad.exit_code == 1);
+  CHECK(bad.err.find("PRT_BOUNCES_AUTO") != std::string::npos);
+  CHECK_FALSE(prt_test::file_exists(empty.file("transport.txt")));
+  const auto word = prt_test::run_cli({"bake", "--mesh", mesh, "--env", env, "--type", "interreflected", "--bounces",
+                                       "many", "-o", empty.path});
+  CHECK(word.exit_code != 0);
+  CHECK(word.err.find("neither 0..64 nor auto") != std::string::npos);
+}

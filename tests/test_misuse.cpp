@@ -399,7 +399,8 @@ TEST_CASE("misuse: bake descriptors out of range", "[misuse]") {
   add("type 3", [](prt_bake_desc& d) { d.type = prt_transport_type(3); });
   add("bounces 65", [](prt_bake_desc& d) { d.type = PRT_TRANSPORT_INTERREFLECTED, d.bounces = 65; });
   add("bounces 65", [](prt_bake_desc& d) { d.bounces = 65; });  // checked whatever the type
-  add("bounces -1", [](prt_bake_desc& d) { d.type = PRT_TRANSPORT_INTERREFLECTED, d.bounces = -1; });
+  add("bounces -2", [](prt_bake_desc& d) { d.type = PRT_TRANSPORT_INTERREFLECTED, d.bounces = -2; });
+  add("PRT_BOUNCES_AUTO needs type interreflected and a target_error", [](prt_bake_desc& d) { d.type = PRT_TRANSPORT_INTERREFLECTED, d.bounces = PRT_BOUNCES_AUTO; });
   add("samples 67108865", [](prt_bake_desc& d) { d.samples = (uint32_t(1) << 26) + 1; });
   add("samples 4294967295", [](prt_bake_desc& d) { d.samples = std::numeric_limits<uint32_t>::max(); });
   add("sampler 6", [](prt_bake_desc& d) { d.sampler = prt_sampler(6); });

@@ -137,6 +137,11 @@ class Baker {
   uint64_t bounce_rays_ = 0;
   size_t exact_ = 0;
   int passes_ = 0;
+  std::vector<uint32_t> hit_count_;  // interreflection: first hits per sampled vertex
+  int bounces_done_ = 0;
+  double bounce_tail_ = -1;
+  // The sampling passes' aim: the target, less room for the bounces' tail when they are chosen.
+  double direct_target() const { return o_.auto_bounces ? 0.8 * o_.target_error : o_.target_error; }
 };
 
 void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
@@ -189,6 +194,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
         samples_[v - base_] = n;
         pass_[v - base_] = pass;
         rays_[v - base_] += c.rays[i];
+        if (o_.bounces > 0) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
         if (keep_hits_) {
           VertexHits& h = hits_[v - base_];
           hit_bytes_ = hit_bytes_ - h.bytes() + c.hits[i].bytes();
@@ -219,7 +225,7 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   double total = 0;
   for (float d : data_) total += double(d) * d;
   // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
-  const double budget = 0.81 * o_.target_error * o_.target_error * total;
+  const double budget = 0.81 * direct_target() * direct_target() * total;
   std::vector<double> a(count_, 0.0);
   const bool hemi = hemisphere_sampler(o_.sampler);
   for (size_t i = 0; i < count_; ++i) {
@@ -278,8 +284,18 @@ void Baker::bounces() {
   std::vector<float> next(prev_.size());
   std::vector<double> h(kReplicates * row);
   Chunk c;
+  // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
+  uint64_t hits_total = 0;
+  for (uint32_t h : hit_count_) hits_total += h;
+  const bool dark = std::all_of(albedo_.begin(), albedo_.end(), [](float a) { return a == 0.0f; });
+  if (hits_total == 0 || dark) {
+    bounce_tail_ = 0;
+    return;
+  }
+  double last_change = 0;  // the relative RMS of the previous bounce's contribution
   for (int b = 1; b <= o_.bounces; ++b) {
     std::fill(next.begin(), next.end(), 0.0f);
+    double change = 0;  // the sum of squares of this bounce's contribution
     const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev_.data(), prev_.size());
     size_t done = 0;
     for (const auto& [level, vertices] : levels) {
@@ -316,7 +332,9 @@ void Baker::bounces() {
               next[v * row + j] = float(tb);
               float& out = data_[(li * channels_ + size_t(ch)) * coeffs_ + k];
               const bool geometric = t_.units == PRT_UNITS_GEOMETRIC;
-              out = float(double(out) + (geometric ? hk : tb));
+              const double add = geometric ? hk : tb;
+              out = float(double(out) + add);
+              change += add * add;
               if (hemi) {
                 // The bounce's own sampling variance, added to the direct one's (their
                 // covariance, negative as more occlusion lowers the direct term and raises the
@@ -332,6 +350,22 @@ void Baker::bounces() {
       }
     }
     prev_.swap(next);
+    bounces_done_ = b;
+    // The series' tail, extrapolated geometrically from the last two bounces: with r =
+    // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
+    double total = 0;
+    for (float d : data_) total += double(d) * d;
+    const double c_b = total > 0 ? std::sqrt(change / total) : 0.0;
+    if (b >= 2 && last_change > 0) {
+      const double r = c_b / last_change;
+      bounce_tail_ = r < 1 ? c_b * r / (1 - r) : INFINITY;
+    }
+    last_change = c_b;
+    if (c_b == 0) {
+      bounce_tail_ = 0;  // nothing more to carry
+      if (o_.auto_bounces) break;
+    }
+    if (o_.auto_bounces && b >= 2 && estimated_error() + bounce_tail_ <= o_.target_error) break;
   }
 }
 
@@ -355,6 +389,7 @@ void Baker::run() {
     }
   }
   keep_hits_ = o_.bounces > 0;
+  if (o_.bounces > 0) hit_count_.assign(count_, 0);
   if (keep_hits_) hits_.resize(count_), hit_bytes_ = count_ * sizeof(VertexHits);
   const double direct_share = 1.0 / (1.0 + o_.bounces);
   sample(plan, 0, 0.0, adaptive ? 0.5 * direct_share : direct_share);
@@ -366,7 +401,7 @@ void Baker::run() {
     // 64: bench/results/adaptive.md), then fitted to the passes.
     double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
     constexpr int kMaxPasses = 6;
-    while (passes_ < kMaxPasses && estimated_error() > o_.target_error) {
+    while (passes_ < kMaxPasses && estimated_error() > direct_target()) {
       const std::vector<uint32_t> n = allocate(alpha);
       // The pass after the pilot samples every vertex again, from an independent stream: the
       // pilot only chooses the counts, so the estimates (and their error) do not depend on the
@@ -431,6 +466,7 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   st.vertices = o.vertex_count;
   st.target_error = o.target_error;
   st.bounces = o.bounces;
+  st.bounce_tail = -1;
   st.passes = 1;
   if (o.closed_form_only()) {
     std::vector<double> y(coeffs), g(coeffs);
@@ -478,6 +514,13 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   st.samples_min = lo, st.samples_max = hi;
   st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
   st.passes = b.passes_;
+  st.bounces = b.bounces_done_;
+  st.bounce_tail = std::isfinite(b.bounce_tail_) ? b.bounce_tail_ : -1;
+  if (o.auto_bounces && b.bounces_done_ == o.bounces && !(b.bounce_tail_ + st.estimated_error <= o.target_error))
+    s.ctx->warnings.push_back("prt_bake: after " + std::to_string(o.bounces) +
+                              " bounces (the most PRT_BOUNCES_AUTO does) the estimated tail " +
+                              std::to_string(b.bounce_tail_) + " plus the sampling error is above target_error " +
+                              std::to_string(o.target_error));
   if (o.target_error > 0 && st.estimated_error > o.target_error)
     s.ctx->warnings.push_back("prt_bake: the estimated error " + std::to_string(st.estimated_error) +
                               " is above target_error " + std::to_string(o.target_error) + " with every vertex at " +

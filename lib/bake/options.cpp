@@ -20,6 +20,7 @@ constexpr float kDefaultRayOffset = 1e-5f;
 // The sampler with the lowest error per second (bench/results/adaptive.md).
 constexpr prt_sampler kDefaultSampler = PRT_SAMPLER_COSINE;
 constexpr uint32_t kDefaultSamples = 1024;
+constexpr int kMaxBounces = 64;               // and the most PRT_BOUNCES_AUTO does
 constexpr uint32_t kDefaultCap = 65536;       // samples per vertex with target_error
 constexpr uint32_t kDefaultMinSamples = 64;   // the pilot
 constexpr uint32_t kMaxSamples = uint32_t(1) << 26;
@@ -36,8 +37,12 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   o.type = d.type;
   if (d.type != PRT_TRANSPORT_UNSHADOWED && d.type != PRT_TRANSPORT_SHADOWED && d.type != PRT_TRANSPORT_INTERREFLECTED)
     bad("type " + std::to_string(int(d.type)) + " is not a prt_transport_type");
-  if (d.bounces < 0 || d.bounces > 64) bad("bounces " + std::to_string(d.bounces) + " is outside [0, 64]");
-  o.bounces = d.type == PRT_TRANSPORT_INTERREFLECTED ? d.bounces : 0;
+  o.auto_bounces = d.bounces == PRT_BOUNCES_AUTO;
+  if (o.auto_bounces && !(d.type == PRT_TRANSPORT_INTERREFLECTED && d.target_error > 0))
+    bad("bounces PRT_BOUNCES_AUTO needs type interreflected and a target_error (the error that chooses them)");
+  if (!o.auto_bounces && (d.bounces < 0 || d.bounces > 64))
+    bad("bounces " + std::to_string(d.bounces) + " is outside [0, 64] (or PRT_BOUNCES_AUTO, -1)");
+  o.bounces = d.type == PRT_TRANSPORT_INTERREFLECTED ? (o.auto_bounces ? kMaxBounces : d.bounces) : 0;
   if (d.samples > kMaxSamples)
     bad("samples " + std::to_string(d.samples) + " exceeds " + std::to_string(kMaxSamples));
   if (d.sampler < PRT_SAMPLER_DEFAULT || d.sampler > PRT_SAMPLER_COSINE)

@@ -24,6 +24,7 @@ struct BakeOptions {
   prt_progress_fn progress;
   void* progress_user;
   double target_error;  // 0 = none; else samples is the cap
+  bool auto_bounces;    // PRT_BOUNCES_AUTO: bounces is the most that may be done
   uint32_t min_samples; // the pilot (effective), with target_error
   size_t first_vertex, vertex_count;  // the output rows (resolved: vertex_count > 0 unless the scene is empty)
 

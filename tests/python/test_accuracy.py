@@ -12,7 +12,7 @@ import pytest
 
 import prt
 
-from conftest import BUNNY, STUDIO
+from conftest import BUNNY, STUDIO, TEST_DATA
 
 
 def prtt_with_map(path, data, std_error, order=1, channels=1, units=0, type_=1):
@@ -43,7 +43,8 @@ def test_std_error_and_stats_of_a_file_with_an_error_map(tmp_path):
         float(np.sum(data.astype(np.float32).astype(np.float64) ** 2)))
     assert s["estimated_error"] == pytest.approx(want, rel=1e-12)
     assert set(s) == {"type", "order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max",
-                      "samples_mean", "estimated_error", "target_error", "bounces", "passes", "bake_seconds"}
+                      "samples_mean", "estimated_error", "target_error", "bounces", "passes", "bake_seconds",
+                      "bounce_tail"}
 
     # Written back with the map: the same bytes; without: no map, and the estimate unknown.
     t.write(tmp_path / "again.prtt", error_map=True)
@@ -219,3 +220,17 @@ def test_homework_bake_takes_target_error_min_samples_and_error_map(tmp_path, ct
     assert r["error_map"] is True
     back = prt.Transport.read(ctx, tmp_path / "d" / "transport.prtt")
     np.testing.assert_array_equal(back.std_error, r["radiance"].std_error)
+
+
+def test_bounces_auto_needs_a_target_and_reports_its_tail(ctx):
+    scene = prt.Scene(ctx)
+    scene.load_mesh(os.path.join(TEST_DATA, "meshes", "cornell_box.obj"))
+    scene.commit()
+    t = scene.bake(type="interreflected", bounces="auto", target_error=3e-2, albedo=0.7, order=2)
+    assert t.stats["bounces"] >= 2
+    assert t.stats["bounce_tail"] is not None and 0 <= t.stats["bounce_tail"] <= 3e-2
+    with pytest.raises(prt.Error, match="PRT_BOUNCES_AUTO"):
+        scene.bake(type="interreflected", bounces="auto")
+    with pytest.raises(ValueError, match="auto"):
+        scene.bake(type="interreflected", bounces="many")
+    assert scene.bake(type="shadowed", samples=64).stats["bounce_tail"] is None

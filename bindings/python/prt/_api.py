@@ -116,6 +116,15 @@ def _index(name, value, lo=None, hi=None, ctype="int", strict=True):
     return v
 
 
+def _bounces(bounces):
+    """bounces= of a bake: 0 .. 64, or "auto" (PRT_BOUNCES_AUTO, with target_error)."""
+    if isinstance(bounces, str):
+        if bounces != "auto":
+            raise ValueError("bounces %r is neither 0 .. 64 nor 'auto'" % bounces)
+        return lib.PRT_BOUNCES_AUTO
+    return _index("bounces", 1 if bounces is None else bounces, 0, 64)
+
+
 def _order(order):
     """A C int order; outside [0, MAX_ORDER] but within an int the library reports it."""
     return _index("order", order, 0, MAX_ORDER, strict=False)
@@ -636,7 +645,8 @@ class Scene:
         pilot of min_samples per vertex (1 .. 2^26, not given: 64; only with target_error) and
         more where the error is (shadowed and interreflected only); seed: 0 ..
         2^64-1 (not given: 0); units: radiance, geometric; precision: float, double (not given:
-        float); bounces: interreflected only, 0 .. 64 (not given: 1, as `prt bake`);
+        float); bounces: interreflected only, 0 .. 64 or "auto" (with target_error: as many as the
+        target needs; not given: 1, as `prt bake`);
         ray_offset: >= 0, a fraction of the scene's diagonal (not given or 0: the library's
         1e-5); albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices without their own.
 
@@ -685,7 +695,7 @@ class Scene:
         else:
             rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
         desc = _desc("prt_bake_desc", order=_order(order), type=kind,
-                     bounces=_index("bounces", 1 if bounces is None else bounces, 0, 64)
+                     bounces=_bounces(bounces)
                      if kind == lib.PRT_TRANSPORT_INTERREFLECTED else 0,
                      samples=0 if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
                      sampler=_enum("sampler", sampler or "default"),
@@ -749,7 +759,7 @@ def _view(owner, pointer, shape, dtype):
 
 
 _STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
-                 "estimated_error", "target_error", "bounces", "passes", "bake_seconds")
+                 "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail")
 
 
 class Transport:
@@ -786,7 +796,8 @@ class Transport:
         samples_min, samples_max, samples_mean, estimated_error (the relative RMS error
         sqrt(sum se^2) / sqrt(sum T^2); None when not known: read from a file without an error
         map), target_error (None when the bake had none), bounces, passes, bake_seconds (0 when
-        read from a file)."""
+        read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
+        when not known)."""
         st = _desc("prt_bake_stats")
         _check(lib.prt_transport_stats(self._ptr, st))
         out = {"type": _enum_name("type", st.type)}
@@ -796,6 +807,8 @@ class Transport:
             out["estimated_error"] = None
         if out["target_error"] == 0:
             out["target_error"] = None
+        if out["bounce_tail"] < 0:
+            out["bounce_tail"] = None
         return out
 
     def __repr__(self):
