@@ -62,6 +62,7 @@ add_library(prt_core STATIC
   lib/trace/trace.cpp
   lib/core/context.cpp
   lib/sh/sh.cpp
+  lib/sh/window.cpp
   lib/sh/rotate.cpp
   lib/env/project.cpp
   lib/env/cube.cpp
@@ -113,7 +114,7 @@ target_include_directories(prt_apps_common PUBLIC apps/common ${CLI11_INCLUDE_DI
 target_link_libraries(prt_apps_common PUBLIC prt)
 target_compile_options(prt_apps_common PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
-add_executable(prt_cli cli/main.cpp cli/bake.cpp cli/rotate.cpp)
+add_executable(prt_cli cli/main.cpp cli/light.cpp cli/bake.cpp cli/rotate.cpp)
 target_include_directories(prt_cli PRIVATE cli)
 target_link_libraries(prt_cli PRIVATE prt prt_apps_common)
 target_compile_options(prt_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

@@ -1,5 +1,5 @@
 // prt: the command-line tool. `prt light` projects an environment onto SH and writes the
-// homework's light.txt; `prt bake` bakes per-vertex transport; `prt rotate` rotates a light.txt's
+// homework's light.txt (cli/light.cpp); `prt bake` bakes per-vertex transport; `prt rotate` rotates a light.txt's
 // environment (cli/rotate.cpp); `prt info` lists the OpenCL devices. Errors: one line on stderr,
 // exit 1, no partial output file.
 #include <signal.h>
@@ -19,34 +19,10 @@ using prt_apps::run_reporting_errors;
 
 namespace prt_cli {
 std::unique_ptr<BakeCommand> add_rotate(CLI::App& app);  // cli/rotate.cpp
+std::unique_ptr<BakeCommand> add_light(CLI::App& app, std::string& device);  // cli/light.cpp
 }
 
 namespace {
-
-struct LightArgs {
-  std::string env;
-  int order = 2;
-  EnvOptions env_options;
-  std::string output;
-};
-
-int run_light(const LightArgs& a, const std::string& device) {
-  prt::Context ctx = make_context(device);
-  prt_project_desc desc = {sizeof desc};
-  desc.order = a.order;
-  desc.layout = a.env_options.layout;
-  desc.ldr = a.env_options.ldr;
-  desc.precision = a.env_options.precision;
-  const std::vector<double> rgb = ctx.project_file(a.env, desc);
-  print_context_warnings(ctx);
-  if (!is_stdout(a.output)) {
-    prt::check(prt_light_write(ctx.get(), rgb.data(), a.order, a.output.c_str()), ctx.get());
-    return 0;
-  }
-  const std::string text = light_text(rgb, a.order);
-  write_stdout(text);
-  return 0;
-}
 
 int run_info() {
   std::printf("prt %s, SH orders 0..%d\n", prt_version(), PRT_MAX_ORDER);
@@ -104,16 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("--device", device,
                  "OpenCL device: cpu, gpu, P:D or part of its name, or host (default: $PRT_DEVICE, else the first CPU)");
 
-  LightArgs light;
-  CLI::App* cmd_light = app.add_subcommand("light", "Project an environment map onto SH; write light.txt");
-  cmd_light->add_option("ENV", light.env, "Cube-map folder (posx..negz images) or lat-long .exr/.hdr")->required();
-  cmd_light->add_option("--order,-l", light.order, "Highest SH band L, (L+1)^2 coefficients")
-      ->check(CLI::Range(0, PRT_MAX_ORDER))
-      ->capture_default_str();
-  add_env_options(cmd_light, light.env_options);
-  cmd_light->add_option("-o,--output", light.output, "Output file; - or none: stdout");
-  cmd_light->add_option("--device", device, "OpenCL device (as above)");
-
+  std::unique_ptr<BakeCommand> light = add_light(app, device);
   std::unique_ptr<BakeCommand> bake = add_bake(app, device);
   std::unique_ptr<BakeCommand> rotate = add_rotate(app);
   CLI::App* cmd_info = app.add_subcommand("info", "List the OpenCL platforms and devices");
@@ -125,7 +92,7 @@ int main(int argc, char** argv) {
   }
   if (const int status = parse_args(app, argc, argv, "prt"); status >= 0) return status;
   return run_reporting_errors("prt", [&]() -> int {
-    if (cmd_light->parsed()) return run_light(light, device);
+    if (light->cmd->parsed()) return light->run();
     if (bake->cmd->parsed()) return bake->run();
     if (rotate->cmd->parsed()) return rotate->run();
     if (cmd_info->parsed()) return run_info();

@@ -204,12 +204,26 @@ typedef struct prt_image {
   size_t row_stride; /* bytes between rows; 0 = width * channels * sizeof(float) */
 } prt_image;
 
+/* A band window applied to the projected light, L_lm -> w_l L_lm (docs/lighting.md). w_0 = 1:
+ * no window changes L00. */
+typedef enum prt_window {
+  PRT_WINDOW_NONE = 0,    /* w_l = 1 (default): the plain projection */
+  PRT_WINDOW_HANN = 1,    /* w_l = (1 + cos(pi l/(W+1)))/2, l <= W; else 0 */
+  PRT_WINDOW_LANCZOS = 2, /* w_l = sin(x)/x, x = pi l/(W+1), l <= W; else 0 */
+  PRT_WINDOW_NONNEG = 3   /* w_l = exp(-t l(l+1)) with the smallest t that leaves the light
+                             non-negative on the check grid (8(L+1) x 16(L+1) directions, poles
+                             included) to within 1e-6 of its maximum, per channel */
+} prt_window;
+
 typedef struct prt_project_desc {
   size_t size;
   int order;               /* highest band, 0..PRT_MAX_ORDER; note that 0 is order 0 */
   prt_cube_layout layout;  /* cube maps only */
   prt_ldr_decode ldr;      /* files only */
   prt_precision precision;
+  prt_window window;       /* default none. With none, a light whose reconstruction dips below
+                              -1% of its maximum (ringing) leaves a context warning */
+  double window_width;     /* hann and lanczos: W (0 = the order); must be 0 otherwise */
 } prt_project_desc;
 
 /* Projects six cube faces (indexed by prt_face, square and equal) onto SH:
@@ -228,6 +242,23 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
  * Errors name the file, and for bad pixels the pixel. */
 PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
                                         const prt_project_desc* desc, double* out);
+
+/* Applies a window to light (3*(order+1)^2 values light[3*k + c], in place), as the projections
+ * do for prt_project_desc.window. weights (order+1 values, may be NULL) get w_0..w_order;
+ * *parameter (may be NULL) gets W (hann, lanczos), t (nonneg) or 0 (none). width as
+ * prt_project_desc.window_width. With PRT_WINDOW_NONE the light is left as it is and the ringing
+ * warning, if any, is left in ctx's warnings. */
+PRT_API prt_status prt_light_window(prt_context* ctx, int order, prt_window window, double width,
+                                    double* light, double* weights, double* parameter);
+
+/* The smallest and largest value of the light's reconstruction sum_k L_k Y_k over the window
+ * check grid (prt_window), per channel: min[c], max[c]. No context. */
+PRT_API prt_status prt_light_range(int order, const double* light, double min[3], double max[3]);
+
+/* The light's energy per band: energy[3*l + c] = sum_m L_lm^2 and, for a diffuse receiver,
+ * irradiance[3*l + c] = sum_m (A_l L_lm)^2, A_l the clamped-cosine weights (zero for odd
+ * l >= 3); l = 0..order. Either output may be NULL. No context. */
+PRT_API prt_status prt_light_bands(int order, const double* light, double* energy, double* irradiance);
 
 
 /* ---------------------------------------------------------------------------------------

@@ -24,6 +24,7 @@
 #include "image/image.hpp"
 #include "prt.h"
 #include "sh/sh.hpp"
+#include "sh/window.hpp"
 #include "sh/rotate.hpp"
 
 namespace {
@@ -181,7 +182,8 @@ PRT_API prt_status prt_env_project_cube(prt_context* ctx, const prt_image faces[
   return guard(ctx, [&] {
     require(faces != nullptr, "faces is NULL");
     require(out != nullptr, "out is NULL");
-    const prt::ProjectOptions opt = project_options(desc);
+    prt::ProjectOptions opt = project_options(desc);
+    opt.warnings = &ctx->warnings;
     prt::Image images[6];
     std::string names[6];
     for (int f = 0; f < 6; ++f) {
@@ -199,6 +201,7 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
     require(image != nullptr, "image is NULL");
     require(out != nullptr, "out is NULL");
     prt::ProjectOptions opt = project_options(desc, false);
+    opt.warnings = &ctx->warnings;
     const std::string w = prt::latlong_aspect_warning("lat-long image", image->width, image->height);
     if (!w.empty() && image->width > 0 && image->height > 0) ctx->warnings.push_back(w);
     copy_out(prt::project_latlong(ctx->engine(), prt::image_from_view(*image, "lat-long image"), opt), out);
@@ -214,6 +217,44 @@ PRT_API prt_status prt_env_project_file(prt_context* ctx, const char* path,
     prt::ProjectOptions opt = project_options(desc);
     opt.warnings = &ctx->warnings;
     copy_out(prt::project_file(ctx->engine(), path, ldr_of(desc), opt), out);
+  });
+}
+
+PRT_API prt_status prt_light_window(prt_context* ctx, int order, prt_window window, double width, double* light,
+                                    double* weights, double* parameter) {
+  if (!ctx) return null_handle("ctx");
+  return guard(ctx, [&] {
+    require_order(order);
+    require(light != nullptr, "light is NULL");
+    const prt_window w = prt::api::checked_enum(window, PRT_WINDOW_NONNEG, "window", "prt_window");
+    const prt::Window win = prt::make_window(w, width, order, light, "width");
+    if (w == PRT_WINDOW_NONE) {
+      const std::string warning = prt::ringing_warning(light, order);
+      if (!warning.empty()) ctx->warnings.push_back(warning);
+    } else {
+      prt::apply_window(light, order, win.weights);
+    }
+    if (weights) std::copy(win.weights.begin(), win.weights.end(), weights);
+    if (parameter) *parameter = win.parameter;
+  });
+}
+
+PRT_API prt_status prt_light_range(int order, const double* light, double min[3], double max[3]) {
+  return guard(nullptr, [&] {
+    require_order(order);
+    require(light != nullptr, "light is NULL");
+    require(min != nullptr && max != nullptr, "min or max is NULL");
+    const prt::LightRange r = prt::light_range(light, order, nullptr);
+    std::copy(r.min, r.min + 3, min);
+    std::copy(r.max, r.max + 3, max);
+  });
+}
+
+PRT_API prt_status prt_light_bands(int order, const double* light, double* energy, double* irradiance) {
+  return guard(nullptr, [&] {
+    require_order(order);
+    require(light != nullptr, "light is NULL");
+    prt::light_bands(light, order, energy, irradiance);
   });
 }
 

@@ -40,7 +40,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(platform_index), F_(device_index), F_(is_cpu), 
 PRT_DESC_LAYOUT(S_, F_(size), F_(device), F_(threads));
 #undef S_
 #define S_ prt_project_desc
-PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(layout), F_(ldr), F_(precision));
+PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(layout), F_(ldr), F_(precision), F_(window), F_(window_width));
 #undef S_
 #define S_ prt_mesh_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(positions), F_(position_stride), F_(normals), F_(normal_stride), F_(albedo),

@@ -194,6 +194,9 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   for (size_t i = 0; i < n; ++i) {
     const char* w = nullptr;
     check(prt_context_warning(ctx, i, &w));
+    // The bake has no window option yet (issue 14: the lead's part), so the projection's ringing
+    // warning (sh/window.cpp), which names one, is not passed on; `prt light` reports it.
+    if (std::strncmp(w, "ringing: ", 9) == 0) continue;
     say(PRT_HOMEWORK_MESSAGE_WARNING, w);
   }
 

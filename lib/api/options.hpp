@@ -19,6 +19,8 @@ inline prt::ProjectOptions project_options(const prt_project_desc* desc, bool cu
   opt.order = d->order;
   if (cube) opt.layout = checked_enum(d->layout, PRT_LAYOUT_GAMES202, "layout", "prt_cube_layout");
   opt.precision = checked_enum(d->precision, PRT_PRECISION_DOUBLE, "precision", "prt_precision");
+  opt.window = checked_enum(d->window, PRT_WINDOW_NONNEG, "window", "prt_window");
+  opt.window_width = d->window_width;
   return opt;
 }
 

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "env/cube.hpp"
 #include "sh/sh.hpp"
+#include "sh/window.hpp"
 #include "common/text.hpp"
 
 namespace fs = std::filesystem;
@@ -32,6 +33,19 @@ bool use_double(const compute::Engine& engine, prt_precision p) {
   return true;
 }
 
+// The window (checked before the sums, so a bad width fails fast), then the ringing check.
+void checked_window(const ProjectOptions& opt) { check_window(opt.window, opt.window_width); }
+
+std::vector<double> finish(std::vector<double> light, const ProjectOptions& opt) {
+  if (opt.window == PRT_WINDOW_NONE) {
+    const std::string w = ringing_warning(light.data(), opt.order);
+    if (!w.empty() && opt.warnings) opt.warnings->push_back(w);
+    return light;
+  }
+  apply_window(light.data(), opt.order, make_window(opt.window, opt.window_width, opt.order, light.data()).weights);
+  return light;
+}
+
 }  // namespace
 
 std::vector<double> project_cube(const compute::Engine& engine, const Image faces[6],
@@ -40,6 +54,7 @@ std::vector<double> project_cube(const compute::Engine& engine, const Image face
   if (opt.layout != PRT_LAYOUT_GL && opt.layout != PRT_LAYOUT_GAMES202)
     fail(PRT_ERROR_INVALID_ARGUMENT, "layout " + std::to_string(int(opt.layout)) + " is not a prt_cube_layout");
   const bool dbl = use_double(engine, opt.precision);
+  checked_window(opt);
   const int w = faces[0].width;
   for (int f = 0; f < 6; ++f) {
     if (faces[f].width != faces[f].height)
@@ -61,16 +76,18 @@ std::vector<double> project_cube(const compute::Engine& engine, const Image face
     const auto a = cube_axes(opt.layout, f);
     std::copy(a.begin(), a.end(), axes.begin() + 9 * f);
   }
-  return engine.project_cube({rgb.data(), sa.data(), axes.data(), w}, opt.order, dbl);
+  return finish(engine.project_cube({rgb.data(), sa.data(), axes.data(), w}, opt.order, dbl), opt);
 }
 
 std::vector<double> project_latlong(const compute::Engine& engine, const Image& image,
                                     const ProjectOptions& opt) {
   check_order(opt.order);
   const bool dbl = use_double(engine, opt.precision);
+  checked_window(opt);
   checked_mul(size_t(image.width), size_t(image.height), "lat-long image");
   const std::vector<double> sa = latlong_row_solid_angles(image.width, image.height);
-  return engine.project_latlong({image.rgb.data(), sa.data(), image.width, image.height}, opt.order, dbl);
+  return finish(engine.project_latlong({image.rgb.data(), sa.data(), image.width, image.height}, opt.order, dbl),
+                opt);
 }
 
 namespace {

@@ -15,6 +15,10 @@ struct ProjectOptions {
   int order = 2;
   prt_cube_layout layout = PRT_LAYOUT_GL;
   prt_precision precision = PRT_PRECISION_FLOAT;
+  // The band window applied after the sums (sh/window.hpp); none leaves them as they are and
+  // warns (into `warnings`) when the light rings below -1% of its maximum.
+  prt_window window = PRT_WINDOW_NONE;
+  double window_width = 0;
   // Where what is suspicious but not wrong goes (a lat-long image that is not 2:1); may be NULL.
   std::vector<std::string>* warnings = nullptr;
 };

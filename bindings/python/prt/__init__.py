@@ -12,7 +12,8 @@ The friendlier prt.xml -> files pipeline is in prt.homework.
 """
 from ._api import (  # noqa: F401
     MAX_ORDER, STATUS, VERSION, Context, Error, HomeworkScene, OutputSet, Scene, SceneData, Transport, devices,
-    ffi, header_path, lib, library_path, light_format, light_read, light_write, read_homework_scene,
+    ffi, header_path, lib, library_path, light_bands, light_format, light_range, light_read, light_write,
+    read_homework_scene,
     remove_temporaries, rotation_axis_angle, sh_count, sh_eval, sh_rotate, sh_rotation_blocks, sh_rotation_matrix,
 )
 from ._api import STATUS as _STATUS
@@ -32,6 +33,6 @@ def version():
 
 
 __all__ = ["Context", "Error", "HomeworkScene", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "Transport",
-           "VERSION", "devices", "light_format", "light_read", "light_write", "read_homework_scene",
+           "VERSION", "devices", "light_bands", "light_format", "light_range", "light_read", "light_write", "read_homework_scene",
            "rotation_axis_angle", "sh_count", "sh_eval", "sh_rotate", "sh_rotation_blocks",
            "sh_rotation_matrix", "version", "homework"] + sorted(_STATUS)

@@ -67,6 +67,8 @@ _ENUMS = {
     "units": _enum_table(radiance="PRT_UNITS_RADIANCE", geometric="PRT_UNITS_GEOMETRIC"),
     "precision": _enum_table(float="PRT_PRECISION_FLOAT", double="PRT_PRECISION_DOUBLE"),
     "layout": _enum_table(gl="PRT_LAYOUT_GL", games202="PRT_LAYOUT_GAMES202"),
+    "window": _enum_table(none="PRT_WINDOW_NONE", hann="PRT_WINDOW_HANN", lanczos="PRT_WINDOW_LANCZOS",
+                          nonneg="PRT_WINDOW_NONNEG"),
     "ldr": _enum_table(srgb="PRT_LDR_SRGB", gamma22="PRT_LDR_GAMMA22", **{"gamma2.2": "PRT_LDR_GAMMA22"},
                        linear="PRT_LDR_LINEAR"),
 }
@@ -396,14 +398,15 @@ class Context:
 
     # --- environment projection: each returns ((order+1)^2, 3) float64, out[k, c] = L_k of c.
 
-    def _project(self, call, arg, order, layout, ldr, precision):
+    def _project(self, call, arg, order, layout, ldr, precision, window="none", window_width=0.0):
         desc = _desc("prt_project_desc", order=_order(order), layout=_enum("layout", layout),
-                     ldr=_enum("ldr", ldr), precision=_enum("precision", precision))
+                     ldr=_enum("ldr", ldr), precision=_enum("precision", precision),
+                     window=_enum("window", window), window_width=_width(window_width))
         out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
         with self._lock:
             _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self)
             found = self._warnings()
-        for w in found:  # the library's warnings (a lat-long that is not 2:1), as Python warnings
+        for w in found:  # the library's warnings (a lat-long that is not 2:1, ringing), as Python warnings
             warnings.warn(w, stacklevel=3)
         return out
 
@@ -418,11 +421,19 @@ class Context:
             out.append(ffi.string(msg[0]).decode("utf-8", "replace"))
         return out
 
-    def project_file(self, path, order=2, layout="gl", ldr="srgb", precision="float"):
-        """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
-        return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision)
+    # window= on the project_* calls: "none" (default), "hann", "lanczos" or "nonneg"
+    # (docs/lighting.md); window_width: W of hann and lanczos (0: the order). With "none", a
+    # light that rings below -1% of its maximum warns (UserWarning), naming the window that
+    # removes it.
 
-    def project_cube(self, faces, order=2, layout="gl", precision="float", ldr=None):
+    def project_file(self, path, order=2, layout="gl", ldr="srgb", precision="float", window="none",
+                     window_width=0.0):
+        """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
+        return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision, window,
+                             window_width)
+
+    def project_cube(self, faces, order=2, layout="gl", precision="float", ldr=None, window="none",
+                     window_width=0.0):
         """prt_env_project_cube: six faces (posx, negx, posy, negy, posz, negz, or a dict with
         those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4). float16/32/64 faces are
         linear radiance (ldr must be left out); uint8 and uint16 faces are decoded as the
@@ -440,16 +451,74 @@ class Context:
             keep.append((fields["pixels"], arr))
             for k, v in fields.items():
                 setattr(images[i], k, v)
-        return self._project(lib.prt_env_project_cube, images, order, layout, "srgb", precision)
+        return self._project(lib.prt_env_project_cube, images, order, layout, "srgb", precision, window,
+                             window_width)
 
-    def project_latlong(self, image, order=2, precision="float", ldr=None):
+    def project_latlong(self, image, order=2, precision="float", ldr=None, window="none", window_width=0.0):
         """prt_env_project_latlong: one equirectangular image (conventions §2.2), pixel types
         as project_cube. A width other than twice the height is projected as given (each
         pixel's solid angle follows its row) but warns (UserWarning): it is most likely not a
         lat-long map."""
         fields, arr = _image(image, "image", ldr)
         img = ffi.new("prt_image *", fields)
-        return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision)
+        return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision, window,
+                             window_width)
+
+    def light_window(self, light, window, window_width=0.0):
+        """prt_light_window: (windowed light, weights w_0..w_order, parameter) for a light
+        ((order+1)^2, 3) as the project_* calls return; parameter is W (hann, lanczos), t
+        (nonneg: w_l = exp(-t l(l+1))) or 0 (none, which warns as a projection does)."""
+        arr, order = _light_array(light)
+        w = np.empty(order + 1, np.float64)
+        p = ffi.new("double *")
+        with self._lock:
+            _check(lib.prt_light_window(self._ptr, order, _enum("window", window), _width(window_width),
+                                        ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", w), p), self)
+            found = self._warnings()
+        for msg in found:
+            warnings.warn(msg, stacklevel=2)
+        return arr, w, p[0]
+
+
+def _width(v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        raise TypeError("window_width must be a number, not %r" % (v,)) from None
+    return v
+
+
+def _light_array(light):
+    """A C-contiguous float64 copy of a ((order+1)^2, 3) light and its order."""
+    arr = np.array(light, np.float64, order="C", copy=True)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError("light must have shape ((order+1)^2, 3), got %s" % (arr.shape,))
+    order = int(round(np.sqrt(arr.shape[0]))) - 1
+    if order < 0 or (order + 1) ** 2 != arr.shape[0]:
+        raise ValueError("light has %d rows, not a square (order+1)^2" % arr.shape[0])
+    return arr, order
+
+
+def light_bands(light):
+    """prt_light_bands: (energy, irradiance), each (order+1, 3): per band l and channel,
+    sum_m L_lm^2 and sum_m (A_l L_lm)^2 (clamped-cosine A_l: a diffuse receiver's irradiance)."""
+    arr, order = _light_array(light)
+    e = np.empty((order + 1, 3), np.float64)
+    irr = np.empty((order + 1, 3), np.float64)
+    _check(lib.prt_light_bands(order, ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", e),
+                               ffi.from_buffer("double[]", irr)))
+    return e, irr
+
+
+def light_range(light):
+    """prt_light_range: (min, max), each (3,), of the light's reconstruction over the window
+    check grid (8(L+1) x 16(L+1) directions, poles included)."""
+    arr, order = _light_array(light)
+    lo = np.empty(3, np.float64)
+    hi = np.empty(3, np.float64)
+    _check(lib.prt_light_range(order, ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", lo),
+                               ffi.from_buffer("double[]", hi)))
+    return lo, hi
 
 
 # ---------------------------------------------------------------------------------------------
