@@ -225,7 +225,7 @@ TEST_CASE("band energies: a constant sky is all band 0, and irradiance has no od
 TEST_CASE("prt light --bands, --window, --order auto and --report", "[window][cli]") {
   prt_test::TempDir dir("window_cli");
   // 1 + z on a lat-long map (z = cos(elev) sin(phi)): order 1 exactly, up to the midpoint rule
-  // over 128 rows and RGBE rounding: the bands above 1 hold ~3e-4 of its L2 norm (measured;
+  // over 128 rows and RGBE rounding: the bands above 1 hold 5.1e-4 of its L2 norm (measured;
   // 1.2e-3 at 64 rows), so E = 1e-3 picks 1, and order 0 misses by 0.5 (band 1 is a quarter of
   // the energy).
   const int w = 256, h = 128;
