@@ -37,6 +37,7 @@ bench: deps
 	cd $(BUILD) && bin/bench_adaptive | tee $(CURDIR)/bench/results/adaptive.md
 	-python3 bench/plot_adaptive.py bench/results/adaptive.csv bench/results/adaptive.png
 	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png
+	-python3 bench/window_cost.py | tee bench/results/window_cost.md
 
 clean:
 	rm -rf $(BUILD)

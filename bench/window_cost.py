@@ -7,7 +7,7 @@ The irradiance change is the RMS over the sphere of E_window(n) - E_none(n) over
 E_none(n), E(n) = sum_lm A_l w_l L_lm Y_lm(n) summed over RGB; by Parseval (orthonormal Y) it is
 sqrt(sum_l A_l^2 (1 - w_l)^2 e_l / sum_l A_l^2 e_l), e_l the band energy (prt.light_bands).
 
-    PRT_LIBRARY=build/lib/libprt.so python3 bench/window_cost.py
+    python3 bench/window_cost.py   (make bench runs it; the library: prt/_loader.py finds build/)
 """
 import math
 import os
