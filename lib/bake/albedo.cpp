@@ -24,16 +24,16 @@ std::vector<float> vertex_albedo(const prt_scene& s, const float fallback[3], bo
   return a;
 }
 
-void store_vertex(prt_transport& t, const std::vector<float>& albedo, size_t v, const double* g) {
+void store_vertex(prt_transport& t, const std::vector<float>& albedo, size_t row, size_t v, const double* g) {
   const size_t coeffs = size_t(sh_count(t.order));
   for (int c = 0; c < t.channels; ++c) {
     const double scale = t.units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo[3 * v + c] / kPi;
-    float* out = &t.data[(v * size_t(t.channels) + size_t(c)) * coeffs];
+    float* out = &t.data[(row * size_t(t.channels) + size_t(c)) * coeffs];
     for (size_t k = 0; k < coeffs; ++k) out[k] = float(scale * g[k]);
   }
 }
 
-std::unique_ptr<prt_transport> new_transport(const prt_scene& s, int order, prt_units units, bool grey,
+std::unique_ptr<prt_transport> new_transport(size_t vertices, int order, prt_units units, bool grey,
                                              prt_transport_type type) {
   auto t = std::make_unique<prt_transport>();
   t->order = order;
@@ -42,7 +42,7 @@ std::unique_ptr<prt_transport> new_transport(const prt_scene& s, int order, prt_
   // Geometric units hold T * pi / rho: one channel, but for a coloured interreflection, where
   // each channel's bounces see that channel's albedo.
   t->channels = grey || (units == PRT_UNITS_GEOMETRIC && type != PRT_TRANSPORT_INTERREFLECTED) ? 1 : 3;
-  t->vertex_count = s.vertex_count();
+  t->vertex_count = vertices;
   t->data.resize(checked_mul(checked_mul(t->vertex_count, size_t(t->channels), "transport"),
                              size_t(sh_count(order)), "transport"));
   return t;
@@ -84,7 +84,7 @@ std::unique_ptr<prt_transport> apply_albedo(const prt_transport& g, const prt_sc
   if (inter && g.channels != (grey ? 1 : 3))
     fail(PRT_ERROR_INVALID_ARGUMENT, "an interreflected transport takes the albedo it was baked with (" +
                                          std::to_string(g.channels) + " channels)");
-  auto t = new_transport(s, g.order, PRT_UNITS_RADIANCE, grey, g.type);
+  auto t = new_transport(s.vertex_count(), g.order, PRT_UNITS_RADIANCE, grey, g.type);
   std::copy(g.albedo, g.albedo + 3, t->albedo);
   t->type_known = g.type_known;
   const size_t coeffs = size_t(sh_count(g.order));

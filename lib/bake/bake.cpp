@@ -58,9 +58,9 @@ using Clock = std::chrono::steady_clock;
 // One bake's state over the vertices it samples, [base, base + count) of the scene.
 class Baker {
  public:
-  Baker(prt_scene& s, const BakeOptions& o, size_t base, size_t count, prt_transport& t)
-      : s_(s), o_(o), base_(base), count_(count), t_(t) {
-    albedo_ = vertex_albedo(s, o.albedo, &grey_);
+  Baker(prt_scene& s, const BakeOptions& o, const std::vector<float>& albedo, bool grey, size_t base, size_t count,
+        prt_transport& t)
+      : s_(s), o_(o), base_(base), count_(count), t_(t), albedo_(albedo), grey_(grey) {
     coeffs_ = size_t(sh_count(o.order));
     nch_ = grey_ ? 1 : 3;
     channels_ = size_t(t.channels);
@@ -118,8 +118,8 @@ class Baker {
   const BakeOptions& o_;
   size_t base_, count_;
   prt_transport& t_;
-  std::vector<float> albedo_;
-  bool grey_ = true;
+  const std::vector<float>& albedo_;  // 3 per scene vertex
+  bool grey_;
   size_t coeffs_ = 0, channels_ = 1;
   int nch_ = 1;
   unsigned threads_ = 1;
@@ -254,8 +254,8 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
       if (a[i] > 0) v += a[i] * std::pow(n_of(i, log_mu), -alpha);
     return v;
   };
-  double lo = -60, hi = 60;  // log mu
-  for (int it = 0; it < 100; ++it) {
+  double lo = -60, hi = 60;  // log mu, to 120 / 2^50 ~ 1e-13
+  for (int it = 0; it < 50; ++it) {
     const double mid = 0.5 * (lo + hi);
     (variance(mid) > budget ? lo : hi) = mid;
   }
@@ -451,14 +451,12 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   const BakeOptions o = validate_bake(s, d);
   bool grey = true;
   const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
-  auto t = new_transport(s, o.order, o.units, grey, o.type);
+  // The output rows; the vertices sampled are all of them for interreflection (the bounces
+  // gather from every vertex), else the output's.
+  auto t = new_transport(o.vertex_count, o.order, o.units, grey, o.type);
   for (int c = 0; c < 3; ++c) t->albedo[c] = o.albedo[c];
   const size_t coeffs = size_t(sh_count(o.order));
   const size_t row = size_t(t->channels) * coeffs;
-  // The output rows, and the vertices sampled: all of them for interreflection (the bounces
-  // gather from every vertex), else the output's.
-  t->vertex_count = o.vertex_count;
-  t->data.assign(checked_mul(o.vertex_count, row, "transport"), 0.0f);
   t->std_error.assign(t->data.size(), 0.0f);
   prt_bake_stats& st = t->stats;
   st.type = o.type;
@@ -473,10 +471,7 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
     if (o.progress && o.progress(o.progress_user, 0.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
     for (size_t i = 0; i < o.vertex_count; ++i) {  // no rays where a closed form exists
       closed_form(s, o.first_vertex + i, o.order, y, g);
-      for (size_t c = 0; c < size_t(t->channels); ++c) {
-        const double sc = t->units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo[3 * (o.first_vertex + i) + c] / kPi;
-        for (size_t k = 0; k < coeffs; ++k) t->data[i * row + c * coeffs + k] = float(sc * g[k]);
-      }
+      store_vertex(*t, albedo, i, o.first_vertex + i, g.data());
     }
     if (o.progress && o.progress(o.progress_user, 1.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
     st.exact_vertices = o.vertex_count;
@@ -486,7 +481,7 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   }
   const bool all = o.bounces > 0;
   const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
-  Baker b(s, o, base, count, *t);
+  Baker b(s, o, albedo, grey, base, count, *t);
   b.run();
   const size_t off = (o.first_vertex - base) * row;
   std::copy(b.data_.begin() + long(off), b.data_.begin() + long(off + t->data.size()), t->data.begin());

@@ -27,11 +27,11 @@ struct Scratch {
   trace::Stream stream;
 };
 
-// Casts the rays of samples ray_sample[0 .. rays) from vertex v: blocked[r] (and, for
-// interreflection, hits[r]) per ray.
-void cast(const prt_scene& s, const BakeOptions& o, size_t v, Scratch& w, size_t rays, bool closest, bool all) {
+// Casts `rays` rays from vertex v, toward the samples `which` lists (NULL: samples 0 ..
+// rays): blocked[r] (and, for interreflection, hits[r]) per ray.
+void cast(const prt_scene& s, const BakeOptions& o, size_t v, Scratch& w, const uint32_t* which, size_t rays,
+          bool closest) {
   const trace::Origin origin{&s.positions[3 * v], &s.normals[3 * v], o.offset};
-  const uint32_t* which = all ? nullptr : w.ray_sample.data();  // all: every sample is a ray
   w.blocked.resize(rays);
   if (rays == 0) return;
   if (closest) {
@@ -60,10 +60,12 @@ void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t 
     const size_t v = c.vertex[i];
     const float* nn = &s.normals[3 * v];
     w.ray_sample.clear();
-    // The samples that count (weight > 0), and which of them are rays.
+    // The samples that count (weight > 0), and which of them are rays: over the hemisphere,
+    // every direction.
+    size_t rays = 0;
     if (hemi) {
       hemisphere_directions(o.sampler, n, o.seed, v, nn, w.sx.data(), w.sy.data(), w.sz.data(), w.cosine.data(), c.pass);
-      if (trace) w.ray_sample.resize(n);  // every direction is a ray (cast() needs only the count)
+      rays = trace ? n : 0;
     } else {
       sample_directions(o.sampler, n, o.seed, v, w.sx.data(), w.sy.data(), w.sz.data(), c.pass);
       for (uint32_t k = 0; k < n; ++k) {
@@ -71,14 +73,15 @@ void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t 
         if (!(w.cosine[k] > 0.0f)) w.cosine[k] = 0.0f;  // rays only where the cosine is positive
         else if (trace) w.ray_sample.push_back(k);
       }
+      rays = w.ray_sample.size();
     }
-    const size_t rays = w.ray_sample.size();
-    cast(s, o, v, w, rays, closest, hemi);
+    cast(s, o, v, w, hemi ? nullptr : w.ray_sample.data(), rays, closest);
     c.rays[i] = uint32_t(rays);
     // A sample is packed when it is in the part the estimator sums: the occluded part (control
-    // variate), the unoccluded part (plain), or every sample (no rays).
-    const float unit = o.sampler == PRT_SAMPLER_COSINE ? 1.0f : -1.0f;  // -1: the weight is the cosine
-    auto weight = [&](uint32_t k) { return unit > 0 ? unit : w.cosine[k]; };
+    // variate), the unoccluded part (plain), or every sample (no rays). Its weight is the
+    // cosine, but 1 for the cosine-weighted sampler (its density carries the cosine).
+    const bool unit = o.sampler == PRT_SAMPLER_COSINE;
+    auto weight = [&](uint32_t k) { return unit ? 1.0f : w.cosine[k]; };
     VertexHits* vh = closest ? &c.hits[i] : nullptr;
     if (vh) vh->hits.clear(), vh->row_end.assign(size_t(rows), 0);
     if (hemi) {
@@ -177,8 +180,6 @@ size_t chunk_capacity(const BakeOptions& o, uint32_t n) {
 
 void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned threads) {
   const size_t count = c.vertex.size();
-  const uint32_t n = c.samples;
-  (void)n;
   c.main.clear();
   c.batches.clear();
   c.hits.assign(o.bounces > 0 ? count : 0, {});
