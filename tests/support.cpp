@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -86,6 +87,72 @@ RunResult run_shell(const std::string& script) {
 }
 
 std::string shell_quote(const std::string& s) { return quote(s); }
+
+uint32_t Builder::vertex(double x, double y, double z, double nx, double ny, double nz) {
+  p.insert(p.end(), {float(x), float(y), float(z)});
+  n.insert(n.end(), {float(nx), float(ny), float(nz)});
+  return uint32_t(p.size() / 3 - 1);
+}
+
+void Builder::quad(const double o[3], const double u[3], const double v[3], const double nrm[3]) {
+  uint32_t q[4];
+  for (int i = 0; i < 4; ++i) {
+    const double s = (i == 1 || i == 2) ? 1 : 0, t = (i >= 2) ? 1 : 0;
+    q[i] = vertex(o[0] + s * u[0] + t * v[0], o[1] + s * u[1] + t * v[1], o[2] + s * u[2] + t * v[2], nrm[0], nrm[1], nrm[2]);
+  }
+  tri(q[0], q[1], q[2]);
+  tri(q[0], q[2], q[3]);
+}
+
+prt_mesh_desc Builder::desc() const {
+  prt_mesh_desc d = {sizeof d};
+  d.positions = p.data();
+  d.normals = n.data();
+  d.vertex_count = p.size() / 3;
+  d.indices = idx.data();
+  d.triangle_count = idx.size() / 3;
+  return d;
+}
+
+Builder sphere(int rings, int segments) {
+  const double pi = 3.14159265358979323846;
+  Builder b;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double t = pi * i / rings, f = 2 * pi * j / segments;
+      const double x = std::sin(t) * std::cos(f), y = std::sin(t) * std::sin(f), z = std::cos(t);
+      b.vertex(x, y, z, x, y, z);
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const uint32_t a = uint32_t(i * segments + j), c = uint32_t(i * segments + (j + 1) % segments);
+      const uint32_t a2 = a + uint32_t(segments), c2 = c + uint32_t(segments);
+      b.tri(a, a2, c2);
+      b.tri(a, c2, c);
+    }
+  return b;
+}
+
+prt_scene* scene_of(prt_context* ctx, const std::vector<const Builder*>& meshes) {
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  for (const Builder* m : meshes) {
+    const prt_mesh_desc d = m->desc();
+    INFO(prt_last_error(ctx));
+    REQUIRE(prt_scene_add_mesh(scene, &d, nullptr) == PRT_OK);
+  }
+  INFO(prt_last_error(ctx));
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  return scene;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
 
 prt_mesh_desc triangle_desc() {
   static const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};

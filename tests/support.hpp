@@ -62,6 +62,28 @@ std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bak
 prt_mesh_desc triangle_desc();
 prt_scene* triangle_scene(prt_context* ctx);
 
+// A mesh under construction: vertices with explicit normals, triangles, planar quads.
+struct Builder {
+  std::vector<float> p, n;
+  std::vector<uint32_t> idx;
+  uint32_t vertex(double x, double y, double z, double nx, double ny, double nz);
+  void tri(uint32_t a, uint32_t b, uint32_t c) { idx.insert(idx.end(), {a, b, c}); }
+  // A planar quad o + s*u + t*v, s,t in [0,1], with normal nrm, as 2 triangles.
+  void quad(const double o[3], const double u[3], const double v[3], const double nrm[3]);
+  prt_mesh_desc desc() const;  // over p, n, idx (valid while the builder is)
+};
+
+// A UV sphere of radius 1 whose normals are the exact sphere normals: every vertex lies on the
+// sphere and every face inside it, so no ray with a positive cosine can hit the mesh.
+Builder sphere(int rings, int segments);
+
+// A committed scene of ctx holding the meshes (prt_scene_destroy it); fails the test with the
+// library's message.
+prt_scene* scene_of(prt_context* ctx, const std::vector<const Builder*>& meshes);
+
+// The lines of a text, without their newlines.
+std::vector<std::string> lines_of(const std::string& text);
+
 std::string data_path(const std::string& rel);  // tests/data/<rel>
 std::string source_path(const std::string& rel);  // <repo>/<rel>
 

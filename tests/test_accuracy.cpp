@@ -269,41 +269,16 @@ TEST_CASE("prt_bake_stats counts what the bake did", "[accuracy]") {
 // exact, so its shadowed bake casts no rays and equals the unshadowed closed form bit for bit,
 // with a standard error of 0; and interreflection gathers nothing.
 TEST_CASE("A convex mesh bakes shadowed in zero rays and equals unshadowed bit for bit", "[accuracy]") {
-  // A UV sphere of 24 x 48 quads, normals = positions.
-  const int rings = 24, segs = 48;
-  std::vector<float> pos, nrm;
-  std::vector<uint32_t> idx;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j < segs; ++j) {
-      const double t = 3.14159265358979323846 * i / rings, p = 2 * 3.14159265358979323846 * j / segs;
-      const float v[3] = {float(std::sin(t) * std::cos(p)), float(std::cos(t)), float(std::sin(t) * std::sin(p))};
-      pos.insert(pos.end(), v, v + 3);
-      const float n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      for (float c : v) nrm.push_back(c / n);
-    }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segs; ++j) {
-      const uint32_t a = uint32_t(i * segs + j), b = uint32_t(i * segs + (j + 1) % segs), c = a + segs, d = b + segs;
-      if (i > 0) idx.insert(idx.end(), {a, b, c});
-      if (i < rings - 1) idx.insert(idx.end(), {b, d, c});
-    }
   prt_test::Context ctx;
-  prt_scene* s = nullptr;
-  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  prt_mesh_desc m = {sizeof m};
-  m.positions = pos.data();
-  m.normals = nrm.data();
-  m.vertex_count = pos.size() / 3;
-  m.indices = idx.data();
-  m.triangle_count = idx.size() / 3;
-  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
-  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  const prt_test::Builder sphere = prt_test::sphere(24, 48);
+  prt_scene* s = prt_test::scene_of(ctx, {&sphere});
+  const size_t verts = sphere.p.size() / 3;
   prt_bake_desc d = shadowed(1024);
   d.units = PRT_UNITS_RADIANCE;
   d.order = 6;
   const Baked sh = bake(ctx, s, d);
   CHECK(sh.stats.rays == 0);
-  CHECK(sh.stats.exact_vertices == pos.size() / 3);
+  CHECK(sh.stats.exact_vertices == verts);
   CHECK(sh.stats.estimated_error == 0);
   d.type = PRT_TRANSPORT_INTERREFLECTED;
   d.bounces = 3;

@@ -14,69 +14,13 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 const double kY00 = 0.5 / std::sqrt(kPi);
 
-// A mesh under construction: vertices with explicit normals.
-struct Builder {
-  std::vector<float> p, n;
-  std::vector<uint32_t> idx;
-  uint32_t vertex(double x, double y, double z, double nx, double ny, double nz) {
-    p.insert(p.end(), {float(x), float(y), float(z)});
-    n.insert(n.end(), {float(nx), float(ny), float(nz)});
-    return uint32_t(p.size() / 3 - 1);
-  }
-  void tri(uint32_t a, uint32_t b, uint32_t c) { idx.insert(idx.end(), {a, b, c}); }
-  // A planar quad o + s*u + t*v, s,t in [0,1], with normal nrm, as 2 triangles.
-  void quad(const double o[3], const double u[3], const double v[3], const double nrm[3]) {
-    uint32_t q[4];
-    for (int i = 0; i < 4; ++i) {
-      const double s = (i == 1 || i == 2) ? 1 : 0, t = (i >= 2) ? 1 : 0;
-      q[i] = vertex(o[0] + s * u[0] + t * v[0], o[1] + s * u[1] + t * v[1], o[2] + s * u[2] + t * v[2], nrm[0], nrm[1], nrm[2]);
-    }
-    tri(q[0], q[1], q[2]);
-    tri(q[0], q[2], q[3]);
-  }
-  prt_mesh_desc desc() const {
-    prt_mesh_desc d = {sizeof d};
-    d.positions = p.data();
-    d.normals = n.data();
-    d.vertex_count = p.size() / 3;
-    d.indices = idx.data();
-    d.triangle_count = idx.size() / 3;
-    return d;
-  }
-};
-
-// A UV sphere of radius 1 whose normals are the exact sphere normals: every vertex lies on the
-// sphere and every face inside it, so no ray with a positive cosine can hit the mesh.
-Builder sphere(int rings, int segments) {
-  Builder b;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const double t = kPi * i / rings, f = 2 * kPi * j / segments;
-      const double x = std::sin(t) * std::cos(f), y = std::sin(t) * std::sin(f), z = std::cos(t);
-      b.vertex(x, y, z, x, y, z);
-    }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      const uint32_t a = uint32_t(i * segments + j), c = uint32_t(i * segments + (j + 1) % segments);
-      const uint32_t a2 = a + uint32_t(segments), c2 = c + uint32_t(segments);
-      b.tri(a, a2, c2);
-      b.tri(a, c2, c);
-    }
-  return b;
-}
+using prt_test::Builder;
+using prt_test::sphere;
 
 struct Bake {
   prt_test::Context ctx;
   prt_scene* scene = nullptr;
-  explicit Bake(const std::vector<const Builder*>& meshes) {
-    REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
-    for (const Builder* m : meshes) {
-      const prt_mesh_desc d = m->desc();
-      INFO(prt_last_error(ctx));
-      REQUIRE(prt_scene_add_mesh(scene, &d, nullptr) == PRT_OK);
-    }
-    REQUIRE(prt_scene_commit(scene) == PRT_OK);
-  }
+  explicit Bake(const std::vector<const Builder*>& meshes) : scene(prt_test::scene_of(ctx, meshes)) {}
   ~Bake() { prt_scene_destroy(scene); }
   std::vector<float> run(const prt_bake_desc& d, int* channels = nullptr) {
     return prt_test::bake_floats(ctx, scene, d, channels);

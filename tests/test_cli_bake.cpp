@@ -13,13 +13,7 @@ using prt_test::run_cli;
 
 namespace {
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) out.push_back(line);
-  return out;
-}
+using prt_test::lines_of;
 
 size_t values_on(const std::string& line) {
   std::istringstream in(line);

@@ -19,13 +19,7 @@ using prt_test::run_cli;
 
 namespace {
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) out.push_back(line);
-  return out;
-}
+using prt_test::lines_of;
 
 const std::string& bunny() {
   static const std::string m = prt_test::data_path("meshes/bunny_5k.obj");

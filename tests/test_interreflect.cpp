@@ -266,31 +266,22 @@ TEST_CASE("Cornell box: MTL colours give three channels and the walls bleed onto
 TEST_CASE("Bounces chosen for a spherical cavity reach the infinite sum", "[interreflect][oracle]") {
   const int rings = 40, segs = 80;
   const double cap = 50.0 * kPi / 180;  // the opening, about the +y pole
-  std::vector<float> p, n;
-  std::vector<uint32_t> idx;
-  // Rings from theta = cap to pi: the opening is the cap theta < cap.
+  prt_test::Builder cavity;
+  // Rings from theta = cap to pi: the opening is the cap theta < cap; normals inward.
   for (int i = 0; i <= rings; ++i)
     for (int j = 0; j < segs; ++j) {
       const double t = cap + (kPi - cap) * i / rings, ph = 2 * kPi * j / segs;
-      const double v[3] = {std::sin(t) * std::cos(ph), std::cos(t), std::sin(t) * std::sin(ph)};
-      for (double c : v) p.push_back(float(c)), n.push_back(float(-c));  // normals inward
+      const double x = std::sin(t) * std::cos(ph), y = std::cos(t), z = std::sin(t) * std::sin(ph);
+      cavity.vertex(x, y, z, -x, -y, -z);
     }
   for (int i = 0; i < rings; ++i)
     for (int j = 0; j < segs; ++j) {
       const uint32_t a = uint32_t(i * segs + j), b = uint32_t(i * segs + (j + 1) % segs), c = a + segs, d = b + segs;
-      idx.insert(idx.end(), {a, c, b, b, c, d});
+      cavity.tri(a, c, b);
+      cavity.tri(b, c, d);
     }
   prt_test::Context ctx;
-  prt_scene* s = nullptr;
-  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  prt_mesh_desc m = {sizeof m};
-  m.positions = p.data();
-  m.normals = n.data();
-  m.vertex_count = p.size() / 3;
-  m.indices = idx.data();
-  m.triangle_count = idx.size() / 3;
-  REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
-  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  prt_scene* s = prt_test::scene_of(ctx, {&cavity});
   const double F = (1 - std::cos(cap)) / 2;
   int last = 0;
   for (double rho : {0.3, 0.5, 0.9}) {
