@@ -28,42 +28,20 @@
 #include <vector>
 
 #include "prt.hpp"
+#include "shadowed_bake.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using prt::check;
 
-struct Result {
-  std::vector<float> t, se;
-  prt_bake_stats stats;
-  double seconds;
-};
+using bench::Result;
 
 Result bake(prt_context* ctx, prt_scene* scene, prt_sampler sampler, prt_estimator est, uint32_t n, double target,
             uint64_t seed = 1, prt_precision precision = PRT_PRECISION_FLOAT) {
-  prt_bake_desc d = {sizeof d};
-  d.order = 2;
-  d.type = PRT_TRANSPORT_SHADOWED;
-  d.samples = n;
-  d.sampler = sampler;
-  d.estimator = est;
-  d.seed = seed;
-  d.units = PRT_UNITS_GEOMETRIC;
-  d.precision = precision;
-  d.target_error = target;
-  prt_transport* t = nullptr;
-  const auto t0 = Clock::now();
-  check(prt_bake(scene, &d, &t), ctx);
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  prt_transport_info info = {sizeof info};
-  prt_transport_get(t, &info);
-  Result r{std::vector<float>(info.data, info.data + info.vertex_count * 9),
-           info.std_error ? std::vector<float>(info.std_error, info.std_error + info.vertex_count * 9) : std::vector<float>(),
-           {sizeof(prt_bake_stats)}, s};
-  prt_transport_stats(t, &r.stats);
-  prt_transport_destroy(t);
-  return r;
+  bench::Options o;
+  o.sampler = sampler, o.estimator = est, o.samples = n, o.target_error = target, o.seed = seed, o.precision = precision;
+  return bench::bake_shadowed(ctx, scene, o);
 }
 
 double rel_error(const std::vector<float>& a, const std::vector<float>& ref) {

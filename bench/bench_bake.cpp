@@ -21,6 +21,7 @@
 #include "bake/sampler.hpp"
 #include "core/context.hpp"
 #include "prt.hpp"
+#include "shadowed_bake.hpp"
 #include "scene/scene.hpp"
 #include "trace/embree.hpp"
 
@@ -31,36 +32,13 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 using prt::check;  // prt.hpp: throws prt::Error, reported by main()
 
-struct Result {
-  std::vector<float> t;
-  double seconds;
-  uint64_t rays = 0;  // what the bake cast (exact vertices cast none)
-};
+using bench::Result;
 
 Result bake(prt_context* ctx, prt_scene* scene, prt_sampler sampler, prt_estimator est, uint32_t n,
             prt_precision precision, float offset = 0, uint64_t seed = 1) {
-  prt_bake_desc d = {sizeof d};
-  d.order = 2;
-  d.type = PRT_TRANSPORT_SHADOWED;
-  d.samples = n;
-  d.sampler = sampler;
-  d.estimator = est;
-  d.seed = seed;
-  d.units = PRT_UNITS_GEOMETRIC;
-  d.precision = precision;
-  d.ray_offset = offset;
-  prt_transport* t = nullptr;
-  const auto t0 = Clock::now();
-  check(prt_bake(scene, &d, &t), ctx);
-  const double s = since(t0);
-  prt_transport_info info = {sizeof info};
-  prt_transport_get(t, &info);
-  Result r{std::vector<float>(info.data, info.data + info.vertex_count * 9), s};
-  prt_bake_stats st = {sizeof st};
-  prt_transport_stats(t, &st);
-  r.rays = st.rays;
-  prt_transport_destroy(t);
-  return r;
+  bench::Options o;
+  o.sampler = sampler, o.estimator = est, o.samples = n, o.precision = precision, o.ray_offset = offset, o.seed = seed;
+  return bench::bake_shadowed(ctx, scene, o);
 }
 
 double rms(const std::vector<float>& a, const std::vector<float>& ref) {
@@ -189,10 +167,10 @@ int main(int argc, char** argv) try {
     const double t_raw = raw_embree(*scene, sampler, tn, &rays);
     const Result r = bake(ctx, scene, sampler, est, tn, PRT_PRECISION_FLOAT);
     // The bake casts no rays from exact vertices: its rate is of the rays it cast.
-    const double raw_rate = rays / t_raw, bake_rate = double(r.rays) / r.seconds;
+    const double raw_rate = rays / t_raw, bake_rate = double(r.stats.rays) / r.seconds;
     std::printf("\nthroughput at %u samples, %s: Embree rtcOccluded1M alone %zu rays in %.3f s (%.1f Mrays/s); "
                 "whole bake %llu rays in %.3f s (%.1f Mrays/s, %.0f%% of Embree's rate)\n",
-                tn, label, rays, t_raw, raw_rate / 1e6, (unsigned long long)r.rays, r.seconds, bake_rate / 1e6,
+                tn, label, rays, t_raw, raw_rate / 1e6, (unsigned long long)r.stats.rays, r.seconds, bake_rate / 1e6,
                 100.0 * bake_rate / raw_rate);
   }
   prt_scene_destroy(scene);
