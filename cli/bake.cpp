@@ -44,15 +44,18 @@ bool same_folder(const std::string& a, const std::string& b) {
 struct Bake final : BakeCommand {
   std::string& device;
   std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report;
-  int order = 2, bounces = 1;
-  std::string bounces_text;
+  int order = 2, bounces = 1, max_order = 0;
+  std::string bounces_text, order_text = "2";
+  prt_window window = PRT_WINDOW_NONE;
+  double window_width = 0;
   uint32_t samples = 0, min_samples = 0;
   uint64_t seed = 0;
   double target_error = 0;
   EnvOptions env_options;
   bool layout_set = false, ldr_set = false, progress = false, error_map = false;
   CLI::Option *type_opt = nullptr, *samples_opt = nullptr, *bounces_opt = nullptr, *sampler_opt = nullptr,
-              *estimator_opt = nullptr, *seed_opt = nullptr, *target_opt = nullptr, *min_samples_opt = nullptr;
+              *estimator_opt = nullptr, *seed_opt = nullptr, *target_opt = nullptr, *min_samples_opt = nullptr,
+              *max_order_opt = nullptr;
   // The whole command's time, for the report: from here (before parsing) to just before writing it.
   const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
@@ -103,7 +106,33 @@ struct Bake final : BakeCommand {
     cmd->add_flag("--error-map", error_map,
                   "Write transport.prtt with its error map: the standard error of every value (docs/formats.md; "
                   "prt-render --show error draws it)");
-    cmd->add_option("--order,-l", order, "Highest SH band L")->check(CLI::Range(0, PRT_MAX_ORDER))->capture_default_str();
+    cmd->add_option("--order,-l", order_text,
+                    "Highest SH band L; or auto with --target-error: the smallest order whose truncation leaves the "
+                    "exit radiance of a sample of vertices within E of --max-order's (docs/lighting.md)")
+        ->check([](const std::string& v) -> std::string {
+          if (v == "auto") return "";
+          try {
+            size_t used = 0;
+            const int l = std::stoi(v, &used);
+            if (used == v.size() && l >= 0 && l <= PRT_MAX_ORDER) return "";
+          } catch (...) {
+          }
+          return "--order: " + v + " is neither 0.." + std::to_string(PRT_MAX_ORDER) + " nor auto";
+        })
+        ->each([this](const std::string& v) { order = v == "auto" ? PRT_ORDER_AUTO : std::stoi(v); })
+        ->capture_default_str();
+    max_order_opt = cmd->add_option("--max-order", max_order,
+                                    "The reference order of the truncation error: with --order auto the highest chosen (default 16); "
+                                    "with a lower fixed order, that order's truncation error is measured and reported")
+                        ->check(CLI::Range(1, PRT_MAX_ORDER));
+    static const std::map<std::string, prt_window> windows{
+        {"none", PRT_WINDOW_NONE}, {"hann", PRT_WINDOW_HANN}, {"lanczos", PRT_WINDOW_LANCZOS}, {"nonneg", PRT_WINDOW_NONNEG}};
+    cmd->add_option("--window", window,
+                    "Band window on the light against ringing: none, hann, lanczos or nonneg (docs/lighting.md)")
+        ->transform(CLI::CheckedTransformer(windows, CLI::ignore_case))
+        ->default_str("none");
+    cmd->add_option("--window-width", window_width, "hann and lanczos: the width W (default: the order)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--albedo", albedo, "Default albedo: R or R,G,B in [0, 1] (default 1)");
     sampler_opt = cmd->add_option("--sampler", sampler,
                                   "random, stratified, fibonacci, hemisphere or cosine (default: prt's default sampler, "
@@ -135,7 +164,7 @@ struct Bake final : BakeCommand {
       throw Failure(std::string("--bounces applies to --type interreflected only (this bake is ") + name + ")");
     if (r.rejected == PRT_HOMEWORK_SET_TARGET_ERROR)
       throw Failure("--target-error does not apply to unshadowed transport (its closed form is exact: there is no "
-                    "error to target)");
+                    "error to target) unless --order is auto");
     if (r.rejected == PRT_HOMEWORK_SET_MIN_SAMPLES && r.type != PRT_TRANSPORT_UNSHADOWED)
       throw Failure("--min-samples applies with --target-error only (the pilot's samples per vertex)");
     const char* opt = r.rejected == PRT_HOMEWORK_SET_MIN_SAMPLES ? "--min-samples"
@@ -159,8 +188,15 @@ struct Bake final : BakeCommand {
   // library's: prt_homework_bake (prt_homework.h). This passes what was given on the command line.
   int run() override {
     if (!progress) progress = isatty(2) != 0;
+    if (order == PRT_ORDER_AUTO && !*target_opt)
+      throw Failure("--order auto needs --target-error E (the relative truncation error allowed, e.g. 1e-3)");
+    if (window_width != 0 && window != PRT_WINDOW_HANN && window != PRT_WINDOW_LANCZOS)
+      throw Failure("--window-width is for --window hann or lanczos");
     prt_homework_bake_desc d = {sizeof d};
     d.order = order;
+    d.max_order = max_order;
+    d.window = window;
+    d.window_width = window_width;
     if (*type_opt) d.set |= PRT_HOMEWORK_SET_TYPE, d.type = parse_type(type);
     if (*bounces_opt) d.set |= PRT_HOMEWORK_SET_BOUNCES, d.bounces = bounces;
     if (*samples_opt) d.set |= PRT_HOMEWORK_SET_SAMPLES, d.samples = samples;
@@ -251,7 +287,7 @@ struct Bake final : BakeCommand {
     prt_bake_stats s = r.stats;
     if (!stats_known(r)) s.estimated_error = -1;
     if (s.target_error <= 0 && *target_opt) s.target_error = target_error;
-    return summary_line(r.type, order, r.vertex_count, s, s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds);
+    return summary_line(r.type, r.order, r.vertex_count, s, s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds);
   }
 
   std::string report_json(const prt_homework_bake_result& r) const {
@@ -260,7 +296,30 @@ struct Bake final : BakeCommand {
     JsonObject j;
     j.string("prt_version", prt_version());
     j.string("type", type_name(r.type));
-    j.integer("order", order);
+    j.integer("order", r.order);
+    j.string("order_mode", order == PRT_ORDER_AUTO ? "auto" : "fixed");
+    if (order == PRT_ORDER_AUTO || max_order)
+      j.integer("max_order", max_order ? max_order : 16);
+    else
+      j.null("max_order");
+    if (r.truncation_error >= 0)
+      j.number("truncation_error", r.truncation_error);
+    else
+      j.null("truncation_error");
+    j.string("truncation_metric",
+             "sqrt(sum_vc (R_vc(order) - R_vc(max_order))^2 / sum_vc R_vc(max_order)^2), R_vc(n) = sum_{k<(n+1)^2} "
+             "L_kc T_vk: the exit radiance (albedo 1, light unwindowed) of the sampled vertices");
+    j.integer("truncation_vertices", uint64_t(r.truncation_vertices));
+    j.string("window", window == PRT_WINDOW_NONE ? "none" : window == PRT_WINDOW_HANN ? "hann"
+                        : window == PRT_WINDOW_LANCZOS ? "lanczos" : "nonneg");
+    if (window == PRT_WINDOW_HANN || window == PRT_WINDOW_LANCZOS)
+      j.number("window_width", r.window_parameter);
+    else
+      j.null("window_width");
+    if (window == PRT_WINDOW_NONNEG)
+      j.number("window_t", r.window_parameter);
+    else
+      j.null("window_t");
     j.integer("vertices", uint64_t(r.vertex_count));
     j.integer("exact_vertices", uint64_t(s.exact_vertices));
     j.integer("rays", uint64_t(s.rays));

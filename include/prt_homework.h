@@ -70,6 +70,11 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
 #define PRT_HOMEWORK_SET_TARGET_ERROR 512  /* appended in 0.3 */
 #define PRT_HOMEWORK_SET_MIN_SAMPLES 1024
 
+/* prt_homework_bake_desc.order: the smallest order whose truncation leaves the exit radiance
+ * within target_error (PRT_HOMEWORK_SET_TARGET_ERROR required), measured against max_order over
+ * a sample of vertices (docs/lighting.md section 5). */
+#define PRT_ORDER_AUTO (-1)
+
 /* Bits of prt_homework_bake_result.files: the files written (into output_dir, as one set). */
 #define PRT_HOMEWORK_FILE_LIGHT 1         /* light.txt */
 #define PRT_HOMEWORK_FILE_TRANSPORT_TXT 2 /* transport.txt (one channel only) */
@@ -130,7 +135,8 @@ typedef struct prt_homework_bake_desc {
    * cube-map folder for scene_xml (as the homework), else ".". */
   const char* output_dir;
   uint32_t set;               /* PRT_HOMEWORK_SET_* bits: which of the settings below are given */
-  int order;                  /* highest band, 0..PRT_MAX_ORDER (always read; 0 is order 0) */
+  int order;                  /* highest band, 0..PRT_MAX_ORDER (always read; 0 is order 0), or
+                                 PRT_ORDER_AUTO */
   /* Default: the xml's type; shadowed for mesh and env. */
   prt_transport_type type;
   /* Interreflected only (0..64; set for another type: PRT_ERROR_INVALID_ARGUMENT). Default: the
@@ -159,8 +165,10 @@ typedef struct prt_homework_bake_desc {
   int keep;
   /* Appended in 0.3 (an older caller's smaller size leaves them 0): */
   /* PRT_HOMEWORK_SET_TARGET_ERROR: prt_bake_desc.target_error, finite and > 0; not for
-   * unshadowed. With it, samples is the per-vertex cap: when samples is not given, prt_bake's
-   * (not the xml's PRTSampleCount). */
+   * unshadowed, unless order is PRT_ORDER_AUTO (it then chooses the order only). With it, samples
+   * is the per-vertex cap: when samples is not given, prt_bake's (not the xml's PRTSampleCount).
+   * With PRT_ORDER_AUTO it also bounds the truncation error; the two are checked apart, each in
+   * its own metric (docs/lighting.md section 5). */
   double target_error;
   /* PRT_HOMEWORK_SET_MIN_SAMPLES: prt_bake_desc.min_samples (>= 1), with target_error only (else
    * PRT_ERROR_INVALID_ARGUMENT, rejected = PRT_HOMEWORK_SET_MIN_SAMPLES). */
@@ -171,6 +179,17 @@ typedef struct prt_homework_bake_desc {
   int error_map;
   prt_homework_outputs_fn outputs; /* NULL: no outputs of the caller's */
   void* outputs_user;
+  /* The light's band window, as prt_project_desc.window and window_width (always read; default
+   * none, the homework's numbers). With none, a light that rings below -1% of its maximum is a
+   * PRT_HOMEWORK_MESSAGE_WARNING naming the window that would fix it. */
+  prt_window window;
+  double window_width;
+  /* The reference order of the truncation error (1..PRT_MAX_ORDER): with PRT_ORDER_AUTO the
+   * highest order chosen (0 = 16); with a fixed order below it, the error of that order is
+   * measured too (prt_homework_bake_result.truncation_error; 0 = not measured). With
+   * PRT_ORDER_AUTO, light (when not NULL) needs 3 (max_order+1)^2 doubles, of which the first
+   * 3 (order+1)^2 are written. */
+  int max_order;
 } prt_homework_bake_desc;
 
 typedef struct prt_homework_bake_result {
@@ -193,6 +212,13 @@ typedef struct prt_homework_bake_result {
   /* Appended in 0.3: */
   prt_bake_stats stats;       /* the bake's (prt_transport_stats of the geometric transport), from
                                  PRT_HOMEWORK_STAGE_BAKE's end on; zero before */
+  int order;                  /* the order baked: desc->order, or the one PRT_ORDER_AUTO chose */
+  /* The relative RMS error of the exit radiance sum_k L_k T_k of the sample's vertices at
+   * `order` against max_order (light unwindowed, albedo 1; docs/lighting.md section 5); -1 when
+   * not measured (a fixed order without a max_order above it). */
+  double truncation_error;
+  size_t truncation_vertices; /* the sample's vertices (0 when not measured) */
+  double window_parameter;    /* the window's W (hann, lanczos), t (nonneg) or 0 (none) */
 } prt_homework_bake_result;
 
 /* Bakes the homework's way, all of what `prt bake` does: reads prt.xml (or takes mesh and env),

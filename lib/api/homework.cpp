@@ -4,6 +4,7 @@
 // in the context when it fails; this file adds the messages of its own checks.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <fstream>
@@ -32,11 +33,12 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), 
                 F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed), F_(albedo), F_(layout), F_(ldr),
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
                 F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
-                F_(outputs_user));
+                F_(outputs_user), F_(window), F_(window_width), F_(max_order));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
-                F_(files), F_(warning_count), F_(output_dir), F_(scene), F_(transport), F_(radiance), F_(stats));
+                F_(files), F_(warning_count), F_(output_dir), F_(scene), F_(transport), F_(radiance), F_(stats), F_(order),
+                F_(truncation_error), F_(truncation_vertices), F_(window_parameter));
 #undef S_
 #undef F_
 static_assert(desc_layout_complete<prt_homework_bake_desc>() && desc_layout_complete<prt_homework_bake_result>(),
@@ -59,6 +61,71 @@ void check(prt_status s) {  // a public call's failure: its message is in the sl
 
 const char* type_name(prt_transport_type t) {
   return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
+}
+
+// The sample of vertices the truncation error is measured on (docs/lighting.md section 5): all
+// of them up to kRuns * kRunLength, else kRuns evenly spread runs of kRunLength consecutive
+// vertices (a run is one prt_bake of a vertex range; the spread covers the mesh).
+constexpr size_t kRuns = 16, kRunLength = 16;
+// The sample's directions per vertex, at least: its bands above the chosen order must be the
+// transport's and not its sampling noise, which would count as truncation.
+constexpr uint32_t kSampleDirections = 4096;
+constexpr int kDefaultMaxOrder = 16;
+
+struct Truncation {
+  std::vector<double> error;  // error[n]: the relative RMS error of the radiance at order n
+  size_t vertices = 0;
+};
+
+// The exit radiance sum_k L_kc T_vk of the sample's vertices at each order n <= max_order
+// against order max_order: sqrt(sum_vc (R_vc(n) - R_vc(max))^2 / sum_vc R_vc(max)^2), with the
+// light at max_order unwindowed and the geometric transport (albedo 1). The sample is baked with
+// the bake's sampler, estimator and seed; an interreflection's by its shadowed (direct) part.
+Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_count, const std::vector<double>& light,
+                             int max_order) {
+  d.order = max_order;
+  if (d.type == PRT_TRANSPORT_INTERREFLECTED) d.type = PRT_TRANSPORT_SHADOWED;
+  d.bounces = 0;
+  d.target_error = 0;
+  d.min_samples = 0;
+  if (d.type == PRT_TRANSPORT_SHADOWED) d.samples = std::max(d.samples ? d.samples : 1024u, kSampleDirections);
+  d.units = PRT_UNITS_GEOMETRIC;
+  d.progress = nullptr;
+  d.progress_user = nullptr;
+  const size_t coeffs = size_t(prt_sh_count(max_order));
+  const size_t runs = vertex_count <= kRuns * kRunLength ? 1 : kRuns;
+  const size_t length = runs == 1 ? vertex_count : kRunLength;
+  Truncation t;
+  std::vector<double> num(size_t(max_order) + 1, 0.0), partial(num.size());
+  double den = 0;
+  for (size_t r = 0; r < runs && length > 0; ++r) {
+    d.first_vertex = runs == 1 ? 0 : r * (vertex_count - length) / (runs - 1);
+    d.vertex_count = length;
+    prt_transport* raw = nullptr;
+    check(prt_bake(scene, &d, &raw));
+    const std::unique_ptr<prt_transport, void (*)(prt_transport*)> owned(raw, prt_transport_destroy);
+    prt_transport_info info = {sizeof info};
+    check(prt_transport_get(raw, &info));
+    for (size_t v = 0; v < info.vertex_count; ++v)
+      for (int c = 0; c < 3; ++c) {
+        const float* T = info.data + (v * size_t(info.channels) + size_t(std::min(c, info.channels - 1))) * coeffs;
+        double sum = 0;
+        for (int l = 0; l <= max_order; ++l) {
+          for (int k = l * l; k < (l + 1) * (l + 1); ++k) sum += light[3 * size_t(k) + size_t(c)] * double(T[k]);
+          partial[size_t(l)] = sum;
+        }
+        for (int n = 0; n <= max_order; ++n) num[size_t(n)] += (partial[size_t(n)] - sum) * (partial[size_t(n)] - sum);
+        den += sum * sum;
+      }
+    t.vertices += info.vertex_count;
+  }
+  t.error.resize(num.size());
+  for (size_t n = 0; n < num.size(); ++n) t.error[n] = den > 0 ? std::sqrt(num[n] / den) : 0.0;
+  return t;
+}
+
+const char* window_field_name(prt_window w) {
+  return w == PRT_WINDOW_NONE ? "none" : w == PRT_WINDOW_HANN ? "hann" : w == PRT_WINDOW_LANCZOS ? "lanczos" : "nonneg";
 }
 
 struct Handles {
@@ -84,8 +151,30 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   require(xml || (in.mesh && in.env), "prt_homework_bake_desc: give scene_xml, or both mesh and env");
   require(in.set < 2 * PRT_HOMEWORK_SET_MIN_SAMPLES,
           "prt_homework_bake_desc.set " + std::to_string(in.set) + " has bits that are no PRT_HOMEWORK_SET_");
-  require(prt_sh_count(in.order) > 0, "prt_homework_bake_desc.order " + std::to_string(in.order) + " is outside 0.." +
-                                          std::to_string(PRT_MAX_ORDER));
+  const bool auto_order = in.order == PRT_ORDER_AUTO;
+  require(auto_order || prt_sh_count(in.order) > 0, "prt_homework_bake_desc.order " + std::to_string(in.order) +
+                                                        " is outside 0.." + std::to_string(PRT_MAX_ORDER) +
+                                                        " (or PRT_ORDER_AUTO, -1)");
+  require(in.max_order >= 0 && in.max_order <= PRT_MAX_ORDER, "prt_homework_bake_desc.max_order " +
+                                                                  std::to_string(in.max_order) + " is outside 0.." +
+                                                                  std::to_string(PRT_MAX_ORDER) + " (0 = " +
+                                                                  std::to_string(kDefaultMaxOrder) + ")");
+  const int max_order = in.max_order ? in.max_order : kDefaultMaxOrder;
+  require(!auto_order || (in.set & PRT_HOMEWORK_SET_TARGET_ERROR),
+          "prt_homework_bake_desc.order PRT_ORDER_AUTO needs a target_error (PRT_HOMEWORK_SET_TARGET_ERROR): the "
+          "truncation error the order must meet");
+  // Measured with an automatic order, and for a fixed order below a max_order given.
+  const bool measure = auto_order || (in.max_order > 0 && in.order < in.max_order);
+  const int window_in = enum_int(in.window);
+  require(window_in >= PRT_WINDOW_NONE && window_in <= PRT_WINDOW_NONNEG,
+          "prt_homework_bake_desc.window " + std::to_string(window_in) + " is not a prt_window");
+  prt_window window;
+  std::memcpy(&window, &in.window, sizeof window);
+  require(std::isfinite(in.window_width) && in.window_width >= 0,
+          "prt_homework_bake_desc.window_width " + std::to_string(in.window_width) + " is not a finite number >= 0");
+  require(in.window_width == 0 || window == PRT_WINDOW_HANN || window == PRT_WINDOW_LANCZOS,
+          "prt_homework_bake_desc.window_width applies to the hann and lanczos windows only (window is " +
+              std::string(window_field_name(window)) + ")");
   const int type_in = enum_int(in.type);
   if (in.set & PRT_HOMEWORK_SET_TYPE)
     require(type_in >= 0 && type_in <= PRT_TRANSPORT_INTERREFLECTED,
@@ -94,12 +183,12 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   // The defaults: the homework's for prt.xml (its settings, the stratified sampler, its cube-map
   // table and gamma 2.2, the outputs in the cube-map folder), prt_bake's otherwise.
   prt_bake_desc d = {sizeof d};
-  d.order = in.order;
+  d.order = auto_order ? max_order : in.order;  // the chosen order, once known
   d.type = PRT_TRANSPORT_SHADOWED;
   d.bounces = 1;
   d.units = PRT_UNITS_GEOMETRIC;
-  prt_project_desc p = {sizeof p};
-  p.order = in.order;
+  prt_project_desc p = {sizeof p};  // window none: the window is applied after, to know its parameter
+  p.order = d.order;
   p.precision = in.precision;
   float rho[3] = {1.0f, 1.0f, 1.0f};
   std::string mesh, env, out_dir;
@@ -157,6 +246,8 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
                                                       "transport only (this bake is ") + type_name(d.type) + ")");
   }
   if (d.type == PRT_TRANSPORT_UNSHADOWED) {
+    // An automatic order is what target_error chooses then; the closed form has no error to target.
+    if (auto_order) d.target_error = 0;
     const std::pair<uint32_t, const char*> sampling[] = {{PRT_HOMEWORK_SET_SAMPLES, "samples"},
                                                          {PRT_HOMEWORK_SET_SAMPLER, "sampler"},
                                                          {PRT_HOMEWORK_SET_ESTIMATOR, "estimator"},
@@ -164,7 +255,7 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
                                                          {PRT_HOMEWORK_SET_TARGET_ERROR, "target_error"},
                                                          {PRT_HOMEWORK_SET_MIN_SAMPLES, "min_samples"}};
     for (const auto& [bit, name] : sampling)
-      if (set & bit) {
+      if ((set & bit) && !(auto_order && bit == PRT_HOMEWORK_SET_TARGET_ERROR)) {
         r.rejected = bit;
         prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.") + name +
                                                   " does not apply to unshadowed transport (its closed form casts "
@@ -187,18 +278,39 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
 
   r.stage = PRT_HOMEWORK_STAGE_PROJECT;
   say(PRT_HOMEWORK_MESSAGE_STAGE, "projecting " + env);
-  std::vector<double> light(3 * size_t(prt_sh_count(in.order)));
-  check(prt_env_project_file(ctx, env.c_str(), &p, light.data()));
   size_t n = 0;
-  check(prt_context_warning_count(ctx, &n));
-  for (size_t i = 0; i < n; ++i) {
-    const char* w = nullptr;
-    check(prt_context_warning(ctx, i, &w));
-    // The bake has no window option yet (issue 14: the lead's part), so the projection's ringing
-    // warning (sh/window.cpp), which names one, is not passed on; `prt light` reports it.
-    if (std::strncmp(w, "ringing: ", 9) == 0) continue;
-    say(PRT_HOMEWORK_MESSAGE_WARNING, w);
+  // The light at order, windowed; the projection's warnings but its ringing one, which the
+  // window's call leaves again when the light written rings (window none).
+  std::vector<double> light;
+  auto project = [&](int order) {
+    p.order = order;
+    light.assign(3 * size_t(prt_sh_count(order)), 0.0);
+    check(prt_env_project_file(ctx, env.c_str(), &p, light.data()));
+    std::vector<std::string> warnings;
+    auto collect = [&](bool ringing) {
+      check(prt_context_warning_count(ctx, &n));
+      for (size_t i = 0; i < n; ++i) {
+        const char* w = nullptr;
+        check(prt_context_warning(ctx, i, &w));
+        if ((std::strncmp(w, "ringing: ", 9) == 0) == ringing) warnings.push_back(w);
+      }
+    };
+    collect(false);
+    check(prt_light_window(ctx, order, window, in.window_width, light.data(), nullptr, &r.window_parameter));
+    collect(true);
+    for (const std::string& w : warnings)
+      say(PRT_HOMEWORK_MESSAGE_WARNING, w + (window == PRT_WINDOW_NONE && w.rfind("ringing: ", 0) == 0
+                                                  ? " (prt bake --window; prt_homework_bake_desc.window)"
+                                                  : ""));
+  };
+  // The reference for the truncation error: the light at max_order, unwindowed.
+  std::vector<double> reference;
+  if (measure) {
+    p.order = max_order;
+    reference.assign(3 * size_t(prt_sh_count(max_order)), 0.0);
+    check(prt_env_project_file(ctx, env.c_str(), &p, reference.data()));
   }
+  if (!auto_order) project(d.order);
 
   r.stage = PRT_HOMEWORK_STAGE_LOAD;
   say(PRT_HOMEWORK_MESSAGE_STAGE, "loading " + mesh);
@@ -214,6 +326,41 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   check(prt_scene_vertex_count(h.scene, &r.vertex_count));
   say(PRT_HOMEWORK_MESSAGE_STAGE, "building the BVH (" + std::to_string(r.vertex_count) + " vertices)");
   check(prt_scene_commit(h.scene));
+
+  r.truncation_error = -1;
+  if (measure) {
+    say(PRT_HOMEWORK_MESSAGE_STAGE, "measuring the truncation error against order " + std::to_string(max_order));
+    const Truncation t = truncation_errors(h.scene, d, r.vertex_count, reference, max_order);
+    r.truncation_vertices = t.vertices;
+    if (auto_order) {
+      d.order = max_order;
+      for (int k = 0; k <= max_order; ++k)
+        if (t.error[size_t(k)] <= in.target_error) {
+          d.order = k;
+          break;
+        }
+    }
+    r.truncation_error = t.error[size_t(d.order)];
+    char num[64];
+    std::snprintf(num, sizeof num, "%.2e", r.truncation_error);
+    std::string text = "order " + std::to_string(d.order) + (auto_order ? " (auto)" : "") + ": the exit radiance of " +
+                       std::to_string(t.vertices) + " sampled vertices is within " + num + " of order " +
+                       std::to_string(max_order) + "'s (relative RMS";
+    if (auto_order) {
+      std::snprintf(num, sizeof num, "%.3g", in.target_error);
+      text += std::string(", target ") + num;
+      if (d.order == max_order && max_order > 0 && t.error[size_t(max_order - 1)] > in.target_error)
+        text += "; not met below max_order, which bounds the order";
+    }
+    text += ")";
+    say(PRT_HOMEWORK_MESSAGE_NOTE, text);
+    if (auto_order) {
+      r.stage = PRT_HOMEWORK_STAGE_PROJECT;
+      project(d.order);
+      r.stage = PRT_HOMEWORK_STAGE_LOAD;
+    }
+  }
+  r.order = d.order;
 
   r.stage = PRT_HOMEWORK_STAGE_BAKE;
   say(PRT_HOMEWORK_MESSAGE_STAGE, "baking");
@@ -248,7 +395,7 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     return std::string(path);
   };
   uint32_t files = PRT_HOMEWORK_FILE_LIGHT | PRT_HOMEWORK_FILE_PRTT;
-  check(prt_light_write(ctx, light.data(), in.order, staged("light.txt").c_str()));
+  check(prt_light_write(ctx, light.data(), d.order, staged("light.txt").c_str()));
   if (info.channels == 1) {
     check(prt_transport_write_homework(ctx, h.geometric, h.scene, staged("transport.txt").c_str()));
     files |= PRT_HOMEWORK_FILE_TRANSPORT_TXT;
