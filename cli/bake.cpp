@@ -175,12 +175,18 @@ struct Bake final : BakeCommand {
     throw Failure(std::string(opt) + " does not apply to unshadowed transport (its closed form casts no rays)");
   }
 
+  // Stages are shown as they come (with --progress); warnings and notes once the outputs are
+  // written, so that an error is one line on its own (as `prt light`'s).
+  struct Messages {
+    bool progress = false;
+    std::vector<std::string> held;
+  };
   static void on_message(void* user, prt_homework_message kind, const char* text) {
-    const bool progress = *static_cast<const bool*>(user);
+    auto* m = static_cast<Messages*>(user);
     if (kind == PRT_HOMEWORK_MESSAGE_STAGE) {
-      if (progress) std::fprintf(stderr, "prt: %s\n", text);
+      if (m->progress) std::fprintf(stderr, "prt: %s\n", text);
     } else {
-      std::fprintf(stderr, "prt: %s: %s\n", kind == PRT_HOMEWORK_MESSAGE_WARNING ? "warning" : "note", text);
+      m->held.push_back(std::string("prt: ") + (kind == PRT_HOMEWORK_MESSAGE_WARNING ? "warning" : "note") + ": " + text);
     }
   }
 
@@ -226,8 +232,10 @@ struct Bake final : BakeCommand {
     if (ldr_set) d.set |= PRT_HOMEWORK_SET_LDR, d.ldr = env_options.ldr;
     d.precision = env_options.precision;  // the projection's; the transport kernel's stays float
     d.output_dir = output.empty() ? nullptr : output.c_str();
+    Messages messages;
+    messages.progress = progress;
     d.message = on_message;
-    d.message_user = &progress;
+    d.message_user = &messages;
     int last = -1;
     if (progress) {
       d.progress = progress_bar;
@@ -269,6 +277,7 @@ struct Bake final : BakeCommand {
       throw;
     }
     if (rep.in_own) rep.own->commit();
+    for (const std::string& line : messages.held) std::fprintf(stderr, "%s\n", line.c_str());
     const std::string dir = b.result.output_dir;
     std::fprintf(stderr, "%s\n", summary(b.result).c_str());
     std::string written = dir + "/light.txt, ";

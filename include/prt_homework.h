@@ -72,7 +72,7 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
 
 /* prt_homework_bake_desc.order: the smallest order whose truncation leaves the exit radiance
  * within target_error (PRT_HOMEWORK_SET_TARGET_ERROR required), measured against max_order over
- * a sample of vertices (docs/lighting.md section 5). */
+ * a sample of vertices (docs/lighting.md section 4). */
 #define PRT_ORDER_AUTO (-1)
 
 /* Bits of prt_homework_bake_result.files: the files written (into output_dir, as one set). */
@@ -168,7 +168,7 @@ typedef struct prt_homework_bake_desc {
    * unshadowed, unless order is PRT_ORDER_AUTO (it then chooses the order only). With it, samples
    * is the per-vertex cap: when samples is not given, prt_bake's (not the xml's PRTSampleCount).
    * With PRT_ORDER_AUTO it also bounds the truncation error; the two are checked apart, each in
-   * its own metric (docs/lighting.md section 5). */
+   * its own metric (docs/lighting.md section 4). */
   double target_error;
   /* PRT_HOMEWORK_SET_MIN_SAMPLES: prt_bake_desc.min_samples (>= 1), with target_error only (else
    * PRT_ERROR_INVALID_ARGUMENT, rejected = PRT_HOMEWORK_SET_MIN_SAMPLES). */
@@ -214,7 +214,7 @@ typedef struct prt_homework_bake_result {
                                  PRT_HOMEWORK_STAGE_BAKE's end on; zero before */
   int order;                  /* the order baked: desc->order, or the one PRT_ORDER_AUTO chose */
   /* The relative RMS error of the exit radiance sum_k L_k T_k of the sample's vertices at
-   * `order` against max_order (light unwindowed, albedo 1; docs/lighting.md section 5); -1 when
+   * `order` against max_order (light unwindowed, albedo 1; docs/lighting.md section 4); -1 when
    * not measured (a fixed order without a max_order above it). */
   double truncation_error;
   size_t truncation_vertices; /* the sample's vertices (0 when not measured) */

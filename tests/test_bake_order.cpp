@@ -1,7 +1,7 @@
 // Issue 14 sections 1 and 2 for bakes: prt_homework_bake's PRT_ORDER_AUTO (the smallest order
 // whose truncation leaves the exit radiance of a sample of vertices within target_error of
 // max_order's), the truncation error of a fixed order, and the light's window (`prt bake
-// --order auto --target-error E`, `--max-order`, `--window`). docs/lighting.md section 5.
+// --order auto --target-error E`, `--max-order`, `--window`). docs/lighting.md section 4.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -154,7 +154,7 @@ TEST_CASE("The truncation error of a fixed bake order from a 256-vertex sample i
     INFO("sample " << b.result.truncation_error << ", all 2501 vertices " << full[size_t(order)]);
     // 256 of 2501 vertices in 16 spread runs, a sample of a ratio of sums: measured 9-13% above
     // the whole mesh's at these orders; other samples of 256 (64 runs of 4, 256 single vertices)
-    // gave -5% to +14% at order 4 (docs/lighting.md section 5). 20% bounds that spread.
+    // gave -5% to +14% at order 4 (docs/lighting.md section 4). 20% bounds that spread.
     CHECK(std::abs(b.result.truncation_error / full[size_t(order)] - 1) <= 0.2);
     CHECK(m.count(PRT_HOMEWORK_MESSAGE_NOTE, "order " + std::to_string(order) + ": ") == 1);
   }

@@ -63,7 +63,7 @@ const char* type_name(prt_transport_type t) {
   return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
 }
 
-// The sample of vertices the truncation error is measured on (docs/lighting.md section 5): all
+// The sample of vertices the truncation error is measured on (docs/lighting.md section 4): all
 // of them up to kRuns * kRunLength, else kRuns evenly spread runs of kRunLength consecutive
 // vertices (a run is one prt_bake of a vertex range; the spread covers the mesh).
 constexpr size_t kRuns = 16, kRunLength = 16;

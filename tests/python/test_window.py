@@ -2,12 +2,14 @@
 `prt light --order auto --report` read back with json.load."""
 import json
 import math
+import os
 import warnings
 
 import numpy as np
 import pytest
 
 import prt
+from conftest import STUDIO, TEST_DATA
 
 SUN_DIR = np.array([0.48, 0.6, 0.64])  # unit
 
@@ -118,3 +120,33 @@ def test_cli_order_auto_report(cli, tmp_path):
         rep = json.load(f)
     assert rep["window"] == "nonneg" and rep["order"] == 8 and len(rep["window_weights"]) == 9
     assert min(rep["min_over_max"]) >= -1e-6
+
+
+def test_homework_bake_chooses_its_order_and_windows_its_light(tmp_path, ctx):
+    """order="auto" with target_error: the order chosen and its truncation error come back, the
+    light is the projection at that order with the window (docs/lighting.md section 4)."""
+    studio = STUDIO
+    cornell = os.path.join(TEST_DATA, "meshes", "cornell_box.obj")
+    r = prt._api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "a",
+                               type="unshadowed", target_error=0.05, window="nonneg")
+    order = r["order"]
+    assert 0 <= order <= 16
+    assert r["light"].shape == ((order + 1) ** 2, 3)
+    assert r["truncation_error"] <= 0.05
+    assert r["truncation_vertices"] == 76  # every vertex of a mesh of <= 256
+    assert r["window_parameter"] > 0  # nonneg's t: studio.exr's sun rings at every order
+    expected = ctx.project_file(studio, order=order, window="nonneg")
+    np.testing.assert_array_equal(r["light"], expected)
+    assert not [w for w in r["warnings"] if w.startswith("ringing: ")]  # the window removed it
+    # A fixed order without max_order measures nothing; with window "none" it warns of ringing.
+    r = prt._api.homework_bake(ctx, order=4, mesh=cornell, env=studio, output_dir=tmp_path / "b",
+                               type="unshadowed")
+    assert r["order"] == 4 and r["truncation_error"] is None and r["truncation_vertices"] == 0
+    assert [w for w in r["warnings"] if w.startswith("ringing: ") and "window nonneg removes it" in w]
+    r = prt._api.homework_bake(ctx, order=4, mesh=cornell, env=studio, output_dir=tmp_path / "c",
+                               type="unshadowed", max_order=8)
+    assert 0 < r["truncation_error"] < 1
+    with pytest.raises(ValueError, match="auto"):
+        prt._api.homework_bake(ctx, order="six", mesh=cornell, env=studio, output_dir=tmp_path / "d")
+    with pytest.raises(prt.Error, match="PRT_ORDER_AUTO needs a target_error"):
+        prt._api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "d")

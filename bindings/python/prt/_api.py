@@ -1172,10 +1172,15 @@ _STAGES = ("settings", "output_dir", "project", "load", "bake", "write", "done")
 def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=None, type=None, bounces=None,
                   samples=None, sampler=None, estimator=None, seed=None, albedo=None, layout=None, ldr=None,
                   precision="float", transport_precision="float", progress=None, messages=None,
-                  target_error=None, min_samples=None, error_map=False):
+                  target_error=None, min_samples=None, error_map=False, window="none", window_width=0.0,
+                  max_order=None):
     """prt_homework_bake: the homework's bake policy (prt_homework.h), as `prt bake` runs it.
     Settings left None take the xml's value or the library's default; target_error and
     min_samples as in Scene.bake; error_map=True writes transport.prtt with its error map.
+    order="auto" (with target_error) takes the smallest order whose truncation leaves the exit
+    radiance of a sample of vertices within target_error of max_order's (default 16); a fixed
+    order below a max_order given has its truncation error measured (docs/lighting.md section
+    4). window, window_width: the light's band window, as Context.project_file's.
     Returns a dict: light ((order+1)^2, 3) float64, scene (committed), transport (geometric),
     radiance, files (the names written), error_map (whether transport.prtt has one),
     output_dir, vertex_count, bake_seconds, channels, type, stats (the bake's, as
@@ -1189,9 +1194,14 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
         c = ffi.new("char[]", _path(v))
         keep.append(c)
         return c
-    desc = _desc("prt_homework_bake_desc", order=_order(order), keep=1,
+    auto = isinstance(order, str) and order == "auto"
+    if isinstance(order, str) and not auto:
+        raise ValueError("order must be an int or \"auto\", not %r" % (order,))
+    desc = _desc("prt_homework_bake_desc", order=lib.PRT_ORDER_AUTO if auto else _order(order), keep=1,
                  precision=_enum("precision", precision),
-                 transport_precision=_enum("precision", transport_precision))
+                 transport_precision=_enum("precision", transport_precision),
+                 window=_enum("window", window), window_width=_width(window_width),
+                 max_order=0 if max_order is None else _index("max_order", max_order, 1, MAX_ORDER))
     desc.scene_xml, desc.mesh, desc.env, desc.output_dir = cstr(scene_xml), cstr(mesh), cstr(env), cstr(output_dir)
     given = {"type": None if type is None else _enum("type", type),
              "bounces": None if bounces is None else _index("bounces", bounces, 0, 64),
@@ -1212,7 +1222,8 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
     if albedo is not None:
         desc.set |= _HOMEWORK_SET["albedo"]
         desc.albedo = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
-    light = np.zeros((lib.prt_sh_count(desc.order), 3), np.float64)
+    light = np.zeros((lib.prt_sh_count(desc.max_order or 16) if auto else lib.prt_sh_count(desc.order), 3),
+                     np.float64)
     desc.light = ffi.cast("double *", light.ctypes.data)
     raised, warnings = [], []
 
@@ -1257,7 +1268,11 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
     names = [n for bit, n in ((lib.PRT_HOMEWORK_FILE_LIGHT, "light.txt"),
                               (lib.PRT_HOMEWORK_FILE_TRANSPORT_TXT, "transport.txt"),
                               (lib.PRT_HOMEWORK_FILE_PRTT, "transport.prtt")) if result.files & bit]
-    return {"light": light, "scene": scene, "transport": transport, "radiance": radiance, "files": names,
+    light = light[:lib.prt_sh_count(result.order)]
+    return {"light": light, "order": result.order,
+            "truncation_error": None if result.truncation_error < 0 else result.truncation_error,
+            "truncation_vertices": result.truncation_vertices, "window_parameter": result.window_parameter,
+            "scene": scene, "transport": transport, "radiance": radiance, "files": names,
             "error_map": bool(result.files & lib.PRT_HOMEWORK_FILE_ERROR_MAP),
             "output_dir": os.fsdecode(ffi.string(result.output_dir)), "vertex_count": result.vertex_count,
             "bake_seconds": result.bake_seconds, "channels": result.channels,
