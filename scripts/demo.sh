@@ -6,7 +6,7 @@
 #     the homework does, unshadowed, shadowed and interreflected, and renders a PNG of each
 #     plus a turning-environment animation (prt-render, headless OSMesa);
 #  3. bakes and renders the Cornell box (data/scenes/cornell/prt.xml: two bounces, colour
-#     bleeding);
+#     bleeding; the light windowed against ringing, --window nonneg);
 # and says where the results are.
 set -e
 BUILD=${1:-build}
@@ -38,9 +38,11 @@ done
 "$RENDER" --mesh "$MARY" --light "$OUT/mary_shadowed/light.txt" --transport "$OUT/mary_shadowed/transport.prtt" \
   --background --width 256 --height 256 --exposure 1.65 --frames 36 --gif "$OUT/mary_turn.gif"
 
-echo "== the Cornell box (interreflection, 2 bounces, 1024 samples):"
+echo "== the Cornell box (interreflection, 2 bounces, 1024 samples, window nonneg):"
 mkdir -p "$OUT/cornell"
-"$PRT" bake data/scenes/cornell/prt.xml -o "$OUT/cornell"
+# The environment's sun rings at order 2 (-22% of its peak): the weakest window that leaves its
+# radiance non-negative (docs/lighting.md section 3).
+"$PRT" bake data/scenes/cornell/prt.xml --window nonneg -o "$OUT/cornell"
 "$RENDER" --mesh data/scenes/cornell/cornell_box_tess.obj --light "$OUT/cornell/light.txt" \
   --transport "$OUT/cornell/transport.prtt" --eye 278,273,-800 --target 278,273,0 --fov 39.3 --exposure 1 \
   -o "$OUT/cornell.png"
