@@ -286,3 +286,258 @@ TEST_CASE("extremes: 10^7 samples on a one-triangle mesh, shadowed = unshadowed 
   for (size_t i = 0; i < fib.size(); ++i) CHECK(std::abs(fib[i] - closed[i]) <= 1e-4);
   prt_scene_destroy(s);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Issue 14 section 4: scale, radiance, order, samples and geometry extremes.
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct Baked {
+  std::vector<float> data, err;
+  prt_bake_stats stats{};
+  std::vector<std::string> warnings;
+};
+
+Baked bake_full(prt_context* ctx, prt_scene* s, const prt_bake_desc& d) {
+  prt_transport* t = nullptr;
+  const prt_status st = prt_bake(s, &d, &t);
+  INFO(prt_last_error(ctx));
+  REQUIRE(st == PRT_OK);
+  Baked b;
+  size_t nw = 0;
+  REQUIRE(prt_context_warning_count(ctx, &nw) == PRT_OK);
+  for (size_t i = 0; i < nw; ++i) {
+    const char* m = nullptr;
+    REQUIRE(prt_context_warning(ctx, i, &m) == PRT_OK);
+    b.warnings.push_back(m);
+  }
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
+  b.data.assign(info.data, info.data + n);
+  if (info.std_error) b.err.assign(info.std_error, info.std_error + n);
+  b.stats.size = sizeof b.stats;
+  REQUIRE(prt_transport_stats(t, &b.stats) == PRT_OK);
+  prt_transport_destroy(t);
+  return b;
+}
+
+bool any_contains(const std::vector<std::string>& v, const std::string& what) {
+  for (const std::string& s : v)
+    if (s.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// A fixed, generic rotation (about (1, 2, 3) by 0.7 rad): no coordinate of the test scenes stays
+// on a round float.
+void rotate_generic(double v[3]) {
+  const double a[3] = {1 / std::sqrt(14.0), 2 / std::sqrt(14.0), 3 / std::sqrt(14.0)}, c = std::cos(0.7),
+               s = std::sin(0.7);
+  const double d = a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+  const double x[3] = {a[1] * v[2] - a[2] * v[1], a[2] * v[0] - a[0] * v[2], a[0] * v[1] - a[1] * v[0]};
+  for (int i = 0; i < 3; ++i) v[i] = v[i] * c + x[i] * s + a[i] * d * (1 - c);
+}
+
+// A ground grid (n x n vertices over [-1, 1]^2, normal +z) under an occluder square at height
+// 0.5 over [-0.5, 0.5]^2 (normal -z), rotated generically, then scaled by `scale` and moved by
+// `shift` along (1, 1, 1). Vertices 0 .. n^2 - 1 are the ground's.
+prt_scene* occluded_scene(prt_context* ctx, double scale, double shift, int n = 6) {
+  prt_test::Builder ground, top;
+  auto put = [&](prt_test::Builder& b, double x, double y, double z, double nz) {
+    double p[3] = {x, y, z}, m[3] = {0, 0, nz};
+    rotate_generic(p), rotate_generic(m);
+    return b.vertex(p[0] * scale + shift, p[1] * scale + shift, p[2] * scale + shift, m[0], m[1], m[2]);
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) put(ground, -1 + 2.0 * j / (n - 1), -1 + 2.0 * i / (n - 1), 0, 1);
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = 0; j + 1 < n; ++j) {
+      const uint32_t a = uint32_t(i * n + j);
+      ground.tri(a, a + 1, a + uint32_t(n) + 1);
+      ground.tri(a, a + uint32_t(n) + 1, a + uint32_t(n));
+    }
+  const uint32_t q0 = put(top, -0.5, -0.5, 0.5, -1), q1 = put(top, 0.5, -0.5, 0.5, -1),
+                 q2 = put(top, 0.5, 0.5, 0.5, -1), q3 = put(top, -0.5, 0.5, 0.5, -1);
+  top.tri(q0, q2, q1);
+  top.tri(q0, q3, q2);
+  return prt_test::scene_of(ctx, {&ground, &top});
+}
+
+double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b, size_t count) {
+  double w = 0;
+  for (size_t i = 0; i < count; ++i) w = std::max(w, std::abs(double(a[i]) - double(b[i])));
+  return w;
+}
+
+}  // namespace
+
+// One ray that flips between blocked and free changes G_k by (pi/N) |Y_k| with the cosine
+// sampler (N = 256): at most pi/256 x 1.0926 (max |Y_k| at order 2) = 0.0134. Two of them are
+// allowed for rounding at the occluder's edges; self-occlusion moves G00 by ~0.9.
+constexpr double kTwoFlips = 2 * kPi / 256 * 1.0926;
+
+prt_bake_desc occluded_desc() {
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.units = PRT_UNITS_GEOMETRIC;
+  d.samples = 256;
+  d.seed = 5;
+  return d;
+}
+
+TEST_CASE("extremes: a scene scaled by 1e-6 and 1e6 bakes as at scale 1 and out of 1e-13..1e13 warns", "[extremes]") {
+  prt_test::Context ctx;
+  const prt_bake_desc d = occluded_desc();
+  prt_scene* s = occluded_scene(ctx, 1, 0);
+  const Baked ref = bake_full(ctx, s, d);
+  prt_scene_destroy(s);
+  CHECK(ref.warnings.empty());
+  const size_t ground = 36 * 9;
+  // Measured: bit for bit the same as scale 1 (max difference 0) from 1e-13 to 1e13; 0.81 and
+  // 0.46 off at 1e-14 and 1e14 (Embree's float ray-triangle tests under- or overflow).
+  for (double scale : {1e-6, 1e6, 1e-13, 1e13, 1e-14, 1e14, 1e-30, 1e30}) {
+    INFO("scale " << scale);
+    s = occluded_scene(ctx, scale, 0);
+    const Baked b = bake_full(ctx, s, d);
+    prt_scene_destroy(s);
+    for (float x : b.data) REQUIRE(std::isfinite(x));
+    const double diff = max_abs_diff(b.data, ref.data, ground);
+    std::printf("[extremes] scale %g: max |G - G(scale 1)| over the ground %.3g, %zu warnings\n", scale, diff,
+                b.warnings.size());
+    const bool in_range = scale >= 1e-13 && scale <= 1e13;
+    if (in_range) CHECK(diff <= kTwoFlips);
+    // The diagonal warning outside [1e-12, 1e12] (the diagonal is 3.97 x scale): at 1e+-13 the
+    // bake is still right, warned with a factor 40 to spare; never wrong without it.
+    const bool quiet = scale >= 1e-6 && scale <= 1e6;
+    CHECK(b.warnings.empty() == quiet);
+    if (!quiet) CHECK(any_contains(b.warnings, "bounding-box diagonal"));
+  }
+}
+
+TEST_CASE("extremes: translation by 10^k up to 10^7 departs where the ray offset is under the float spacing and warns before", "[extremes]") {
+  prt_test::Context ctx;
+  const prt_bake_desc d = occluded_desc();
+  prt_scene* s = occluded_scene(ctx, 1, 0);
+  const Baked ref = bake_full(ctx, s, d);
+  prt_scene_destroy(s);
+  const size_t ground = 36 * 9;
+  // A closed convex sphere: every vertex exact at the origin (nothing above its tangent plane).
+  prt_test::Builder sph0 = prt_test::sphere(12, 24);
+  prt_scene* s0 = prt_test::scene_of(ctx, {&sph0});
+  const Baked sref = bake_full(ctx, s0, d);
+  prt_scene_destroy(s0);
+  REQUIRE(sref.stats.exact_vertices == sref.stats.vertices);
+  // The occluder scene's diagonal is 3.97: offset 3.97e-5. Measured (10^(k/4), k = 0..28): the
+  // ground is bit for bit right up to 10^3 (float spacing 6.1e-5 at |x| ~ 1000) and wrong from
+  // 10^3.25 (spacing 1.2e-4, G00 off by 0.93); the sphere's vertices stay exact (and right) up
+  // to 10^5, then lose their exactness (304/312 at 10^5.25, 112/312 at 10^7) and the traced ones
+  // hit their own surface (G00 off by 0.99). The warning comes from 10^2.5 (offset < 2 spacings).
+  for (double k : {0.0, 2.0, 2.25, 2.5, 3.0, 3.25, 4.0, 5.0, 5.25, 7.0}) {
+    const double t = std::pow(10.0, k);
+    INFO("shift 10^" << k);
+    s = occluded_scene(ctx, 1, t);
+    const Baked b = bake_full(ctx, s, d);
+    prt_scene_destroy(s);
+    prt_test::Builder sph = prt_test::sphere(12, 24);
+    for (float& x : sph.p) x = float(double(x) + t);
+    prt_scene* ss = prt_test::scene_of(ctx, {&sph});
+    const Baked sb = bake_full(ctx, ss, d);
+    prt_scene_destroy(ss);
+    for (float x : b.data) REQUIRE(std::isfinite(x));
+    for (float x : sb.data) REQUIRE(std::isfinite(x));
+    const double dg = max_abs_diff(b.data, ref.data, ground), ds = max_abs_diff(sb.data, sref.data, sref.data.size());
+    std::printf("[extremes] shift 10^%.2f: ground max|dG| %.3g (%zu warnings); sphere exact %zu/%zu, max|dG| %.3g (%zu warnings)\n",
+                k, dg, b.warnings.size(), sb.stats.exact_vertices, sb.stats.vertices, ds, sb.warnings.size());
+    if (k <= 3) CHECK(dg <= kTwoFlips);   // measured 0
+    if (k <= 5) CHECK(ds <= kTwoFlips);   // measured 0 (all exact: the closed form)
+    // Never wrong without a warning, and the warning before it goes wrong.
+    if (dg > kTwoFlips) CHECK(!b.warnings.empty());
+    if (ds > kTwoFlips) CHECK(!sb.warnings.empty());
+    CHECK(b.warnings.empty() == (k <= 2.25));
+    if (k >= 2.5) {
+      CHECK(any_contains(b.warnings, "largest |coordinate|"));
+      CHECK(any_contains(b.warnings, "float spacing"));
+      CHECK(any_contains(b.warnings, "ray offset"));
+    }
+    // Exact vertices never become wrong: an exact vertex gets the closed form, which is right on
+    // the sphere (nothing occludes it); the wrong ones are the traced ones.
+    CHECK(sb.stats.exact_vertices <= sb.stats.vertices);
+  }
+  // Unshadowed bakes cast no rays: no warning however far.
+  prt_bake_desc u = d;
+  u.type = PRT_TRANSPORT_UNSHADOWED;
+  s = occluded_scene(ctx, 1, 1e7);
+  CHECK(bake_full(ctx, s, u).warnings.empty());
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("extremes: samples 1 2 3 with every sampler and estimator, target_error with min_samples 1", "[extremes]") {
+  prt_test::Context ctx;
+  prt_scene* s = occluded_scene(ctx, 1, 0, 4);
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.units = PRT_UNITS_GEOMETRIC;
+  for (prt_sampler sm : {PRT_SAMPLER_RANDOM, PRT_SAMPLER_STRATIFIED, PRT_SAMPLER_FIBONACCI, PRT_SAMPLER_HEMISPHERE,
+                         PRT_SAMPLER_COSINE})
+    for (prt_estimator e : {PRT_ESTIMATOR_PLAIN, PRT_ESTIMATOR_CONTROL_VARIATE})
+      for (uint32_t n : {1u, 2u, 3u}) {
+        INFO("sampler " << int(sm) << " estimator " << int(e) << " samples " << n);
+        d.sampler = sm;
+        d.estimator = e;
+        d.samples = n;
+        d.target_error = 0;
+        d.min_samples = 0;
+        const Baked b = bake_full(ctx, s, d);
+        for (float x : b.data) REQUIRE(std::isfinite(x));
+        for (float x : b.err) REQUIRE(std::isfinite(x));
+        CHECK(std::isfinite(b.stats.estimated_error));
+        // What a request of 1..3 becomes: the hemisphere samplers round up to their 4 independent
+        // randomisations, stratified down to floor(sqrt n)^2 = 1 cell, the others take n.
+        const bool hemi = sm == PRT_SAMPLER_HEMISPHERE || sm == PRT_SAMPLER_COSINE;
+        const uint32_t expect = hemi ? 4 : sm == PRT_SAMPLER_STRATIFIED ? 1 : n;
+        CHECK(b.stats.samples_max == expect);
+        CHECK((b.stats.samples_min == expect || b.stats.exact_vertices == b.stats.vertices));
+        // Any estimate of G00 = (1/pi) integral V max(n.w, 0) Y00 x pi is within [0, pi Y00]
+        // for the plain estimator only per sample; with 1..4 samples it is bounded by the
+        // largest weight: 4 pi Y00 (sphere samplers), 2 pi Y00 (hemisphere), pi Y00 (cosine).
+        // The control variate (closed form minus the occluded part) by the same, below pi Y00.
+        const double y00 = 0.5 / kSqrtPi, w = sm == PRT_SAMPLER_COSINE ? kPi : hemi ? 2 * kPi : 4 * kPi;
+        for (size_t v = 0; v < 16; ++v) {
+          const double g00 = b.data[9 * v];
+          if (e == PRT_ESTIMATOR_PLAIN) CHECK((g00 >= 0 && g00 <= w * y00 * (1 + 1e-6)));
+          else CHECK((g00 <= kPi * y00 * (1 + 1e-6) && g00 >= kPi * y00 - w * y00 * (1 + 1e-6)));
+        }
+        d.target_error = 0.05;
+        d.min_samples = 1;
+        d.samples = 64;
+        const Baked a = bake_full(ctx, s, d);
+        for (float x : a.data) REQUIRE(std::isfinite(x));
+        for (float x : a.err) REQUIRE(std::isfinite(x));
+        CHECK(std::isfinite(a.stats.estimated_error));
+        CHECK(a.stats.samples_max <= 64);
+        CHECK(a.stats.samples_min >= 1);
+      }
+  d.target_error = 0;
+  d.min_samples = 0;
+  for (uint32_t n : {uint32_t(1) << 26 | 1u, uint32_t(INT32_MAX), UINT32_MAX}) {
+    d.samples = n;
+    prt_transport* t = nullptr;
+    CHECK(prt_bake(s, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
+    CHECK(t == nullptr);
+    // Caught before any count or offset is formed: the field, the value and the limit.
+    const std::string m = prt_last_error(ctx);
+    CHECK(m.find("prt_bake_desc.samples " + std::to_string(n)) != std::string::npos);
+    CHECK(m.find("exceeds 67108864") != std::string::npos);
+    d.samples = 64;
+    d.target_error = 0.05;
+    d.min_samples = n;
+    CHECK(prt_bake(s, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(prt_last_error(ctx)).find("prt_bake_desc.min_samples " + std::to_string(n)) != std::string::npos);
+    d.target_error = 0;
+    d.min_samples = 0;
+  }
+  prt_scene_destroy(s);
+}

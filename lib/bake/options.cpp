@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "bake/sampler.hpp"
@@ -25,7 +26,46 @@ constexpr uint32_t kDefaultCap = 65536;       // samples per vertex with target_
 constexpr uint32_t kDefaultMinSamples = 64;   // the pilot
 constexpr uint32_t kMaxSamples = uint32_t(1) << 26;
 
+// Ray origins are p + offset n rounded to float: when the offset is under half the float spacing
+// of the coordinates the origin stays on the surface and rays hit it. Measured
+// (tests/test_extremes.cpp, an occluder over a ground translated by 10^(k/4)): right while the
+// offset is >= 0.65 of the spacing of the largest |coordinate|, every occluded ground vertex wrong
+// (G00 off by up to 0.93 of 0.89) at 0.33; a convex sphere's exact vertices (eps = offset/2 over float-rounded
+// neighbours) start to fail later, at ~0.002. The warning, under 2 spacings, leaves a factor 3 to spare.
+constexpr double kMinOffsetSpacings = 2;
+// Embree's ray-triangle tests are in float: the same occluded scene scaled by 10^k bakes bit for
+// bit as at scale 1 for |k| <= 13 (diagonal 4e-13 .. 4e13) and wrong at |k| = 14 (products of
+// edges under- or overflow). The warning leaves a factor 40 to spare.
+constexpr double kMinDiagonal = 1e-12, kMaxDiagonal = 1e12;
+
 }  // namespace
+
+std::string ray_offset_warning(const prt_scene& s, double offset, double fraction) {
+  const double diag = s.diagonal();
+  if (std::isfinite(diag) && (diag < kMinDiagonal || diag > kMaxDiagonal)) {
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "prt_bake: the scene's bounding-box diagonal %.3g is outside [%.0e, %.0e], where the float "
+                  "ray-triangle tests are measured right: visibility may be wrong. Rescale the scene",
+                  diag, kMinDiagonal, kMaxDiagonal);
+    return b;
+  }
+  float big = 0;
+  for (int i = 0; i < 3; ++i) big = std::max({big, std::abs(s.bbox_min[i]), std::abs(s.bbox_max[i])});
+  if (!std::isfinite(big)) return {};
+  const double spacing = double(std::nextafter(big, INFINITY)) - double(big);
+  if (offset >= kMinOffsetSpacings * spacing) return {};
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  return "prt_bake: the scene's largest |coordinate| " + g(big) + " has a float spacing of " + g(spacing) +
+         "; the ray offset " + g(offset) + " (ray_offset " + g(fraction) + " x the bounding-box diagonal " +
+         g(s.diagonal()) + ") is under " + g(kMinOffsetSpacings) +
+         " of them: rays may hit their own surface (false self-shadowing) and exact vertices go unfound. Move the "
+         "scene near the origin or raise ray_offset";
+}
 
 BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   auto bad = [](const std::string& m) { fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc." + m); };
@@ -94,6 +134,10 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
     fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.precision: double needs a device with cl_khr_fp64");
   o.progress = d.progress;
   o.progress_user = d.progress_user;
+  if (o.type != PRT_TRANSPORT_UNSHADOWED) {  // the rays that need the offset
+    const std::string w = ray_offset_warning(s, o.offset, d.ray_offset > 0 ? d.ray_offset : kDefaultRayOffset);
+    if (!w.empty()) s.ctx->warnings.push_back(w);
+  }
   return o;
 }
 

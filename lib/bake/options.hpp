@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "prt.h"
 
@@ -35,5 +36,11 @@ struct BakeOptions {
 // Throws PRT_ERROR_INVALID_ARGUMENT naming the bad field; PRT_ERROR_UNSUPPORTED for double on
 // an engine without fp64 (which asks the context for its engine only when rays are needed).
 BakeOptions validate_bake(prt_scene& scene, const prt_bake_desc& desc);
+
+// The context warning for a scene whose diagonal is outside [1e-12, 1e12] (float ray tests
+// under- or overflow) or whose ray offset is under 2 float spacings of its largest |coordinate|
+// (the scene far from the origin for its size); "" when neither.
+// `fraction` is prt_bake_desc.ray_offset as used (the default when 0).
+std::string ray_offset_warning(const prt_scene& scene, double offset, double fraction);
 
 }  // namespace prt
