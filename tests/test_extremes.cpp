@@ -9,6 +9,12 @@
 #include <string>
 #include <vector>
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <half.h>
+
 #include "prt.h"
 #include "support.hpp"
 
@@ -540,4 +546,103 @@ TEST_CASE("extremes: samples 1 2 3 with every sampler and estimator, target_erro
     d.min_samples = 0;
   }
   prt_scene_destroy(s);
+}
+
+namespace {
+
+// A grey half-float EXR (Y channel) of w x h pixels, through OpenEXR.
+void write_half_exr(const std::string& path, int w, int h, const std::vector<float>& grey) {
+  Imath::Box2i win(Imath::V2i(0, 0), Imath::V2i(w - 1, h - 1));
+  Imf::Header header(win, win);
+  header.channels().insert("Y", Imf::Channel(Imf::HALF));
+  std::vector<half> px(grey.begin(), grey.end());  // > 65504 becomes +inf, as any writer does
+  Imf::FrameBuffer fb;
+  fb.insert("Y", Imf::Slice::Make(Imf::HALF, px.data(), win, sizeof(half), sizeof(half) * size_t(w)));
+  Imf::OutputFile file(path.c_str(), header);
+  file.setFrameBuffer(fb);
+  file.writePixels(h);
+}
+
+}  // namespace
+
+TEST_CASE("extremes: radiance 1e-30 1e-40 1e30 and 3e38 project finite and to scale", "[extremes]") {
+  prt_test::Context ctx;
+  const int w = 32, h = 16;
+  for (float L : {1e-30f, 1e-40f, 1e30f, 3e38f}) {
+    INFO("L = " << L);
+    const std::vector<float> px(size_t(w) * h, L);
+    for (prt_precision p : {PRT_PRECISION_FLOAT, PRT_PRECISION_DOUBLE}) {
+      if (p == PRT_PRECISION_DOUBLE && !has_fp64(ctx)) continue;
+      const std::vector<double> c = project_latlong(ctx, px, w, h, 1, 2, p);
+      for (double v : c) REQUIRE(std::isfinite(v));
+      const double rel = c[0] / (double(L) * 2 * kSqrtPi) - 1;
+      std::printf("[extremes] radiance %g (%s): L00 relative error %.3g\n", double(L), p ? "double" : "float", rel);
+      // As the constant 1e6 map: the grid's solid angles sum to 4 pi to ~1e-7 in float. But
+      // 1e-40 is a float denormal: the float kernel's products L Y dOmega (~5e-43) are rounded
+      // to the denormal spacing 1.4e-45, up to ~2 roundings x 512 texels = 1.4e-42 of L00 =
+      // 3.5e-40, 4e-3 relative (measured 8.0e-5; not flushed to zero). Double is exact.
+      const bool denormal = p == PRT_PRECISION_FLOAT && L < 1e-38f;
+      CHECK(std::abs(rel) < (denormal ? 4e-3 : 1e-6));
+    }
+  }
+}
+
+TEST_CASE("extremes: a sun of 1e9 in one texel next to a sky of 1e-3 matches the host double oracle", "[extremes]") {
+  prt_test::Context ctx;
+  const int w = 64, h = 32, order = 4, col = 20, row = 7;
+  std::vector<float> px(size_t(w) * h, 1e-3f);
+  px[size_t(row) * w + col] = 1e9f;
+  // The oracle: sum over texels of L Y_k(centre) dOmega in double (conventions 2.2), as the
+  // kernels discretise it.
+  const size_t n = size_t(prt_sh_count(order));
+  std::vector<double> sun(n, 0.0), sky(n, 0.0), y(n);
+  for (int r = 0; r < h; ++r) {
+    const double e = kPi * (0.5 - (r + 0.5) / h);
+    const double dom = (2 * kPi / w) * (std::sin(kPi * (0.5 - double(r) / h)) - std::sin(kPi * (0.5 - double(r + 1) / h)));
+    for (int c = 0; c < w; ++c) {
+      const double ph = 2 * kPi * ((c + 0.5) / w - 0.5);
+      REQUIRE(prt_sh_eval(order, std::cos(e) * std::cos(ph), std::sin(e), std::cos(e) * std::sin(ph), y.data()) == PRT_OK);
+      for (size_t k = 0; k < n; ++k) (r == row && c == col ? sun : sky)[k] += double(px[size_t(r) * w + c]) * y[k] * dom;
+    }
+  }
+  const double sun_energy = sun[0] * 2 * kSqrtPi;  // integral of the sun's L, ~5e6
+  for (prt_precision p : {PRT_PRECISION_FLOAT, PRT_PRECISION_DOUBLE}) {
+    if (p == PRT_PRECISION_DOUBLE && !has_fp64(ctx)) continue;
+    const std::vector<double> c = project_latlong(ctx, px, w, h, 1, order, p);
+    double worst = 0, sky_max = 0;
+    for (size_t k = 0; k < n; ++k) {
+      REQUIRE(std::isfinite(c[3 * k]));
+      worst = std::max(worst, std::abs(c[3 * k] - (sun[k] + sky[k])));
+      sky_max = std::max(sky_max, std::abs(sky[k]));
+    }
+    std::printf("[extremes] sun 1e9 + sky 1e-3 (%s): worst |c - oracle| %.3g (%.3g of the sun's energy; the sky's largest coefficient %.3g)\n",
+                p ? "double" : "float", worst, worst / sun_energy, sky_max);
+    // prt.h's basis bounds per unit energy: 2e-5 (float, order <= 16; it hides the sky, whose
+    // coefficients are ~4e-3) and 1e-12 (double: the sky's 1e-3 survives next to the 1e9 sun,
+    // the bound being 5e-6 absolute).
+    CHECK(worst <= (p ? 1e-12 : 2e-5) * sun_energy);
+    if (p == PRT_PRECISION_DOUBLE) CHECK(worst < 1e-3 * sky_max);
+  }
+}
+
+TEST_CASE("extremes: a half EXR holds at most 65504 and a larger value is an error naming the file and pixel", "[extremes]") {
+  prt_test::Context ctx;
+  prt_test::TempDir dir("extremes-half");
+  const int w = 16, h = 8;
+  prt_project_desc d = {sizeof d};
+  d.order = 0;
+  double c[3];
+  std::vector<float> px(size_t(w) * h, 65504.0f);  // half's largest finite value
+  const std::string ok = dir.file("max.exr");
+  write_half_exr(ok, w, h, px);
+  REQUIRE(prt_env_project_file(ctx, ok.c_str(), &d, c) == PRT_OK);
+  CHECK(std::abs(c[0] / (65504.0 * 2 * kSqrtPi) - 1) < 1e-6);  // as the constant maps above
+  px[size_t(3) * w + 5] = 70000.0f;  // rounds to +inf in half
+  const std::string bad = dir.file("over.exr");
+  write_half_exr(bad, w, h, px);
+  CHECK(prt_env_project_file(ctx, bad.c_str(), &d, c) == PRT_ERROR_BAD_INPUT);
+  const std::string m = prt_last_error(ctx);
+  std::printf("[extremes] half EXR with 70000: %s\n", m.c_str());
+  CHECK(m.find("over.exr") != std::string::npos);
+  CHECK((m.find("inf") != std::string::npos || m.find("Inf") != std::string::npos));
 }
