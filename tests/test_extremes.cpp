@@ -646,3 +646,256 @@ TEST_CASE("extremes: a half EXR holds at most 65504 and a larger value is an err
   CHECK(m.find("over.exr") != std::string::npos);
   CHECK((m.find("inf") != std::string::npos || m.find("Inf") != std::string::npos));
 }
+
+TEST_CASE("extremes: rotation at order 0 and PRT_MAX_ORDER against the host double basis", "[extremes]") {
+  // R: 0.9 rad about (2, -1, 2)/3, row-major; S: 2.1 rad about +y.
+  auto axis_angle = [](const double a[3], double t, double m[9]) {
+    const double c = std::cos(t), s = std::sin(t), k = 1 - c;
+    const double x = a[0], y = a[1], z = a[2];
+    const double r[9] = {c + x * x * k,     x * y * k - z * s, x * z * k + y * s, y * x * k + z * s, c + y * y * k,
+                         y * z * k - x * s, z * x * k - y * s, z * y * k + x * s, c + z * z * k};
+    std::copy(r, r + 9, m);
+  };
+  const double ax[3] = {2.0 / 3, -1.0 / 3, 2.0 / 3}, ay[3] = {0, 1, 0};
+  double R[9], S[9], RS[9];
+  axis_angle(ax, 0.9, R);
+  axis_angle(ay, 2.1, S);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) RS[3 * i + j] = R[3 * i] * S[j] + R[3 * i + 1] * S[3 + j] + R[3 * i + 2] * S[6 + j];
+  const double w[3] = {0.48, -0.6, 0.64};  // unit
+  const double rw[3] = {R[0] * w[0] + R[1] * w[1] + R[2] * w[2], R[3] * w[0] + R[4] * w[1] + R[5] * w[2],
+                        R[6] * w[0] + R[7] * w[1] + R[8] * w[2]};
+  for (int order : {0, PRT_MAX_ORDER}) {
+    INFO("order " << order);
+    const size_t n = size_t(prt_sh_count(order));
+    std::vector<double> y(n), yr(n), out(n), two(n), once(n);
+    REQUIRE(prt_sh_eval(order, w[0], w[1], w[2], y.data()) == PRT_OK);
+    REQUIRE(prt_sh_eval(order, rw[0], rw[1], rw[2], yr.data()) == PRT_OK);
+    REQUIRE(prt_sh_rotate(order, 1, R, y.data(), out.data()) == PRT_OK);
+    double worst = 0;
+    for (size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(out[k] - yr[k]));
+    // M(R) Y(w) = Y(R w): test_rotate's bound at order 64, 1e-9 (measured orthogonality error
+    // 3.7e-11 there); order 0 is the identity (M_0 = 1), exactly.
+    std::printf("[extremes] rotation order %d: max |M Y(w) - Y(R w)| %.3g\n", order, worst);
+    CHECK(worst <= (order == 0 ? 0.0 : 1e-9));
+    // Composition: M(R) M(S) = M(RS), to the same bound.
+    REQUIRE(prt_sh_rotate(order, 1, S, y.data(), two.data()) == PRT_OK);
+    REQUIRE(prt_sh_rotate(order, 1, R, two.data(), two.data()) == PRT_OK);
+    REQUIRE(prt_sh_rotate(order, 1, RS, y.data(), once.data()) == PRT_OK);
+    worst = 0;
+    for (size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(two[k] - once[k]));
+    std::printf("[extremes] rotation order %d: max |M(R) M(S) Y - M(RS) Y| %.3g\n", order, worst);
+    CHECK(worst <= (order == 0 ? 0.0 : 1e-9));
+    // The identity is the identity to rounding.
+    const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    REQUIRE(prt_sh_rotate(order, 1, I, y.data(), out.data()) == PRT_OK);
+    worst = 0;
+    for (size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(out[k] - y[k]));
+    std::printf("[extremes] rotation order %d: identity max error %.3g\n", order, worst);
+    CHECK(worst <= 1e-12);
+  }
+}
+
+TEST_CASE("extremes: double-precision bakes at order 0 and PRT_MAX_ORDER agree with float within prt.h's bound", "[extremes]") {
+  prt_test::Context ctx;
+  if (!has_fp64(ctx)) {
+    WARN("the device has no fp64: nothing to compare");
+    return;
+  }
+  prt_scene* s = occluded_scene(ctx, 1, 0, 3);
+  prt_bake_desc d = occluded_desc();
+  d.samples = 64;
+  d.estimator = PRT_ESTIMATOR_PLAIN;
+  d.sampler = PRT_SAMPLER_COSINE;
+  d.vertex_count = 4;  // ground vertices 0..3
+  for (int order : {0, PRT_MAX_ORDER}) {
+    INFO("order " << order);
+    d.order = order;
+    d.precision = PRT_PRECISION_FLOAT;
+    const Baked f = bake_full(ctx, s, d);
+    d.precision = PRT_PRECISION_DOUBLE;
+    const Baked g = bake_full(ctx, s, d);
+    REQUIRE(f.data.size() == g.data.size());
+    const size_t n = 4 * size_t(prt_sh_count(order));  // the baked rows
+    double worst = 0;
+    for (size_t i = 0; i < n; ++i) {
+      REQUIRE(std::isfinite(g.data[i]));
+      worst = std::max(worst, std::abs(double(f.data[i]) - g.data[i]));
+    }
+    std::printf("[extremes] bake order %d float vs double: max |dG| %.3g\n", order, worst);
+    // Cosine sampler, plain: G_k = (pi/N) sum V Y_k(w_i), so |dG_k| <= pi x the float basis
+    // error (prt.h: 1.2e-4 absolute up to order 64; 1e-6 at order 0), plus the float rounding
+    // of the output (|G| <= pi x max|Y|, ~1e-7 relative).
+    CHECK(worst <= kPi * (order == 0 ? 1e-6 : 1.2e-4) + 1e-6);
+  }
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("extremes: sliver needle zero-area duplicate fan and flipped-normal geometry", "[extremes]") {
+  prt_test::Context ctx;
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.units = PRT_UNITS_GEOMETRIC;
+  // The closed form A_l Y_k(n) at n = +-z.
+  auto closed = [](double nz) {
+    std::vector<double> y(9), g(9);
+    REQUIRE(prt_sh_eval(2, 0, 0, nz, y.data()) == PRT_OK);
+    for (int l = 0; l <= 2; ++l)
+      for (int m = -l; m <= l; ++m) g[size_t(l * (l + 1) + m)] = band_factor(l) * y[size_t(l * (l + 1) + m)];
+    return g;
+  };
+  const std::vector<double> up = closed(1), down = closed(-1);
+  auto rows_match = [](const std::vector<float>& t, size_t first, size_t count, const std::vector<double>& g, double tol) {
+    double worst = 0;
+    for (size_t v = first; v < first + count; ++v)
+      for (size_t k = 0; k < 9; ++k) worst = std::max(worst, std::abs(double(t[9 * v + k]) - g[k]));
+    return worst <= tol ? 0.0 : worst;
+  };
+  // Sliver (an angle near 180 degrees) and needle (one near 0), normals computed from the area:
+  // +z to float rounding. Unshadowed is the closed form; shadowed too (all vertices exact: the
+  // mesh is planar).
+  for (const std::array<float, 9>& tri : {std::array<float, 9>{0, 0, 0, 1, 0, 0, 0.5f, 1e-5f, 0},
+                                           std::array<float, 9>{0, 0, 0, 1, 0, 0, 1, 1e-6f, 0}}) {
+    const uint32_t idx[3] = {0, 1, 2};
+    prt_mesh_desc m = {sizeof m};
+    m.positions = tri.data();
+    m.vertex_count = 3;
+    m.indices = idx;
+    m.triangle_count = 1;
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(s) == PRT_OK);
+    size_t nw = 1;
+    REQUIRE(prt_scene_warning_count(s, &nw) == PRT_OK);
+    CHECK(nw == 0);  // area 5e-6 and 5e-7 of d^2: above the 1e-12 d^2 of a degenerate one
+    d.type = PRT_TRANSPORT_UNSHADOWED;
+    const std::vector<float> u = bake(ctx, s, d);
+    CHECK(rows_match(u, 0, 3, up, 1e-6) == 0.0);  // float output of values ~1: 1e-6
+    d.type = PRT_TRANSPORT_SHADOWED;
+    CHECK(bake(ctx, s, d) == u);
+    prt_scene_destroy(s);
+  }
+  // Zero-area faces (collinear, and a repeated index) beside a good triangle: a scene warning,
+  // not traced, finite rows for every vertex.
+  {
+    const float p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 0, 0, 3, 0, 0};
+    const float nrm[] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const uint32_t idx[] = {0, 1, 2, 1, 3, 4, 0, 0, 2};
+    prt_mesh_desc m = {sizeof m};
+    m.positions = p;
+    m.normals = nrm;
+    m.vertex_count = 5;
+    m.indices = idx;
+    m.triangle_count = 3;
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(s) == PRT_OK);
+    size_t nw = 0;
+    REQUIRE(prt_scene_warning_count(s, &nw) == PRT_OK);
+    REQUIRE(nw == 1);
+    const char* msg = nullptr;
+    REQUIRE(prt_scene_warning(s, 0, &msg) == PRT_OK);
+    std::printf("[extremes] zero-area faces: %s\n", msg);
+    CHECK(std::string(msg).find("2 degenerate triangles") != std::string::npos);
+    prt_scene_data sd = {sizeof sd};
+    REQUIRE(prt_scene_get_data(s, &sd) == PRT_OK);
+    CHECK(sd.triangle_count == 1);
+    CHECK(sd.corner_triangle_count == 3);
+    d.type = PRT_TRANSPORT_SHADOWED;
+    const std::vector<float> t = bake(ctx, s, d);
+    for (float x : t) REQUIRE(std::isfinite(x));
+    CHECK(rows_match(t, 0, 5, up, 1e-6) == 0.0);  // a plane: every vertex exact, the closed form
+    prt_scene_destroy(s);
+  }
+  // Coincident duplicate occluders (z-fighting): the ground's rows are those with one occluder,
+  // bit for bit (a ray blocked by one copy is blocked by both).
+  {
+    const prt_bake_desc od = occluded_desc();
+    prt_scene* one = occluded_scene(ctx, 1, 0);
+    const Baked a = bake_full(ctx, one, od);
+    prt_scene_destroy(one);
+    prt_test::Builder ground, top;
+    prt_scene_data sd = {sizeof sd};
+    one = occluded_scene(ctx, 1, 0);
+    REQUIRE(prt_scene_get_data(one, &sd) == PRT_OK);
+    // Rebuild it with the occluder (vertices 36..39, triangles 50, 51) twice.
+    prt_test::Builder g2, t2, t3;
+    for (size_t v = 0; v < 40; ++v) {
+      prt_test::Builder& b = v < 36 ? g2 : t2;
+      b.vertex(sd.positions[3 * v], sd.positions[3 * v + 1], sd.positions[3 * v + 2], sd.normals[3 * v],
+               sd.normals[3 * v + 1], sd.normals[3 * v + 2]);
+    }
+    for (size_t i = 0; i < sd.triangle_count; ++i) {
+      const uint32_t* tr = &sd.triangles[3 * i];
+      if (tr[0] < 36) g2.tri(tr[0], tr[1], tr[2]);
+      else t2.tri(tr[0] - 36, tr[1] - 36, tr[2] - 36);
+    }
+    t3 = t2;
+    prt_scene_destroy(one);
+    prt_scene* two = prt_test::scene_of(ctx, {&g2, &t2, &t3});
+    const Baked b = bake_full(ctx, two, od);
+    prt_scene_destroy(two);
+    CHECK(max_abs_diff(a.data, b.data, 36 * 9) == 0.0);
+  }
+  // A vertex shared by 10^5 triangles: a shallow cone (apex 0 at the origin, rim at z = -0.1),
+  // normals computed from the areas: the apex's is +z by symmetry, to the rounding of 10^5
+  // summed face normals (~1e-7 x sqrt(10^5) relative on a component ~1: under 1e-4). Its
+  // unshadowed and shadowed rows are the closed form (nothing is above its tangent plane).
+  {
+    const int rim = 100000;
+    std::vector<float> p = {0, 0, 0};
+    std::vector<uint32_t> idx;
+    for (int i = 0; i < rim; ++i) {
+      const double a = 2 * kPi * i / rim;
+      p.insert(p.end(), {float(std::cos(a)), float(std::sin(a)), -0.1f});
+      idx.insert(idx.end(), {0u, uint32_t(1 + i), uint32_t(1 + (i + 1) % rim)});
+    }
+    prt_mesh_desc m = {sizeof m};
+    m.positions = p.data();
+    m.vertex_count = p.size() / 3;
+    m.indices = idx.data();
+    m.triangle_count = idx.size() / 3;
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(s) == PRT_OK);
+    prt_scene_data sd = {sizeof sd};
+    REQUIRE(prt_scene_get_data(s, &sd) == PRT_OK);
+    std::printf("[extremes] fan of 1e5: apex normal (%.3g, %.3g, %.9g)\n", sd.normals[0], sd.normals[1], sd.normals[2]);
+    CHECK(std::abs(sd.normals[2] - 1) < 1e-6);
+    d.vertex_count = 1;  // the apex only
+    d.type = PRT_TRANSPORT_UNSHADOWED;
+    const std::vector<float> u = bake(ctx, s, d);
+    CHECK(rows_match(u, 0, 1, up, 1e-4) == 0.0);
+    d.type = PRT_TRANSPORT_SHADOWED;
+    const Baked b = bake_full(ctx, s, d);
+    CHECK(b.stats.exact_vertices == 1);
+    CHECK(rows_match(b.data, 0, 1, up, 1e-4) == 0.0);
+    d.vertex_count = 0;
+    prt_scene_destroy(s);
+  }
+  // An OBJ whose vn points against the winding (counter-clockwise seen from +z: the winding's
+  // normal is +z, vn is -z): prt uses the file's normal (conventions section 5), no warning.
+  {
+    prt_test::TempDir dir("extremes-flip");
+    const std::string path = dir.file("flip.obj");
+    prt_test::write_file(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 -1\nf 1//1 2//1 3//1\n");
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    REQUIRE(prt_scene_load_mesh(s, path.c_str(), nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(s) == PRT_OK);
+    size_t nw = 1;
+    REQUIRE(prt_scene_warning_count(s, &nw) == PRT_OK);
+    CHECK(nw == 0);
+    prt_scene_data sd = {sizeof sd};
+    REQUIRE(prt_scene_get_data(s, &sd) == PRT_OK);
+    CHECK(sd.normals[2] == -1.0f);
+    d.type = PRT_TRANSPORT_UNSHADOWED;
+    CHECK(rows_match(bake(ctx, s, d), 0, 3, down, 1e-6) == 0.0);
+    d.type = PRT_TRANSPORT_SHADOWED;  // the triangle is in its own tangent plane: exact
+    CHECK(rows_match(bake(ctx, s, d), 0, 3, down, 1e-6) == 0.0);
+    prt_scene_destroy(s);
+  }
+}
