@@ -395,7 +395,11 @@ typedef struct prt_bake_desc {
   float albedo[3];           /* for vertices without their own; all 0 = (1, 1, 1) */
   prt_units units;
   float ray_offset;          /* self-hit offset as a fraction of the scene's bounding-box
-                                diagonal; 0 = the default 1e-5 (bench/results/bake.md) */
+                                diagonal; 0 = the default 1e-5 (bench/results/bake.md). A
+                                shadowed or interreflected bake leaves a context warning when
+                                the offset is under 2 float spacings of the scene's largest
+                                |coordinate| (rays may hit their own surface) or the diagonal
+                                is outside [1e-12, 1e12] (docs/reliability.md section 8) */
   prt_precision precision;   /* SH evaluation in the transport kernel (sums are double) */
   prt_progress_fn progress;
   void* progress_user;
