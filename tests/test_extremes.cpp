@@ -525,6 +525,10 @@ TEST_CASE("extremes: samples 1 2 3 with every sampler and estimator, target_erro
         CHECK(std::isfinite(a.stats.estimated_error));
         CHECK(a.stats.samples_max <= 64);
         CHECK(a.stats.samples_min >= 1);
+        // Such a pilot can see no occluder and stop the bake at once: always warned.
+        size_t pilot_warnings = 0;
+        for (const std::string& w : a.warnings) pilot_warnings += w.find("(min_samples) can miss every occluder") != std::string::npos;
+        CHECK(pilot_warnings == 1);
       }
   d.target_error = 0;
   d.min_samples = 0;

@@ -67,6 +67,10 @@ std::string ray_offset_warning(const prt_scene& s, double offset, double fractio
          "scene near the origin or raise ray_offset";
 }
 
+// The smallest pilot that does not warn: an occluder covering an eighth of the hemisphere is
+// missed by all 16 cosine directions with probability (7/8)^16 = 12% per vertex at worst.
+constexpr uint32_t kMinSafePilot = 16;
+
 BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   auto bad = [](const std::string& m) { fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc." + m); };
   if (!s.committed) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene is not committed (prt_scene_commit)");
@@ -134,6 +138,14 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
     fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.precision: double needs a device with cl_khr_fp64");
   o.progress = d.progress;
   o.progress_user = d.progress_user;
+  // A pilot of a few directions can miss every occluder of a vertex: its variance, and so the
+  // estimated error that stops the bake, is then 0 (docs/reliability.md section 8).
+  if (adaptive && o.min_samples < kMinSafePilot)
+    s.ctx->warnings.push_back("prt_bake: a pilot of " + std::to_string(o.min_samples) +
+                              " directions per vertex (min_samples) can miss every occluder of a vertex, whose "
+                              "estimated error is then 0 and stops the bake early; use " +
+                              std::to_string(kMinSafePilot) + " or more (default " +
+                              std::to_string(kDefaultMinSamples) + ")");
   if (o.type != PRT_TRANSPORT_UNSHADOWED) {  // the rays that need the offset
     const std::string w = ray_offset_warning(s, o.offset, d.ray_offset > 0 ? d.ray_offset : kDefaultRayOffset);
     if (!w.empty()) s.ctx->warnings.push_back(w);
