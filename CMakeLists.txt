@@ -36,6 +36,10 @@ find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+# glTF: Debian's tinygltf header (libtinygltf-dev), its implementation compiled into prt_core
+# (lib/mesh/tinygltf_impl.cpp) with nlohmann-json3-dev's JSON and the stb_image above.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # The version macros of the public header, from project(): generated/prt_version.h, which prt.h
 # includes and which is installed beside it.
@@ -78,6 +82,8 @@ add_library(prt_core STATIC
   lib/mesh/identity.cpp
   lib/mesh/geometry.cpp
   lib/mesh/from_desc.cpp
+  lib/mesh/gltf.cpp
+  lib/mesh/tinygltf_impl.cpp
   lib/io/homework_xml.cpp
   lib/io/light_txt.cpp
   lib/io/transport_txt.cpp
@@ -93,12 +99,15 @@ add_library(prt_core STATIC
   lib/bake/bake.cpp
   lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
-target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR})
+target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 # exact.cpp's pruning bound is rounding-safe only without fused multiply-adds (see the file).
 set_source_files_properties(lib/bake/exact.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads)
+# tinygltf's implementation is Debian's code, not prt's: its warnings are not ours to fix.
+set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
+target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads
+                      PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(prt SHARED lib/api/api.cpp lib/api/homework.cpp)
 target_link_libraries(prt PRIVATE prt_core)

@@ -3,9 +3,10 @@
 set -e
 PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
       opencl-clhpp-headers clinfo libembree-dev libopenmesh-dev libopenexr-dev catch2
-      libstb-dev libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev libglfw3-dev
+      libstb-dev libtinygltf-dev nlohmann-json3-dev gltfpack libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev libglfw3-dev
       xvfb xauth clang libclang-rt-14-dev valgrind"
-# clang and libclang-rt-14-dev build the libFuzzer targets for scripts/fuzz-smoke.sh, valgrind
+# libtinygltf-dev and nlohmann-json3-dev read glTF (lib/mesh/gltf.cpp); gltfpack remakes the
+# glTF test files (tests/data/gltf/README.md). clang and libclang-rt-14-dev build the libFuzzer targets for scripts/fuzz-smoke.sh, valgrind
 # runs scripts/valgrind.sh: CI runs both after make test.
 missing=""
 for p in $PKGS; do

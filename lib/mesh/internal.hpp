@@ -3,6 +3,7 @@
 //   obj.cpp            OBJ: the scan, the MTL Kd, and the check against OpenMesh's reading
 //   layout_check.cpp   OFF/PLY: the layout checks made before OpenMesh reads a file
 //   ply_off_stl.cpp    PLY/OFF/STL through OpenMesh
+//   gltf.cpp           glTF 2.0 (.gltf, .glb) through tinygltf (tinygltf_impl.cpp)
 //   openmesh_import.*  the OpenMesh reader driver (Recorder) and its log capture
 //   identity.cpp       the vertex identity rule and the vertex order (FileMesh -> MeshData)
 //   geometry.cpp       traceable_triangles, the area-weighted normals
@@ -109,6 +110,10 @@ void check_ply(const std::string& path, const std::string& text);
 // PLY, OFF and STL through OpenMesh (ply_off_stl.cpp); ext is ".ply", ".off" or ".stl".
 FileMesh load_ply_off_stl(const std::string& path, const std::string& ext,
                           std::vector<std::string>& warnings);
+
+// glTF 2.0, .gltf or .glb (gltf.cpp): every triangle primitive of the default scene in world
+// space, one face per triangle; `warnings` gets the skipped primitives and computed normals.
+FileMesh load_gltf(const std::string& path, std::vector<std::string>& warnings);
 
 // Each polygon (corner lists, as vertex indices) adds its vector area to each of its distinct
 // vertices. `tri_ok` says which fan triangles count (nullptr: all). (geometry.cpp)

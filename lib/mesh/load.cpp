@@ -1,9 +1,10 @@
-// Mesh loading through OpenMesh 9 (OBJ, PLY, OFF, STL): load_mesh. The vertex identity rule
+// Mesh loading through OpenMesh 9 (OBJ, PLY, OFF, STL) and tinygltf (glTF 2.0, gltf.cpp):
+// load_mesh. The vertex identity rule
 // and the vertex order are in identity.cpp, OpenMesh's quirks in openmesh_import.hpp, the file
 // map in internal.hpp.
 //
 // ERRORS: a file that cannot be opened -> PRT_ERROR_IO (strerror); an extension other than .obj
-// .ply .off .stl -> PRT_ERROR_UNSUPPORTED; a non-finite position (any vertex, used or not) ->
+// .ply .off .stl .gltf .glb -> PRT_ERROR_UNSUPPORTED (glTF's own errors: gltf.cpp); a non-finite position (any vertex, used or not) ->
 // PRT_ERROR_BAD_INPUT "<path>: vertex N has a non-finite position[ (line L)]" (N as the file
 // numbers it: from 1 in OBJ, from 0 in PLY/OFF/STL); a face index out of range, a malformed OBJ
 // line, no faces, or no non-degenerate triangle -> PRT_ERROR_BAD_INPUT; OpenMesh refusing the
@@ -40,13 +41,15 @@ MeshData load_mesh(const std::string& path) {
       dot == std::string::npos || (slash != std::string::npos && dot < slash)
           ? std::string()
           : to_lower(path.substr(dot));
-  if (ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl")
-    fail(PRT_ERROR_UNSUPPORTED,
-         path + ": unsupported mesh format '" + ext + "' (supported: .obj .ply .off .stl)");
+  if (ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".gltf" &&
+      ext != ".glb")
+    fail(PRT_ERROR_UNSUPPORTED, path + ": unsupported mesh format '" + ext +
+                                    "' (supported: .obj .ply .off .stl .gltf .glb)");
 
   std::vector<std::string> warnings;
-  mesh_detail::FileMesh m = ext == ".obj" ? mesh_detail::load_obj(path, warnings)
-                                          : mesh_detail::load_ply_off_stl(path, ext, warnings);
+  mesh_detail::FileMesh m = ext == ".obj"                     ? mesh_detail::load_obj(path, warnings)
+                            : ext == ".gltf" || ext == ".glb" ? mesh_detail::load_gltf(path, warnings)
+                                                              : mesh_detail::load_ply_off_stl(path, ext, warnings);
   return mesh_detail::build(path, m, std::move(warnings));
 }
 
