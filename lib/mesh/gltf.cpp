@@ -360,11 +360,11 @@ struct Loader {
   }
 
   // The material's baseColorTexture, checked; false when it has none.
-  bool base_color_texture(int material, Texture& t) const {
+  bool base_color_texture(const std::string& where, int material, Texture& t) const {
     const tinygltf::Material& mat = model.materials[size_t(material)];
     const int ti = mat.pbrMetallicRoughness.baseColorTexture.index;
     if (ti < 0) return false;
-    const std::string what = "material " + std::to_string(material) + ": baseColorTexture";
+    const std::string what = where + ": material " + std::to_string(material) + ": baseColorTexture";
     if (size_t(ti) >= model.textures.size())
       bad(what + " refers to texture " + std::to_string(ti) + ", which does not exist");
     const tinygltf::Texture& tex = model.textures[size_t(ti)];
@@ -554,7 +554,7 @@ struct Loader {
         for (size_t i = 0; i < nv; ++i)
           for (int k = 0; k < 3; ++k) rgb[3 * i + size_t(k)] = f.size() == 4 ? f[size_t(k)] : 1.0;
         Texture tex;
-        if (base_color_texture(mat, tex)) {
+        if (base_color_texture(where, mat, tex)) {
           const int set = model.materials[size_t(mat)].pbrMetallicRoughness.baseColorTexture.texCoord;
           const std::string name = "TEXCOORD_" + std::to_string(set);
           const int uv_acc = attr(name.c_str());
@@ -716,7 +716,7 @@ void check_required_extensions(const std::string& path, const std::string& text)
                " (extensionsRequired), which prt does not support (supported: "
                "KHR_mesh_quantization)" +
                (name == "EXT_meshopt_compression" || name == "KHR_draco_mesh_compression"
-                    ? std::string("; write the file without compression (gltfpack without -c)")
+                    ? std::string("; write the file uncompressed (gltfpack: without -c)")
                     : std::string()));
   }
 }
