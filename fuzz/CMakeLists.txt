@@ -5,7 +5,8 @@
 #   build-fuzz/bin/fuzz_mesh fuzz/corpus/mesh -max_total_time=600
 # The targets call the parsers directly (no prt_context: no OpenCL, no Embree). prt_core is
 # instrumented for coverage and checked by ASan and UBSan in this configuration; the
-# libraries it calls (OpenMesh, OpenEXR, stb_image, pugixml) are Debian's, not instrumented,
+# libraries it calls (OpenMesh, OpenEXR, stb_image, pugixml) are Debian's, not instrumented
+# (tinygltf is: its implementation is compiled into prt_core, lib/mesh/tinygltf_impl.cpp),
 # but ASan still checks every access prt's code makes to what they return. fuzz/RESULTS.md
 # holds the figures of the runs; scripts/fuzz-smoke.sh runs each target briefly.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -34,7 +35,7 @@ function(prt_fuzz_link_runtimes dir)
 endfunction()
 prt_fuzz_link_runtimes(${CMAKE_SOURCE_DIR})
 
-set(PRT_FUZZ_TARGETS fuzz_mesh fuzz_exr fuzz_hdr fuzz_ldr fuzz_xml fuzz_light fuzz_transport)
+set(PRT_FUZZ_TARGETS fuzz_mesh fuzz_gltf fuzz_exr fuzz_hdr fuzz_ldr fuzz_xml fuzz_light fuzz_transport)
 foreach(t ${PRT_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE prt_core)

@@ -26,7 +26,7 @@ mkdir -p "$BUILD/artifacts"
 status=0
 ok=0
 bad=0
-for t in mesh exr hdr ldr xml light transport; do
+for t in mesh gltf exr hdr ldr xml light transport; do
   work="$BUILD/fuzz-work/$t"
   rm -rf "$work"
   mkdir -p "$work"
