@@ -1,5 +1,5 @@
-// Mesh files through OpenMesh: OBJ (negative indices, polygons fan-triangulated, usemtl groups
-// whose MTL Kd becomes the albedo), PLY (vertex colours as albedo), OFF, STL.
+// Mesh files through OpenMesh and tinygltf: OBJ (negative indices, polygons fan-triangulated, usemtl groups
+// whose MTL Kd becomes the albedo), PLY (vertex colours as albedo), OFF, STL, glTF 2.0 (lib/mesh/gltf.cpp).
 #pragma once
 
 #include <cstdint>
@@ -32,7 +32,7 @@ struct MeshData {
   std::vector<std::string> warnings;  // e.g. "mtllib Marry.mtl not found: no albedo"
 };
 
-// Loads a mesh file (format by extension: .obj .ply .off .stl, case-insensitive).
+// Loads a mesh file (format by extension: .obj .ply .off .stl .gltf .glb, case-insensitive).
 // Throws prt::Error: PRT_ERROR_IO (cannot open), PRT_ERROR_BAD_INPUT (malformed, NaN/Inf
 // position naming the vertex, no triangles, index out of range), PRT_ERROR_UNSUPPORTED
 // (unknown extension). Every message starts with the file path.
