@@ -62,7 +62,7 @@ struct Bake final : BakeCommand {
   explicit Bake(CLI::App& app, std::string& dev) : device(dev) {
     cmd = app.add_subcommand("bake", "Bake per-vertex transport: from prt.xml, or from --mesh and --env");
     cmd->add_option("SCENE", scene_xml, "The homework's nori scene (prt.xml)");
-    cmd->add_option("--mesh", mesh, "Mesh file (.obj .ply .off .stl)");
+    cmd->add_option("--mesh", mesh, "Mesh file (.obj .ply .off .stl .gltf .glb)");
     cmd->add_option("--env", env, "Environment: cube-map folder or lat-long .exr/.hdr");
     type_opt = cmd->add_option("--type", type, "unshadowed, shadowed or interreflected (alias: interreflection)")
                    ->check(CLI::IsMember({"unshadowed", "shadowed", "interreflected", "interreflection"}));
