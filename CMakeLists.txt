@@ -88,6 +88,7 @@ add_library(prt_core STATIC
   lib/io/light_txt.cpp
   lib/io/transport_txt.cpp
   lib/io/prtt.cpp
+  lib/io/gltf_write.cpp
   lib/io/file.cpp
   lib/common/read_file.cpp
   lib/common/text.cpp

@@ -478,6 +478,18 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
  * prt_transport_info), or read from a version 1 file, is PRT_ERROR_INVALID_ARGUMENT. */
 PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_transport* t, const char* path);
 
+/* Writes the bake inside a glTF 2.0 asset (docs/formats.md, "glTF output"), by the output rule
+ * below: a binary .glb when path ends in .glb, else a .gltf with its buffer as a data URI. The
+ * primitive holds scene's geometry (POSITION, NORMAL; COLOR_0, linear, when some vertex's own
+ * albedo is not grey; the triangles as given, degenerate ones included) and the transport as
+ * vertex attributes _PRT_T0, _PRT_T1, ..., each VEC4 FLOAT: a vertex's (order+1)^2 coefficients
+ * of channel 0 in index order, then channel 1's, then 2's, the last attribute zero-padded. The
+ * primitive's extras.prt says order, channels, units, type, coefficients_per_channel and
+ * attributes, and with light (may be NULL: 3 (light_order+1)^2 coefficients rgb[3k + c]) the
+ * light's coefficients. t must be a whole bake of scene (its vertex count). */
+PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
+                                           const double* light, int light_order, const char* path);
+
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
 

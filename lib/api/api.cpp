@@ -19,6 +19,7 @@
 #include "env/project.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
+#include "io/gltf_write.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/scene.hpp"
 #include "image/image.hpp"
@@ -403,6 +404,18 @@ PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_tra
     require(t != nullptr, "transport is NULL");
     require(path != nullptr, "path is NULL");
     prt::write_transport_file(path, *t, true);
+  });
+}
+
+PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
+                                           const double* light, int light_order, const char* path) {
+  return guard(ctx, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(scene != nullptr, "scene is NULL");
+    require(path != nullptr, "path is NULL");
+    require(!light || prt_sh_count(light_order) > 0,
+            "light_order " + std::to_string(light_order) + " is outside 0.." + std::to_string(PRT_MAX_ORDER));
+    prt::write_gltf_file(path, *t, *scene, light, light_order);
   });
 }
 

@@ -1,0 +1,183 @@
+// A bake inside a glTF 2.0 asset (prt_transport_write_gltf; docs/formats.md, "glTF output"): the
+// scene's geometry (POSITION, NORMAL, COLOR_0 when some albedo is not grey, the triangles as
+// given) with the transport as vertex attributes _PRT_T0, _PRT_T1, ... (VEC4 FLOAT: a vertex's
+// row, channel 0's coefficients in index order, then channel 1's, then 2's, the last one
+// zero-padded) and what they mean in the primitive's extras.prt. The model is built with
+// tinygltf and serialised to memory, then written by the output rule (io/file.hpp).
+#include "io/gltf_write.hpp"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bake/bake.hpp"
+#include "common/checked.hpp"
+#include "core/error.hpp"
+#include "io/file.hpp"
+#include "scene/scene.hpp"
+
+namespace prt {
+
+namespace {
+
+const char* type_text(prt_transport_type t) {
+  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
+}
+
+// Appends `bytes` to the buffer as a bufferView of its own (4-byte aligned), returns its index.
+int add_view(tinygltf::Model& m, const void* bytes, size_t n, int target) {
+  std::vector<unsigned char>& data = m.buffers[0].data;
+  data.resize((data.size() + 3) & ~size_t(3), 0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = data.size();
+  v.byteLength = n;
+  v.target = target;
+  const auto* p = static_cast<const unsigned char*>(bytes);
+  data.insert(data.end(), p, p + n);
+  m.bufferViews.push_back(v);
+  return int(m.bufferViews.size() - 1);
+}
+
+int add_accessor(tinygltf::Model& m, int view, int component, size_t count, int type) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.byteOffset = 0;
+  a.componentType = component;
+  a.count = count;
+  a.type = type;
+  m.accessors.push_back(a);
+  return int(m.accessors.size() - 1);
+}
+
+}  // namespace
+
+std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double* light, int light_order, bool binary) {
+  const size_t n = s.vertex_count();
+  if (t.vertex_count != n)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport has " + std::to_string(t.vertex_count) +
+                                         " vertices, but the scene " + std::to_string(n) +
+                                         " (was it baked from this scene, all of it?)");
+  if (n == 0) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has no vertices: a glTF primitive needs some");
+  if (n > size_t(std::numeric_limits<uint32_t>::max()))
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has more vertices than glTF's 32-bit indices address");
+  const size_t coeffs = size_t(prt_sh_count(t.order)), row = coeffs * size_t(t.channels);
+  const size_t attributes = (row + 3) / 4;
+
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = std::string("prt ") + prt_version();
+  m.buffers.resize(1);
+
+  tinygltf::Primitive p;
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  {
+    const int v = add_view(m, s.positions.data(), s.positions.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    const int a = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+    // POSITION's bounds are required (glTF 2.0, 3.7.2.1).
+    std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        lo[size_t(c)] = std::min(lo[size_t(c)], double(s.positions[3 * i + size_t(c)]));
+        hi[size_t(c)] = std::max(hi[size_t(c)], double(s.positions[3 * i + size_t(c)]));
+      }
+    m.accessors[size_t(a)].minValues = lo;
+    m.accessors[size_t(a)].maxValues = hi;
+    p.attributes["POSITION"] = a;
+  }
+  {
+    const int v = add_view(m, s.normals.data(), s.normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["NORMAL"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+  }
+  // COLOR_0 (linear, as the glTF spec has it) when some vertex's own albedo is not grey; white
+  // where a vertex has none (the bake gave those prt_bake_desc.albedo, which is not recorded).
+  bool grey = true;
+  for (size_t i = 0; i < n && grey; ++i)
+    if (s.has_albedo[i]) grey = s.albedo[3 * i] == s.albedo[3 * i + 1] && s.albedo[3 * i + 1] == s.albedo[3 * i + 2];
+  if (!grey) {
+    std::vector<float> colour(3 * n, 1.0f);
+    for (size_t i = 0; i < n; ++i)
+      if (s.has_albedo[i]) std::memcpy(&colour[3 * i], &s.albedo[3 * i], 3 * sizeof(float));
+    const int v = add_view(m, colour.data(), colour.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["COLOR_0"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+  }
+  // The transport: one VEC4 attribute per four values of a vertex's row.
+  std::vector<float> column(4 * n);
+  for (size_t a = 0; a < attributes; ++a) {
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < 4; ++j) {
+        const size_t k = 4 * a + j;
+        column[4 * i + j] = k < row ? t.data[i * row + k] : 0.0f;
+      }
+    const int v = add_view(m, column.data(), column.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["_PRT_T" + std::to_string(a)] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC4);
+  }
+  {
+    const std::vector<uint32_t>& idx = s.file_corners;
+    if (idx.empty()) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has no triangles: a glTF primitive needs some");
+    const int v = add_view(m, idx.data(), idx.size() * sizeof(uint32_t), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    p.indices = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, idx.size(), TINYGLTF_TYPE_SCALAR);
+  }
+
+  tinygltf::Value::Object prt;
+  prt["version"] = tinygltf::Value(1);
+  prt["order"] = tinygltf::Value(t.order);
+  prt["channels"] = tinygltf::Value(t.channels);
+  prt["coefficients_per_channel"] = tinygltf::Value(int(coeffs));
+  prt["units"] = tinygltf::Value(std::string(t.units == PRT_UNITS_GEOMETRIC ? "geometric" : "radiance"));
+  prt["type"] = tinygltf::Value(std::string(t.type_known ? type_text(t.type) : "unknown"));
+  prt["attribute_prefix"] = tinygltf::Value(std::string("_PRT_T"));
+  prt["attributes"] = tinygltf::Value(int(attributes));
+  if (light) {
+    tinygltf::Value::Array rgb;
+    for (int k = 0; k < prt_sh_count(light_order); ++k) {
+      tinygltf::Value::Array c;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double x = light[3 * size_t(k) + size_t(ch)];
+        if (!std::isfinite(x))
+          fail(PRT_ERROR_INVALID_ARGUMENT, "light[" + std::to_string(3 * k + ch) + "] is not finite");
+        c.emplace_back(x);
+      }
+      rgb.emplace_back(std::move(c));
+    }
+    prt["light_order"] = tinygltf::Value(light_order);
+    prt["light"] = tinygltf::Value(std::move(rgb));
+  }
+  tinygltf::Value::Object extras;
+  extras["prt"] = tinygltf::Value(std::move(prt));
+  p.extras = tinygltf::Value(std::move(extras));
+
+  tinygltf::Mesh mesh;
+  mesh.name = "prt";
+  mesh.primitives.push_back(p);
+  m.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = "prt";
+  m.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  // A .gltf is one file: its buffer a data URI (tinygltf embeds a buffer without a uri).
+  std::ostringstream out;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&m, out, !binary, binary))
+    fail(PRT_ERROR_INTERNAL, "tinygltf could not serialise the glTF model");
+  return out.str();
+}
+
+void write_gltf_file(const std::string& path, const prt_transport& t, const prt_scene& s, const double* light,
+                     int light_order) {
+  const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
+                                           path.compare(path.size() - 4, 4, ".GLB") == 0);
+  write_file(path, gltf_bytes(t, s, light, light_order, binary));
+}
+
+}  // namespace prt

@@ -1,0 +1,224 @@
+// prt_transport_write_gltf (issue 16 section 2): the bake inside a glTF 2.0 asset, read back by
+// tinygltf's loader (the parser, not prt's writer) and compared with the transport bit for bit.
+#include <catch2/catch.hpp>
+
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "prt.hpp"
+#include "support.hpp"
+
+namespace {
+
+const std::string kBunny = prt_test::data_path("meshes/bunny_5k.obj");
+const std::string kCornell = prt_test::data_path("meshes/cornell_box.obj");  // MTL colours: not grey
+const std::string kStudio = prt_test::source_path("data/env/studio.exr");
+
+tinygltf::Model load(const std::string& path) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model m;
+  std::string err, warn;
+  const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path) : loader.LoadASCIIFromFile(&m, &err, &warn, path);
+  INFO(err << warn);
+  REQUIRE(ok);
+  return m;
+}
+
+// An accessor's elements as floats (FLOAT components, tightly packed), or as uint32 indices.
+template <typename T>
+std::vector<T> elements(const tinygltf::Model& m, int accessor) {
+  const tinygltf::Accessor& a = m.accessors[size_t(accessor)];
+  const tinygltf::BufferView& v = m.bufferViews[size_t(a.bufferView)];
+  const size_t n = a.count * size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
+  REQUIRE(size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) == sizeof(T));
+  REQUIRE(v.byteOffset + a.byteOffset + n * sizeof(T) <= m.buffers[size_t(v.buffer)].data.size());
+  std::vector<T> out(n);
+  std::memcpy(out.data(), m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset, n * sizeof(T));
+  return out;
+}
+
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST_CASE("prt_transport_write_gltf: geometry and transport attributes read back bit for bit", "[gltf]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("gltf-write");
+  prt::Scene scene(ctx);
+  scene.load_mesh(kBunny);
+  scene.commit();
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.samples = 64;
+  prt_transport* raw = nullptr;
+  prt::check(prt_bake(scene.get(), &d, &raw), ctx.get());
+  prt::Transport t(raw);
+  const prt_transport_info info = t.info();
+  const prt_scene_data data = scene.data();
+  const std::vector<double> light = ctx.project_file(kStudio, [] {
+    prt_project_desc p = {sizeof p};
+    p.order = 2;
+    return p;
+  }());
+
+  for (const char* name : {"bake.glb", "bake.gltf"}) {
+    INFO(name);
+    const std::string path = dir.file(name);
+    prt::check(prt_transport_write_gltf(ctx.get(), t.get(), scene.get(), light.data(), 2, path.c_str()), ctx.get());
+    const tinygltf::Model m = load(path);
+    REQUIRE(m.meshes.size() == 1);
+    REQUIRE(m.meshes[0].primitives.size() == 1);
+    const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+    CHECK(p.mode == TINYGLTF_MODE_TRIANGLES);
+    CHECK(m.scenes.size() == 1);
+    CHECK(m.nodes.size() == 1);
+    CHECK(m.asset.version == "2.0");
+    const auto pos = elements<float>(m, p.attributes.at("POSITION"));
+    const auto nrm = elements<float>(m, p.attributes.at("NORMAL"));
+    REQUIRE(pos.size() == 3 * data.vertex_count);
+    REQUIRE(nrm.size() == 3 * data.vertex_count);
+    for (size_t i = 0; i < pos.size(); ++i) CHECK((same_bits(pos[i], data.positions[i]) && same_bits(nrm[i], data.normals[i])));
+    CHECK(p.attributes.count("COLOR_0") == 0);  // bunny_5k has no albedo of its own: grey
+    // POSITION's min and max bound it (required by the spec).
+    const tinygltf::Accessor& pa = m.accessors[size_t(p.attributes.at("POSITION"))];
+    REQUIRE(pa.minValues.size() == 3);
+    for (size_t i = 0; i < data.vertex_count; ++i)
+      for (int c = 0; c < 3; ++c)
+        CHECK((pos[3 * i + size_t(c)] >= pa.minValues[size_t(c)] && pos[3 * i + size_t(c)] <= pa.maxValues[size_t(c)]));
+    const auto idx = elements<uint32_t>(m, p.indices);
+    REQUIRE(idx.size() == 3 * data.corner_triangle_count);
+    CHECK(std::memcmp(idx.data(), data.corners, idx.size() * sizeof(uint32_t)) == 0);
+    // 9 coefficients of one channel: _PRT_T0.._PRT_T2, the last with 3 zeros.
+    CHECK(p.attributes.count("_PRT_T3") == 0);
+    for (int a = 0; a < 3; ++a) {
+      const auto col = elements<float>(m, p.attributes.at("_PRT_T" + std::to_string(a)));
+      REQUIRE(col.size() == 4 * info.vertex_count);
+      for (size_t v = 0; v < info.vertex_count; ++v)
+        for (int j = 0; j < 4; ++j) {
+          const size_t k = size_t(4 * a + j);
+          const float expect = k < 9 ? info.data[v * 9 + k] : 0.0f;
+          if (!same_bits(col[4 * v + size_t(j)], expect)) FAIL_CHECK("vertex " << v << " value " << k);
+        }
+    }
+    const tinygltf::Value& prt = p.extras.Get("prt");
+    REQUIRE(prt.IsObject());
+    CHECK(prt.Get("order").GetNumberAsInt() == 2);
+    CHECK(prt.Get("channels").GetNumberAsInt() == 1);
+    CHECK(prt.Get("coefficients_per_channel").GetNumberAsInt() == 9);
+    CHECK(prt.Get("attributes").GetNumberAsInt() == 3);
+    CHECK(prt.Get("units").Get<std::string>() == "radiance");
+    CHECK(prt.Get("type").Get<std::string>() == "shadowed");
+    CHECK(prt.Get("light_order").GetNumberAsInt() == 2);
+    const tinygltf::Value& l = prt.Get("light");
+    REQUIRE(l.ArrayLen() == 9);
+    // Doubles are written shortest-round-trip: the light comes back exactly.
+    for (int k = 0; k < 9; ++k)
+      for (int c = 0; c < 3; ++c) CHECK(l.Get(k).Get(c).GetNumberAsDouble() == light[size_t(3 * k + c)]);
+  }
+  // The same inputs give the same bytes.
+  const std::string again = dir.file("again.glb");
+  prt::check(prt_transport_write_gltf(ctx.get(), t.get(), scene.get(), light.data(), 2, again.c_str()), ctx.get());
+  CHECK(prt_test::read_file(again) == prt_test::read_file(dir.file("bake.glb")));
+}
+
+TEST_CASE("prt_transport_write_gltf: a coloured bake has three channels and COLOR_0", "[gltf]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("gltf-colour");
+  prt::Scene scene(ctx);
+  scene.load_mesh(kCornell);
+  scene.commit();
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.bounces = 1;
+  d.samples = 64;
+  prt_transport* raw = nullptr;
+  prt::check(prt_bake(scene.get(), &d, &raw), ctx.get());
+  prt::Transport t(raw);
+  const prt_transport_info info = t.info();
+  REQUIRE(info.channels == 3);
+  const std::string path = dir.file("cornell.glb");
+  prt::check(prt_transport_write_gltf(ctx.get(), t.get(), scene.get(), nullptr, 0, path.c_str()), ctx.get());
+  const tinygltf::Model m = load(path);
+  const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+  // 27 values per vertex: 7 VEC4 attributes, the last with one zero.
+  CHECK(p.attributes.count("_PRT_T6") == 1);
+  CHECK(p.attributes.count("_PRT_T7") == 0);
+  std::vector<float> row;
+  for (int a = 0; a < 7; ++a) {
+    const auto col = elements<float>(m, p.attributes.at("_PRT_T" + std::to_string(a)));
+    if (a == 0) row.assign(28 * info.vertex_count, NAN);
+    for (size_t v = 0; v < info.vertex_count; ++v)
+      for (int j = 0; j < 4; ++j) row[v * 28 + size_t(4 * a + j)] = col[4 * v + size_t(j)];
+  }
+  for (size_t v = 0; v < info.vertex_count; ++v) {
+    CHECK(std::memcmp(&row[v * 28], info.data + v * 27, 27 * sizeof(float)) == 0);  // R's 9, G's 9, B's 9
+    CHECK(row[v * 28 + 27] == 0.0f);
+  }
+  const prt_scene_data data = scene.data();
+  REQUIRE(p.attributes.count("COLOR_0") == 1);
+  const auto colour = elements<float>(m, p.attributes.at("COLOR_0"));
+  for (size_t v = 0; v < data.vertex_count; ++v)
+    for (int c = 0; c < 3; ++c)
+      CHECK(colour[3 * v + size_t(c)] == (data.has_albedo[v] ? data.albedo[3 * v + size_t(c)] : 1.0f));
+  const tinygltf::Value& prt = p.extras.Get("prt");
+  CHECK(prt.Get("channels").GetNumberAsInt() == 3);
+  CHECK(prt.Get("type").Get<std::string>() == "interreflected");
+  CHECK(!prt.Has("light"));
+}
+
+TEST_CASE("prt_transport_write_gltf refuses a transport of another scene and bad arguments", "[gltf][errors]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("gltf-errors");
+  prt::Scene bunny(ctx), cornell(ctx);
+  bunny.load_mesh(kBunny);
+  bunny.commit();
+  cornell.load_mesh(kCornell);
+  cornell.commit();
+  prt_bake_desc d = {sizeof d};
+  d.order = 1;
+  prt_transport* raw = nullptr;
+  prt::check(prt_bake(bunny.get(), &d, &raw), ctx.get());
+  prt::Transport t(raw);
+  d.first_vertex = 10;
+  d.vertex_count = 5;
+  prt::check(prt_bake(bunny.get(), &d, &raw), ctx.get());
+  prt::Transport range(raw);
+  const std::string path = dir.file("x.glb");
+  const double light[12] = {};
+  struct Bad {
+    prt_status status;
+    prt_status got;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {PRT_ERROR_INVALID_ARGUMENT, prt_transport_write_gltf(ctx.get(), t.get(), cornell.get(), nullptr, 0, path.c_str()),
+       "the transport has 2501 vertices, but the scene 76"},
+      {PRT_ERROR_INVALID_ARGUMENT, prt_transport_write_gltf(ctx.get(), range.get(), bunny.get(), nullptr, 0, path.c_str()),
+       "the transport has 5 vertices, but the scene 2501"},
+      {PRT_ERROR_INVALID_ARGUMENT, prt_transport_write_gltf(ctx.get(), nullptr, bunny.get(), nullptr, 0, path.c_str()),
+       "transport is NULL"},
+      {PRT_ERROR_INVALID_ARGUMENT, prt_transport_write_gltf(ctx.get(), t.get(), nullptr, nullptr, 0, path.c_str()),
+       "scene is NULL"},
+      {PRT_ERROR_INVALID_ARGUMENT, prt_transport_write_gltf(ctx.get(), t.get(), bunny.get(), light, 65, path.c_str()),
+       "light_order 65 is outside 0..64"},
+      {PRT_ERROR_IO, prt_transport_write_gltf(ctx.get(), t.get(), bunny.get(), light, 1, dir.file("no/such/x.glb").c_str()),
+       "no/such/x.glb"},
+  };
+  for (const Bad& b : bad) {
+    INFO(b.message);
+    CHECK(b.got == b.status);
+  }
+  // The messages, one call at a time (each call replaces the context's last error).
+  CHECK(prt_transport_write_gltf(ctx.get(), t.get(), cornell.get(), nullptr, 0, path.c_str()) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(std::string(prt_last_error(ctx.get())).find("the transport has 2501 vertices, but the scene 76") != std::string::npos);
+  CHECK(prt_transport_write_gltf(ctx.get(), t.get(), bunny.get(), light, 1, dir.file("no/such/x.glb").c_str()) == PRT_ERROR_IO);
+  CHECK(std::string(prt_last_error(ctx.get())).find("no/such/x.glb") != std::string::npos);
+  CHECK_FALSE(prt_test::file_exists(path));  // nothing was written by any failure
+}
