@@ -43,7 +43,8 @@ bool same_folder(const std::string& a, const std::string& b) {
 
 struct Bake final : BakeCommand {
   std::string& device;
-  std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report;
+  std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report,
+      gltf;
   int order = 2, bounces = 1, max_order = 0;
   std::string bounces_text, order_text = "2";
   prt_window window = PRT_WINDOW_NONE;
@@ -103,6 +104,10 @@ struct Bake final : BakeCommand {
     cmd->add_option("--report", report,
                     "Also write a JSON report of the bake (type, rays, samples, estimated error, times; docs/formats.md) "
                     "to FILE, with the other outputs (into the output folder together when FILE is in it)");
+    cmd->add_option("--gltf", gltf,
+                    "Also write the bake inside a glTF 2.0 asset (FILE.glb, or FILE.gltf with an embedded buffer): the "
+                    "geometry with the transport as _PRT_T0.. vertex attributes and the light in extras.prt "
+                    "(docs/formats.md), with the other outputs");
     cmd->add_flag("--error-map", error_map,
                   "Write transport.prtt with its error map: the standard error of every value (docs/formats.md; "
                   "prt-render --show error draws it)");
@@ -251,32 +256,48 @@ struct Bake final : BakeCommand {
       d.mesh = mesh.c_str();
       d.env = env.c_str();
     }
-    // --report: its folder is prepared now, before any work (created when its parent exists, and
-    // checked). The file joins the bake's own set when it is in the output folder; elsewhere it is
-    // staged into a set of its own, written before the bake's files are committed and moved into
-    // place right after them.
-    Report rep;
-    rep.self = this;
-    if (!report.empty()) {
-      std::tie(rep.folder, rep.name) = split_path(report);
-      if (rep.name.empty() || rep.name == "." || rep.name == "..")
-        throw Failure("--report '" + report + "': expected a file name, not a folder");
-      rep.own = std::make_unique<prt::OutputSet>(nullptr, rep.folder);
+    // --report and --gltf: each one's folder is prepared now, before any work (created when its
+    // parent exists, and checked). A file joins the bake's own set when it is in the output
+    // folder; elsewhere it is staged into a set of its own, written before the bake's files are
+    // committed and moved into place right after them.
+    Extras extras;
+    extras.self = this;
+    extras.ctx = ctx.get();
+    for (const auto& [option, path] : {std::pair<const char*, const std::string*>{"--report", &report},
+                                       std::pair<const char*, const std::string*>{"--gltf", &gltf}}) {
+      if (path->empty()) continue;
+      Extra e;
+      e.option = option;
+      e.shown = *path;
+      std::tie(e.folder, e.name) = split_path(*path);
+      if (e.name.empty() || e.name == "." || e.name == "..")
+        throw Failure(std::string(option) + " '" + *path + "': expected a file name, not a folder");
+      e.own = std::make_unique<prt::OutputSet>(nullptr, e.folder);
+      extras.items.push_back(std::move(e));
+    }
+    if (extras.items.size() == 2 && extras.items[0].name == extras.items[1].name &&
+        same_folder(extras.items[0].folder, extras.items[1].folder))
+      throw Failure("--report and --gltf name the same file " + gltf);
+    std::vector<double> light(3 * size_t(prt_sh_count(order == PRT_ORDER_AUTO ? (max_order ? max_order : 16) : order)));
+    if (!extras.items.empty()) {
       d.outputs = on_outputs;
-      d.outputs_user = &rep;
+      d.outputs_user = &extras;
+      d.light = light.data();
+      extras.light = light.data();
     }
     prt_homework_bake_result failed = {sizeof failed};
     prt::HomeworkBake b;
     try {
       b = prt::homework_bake(ctx.get(), d, &failed);
     } catch (const prt::Error& e) {
-      if (!rep.error.empty()) throw Failure(rep.error);
+      if (!extras.error.empty()) throw Failure(extras.error);
       if (failed.rejected) rejected(failed);
       const std::string field = "prt_homework_bake_desc.error_map: ";  // the library names its field
       if (std::string(e.what()).rfind(field, 0) == 0) throw Failure("--error-map: " + std::string(e.what()).substr(field.size()));
       throw;
     }
-    if (rep.in_own) rep.own->commit();
+    for (Extra& e : extras.items)
+      if (e.in_own) e.own->commit();
     for (const std::string& line : messages.held) std::fprintf(stderr, "%s\n", line.c_str());
     const std::string dir = b.result.output_dir;
     std::fprintf(stderr, "%s\n", summary(b.result).c_str());
@@ -285,6 +306,7 @@ struct Bake final : BakeCommand {
     written += dir + "/transport.prtt";
     if (b.result.files & PRT_HOMEWORK_FILE_ERROR_MAP) written += " (with its error map)";
     if (!report.empty()) written += ", " + report;
+    if (!gltf.empty()) written += ", " + gltf;
     std::fprintf(stderr, "prt: wrote %s\n", written.c_str());
     return 0;
   }
@@ -370,45 +392,64 @@ struct Bake final : BakeCommand {
     if (r.files & PRT_HOMEWORK_FILE_TRANSPORT_TXT) files += ", " + JsonObject::quote("transport.txt");
     files += ", " + JsonObject::quote("transport.prtt") + "]";
     j.raw("files", files);
+    j.string_or_null("gltf", gltf.empty() ? nullptr : gltf.c_str());
     // Last, measured as late as it can be: the whole command up to writing this file.
     j.number("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     return j.text();
   }
 
-  struct Report {
-    const Bake* self = nullptr;
-    std::string folder, name;
-    std::unique_ptr<prt::OutputSet> own;  // the report's folder, when it is not the output folder
+  // An output of the tool's own beside the bake's (--report, --gltf).
+  struct Extra {
+    const char* option = nullptr;
+    std::string shown, folder, name;
+    std::unique_ptr<prt::OutputSet> own;  // its folder, when it is not the output folder
     bool in_own = false;
-    std::string error;  // what went wrong writing it
+  };
+  struct Extras {
+    const Bake* self = nullptr;
+    prt_context* ctx = nullptr;
+    const double* light = nullptr;  // the bake's light, filled before on_outputs
+    std::vector<Extra> items;
+    std::string error;  // what went wrong writing one
   };
 
   static prt_status on_outputs(void* user, prt_output_set* set, const prt_homework_bake_result* r,
-                               const prt_transport*, const prt_transport*) {
-    auto* rep = static_cast<Report*>(user);
-    const std::string shown = rep->self->report;
+                               const prt_transport*, const prt_transport* radiance) {
+    auto* x = static_cast<Extras*>(user);
     try {
-      std::string staged;
-      if (same_folder(rep->folder, r->output_dir)) {
-        for (const char* mine : {"light.txt", "transport.txt", "transport.prtt"})
-          if (rep->name == mine)
-            throw Failure("--report " + shown + " would replace the bake's own " + std::string(r->output_dir) + "/" +
-                          mine);
-        const char* path = nullptr;
-        const prt_status s = prt_output_set_stage(set, rep->name.c_str(), &path);
-        if (s != PRT_OK) return s;  // the message is the context's
-        staged = path;
-      } else {
-        staged = rep->own->stage(rep->name);
-        rep->in_own = true;
+      for (Extra& e : x->items) {
+        std::string staged;
+        if (same_folder(e.folder, r->output_dir)) {
+          for (const char* mine : {"light.txt", "transport.txt", "transport.prtt"})
+            if (e.name == mine)
+              throw Failure(std::string(e.option) + " " + e.shown + " would replace the bake's own " +
+                            std::string(r->output_dir) + "/" + mine);
+          const char* path = nullptr;
+          const prt_status s = prt_output_set_stage(set, e.name.c_str(), &path);
+          if (s != PRT_OK) return s;  // the message is the context's
+          staged = path;
+        } else {
+          staged = e.own->stage(e.name);
+          e.in_own = true;
+        }
+        if (std::string(e.option) == "--report") {
+          write_staged(staged, x->self->report_json(*r), e.shown);
+        } else {
+          const prt_status s = prt_transport_write_gltf(x->ctx, radiance, r->scene, x->light, r->order, staged.c_str());
+          if (s != PRT_OK) {  // named by the path the user gave, not the temporary's
+            std::string m = prt_last_error(x->ctx);
+            const size_t at = m.find(staged);
+            if (at != std::string::npos) m.replace(at, staged.size(), e.shown);
+            throw Failure("--gltf: " + m);
+          }
+        }
       }
-      write_staged(staged, rep->self->report_json(*r), shown);
       return PRT_OK;
     } catch (const prt::Error& e) {
-      rep->error = e.what();
+      x->error = e.what();
       return e.status();
     } catch (const std::exception& e) {
-      rep->error = e.what();
+      x->error = e.what();
       return PRT_ERROR_IO;
     }
   }

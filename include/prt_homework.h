@@ -113,12 +113,15 @@ struct prt_homework_bake_result;
  * prt_output_set_stage(set, ...) under a name other than the bake's three (a name staged twice
  * lands as its last staging) and write it there; they replace their old versions together
  * with light.txt, transport.txt and transport.prtt, or none does. `result` is the result so far
- * (type, vertex_count, bake_seconds, stats, output_dir, and in files the files staged);
- * `transport` is the bake in PRT_UNITS_GEOMETRIC, `radiance` with the albedo applied
- * (prt_transport_stats, prt_transport_get). Return PRT_OK to go on; any other status fails
- * prt_homework_bake with it (and nothing is replaced): with the message a failed call left in
- * the context, else one that names the callback. It may call prt_output_set_stage and the calls
- * that take no context; not others on the same context. */
+ * (type, vertex_count, bake_seconds, stats, output_dir, order, and in files the files staged;
+ * its scene is the committed scene, borrowed for the call); `transport` is the bake in
+ * PRT_UNITS_GEOMETRIC, `radiance` with the albedo applied (prt_transport_stats,
+ * prt_transport_get); desc->light, when given, holds the light already. Return PRT_OK to go on;
+ * any other status fails prt_homework_bake with it (and nothing is replaced): with the message a
+ * failed call left in the context, else one that names the callback. It may call
+ * prt_output_set_stage, the writers prt_transport_write, prt_transport_write_error_map,
+ * prt_transport_write_gltf and prt_light_write (on the same context too: a failure's message is
+ * the one reported) and the calls that take no context; not others on the same context. */
 typedef prt_status (*prt_homework_outputs_fn)(void* user, prt_output_set* set,
                                               const struct prt_homework_bake_result* result,
                                               const prt_transport* transport, const prt_transport* radiance);

@@ -417,8 +417,10 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     check(prt_transport_write(ctx, h.radiance, staged("transport.prtt").c_str()));
   }
   if (in.outputs) {
+    if (in.light) std::memcpy(in.light, light.data(), light.size() * sizeof(double));
     auto so_far = std::make_unique<prt_homework_bake_result>(r);  // 4 KiB: not on the stack
     so_far->files = files;
+    so_far->scene = h.scene;  // borrowed for the call
     const prt_status s = in.outputs(in.outputs_user, h.set, so_far.get(), h.geometric, h.radiance);
     if (s != PRT_OK) {
       if (!prt::api::error_slot(ctx).empty()) throw Reported{s};
@@ -430,7 +432,7 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   check(prt_output_set_commit(h.set));
   r.files = files;
   r.stage = PRT_HOMEWORK_STAGE_DONE;
-  if (in.light) std::memcpy(in.light, light.data(), light.size() * sizeof(double));
+  if (in.light && !in.outputs) std::memcpy(in.light, light.data(), light.size() * sizeof(double));
   if (in.keep) {
     r.scene = h.scene, r.transport = h.geometric, r.radiance = h.radiance;
     h.scene = nullptr, h.geometric = nullptr, h.radiance = nullptr;
