@@ -298,7 +298,7 @@ typedef struct prt_mesh_desc {
 PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mesh,
                                       uint32_t* first_vertex);
 
-/* Loads a mesh file (.obj .ply .off .stl; docs/conventions.md section 5 has the vertex
+/* Loads a mesh file (.obj .ply .off .stl .gltf .glb; docs/conventions.md section 5 has the vertex
  * identity rule and the vertex order) and adds it as prt_scene_add_mesh does. The file's
  * vertices come first, in file order: file vertex i is vertex *first_vertex + i, always
  * (vertices on no face included; two file vertices are never merged, even when identical);
@@ -483,7 +483,8 @@ PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t,
 PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_transport* t, const char* path);
 
 /* Writes the bake inside a glTF 2.0 asset (docs/formats.md, "glTF output"), by the output rule
- * below: a binary .glb when path ends in .glb, else a .gltf with its buffer as a data URI. The
+ * below: a binary .glb when path ends in .glb (for a temporary of prt_output_set_stage, when its
+ * target does), else a .gltf with its buffer as a data URI. The
  * primitive holds scene's geometry (POSITION, NORMAL; COLOR_0, linear, when some vertex's own
  * albedo is not grey; the triangles as given, degenerate ones included) and the transport as
  * vertex attributes _PRT_T0, _PRT_T1, ..., each VEC4 FLOAT: a vertex's (order+1)^2 coefficients

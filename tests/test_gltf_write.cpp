@@ -4,6 +4,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -221,4 +222,43 @@ TEST_CASE("prt_transport_write_gltf refuses a transport of another scene and bad
   CHECK(prt_transport_write_gltf(ctx.get(), t.get(), bunny.get(), light, 1, dir.file("no/such/x.glb").c_str()) == PRT_ERROR_IO);
   CHECK(std::string(prt_last_error(ctx.get())).find("no/such/x.glb") != std::string::npos);
   CHECK_FALSE(prt_test::file_exists(path));  // nothing was written by any failure
+}
+
+TEST_CASE("prt bake --gltf writes the asset with the other outputs, or nothing", "[gltf][cli]") {
+  prt_test::TempDir dir("gltf-cli");
+  auto bake = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"bake", "--mesh", kCornell, "--env", kStudio, "--type", "unshadowed", "-o",
+                                     dir.file("out")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return prt_test::run_cli(args);
+  };
+  const prt_test::RunResult ok = bake({"--gltf", dir.file("out/cornell.glb")});
+  INFO(ok.err);
+  REQUIRE(ok.exit_code == 0);
+  CHECK(ok.err.find(dir.file("out/cornell.glb")) != std::string::npos);  // in the "wrote" line
+  const tinygltf::Model m = load(dir.file("out/cornell.glb"));
+  CHECK(m.meshes[0].primitives[0].extras.Get("prt").Get("light").ArrayLen() == 9);
+  // Elsewhere: its own folder, prepared before any work.
+  const prt_test::RunResult other = bake({"--gltf", dir.file("elsewhere.gltf")});
+  REQUIRE(other.exit_code == 0);
+  CHECK(load(dir.file("elsewhere.gltf")).meshes.size() == 1);
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Bad> bad = {
+      {{"--gltf", dir.file("out/transport.prtt")}, "--gltf " + dir.file("out/transport.prtt") + " would replace the bake's own"},
+      {{"--gltf", dir.file("no/such/x.glb")}, dir.file("no/such")},
+      {{"--gltf", dir.file("out") + "/"}, "--gltf '" + dir.file("out") + "/': expected a file name, not a folder"},
+      {{"--gltf", dir.file("out/r.json"), "--report", dir.file("out/r.json")}, "--report and --gltf name the same file"},
+  };
+  const std::string before = prt_test::read_file(dir.file("out/transport.prtt"));
+  for (const Bad& b : bad) {
+    const prt_test::RunResult r = bake(b.args);
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find(b.message) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line: the error
+    CHECK(prt_test::read_file(dir.file("out/transport.prtt")) == before);  // nothing replaced
+  }
 }

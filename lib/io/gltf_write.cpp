@@ -175,8 +175,14 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
 
 void write_gltf_file(const std::string& path, const prt_transport& t, const prt_scene& s, const double* light,
                      int light_order) {
-  const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
-                                           path.compare(path.size() - 4, 4, ".GLB") == 0);
+  // The target's extension decides: for a temporary of an output set (TARGET.prt-tmp.PID.SEQ,
+  // what prt_output_set_stage gives), its target's.
+  std::string name = path;
+  long pid = 0;
+  if (parse_temporary_name(name.substr(name.find_last_of('/') == std::string::npos ? 0 : name.find_last_of('/') + 1), &pid))
+    name = name.substr(0, name.rfind(".prt-tmp."));
+  const bool binary = name.size() >= 4 && (name.compare(name.size() - 4, 4, ".glb") == 0 ||
+                                           name.compare(name.size() - 4, 4, ".GLB") == 0);
   write_file(path, gltf_bytes(t, s, light, light_order, binary));
 }
 

@@ -603,7 +603,7 @@ class Scene:
         return first[0]
 
     def load_mesh(self, path):
-        """prt_scene_load_mesh (.obj .ply .off .stl); returns the index of its first vertex."""
+        """prt_scene_load_mesh (.obj .ply .off .stl .gltf .glb); returns the index of its first vertex."""
         first = ffi.new("uint32_t *")
         with self.context._lock:
             _check(lib.prt_scene_load_mesh(self._ptr, _path(path), first), self.context)
@@ -898,6 +898,22 @@ class Transport:
         else:
             with ctx._lock:
                 _check(call(ctx._ptr, self._ptr, _path(path)), ctx)
+
+    def write_gltf(self, path, scene, light=None):
+        """prt_transport_write_gltf: the bake inside a glTF 2.0 asset (docs/formats.md, "glTF
+        output"): a .glb for a path ending in .glb, else a .gltf with its buffer embedded. scene
+        is the Scene it was baked from (all of it); light (None, or a ((L+1)^2, 3) array) is
+        recorded in the primitive's extras.prt with its order L."""
+        if not isinstance(scene, Scene):
+            raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
+        if light is None:
+            ptr, order, keep = ffi.NULL, 0, None
+        else:
+            keep, order = _light_array(light)
+            ptr = ffi.from_buffer("double[]", keep)
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_write_gltf(ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)), ctx)
 
     @classmethod
     def read(cls, ctx, path):
