@@ -262,3 +262,162 @@ TEST_CASE("prt bake --gltf writes the asset with the other outputs, or nothing",
     CHECK(prt_test::read_file(dir.file("out/transport.prtt")) == before);  // nothing replaced
   }
 }
+
+namespace {
+
+// A glTF of its own graph: mesh "quad" (4 vertices with UVs, material "white" textured by an
+// external tex.png) used by node "a" and by node "b" (moved by x = 3), whose child "c" holds mesh
+// "roof" (the quad turned over, 0.5 above b). Written by tinygltf with its buffer as a data URI.
+void write_graph(const std::string& dir) {
+  const unsigned char png[] = {  // a 1x1 white PNG
+      0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00, 0x00,
+      0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x02, 0x00, 0x00, 0x00, 0x90, 0x77, 0x53, 0xde, 0x00, 0x00, 0x00,
+      0x0c, 0x49, 0x44, 0x41, 0x54, 0x08, 0xd7, 0x63, 0xf8, 0xff, 0xff, 0x3f, 0x00, 0x05, 0xfe, 0x02, 0xfe, 0xa7,
+      0x35, 0x81, 0x84, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+  prt_test::write_file(dir + "/tex.png", std::string(reinterpret_cast<const char*>(png), sizeof png));
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.buffers.resize(1);
+  auto view = [&](const void* p, size_t n) {
+    std::vector<unsigned char>& d = m.buffers[0].data;
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = d.size();
+    v.byteLength = n;
+    d.insert(d.end(), static_cast<const unsigned char*>(p), static_cast<const unsigned char*>(p) + n);
+    m.bufferViews.push_back(v);
+    return int(m.bufferViews.size() - 1);
+  };
+  auto accessor = [&](int v, int ct, size_t count, int type) {
+    tinygltf::Accessor a;
+    a.bufferView = v;
+    a.componentType = ct;
+    a.count = count;
+    a.type = type;
+    m.accessors.push_back(a);
+    return int(m.accessors.size() - 1);
+  };
+  auto quad = [&](const char* name, float y, float ny) {
+    const float pos[12] = {0, y, 0, 1, y, 0, 1, y, 1, 0, y, 1};
+    const float nrm[12] = {0, ny, 0, 0, ny, 0, 0, ny, 0, 0, ny, 0};
+    const float uv[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+    const uint32_t idx[6] = {0, 2, 1, 0, 3, 2};
+    tinygltf::Primitive p;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    p.attributes["POSITION"] = accessor(view(pos, sizeof pos), TINYGLTF_COMPONENT_TYPE_FLOAT, 4, TINYGLTF_TYPE_VEC3);
+    m.accessors.back().minValues = {0, y, 0};
+    m.accessors.back().maxValues = {1, y, 1};
+    p.attributes["NORMAL"] = accessor(view(nrm, sizeof nrm), TINYGLTF_COMPONENT_TYPE_FLOAT, 4, TINYGLTF_TYPE_VEC3);
+    p.attributes["TEXCOORD_0"] = accessor(view(uv, sizeof uv), TINYGLTF_COMPONENT_TYPE_FLOAT, 4, TINYGLTF_TYPE_VEC2);
+    p.indices = accessor(view(idx, sizeof idx), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, 6, TINYGLTF_TYPE_SCALAR);
+    p.material = 0;
+    tinygltf::Mesh mesh;
+    mesh.name = name;
+    mesh.primitives.push_back(p);
+    m.meshes.push_back(mesh);
+  };
+  quad("quad", 0, 1);
+  quad("roof", 0.5f, -1);
+  tinygltf::Image im;
+  im.uri = "tex.png";
+  m.images.push_back(im);
+  tinygltf::Texture tex;
+  tex.source = 0;
+  m.textures.push_back(tex);
+  tinygltf::Material mat;
+  mat.name = "white";
+  mat.pbrMetallicRoughness.baseColorTexture.index = 0;
+  m.materials.push_back(mat);
+  tinygltf::Node a, b, c;
+  a.name = "a", a.mesh = 0;
+  b.name = "b", b.mesh = 0, b.translation = {3, 0, 0}, b.children = {2};
+  c.name = "c", c.mesh = 1;
+  m.nodes = {a, b, c};
+  tinygltf::Scene s;
+  s.nodes = {0, 1};
+  m.scenes.push_back(s);
+  m.defaultScene = 0;
+  tinygltf::TinyGLTF w;
+  REQUIRE(w.WriteGltfSceneToFile(&m, dir + "/graph.gltf", false, true, true, false));
+}
+
+}  // namespace
+
+TEST_CASE("A glTF input keeps its graph, names, materials, UVs and images in the bake's glTF", "[gltf]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("gltf-roundtrip");
+  write_graph(dir.path);
+  prt::Scene scene(ctx);
+  scene.load_mesh(dir.file("graph.gltf"));
+  scene.commit();
+  REQUIRE(scene.vertex_count() == 12);  // quad twice (nodes a and b), roof once
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.samples = 64;
+  prt_transport* raw = nullptr;
+  prt::check(prt_bake(scene.get(), &d, &raw), ctx.get());
+  prt::Transport t(raw);
+  const prt_transport_info info = t.info();
+  for (const char* name : {"out.glb", "out.gltf"}) {
+    INFO(name);
+    prt::check(prt_transport_write_gltf(ctx.get(), t.get(), scene.get(), nullptr, 0, dir.file(name).c_str()), ctx.get());
+    const tinygltf::Model m = load(dir.file(name));
+    REQUIRE(m.nodes.size() == 3);
+    CHECK(m.nodes[0].name == "a");
+    CHECK(m.nodes[1].name == "b");
+    CHECK(m.nodes[2].name == "c");
+    CHECK(m.nodes[1].translation == std::vector<double>{3, 0, 0});
+    CHECK(m.nodes[1].children == std::vector<int>{2});
+    // Node b's use of "quad" has its own copy: its rows differ from a's.
+    REQUIRE(m.meshes.size() == 3);
+    CHECK(m.nodes[0].mesh == 0);
+    CHECK(m.nodes[2].mesh == 1);
+    CHECK(m.nodes[1].mesh == 2);
+    CHECK(m.meshes[2].name == "quad");
+    CHECK(m.meshes[1].name == "roof");
+    REQUIRE(m.materials.size() == 1);
+    CHECK(m.materials[0].name == "white");
+    CHECK(m.materials[0].pbrMetallicRoughness.baseColorTexture.index == 0);
+    // The image's bytes are in the asset now (a bufferView), as they were in tex.png.
+    REQUIRE(m.images.size() == 1);
+    REQUIRE(m.images[0].bufferView >= 0);
+    const tinygltf::BufferView& iv = m.bufferViews[size_t(m.images[0].bufferView)];
+    CHECK(std::string(m.buffers[size_t(iv.buffer)].data.begin() + long(iv.byteOffset),
+                      m.buffers[size_t(iv.buffer)].data.begin() + long(iv.byteOffset + iv.byteLength)) ==
+          prt_test::read_file(dir.file("tex.png")));
+    // Rows in the loader's order: a's quad (0..3), b's quad (4..7), then c's roof (8..11).
+    const int order_of_mesh[3] = {0, 2, 1};
+    size_t first = 0;
+    for (int mi : order_of_mesh) {
+      const tinygltf::Primitive& p = m.meshes[size_t(mi)].primitives[0];
+      CHECK(p.attributes.count("TEXCOORD_0") == 1);
+      CHECK(p.material == 0);
+      const tinygltf::Value& prt = p.extras.Get("prt");
+      CHECK(prt.Get("first_vertex").GetNumberAsInt() == int(first));
+      CHECK(prt.Get("vertex_count").GetNumberAsInt() == 4);
+      std::vector<float> got;
+      for (int a = 0; a < 3; ++a) {
+        const auto col = elements<float>(m, p.attributes.at("_PRT_T" + std::to_string(a)));
+        REQUIRE(col.size() == 16);
+        got.insert(got.end(), col.begin(), col.end());
+      }
+      for (size_t v = 0; v < 4; ++v)
+        for (size_t k = 0; k < 9; ++k) CHECK(same_bits(got[16 * (k / 4) + 4 * v + k % 4], info.data[(first + v) * 9 + k]));
+      first += 4;
+    }
+  }
+  // A scene of two meshes has no one graph to keep: one flattened primitive.
+  prt::Scene two(ctx);
+  two.load_mesh(dir.file("graph.gltf"));
+  two.load_mesh(kCornell);
+  two.commit();
+  prt_bake_desc u = {sizeof u};
+  u.order = 1;
+  prt::check(prt_bake(two.get(), &u, &raw), ctx.get());
+  prt::Transport tu(raw);
+  prt::check(prt_transport_write_gltf(ctx.get(), tu.get(), two.get(), nullptr, 0, dir.file("two.glb").c_str()), ctx.get());
+  const tinygltf::Model flat = load(dir.file("two.glb"));
+  CHECK(flat.meshes.size() == 1);
+  CHECK(flat.nodes.size() == 1);
+}

@@ -3,6 +3,7 @@
 // context's (or the thread's) last error message. No exception leaves this file.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <new>
@@ -275,6 +276,7 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
   return guard(scene->ctx, [&] {
     require(mesh != nullptr, "mesh is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(read_desc(mesh)), "prt_mesh_desc");
+    scene->mesh_sources.emplace_back();
     if (first_vertex) *first_vertex = first;
   });
 }
@@ -284,6 +286,10 @@ PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint3
   return guard(scene->ctx, [&] {
     require(path != nullptr, "path is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::load_mesh(path), path);
+    // The file, absolute (a glTF's graph is read again when the bake is written as glTF).
+    char* real = ::realpath(path, nullptr);
+    scene->mesh_sources.emplace_back(real ? real : path);
+    std::free(real);
     if (first_vertex) *first_vertex = first;
   });
 }

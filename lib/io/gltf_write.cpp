@@ -9,6 +9,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -19,6 +20,7 @@
 #include "bake/bake.hpp"
 #include "common/checked.hpp"
 #include "core/error.hpp"
+#include "common/read_file.hpp"
 #include "io/file.hpp"
 #include "scene/scene.hpp"
 
@@ -56,6 +58,157 @@ int add_accessor(tinygltf::Model& m, int view, int component, size_t count, int 
   return int(m.accessors.size() - 1);
 }
 
+// The transport's rows [first, first + count) as VEC4 attributes _PRT_T0.. of p.
+void add_transport(tinygltf::Model& m, tinygltf::Primitive& p, const prt_transport& t, size_t first, size_t count) {
+  const size_t row = size_t(prt_sh_count(t.order)) * size_t(t.channels), attributes = (row + 3) / 4;
+  std::vector<float> column(4 * count);
+  for (size_t a = 0; a < attributes; ++a) {
+    for (size_t i = 0; i < count; ++i)
+      for (size_t j = 0; j < 4; ++j) {
+        const size_t k = 4 * a + j;
+        column[4 * i + j] = k < row ? t.data[(first + i) * row + k] : 0.0f;
+      }
+    const int v = add_view(m, column.data(), column.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["_PRT_T" + std::to_string(a)] =
+        add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, count, TINYGLTF_TYPE_VEC4);
+  }
+}
+
+// extras.prt: what the attributes hold, which rows of the bake they are, and the light.
+tinygltf::Value prt_extras(const prt_transport& t, const double* light, int light_order, size_t first, size_t count) {
+  const size_t coeffs = size_t(prt_sh_count(t.order)), row = coeffs * size_t(t.channels);
+  tinygltf::Value::Object prt;
+  prt["version"] = tinygltf::Value(1);
+  prt["order"] = tinygltf::Value(t.order);
+  prt["channels"] = tinygltf::Value(t.channels);
+  prt["coefficients_per_channel"] = tinygltf::Value(int(coeffs));
+  prt["units"] = tinygltf::Value(std::string(t.units == PRT_UNITS_GEOMETRIC ? "geometric" : "radiance"));
+  prt["type"] = tinygltf::Value(std::string(t.type_known ? type_text(t.type) : "unknown"));
+  prt["attribute_prefix"] = tinygltf::Value(std::string("_PRT_T"));
+  prt["attributes"] = tinygltf::Value(int((row + 3) / 4));
+  prt["first_vertex"] = tinygltf::Value(double(first));
+  prt["vertex_count"] = tinygltf::Value(double(count));
+  if (light) {
+    tinygltf::Value::Array rgb;
+    for (int k = 0; k < prt_sh_count(light_order); ++k) {
+      tinygltf::Value::Array c;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double x = light[3 * size_t(k) + size_t(ch)];
+        if (!std::isfinite(x))
+          fail(PRT_ERROR_INVALID_ARGUMENT, "light[" + std::to_string(3 * k + ch) + "] is not finite");
+        c.emplace_back(x);
+      }
+      rgb.emplace_back(std::move(c));
+    }
+    prt["light_order"] = tinygltf::Value(light_order);
+    prt["light"] = tinygltf::Value(std::move(rgb));
+  }
+  return tinygltf::Value(std::move(prt));
+}
+
+bool ends_with(const std::string& s, const char* tail) {
+  const size_t n = std::strlen(tail);
+  if (s.size() < n) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - n + i])) != tail[i]) return false;
+  return true;
+}
+
+std::string serialise(tinygltf::Model& m, bool binary) {
+  std::ostringstream out;
+  tinygltf::TinyGLTF writer;
+  // Images keep their bytes (a bufferView) or their data URI as they are: never re-encoded.
+  writer.SetImageWriter(
+      [](const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) { return false; },
+      nullptr);
+  if (!writer.WriteGltfSceneToStream(&m, out, !binary, binary))
+    fail(PRT_ERROR_INTERNAL, "tinygltf could not serialise the glTF model");
+  return out.str();
+}
+
+// The bake of a scene loaded from one glTF file, written into that file's own asset: its nodes,
+// names, materials, UVs and images kept, each triangle primitive given the _PRT_T attributes of
+// its vertices in lib/mesh/gltf.cpp's order (the default scene's nodes depth first, a node's
+// triangle primitives with POSITION in order, a mesh used by two nodes there twice: each node
+// after the first to use a mesh gets a copy of it). Buffers and image files are embedded.
+std::string round_trip(const prt_transport& t, const prt_scene& s, const std::string& source, const double* light,
+                       int light_order, bool binary) {
+  tinygltf::Model m;
+  tinygltf::TinyGLTF reader;
+  reader.SetImageLoader(
+      [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+        return true;  // the images' bytes are kept, not decoded
+      },
+      nullptr);
+  std::string err, warn;
+  const bool ok = ends_with(source, ".glb") ? reader.LoadBinaryFromFile(&m, &err, &warn, source)
+                                            : reader.LoadASCIIFromFile(&m, &err, &warn, source);
+  if (!ok) fail(PRT_ERROR_IO, source + ": cannot read it again to keep its scene graph: " + err);
+  const std::string dir = source.substr(0, source.find_last_of('/') + 1);
+  if (m.buffers.empty()) m.buffers.resize(1);
+  for (tinygltf::Buffer& b : m.buffers) b.uri.clear();  // embedded (buffer 0: a .glb's BIN chunk)
+  // Images in files become bufferViews of their bytes; data URIs stay as they are.
+  for (tinygltf::Image& im : m.images) {
+    if (im.uri.empty() || im.uri.rfind("data:", 0) == 0) continue;
+    std::string bytes;
+    try {
+      bytes = read_whole_file(dir + im.uri);
+    } catch (const Error&) {
+      continue;  // left as a reference, relative to where the asset is written
+    }
+    im.bufferView = add_view(m, bytes.data(), bytes.size(), 0);
+    if (im.mimeType.empty()) im.mimeType = ends_with(im.uri, ".png") ? "image/png" : "image/jpeg";
+    im.uri.clear();
+  }
+  const int si = m.defaultScene >= 0 ? m.defaultScene : 0;
+  if (m.scenes.empty() || size_t(si) >= m.scenes.size())
+    fail(PRT_ERROR_BAD_INPUT, source + ": has no scene " + std::to_string(si) + " (changed since it was loaded?)");
+  const std::vector<tinygltf::Mesh> original = m.meshes;
+  std::vector<uint8_t> used(m.meshes.size(), 0);
+  size_t row = 0;
+  const size_t n = s.vertex_count();
+  std::vector<int> stack(m.scenes[size_t(si)].nodes.rbegin(), m.scenes[size_t(si)].nodes.rend());
+  while (!stack.empty()) {
+    const int ni = stack.back();
+    stack.pop_back();
+    if (ni < 0 || size_t(ni) >= m.nodes.size())
+      fail(PRT_ERROR_BAD_INPUT, source + ": node " + std::to_string(ni) + " does not exist");
+    int mi = m.nodes[size_t(ni)].mesh;
+    if (mi >= 0 && size_t(mi) < original.size()) {
+      if (used[size_t(mi)]) {  // a second use: a copy of its own
+        m.meshes.push_back(original[size_t(mi)]);
+        mi = int(m.meshes.size() - 1);
+        m.nodes[size_t(ni)].mesh = mi;
+      } else {
+        used[size_t(mi)] = 1;
+      }
+      for (tinygltf::Primitive& p : m.meshes[size_t(mi)].primitives) {
+        const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+        const auto pos = p.attributes.find("POSITION");
+        if (mode < TINYGLTF_MODE_TRIANGLES || mode > TINYGLTF_MODE_TRIANGLE_FAN || pos == p.attributes.end()) continue;
+        const size_t count = m.accessors.at(size_t(pos->second)).count;
+        if (row + count > n) {
+          row += count;
+          break;
+        }
+        add_transport(m, p, t, row, count);
+        tinygltf::Value::Object extras;
+        if (p.extras.IsObject()) extras = p.extras.Get<tinygltf::Value::Object>();
+        extras["prt"] = prt_extras(t, light, light_order, row, count);
+        p.extras = tinygltf::Value(std::move(extras));
+        row += count;
+      }
+    }
+    const std::vector<int>& children = m.nodes[size_t(ni)].children;
+    for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(*it);
+  }
+  if (row != n)
+    fail(PRT_ERROR_BAD_INPUT, source + ": its triangle primitives have " + (row > n ? "more" : "fewer") +
+                                  " vertices than the scene's " + std::to_string(n) + " (changed since it was loaded?)");
+  m.asset.generator = (m.asset.generator.empty() ? std::string() : m.asset.generator + "; ") + "prt " + prt_version();
+  return serialise(m, binary);
+}
+
 }  // namespace
 
 std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double* light, int light_order, bool binary) {
@@ -67,8 +220,8 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
   if (n == 0) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has no vertices: a glTF primitive needs some");
   if (n > size_t(std::numeric_limits<uint32_t>::max()))
     fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has more vertices than glTF's 32-bit indices address");
-  const size_t coeffs = size_t(prt_sh_count(t.order)), row = coeffs * size_t(t.channels);
-  const size_t attributes = (row + 3) / 4;
+  if (s.mesh_sources.size() == 1 && (ends_with(s.mesh_sources[0], ".gltf") || ends_with(s.mesh_sources[0], ".glb")))
+    return round_trip(t, s, s.mesh_sources[0], light, light_order, binary);
 
   tinygltf::Model m;
   m.asset.version = "2.0";
@@ -107,17 +260,7 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
     const int v = add_view(m, colour.data(), colour.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["COLOR_0"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
   }
-  // The transport: one VEC4 attribute per four values of a vertex's row.
-  std::vector<float> column(4 * n);
-  for (size_t a = 0; a < attributes; ++a) {
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = 0; j < 4; ++j) {
-        const size_t k = 4 * a + j;
-        column[4 * i + j] = k < row ? t.data[i * row + k] : 0.0f;
-      }
-    const int v = add_view(m, column.data(), column.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-    p.attributes["_PRT_T" + std::to_string(a)] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC4);
-  }
+  add_transport(m, p, t, 0, n);
   {
     const std::vector<uint32_t>& idx = s.file_corners;
     if (idx.empty()) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has no triangles: a glTF primitive needs some");
@@ -125,32 +268,8 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
     p.indices = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, idx.size(), TINYGLTF_TYPE_SCALAR);
   }
 
-  tinygltf::Value::Object prt;
-  prt["version"] = tinygltf::Value(1);
-  prt["order"] = tinygltf::Value(t.order);
-  prt["channels"] = tinygltf::Value(t.channels);
-  prt["coefficients_per_channel"] = tinygltf::Value(int(coeffs));
-  prt["units"] = tinygltf::Value(std::string(t.units == PRT_UNITS_GEOMETRIC ? "geometric" : "radiance"));
-  prt["type"] = tinygltf::Value(std::string(t.type_known ? type_text(t.type) : "unknown"));
-  prt["attribute_prefix"] = tinygltf::Value(std::string("_PRT_T"));
-  prt["attributes"] = tinygltf::Value(int(attributes));
-  if (light) {
-    tinygltf::Value::Array rgb;
-    for (int k = 0; k < prt_sh_count(light_order); ++k) {
-      tinygltf::Value::Array c;
-      for (int ch = 0; ch < 3; ++ch) {
-        const double x = light[3 * size_t(k) + size_t(ch)];
-        if (!std::isfinite(x))
-          fail(PRT_ERROR_INVALID_ARGUMENT, "light[" + std::to_string(3 * k + ch) + "] is not finite");
-        c.emplace_back(x);
-      }
-      rgb.emplace_back(std::move(c));
-    }
-    prt["light_order"] = tinygltf::Value(light_order);
-    prt["light"] = tinygltf::Value(std::move(rgb));
-  }
   tinygltf::Value::Object extras;
-  extras["prt"] = tinygltf::Value(std::move(prt));
+  extras["prt"] = prt_extras(t, light, light_order, 0, n);
   p.extras = tinygltf::Value(std::move(extras));
 
   tinygltf::Mesh mesh;
@@ -166,11 +285,7 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
   m.scenes.push_back(scene);
   m.defaultScene = 0;
   // A .gltf is one file: its buffer a data URI (tinygltf embeds a buffer without a uri).
-  std::ostringstream out;
-  tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&m, out, !binary, binary))
-    fail(PRT_ERROR_INTERNAL, "tinygltf could not serialise the glTF model");
-  return out.str();
+  return serialise(m, binary);
 }
 
 void write_gltf_file(const std::string& path, const prt_transport& t, const prt_scene& s, const double* light,

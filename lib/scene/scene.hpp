@@ -29,6 +29,8 @@ struct prt_scene {
   std::vector<uint32_t> triangles;
   std::vector<size_t> mesh_first_triangle = {0};
   std::vector<uint32_t> mesh_first_vertex;
+  // Per mesh: the file it was loaded from (absolute), or empty (prt_mesh_desc).
+  std::vector<std::string> mesh_sources;
   // Every triangle as given or as in the file (degenerate ones too), global indices: the
   // corner order of the homework's transport.txt.
   std::vector<uint32_t> file_corners;
