@@ -32,9 +32,13 @@ for type in unshadowed shadowed interreflection; do
   echo "== the homework scene (Mary), $type:"
   mkdir -p "$OUT/mary_$type"
   "$PRT" bake tests/data/games202/prt.xml --type "$type" -o "$OUT/mary_$type"
+  # Framed by the renderer's default camera, the environment behind her.
   "$RENDER" --mesh "$MARY" --light "$OUT/mary_$type/light.txt" --transport "$OUT/mary_$type/transport.txt" \
-    --homework-camera --exposure 1.65 -o "$OUT/mary_$type.png"
+    --background --exposure 1.65 -o "$OUT/mary_$type.png"
 done
+# The homework's own camera (prt.xml's), to compare with the course's WebGL page.
+"$RENDER" --mesh "$MARY" --light "$OUT/mary_shadowed/light.txt" --transport "$OUT/mary_shadowed/transport.txt" \
+  --homework-camera --exposure 1.65 -o "$OUT/mary_shadowed_homework_camera.png"
 "$RENDER" --mesh "$MARY" --light "$OUT/mary_shadowed/light.txt" --transport "$OUT/mary_shadowed/transport.prtt" \
   --background --width 256 --height 256 --exposure 1.65 --frames 36 --gif "$OUT/mary_turn.gif"
 
@@ -42,7 +46,7 @@ echo "== the Cornell box (interreflection, 2 bounces, 1024 samples, window nonne
 mkdir -p "$OUT/cornell"
 # The environment's sun rings at order 2 (-22% of its peak): the weakest window that leaves its
 # radiance non-negative (docs/lighting.md section 3).
-"$PRT" bake data/scenes/cornell/prt.xml --window nonneg -o "$OUT/cornell"
+"$PRT" bake data/scenes/cornell/prt.xml --window nonneg -o "$OUT/cornell" --gltf "$OUT/cornell/cornell.glb"
 "$RENDER" --mesh data/scenes/cornell/cornell_box_tess.obj --light "$OUT/cornell/light.txt" \
   --transport "$OUT/cornell/transport.prtt" --eye 278,273,-800 --target 278,273,0 --fov 39.3 --exposure 1 \
   -o "$OUT/cornell.png"
@@ -53,5 +57,7 @@ echo "  light_order2.txt, light_order8.txt      SH of $ENV (GAMES202 light.txt f
 echo "  mary_{unshadowed,shadowed,interreflection}/light.txt, transport.txt, transport.prtt"
 echo "                                          drop-in files for the homework's WebGL page + binary"
 echo "  mary_unshadowed.png, mary_shadowed.png, mary_interreflection.png   rendered by prt-render"
+echo "  mary_shadowed_homework_camera.png       the same through the homework's camera (its WebGL view)"
 echo "  mary_turn.gif                           the environment turning around Mary (36 frames)"
 echo "  cornell/transport.prtt, cornell.png     the Cornell box with colour bleeding"
+echo "  cornell/cornell.glb                     the same bake inside a glTF asset (_PRT_T* vertex attributes)"
