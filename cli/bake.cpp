@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <tuple>
 
 #include "common.hpp"
@@ -41,6 +42,20 @@ bool same_folder(const std::string& a, const std::string& b) {
   return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+// A check of an option that takes 0..max or auto (CLI11 puts the option's name before the message).
+std::function<std::string(const std::string&)> int_or_auto(int max) {
+  return [max](const std::string& v) -> std::string {
+    if (v == "auto") return "";
+    try {
+      size_t used = 0;
+      const int n = std::stoi(v, &used);
+      if (used == v.size() && n >= 0 && n <= max) return "";
+    } catch (...) {
+    }
+    return v + " is neither 0.." + std::to_string(max) + " nor auto";
+  };
+}
+
 struct Bake final : BakeCommand {
   std::string& device;
   std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report,
@@ -70,16 +85,7 @@ struct Bake final : BakeCommand {
     bounces_opt = cmd->add_option("--bounces", bounces_text,
                                   "Indirect bounces (interreflection): 0..64, or auto with --target-error (as many as the "
                                   "target needs)")
-                      ->check([](const std::string& v) -> std::string {
-                        if (v == "auto") return "";
-                        try {
-                          size_t used = 0;
-                          const int b = std::stoi(v, &used);
-                          if (used == v.size() && b >= 0 && b <= 64) return "";
-                        } catch (...) {
-                        }
-                        return "--bounces: " + v + " is neither 0..64 nor auto";
-                      })
+                      ->check(int_or_auto(64))
                       ->each([this](const std::string& v) { bounces = v == "auto" ? PRT_BOUNCES_AUTO : std::stoi(v); });
     samples_opt = cmd->add_option("--samples", samples,
                                   "Directions per vertex (default 1024; prt.xml: PRTSampleCount); with --target-error, "
@@ -114,16 +120,7 @@ struct Bake final : BakeCommand {
     cmd->add_option("--order,-l", order_text,
                     "Highest SH band L; or auto with --target-error: the smallest order whose truncation leaves the "
                     "exit radiance of a sample of vertices within E of --max-order's (docs/lighting.md)")
-        ->check([](const std::string& v) -> std::string {
-          if (v == "auto") return "";
-          try {
-            size_t used = 0;
-            const int l = std::stoi(v, &used);
-            if (used == v.size() && l >= 0 && l <= PRT_MAX_ORDER) return "";
-          } catch (...) {
-          }
-          return "--order: " + v + " is neither 0.." + std::to_string(PRT_MAX_ORDER) + " nor auto";
-        })
+        ->check(int_or_auto(PRT_MAX_ORDER))
         ->each([this](const std::string& v) { order = v == "auto" ? PRT_ORDER_AUTO : std::stoi(v); })
         ->capture_default_str();
     max_order_opt = cmd->add_option("--max-order", max_order,
