@@ -86,8 +86,12 @@ tinygltf::Value prt_extras(const prt_transport& t, const double* light, int ligh
   prt["type"] = tinygltf::Value(std::string(t.type_known ? type_text(t.type) : "unknown"));
   prt["attribute_prefix"] = tinygltf::Value(std::string("_PRT_T"));
   prt["attributes"] = tinygltf::Value(int((row + 3) / 4));
-  prt["first_vertex"] = tinygltf::Value(double(first));
-  prt["vertex_count"] = tinygltf::Value(double(count));
+  // Integers in the JSON where they fit tinygltf's int (a double, exact to 2^53, past it).
+  auto integer = [](size_t v) {
+    return v <= size_t(std::numeric_limits<int>::max()) ? tinygltf::Value(int(v)) : tinygltf::Value(double(v));
+  };
+  prt["first_vertex"] = integer(first);
+  prt["vertex_count"] = integer(count);
   if (light) {
     tinygltf::Value::Array rgb;
     for (int k = 0; k < prt_sh_count(light_order); ++k) {
