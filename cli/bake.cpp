@@ -30,13 +30,6 @@ int progress_bar(void* user, double fraction) {
   return 0;
 }
 
-// The folder and file name of an output path ("report.json" is ./report.json).
-std::pair<std::string, std::string> split_path(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return {".", path};
-  return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
-}
-
 bool same_folder(const std::string& a, const std::string& b) {
   struct stat sa, sb;
   return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
@@ -62,8 +55,7 @@ struct Bake final : BakeCommand {
       gltf;
   int order = 2, bounces = 1, max_order = 0;
   std::string bounces_text, order_text = "2";
-  prt_window window = PRT_WINDOW_NONE;
-  double window_width = 0;
+  WindowOptions window;
   uint32_t samples = 0, min_samples = 0;
   uint64_t seed = 0;
   double target_error = 0;
@@ -127,14 +119,7 @@ struct Bake final : BakeCommand {
                                     "The reference order of the truncation error: with --order auto the highest chosen (default 16); "
                                     "with a lower fixed order, that order's truncation error is measured and reported")
                         ->check(CLI::Range(1, PRT_MAX_ORDER));
-    static const std::map<std::string, prt_window> windows{
-        {"none", PRT_WINDOW_NONE}, {"hann", PRT_WINDOW_HANN}, {"lanczos", PRT_WINDOW_LANCZOS}, {"nonneg", PRT_WINDOW_NONNEG}};
-    cmd->add_option("--window", window,
-                    "Band window on the light against ringing: none, hann, lanczos or nonneg (docs/lighting.md)")
-        ->transform(CLI::CheckedTransformer(windows, CLI::ignore_case))
-        ->default_str("none");
-    cmd->add_option("--window-width", window_width, "hann and lanczos: the width W (default: the order)")
-        ->check(CLI::NonNegativeNumber);
+    add_window_options(cmd, window, "Band window on the light against ringing");
     cmd->add_option("--albedo", albedo, "Default albedo: R or R,G,B in [0, 1] (default 1)");
     sampler_opt = cmd->add_option("--sampler", sampler,
                                   "random, stratified, fibonacci, hemisphere or cosine (default: prt's default sampler, "
@@ -198,13 +183,12 @@ struct Bake final : BakeCommand {
     if (!progress) progress = isatty(2) != 0;
     if (order == PRT_ORDER_AUTO && !*target_opt)
       throw Failure("--order auto needs --target-error E (the relative truncation error allowed, e.g. 1e-3)");
-    if (window_width != 0 && window != PRT_WINDOW_HANN && window != PRT_WINDOW_LANCZOS)
-      throw Failure("--window-width is for --window hann or lanczos");
+    check_window_options(window);
     prt_homework_bake_desc d = {sizeof d};
     d.order = order;
     d.max_order = max_order;
-    d.window = window;
-    d.window_width = window_width;
+    d.window = window.window;
+    d.window_width = window.width;
     if (*type_opt) d.set |= PRT_HOMEWORK_SET_TYPE, d.type = parse_type(type);
     if (*bounces_opt) d.set |= PRT_HOMEWORK_SET_BOUNCES, d.bounces = bounces;
     if (*samples_opt) d.set |= PRT_HOMEWORK_SET_SAMPLES, d.samples = samples;
@@ -338,16 +322,7 @@ struct Bake final : BakeCommand {
              "sqrt(sum_vc (R_vc(order) - R_vc(max_order))^2 / sum_vc R_vc(max_order)^2), R_vc(n) = sum_{k<(n+1)^2} "
              "L_kc T_vk: the exit radiance (albedo 1, light unwindowed) of the sampled vertices");
     j.integer("truncation_vertices", uint64_t(r.truncation_vertices));
-    j.string("window", window == PRT_WINDOW_NONE ? "none" : window == PRT_WINDOW_HANN ? "hann"
-                        : window == PRT_WINDOW_LANCZOS ? "lanczos" : "nonneg");
-    if (window == PRT_WINDOW_HANN || window == PRT_WINDOW_LANCZOS)
-      j.number("window_width", r.window_parameter);
-    else
-      j.null("window_width");
-    if (window == PRT_WINDOW_NONNEG)
-      j.number("window_t", r.window_parameter);
-    else
-      j.null("window_t");
+    window_json(j, window.window, r.window_parameter);
     j.integer("vertices", uint64_t(r.vertex_count));
     j.integer("exact_vertices", uint64_t(s.exact_vertices));
     j.integer("rays", uint64_t(s.rays));

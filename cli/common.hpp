@@ -64,6 +64,34 @@ inline void add_env_options(CLI::App* cmd, EnvOptions& o) {
       ->default_str("float");
 }
 
+// The folder and file name of an output path ("report.json" is ./report.json).
+inline std::pair<std::string, std::string> split_path(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return {".", path};
+  return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
+}
+
+// --window and --window-width, shared by `light` and `bake` (docs/lighting.md).
+struct WindowOptions {
+  prt_window window = PRT_WINDOW_NONE;
+  double width = 0;
+};
+
+inline void add_window_options(CLI::App* cmd, WindowOptions& o, const std::string& what) {
+  static const std::map<std::string, prt_window> windows{
+      {"none", PRT_WINDOW_NONE}, {"hann", PRT_WINDOW_HANN}, {"lanczos", PRT_WINDOW_LANCZOS}, {"nonneg", PRT_WINDOW_NONNEG}};
+  cmd->add_option("--window", o.window, what + ": none, hann, lanczos or nonneg (docs/lighting.md)")
+      ->transform(CLI::CheckedTransformer(windows, CLI::ignore_case))
+      ->default_str("none");
+  cmd->add_option("--window-width", o.width, "hann and lanczos: the width W (default: the order)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+inline void check_window_options(const WindowOptions& o) {
+  if (o.width != 0 && o.window != PRT_WINDOW_HANN && o.window != PRT_WINDOW_LANCZOS)
+    throw Failure("--window-width is for --window hann or lanczos");
+}
+
 // Registers `bake` on app; returns a callable that runs it once parsed.
 struct BakeCommand {
   CLI::App* cmd = nullptr;

@@ -52,18 +52,12 @@ std::string bands_table(const std::vector<double>& rgb, int order) {
   return out;
 }
 
-std::pair<std::string, std::string> split(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return {".", path};
-  return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
-}
-
 struct Light final : BakeCommand {
   std::string& device;
   std::string env, order_text = "2", output, report;
   EnvOptions env_options;
-  prt_window window = PRT_WINDOW_NONE;
-  double window_width = 0, target_error = 0;
+  WindowOptions window;
+  double target_error = 0;
   int max_order = 16;
   bool bands = false;
   CLI::Option* target_opt = nullptr;
@@ -83,13 +77,7 @@ struct Light final : BakeCommand {
     max_opt = cmd->add_option("--max-order", max_order, "The reference order of --order auto and of the report's truncation_error")
                   ->check(CLI::Range(0, PRT_MAX_ORDER))
                   ->capture_default_str();
-    static const std::map<std::string, prt_window> windows{
-        {"none", PRT_WINDOW_NONE}, {"hann", PRT_WINDOW_HANN}, {"lanczos", PRT_WINDOW_LANCZOS}, {"nonneg", PRT_WINDOW_NONNEG}};
-    cmd->add_option("--window", window, "Band window against ringing: none, hann, lanczos or nonneg (docs/lighting.md)")
-        ->transform(CLI::CheckedTransformer(windows, CLI::ignore_case))
-        ->default_str("none");
-    cmd->add_option("--window-width", window_width, "hann and lanczos: the width W (default: the order)")
-        ->check(CLI::NonNegativeNumber);
+    add_window_options(cmd, window, "Band window against ringing");
     cmd->add_flag("--bands", bands, "Print the energy per band (light and diffuse irradiance) to stdout");
     cmd->add_option("--report", report, "Also write a JSON report (order, window, truncation error; docs/formats.md)");
     add_env_options(cmd, env_options);
@@ -123,8 +111,7 @@ struct Light final : BakeCommand {
     } else if (!*target_opt) {
       throw Failure("--order auto needs --target-error E (the relative truncation error allowed, e.g. 1e-3)");
     }
-    if (window_width != 0 && window != PRT_WINDOW_HANN && window != PRT_WINDOW_LANCZOS)
-      throw Failure("--window-width is for --window hann or lanczos");
+    check_window_options(window);
     if (bands && output == "-") throw Failure("--bands prints its table to stdout: give light.txt another -o FILE");
 
     prt::Context ctx = make_context(device);
@@ -154,7 +141,7 @@ struct Light final : BakeCommand {
       if (!is_ringing_warning(w)) warnings.push_back(w);
     std::vector<double> weights(order + 1);
     double parameter = 0;
-    prt::check(prt_light_window(ctx.get(), order, window, window_width, rgb.data(), weights.data(), &parameter),
+    prt::check(prt_light_window(ctx.get(), order, window.window, window.width, rgb.data(), weights.data(), &parameter),
                ctx.get());
     for (const std::string& w : ctx.warnings()) warnings.push_back(w);  // the light written rings (none)
 
@@ -195,12 +182,7 @@ struct Light final : BakeCommand {
     if (std::isnan(trunc)) j.null("truncation_error");  // a fixed order at or above --max-order
     else j.number("truncation_error", trunc);
     j.string("truncation_metric", "sqrt(sum_{l>order} sum_m sum_c L_lmc^2 / sum_{l<=max_order} sum_m sum_c L_lmc^2), unwindowed");
-    j.string("window", window == PRT_WINDOW_NONE ? "none" : window == PRT_WINDOW_HANN ? "hann"
-                        : window == PRT_WINDOW_LANCZOS ? "lanczos" : "nonneg");
-    if (window == PRT_WINDOW_HANN || window == PRT_WINDOW_LANCZOS) j.number("window_width", parameter);
-    else j.null("window_width");
-    if (window == PRT_WINDOW_NONNEG) j.number("window_t", parameter);
-    else j.null("window_t");
+    window_json(j, window.window, parameter);
     std::string w = "[";
     for (size_t l = 0; l < weights.size(); ++l) w += (l ? ", " : "") + printf_string("%.17g", weights[l]);
     j.raw("window_weights", w + "]");
@@ -210,7 +192,7 @@ struct Light final : BakeCommand {
     for (int c = 0; c < 3; ++c) r += (c ? ", " : "") + (hi[c] > 0 ? printf_string("%.17g", lo[c] / hi[c]) : std::string("null"));
     j.raw("min_over_max", r + "]");
     j.number("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
-    const auto [folder, name] = split(report);
+    const auto [folder, name] = split_path(report);
     if (name.empty() || name == "." || name == "..") throw Failure("--report '" + report + "': expected a file name, not a folder");
     auto set = std::make_unique<prt::OutputSet>(nullptr, folder);
     write_staged(set->stage(name), j.text(), report);

@@ -142,4 +142,21 @@ inline void write_staged(const std::string& path, const std::string& text, const
   if (!ok) throw std::runtime_error(shown + ": cannot write: " + std::strerror(err ? err : EIO));
 }
 
+inline const char* window_name(prt_window w) {
+  return w == PRT_WINDOW_NONE ? "none" : w == PRT_WINDOW_HANN ? "hann" : w == PRT_WINDOW_LANCZOS ? "lanczos" : "nonneg";
+}
+
+// The report's window members: window, window_width (hann, lanczos: W) and window_t (nonneg: t).
+inline void window_json(JsonObject& j, prt_window window, double parameter) {
+  j.string("window", window_name(window));
+  if (window == PRT_WINDOW_HANN || window == PRT_WINDOW_LANCZOS)
+    j.number("window_width", parameter);
+  else
+    j.null("window_width");
+  if (window == PRT_WINDOW_NONNEG)
+    j.number("window_t", parameter);
+  else
+    j.null("window_t");
+}
+
 }  // namespace prt_cli

@@ -261,9 +261,9 @@ TEST_CASE("prt_homework_bake_desc's order, max_order and window are checked, nam
       {-2, 0, 0, 0, 0, "prt_homework_bake_desc.order -2 is outside 0..64"},
       {2, 65, 0, 0, 0, "prt_homework_bake_desc.max_order 65 is outside 0..64"},
       {2, 0, 7, 0, 0, "prt_homework_bake_desc.window 7 is not a prt_window"},
-      {2, 0, PRT_WINDOW_NONNEG, 2, 0, "prt_homework_bake_desc.window_width applies to the hann and lanczos"},
-      {2, 0, PRT_WINDOW_HANN, -1, 0, "prt_homework_bake_desc.window_width -1"},
-      {2, 0, PRT_WINDOW_HANN, NAN, 0, "prt_homework_bake_desc.window_width nan"},
+      {2, 0, PRT_WINDOW_NONNEG, 2, 0, "prt_homework_bake_desc.window_width is 2.000000 but window nonneg takes no width"},
+      {2, 0, PRT_WINDOW_HANN, -1, 0, "prt_homework_bake_desc.window_width is -1.000000 (expected a finite width >= 0"},
+      {2, 0, PRT_WINDOW_HANN, NAN, 0, "prt_homework_bake_desc.window_width is nan (expected a finite width >= 0"},
   };
   for (const Bad& b : bad) {
     Messages m;

@@ -23,6 +23,7 @@
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "common/checked.hpp"
+#include "sh/window.hpp"
 #include "prt.h"
 
 namespace prt::api {
@@ -124,10 +125,6 @@ Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_co
   return t;
 }
 
-const char* window_field_name(prt_window w) {
-  return w == PRT_WINDOW_NONE ? "none" : w == PRT_WINDOW_HANN ? "hann" : w == PRT_WINDOW_LANCZOS ? "lanczos" : "nonneg";
-}
-
 struct Handles {
   prt_output_set* set = nullptr;
   prt_scene* scene = nullptr;
@@ -165,16 +162,9 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
           "truncation error the order must meet");
   // Measured with an automatic order, and for a fixed order below a max_order given.
   const bool measure = auto_order || (in.max_order > 0 && in.order < in.max_order);
-  const int window_in = enum_int(in.window);
-  require(window_in >= PRT_WINDOW_NONE && window_in <= PRT_WINDOW_NONNEG,
-          "prt_homework_bake_desc.window " + std::to_string(window_in) + " is not a prt_window");
   prt_window window;
   std::memcpy(&window, &in.window, sizeof window);
-  require(std::isfinite(in.window_width) && in.window_width >= 0,
-          "prt_homework_bake_desc.window_width " + std::to_string(in.window_width) + " is not a finite number >= 0");
-  require(in.window_width == 0 || window == PRT_WINDOW_HANN || window == PRT_WINDOW_LANCZOS,
-          "prt_homework_bake_desc.window_width applies to the hann and lanczos windows only (window is " +
-              std::string(window_field_name(window)) + ")");
+  prt::check_window(window, in.window_width, "prt_homework_bake_desc.window_width", "prt_homework_bake_desc.window");
   const int type_in = enum_int(in.type);
   if (in.set & PRT_HOMEWORK_SET_TYPE)
     require(type_in >= 0 && type_in <= PRT_TRANSPORT_INTERREFLECTED,
@@ -416,8 +406,8 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   } else {
     check(prt_transport_write(ctx, h.radiance, staged("transport.prtt").c_str()));
   }
+  if (in.light) std::memcpy(in.light, light.data(), light.size() * sizeof(double));  // outputs may use it
   if (in.outputs) {
-    if (in.light) std::memcpy(in.light, light.data(), light.size() * sizeof(double));
     auto so_far = std::make_unique<prt_homework_bake_result>(r);  // 4 KiB: not on the stack
     so_far->files = files;
     so_far->scene = h.scene;  // borrowed for the call
@@ -432,7 +422,6 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   check(prt_output_set_commit(h.set));
   r.files = files;
   r.stage = PRT_HOMEWORK_STAGE_DONE;
-  if (in.light && !in.outputs) std::memcpy(in.light, light.data(), light.size() * sizeof(double));
   if (in.keep) {
     r.scene = h.scene, r.transport = h.geometric, r.radiance = h.radiance;
     h.scene = nullptr, h.geometric = nullptr, h.radiance = nullptr;

@@ -84,8 +84,9 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   o.auto_bounces = d.bounces == PRT_BOUNCES_AUTO;
   if (o.auto_bounces && !(d.type == PRT_TRANSPORT_INTERREFLECTED && d.target_error > 0))
     bad("bounces PRT_BOUNCES_AUTO needs type interreflected and a target_error (the error that chooses them)");
-  if (!o.auto_bounces && (d.bounces < 0 || d.bounces > 64))
-    bad("bounces " + std::to_string(d.bounces) + " is outside [0, 64] (or PRT_BOUNCES_AUTO, -1)");
+  if (!o.auto_bounces && (d.bounces < 0 || d.bounces > kMaxBounces))
+    bad("bounces " + std::to_string(d.bounces) + " is outside [0, " + std::to_string(kMaxBounces) +
+        "] (or PRT_BOUNCES_AUTO, -1)");
   o.bounces = d.type == PRT_TRANSPORT_INTERREFLECTED ? (o.auto_bounces ? kMaxBounces : d.bounces) : 0;
   if (d.samples > kMaxSamples)
     bad("samples " + std::to_string(d.samples) + " exceeds " + std::to_string(kMaxSamples));

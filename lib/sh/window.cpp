@@ -94,10 +94,10 @@ const char* window_name(prt_window w) {
   return "?";
 }
 
-void check_window(prt_window window, double width, const std::string& what) {
+void check_window(prt_window window, double width, const std::string& what, const std::string& window_what) {
   if (window != PRT_WINDOW_NONE && window != PRT_WINDOW_HANN && window != PRT_WINDOW_LANCZOS &&
       window != PRT_WINDOW_NONNEG)
-    fail(PRT_ERROR_INVALID_ARGUMENT, "window " + std::to_string(int(window)) + " is not a prt_window");
+    fail(PRT_ERROR_INVALID_ARGUMENT, window_what + " " + std::to_string(int(window)) + " is not a prt_window");
   if (!std::isfinite(width) || width < 0)
     fail(PRT_ERROR_INVALID_ARGUMENT, what + " is " + std::to_string(width) + " (expected a finite width >= 0; 0: the order)");
   if ((window == PRT_WINDOW_NONE || window == PRT_WINDOW_NONNEG) && width != 0)

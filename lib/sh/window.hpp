@@ -44,7 +44,8 @@ Window make_window(prt_window window, double width, int order, const double* lig
                    const std::string& what = "window_width");
 
 // Checks a window and its width (as make_window) without building it.
-void check_window(prt_window window, double width, const std::string& what = "window_width");
+void check_window(prt_window window, double width, const std::string& what = "window_width",
+                  const std::string& window_what = "window");
 
 // Multiplies band l of light (3(order+1)^2 values) by weights[l].
 void apply_window(double* light, int order, const std::vector<double>& weights);
