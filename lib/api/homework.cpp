@@ -162,8 +162,8 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
           "truncation error the order must meet");
   // Measured with an automatic order, and for a fixed order below a max_order given.
   const bool measure = auto_order || (in.max_order > 0 && in.order < in.max_order);
-  prt_window window;
-  std::memcpy(&window, &in.window, sizeof window);
+  // Read as an int first (checked_enum): loading a value outside prt_window as one is UB.
+  const prt_window window = prt::api::checked_enum(in.window, PRT_WINDOW_NONNEG, "prt_homework_bake_desc.window", "prt_window");
   prt::check_window(window, in.window_width, "prt_homework_bake_desc.window_width", "prt_homework_bake_desc.window");
   const int type_in = enum_int(in.type);
   if (in.set & PRT_HOMEWORK_SET_TYPE)
