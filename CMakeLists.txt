@@ -89,6 +89,7 @@ add_library(prt_core STATIC
   lib/io/transport_txt.cpp
   lib/io/prtt.cpp
   lib/io/gltf_write.cpp
+  lib/io/exr_write.cpp
   lib/io/file.cpp
   lib/common/read_file.cpp
   lib/common/text.cpp
@@ -98,6 +99,7 @@ add_library(prt_core STATIC
   lib/bake/samples.cpp
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
+  lib/bake/texels.cpp
   lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

@@ -287,6 +287,10 @@ typedef struct prt_mesh_desc {
   size_t vertex_count;
   const uint32_t* indices; /* triangle_count x 3, each < vertex_count */
   size_t triangle_count;
+  /* Appended in 0.4 (an older caller's smaller size leaves them 0): */
+  const float* uv;         /* vertex_count x 2 texture coordinates (u, v), v up (OBJ's; glTF's
+                              v is 1 - this), finite: UV set 0 of a texel bake; NULL: none */
+  size_t uv_stride;        /* bytes, a multiple of 4, at least 8; 0 = packed (2 floats) */
 } prt_mesh_desc;
 
 /* Adds a mesh; its vertices follow those of earlier meshes (*first_vertex, may be NULL, gets
@@ -325,6 +329,10 @@ typedef struct prt_scene_data {
   const uint32_t* triangles;  /* triangle_count x 3 */
   size_t corner_triangle_count; /* every triangle as given or as in the files, in order */
   const uint32_t* corners;    /* corner_triangle_count x 3 (transport.txt's corner order) */
+  /* Appended in 0.4: */
+  const float* corner_uv0;    /* corner_triangle_count x 3 x 2: each corner's UV set 0 (v up),
+                                 NaN for a corner without; NULL when no mesh has set 0 */
+  const float* corner_uv1;    /* the same for UV set 1 (glTF TEXCOORD_1) */
 } prt_scene_data;
 
 PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* out);
@@ -430,6 +438,11 @@ typedef struct prt_transport_info {
                             (0 where exact): unbiased for the hemisphere samplers, 1.5-4x too
                             large for the sphere ones (docs/accuracy.md); NULL when not known
                             (read from a file without an error map) */
+  /* Appended in 0.4: */
+  uint32_t texel_width;  /* a texel bake (prt_bake_texels): its atlas, vertex_count = width x */
+  uint32_t texel_height; /* height rows, row y * width + x; 0 and 0 for a per-vertex transport */
+  const float* coverage; /* a texel bake: per texel, 1 baked, 0.5 filled by the gutter, 0 empty;
+                            else NULL */
 } prt_transport_info;
 
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info);
@@ -494,6 +507,44 @@ PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_tra
  * light's coefficients. t must be a whole bake of scene (its vertex count). */
 PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
                                            const double* light, int light_order, const char* path);
+
+/* ---------------------------------------------------------------------------------------
+ * Baking per texel (docs/conventions.md section 7, docs/formats.md "Texel transport")
+ * ------------------------------------------------------------------------------------- */
+
+/* prt_texel_desc.gutter: no dilation. */
+#define PRT_GUTTER_NONE (-1)
+
+typedef struct prt_texel_desc {
+  size_t size;
+  uint32_t width, height; /* the atlas in texels, 1..16384 each */
+  int uv_set;             /* 0 or 1: the meshes' UV set (OBJ vt and prt_mesh_desc.uv are set 0,
+                             glTF TEXCOORD_n is set n) */
+  int gutter;             /* texels of dilation around the charts, 1..64; 0 = 4;
+                             PRT_GUTTER_NONE = none */
+} prt_texel_desc;
+
+/* Bakes transport at texel centres of a UV atlas instead of at vertices: every traced triangle
+ * with UVs in set uv_set is rasterised into width x height texels (texel (x, y), y = 0 the top
+ * row, has its centre at u = (x + 0.5) / width, v = 1 - (y + 0.5) / height); a texel whose
+ * centre is inside a triangle takes the surface point there, a texel the triangle only partly
+ * covers takes the triangle's surface point nearest its centre; position, normal and albedo are
+ * interpolated from the corners' vertices, and the point is baked as a vertex is (every type,
+ * sampler and target_error; desc's first_vertex and vertex_count must be 0). Then the gutter:
+ * `gutter` rings of empty texels around the baked ones take the mean of their baked or filled
+ * 8-neighbours, so bilinear filtering does not bleed black. *out has width x height rows
+ * (prt_transport_info.texel_width/height and coverage); empty texels are 0. Meshes without the
+ * UV set are occluders only. Context warnings: texels whose centre two triangles cover
+ * (overlapping charts, with the count), triangles with a corner without UVs or of zero UV area.
+ * No traced triangle with UVs is PRT_ERROR_BAD_INPUT. */
+PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
+                                   prt_transport** out);
+
+/* Writes a texel bake as an OpenEXR image (docs/formats.md, "Texel transport"), by the output
+ * rule below: FLOAT channels T0..T{k-1} (one channel) or R.T0.., G.T0.., B.T0.. (three), and
+ * coverage; header attributes prt.order, prt.channels, prt.units, prt.type, prt.uv_set,
+ * prt.gutter. A per-vertex transport is PRT_ERROR_INVALID_ARGUMENT. */
+PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport* t, const char* path);
 
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);

@@ -17,9 +17,11 @@
 #include "core/error.hpp"
 #include "env/cube.hpp"
 #include "bake/bake.hpp"
+#include "bake/texels.hpp"
 #include "env/project.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
+#include "io/exr_write.hpp"
 #include "io/gltf_write.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/scene.hpp"
@@ -322,6 +324,8 @@ PRT_API prt_status prt_scene_get_data(const prt_scene* scene, prt_scene_data* ou
     d.triangles = scene->triangles.data();
     d.corner_triangle_count = scene->file_corners.size() / 3;
     d.corners = scene->file_corners.data();
+    d.corner_uv0 = scene->corner_uv[0].empty() ? nullptr : scene->corner_uv[0].data();
+    d.corner_uv1 = scene->corner_uv[1].empty() ? nullptr : scene->corner_uv[1].data();
     write_desc(out, d);
   });
 }
@@ -355,6 +359,17 @@ PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_tra
   });
 }
 
+PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
+                                   prt_transport** out) {
+  if (!scene) return null_handle("scene");
+  return guard(scene->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    require(texels != nullptr, "texels is NULL");
+    *out = nullptr;
+    *out = prt::bake_texels(*scene, bake_desc_of(desc), read_desc(texels)).release();
+  });
+}
+
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info) {
   return guard(nullptr, [&] {
     require(t != nullptr, "transport is NULL");
@@ -367,6 +382,9 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
     d.vertex_count = t->vertex_count;
     d.data = t->data.data();
     d.std_error = t->std_error.empty() ? nullptr : t->std_error.data();
+    d.texel_width = t->texel_width;
+    d.texel_height = t->texel_height;
+    d.coverage = t->coverage.empty() ? nullptr : t->coverage.data();
     write_desc(info, d);
   });
 }
@@ -410,6 +428,15 @@ PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_tra
     require(t != nullptr, "transport is NULL");
     require(path != nullptr, "path is NULL");
     prt::write_transport_file(path, *t, true);
+  });
+}
+
+PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport* t, const char* path) {
+  return guard(ctx, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(path != nullptr, "path is NULL");
+    require(t->texel_width > 0, "the transport is per vertex, not a texel bake (prt_bake_texels)");
+    prt::write_texel_exr(path, *t);
   });
 }
 

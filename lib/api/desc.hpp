@@ -44,11 +44,12 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(layout), F_(ldr), F_(precision), F_(
 #undef S_
 #define S_ prt_mesh_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(positions), F_(position_stride), F_(normals), F_(normal_stride), F_(albedo),
-                F_(albedo_stride), F_(vertex_count), F_(indices), F_(triangle_count));
+                F_(albedo_stride), F_(vertex_count), F_(indices), F_(triangle_count), F_(uv), F_(uv_stride));
 #undef S_
 #define S_ prt_scene_data
 PRT_DESC_LAYOUT(S_, F_(size), F_(vertex_count), F_(positions), F_(normals), F_(albedo), F_(has_albedo),
-                F_(triangle_count), F_(triangles), F_(corner_triangle_count), F_(corners));
+                F_(triangle_count), F_(triangles), F_(corner_triangle_count), F_(corners), F_(corner_uv0),
+                F_(corner_uv1));
 #undef S_
 #define S_ prt_bake_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(type), F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed),
@@ -56,7 +57,11 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(type), F_(bounces), F_(samples), F_(
                 F_(progress_user), F_(target_error), F_(min_samples), F_(first_vertex), F_(vertex_count));
 #undef S_
 #define S_ prt_transport_info
-PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data), F_(std_error));
+PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data), F_(std_error),
+                F_(texel_width), F_(texel_height), F_(coverage));
+#undef S_
+#define S_ prt_texel_desc
+PRT_DESC_LAYOUT(S_, F_(size), F_(width), F_(height), F_(uv_set), F_(gutter));
 #undef S_
 #define S_ prt_bake_stats
 PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(order), F_(vertices), F_(exact_vertices), F_(rays), F_(samples_min),
@@ -84,7 +89,7 @@ static_assert(desc_layout_complete<prt_device_info>() && desc_layout_complete<pr
                   desc_layout_complete<prt_project_desc>() && desc_layout_complete<prt_mesh_desc>() &&
                   desc_layout_complete<prt_scene_data>() && desc_layout_complete<prt_bake_desc>() &&
                   desc_layout_complete<prt_transport_info>() && desc_layout_complete<prt_homework_scene>() &&
-                  desc_layout_complete<prt_bake_stats>(),
+                  desc_layout_complete<prt_bake_stats>() && desc_layout_complete<prt_texel_desc>(),
               "a descriptor's field table (DescLayout) does not match prt.h");
 
 // Checks a descriptor's size field; returns the bytes of the struct the caller has.

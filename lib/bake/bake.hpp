@@ -27,6 +27,12 @@ struct prt_transport {
   // What the bake did (prt_transport_stats); for a transport read from a file, what the file
   // records (estimated_error -1 when it has no error map).
   prt_bake_stats stats = {sizeof(prt_bake_stats)};
+  // A texel bake (lib/bake/texels.cpp): the atlas (vertex_count = width * height rows, row
+  // y * width + x), each texel's coverage (1 baked, 0.5 gutter, 0 empty), and how it was made;
+  // width 0 for a per-vertex transport.
+  uint32_t texel_width = 0, texel_height = 0;
+  std::vector<float> coverage;
+  int uv_set = 0, gutter = 0;
 };
 
 namespace prt {

@@ -91,6 +91,23 @@ MeshData mesh_from_desc(const prt_mesh_desc& d) {
       }
     }
   }
+  if (d.uv) {
+    // Texture coordinates (UV set 0), per vertex: each corner gets its vertex's.
+    const size_t us = d.uv_stride ? d.uv_stride : 2 * sizeof(float);
+    if (us < 2 * sizeof(float)) bad("uv_stride " + std::to_string(us) + " is smaller than 2 floats");
+    if (us % sizeof(float) != 0)
+      bad("uv_stride is " + std::to_string(us) + ", not a multiple of " + std::to_string(sizeof(float)) +
+          " (the size of a float)");
+    checked_mul(d.vertex_count - 1, us, "prt_mesh_desc.uv_stride");
+    std::vector<float> uv(2 * d.vertex_count);
+    for (size_t v = 0; v < d.vertex_count; ++v) {
+      const float* t = at(d.uv, us, v);
+      if (!std::isfinite(t[0]) || !std::isfinite(t[1])) bad("vertex " + std::to_string(v) + " has a non-finite uv");
+      uv[2 * v] = t[0], uv[2 * v + 1] = t[1];
+    }
+    m.corner_uv[0].reserve(2 * m.file_corners.size());
+    for (uint32_t v : m.file_corners) m.corner_uv[0].insert(m.corner_uv[0].end(), &uv[2 * size_t(v)], &uv[2 * size_t(v)] + 2);
+  }
   return m;
 }
 

@@ -594,6 +594,28 @@ struct Loader {
       any_albedo = true;
     }
 
+    // TEXCOORD_0 and _1 for texel bakes, v flipped to OBJ's (v up; docs/conventions.md §5).
+    std::vector<float> uvs[2];
+    for (int set = 0; set < 2; ++set) {
+      const std::string name = "TEXCOORD_" + std::to_string(set);
+      const int uv_acc = attr(name.c_str());
+      if (uv_acc < 0) continue;
+      size_t n = 0;
+      const std::vector<double> uv = read(uv_acc, where, name.c_str(), TINYGLTF_TYPE_VEC2, any_int, &n);
+      if (n != nv)
+        bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") has " + std::to_string(n) +
+            " elements, POSITION " + std::to_string(nv));
+      uvs[set].resize(2 * nv);
+      for (size_t i = 0; i < nv; ++i) {
+        if (!std::isfinite(uv[2 * i]) || !std::isfinite(uv[2 * i + 1]))
+          bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") element " +
+              std::to_string(i) + " is not finite");
+        uvs[set][2 * i] = float(uv[2 * i]);
+        uvs[set][2 * i + 1] = float(1.0 - uv[2 * i + 1]);
+      }
+      any_uv[set] = true;
+    }
+
     // Faces, one per triangle; a mirror reverses the winding.
     for (size_t t = 0; t < n_tri; ++t) {
       const uint32_t c[3] = {list[3 * t], det < 0 ? list[3 * t + 2] : list[3 * t + 1],
@@ -602,6 +624,7 @@ struct Loader {
         m.corner_vertex.push_back(uint32_t(base) + v);
         corner_nrm.push_back(nrm.empty() ? nullptr : &nrm[3 * size_t(v)]);
         corner_alb.push_back(alb.empty() ? nullptr : &alb[3 * size_t(v)]);
+        for (int set = 0; set < 2; ++set) corner_uv[set].push_back(uvs[set].empty() ? nullptr : &uvs[set][2 * size_t(v)]);
       }
       m.face_start.push_back(uint32_t(m.corner_vertex.size()));
     }
@@ -613,13 +636,16 @@ struct Loader {
     if (n_tri) ++triangle_primitives;
     kept_normals.push_back(std::move(nrm));
     kept_albedo.push_back(std::move(alb));
+    for (auto& uv : uvs) kept_uv.push_back(std::move(uv));
   }
 
   // Per corner and per vertex, pointers into the primitives' arrays until the FileMesh is
   // filled (whether any primitive has normals or albedo is known only at the end). The arrays
   // are moved into kept_*, which keeps their storage where the pointers point.
   std::vector<const float*> corner_nrm, corner_alb, vertex_nrm, vertex_alb;
-  std::vector<std::vector<float>> kept_normals, kept_albedo;
+  std::vector<std::vector<float>> kept_normals, kept_albedo, kept_uv;
+  std::vector<const float*> corner_uv[2];
+  bool any_uv[2] = {false, false};
   size_t triangle_primitives = 0;
 
   void node(int index, const Mat4& parent, std::vector<uint8_t>& visited, size_t depth) {
@@ -672,6 +698,12 @@ struct Loader {
           std::copy(vertex_nrm[v], vertex_nrm[v] + 3, &m.vertex_normal[3 * v]);
           m.vertex_has_normal[v] = 1;
         }
+    }
+    for (int set = 0; set < 2; ++set) {
+      if (!any_uv[set]) continue;
+      m.corner_uv[set].assign(2 * nc, std::numeric_limits<float>::quiet_NaN());
+      for (size_t c = 0; c < nc; ++c)
+        if (corner_uv[set][c]) std::copy(corner_uv[set][c], corner_uv[set][c] + 2, &m.corner_uv[set][2 * c]);
     }
     if (any_albedo) {
       // Primitives without material or COLOR_0 have the default material's albedo, 1.

@@ -224,6 +224,10 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
         corner_out[c] = number(m.corner_vertex[c], &corner_n[3 * size_t(c)],
                                has_albedo ? &m.corner_albedo[3 * size_t(c)] : nullptr);
       out.file_corners.push_back(corner_out[c]);
+      for (int set = 0; set < 2; ++set)
+        if (!m.corner_uv[set].empty())
+          out.corner_uv[set].insert(out.corner_uv[set].end(), &m.corner_uv[set][2 * size_t(c)],
+                                    &m.corner_uv[set][2 * size_t(c)] + 2);
     }
     if (tri_ok[t])
       out.triangles.insert(out.triangles.end(), out.file_corners.end() - 3, out.file_corners.end());

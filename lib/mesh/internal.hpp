@@ -32,6 +32,9 @@ struct FileMesh {
   std::vector<uint8_t> corner_has_normal;
   std::vector<float> corner_albedo;     // 3 per corner, or empty: no colour in the file
   std::vector<uint8_t> corner_has_albedo;
+  // Texture coordinates of UV sets 0 and 1: 2 per corner, (u, v) with v up (OBJ's; glTF's v is
+  // flipped on reading), NaN for a corner without; empty when the file has none of that set.
+  std::vector<float> corner_uv[2];
   // Per file vertex, for the vertices on no face (which have no corner): the file's own vertex
   // normal and colour (PLY, OFF), or empty.
   std::vector<float> vertex_normal;     // 3 per file vertex

@@ -24,6 +24,11 @@ struct MeshData {
   // included): 3 vertex indices each. The homework's transport.txt has one line per corner of
   // these (conventions section 4).
   std::vector<uint32_t> file_corners;
+  // Texture coordinates of UV sets 0 and 1 per corner of file_corners: 2 floats each, (u, v)
+  // with v up (docs/conventions.md section 5), NaN for a corner without; empty when the file
+  // has none of that set. Texel bakes rasterise these (lib/bake/texels.cpp); they never split
+  // a vertex.
+  std::vector<float> corner_uv[2];
   // What the loader dropped or repaired, for a warning: degenerate triangles, vertices on no
   // face (kept in place), normals computed because the file had none.
   size_t degenerate_triangles = 0;

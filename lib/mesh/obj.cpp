@@ -18,13 +18,15 @@ namespace {
 struct ObjScan {
   std::vector<float> v;  // 3 per `v`
   std::vector<float> vn;
-  size_t v_count = 0, vn_count = 0;
+  std::vector<float> vt;  // 2 per `vt` (u, v; a third coordinate is ignored)
+  size_t v_count = 0, vn_count = 0, vt_count = 0;
   size_t file_size = 0;
   std::vector<uint32_t> face_start{0};
   std::vector<size_t> face_line;
   std::vector<int> face_material;    // index into material_names, -1: none
   std::vector<long long> corner_v;   // 0-based, resolved, not yet range-checked
   std::vector<long long> corner_vn;  // 0-based, resolved, or kNone
+  std::vector<long long> corner_vt;  // 0-based, resolved, or kNone
   std::vector<std::string> material_names;
   std::vector<std::pair<std::string, size_t>> mtllibs;  // name as written, line
   static constexpr long long kNone = std::numeric_limits<long long>::min();
@@ -56,7 +58,21 @@ ObjScan scan_obj(const std::string& path) {
     if (c0 != 'v' && c0 != 'f' && c0 != 'm' && c0 != 'u') continue;
     tokenize(line, tok);
     const std::string_view key = tok[0];
-    if (key == "v" || key == "vn") {
+    if (key == "vt") {
+      // u [v [w]]: v defaults to 0 (the OBJ spec), w is not used.
+      const size_t number = s.vt_count + 1;
+      if (tok.size() < 2) obj_fail(path, line_no, "texture coordinate " + std::to_string(number) + " has no u");
+      float uv[2] = {0.0f, 0.0f};
+      for (size_t k = 0; k < 2 && k + 1 < tok.size(); ++k) {
+        if (!parse_float(tok[1 + k], uv[k]))
+          obj_fail(path, line_no, "texture coordinate " + std::to_string(number) + ": '" +
+                                      std::string(tok[1 + k]) + "' is not a number");
+        if (!std::isfinite(uv[k]))
+          obj_fail(path, line_no, "texture coordinate " + std::to_string(number) + " is not finite");
+      }
+      s.vt.insert(s.vt.end(), uv, uv + 2);
+      ++s.vt_count;
+    } else if (key == "v" || key == "vn") {
       const bool is_v = key == "v";
       const size_t number = (is_v ? s.v_count : s.vn_count) + 1;
       if (tok.size() < 4)
@@ -101,18 +117,20 @@ ObjScan scan_obj(const std::string& path) {
         const std::string_view tv = t.substr(0, s1);
         std::string_view tvn;
         bool ok = true;
+        long long ivt = ObjScan::kNone;
         if (s1 != std::string_view::npos) {
           const std::string_view rest = t.substr(s1 + 1);
           const size_t s2 = rest.find('/');
           const std::string_view tvt = rest.substr(0, s2);
-          long long dummy;
-          if (!tvt.empty() && !parse_int(tvt, dummy)) ok = false;
+          if (!tvt.empty() && (!parse_int(tvt, ivt) || ivt == 0)) ok = false;
           if (s2 != std::string_view::npos) tvn = rest.substr(s2 + 1);
         }
         long long iv = 0, ivn = ObjScan::kNone;
         if (!ok || !parse_int(tv, iv) || iv == 0 || (!tvn.empty() && !parse_int(tvn, ivn)) ||
             ivn == 0)
           obj_fail(path, line_no, "malformed face corner '" + std::string(t) + "'");
+        if (ivt == ObjScan::kNone) s.corner_vt.push_back(ObjScan::kNone);
+        else s.corner_vt.push_back(ivt < 0 ? (long long)s.vt_count + ivt : ivt - 1);
         // Negative indices count back from the last `v`/`vn` read so far; positive ones may
         // point forward (OpenMesh accepts that too). Ranges are checked after the scan.
         s.corner_v.push_back(iv < 0 ? (long long)s.v_count + iv : iv - 1);
@@ -154,6 +172,11 @@ ObjScan scan_obj(const std::string& path) {
                      std::to_string(s.corner_v[c] < 0 ? s.corner_v[c] : s.corner_v[c] + 1) +
                      " (resolved), but the file has " + std::to_string(s.v_count) +
                      " vertices");
+      const long long tc = s.corner_vt[c];
+      if (tc != ObjScan::kNone && (tc < 0 || tc >= (long long)s.vt_count))
+        obj_fail(path, s.face_line[f],
+                 "face refers to texture coordinate " + std::to_string(tc < 0 ? tc : tc + 1) +
+                     " (resolved), but the file has " + std::to_string(s.vt_count) + " texture coordinates");
       const long long n = s.corner_vn[c];
       if (n != ObjScan::kNone && (n < 0 || n >= (long long)s.vn_count))
         obj_fail(path, s.face_line[f],
@@ -282,6 +305,16 @@ FileMesh load_obj(const std::string& path, std::vector<std::string>& warnings) {
     if (log != rec.normal_log_vertex.size())
       fail(PRT_ERROR_BAD_INPUT, path + ": OpenMesh set " + std::to_string(rec.normal_log_vertex.size()) +
                                     " corner normals, expected " + std::to_string(log));
+  }
+
+  // Texture coordinates (UV set 0), per corner; NaN for a corner without one. They do not
+  // split vertices (the identity rule is the normal's and albedo's): a texel bake reads them
+  // per corner (lib/bake/texels.cpp).
+  if (s.vt_count > 0) {
+    m.corner_uv[0].assign(2 * n_corners, std::numeric_limits<float>::quiet_NaN());
+    for (size_t c = 0; c < n_corners; ++c)
+      if (s.corner_vt[c] != ObjScan::kNone)
+        std::copy(&s.vt[2 * size_t(s.corner_vt[c])], &s.vt[2 * size_t(s.corner_vt[c])] + 2, &m.corner_uv[0][2 * c]);
   }
 
   // Materials: Kd from the .mtl files (relative to the obj's folder, as OpenMesh looks for

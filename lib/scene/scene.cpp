@@ -40,6 +40,24 @@ uint32_t scene_add(prt_scene& s, const MeshData& m, const std::string& name) {
   }
   for (uint32_t i : m.triangles) s.triangles.push_back(uint32_t(first + i));
   for (uint32_t i : m.file_corners) s.file_corners.push_back(uint32_t(first + i));
+  // Which file triangles are traced: `triangles` is the file's list less the degenerate ones,
+  // in order, so one walk pairs them.
+  for (size_t t = 0, next = 0; 3 * t < m.file_corners.size(); ++t) {
+    const bool traced = 3 * next < m.triangles.size() &&
+                        std::equal(&m.file_corners[3 * t], &m.file_corners[3 * t] + 3, &m.triangles[3 * next]);
+    s.file_traced.push_back(traced ? 1 : 0);
+    next += traced;
+  }
+  // UV sets: NaN for the corners of meshes without one, from the first mesh that has it.
+  const size_t corners_before = s.file_corners.size() - m.file_corners.size();
+  for (int set = 0; set < 2; ++set) {
+    std::vector<float>& uv = s.corner_uv[set];
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    if (m.corner_uv[set].empty() && uv.empty()) continue;
+    uv.resize(2 * corners_before, nan);
+    if (m.corner_uv[set].empty()) uv.resize(2 * s.file_corners.size(), nan);
+    else uv.insert(uv.end(), m.corner_uv[set].begin(), m.corner_uv[set].end());
+  }
   s.mesh_first_triangle.push_back(s.triangles.size() / 3);
   s.mesh_first_vertex.push_back(uint32_t(first));
   for (const std::string& w : m.warnings) s.warnings.push_back(name + ": " + w);

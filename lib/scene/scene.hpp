@@ -34,6 +34,11 @@ struct prt_scene {
   // Every triangle as given or as in the file (degenerate ones too), global indices: the
   // corner order of the homework's transport.txt.
   std::vector<uint32_t> file_corners;
+  // Per triangle of file_corners: 1 when it is traced (in `triangles`), 0 when degenerate.
+  std::vector<uint8_t> file_traced;
+  // UV sets 0 and 1 per corner of file_corners (2 floats, v up), NaN for a corner without one;
+  // empty when no mesh has that set. What a texel bake rasterises (lib/bake/texels.cpp).
+  std::vector<float> corner_uv[2];
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
   // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
   std::vector<std::string> warnings;

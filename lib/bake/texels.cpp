@@ -1,0 +1,320 @@
+// Transport per texel: rasterising the UV atlas, baking its surface points, the gutter.
+//
+// The points are baked as extra vertices of a copy of the scene that are on no triangle (so
+// they are never hit and change no vertex's normal): the Baker then gives them everything a
+// vertex gets (the closed form, exact vertices, samplers, the target-error passes) and, for
+// interreflection, gathers their bounces from the scene's vertices' transport, which is what
+// the hits interpolate. The copy's BVH is built again over the same triangles.
+#include "bake/texels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "bake/options.hpp"
+#include "common/checked.hpp"
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "scene/scene.hpp"
+#include "sh/sh.hpp"
+
+namespace prt {
+
+namespace {
+
+// cross(b - a, c - a), evaluated from the smaller of a and b (lexicographically): an edge's two
+// triangles walk it in opposite directions and so get exactly opposite values, which the
+// top-left rule needs to give a centre on the edge to exactly one of them.
+double edge(const double* a, const double* b, double cx, double cy) {
+  if (a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])) return (b[0] - a[0]) * (cy - a[1]) - (b[1] - a[1]) * (cx - a[0]);
+  return -((a[0] - b[0]) * (cy - b[1]) - (a[1] - b[1]) * (cx - b[0]));
+}
+
+// Whether a centre on the edge a -> b (value 0) belongs to this triangle: of the edge's two
+// directions exactly one is owned.
+bool owns(const double* a, const double* b) { return b[1] > a[1] || (b[1] == a[1] && b[0] < a[0]); }
+
+struct TexelState {
+  uint32_t triangle = 0;
+  float w[3] = {0, 0, 0};  // barycentrics of the point, per file corner of the triangle
+  double dist = INFINITY;  // edge texels: distance of the centre to the point (texels)
+  uint8_t kind = 0;        // 0 none, 1 partly covered (nearest point), 2 centre inside
+  uint8_t multi = 0;       // the centre is inside two or more triangles
+};
+
+// The point of segment a-b nearest (cx, cy): its parameter t in [0, 1] and squared distance.
+void nearest_on_segment(const double* a, const double* b, double cx, double cy, double* t, double* d2) {
+  const double ex = b[0] - a[0], ey = b[1] - a[1];
+  const double len2 = ex * ex + ey * ey;
+  double s = len2 > 0 ? ((cx - a[0]) * ex + (cy - a[1]) * ey) / len2 : 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  const double dx = a[0] + s * ex - cx, dy = a[1] + s * ey - cy;
+  *t = s;
+  *d2 = dx * dx + dy * dy;
+}
+
+}  // namespace
+
+TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uint32_t height) {
+  TexelPoints out;
+  out.width = width, out.height = height;
+  const std::vector<float>& uv = s.corner_uv[uv_set];
+  std::vector<TexelState> st(size_t(width) * height);
+  const size_t n_tri = s.file_corners.size() / 3;
+  for (size_t t = 0; t < n_tri && !uv.empty(); ++t) {
+    if (!s.file_traced[t]) continue;
+    const float* c = &uv[6 * t];
+    bool finite = true;
+    for (int i = 0; i < 6; ++i) finite = finite && std::isfinite(c[i]);
+    if (!finite) {
+      // A mesh without the set has NaN at every corner; count only meshes that have it.
+      bool any = false;
+      for (int i = 0; i < 6; ++i) any = any || std::isfinite(c[i]);
+      out.without_uv += any;
+      continue;
+    }
+    // Texel space: x = u W, y = (1 - v) H (exact in double for float u, v and W, H <= 2^14).
+    double p[3][2];
+    for (int i = 0; i < 3; ++i) p[i][0] = double(c[2 * i]) * width, p[i][1] = (1.0 - double(c[2 * i + 1])) * height;
+    int k[3] = {0, 1, 2};  // the corners in counter-clockwise order (edge functions positive inside)
+    double area = edge(p[0], p[1], p[2][0], p[2][1]);
+    if (area < 0) std::swap(k[1], k[2]), area = -area;
+    if (!(area > 0)) {
+      ++out.zero_uv_area;
+      continue;
+    }
+    ++out.triangles;
+    const double* a = p[k[0]];
+    const double* b = p[k[1]];
+    const double* e = p[k[2]];
+    const double lo_x = std::min({a[0], b[0], e[0]}), hi_x = std::max({a[0], b[0], e[0]});
+    const double lo_y = std::min({a[1], b[1], e[1]}), hi_y = std::max({a[1], b[1], e[1]});
+    const long x0 = std::max(0L, long(std::floor(lo_x))), x1 = std::min(long(width) - 1, long(std::ceil(hi_x)) - 1);
+    const long y0 = std::max(0L, long(std::floor(lo_y))), y1 = std::min(long(height) - 1, long(std::ceil(hi_y)) - 1);
+    const double* ring[4] = {a, b, e, a};
+    for (long y = y0; y <= y1; ++y)
+      for (long x = x0; x <= x1; ++x) {
+        TexelState& ts = st[size_t(y) * width + size_t(x)];
+        const double cx = double(x) + 0.5, cy = double(y) + 0.5;
+        const double e0 = edge(b, e, cx, cy), e1 = edge(e, a, cx, cy), e2 = edge(a, b, cx, cy);
+        const bool in = (e0 > 0 || (e0 == 0 && owns(b, e))) && (e1 > 0 || (e1 == 0 && owns(e, a))) &&
+                        (e2 > 0 || (e2 == 0 && owns(a, b)));
+        if (in) {
+          if (ts.kind == 2) {
+            ts.multi = 1;
+            continue;
+          }
+          ts.kind = 2, ts.triangle = uint32_t(t), ts.dist = 0;
+          ts.w[k[0]] = float(e0 / area), ts.w[k[1]] = float(e1 / area), ts.w[k[2]] = float(e2 / area);
+          continue;
+        }
+        if (ts.kind == 2) continue;
+        // Partly covered? The square and the triangle overlap unless the square lies wholly
+        // outside one edge (with the bounding boxes overlapping: the separating axis test).
+        if (!(double(x) < hi_x && double(x + 1) > lo_x && double(y) < hi_y && double(y + 1) > lo_y)) continue;
+        bool separated = false;
+        for (int i = 0; i < 3 && !separated; ++i) {
+          double most = -INFINITY;
+          for (int q = 0; q < 4; ++q)
+            most = std::max(most, edge(ring[i], ring[i + 1], double(x + (q & 1)), double(y + (q >> 1))));
+          separated = most <= 0;
+        }
+        if (separated) continue;
+        // The triangle's point nearest the centre (on an edge: the centre is outside).
+        double best = INFINITY, best_t = 0;
+        int best_edge = 0;
+        for (int i = 0; i < 3; ++i) {
+          double tt, d2;
+          nearest_on_segment(ring[i], ring[i + 1], cx, cy, &tt, &d2);
+          if (d2 < best) best = d2, best_t = tt, best_edge = i;
+        }
+        const double dist = std::sqrt(best);
+        if (ts.kind == 1 && !(dist < ts.dist)) continue;
+        ts.kind = 1, ts.triangle = uint32_t(t), ts.dist = dist;
+        ts.w[0] = ts.w[1] = ts.w[2] = 0;
+        ts.w[k[best_edge]] = float(1.0 - best_t);
+        ts.w[k[(best_edge + 1) % 3]] = float(best_t);
+      }
+  }
+  // The points, in texel order.
+  for (size_t i = 0; i < st.size(); ++i) {
+    const TexelState& ts = st[i];
+    if (ts.kind == 0) continue;
+    out.overlapped += ts.multi;
+    out.texel.push_back(uint32_t(i));
+    out.inside.push_back(ts.kind == 2);
+    const uint32_t* v = &s.file_corners[3 * size_t(ts.triangle)];
+    double pos[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, alb[3] = {0, 0, 0};
+    bool has_albedo = true;
+    for (int j = 0; j < 3; ++j) {
+      const double w = ts.w[j];
+      for (int a = 0; a < 3; ++a) {
+        pos[a] += w * s.positions[3 * size_t(v[j]) + size_t(a)];
+        nrm[a] += w * s.normals[3 * size_t(v[j]) + size_t(a)];
+        alb[a] += w * s.albedo[3 * size_t(v[j]) + size_t(a)];
+      }
+      has_albedo = has_albedo && s.has_albedo[v[j]];
+    }
+    double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    if (!(len > 1e-12)) {
+      // Opposed corner normals: the triangle's own (in its winding).
+      const float* p0 = &s.positions[3 * size_t(v[0])];
+      const float* p1 = &s.positions[3 * size_t(v[1])];
+      const float* p2 = &s.positions[3 * size_t(v[2])];
+      const double u[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+      const double w[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+      nrm[0] = u[1] * w[2] - u[2] * w[1], nrm[1] = u[2] * w[0] - u[0] * w[2], nrm[2] = u[0] * w[1] - u[1] * w[0];
+      len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    }
+    for (int a = 0; a < 3; ++a) {
+      out.positions.push_back(float(pos[a]));
+      out.normals.push_back(float(nrm[a] / len));
+      out.albedo.push_back(has_albedo ? std::clamp(float(alb[a]), 0.0f, 1.0f) : 0.0f);
+    }
+    out.has_albedo.push_back(has_albedo);
+  }
+  return out;
+}
+
+void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::vector<float>& coverage,
+                   std::vector<float>& values, std::vector<float>* extra) {
+  std::vector<uint32_t> ring;
+  std::vector<float> mean, mean_extra;
+  for (int r = 0; r < rings; ++r) {
+    ring.clear(), mean.clear(), mean_extra.clear();
+    for (uint32_t y = 0; y < height; ++y)
+      for (uint32_t x = 0; x < width; ++x) {
+        const size_t i = size_t(y) * width + x;
+        if (coverage[i] != 0) continue;
+        size_t n = 0;
+        const size_t at = mean.size();
+        mean.resize(at + row, 0.0f);
+        if (extra) mean_extra.resize(at + row, 0.0f);
+        std::vector<double> sum(row, 0.0), sum_extra(extra ? row : 0, 0.0);
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const long nx = long(x) + dx, ny = long(y) + dy;
+            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= long(width) || ny >= long(height)) continue;
+            const size_t j = size_t(ny) * width + size_t(nx);
+            if (coverage[j] == 0) continue;
+            ++n;
+            for (size_t q = 0; q < row; ++q) sum[q] += values[j * row + q];
+            if (extra)
+              for (size_t q = 0; q < row; ++q) sum_extra[q] += (*extra)[j * row + q];
+          }
+        if (n == 0) {
+          mean.resize(at);
+          if (extra) mean_extra.resize(at);
+          continue;
+        }
+        ring.push_back(uint32_t(i));
+        for (size_t q = 0; q < row; ++q) mean[at + q] = float(sum[q] / double(n));
+        if (extra)
+          for (size_t q = 0; q < row; ++q) mean_extra[at + q] = float(sum_extra[q] / double(n));
+      }
+    if (ring.empty()) break;
+    // Applied after the scan, so each ring sees only the texels filled before it.
+    for (size_t j = 0; j < ring.size(); ++j) {
+      const size_t i = ring[j];
+      coverage[i] = 0.5f;
+      std::copy(&mean[j * row], &mean[j * row] + row, &values[i * row]);
+      if (extra) std::copy(&mean_extra[j * row], &mean_extra[j * row] + row, &(*extra)[i * row]);
+    }
+  }
+}
+
+std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& td) {
+  auto bad = [](const std::string& m) { fail(PRT_ERROR_INVALID_ARGUMENT, "prt_texel_desc: " + m); };
+  if (!s.committed) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene is not committed (prt_scene_commit)");
+  if (td.width < 1 || td.width > kMaxTexelSide) bad("width " + std::to_string(td.width) + " is outside 1.." + std::to_string(kMaxTexelSide));
+  if (td.height < 1 || td.height > kMaxTexelSide)
+    bad("height " + std::to_string(td.height) + " is outside 1.." + std::to_string(kMaxTexelSide));
+  if (uint64_t(td.width) * td.height > kMaxTexels)
+    bad(std::to_string(td.width) + " x " + std::to_string(td.height) + " texels exceed " + std::to_string(kMaxTexels));
+  if (td.uv_set != 0 && td.uv_set != 1) bad("uv_set " + std::to_string(td.uv_set) + " is neither 0 nor 1");
+  if (td.gutter != PRT_GUTTER_NONE && (td.gutter < 0 || td.gutter > 64))
+    bad("gutter " + std::to_string(td.gutter) + " is outside 1..64 (0 = 4, PRT_GUTTER_NONE = none)");
+  const int gutter = td.gutter == PRT_GUTTER_NONE ? 0 : td.gutter == 0 ? 4 : td.gutter;
+  if (d.first_vertex != 0 || d.vertex_count != 0)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc.first_vertex and vertex_count must be 0 for a texel bake (" +
+                                         std::to_string(d.first_vertex) + " and " + std::to_string(d.vertex_count) + ")");
+  if (s.corner_uv[td.uv_set].empty())
+    fail(PRT_ERROR_BAD_INPUT, "no mesh of the scene has UV set " + std::to_string(td.uv_set) +
+                                  " (OBJ vt, glTF TEXCOORD_" + std::to_string(td.uv_set) + ", prt_mesh_desc.uv)");
+  {
+    // The bake's own errors first, as prt_bake gives them; its warnings come from the bake below.
+    const size_t before = s.ctx->warnings.size();
+    validate_bake(s, d);
+    s.ctx->warnings.resize(before);
+  }
+
+  const TexelPoints tp = rasterize_texels(s, td.uv_set, td.width, td.height);
+  if (tp.triangles == 0)
+    fail(PRT_ERROR_BAD_INPUT, "no traced triangle has UVs of set " + std::to_string(td.uv_set) + " with an area (" +
+                                  std::to_string(tp.without_uv) + " with a corner without, " +
+                                  std::to_string(tp.zero_uv_area) + " of zero UV area)");
+  std::vector<std::string> notes;
+  if (tp.overlapped)
+    notes.push_back("prt_bake_texels: " + std::to_string(tp.overlapped) +
+                    " texels have their centre in two or more triangles (overlapping UV charts): each took the "
+                    "first triangle's point");
+  if (tp.without_uv)
+    notes.push_back("prt_bake_texels: " + std::to_string(tp.without_uv) + " triangles have a corner without UV set " +
+                    std::to_string(td.uv_set) + ": not rasterised");
+  if (tp.zero_uv_area)
+    notes.push_back("prt_bake_texels: " + std::to_string(tp.zero_uv_area) +
+                    " triangles have UV triangles of zero area: not rasterised");
+
+  const size_t points = tp.texel.size();
+  const size_t texels = size_t(td.width) * td.height;
+  std::unique_ptr<prt_transport> baked;
+  if (points > 0) {
+    // The scene with the points appended as vertices on no triangle.
+    prt_scene aug(s.ctx);
+    aug.positions = s.positions, aug.normals = s.normals, aug.albedo = s.albedo, aug.has_albedo = s.has_albedo;
+    aug.positions.insert(aug.positions.end(), tp.positions.begin(), tp.positions.end());
+    aug.normals.insert(aug.normals.end(), tp.normals.begin(), tp.normals.end());
+    aug.albedo.insert(aug.albedo.end(), tp.albedo.begin(), tp.albedo.end());
+    aug.has_albedo.insert(aug.has_albedo.end(), tp.has_albedo.begin(), tp.has_albedo.end());
+    if (aug.positions.size() / 3 > std::numeric_limits<uint32_t>::max())
+      fail(PRT_ERROR_OVERFLOW, "the scene's vertices and " + std::to_string(points) + " texels exceed 2^32 - 1");
+    aug.triangles = s.triangles;
+    aug.mesh_first_triangle = s.mesh_first_triangle;
+    aug.mesh_first_vertex = s.mesh_first_vertex;
+    scene_commit(aug);
+    prt_bake_desc pd = d;
+    pd.first_vertex = s.vertex_count();
+    pd.vertex_count = points;
+    baked = bake(aug, pd);
+  }
+  const int order = baked ? baked->order : d.order;
+  const size_t row = baked ? size_t(baked->channels) * size_t(sh_count(order)) : size_t(sh_count(order));
+  auto t = std::make_unique<prt_transport>();
+  if (baked) {
+    t->order = baked->order, t->channels = baked->channels, t->units = baked->units, t->type = baked->type;
+    std::copy(baked->albedo, baked->albedo + 3, t->albedo);
+    t->stats = baked->stats;
+  } else {
+    t->order = order, t->units = d.units, t->type = d.type;
+  }
+  t->vertex_count = texels;
+  t->data.assign(checked_mul(texels, row, "texel transport"), 0.0f);
+  t->std_error.assign(t->data.size(), 0.0f);
+  t->coverage.assign(texels, 0.0f);
+  for (size_t i = 0; i < points; ++i) {
+    const size_t at = size_t(tp.texel[i]);
+    t->coverage[at] = 1.0f;
+    std::copy(&baked->data[i * row], &baked->data[i * row] + row, &t->data[at * row]);
+    if (!baked->std_error.empty())
+      std::copy(&baked->std_error[i * row], &baked->std_error[i * row] + row, &t->std_error[at * row]);
+  }
+  dilate_texels(td.width, td.height, row, gutter, t->coverage, t->data, &t->std_error);
+  t->texel_width = td.width, t->texel_height = td.height;
+  t->uv_set = td.uv_set, t->gutter = gutter;
+  t->stats.vertices = points;
+  for (std::string& n : notes) s.ctx->warnings.push_back(std::move(n));
+  return t;
+}
+
+}  // namespace prt

@@ -1,0 +1,52 @@
+// Transport per texel (prt_bake_texels; docs/conventions.md section 7): the scene's triangles
+// rasterised into a UV atlas, a surface point per covered texel, those points baked as vertices
+// are (bake.cpp, every type and the target-error knob), and the gutter dilated around the charts.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "bake/bake.hpp"
+
+namespace prt {
+
+// The atlas limits: each side 1..kMaxTexelSide, and at most kMaxTexels texels in all (the
+// rasteriser keeps ~20 bytes per texel, the transport channels x (order+1)^2 floats).
+constexpr uint32_t kMaxTexelSide = 16384;
+constexpr uint64_t kMaxTexels = uint64_t(1) << 26;
+
+// The surface points of an atlas: one per covered texel, in texel order (row y * width + x, y = 0
+// the top row, whose centres are at v = 1 - 0.5 / height).
+struct TexelPoints {
+  uint32_t width = 0, height = 0;
+  std::vector<uint32_t> texel;     // per point: its texel
+  std::vector<uint8_t> inside;     // per point: 1 its centre is in a triangle, 0 the nearest point of one it overlaps
+  std::vector<float> positions;    // 3 per point: interpolated from the triangle's corners
+  std::vector<float> normals;      // 3 per point: the corners' normals interpolated, unit
+  std::vector<float> albedo;       // 3 per point, where has_albedo
+  std::vector<uint8_t> has_albedo; // 1 when all three corners' vertices have an albedo
+  size_t triangles = 0;            // rasterised: traced, with finite UVs of non-zero area
+  size_t without_uv = 0;           // traced triangles of a mesh with the set but a corner without
+  size_t zero_uv_area = 0;         // traced triangles whose UV triangle has no area
+  size_t overlapped = 0;           // texels whose centre two or more triangles cover
+};
+
+// Rasterises every traced triangle of `s` with UVs in `uv_set` (prt_scene::corner_uv) into a
+// width x height atlas. A texel whose centre is inside a triangle (edges shared by two
+// triangles belong to one of them: a top-left rule on an edge function evaluated alike from
+// both sides) takes the point there, from the first such triangle; a texel that triangles only
+// partly cover takes the nearest surface point to its centre over them (ties: the first
+// triangle). Deterministic; sizes are the caller's to check.
+TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uint32_t height);
+
+// Fills `rings` rings of empty texels (coverage 0) around the others: each takes the mean of its
+// 8-neighbours that had a value before its ring, and coverage 0.5. values: `row` floats per
+// texel; extra (may be null): a second array of the same layout filled the same way.
+void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::vector<float>& coverage,
+                   std::vector<float>& values, std::vector<float>* extra);
+
+// prt_bake_texels: validates texel desc (PRT_ERROR_INVALID_ARGUMENT naming the field), bakes.
+std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& t);
+
+}  // namespace prt

@@ -1,0 +1,427 @@
+// Transport per texel (prt_bake_texels, prt_transport_write_exr; lib/bake/texels.cpp).
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfStringAttribute.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "bake/texels.hpp"
+#include "core/context.hpp"
+#include "scene/scene.hpp"
+#include "sh/sh.hpp"
+#include "support.hpp"
+
+using namespace prt_test;
+
+namespace {
+
+// A mesh with UV set 0 (prt_mesh_desc.uv).
+struct UvMesh {
+  Builder b;
+  std::vector<float> uv;
+  prt_mesh_desc desc() const {
+    prt_mesh_desc d = b.desc();
+    d.uv = uv.empty() ? nullptr : uv.data();
+    return d;
+  }
+};
+
+// An n x n grid of vertices over the floor z = 0, normal +z, at x, y = (i + 0.5) / n: the texel
+// centres of an n x n atlas whose UV is (x, y). With `chart_shift`, the cells right of the seam
+// column n/2 - 1 are a second chart, their UVs moved right by chart_shift in u (the seam
+// column's vertices twice: once per chart).
+UvMesh floor_grid(int n, double chart_shift = 0) {
+  UvMesh m;
+  const int seam = n / 2 - 1;
+  std::vector<uint32_t> left(size_t(n) * n), right(size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = (i + 0.5) / n, y = (j + 0.5) / n;
+      const bool second = chart_shift != 0 && i > seam;
+      left[size_t(j) * n + i] = right[size_t(j) * n + i] = m.b.vertex(x, y, 0, 0, 0, 1);
+      m.uv.insert(m.uv.end(), {float(second ? x + chart_shift : x), float(y)});
+      if (chart_shift != 0 && i == seam) {
+        right[size_t(j) * n + i] = m.b.vertex(x, y, 0, 0, 0, 1);
+        m.uv.insert(m.uv.end(), {float(x + chart_shift), float(y)});
+      }
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const std::vector<uint32_t>& id = i >= seam ? right : left;
+      auto at = [&](int a, int b) { return id[size_t(b) * n + size_t(a)]; };
+      m.b.tri(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      m.b.tri(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  return m;
+}
+
+// A closed box [lo, hi], outward normals, no UVs.
+Builder box(const double lo[3], const double hi[3]) {
+  Builder b;
+  const double d[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  const double ex[3] = {d[0], 0, 0}, ey[3] = {0, d[1], 0}, ez[3] = {0, 0, d[2]};
+  const double top[3] = {lo[0], lo[1], hi[2]}, right[3] = {hi[0], lo[1], lo[2]}, back[3] = {lo[0], hi[1], lo[2]};
+  const double nz[3] = {0, 0, 1}, mz[3] = {0, 0, -1}, nx[3] = {1, 0, 0}, mx[3] = {-1, 0, 0}, ny[3] = {0, 1, 0},
+               my[3] = {0, -1, 0};
+  b.quad(top, ex, ey, nz);
+  b.quad(lo, ey, ex, mz);
+  b.quad(right, ey, ez, nx);
+  b.quad(lo, ez, ey, mx);
+  b.quad(back, ez, ex, ny);
+  b.quad(lo, ex, ez, my);
+  return b;
+}
+
+prt_scene* scene_with(prt_context* ctx, const std::vector<prt_mesh_desc>& meshes) {
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  for (const prt_mesh_desc& m : meshes) REQUIRE(prt_scene_add_mesh(s, &m, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  return s;
+}
+
+struct Texels {
+  std::unique_ptr<prt_transport, void (*)(prt_transport*)> t{nullptr, prt_transport_destroy};
+  prt_transport_info info = {sizeof(prt_transport_info)};
+};
+
+Texels bake_texels(prt_context* ctx, prt_scene* s, const prt_bake_desc& d, uint32_t w, uint32_t h, int gutter = 0) {
+  prt_texel_desc td = {sizeof td};
+  td.width = w, td.height = h, td.gutter = gutter;
+  Texels out;
+  prt_transport* t = nullptr;
+  const prt_status st = prt_bake_texels(s, &d, &td, &t);
+  INFO(prt_last_error(ctx));
+  REQUIRE(st == PRT_OK);
+  out.t.reset(t);
+  REQUIRE(prt_transport_get(t, &out.info) == PRT_OK);
+  return out;
+}
+
+std::vector<std::string> warnings(prt_context* ctx) {
+  size_t n = 0;
+  prt_context_warning_count(ctx, &n);
+  std::vector<std::string> w;
+  for (size_t i = 0; i < n; ++i) {
+    const char* m = nullptr;
+    prt_context_warning(ctx, i, &m);
+    w.push_back(m);
+  }
+  return w;
+}
+
+// sum d^2 / sum (se_a^2 + se_b^2) over values: about 1 when two independent estimates differ
+// only by their sampling error (each se unbiased: the hemisphere sampler's replicates).
+double error_ratio(const std::vector<double>& d2, const std::vector<double>& var) {
+  double a = 0, b = 0;
+  for (size_t i = 0; i < d2.size(); ++i) a += d2[i], b += var[i];
+  return a / b;
+}
+
+}  // namespace
+
+TEST_CASE("An unoccluded plane's texels are the closed form", "[texels]") {
+  Context ctx;
+  UvMesh quad;
+  const double o[3] = {0, 0, 0}, u[3] = {2, 0, 0}, v[3] = {0, 2, 0}, n[3] = {0, 0, 1};
+  quad.b.quad(o, u, v, n);  // corners (0,0) (2,0) (2,2) (0,2): UV = position / 2
+  for (size_t i = 0; i < quad.b.p.size() / 3; ++i) quad.uv.insert(quad.uv.end(), {quad.b.p[3 * i] / 2, quad.b.p[3 * i + 1] / 2});
+  prt_scene* s = scene_with(ctx, {quad.desc()});
+  std::vector<double> y(9);
+  prt::sh_eval_unit(2, 0, 0, 1, y.data());
+  for (prt_transport_type type : {PRT_TRANSPORT_UNSHADOWED, PRT_TRANSPORT_SHADOWED}) {
+    prt_bake_desc d = {sizeof d};
+    d.order = 2, d.type = type, d.units = PRT_UNITS_GEOMETRIC, d.samples = 64;
+    Texels t = bake_texels(ctx, s, d, 16, 8);
+    REQUIRE(t.info.texel_width == 16);
+    REQUIRE(t.info.texel_height == 8);
+    REQUIRE(t.info.vertex_count == 16 * 8);
+    REQUIRE(t.info.coverage != nullptr);
+    for (size_t i = 0; i < 16 * 8; ++i) {
+      REQUIRE(t.info.coverage[i] == 1.0f);  // the quad covers the whole atlas
+      for (int l = 0, k = 0; l <= 2; ++l)
+        for (int m = -l; m <= l; ++m, ++k)
+          // The closed form A_l Y_lm(+z) in float: within 2 float ulps of ~1.
+          REQUIRE(std::abs(t.info.data[9 * i + size_t(k)] - prt::clamped_cosine_band(l) * y[size_t(k)]) < 3e-7);
+    }
+  }
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("A rasterised texel takes the surface point at its centre", "[texels]") {
+  Context ctx;
+  // A floor of 2 triangles over [0, 4] x [0, 2] with UV (x/4, y/2): texel (x, y) of an 8 x 4
+  // atlas is the point ((x + 0.5) / 2, 2 - (y + 0.5) / 2).
+  UvMesh quad;
+  const double o[3] = {0, 0, 0}, u[3] = {4, 0, 0}, v[3] = {0, 2, 0}, n[3] = {0, 0, 1};
+  quad.b.quad(o, u, v, n);
+  for (size_t i = 0; i < quad.b.p.size() / 3; ++i) quad.uv.insert(quad.uv.end(), {quad.b.p[3 * i] / 4, quad.b.p[3 * i + 1] / 2});
+  prt_scene* s = scene_with(ctx, {quad.desc()});
+  const prt::TexelPoints tp = prt::rasterize_texels(*s, 0, 8, 4);
+  REQUIRE(tp.texel.size() == 32);  // every centre inside exactly one triangle: the diagonal's tie goes to one
+  REQUIRE(tp.overlapped == 0);
+  for (size_t i = 0; i < 32; ++i) {
+    const double x = double(tp.texel[i] % 8), yy = double(tp.texel[i] / 8);
+    CHECK(tp.inside[i] == 1);
+    CHECK(std::abs(tp.positions[3 * i] - (x + 0.5) / 2) < 1e-6);
+    CHECK(std::abs(tp.positions[3 * i + 1] - (2 - (yy + 0.5) / 2)) < 1e-6);
+    CHECK(tp.positions[3 * i + 2] == 0.0f);
+    CHECK(tp.normals[3 * i + 2] == 1.0f);
+  }
+  // A chart that covers no texel centre, [1.6, 2.4]^2 in texel space: the four texels it
+  // overlaps take its nearest points, its corners.
+  UvMesh small;
+  small.b.quad(o, u, v, n);
+  for (size_t i = 0; i < small.b.p.size() / 3; ++i)
+    small.uv.insert(small.uv.end(), {0.4f + 0.2f * small.b.p[3 * i] / 4, 0.4f + 0.2f * small.b.p[3 * i + 1] / 2});
+  prt_scene* s2 = scene_with(ctx, {small.desc()});
+  const prt::TexelPoints sp = prt::rasterize_texels(*s2, 0, 4, 4);
+  REQUIRE(sp.texel.size() == 4);
+  const uint32_t texel[4] = {5, 6, 9, 10};  // (1, 1) (2, 1) (1, 2) (2, 2)
+  const float corner[4][2] = {{0, 2}, {4, 2}, {0, 0}, {4, 0}};
+  for (size_t i = 0; i < 4; ++i) {
+    CHECK(sp.texel[i] == texel[i]);
+    CHECK(sp.inside[i] == 0);
+    CHECK(std::abs(sp.positions[3 * i] - corner[i][0]) < 1e-5);
+    CHECK(std::abs(sp.positions[3 * i + 1] - corner[i][1]) < 1e-5);
+  }
+  prt_scene_destroy(s2);
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("A floor under a box: texels match a per-vertex bake at the same points", "[texels]") {
+  Context ctx;
+  const int n = 24;
+  UvMesh floor = floor_grid(n);
+  const double lo[3] = {0.3, 0.3, 0.15}, hi[3] = {0.7, 0.7, 0.45};
+  Builder occluder = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  for (prt_transport_type type : {PRT_TRANSPORT_SHADOWED, PRT_TRANSPORT_INTERREFLECTED}) {
+    DYNAMIC_SECTION("type " << int(type)) {
+      prt_bake_desc d = {sizeof d};
+      d.order = 2, d.type = type, d.samples = 256, d.sampler = PRT_SAMPLER_HEMISPHERE, d.bounces = 1;
+      d.albedo[0] = d.albedo[1] = d.albedo[2] = 0.8f;
+      Texels t = bake_texels(ctx, s, d, n, n);
+      prt_transport* v = nullptr;
+      REQUIRE(prt_bake(s, &d, &v) == PRT_OK);
+      prt_transport_info vi = {sizeof vi};
+      REQUIRE(prt_transport_get(v, &vi) == PRT_OK);
+      REQUIRE(vi.channels == t.info.channels);
+      const size_t row = size_t(vi.channels) * 9;
+      std::vector<double> d2, var;
+      double shadowed = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const size_t vert = size_t(j) * n + size_t(i);            // the grid vertex at (i, j)
+          const size_t texel = size_t(n - 1 - j) * n + size_t(i);  // its texel (row 0 at the top, v = 1)
+          REQUIRE(t.info.coverage[texel] == 1.0f);
+          for (size_t k = 0; k < row; ++k) {
+            const double a = t.info.data[texel * row + k], b = vi.data[vert * row + k];
+            d2.push_back((a - b) * (a - b));
+            var.push_back(double(t.info.std_error[texel * row + k]) * t.info.std_error[texel * row + k] +
+                          double(vi.std_error[vert * row + k]) * vi.std_error[vert * row + k]);
+          }
+          shadowed += vi.std_error[vert * row] > 0;
+        }
+      REQUIRE(shadowed > n * n / 4);  // the box occludes much of the floor: a real test of visibility
+      // Independent estimates (texel points are seeded as extra vertices) of the same values at
+      // the same points: the mean squared difference is the sum of their variances (ratio ~1;
+      // the replicates' variance estimates over 576 x 9 values leave it within 0.6..1.6).
+      const double r = error_ratio(d2, var);
+      CAPTURE(r);
+      CHECK(r > 0.6);
+      CHECK(r < 1.6);
+      prt_transport_destroy(v);
+    }
+  }
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("No seam across a UV chart border beyond the Monte Carlo error", "[texels]") {
+  Context ctx;
+  // The floor in two charts: columns up to the seam x = (n/2 - 0.5)/n at their own u, the rest
+  // moved right by 1 in u, then u halved (a 2n-texel-wide atlas keeps both, n texels apart): the seam is baked twice, once per
+  // chart, at the same points.
+  const int n = 16;
+  UvMesh floor = floor_grid(n, 1.0);
+  for (size_t i = 0; i < floor.uv.size(); i += 2) floor.uv[i] *= 0.5f;  // u in [0, 1]: the atlas is 2n wide
+  const double lo[3] = {0.35, 0.2, 0.1}, hi[3] = {0.65, 0.8, 0.4};
+  Builder occluder = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 512, d.sampler = PRT_SAMPLER_HEMISPHERE;
+  Texels t = bake_texels(ctx, s, d, 2 * n, n, PRT_GUTTER_NONE);
+  const size_t W = 2 * n;
+  const int seam = n / 2 - 1;  // the grid column of the seam; chart 2's copy is n texels right
+  std::vector<double> d2, var;
+  for (int y = 0; y < n; ++y) {
+    const size_t a = size_t(y) * W + size_t(seam), b = size_t(y) * W + size_t(seam + n);
+    REQUIRE(t.info.coverage[a] == 1.0f);
+    REQUIRE(t.info.coverage[b] == 1.0f);
+    for (size_t k = 0; k < 9; ++k) {
+      const double x = t.info.data[a * 9 + k], z = t.info.data[b * 9 + k];
+      d2.push_back((x - z) * (x - z));
+      var.push_back(double(t.info.std_error[a * 9 + k]) * t.info.std_error[a * 9 + k] +
+                    double(t.info.std_error[b * 9 + k]) * t.info.std_error[b * 9 + k]);
+    }
+  }
+  // The two sides differ by their sampling error only (ratio ~1; 16 x 9 values, 4 replicates:
+  // within 0.4..2.2 without a seam; a seam of one texel's gradient would be many times that).
+  const double r = error_ratio(d2, var);
+  CAPTURE(r);
+  CHECK(r > 0.3);
+  CHECK(r < 2.2);
+  // Between the charts, nothing: texels of neither chart are empty without a gutter.
+  for (int y = 0; y < n; ++y) CHECK(t.info.coverage[size_t(y) * W + size_t(seam + 2)] == 0.0f);
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("Gutters fill the rings around the charts and nothing else", "[texels]") {
+  Context ctx;
+  UvMesh quad;
+  const double o[3] = {0, 0, 0}, u[3] = {1, 0, 0}, v[3] = {0, 1, 0}, n[3] = {0, 0, 1};
+  quad.b.quad(o, u, v, n);
+  // The chart covers texels [8, 16) x [8, 16) of a 32 x 32 atlas.
+  for (size_t i = 0; i < quad.b.p.size() / 3; ++i)
+    quad.uv.insert(quad.uv.end(), {0.25f + 0.25f * quad.b.p[3 * i], 0.5f + 0.25f * quad.b.p[3 * i + 1]});
+  prt_scene* s = scene_with(ctx, {quad.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 1;
+  for (int gutter : {PRT_GUTTER_NONE, 0, 2}) {
+    const int rings = gutter == PRT_GUTTER_NONE ? 0 : gutter == 0 ? 4 : gutter;
+    Texels t = bake_texels(ctx, s, d, 32, 32, gutter);
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x) {
+        const size_t i = size_t(y) * 32 + size_t(x);
+        const int dist = std::max({8 - x, x - 15, 8 - y, y - 15, 0});  // Chebyshev distance to the chart
+        const float want = dist == 0 ? 1.0f : dist <= rings ? 0.5f : 0.0f;
+        CAPTURE(gutter, x, y);
+        REQUIRE(t.info.coverage[i] == want);
+        // A flat chart has one value everywhere: the gutter copies it (the mean of equal values).
+        if (want > 0) REQUIRE(t.info.data[4 * i] == t.info.data[4 * (12 * 32 + 12)]);
+        else REQUIRE(t.info.data[4 * i] == 0.0f);
+      }
+  }
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("Overlapping UV charts are a warning with the texel count", "[texels]") {
+  Context ctx;
+  UvMesh two;
+  const double o[3] = {0, 0, 0}, o2[3] = {3, 0, 0}, u[3] = {1, 0, 0}, v[3] = {0, 1, 0}, n[3] = {0, 0, 1};
+  two.b.quad(o, u, v, n);
+  two.b.quad(o2, u, v, n);
+  for (size_t i = 0; i < two.b.p.size() / 3; ++i) {
+    const float x = two.b.p[3 * i] >= 3 ? two.b.p[3 * i] - 3 : two.b.p[3 * i];
+    two.uv.insert(two.uv.end(), {x, two.b.p[3 * i + 1]});  // both quads on the whole atlas
+  }
+  prt_scene* s = scene_with(ctx, {two.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 1;
+  Texels t = bake_texels(ctx, s, d, 16, 16);
+  const std::vector<std::string> w = warnings(ctx);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].find("256 texels have their centre in two or more triangles") != std::string::npos);
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("Texel bakes are deterministic over thread counts and write an EXR that reads back", "[texels]") {
+  TempDir dir("texels_exr");
+  UvMesh floor = floor_grid(12);
+  const double lo[3] = {0.3, 0.3, 0.1}, hi[3] = {0.6, 0.6, 0.3};
+  Builder occluder = box(lo, hi);
+  std::vector<float> first;
+  for (int threads : {1, 2}) {
+    prt_context_desc cd = {sizeof cd};
+    cd.threads = threads;
+    prt_context* ctx = nullptr;
+    REQUIRE(prt_context_create(&cd, &ctx) == PRT_OK);
+    prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+    prt_bake_desc d = {sizeof d};
+    d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 64;
+    d.albedo[0] = 0.5f, d.albedo[1] = 0.25f, d.albedo[2] = 1.0f;  // three channels in radiance units
+    Texels t = bake_texels(ctx, s, d, 12, 12);
+    REQUIRE(t.info.channels == 3);
+    const std::vector<float> data(t.info.data, t.info.data + 12 * 12 * 27);
+    if (first.empty()) {
+      first = data;
+      REQUIRE(prt_transport_write_exr(ctx, t.t.get(), dir.file("t.exr").c_str()) == PRT_OK);
+      Imf::InputFile in(dir.file("t.exr").c_str());
+      const Imf::Header& h = in.header();
+      CHECK(h.typedAttribute<Imf::IntAttribute>("prt.order").value() == 2);
+      CHECK(h.typedAttribute<Imf::IntAttribute>("prt.channels").value() == 3);
+      CHECK(h.typedAttribute<Imf::StringAttribute>("prt.units").value() == "radiance");
+      CHECK(h.typedAttribute<Imf::StringAttribute>("prt.type").value() == "shadowed");
+      int channels = 0;
+      for (auto it = h.channels().begin(); it != h.channels().end(); ++it) ++channels;
+      REQUIRE(channels == 28);  // R.T0..R.T8, G.T0.., B.T0.., coverage
+      std::vector<float> px(12 * 12), cov(12 * 12);
+      Imf::FrameBuffer fb;
+      fb.insert("G.T4", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data()), sizeof(float), 12 * sizeof(float)));
+      fb.insert("coverage", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(cov.data()), sizeof(float), 12 * sizeof(float)));
+      in.setFrameBuffer(fb);
+      in.readPixels(0, 11);
+      for (size_t i = 0; i < 144; ++i) {
+        REQUIRE(std::memcmp(&px[i], &t.info.data[27 * i + 9 + 4], 4) == 0);  // bit for bit
+        REQUIRE(cov[i] == t.info.coverage[i]);
+      }
+    } else {
+      REQUIRE(std::memcmp(first.data(), data.data(), data.size() * 4) == 0);
+    }
+    prt_scene_destroy(s);
+    prt_context_destroy(ctx);
+  }
+}
+
+TEST_CASE("Texel bake errors name the field", "[texels]") {
+  Context ctx;
+  UvMesh floor = floor_grid(4);
+  Builder occluder;
+  const double o[3] = {0, 0, 1}, u[3] = {1, 0, 0}, v[3] = {0, 1, 0}, nn[3] = {0, 0, -1};
+  occluder.quad(o, u, v, nn);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  auto fails = [&](prt_texel_desc td, prt_bake_desc bd, prt_status want, const std::string& text) {
+    prt_transport* t = nullptr;
+    CHECK(prt_bake_texels(s, &bd, &td, &t) == want);
+    CHECK(t == nullptr);
+    CHECK(std::string(prt_last_error(ctx)).find(text) != std::string::npos);
+  };
+  prt_texel_desc td = {sizeof td};
+  td.width = 8, td.height = 8;
+  prt_texel_desc w0 = td;
+  w0.width = 0;
+  fails(w0, d, PRT_ERROR_INVALID_ARGUMENT, "prt_texel_desc: width 0 is outside 1..16384");
+  prt_texel_desc big = td;
+  big.width = big.height = 16384;
+  fails(big, d, PRT_ERROR_INVALID_ARGUMENT, "16384 x 16384 texels exceed 67108864");
+  prt_texel_desc set = td;
+  set.uv_set = 2;
+  fails(set, d, PRT_ERROR_INVALID_ARGUMENT, "prt_texel_desc: uv_set 2 is neither 0 nor 1");
+  prt_texel_desc g = td;
+  g.gutter = 65;
+  fails(g, d, PRT_ERROR_INVALID_ARGUMENT, "prt_texel_desc: gutter 65 is outside 1..64");
+  set.uv_set = 1;
+  fails(set, d, PRT_ERROR_BAD_INPUT, "no mesh of the scene has UV set 1");
+  prt_bake_desc range = d;
+  range.first_vertex = 3;
+  fails(td, range, PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc.first_vertex and vertex_count must be 0");
+  prt_bake_desc order = d;
+  order.order = 99;
+  fails(td, order, PRT_ERROR_INVALID_ARGUMENT, "order 99");
+  // A per-vertex transport is not an EXR.
+  prt_transport* pv = nullptr;
+  REQUIRE(prt_bake(s, &d, &pv) == PRT_OK);
+  TempDir dir("texels_err");
+  CHECK(prt_transport_write_exr(ctx, pv, dir.file("v.exr").c_str()) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK(!file_exists(dir.file("v.exr")));
+  prt_transport_destroy(pv);
+  prt_scene_destroy(s);
+}
