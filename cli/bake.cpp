@@ -1,6 +1,7 @@
 // `prt bake`: per-vertex transport from the homework's prt.xml or from flags. Writes
 // DIR/light.txt and DIR/transport.txt as the homework does, and DIR/transport.prtt (the binary
-// file of docs/formats.md, in radiance units: albedo/pi applied).
+// file of docs/formats.md, in radiance units: albedo/pi applied); with --texels, per texel of a
+// UV atlas, DIR/light.txt and DIR/transport_texels.exr.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -54,7 +55,9 @@ struct Bake final : BakeCommand {
   std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report,
       gltf;
   int order = 2, bounces = 1, max_order = 0;
-  std::string bounces_text, order_text = "2";
+  std::string bounces_text, order_text = "2", texels;
+  uint32_t texel_width = 0, texel_height = 0;
+  int uv_set = 0, gutter = 4;
   WindowOptions window;
   uint32_t samples = 0, min_samples = 0;
   uint64_t seed = 0;
@@ -63,7 +66,7 @@ struct Bake final : BakeCommand {
   bool layout_set = false, ldr_set = false, progress = false, error_map = false;
   CLI::Option *type_opt = nullptr, *samples_opt = nullptr, *bounces_opt = nullptr, *sampler_opt = nullptr,
               *estimator_opt = nullptr, *seed_opt = nullptr, *target_opt = nullptr, *min_samples_opt = nullptr,
-              *max_order_opt = nullptr;
+              *max_order_opt = nullptr, *uv_opt = nullptr, *gutter_opt = nullptr;
   // The whole command's time, for the report: from here (before parsing) to just before writing it.
   const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 
@@ -106,6 +109,27 @@ struct Bake final : BakeCommand {
                     "Also write the bake inside a glTF 2.0 asset (FILE.glb, or FILE.gltf with an embedded buffer): the "
                     "geometry with the transport as _PRT_T0.. vertex attributes and the light in extras.prt "
                     "(docs/formats.md), with the other outputs");
+    cmd->add_option("--texels", texels,
+                    "Bake per texel of a WxH UV atlas instead of per vertex (each side 1..16384): writes "
+                    "transport_texels.exr (docs/formats.md) and light.txt; every mesh with the UV set is rasterised, "
+                    "the others only occlude")
+        ->check(CLI::Validator(
+            [this](std::string& text) -> std::string {
+              unsigned w = 0, h = 0;
+              char x = 0, rest = 0;
+              if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 1 ||
+                  h < 1 || w > 16384 || h > 16384)
+                return "'" + text + "' is not WxH with each side 1..16384 (e.g. 512x512)";
+              texel_width = w, texel_height = h;
+              return "";
+            },
+            "WxH"));
+    uv_opt = cmd->add_option("--uv", uv_set, "With --texels: the UV set (0: OBJ vt, glTF TEXCOORD_0; 1: TEXCOORD_1)")
+                 ->check(CLI::Range(0, 1));
+    gutter_opt = cmd->add_option("--gutter", gutter,
+                                 "With --texels: rings of texels filled around the charts so that bilinear filtering "
+                                 "does not bleed black (0..64, default 4)")
+                     ->check(CLI::Range(0, 64));
     cmd->add_flag("--error-map", error_map,
                   "Write transport.prtt with its error map: the standard error of every value (docs/formats.md; "
                   "prt-render --show error draws it)");
@@ -184,7 +208,14 @@ struct Bake final : BakeCommand {
     if (order == PRT_ORDER_AUTO && !*target_opt)
       throw Failure("--order auto needs --target-error E (the relative truncation error allowed, e.g. 1e-3)");
     check_window_options(window);
+    if (texels.empty() && (*uv_opt || *gutter_opt)) throw Failure(std::string(*uv_opt ? "--uv" : "--gutter") + " applies with --texels only");
+    if (!texels.empty() && !gltf.empty())
+      throw Failure("--gltf holds per-vertex transport: not with --texels (the texels are in transport_texels.exr)");
+    if (!texels.empty() && error_map) throw Failure("--error-map: transport_texels.exr holds no error map (not with --texels)");
     prt_homework_bake_desc d = {sizeof d};
+    d.texel_width = texel_width, d.texel_height = texel_height;
+    d.uv_set = uv_set;
+    d.gutter = gutter == 0 ? PRT_GUTTER_NONE : gutter;
     d.order = order;
     d.max_order = max_order;
     d.window = window.window;
@@ -284,7 +315,7 @@ struct Bake final : BakeCommand {
     std::fprintf(stderr, "%s\n", summary(b.result).c_str());
     std::string written = dir + "/light.txt, ";
     if (b.result.files & PRT_HOMEWORK_FILE_TRANSPORT_TXT) written += dir + "/transport.txt, ";
-    written += dir + "/transport.prtt";
+    written += dir + (texels.empty() ? "/transport.prtt" : "/transport_texels.exr");
     if (b.result.files & PRT_HOMEWORK_FILE_ERROR_MAP) written += " (with its error map)";
     if (!report.empty()) written += ", " + report;
     if (!gltf.empty()) written += ", " + gltf;
@@ -299,6 +330,8 @@ struct Bake final : BakeCommand {
     prt_bake_stats s = r.stats;
     if (!stats_known(r)) s.estimated_error = -1;
     if (s.target_error <= 0 && *target_opt) s.target_error = target_error;
+    if (!texels.empty())
+      return summary_line(r.type, r.order, s.vertices, s, s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds, "texels");
     return summary_line(r.type, r.order, r.vertex_count, s, s.bake_seconds > 0 ? s.bake_seconds : r.bake_seconds);
   }
 
@@ -324,6 +357,14 @@ struct Bake final : BakeCommand {
     j.integer("truncation_vertices", uint64_t(r.truncation_vertices));
     window_json(j, window.window, r.window_parameter);
     j.integer("vertices", uint64_t(r.vertex_count));
+    if (!texels.empty()) {
+      j.raw("texels", "[" + std::to_string(texel_width) + ", " + std::to_string(texel_height) + "]");
+      j.integer("texels_baked", uint64_t(s.vertices));
+      j.integer("uv_set", uint64_t(uv_set));
+      j.integer("gutter", uint64_t(gutter));
+    } else {
+      j.null("texels");
+    }
     j.integer("exact_vertices", uint64_t(s.exact_vertices));
     j.integer("rays", uint64_t(s.rays));
     j.integer("samples_min", uint64_t(s.samples_min));
@@ -362,7 +403,7 @@ struct Bake final : BakeCommand {
     j.boolean("error_map", (r.files & PRT_HOMEWORK_FILE_ERROR_MAP) != 0);
     std::string files = "[" + JsonObject::quote("light.txt");
     if (r.files & PRT_HOMEWORK_FILE_TRANSPORT_TXT) files += ", " + JsonObject::quote("transport.txt");
-    files += ", " + JsonObject::quote("transport.prtt") + "]";
+    files += ", " + JsonObject::quote(texels.empty() ? "transport.prtt" : "transport_texels.exr") + "]";
     j.raw("files", files);
     j.string_or_null("gltf", gltf.empty() ? nullptr : gltf.c_str());
     // Last, measured as late as it can be: the whole command up to writing this file.
@@ -392,7 +433,7 @@ struct Bake final : BakeCommand {
       for (Extra& e : x->items) {
         std::string staged;
         if (same_folder(e.folder, r->output_dir)) {
-          for (const char* mine : {"light.txt", "transport.txt", "transport.prtt"})
+          for (const char* mine : {"light.txt", "transport.txt", "transport.prtt", "transport_texels.exr"})
             if (e.name == mine)
               throw Failure(std::string(e.option) + " " + e.shown + " would replace the bake's own " +
                             std::string(r->output_dir) + "/" + mine);

@@ -37,13 +37,13 @@ inline std::string count_text(uint64_t n, const char* unit) {
 // "prt: shadowed order 2: estimated error 3.1e-03 (target 0.003), 1.23 M rays, 812 of 2501
 // vertices exact, samples 64..4096 (mean 930), bake 0.41 s" (one line, no newline).
 inline std::string summary_line(prt_transport_type type, int order, size_t vertices, const prt_bake_stats& s,
-                                double bake_seconds) {
+                                double bake_seconds, const char* what = "vertices") {
   std::string line = std::string("prt: ") + type_name(type) + " order " + std::to_string(order) + ": estimated error ";
   line += s.estimated_error >= 0 && std::isfinite(s.estimated_error) ? printf_string("%.1e", s.estimated_error)
                                                                       : std::string("unknown");
   if (s.target_error > 0) line += printf_string(" (target %.3g)", s.target_error);
   line += ", " + count_text(s.rays, "rays");
-  line += ", " + std::to_string(s.exact_vertices) + " of " + std::to_string(vertices) + " vertices exact";
+  line += ", " + std::to_string(s.exact_vertices) + " of " + std::to_string(vertices) + " " + what + " exact";
   if (s.samples_max == 0)
     line += ", no samples";
   else if (s.samples_min == s.samples_max)

@@ -509,7 +509,7 @@ PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transpor
                                            const double* light, int light_order, const char* path);
 
 /* ---------------------------------------------------------------------------------------
- * Baking per texel (docs/conventions.md section 7, docs/formats.md "Texel transport")
+ * Baking per texel (docs/conventions.md section 6, docs/formats.md "Texel transport")
  * ------------------------------------------------------------------------------------- */
 
 /* prt_texel_desc.gutter: no dilation. */

@@ -80,6 +80,7 @@ PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, p
 #define PRT_HOMEWORK_FILE_TRANSPORT_TXT 2 /* transport.txt (one channel only) */
 #define PRT_HOMEWORK_FILE_PRTT 4          /* transport.prtt (radiance units: albedo/pi applied) */
 #define PRT_HOMEWORK_FILE_ERROR_MAP 8     /* transport.prtt holds the error map (desc error_map) */
+#define PRT_HOMEWORK_FILE_TEXELS_EXR 16   /* transport_texels.exr (a texel bake: desc texel_width) */
 
 /* What prt_homework_bake reports as it goes, to prt_homework_bake_desc.message. */
 typedef enum prt_homework_message {
@@ -193,6 +194,15 @@ typedef struct prt_homework_bake_desc {
    * PRT_ORDER_AUTO, light (when not NULL) needs 3 (max_order+1)^2 doubles, of which the first
    * 3 (order+1)^2 are written. */
   int max_order;
+  /* Appended in 0.4: */
+  /* Non-zero: a texel bake (prt_bake_texels) of width x height with UV set uv_set and gutter
+   * (prt_texel_desc's fields and defaults) instead of the per-vertex one: the files are then
+   * light.txt and transport_texels.exr (radiance units, albedo applied;
+   * prt_transport_write_exr); the outputs callback gets that texel transport as `radiance` and
+   * NULL as `transport`. Order PRT_ORDER_AUTO samples the scene's vertices for its error. */
+  uint32_t texel_width, texel_height;
+  int uv_set;
+  int gutter;
 } prt_homework_bake_desc;
 
 typedef struct prt_homework_bake_result {

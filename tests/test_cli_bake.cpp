@@ -134,3 +134,59 @@ TEST_CASE("prt bake errors: one line naming the file or option, no output", "[cl
     for (const char* f : {"light.txt", "transport.txt", "transport.prtt"}) CHECK(!prt_test::file_exists(dir.file(f)));
   }
 }
+
+TEST_CASE("prt bake --texels writes transport_texels.exr and light.txt", "[cli][bake][texels]") {
+  prt_test::TempDir dir("cli_texels");
+  // A floor quad with UVs, and a quad above it without (an occluder only).
+  prt_test::write_file(dir.file("floor.obj"),
+                       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                       "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"
+                       "v 0.25 0.25 0.5\nv 0.75 0.25 0.5\nv 0.75 0.75 0.5\nv 0.25 0.75 0.5\nvn 0 0 -1\n"
+                       "f 5//2 7//2 6//2\nf 5//2 8//2 7//2\n");
+  const std::string env = prt_test::source_path("data/env/studio.exr");
+  const auto r = run_cli({"bake", "--mesh", dir.file("floor.obj"), "--env", env, "--texels", "16x8", "--samples", "64",
+                          "-o", dir.file("out"), "--report", dir.file("out/report.json")});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("of 128 texels exact") && Catch::Contains("/transport_texels.exr"));
+  CHECK(prt_test::file_exists(dir.file("out/light.txt")));
+  CHECK(!prt_test::file_exists(dir.file("out/transport.prtt")));
+  const std::string report = prt_test::read_file(dir.file("out/report.json"));
+  CHECK_THAT(report, Catch::Contains("\"texels\": [16, 8]") && Catch::Contains("\"texels_baked\": 128") &&
+                         Catch::Contains("\"transport_texels.exr\"]"));
+  // The file is prt_bake_texels' bake, byte for byte the library's writer of it.
+  prt_test::Context ctx;
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(s, dir.file("floor.obj").c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 64;
+  prt_texel_desc td = {sizeof td};
+  td.width = 16, td.height = 8, td.gutter = 4;
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake_texels(s, &d, &td, &t) == PRT_OK);
+  REQUIRE(prt_transport_write_exr(ctx, t, dir.file("lib.exr").c_str()) == PRT_OK);
+  CHECK(prt_test::read_file(dir.file("lib.exr")) == prt_test::read_file(dir.file("out/transport_texels.exr")));
+  prt_transport_destroy(t);
+  prt_scene_destroy(s);
+
+  // Errors: one line naming the option, and nothing written.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"--texels", "16"}, "'16' is not WxH with each side 1..16384"},
+      {{"--texels", "0x8"}, "'0x8' is not WxH"},
+      {{"--texels", "16x8", "--gltf", dir.file("x.glb")}, "--gltf holds per-vertex transport: not with --texels"},
+      {{"--texels", "16x8", "--error-map"}, "--error-map: transport_texels.exr holds no error map"},
+      {{"--uv", "1"}, "--uv applies with --texels only"},
+      {{"--texels", "16x8", "--uv", "1"}, "no mesh of the scene has UV set 1"},
+  };
+  for (const auto& [extra, message] : bad) {
+    std::vector<std::string> args = {"bake", "--mesh", dir.file("floor.obj"), "--env", env, "-o", dir.file("bad")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto e = run_cli(args);
+    CAPTURE(message);
+    CHECK(e.exit_code != 0);
+    CHECK_THAT(e.err, Catch::Contains(message));
+    CHECK(!prt_test::file_exists(dir.file("bad/transport_texels.exr")));
+  }
+}

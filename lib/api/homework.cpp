@@ -20,6 +20,7 @@
 #include "api/boundary.hpp"
 #include "api/desc.hpp"
 #include "bake/bake.hpp"
+#include "bake/texels.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "common/checked.hpp"
@@ -34,7 +35,8 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), 
                 F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed), F_(albedo), F_(layout), F_(ldr),
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
                 F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
-                F_(outputs_user), F_(window), F_(window_width), F_(max_order));
+                F_(outputs_user), F_(window), F_(window_width), F_(max_order), F_(texel_width), F_(texel_height),
+                F_(uv_set), F_(gutter));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
@@ -165,6 +167,17 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   // Read as an int first (checked_enum): loading a value outside prt_window as one is UB.
   const prt_window window = prt::api::checked_enum(in.window, PRT_WINDOW_NONNEG, "prt_homework_bake_desc.window", "prt_window");
   prt::check_window(window, in.window_width, "prt_homework_bake_desc.window_width", "prt_homework_bake_desc.window");
+  // A texel bake's atlas, checked before any work.
+  const bool texels = in.texel_width != 0 || in.texel_height != 0;
+  prt_texel_desc td = {sizeof td};
+  td.width = in.texel_width, td.height = in.texel_height, td.uv_set = in.uv_set, td.gutter = in.gutter;
+  if (texels) {
+    static const char* const kNames[4] = {"prt_homework_bake_desc.texel_width", "prt_homework_bake_desc.texel_height",
+                                          "prt_homework_bake_desc.uv_set", "prt_homework_bake_desc.gutter"};
+    prt::check_texel_desc(td, kNames);
+    require(in.error_map == 0, "prt_homework_bake_desc.error_map: a texel bake writes transport_texels.exr, which "
+                               "holds no error map");
+  }
   const int type_in = enum_int(in.type);
   if (in.set & PRT_HOMEWORK_SET_TYPE)
     require(type_in >= 0 && type_in <= PRT_TRANSPORT_INTERREFLECTED,
@@ -357,7 +370,12 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   d.progress = in.progress;
   d.progress_user = in.progress_user;
   const auto t0 = std::chrono::steady_clock::now();
-  check(prt_bake(h.scene, &d, &h.geometric));
+  if (texels) {
+    d.units = PRT_UNITS_RADIANCE;  // the EXR's: albedo/pi applied per texel, interpolated
+    check(prt_bake_texels(h.scene, &d, &td, &h.radiance));
+  } else {
+    check(prt_bake(h.scene, &d, &h.geometric));
+  }
   r.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // What the bake found (a target_error it could not reach within the cap), before the next call
   // clears it.
@@ -368,12 +386,13 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     say(PRT_HOMEWORK_MESSAGE_WARNING, w);
   }
   // Radiance units for the binary file (albedo applied); the homework's files as it has them.
-  check(prt_transport_apply_albedo(h.geometric, h.scene, d.albedo, &h.radiance));
+  if (!texels) check(prt_transport_apply_albedo(h.geometric, h.scene, d.albedo, &h.radiance));
+  prt_transport* baked = texels ? h.radiance : h.geometric;
   prt_transport_info info = {sizeof info};
-  check(prt_transport_get(h.geometric, &info));
+  check(prt_transport_get(baked, &info));
   r.channels = info.channels;
   r.stats = prt_bake_stats{sizeof r.stats};
-  check(prt_transport_stats(h.geometric, &r.stats));
+  check(prt_transport_stats(baked, &r.stats));
 
   // One set: every file is written to a temporary beside it, and the set replaces the old
   // files together at commit (under a lock on the folder), or not at all.
@@ -384,9 +403,11 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     check(prt_output_set_stage(h.set, name, &path));
     return std::string(path);
   };
-  uint32_t files = PRT_HOMEWORK_FILE_LIGHT | PRT_HOMEWORK_FILE_PRTT;
+  uint32_t files = PRT_HOMEWORK_FILE_LIGHT | (texels ? PRT_HOMEWORK_FILE_TEXELS_EXR : PRT_HOMEWORK_FILE_PRTT);
   check(prt_light_write(ctx, light.data(), d.order, staged("light.txt").c_str()));
-  if (info.channels == 1) {
+  if (texels) {
+    check(prt_transport_write_exr(ctx, h.radiance, staged("transport_texels.exr").c_str()));
+  } else if (info.channels == 1) {
     check(prt_transport_write_homework(ctx, h.geometric, h.scene, staged("transport.txt").c_str()));
     files |= PRT_HOMEWORK_FILE_TRANSPORT_TXT;
   } else {
@@ -395,7 +416,9 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     if (access((out_dir + "/transport.txt").c_str(), F_OK) == 0)
       say(PRT_HOMEWORK_MESSAGE_WARNING, out_dir + "/transport.txt is left from another run");
   }
-  if (in.error_map) {
+  if (texels) {
+    // light.txt and the EXR only.
+  } else if (in.error_map) {
     prt_transport_info ri = {sizeof ri};
     check(prt_transport_get(h.radiance, &ri));
     if (!ri.std_error && ri.vertex_count > 0)

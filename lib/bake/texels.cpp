@@ -224,18 +224,27 @@ void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::
   }
 }
 
-std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& td) {
-  auto bad = [](const std::string& m) { fail(PRT_ERROR_INVALID_ARGUMENT, "prt_texel_desc: " + m); };
-  if (!s.committed) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene is not committed (prt_scene_commit)");
-  if (td.width < 1 || td.width > kMaxTexelSide) bad("width " + std::to_string(td.width) + " is outside 1.." + std::to_string(kMaxTexelSide));
+int check_texel_desc(const prt_texel_desc& td, const char* const names[4]) {
+  auto bad = [&](int field, const std::string& m) {
+    fail(PRT_ERROR_INVALID_ARGUMENT, std::string(names[field]) + " " + m);
+  };
+  if (td.width < 1 || td.width > kMaxTexelSide) bad(0, std::to_string(td.width) + " is outside 1.." + std::to_string(kMaxTexelSide));
   if (td.height < 1 || td.height > kMaxTexelSide)
-    bad("height " + std::to_string(td.height) + " is outside 1.." + std::to_string(kMaxTexelSide));
+    bad(1, std::to_string(td.height) + " is outside 1.." + std::to_string(kMaxTexelSide));
   if (uint64_t(td.width) * td.height > kMaxTexels)
-    bad(std::to_string(td.width) + " x " + std::to_string(td.height) + " texels exceed " + std::to_string(kMaxTexels));
-  if (td.uv_set != 0 && td.uv_set != 1) bad("uv_set " + std::to_string(td.uv_set) + " is neither 0 nor 1");
+    bad(0, "x " + std::string(names[1]) + ": " + std::to_string(td.width) + " x " + std::to_string(td.height) +
+               " texels exceed " + std::to_string(kMaxTexels));
+  if (td.uv_set != 0 && td.uv_set != 1) bad(2, std::to_string(td.uv_set) + " is neither 0 nor 1");
   if (td.gutter != PRT_GUTTER_NONE && (td.gutter < 0 || td.gutter > 64))
-    bad("gutter " + std::to_string(td.gutter) + " is outside 1..64 (0 = 4, PRT_GUTTER_NONE = none)");
-  const int gutter = td.gutter == PRT_GUTTER_NONE ? 0 : td.gutter == 0 ? 4 : td.gutter;
+    bad(3, std::to_string(td.gutter) + " is outside 1..64 (0 = 4, PRT_GUTTER_NONE = none)");
+  return td.gutter == PRT_GUTTER_NONE ? 0 : td.gutter == 0 ? 4 : td.gutter;
+}
+
+std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& td) {
+  if (!s.committed) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene is not committed (prt_scene_commit)");
+  static const char* const kNames[4] = {"prt_texel_desc.width", "prt_texel_desc.height", "prt_texel_desc.uv_set",
+                                        "prt_texel_desc.gutter"};
+  const int gutter = check_texel_desc(td, kNames);
   if (d.first_vertex != 0 || d.vertex_count != 0)
     fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc.first_vertex and vertex_count must be 0 for a texel bake (" +
                                          std::to_string(d.first_vertex) + " and " + std::to_string(d.vertex_count) + ")");

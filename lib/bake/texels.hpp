@@ -1,4 +1,4 @@
-// Transport per texel (prt_bake_texels; docs/conventions.md section 7): the scene's triangles
+// Transport per texel (prt_bake_texels; docs/conventions.md section 6): the scene's triangles
 // rasterised into a UV atlas, a surface point per covered texel, those points baked as vertices
 // are (bake.cpp, every type and the target-error knob), and the gutter dilated around the charts.
 #pragma once
@@ -45,6 +45,10 @@ TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uin
 // texel; extra (may be null): a second array of the same layout filled the same way.
 void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::vector<float>& coverage,
                    std::vector<float>& values, std::vector<float>* extra);
+
+// Checks the fields of a texel desc (PRT_ERROR_INVALID_ARGUMENT naming them as `names` does:
+// width, height, uv_set, gutter, each with its struct's prefix); returns the gutter in rings.
+int check_texel_desc(const prt_texel_desc& t, const char* const names[4]);
 
 // prt_bake_texels: validates texel desc (PRT_ERROR_INVALID_ARGUMENT naming the field), bakes.
 std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& t);

@@ -576,11 +576,12 @@ class Scene:
     def __repr__(self):
         return "<prt.Scene %d vertices>" % self.vertex_count
 
-    def add_mesh(self, positions, indices, normals=None, albedo=None):
+    def add_mesh(self, positions, indices, normals=None, albedo=None, uv=None):
         """prt_scene_add_mesh; returns the index of the mesh's first vertex. positions, normals:
         (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); albedo: None
         (no albedo of its own: the bake's applies), a grey value, (r, g, b) or (n, 3), each in
-        [0, 1]; indices: (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
+        [0, 1]; uv: None or (n, 2) texture coordinates, v up (UV set 0 of bake_texels);
+        indices: (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
         pos, pos_stride = _rows(positions, "positions")
         n = pos.shape[0]
         tri = _triangles(indices)
@@ -596,6 +597,12 @@ class Scene:
             alb, desc.albedo_stride = _rows(_albedo_rows(albedo, n), "albedo", n)
             desc.albedo = _pointer("float", alb)
             keep.append(alb)
+        if uv is not None:
+            tex = np.ascontiguousarray(uv, np.float32)
+            if tex.shape != (n, 2):
+                raise ValueError("uv must be (%d, 2), one (u, v) per vertex, not %r" % (n, tex.shape))
+            desc.uv = _pointer("float", tex)
+            keep.append(tex)
         first = ffi.new("uint32_t *")
         with self.context._lock:
             _check(lib.prt_scene_add_mesh(self._ptr, desc, first), self.context)
@@ -703,7 +710,7 @@ class Scene:
     def bake(self, order=2, type="shadowed", samples=None, sampler=None, estimator=None,
              seed=None, albedo=None, units="radiance", precision=None, bounces=None,
              monte_carlo_unshadowed=None, ray_offset=None, progress=None, target_error=None,
-             min_samples=None):
+             min_samples=None, _texels=None):
         """prt_bake on the committed scene; returns a Transport.
 
         type: unshadowed, shadowed, interreflected ("interreflection" is accepted too);
@@ -793,7 +800,10 @@ class Scene:
         desc.progress = callback
         out = ffi.new("prt_transport **")
         with self.context._lock:
-            status = lib.prt_bake(self._ptr, desc, out)
+            if _texels is None:
+                status = lib.prt_bake(self._ptr, desc, out)
+            else:
+                status = lib.prt_bake_texels(self._ptr, desc, _texels, out)
             try:
                 if raised:
                     if out[0] != ffi.NULL:  # not expected (a cancel fails the bake), but no leak
@@ -802,7 +812,27 @@ class Scene:
                 _check(status, self.context)
             finally:
                 raised.clear()  # the traceback refers to this frame: no cycle through `raised`
-        return Transport._adopt(out[0])
+            found = [] if _texels is None else self.context._warnings()
+        for w in found:
+            if w.startswith("prt_bake_texels: "):  # what the atlas has wrong (overlaps, missing UVs)
+                warnings.warn(w, stacklevel=3)
+        return (Transport if _texels is None else TexelTransport)._adopt(out[0])
+
+    def bake_texels(self, width, height, uv=0, gutter=4, **bake_options):
+        """prt_bake_texels: transport at the texel centres of a width x height UV atlas
+        (docs/conventions.md section 6) instead of at vertices, with the options of bake() (every
+        type, target_error included). uv: the meshes' UV set, 0 (OBJ vt, glTF TEXCOORD_0,
+        add_mesh's uv) or 1 (TEXCOORD_1); meshes without it only occlude. gutter: rings of empty
+        texels filled around the charts, 0 .. 64 (0: none). Returns a TexelTransport, which
+        unpacks as `texels, coverage = scene.bake_texels(...)`: texels (height, width, channels,
+        (order+1)^2) float32, row 0 the top of the image (v = 1); coverage (height, width) float32,
+        1 baked, 0.5 gutter, 0 empty. Overlapping charts are a UserWarning with the texel count."""
+        td = _desc("prt_texel_desc", width=_index("width", width, 1, 16384, "uint32"),
+                   height=_index("height", height, 1, 16384, "uint32"), uv_set=_index("uv", uv, 0, 1),
+                   gutter=_index("gutter", gutter, 0, 64))
+        if td.gutter == 0:
+            td.gutter = lib.PRT_GUTTER_NONE
+        return self.bake(_texels=td, **bake_options)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -915,6 +945,16 @@ class Transport:
         with ctx._lock:
             _check(lib.prt_transport_write_gltf(ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)), ctx)
 
+    def write_exr(self, path, ctx=None):
+        """prt_transport_write_exr: a texel bake as transport_texels.exr (docs/formats.md,
+        "Texel transport"), atomically; a per-vertex transport is an Error
+        PRT_ERROR_INVALID_ARGUMENT."""
+        if ctx is None:
+            _check(lib.prt_transport_write_exr(ffi.NULL, self._ptr, _path(path)))
+        else:
+            with ctx._lock:
+                _check(lib.prt_transport_write_exr(ctx._ptr, self._ptr, _path(path)), ctx)
+
     @classmethod
     def read(cls, ctx, path):
         """prt_transport_read: a .prtt file, every field validated. ctx may be None."""
@@ -973,6 +1013,30 @@ class Transport:
 
 # ---------------------------------------------------------------------------------------------
 # Spherical harmonics on the host
+
+class TexelTransport(Transport):
+    """A texel bake (Scene.bake_texels): a Transport of width x height rows, with `texels`, a
+    read-only (height, width, channels, (order+1)^2) float32 view of `data`, and `coverage`, a
+    read-only (height, width) float32 view (1 baked, 0.5 gutter, 0 empty). Unpacks as
+    (texels, coverage)."""
+
+    @classmethod
+    def _adopt(cls, raw):
+        self = super()._adopt(raw)
+        info = _desc("prt_transport_info")
+        _check(lib.prt_transport_get(self._ptr, info))
+        self.width, self.height = info.texel_width, info.texel_height
+        self.texels = self.data.reshape(self.height, self.width, self.channels, self.coefficient_count)
+        self.coverage = _view(self._ptr, info.coverage, (self.height, self.width), "<f4")
+        return self
+
+    def __iter__(self):
+        return iter((self.texels, self.coverage))
+
+    def __repr__(self):
+        return "<prt.TexelTransport order %d, %d channel(s), %s, %d x %d texels>" % (
+            self.order, self.channels, self.units, self.width, self.height)
+
 
 def sh_count(order):
     """(order+1)^2, or 0 when order is outside [0, MAX_ORDER]."""

@@ -1,0 +1,112 @@
+"""Scene.bake_texels and TexelTransport.write_exr (issue 16 sections 3 and 5): the texel array's
+layout, its coverage and gutter, a glTF's TEXCOORD_0 as the UV set, and the EXR the C writer makes."""
+import os
+import warnings
+
+import numpy as np
+import pytest
+
+import prt
+
+
+def floor(ctx, uv_scale=1.0, overlap=False):
+    """A unit floor quad with UV (x, y) * uv_scale, and a quad above it without UVs (occluder)."""
+    s = prt.Scene(ctx)
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float32)
+    s.add_mesh(p, [[0, 1, 2], [0, 2, 3]], normals=np.tile([0, 0, 1], (4, 1)), uv=p[:, :2] * uv_scale)
+    if overlap:  # a second floor beside it on the same UVs
+        s.add_mesh(p + [2, 0, 0], [[0, 1, 2], [0, 2, 3]], normals=np.tile([0, 0, 1], (4, 1)), uv=p[:, :2] * uv_scale)
+    top = np.array([[0.3, 0.3, 0.4], [0.7, 0.3, 0.4], [0.7, 0.7, 0.4], [0.3, 0.7, 0.4]], np.float32)
+    s.add_mesh(top, [[0, 2, 1], [0, 3, 2]], normals=np.tile([0, 0, -1], (4, 1)))
+    s.commit()
+    return s
+
+
+def test_bake_texels_layout_coverage_and_closed_form():
+    ctx = prt.Context()
+    s = floor(ctx, uv_scale=0.5)  # the floor fills the atlas' bottom-left quarter (v up)
+    t = s.bake_texels(16, 16, order=2, type="unshadowed", units="geometric", gutter=2)
+    texels, coverage = t
+    assert isinstance(t, prt.TexelTransport)
+    assert texels.shape == (16, 16, 1, 9) and texels.dtype == np.float32
+    assert coverage.shape == (16, 16)
+    # v up: the chart is rows 8..15 (the image's bottom half), columns 0..7.
+    assert (coverage[8:, :8] == 1).all()
+    assert (coverage[6:8, :10] == 0.5).all() and (coverage[8:, 8:10] == 0.5).all()  # the 2-texel gutter
+    assert (coverage[:6] == 0).all() and (coverage[:, 10:] == 0).all()
+    # Unshadowed: the closed form A_l Y_lm(+z) at every baked texel, and the gutter copies it.
+    y = prt.sh_eval(2, (0, 0, 1))
+    a = np.array([np.pi] + [2 * np.pi / 3] * 3 + [np.pi / 4] * 5)
+    np.testing.assert_allclose(texels[coverage > 0][:, 0, :], np.broadcast_to(a * y, (int((coverage > 0).sum()), 9)),
+                               atol=3e-7)  # float rounding of values ~1
+    assert (texels[coverage == 0] == 0).all()
+
+
+def test_bake_texels_shadowed_sees_the_occluder_and_writes_an_exr(tmp_path):
+    ctx = prt.Context()
+    s = floor(ctx)
+    t = s.bake_texels(32, 32, order=2, samples=256, sampler="hemisphere")
+    texels, coverage = t
+    assert (coverage == 1).all()
+    l00 = texels[:, :, 0, 0]
+    # Under the occluder (texels 10..21 in x and y: x, y in 0.3..0.7) less light than at the corners.
+    assert l00[16, 16] < 0.9 * l00[1, 1]  # the occluder takes ~20% of the cosine-weighted sky at the centre
+    path = tmp_path / "t.exr"
+    t.write_exr(str(path), ctx)
+    data = open(path, "rb").read()
+    assert data[:4] == b"\x76\x2f\x31\x01"  # the OpenEXR magic
+    for name in (b"prt.order", b"prt.units", b"radiance", b"shadowed", b"coverage", b"T8"):
+        assert name in data
+    with pytest.raises(prt.Error) as e:
+        s.bake(order=2, samples=16).write_exr(str(tmp_path / "v.exr"))
+    assert e.value.status_name == "PRT_ERROR_INVALID_ARGUMENT"
+    assert not os.path.exists(tmp_path / "v.exr")
+
+
+def test_overlapping_charts_warn_and_bad_arguments_raise():
+    ctx = prt.Context()
+    s = floor(ctx, overlap=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        s.bake_texels(8, 8, order=1, type="unshadowed")
+    assert any("64 texels have their centre in two or more triangles" in str(w.message) for w in caught)
+    with pytest.raises(ValueError, match="width"):
+        s.bake_texels(0, 8)
+    with pytest.raises(ValueError, match="uv"):
+        s.bake_texels(8, 8, uv=2)
+    with pytest.raises(prt.Error, match="no mesh of the scene has UV set 1"):
+        s.bake_texels(8, 8, uv=1, type="unshadowed")
+
+
+def test_a_gltf_texcoord_is_the_uv_set(tmp_path):
+    """A .gltf with TEXCOORD_0 (written here by the spec: v down, its origin the image's top
+    left): prt flips it to v up, so the chart lands where the UVs put it in the image's rows."""
+    import base64
+    import json
+    import struct
+    ctx = prt.Context()
+    p = [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]
+    uv = [0, 0, 0.5, 0, 0.5, 0.5, 0, 0.5]  # glTF v down: the image's top-left quarter
+    idx = [0, 1, 2, 0, 2, 3]
+    blob = struct.pack("<12f", *p) + struct.pack("<8f", *uv) + struct.pack("<6H", *idx)
+    doc = {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2}]}],
+        "buffers": [{"byteLength": len(blob),
+                     "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                        {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                        {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                      {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+    }
+    path = tmp_path / "floor.gltf"
+    path.write_text(json.dumps(doc))
+    s = prt.Scene(ctx)
+    s.load_mesh(str(path))
+    s.commit()
+    _, coverage = s.bake_texels(8, 8, type="unshadowed", gutter=0)
+    assert (coverage[:4, :4] == 1).all()  # the image's top-left quarter: rows 0..3
+    assert coverage.sum() == 16
