@@ -80,7 +80,7 @@ TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uin
     int k[3] = {0, 1, 2};  // the corners in counter-clockwise order (edge functions positive inside)
     double area = edge(p[0], p[1], p[2][0], p[2][1]);
     if (area < 0) std::swap(k[1], k[2]), area = -area;
-    if (!(area > 0)) {
+    if (!(area > 0) || !std::isfinite(area)) {  // finite: every edge value and weight is then finite
       ++out.zero_uv_area;
       continue;
     }
@@ -90,8 +90,13 @@ TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uin
     const double* e = p[k[2]];
     const double lo_x = std::min({a[0], b[0], e[0]}), hi_x = std::max({a[0], b[0], e[0]});
     const double lo_y = std::min({a[1], b[1], e[1]}), hi_y = std::max({a[1], b[1], e[1]});
-    const long x0 = std::max(0L, long(std::floor(lo_x))), x1 = std::min(long(width) - 1, long(std::ceil(hi_x)) - 1);
-    const long y0 = std::max(0L, long(std::floor(lo_y))), y1 = std::min(long(height) - 1, long(std::ceil(hi_y)) - 1);
+    // The texels the bounding box touches, clamped in double first (a UV of 1e30 must not
+    // overflow the conversion to an integer).
+    auto clamp_to = [](double v, double hi) { return std::clamp(v, -1.0, hi + 1.0); };
+    const long x0 = std::max(0L, long(std::floor(clamp_to(lo_x, width))));
+    const long x1 = std::min(long(width) - 1, long(std::ceil(clamp_to(hi_x, width))) - 1);
+    const long y0 = std::max(0L, long(std::floor(clamp_to(lo_y, height))));
+    const long y1 = std::min(long(height) - 1, long(std::ceil(clamp_to(hi_y, height))) - 1);
     const double* ring[4] = {a, b, e, a};
     for (long y = y0; y <= y1; ++y)
       for (long x = x0; x <= x1; ++x) {
