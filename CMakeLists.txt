@@ -98,6 +98,7 @@ add_library(prt_core STATIC
   lib/bake/samples.cpp
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
+  lib/bake/join.cpp
   lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

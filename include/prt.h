@@ -417,6 +417,69 @@ typedef struct prt_transport prt_transport;
 /* Bakes the committed scene. *out receives a new transport (prt_transport_destroy it). */
 PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out);
 
+/* Sharded bakes (docs/distributed.md): a bake split by vertex ranges over processes or machines,
+ * each holding the whole scene, whose joined result is the whole bake's, byte for byte.
+ *
+ * A range of a shadowed (or unshadowed) bake is prt_bake with first_vertex and vertex_count:
+ * every sample is seeded per vertex, so its rows are the whole bake's for any sampler and
+ * estimator. With target_error the pilot and the allocation are the range's own (its budget is
+ * the range's sum of T^2): the range meets the target by itself, and so do the joined ranges,
+ * but its rows equal the whole bake's only where no pass after the pilot ran (the allocation
+ * over all vertices would need every range's variances after each pass).
+ *
+ * Interreflection needs every vertex's previous bounce, so its shards exchange it:
+ * prt_bake_shard_create bakes the direct part of desc's range and keeps its first hits;
+ * prt_bake_shard_source gives the range's bounce source (T_0, rho/pi applied); the caller joins
+ * every shard's source in vertex order and gives it to prt_bake_shard_bounce of each shard,
+ * which gathers one bounce for the range and leaves T_1 as its source; and so on for
+ * desc->bounces bounces. prt_bake_shard_finish then gives the range's transport: its data and
+ * std_error are prt_bake's rows of the whole scene, bit for bit. Per bounce a shard takes in
+ * vertices x channels x (order+1)^2 floats and gives out its range's share of them.
+ * bounces must be a number: PRT_BOUNCES_AUTO is PRT_ERROR_INVALID_ARGUMENT (its stop is decided
+ * from sums over every vertex). A shard of any other bake (bounces 0) is prt_bake of its range,
+ * done at create, with no source. The scene must outlive its shards; a shard is used by one
+ * thread at a time, as its context, which keeps the message of a failed shard call. */
+typedef struct prt_bake_shard prt_bake_shard;
+
+PRT_API prt_status prt_bake_shard_create(prt_scene* scene, const prt_bake_desc* desc, prt_bake_shard** out);
+
+/* The range's bounce source: *rows (owned by the shard, valid until its next call) gets
+ * vertex_count x channels x (order+1)^2 floats, [vertex][channel][k], channels 1 when every
+ * albedo is grey and else 3; *floats (may be NULL) their number. Interreflected shards with
+ * bounces > 0 only. */
+PRT_API prt_status prt_bake_shard_source(const prt_bake_shard* shard, const float** rows, size_t* floats);
+
+/* One bounce of the range from `prev`: every shard's source joined in vertex order, the scene's
+ * vertex count x channels x (order+1)^2 floats (`floats` says how many: another number is
+ * PRT_ERROR_INVALID_ARGUMENT). At most desc->bounces calls. */
+PRT_API prt_status prt_bake_shard_bounce(prt_bake_shard* shard, const float* prev, size_t floats);
+
+/* The range's transport, after every bounce (else PRT_ERROR_INVALID_ARGUMENT), once. Its stats
+ * are the range's (bake_seconds: the shard's calls; bounce_tail -1: it is extrapolated from sums
+ * over every vertex). */
+PRT_API prt_status prt_bake_shard_finish(prt_bake_shard* shard, prt_transport** out);
+
+/* Destroys a shard. NULL is a no-op. */
+PRT_API void prt_bake_shard_destroy(prt_bake_shard* shard);
+
+/* The transports of consecutive vertex ranges of one bake, in order, as one: data and std_error
+ * concatenated (the whole bake's bytes when the ranges cover it), the stats added up (vertices,
+ * exact_vertices, rays, bake_seconds: the parts' time, not the wall time), samples min, max and
+ * mean over them, estimated_error from the joined std_error (the whole bake's to float
+ * rounding), bounces and passes the most of any part, bounce_tail -1 for more than one part.
+ * Parts of another order, channel count, units, type, albedo or target_error are
+ * PRT_ERROR_INVALID_ARGUMENT naming the part. */
+PRT_API prt_status prt_transport_join(const prt_transport* const* parts, size_t count, prt_transport** out);
+
+/* A transport as bytes and back, for moving it between processes of one prt build: everything it
+ * holds (data, std_error, type, albedo, stats). The bytes are the stats as this build lays them
+ * out, then the .prtt file (with its error map when std_error is known). prt_transport_encode
+ * writes them into buf as prt_light_format does: *length gets their number; with buf NULL or
+ * capacity too small only *length is set (PRT_ERROR_INVALID_ARGUMENT when buf is too small).
+ * prt_transport_decode checks them as prt_transport_read checks a file (PRT_ERROR_BAD_INPUT). */
+PRT_API prt_status prt_transport_encode(const prt_transport* t, void* buf, size_t capacity, size_t* length);
+PRT_API prt_status prt_transport_decode(const void* bytes, size_t length, prt_transport** out);
+
 typedef struct prt_transport_info {
   size_t size;
   int order;

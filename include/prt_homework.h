@@ -126,6 +126,14 @@ typedef prt_status (*prt_homework_outputs_fn)(void* user, prt_output_set* set,
                                               const struct prt_homework_bake_result* result,
                                               const prt_transport* transport, const prt_transport* radiance);
 
+/* Bakes in place of prt_bake (prt_homework_bake_desc.bake): must leave in *out the transport
+ * prt_bake(scene, desc, out) would make, of every vertex of the scene (prt.distributed bakes
+ * its vertex ranges on a cluster and joins them, prt_bake_shard_create). It may call the calls
+ * that take no context and prt_bake, prt_bake_shard_* on `scene`. Returns a prt_status as the
+ * outputs callback does. */
+typedef prt_status (*prt_homework_bake_fn)(void* user, prt_scene* scene, const prt_bake_desc* desc,
+                                           prt_transport** out);
+
 typedef struct prt_homework_bake_desc {
   size_t size;
   /* The scene: the homework's prt.xml, or (scene_xml NULL) a mesh file and an environment (a
@@ -193,6 +201,10 @@ typedef struct prt_homework_bake_desc {
    * PRT_ORDER_AUTO, light (when not NULL) needs 3 (max_order+1)^2 doubles, of which the first
    * 3 (order+1)^2 are written. */
   int max_order;
+  /* Appended after max_order (0.3): the bake stage's prt_bake, replaced (NULL: prt_bake itself). The
+   * truncation sample (max_order) is still baked by prt_bake. */
+  prt_homework_bake_fn bake;
+  void* bake_user;
 } prt_homework_bake_desc;
 
 typedef struct prt_homework_bake_result {

@@ -355,6 +355,75 @@ PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_tra
   });
 }
 
+PRT_API prt_status prt_bake_shard_create(prt_scene* scene, const prt_bake_desc* desc, prt_bake_shard** out) {
+  if (!scene) return null_handle("scene");
+  return guard(scene->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = prt::shard_create(*scene, bake_desc_of(desc)).release();
+  });
+}
+
+PRT_API prt_status prt_bake_shard_source(const prt_bake_shard* shard, const float** rows, size_t* floats) {
+  if (!shard) return null_handle("shard");
+  return guard(shard->ctx, [&] {
+    require(rows != nullptr, "rows is NULL");
+    const std::vector<float>& v = prt::shard_source(*shard);
+    *rows = v.data();
+    if (floats) *floats = v.size();
+  });
+}
+
+PRT_API prt_status prt_bake_shard_bounce(prt_bake_shard* shard, const float* prev, size_t floats) {
+  if (!shard) return null_handle("shard");
+  return guard(shard->ctx, [&] {
+    require(prev != nullptr, "prev is NULL");
+    prt::shard_bounce(*shard, prev, floats);
+  });
+}
+
+PRT_API prt_status prt_bake_shard_finish(prt_bake_shard* shard, prt_transport** out) {
+  if (!shard) return null_handle("shard");
+  return guard(shard->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = prt::shard_finish(*shard).release();
+  });
+}
+
+PRT_API void prt_bake_shard_destroy(prt_bake_shard* shard) { delete shard; }
+
+PRT_API prt_status prt_transport_join(const prt_transport* const* parts, size_t count, prt_transport** out) {
+  return guard(nullptr, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    require(parts != nullptr, "parts is NULL");
+    *out = prt::join(parts, count).release();
+  });
+}
+
+PRT_API prt_status prt_transport_encode(const prt_transport* t, void* buf, size_t capacity, size_t* length) {
+  return guard(nullptr, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(length != nullptr || buf != nullptr, "buf and length are NULL");
+    const std::string bytes = prt::encode(*t);
+    if (length) *length = bytes.size();
+    if (!buf) return;
+    require(capacity >= bytes.size(), "capacity " + std::to_string(capacity) + " is below the " +
+                                          std::to_string(bytes.size()) + " bytes of the encoded transport");
+    std::memcpy(buf, bytes.data(), bytes.size());
+  });
+}
+
+PRT_API prt_status prt_transport_decode(const void* bytes, size_t length, prt_transport** out) {
+  return guard(nullptr, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    require(bytes != nullptr, "bytes is NULL");
+    *out = prt::decode(bytes, length).release();
+  });
+}
+
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info) {
   return guard(nullptr, [&] {
     require(t != nullptr, "transport is NULL");

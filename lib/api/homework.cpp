@@ -34,7 +34,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), 
                 F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed), F_(albedo), F_(layout), F_(ldr),
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
                 F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
-                F_(outputs_user), F_(window), F_(window_width), F_(max_order));
+                F_(outputs_user), F_(window), F_(window_width), F_(max_order), F_(bake), F_(bake_user));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
@@ -357,7 +357,26 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   d.progress = in.progress;
   d.progress_user = in.progress_user;
   const auto t0 = std::chrono::steady_clock::now();
-  check(prt_bake(h.scene, &d, &h.geometric));
+  if (in.bake) {
+    const prt_status s = in.bake(in.bake_user, h.scene, &d, &h.geometric);
+    if (s != PRT_OK) {
+      prt_transport_destroy(h.geometric);
+      h.geometric = nullptr;
+      if (!prt::api::error_slot(ctx).empty()) throw Reported{s};
+      const int v = enum_int(s);
+      prt::fail(v > 0 && v <= PRT_ERROR_INTERNAL ? s : PRT_ERROR_INTERNAL,
+                std::string("prt_homework_bake_desc.bake returned ") + prt_status_string(s));
+    }
+    require(h.geometric != nullptr, "prt_homework_bake_desc.bake returned PRT_OK and no transport");
+    const prt_transport& g = *h.geometric;
+    require(g.vertex_count == r.vertex_count && g.order == d.order && g.units == PRT_UNITS_GEOMETRIC && g.type == d.type,
+            "prt_homework_bake_desc.bake returned a transport of " + std::to_string(g.vertex_count) + " vertices, order " +
+                std::to_string(g.order) + ", type " + type_name(g.type) + (g.units == PRT_UNITS_GEOMETRIC ? "" : ", radiance units") +
+                "; the bake is of " + std::to_string(r.vertex_count) + " vertices, order " + std::to_string(d.order) +
+                ", type " + type_name(d.type) + ", geometric units");
+  } else {
+    check(prt_bake(h.scene, &d, &h.geometric));
+  }
   r.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // What the bake found (a target_error it could not reach within the cap), before the next call
   // clears it.

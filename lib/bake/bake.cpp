@@ -71,10 +71,24 @@ class Baker {
     rays_.assign(count, 0);
     const unsigned hw = std::thread::hardware_concurrency();
     threads_ = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : hw);
-    if (o.bounces > 0) prev_.assign(checked_mul(s.vertex_count(), size_t(nch_) * coeffs_, "interreflection"), 0.0f);
+    if (o.bounces > 0) src_.assign(checked_mul(count, size_t(nch_) * coeffs_, "interreflection"), 0.0f);
   }
 
+  // The direct part: exact vertices, the sampling passes.
   void run();
+  // Interreflection: all o.bounces bounces, each gathering from src_ (the Baker covers every
+  // vertex), with the auto-bounce stop and the tail from the sums over them.
+  void bounces();
+  // The levels to gather, the triangles on the engine, and whether a bounce can add anything
+  // (some first hit in the range, some albedo).
+  void begin_bounces();
+  // Bounce b's gather for the range from `prev`, T_(b-1) of every vertex of the scene (rho/pi
+  // applied): adds it into data_ (and var_), and leaves T_b of the range in src_. Returns the
+  // sum of squares of what it added. Per vertex, it does what the whole bake does for it: a
+  // shard's rows are the whole bake's.
+  double bounce(const float* prev, int b);
+  bool gathering() const { return gathering_; }
+  void report_done() { report(1.0); }
 
  private:
   void report(double fraction) {
@@ -99,7 +113,7 @@ class Baker {
     }
     for (int c = 0; c < nch_ && o_.bounces > 0; ++c)
       for (size_t k = 0; k < coeffs_; ++k)
-        prev_[v * size_t(nch_) * coeffs_ + size_t(c) * coeffs_ + k] = float(albedo_[3 * v + size_t(c)] / kPi * g[k]);
+        src_[i * size_t(nch_) * coeffs_ + size_t(c) * coeffs_ + k] = float(albedo_[3 * v + size_t(c)] / kPi * g[k]);
   }
   // Samples the vertices of `plan` (vertex, samples), grouped by sample count.
   void sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1);
@@ -111,7 +125,6 @@ class Baker {
   }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;
-  void bounces();
   std::vector<uint32_t> allocate(double alpha) const;
 
   prt_scene& s_;
@@ -130,7 +143,7 @@ class Baker {
   std::vector<uint32_t> samples_;  // 0 = exact
   std::vector<uint32_t> pass_;     // the pass that sampled the vertex last
   std::vector<uint64_t> rays_;     // per vertex, all passes
-  std::vector<float> prev_;        // interreflection: T_{b-1} of every vertex, rho/pi applied
+  std::vector<float> src_;         // interreflection: T_{b-1} of the range, rho/pi applied
   std::vector<VertexHits> hits_;   // interreflection: per sampled vertex, while they fit
   bool keep_hits_ = false;
   size_t hit_bytes_ = 0;
@@ -140,6 +153,14 @@ class Baker {
   std::vector<uint32_t> hit_count_;  // interreflection: first hits per sampled vertex
   int bounces_done_ = 0;
   double bounce_tail_ = -1;
+
+ private:
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels_;  // (samples, pass) -> vertices
+  std::unique_ptr<compute::Resident> tri_;
+  bool gathering_ = false;
+  std::vector<float> next_;
+
+ public:
   // The sampling passes' aim: the target, less room for the bounces' tail when they are chosen.
   double direct_target() const { return o_.auto_bounces ? 0.8 * o_.target_error : o_.target_error; }
 };
@@ -272,84 +293,98 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   return n;
 }
 
-void Baker::bounces() {
+void Baker::begin_bounces() {
   const compute::Engine& engine = s_.ctx->engine();
-  const size_t row = size_t(nch_) * coeffs_;
-  const size_t rows = size_t(rows_per_vertex(o_));
-  const bool hemi = hemisphere_sampler(o_.sampler);
-  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels;  // (samples, pass) -> vertices
   for (size_t i = 0; i < count_; ++i)
-    if (samples_[i] > 0) levels[{samples_[i], pass_[i]}].push_back(uint32_t(base_ + i));
-  const std::unique_ptr<compute::Resident> tri = engine.resident(s_.triangles.data(), s_.triangles.size());
-  std::vector<float> next(prev_.size());
-  std::vector<double> h(kReplicates * row);
-  Chunk c;
+    if (samples_[i] > 0) levels_[{samples_[i], pass_[i]}].push_back(uint32_t(base_ + i));
   // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
   uint64_t hits_total = 0;
   for (uint32_t h : hit_count_) hits_total += h;
   const bool dark = std::all_of(albedo_.begin(), albedo_.end(), [](float a) { return a == 0.0f; });
-  if (hits_total == 0 || dark) {
+  gathering_ = hits_total > 0 && !dark;
+  if (gathering_) tri_ = engine.resident(s_.triangles.data(), s_.triangles.size());
+  next_.assign(src_.size(), 0.0f);
+}
+
+double Baker::bounce(const float* prev, int b) {
+  std::fill(next_.begin(), next_.end(), 0.0f);
+  double change = 0;  // the sum of squares of this bounce's contribution
+  if (!gathering_) {  // every gather of the range is 0: data_ stays, T_b is 0
+    src_.swap(next_);
+    return change;
+  }
+  const compute::Engine& engine = s_.ctx->engine();
+  const size_t row = size_t(nch_) * coeffs_;
+  const size_t rows = size_t(rows_per_vertex(o_));
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  std::vector<double> h(kReplicates * row);
+  Chunk c;
+  const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev, s_.vertex_count() * row);
+  size_t done = 0;
+  for (const auto& [level, vertices] : levels_) {
+    const uint32_t n = level.first;
+    const size_t cap = chunk_capacity(o_, n);
+    for (size_t first = 0; first < vertices.size(); first += cap) {
+      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
+      std::vector<const VertexHits*> list;
+      if (!keep_hits_) {
+        c.samples = n;
+        c.pass = level.second;
+        trace_chunk(s_, o_, c, threads_);
+        for (uint32_t r : c.rays) bounce_rays_ += r;
+        for (const VertexHits& vh : c.hits) list.push_back(&vh);
+      } else {
+        for (uint32_t v : c.vertex) list.push_back(&hits_[v - base_]);
+      }
+      const ChunkHits hits = flatten(list);
+      // One bounce's gather: per row, the sum of w * interpolated T_prev.
+      const std::vector<double> gathered = engine.gather(hits.input(), *tri_, *prev_buf, int(row));
+      const double w = row_scale(o_, n);
+      for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const size_t v = c.vertex[i], li = v - base_;
+        for (size_t r = 0; r < rows; ++r)
+          for (size_t j = 0; j < row; ++j) h[r * row + j] = w * gathered[(i * rows + r) * row + j];
+        for (int ch = 0; ch < nch_; ++ch) {
+          const double rho = albedo_[3 * v + size_t(ch)];
+          for (size_t k = 0; k < coeffs_; ++k) {
+            const size_t j = size_t(ch) * coeffs_ + k;
+            double hk = 0;  // H_b, the mean over the rows
+            for (size_t r = 0; r < rows; ++r) hk += h[r * row + j];
+            hk /= double(rows);
+            const double tb = rho / kPi * hk;  // T_b
+            next_[li * row + j] = float(tb);
+            float& out = data_[(li * channels_ + size_t(ch)) * coeffs_ + k];
+            const bool geometric = t_.units == PRT_UNITS_GEOMETRIC;
+            const double add = geometric ? hk : tb;
+            out = float(double(out) + add);
+            change += add * add;
+            if (hemi) {
+              // The bounce's own sampling variance, added to the direct one's (their
+              // covariance, negative as more occlusion lowers the direct term and raises the
+              // bounce, is left out: the sum over-estimates).
+              const double sc = geometric ? 1.0 : rho / kPi;
+              var_[(li * channels_ + size_t(ch)) * coeffs_ + k] += float(sc * sc * variance_of_mean(&h[j], row, rows));
+            }
+          }
+        }
+      }
+      done += c.vertex.size();
+      report((double(b) + double(done) / double(std::max<size_t>(1, count_ - exact_))) / (1.0 + o_.bounces));
+    }
+  }
+  src_.swap(next_);  // after the gathers: prev may be src_ itself
+  return change;
+}
+
+void Baker::bounces() {
+  begin_bounces();
+  if (!gathering_) {
     bounce_tail_ = 0;
     return;
   }
   double last_change = 0;  // the relative RMS of the previous bounce's contribution
   for (int b = 1; b <= o_.bounces; ++b) {
-    std::fill(next.begin(), next.end(), 0.0f);
-    double change = 0;  // the sum of squares of this bounce's contribution
-    const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev_.data(), prev_.size());
-    size_t done = 0;
-    for (const auto& [level, vertices] : levels) {
-      const uint32_t n = level.first;
-      const size_t cap = chunk_capacity(o_, n);
-      for (size_t first = 0; first < vertices.size(); first += cap) {
-        c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
-        std::vector<const VertexHits*> list;
-        if (!keep_hits_) {
-          c.samples = n;
-          c.pass = level.second;
-          trace_chunk(s_, o_, c, threads_);
-          for (uint32_t r : c.rays) bounce_rays_ += r;
-          for (const VertexHits& vh : c.hits) list.push_back(&vh);
-        } else {
-          for (uint32_t v : c.vertex) list.push_back(&hits_[v - base_]);
-        }
-        const ChunkHits hits = flatten(list);
-        // One bounce's gather: per row, the sum of w * interpolated T_prev.
-        const std::vector<double> gathered = engine.gather(hits.input(), *tri, *prev_buf, int(row));
-        const double w = row_scale(o_, n);
-        for (size_t i = 0; i < c.vertex.size(); ++i) {
-          const size_t v = c.vertex[i], li = v - base_;
-          for (size_t r = 0; r < rows; ++r)
-            for (size_t j = 0; j < row; ++j) h[r * row + j] = w * gathered[(i * rows + r) * row + j];
-          for (int ch = 0; ch < nch_; ++ch) {
-            const double rho = albedo_[3 * v + size_t(ch)];
-            for (size_t k = 0; k < coeffs_; ++k) {
-              const size_t j = size_t(ch) * coeffs_ + k;
-              double hk = 0;  // H_b, the mean over the rows
-              for (size_t r = 0; r < rows; ++r) hk += h[r * row + j];
-              hk /= double(rows);
-              const double tb = rho / kPi * hk;  // T_b
-              next[v * row + j] = float(tb);
-              float& out = data_[(li * channels_ + size_t(ch)) * coeffs_ + k];
-              const bool geometric = t_.units == PRT_UNITS_GEOMETRIC;
-              const double add = geometric ? hk : tb;
-              out = float(double(out) + add);
-              change += add * add;
-              if (hemi) {
-                // The bounce's own sampling variance, added to the direct one's (their
-                // covariance, negative as more occlusion lowers the direct term and raises the
-                // bounce, is left out: the sum over-estimates).
-                const double sc = geometric ? 1.0 : rho / kPi;
-                var_[(li * channels_ + size_t(ch)) * coeffs_ + k] += float(sc * sc * variance_of_mean(&h[j], row, rows));
-              }
-            }
-          }
-        }
-        done += c.vertex.size();
-        report((double(b) + double(done) / double(std::max<size_t>(1, count_ - exact_))) / (1.0 + o_.bounces));
-      }
-    }
-    prev_.swap(next);
+    const double change = bounce(src_.data(), b);  // src_ is every vertex's: the Baker covers the scene
     bounces_done_ = b;
     // The series' tail, extrapolated geometrically from the last two bounces: with r =
     // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
@@ -440,23 +475,12 @@ void Baker::run() {
       }
     }
   }
-  if (o_.bounces > 0) bounces();
-  report(1.0);
 }
 
-}  // namespace
-
-std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
-  const auto t0 = Clock::now();
-  const BakeOptions o = validate_bake(s, d);
-  bool grey = true;
-  const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
-  // The output rows; the vertices sampled are all of them for interreflection (the bounces
-  // gather from every vertex), else the output's.
+// The transport of a bake's output rows, before the Baker fills it; the stats known up front.
+std::unique_ptr<prt_transport> start_transport(const BakeOptions& o, bool grey) {
   auto t = new_transport(o.vertex_count, o.order, o.units, grey, o.type);
   for (int c = 0; c < 3; ++c) t->albedo[c] = o.albedo[c];
-  const size_t coeffs = size_t(sh_count(o.order));
-  const size_t row = size_t(t->channels) * coeffs;
   t->std_error.assign(t->data.size(), 0.0f);
   prt_bake_stats& st = t->stats;
   st.type = o.type;
@@ -466,31 +490,36 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   st.bounces = o.bounces;
   st.bounce_tail = -1;
   st.passes = 1;
-  if (o.closed_form_only()) {
-    std::vector<double> y(coeffs), g(coeffs);
-    if (o.progress && o.progress(o.progress_user, 0.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
-    for (size_t i = 0; i < o.vertex_count; ++i) {  // no rays where a closed form exists
-      closed_form(s, o.first_vertex + i, o.order, y, g);
-      store_vertex(*t, albedo, i, o.first_vertex + i, g.data());
-    }
-    if (o.progress && o.progress(o.progress_user, 1.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
-    st.exact_vertices = o.vertex_count;
-    st.estimated_error = 0;
-    st.bake_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    return t;
+  return t;
+}
+
+// The closed form of every output row (no rays, no device).
+void closed_form_rows(prt_scene& s, const BakeOptions& o, const std::vector<float>& albedo, prt_transport& t) {
+  const size_t coeffs = size_t(sh_count(o.order));
+  std::vector<double> y(coeffs), g(coeffs);
+  if (o.progress && o.progress(o.progress_user, 0.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+  for (size_t i = 0; i < o.vertex_count; ++i) {
+    closed_form(s, o.first_vertex + i, o.order, y, g);
+    store_vertex(t, albedo, i, o.first_vertex + i, g.data());
   }
-  const bool all = o.bounces > 0;
-  const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
-  Baker b(s, o, albedo, grey, base, count, *t);
-  b.run();
+  if (o.progress && o.progress(o.progress_user, 1.0) != 0) fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+  t.stats.exact_vertices = o.vertex_count;
+  t.stats.estimated_error = 0;
+}
+
+// Copies the output rows, [first_vertex, first_vertex + vertex_count) of the scene, out of a
+// Baker over [base, base + count), with their standard errors and the stats.
+void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, size_t count, prt_transport& t) {
+  const size_t row = size_t(t.channels) * size_t(sh_count(o.order));
+  prt_bake_stats& st = t.stats;
   const size_t off = (o.first_vertex - base) * row;
-  std::copy(b.data_.begin() + long(off), b.data_.begin() + long(off + t->data.size()), t->data.begin());
+  std::copy(b.data_.begin() + long(off), b.data_.begin() + long(off + t.data.size()), t.data.begin());
   double var = 0, sq = 0;
-  for (size_t j = 0; j < t->data.size(); ++j) {
+  for (size_t j = 0; j < t.data.size(); ++j) {
     const double v = b.var_[off + j];
     var += v;
-    sq += double(t->data[j]) * t->data[j];
-    t->std_error[j] = float(std::sqrt(v));
+    sq += double(t.data[j]) * t.data[j];
+    t.std_error[j] = float(std::sqrt(v));
   }
   st.estimated_error = sq > 0 ? std::sqrt(var / sq) : 0.0;
   uint64_t rays = b.bounce_rays_, total = 0;
@@ -520,8 +549,128 @@ std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
     s.ctx->warnings.push_back("prt_bake: the estimated error " + std::to_string(st.estimated_error) +
                               " is above target_error " + std::to_string(o.target_error) + " with every vertex at " +
                               std::to_string(o.samples) + " samples (the cap, prt_bake_desc.samples): raise it");
-  st.bake_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// prt_bake_shard: an interreflected bake of a vertex range whose bounces gather from the rows
+// its caller gives (every shard's, joined); any other bake is done whole at create.
+struct Shard final : prt_bake_shard {
+  Shard(prt_scene& scene, const prt_bake_desc& d) : s(scene), o(validate_bake(scene, d)) { ctx = scene.ctx; }
+  prt_scene& s;
+  const BakeOptions o;  // the Baker holds references to o and albedo: they live as long
+  bool grey = true;
+  std::vector<float> albedo;
+  std::unique_ptr<prt_transport> t;
+  std::unique_ptr<Baker> b;
+  int done = 0;        // bounces done
+  double seconds = 0;  // the calls' own time
+};
+
+}  // namespace
+
+namespace {
+
+std::unique_ptr<prt_transport> bake_validated(prt_scene& s, const BakeOptions& o, Clock::time_point t0) {
+  bool grey = true;
+  const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
+  auto t = start_transport(o, grey);
+  if (o.closed_form_only()) {
+    closed_form_rows(s, o, albedo, *t);  // no rays where a closed form exists
+    t->stats.bake_seconds = seconds_since(t0);
+    return t;
+  }
+  // The vertices sampled are all of them for interreflection (the bounces gather from every
+  // vertex), else the output's.
+  const bool all = o.bounces > 0;
+  const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
+  Baker b(s, o, albedo, grey, base, count, *t);
+  b.run();
+  if (o.bounces > 0) b.bounces();
+  b.report_done();
+  finish(s, o, b, base, count, *t);
+  t->stats.bake_seconds = seconds_since(t0);
   return t;
+}
+
+}  // namespace
+
+std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
+  const auto t0 = Clock::now();
+  return bake_validated(s, validate_bake(s, d), t0);
+}
+
+std::unique_ptr<prt_bake_shard> shard_create(prt_scene& s, const prt_bake_desc& d) {
+  const auto t0 = Clock::now();
+  if (d.bounces == PRT_BOUNCES_AUTO && d.type == PRT_TRANSPORT_INTERREFLECTED)
+    fail(PRT_ERROR_INVALID_ARGUMENT,
+         "prt_bake_desc.bounces PRT_BOUNCES_AUTO: a shard's bounces must be given (the stop is decided from the sums "
+         "over every vertex, which no shard has)");
+  auto sh = std::make_unique<Shard>(s, d);
+  const BakeOptions& o = sh->o;
+  sh->albedo = vertex_albedo(s, o.albedo, &sh->grey);
+  if (o.bounces == 0) {  // nothing to exchange: prt_bake's rows of the range
+    sh->t = bake_validated(s, o, t0);
+    sh->seconds = sh->t->stats.bake_seconds;
+    return sh;
+  }
+  sh->t = start_transport(o, sh->grey);
+  sh->b = std::make_unique<Baker>(s, o, sh->albedo, sh->grey, o.first_vertex, o.vertex_count, *sh->t);
+  sh->b->run();
+  sh->b->begin_bounces();
+  sh->seconds = seconds_since(t0);
+  return sh;
+}
+
+const std::vector<float>& shard_source(const prt_bake_shard& shard) {
+  const Shard& sh = static_cast<const Shard&>(shard);
+  if (!sh.b)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_source: the shard has no bounces to gather (an interreflected "
+                                     "prt_bake_desc with bounces > 0 has)");
+  return sh.b->src_;
+}
+
+size_t shard_row_floats(const prt_bake_shard& shard) {
+  const Shard& sh = static_cast<const Shard&>(shard);
+  return size_t(sh.grey ? 1 : 3) * size_t(sh_count(sh.o.order));
+}
+
+void shard_bounce(prt_bake_shard& shard, const float* prev, size_t floats) {
+  const auto t0 = Clock::now();
+  Shard& sh = static_cast<Shard&>(shard);
+  if (!sh.b || sh.done >= sh.o.bounces)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_bounce: the shard's " + std::to_string(sh.o.bounces) +
+                                         " bounces (prt_bake_desc.bounces) are done");
+  const size_t want = sh.s.vertex_count() * shard_row_floats(shard);
+  if (floats != want)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_bounce: floats " + std::to_string(floats) + " is not the " +
+                                         std::to_string(want) + " of every vertex's rows (" +
+                                         std::to_string(sh.s.vertex_count()) + " vertices x " +
+                                         std::to_string(shard_row_floats(shard)) + ")");
+  for (size_t i = 0; i < floats; ++i)
+    if (!std::isfinite(prev[i]))
+      fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_bounce: prev[" + std::to_string(i) + "] is not finite");
+  sh.b->bounce(prev, sh.done + 1);
+  ++sh.done;
+  // A range without first hits gathers nothing, as the whole bake of a scene without any.
+  if (sh.b->gathering()) sh.b->bounces_done_ = sh.done;
+  sh.seconds += seconds_since(t0);
+}
+
+std::unique_ptr<prt_transport> shard_finish(prt_bake_shard& shard) {
+  Shard& sh = static_cast<Shard&>(shard);
+  if (!sh.t)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_finish: the shard's transport was taken by an earlier call");
+  if (sh.b) {
+    if (sh.done < sh.o.bounces)
+      fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_finish: " + std::to_string(sh.done) + " of the shard's " +
+                                           std::to_string(sh.o.bounces) + " bounces (prt_bake_desc.bounces) are done");
+    sh.b->report_done();
+    finish(sh.s, sh.o, *sh.b, sh.o.first_vertex, sh.o.vertex_count, *sh.t);
+    sh.t->stats.bounce_tail = -1;  // extrapolated from sums over every vertex: not a range's to know
+  }
+  sh.t->stats.bake_seconds = sh.seconds;
+  return std::move(sh.t);
 }
 
 void set_hit_budget_for_tests(size_t bytes) {

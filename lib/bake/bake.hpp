@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "prt.h"
@@ -29,9 +30,32 @@ struct prt_transport {
   prt_bake_stats stats = {sizeof(prt_bake_stats)};
 };
 
+// prt_bake_shard_*: what the C API holds; the state is lib/bake/bake.cpp's.
+struct prt_bake_shard {
+  virtual ~prt_bake_shard() = default;
+  prt_context* ctx = nullptr;  // the scene's: where the calls' messages go
+};
+
 namespace prt {
 
 std::unique_ptr<prt_transport> bake(prt_scene& scene, const prt_bake_desc& desc);
+
+// A sharded bake (prt.h, prt_bake_shard_create): the direct part of desc's vertex range, and
+// for interreflection its bounces one at a time, each from every vertex's previous bounce.
+std::unique_ptr<prt_bake_shard> shard_create(prt_scene& scene, const prt_bake_desc& desc);
+// T_(b-1) of the shard's range (rho/pi applied): vertex_count x shard_row_floats floats.
+const std::vector<float>& shard_source(const prt_bake_shard& shard);
+// Floats per vertex of the bounce rows: (1 or 3 channels) x (order+1)^2.
+size_t shard_row_floats(const prt_bake_shard& shard);
+void shard_bounce(prt_bake_shard& shard, const float* prev, size_t floats);
+// The range's transport, once every bounce is done; a second call fails.
+std::unique_ptr<prt_transport> shard_finish(prt_bake_shard& shard);
+
+// Transports of consecutive vertex ranges as one (prt_transport_join), and a transport as bytes
+// and back (prt_transport_encode / _decode: the .prtt file after the stats).
+std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t count);
+std::string encode(const prt_transport& t);
+std::unique_ptr<prt_transport> decode(const void* bytes, size_t length);
 
 // T = rho/pi * G for a geometric transport (prt_transport_apply_albedo): any albedo for an
 // unshadowed or shadowed one, the bake's for an interreflected one (checked where some vertex

@@ -159,16 +159,34 @@ std::string encode_transport(const TransportFile& t) {
   return out;
 }
 
+namespace {
+struct Closer {
+  std::FILE* f;
+  ~Closer() { std::fclose(f); }
+};
+TransportFile read_transport_from(std::FILE* f, const std::string& path);
+}  // namespace
+
 TransportFile read_transport(const std::string& path) {
-  static_assert(sizeof(float) == 4 && std::numeric_limits<float>::is_iec559,
-                "the transport file stores IEEE-754 binary32");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) fail(PRT_ERROR_IO, path + ": cannot open: " + errno_text(errno));
-  struct Closer {
-    std::FILE* f;
-    ~Closer() { std::fclose(f); }
-  } closer{f};
+  Closer closer{f};
+  return read_transport_from(f, path);
+}
 
+TransportFile decode_transport(const void* bytes, size_t length, const std::string& what) {
+  if (length == 0) fail(PRT_ERROR_BAD_INPUT, what + ": no bytes");
+  // Read as a file is, by the same checks (fmemopen only reads through the pointer).
+  std::FILE* f = ::fmemopen(const_cast<void*>(bytes), length, "rb");
+  if (!f) fail(PRT_ERROR_OUT_OF_MEMORY, what + ": fmemopen: " + errno_text(errno));
+  Closer closer{f};
+  return read_transport_from(f, what);
+}
+
+namespace {
+TransportFile read_transport_from(std::FILE* f, const std::string& path) {
+  static_assert(sizeof(float) == 4 && std::numeric_limits<float>::is_iec559,
+                "the transport file stores IEEE-754 binary32");
   auto read_fail = [&](const char* what) {
     fail(PRT_ERROR_IO, path + ": cannot read " + what + ": " + errno_text(errno));
   };
@@ -323,6 +341,8 @@ TransportFile read_transport(const std::string& path) {
   }
   return t;
 }
+
+}  // namespace
 
 double estimated_error_of(const std::vector<float>& data, const std::vector<float>& std_error) {
   if (std_error.size() != data.size()) return -1.0;

@@ -42,6 +42,8 @@ std::string encode_transport(const TransportFile& t);
 // (version 2; reserved 0 in version 1), sizes against the file length with overflow checks, finite values, an
 // error map's values finite and >= 0) with errors naming the file and field.
 TransportFile read_transport(const std::string& path);
+// The same checks on a file's bytes in memory; errors name `what` where they would the path.
+TransportFile decode_transport(const void* bytes, size_t length, const std::string& what);
 
 // A prt_transport as a file: version 2, or version 1 when it was read from a version 1 file
 // (its type is not known), and back. With error_map, the file holds t.std_error too

@@ -1,0 +1,103 @@
+// Sharded bakes' transports (docs/distributed.md): the parts of consecutive vertex ranges joined
+// into one, and a transport as bytes to move it between processes (prt.distributed pickles
+// transports with them).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "bake/bake.hpp"
+#include "core/error.hpp"
+#include "io/prtt.hpp"
+
+namespace prt {
+
+namespace {
+
+// "PRTX", u32 sizeof(prt_bake_stats), the stats as this build lays them out, then the .prtt.
+constexpr char kMagic[4] = {'P', 'R', 'T', 'X'};
+constexpr size_t kHead = 8 + sizeof(prt_bake_stats);
+
+}  // namespace
+
+std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t count) {
+  if (count == 0) fail(PRT_ERROR_INVALID_ARGUMENT, "count is 0: nothing to join");
+  for (size_t i = 0; i < count; ++i)
+    if (!parts[i]) fail(PRT_ERROR_INVALID_ARGUMENT, "parts[" + std::to_string(i) + "] is NULL");
+  const prt_transport& a = *parts[0];
+  auto t = std::make_unique<prt_transport>();
+  t->order = a.order, t->channels = a.channels, t->units = a.units, t->type = a.type, t->type_known = a.type_known;
+  std::copy(a.albedo, a.albedo + 3, t->albedo);
+  const bool errors = !a.std_error.empty() || a.data.empty();
+  prt_bake_stats& st = t->stats;
+  st = a.stats;
+  st.vertices = st.exact_vertices = 0;
+  st.rays = 0;
+  st.bake_seconds = 0;
+  uint64_t total = 0;  // samples over the vertices that drew any
+  size_t drawn = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const prt_transport& p = *parts[i];
+    auto differs = [&](const char* what, const std::string& mine, const std::string& first) {
+      fail(PRT_ERROR_INVALID_ARGUMENT, "parts[" + std::to_string(i) + "] has " + what + " " + mine + ", parts[0] " + first +
+                                           ": the parts of one bake are joined");
+    };
+    if (p.order != a.order) differs("order", std::to_string(p.order), std::to_string(a.order));
+    if (p.channels != a.channels) differs("channels", std::to_string(p.channels), std::to_string(a.channels));
+    if (p.units != a.units) differs("units", std::to_string(int(p.units)), std::to_string(int(a.units)));
+    if (p.type != a.type || p.type_known != a.type_known)
+      differs("type", std::to_string(int(p.type)), std::to_string(int(a.type)));
+    if (std::memcmp(p.albedo, a.albedo, sizeof a.albedo) != 0) differs("another albedo", "", "");
+    if (p.stats.target_error != a.stats.target_error)
+      differs("target_error", std::to_string(p.stats.target_error), std::to_string(a.stats.target_error));
+    if (errors && p.std_error.empty() && !p.data.empty()) differs("no std_error", "", "has");
+    if (!errors && !p.std_error.empty()) differs("std_error", "", "has none");
+    t->vertex_count += p.vertex_count;
+    t->data.insert(t->data.end(), p.data.begin(), p.data.end());
+    if (errors) t->std_error.insert(t->std_error.end(), p.std_error.begin(), p.std_error.end());
+    const prt_bake_stats& s = p.stats;
+    st.vertices += s.vertices;
+    st.exact_vertices += s.exact_vertices;
+    st.rays += s.rays;
+    st.bake_seconds += s.bake_seconds;
+    st.bounces = std::max(st.bounces, s.bounces);
+    st.passes = std::max(st.passes, s.passes);
+    const size_t n = s.vertices - std::min(s.vertices, s.exact_vertices);
+    if (n > 0 && s.samples_max > 0) {
+      st.samples_min = drawn ? std::min(st.samples_min, s.samples_min) : s.samples_min;
+      st.samples_max = std::max(drawn ? st.samples_max : 0u, s.samples_max);
+      total += uint64_t(std::llround(s.samples_mean * double(n)));  // the part's total, exactly
+      drawn += n;
+    }
+  }
+  if (!drawn) st.samples_min = st.samples_max = 0;
+  st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
+  st.estimated_error = errors ? estimated_error_of(t->data, t->std_error) : -1.0;
+  if (count > 1) st.bounce_tail = -1;  // extrapolated from sums over every vertex: the parts do not have them
+  return t;
+}
+
+std::string encode(const prt_transport& t) {
+  const std::string file = encode_transport(transport_file_of(t, !t.std_error.empty() && t.type_known));
+  std::string out(kHead, '\0');
+  std::memcpy(&out[0], kMagic, 4);
+  const uint32_t n = uint32_t(sizeof(prt_bake_stats));
+  std::memcpy(&out[4], &n, 4);
+  std::memcpy(&out[8], &t.stats, sizeof t.stats);
+  return out + file;
+}
+
+std::unique_ptr<prt_transport> decode(const void* bytes, size_t length) {
+  const auto* p = static_cast<const unsigned char*>(bytes);
+  uint32_t n = 0;
+  if (length >= 8) std::memcpy(&n, p + 4, 4);
+  if (length < kHead || std::memcmp(p, kMagic, 4) != 0 || n != sizeof(prt_bake_stats))
+    fail(PRT_ERROR_BAD_INPUT, "prt_transport_decode: not the bytes of prt_transport_encode of this prt build (" +
+                                  std::to_string(length) + " bytes)");
+  std::unique_ptr<prt_transport> t = transport_of_file(decode_transport(p + kHead, length - kHead, "prt_transport_decode"));
+  std::memcpy(&t->stats, p + 8, sizeof t->stats);
+  t->stats.size = sizeof t->stats;
+  return t;
+}
+
+}  // namespace prt
