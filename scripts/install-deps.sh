@@ -26,3 +26,9 @@ if command -v python3 >/dev/null 2>&1 && ! python3 -c "import numpy, cffi, pytes
   echo "Installing numpy cffi pytest trimesh for $(command -v python3)"
   python3 -m pip install -q numpy cffi pytest trimesh || PIP_BREAK_SYSTEM_PACKAGES=1 python3 -m pip install -q numpy cffi pytest trimesh
 fi
+# dask[distributed] for prt.distributed and its tests (tests/python/test_distributed.py: a
+# `dask scheduler` and `dask worker` processes on 127.0.0.1).
+if command -v python3 >/dev/null 2>&1 && ! python3 -c "import distributed" >/dev/null 2>&1; then
+  echo "Installing dask[distributed] for $(command -v python3)"
+  python3 -m pip install -q "dask[distributed]" || PIP_BREAK_SYSTEM_PACKAGES=1 python3 -m pip install -q "dask[distributed]"
+fi

@@ -19,6 +19,9 @@
 #      exit). install_consumer is not run here: it builds a C program against the installed
 #      library with the system compiler, which a preloaded ASan runtime breaks (it reports the
 #      compiler's own allocations); it tests packaging, and `make test` runs it.
+#      python_distributed (prt.distributed on real `dask scheduler`/`dask worker` processes) is
+#      not run here: Dask's worker processes with a preloaded ASan runtime are not what it tests
+#      (its module skips itself where PRT_SANITIZE is set or LD_PRELOAD names an ASan runtime).
 #    - the renderers' tests (prt-render, prt-view: OpenGL through Mesa, under Xvfb) run with leak
 #      checking off: Mesa's drivers, dlopen()ed and unloaded at exit, keep allocations LSan can
 #      only show as "<unknown module>", so no suppression can name them. ASan and UBSan stay on.
@@ -46,7 +49,8 @@ status=0
 # PoCL starts (the OpenCL runtime is made on first use). A crash of the leak checker itself, not
 # of prt: it runs with ASan and UBSan on and leak checking off.
 LSAN_DTLS="^prt light writes light.txt equal to the C API's projection\$"
-SEPARATE='^(python_bindings|python_bindings_host|install_consumer|prt-render.*|prt-view.*|render .*)$'
+export PRT_SANITIZE=1  # tests/python/test_distributed.py skips itself
+SEPARATE='^(python_bindings|python_bindings_host|python_distributed|install_consumer|prt-render.*|prt-view.*|render .*)$'
 # HEAVY: the numerical oracles that bake 2^16-2^18 samples per vertex (docs/accuracy.md). They
 # run the code paths of the smaller [accuracy] and [interreflect] tests that stay here, and took
 # 35-45 s each under ASan (a third of this script); `make test` runs them.

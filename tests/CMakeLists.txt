@@ -61,12 +61,19 @@ endforeach()
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   add_test(NAME python_bindings
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings PROPERTIES
     ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
   # The same on the host engine, but the tests marked opencl.
   add_test(NAME python_bindings_host
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not opencl" ${CMAKE_SOURCE_DIR}/tests/python)
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not opencl and not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings_host PROPERTIES
     ENVIRONMENT "PRT_DEVICE=host;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  # prt.distributed on a real Dask cluster of local processes (skipped without dask.distributed,
+  # which scripts/install-deps.sh installs).
+  add_test(NAME python_distributed
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m dask ${CMAKE_SOURCE_DIR}/tests/python/test_distributed.py)
+  set_tests_properties(python_distributed PROPERTIES
+    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    TIMEOUT 300)
 endif()

@@ -29,6 +29,7 @@ def pytest_configure(config):
     # Tests about OpenCL itself (devices, driver diagnostics): CTest's python_bindings_host runs
     # the rest with PRT_DEVICE=host (-m "not opencl").
     config.addinivalue_line("markers", "opencl: needs the OpenCL engine (left out under PRT_DEVICE=host)")
+    config.addinivalue_line("markers", "dask: starts a Dask cluster of local processes (CTest's python_distributed)")
 
 
 TEST_DATA = os.path.join(REPO, "tests", "data")

@@ -547,6 +547,62 @@ class SceneData:
         return (getattr(self, f.name) for f in dataclasses.fields(self))  # astuple would deep-copy
 
 
+def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=None, seed=None, albedo=None,
+              units="radiance", precision=None, bounces=None, monte_carlo_unshadowed=None, ray_offset=None,
+              target_error=None, min_samples=None):
+    """The prt_bake_desc (cdata) of Scene.bake's settings, checked as Scene.bake checks them
+    (prt.distributed ships it to its workers as bake_fields)."""
+    kind = _enum("type", type)
+    given = {k: v for k, v in (("samples", samples), ("sampler", sampler), ("estimator", estimator),
+                               ("seed", seed), ("precision", precision), ("bounces", bounces),
+                               ("monte_carlo_unshadowed", monte_carlo_unshadowed),
+                               ("ray_offset", ray_offset), ("target_error", target_error),
+                               ("min_samples", min_samples)) if v is not None}
+    name = _enum_name("type", kind)
+    unused = {}  # option -> why the library would not read it for this type
+    if kind != lib.PRT_TRANSPORT_INTERREFLECTED:
+        unused["bounces"] = "applies to type 'interreflected' only, not %r" % name
+    if kind != lib.PRT_TRANSPORT_UNSHADOWED:
+        unused["monte_carlo_unshadowed"] = "applies to type 'unshadowed' only, not %r" % name
+    else:
+        unused["target_error"] = unused["min_samples"] = (
+            "applies to types 'shadowed' and 'interreflected' only (the unshadowed closed form is exact)")
+        for k in ("estimator", "ray_offset"):
+            unused[k] = ("does not apply to type 'unshadowed', with or without "
+                         "monte_carlo_unshadowed (no rays are traced)")
+        if not given.get("monte_carlo_unshadowed"):
+            for k in ("samples", "sampler", "seed", "precision"):
+                unused[k] = ("does not apply to type 'unshadowed' without monte_carlo_unshadowed=True "
+                             "(the closed form samples nothing)")
+    if "min_samples" in given and "target_error" not in given:
+        unused.setdefault("min_samples", "applies with target_error only (the pilot's samples per vertex)")
+    for k in given:
+        if k in unused:
+            raise ValueError("%s %s: leave it out" % (k, unused[k]))
+    if target_error is not None:
+        target_error = float(target_error)
+        if not (np.isfinite(target_error) and target_error > 0):
+            raise ValueError("target_error must be a finite number > 0, got %r" % (target_error,))
+    if albedo is None:
+        rho = (0.0, 0.0, 0.0)
+    else:
+        rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
+    desc = _desc("prt_bake_desc", order=_order(order), type=kind,
+                 bounces=_bounces(bounces)
+                 if kind == lib.PRT_TRANSPORT_INTERREFLECTED else 0,
+                 samples=0 if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
+                 sampler=_enum("sampler", sampler or "default"),
+                 estimator=_enum("estimator", estimator or "default"),
+                 seed=_index("seed", 0 if seed is None else seed, ctype="uint64"),
+                 monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
+                 albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset or 0.0),
+                 precision=_enum("precision", precision or "float"),
+                 target_error=0.0 if target_error is None else target_error,
+                 min_samples=0 if min_samples is None else _index("min_samples", min_samples, 1, 2 ** 26,
+                                                                  "uint32"))
+    return desc
+
+
 class Scene:
     """prt_scene: triangle meshes traced by Embree. Keeps its Context alive."""
 
@@ -728,54 +784,14 @@ class Scene:
         progress(fraction) runs on the thread that called bake; returning True cancels (Error
         PRT_ERROR_CANCELLED), raising cancels and the exception propagates from bake(). Ctrl-C
         also cancels a bake (it raises KeyboardInterrupt)."""
-        kind = _enum("type", type)
-        given = {k: v for k, v in (("samples", samples), ("sampler", sampler), ("estimator", estimator),
-                                   ("seed", seed), ("precision", precision), ("bounces", bounces),
-                                   ("monte_carlo_unshadowed", monte_carlo_unshadowed),
-                                   ("ray_offset", ray_offset), ("target_error", target_error),
-                                   ("min_samples", min_samples)) if v is not None}
-        name = _enum_name("type", kind)
-        unused = {}  # option -> why the library would not read it for this type
-        if kind != lib.PRT_TRANSPORT_INTERREFLECTED:
-            unused["bounces"] = "applies to type 'interreflected' only, not %r" % name
-        if kind != lib.PRT_TRANSPORT_UNSHADOWED:
-            unused["monte_carlo_unshadowed"] = "applies to type 'unshadowed' only, not %r" % name
-        else:
-            unused["target_error"] = unused["min_samples"] = (
-                "applies to types 'shadowed' and 'interreflected' only (the unshadowed closed form is exact)")
-            for k in ("estimator", "ray_offset"):
-                unused[k] = ("does not apply to type 'unshadowed', with or without "
-                             "monte_carlo_unshadowed (no rays are traced)")
-            if not given.get("monte_carlo_unshadowed"):
-                for k in ("samples", "sampler", "seed", "precision"):
-                    unused[k] = ("does not apply to type 'unshadowed' without monte_carlo_unshadowed=True "
-                                 "(the closed form samples nothing)")
-        if "min_samples" in given and "target_error" not in given:
-            unused.setdefault("min_samples", "applies with target_error only (the pilot's samples per vertex)")
-        for k in given:
-            if k in unused:
-                raise ValueError("%s %s: leave it out" % (k, unused[k]))
-        if target_error is not None:
-            target_error = float(target_error)
-            if not (np.isfinite(target_error) and target_error > 0):
-                raise ValueError("target_error must be a finite number > 0, got %r" % (target_error,))
-        if albedo is None:
-            rho = (0.0, 0.0, 0.0)
-        else:
-            rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
-        desc = _desc("prt_bake_desc", order=_order(order), type=kind,
-                     bounces=_bounces(bounces)
-                     if kind == lib.PRT_TRANSPORT_INTERREFLECTED else 0,
-                     samples=0 if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
-                     sampler=_enum("sampler", sampler or "default"),
-                     estimator=_enum("estimator", estimator or "default"),
-                     seed=_index("seed", 0 if seed is None else seed, ctype="uint64"),
-                     monte_carlo_unshadowed=int(bool(monte_carlo_unshadowed)),
-                     albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset or 0.0),
-                     precision=_enum("precision", precision or "float"),
-                     target_error=0.0 if target_error is None else target_error,
-                     min_samples=0 if min_samples is None else _index("min_samples", min_samples, 1, 2 ** 26,
-                                                                      "uint32"))
+        desc = bake_desc(order=order, type=type, samples=samples, sampler=sampler, estimator=estimator, seed=seed,
+                         albedo=albedo, units=units, precision=precision, bounces=bounces,
+                         monte_carlo_unshadowed=monte_carlo_unshadowed, ray_offset=ray_offset,
+                         target_error=target_error, min_samples=min_samples)
+        return self._bake(desc, progress)
+
+    def _bake(self, desc, progress=None):
+        """prt_bake with a prt_bake_desc made (Scene.bake) or shipped (bake_fields) already."""
         raised = []
 
         # Always installed: Python runs signal handlers only while Python code runs, so this is
@@ -802,6 +818,73 @@ class Scene:
                 _check(status, self.context)
             finally:
                 raised.clear()  # the traceback refers to this frame: no cycle through `raised`
+        return Transport._adopt(out[0])
+
+    def shard(self, fields, first_vertex, vertex_count):
+        """prt_bake_shard_create: a BakeShard of vertices [first_vertex, first_vertex +
+        vertex_count) for a bake whose settings are `fields` (bake_fields' dict). Its direct part
+        is baked here."""
+        desc = bake_desc_of_fields(fields, first_vertex, vertex_count)
+        out = ffi.new("prt_bake_shard **")
+        with self.context._lock:
+            _check(lib.prt_bake_shard_create(self._ptr, desc, out), self.context)
+        return BakeShard(self, out[0])
+
+
+# The prt_bake_desc fields a bake's settings are (no range, no callback): what prt.distributed
+# ships to its workers, and what prt_homework_bake_desc.bake is given.
+BAKE_FIELDS = ("order", "type", "bounces", "samples", "sampler", "estimator", "seed", "monte_carlo_unshadowed",
+               "albedo", "units", "ray_offset", "precision", "target_error", "min_samples")
+
+
+def bake_fields(desc):
+    """The settings of a prt_bake_desc (cdata) as a dict of plain values (BAKE_FIELDS)."""
+    out = {k: getattr(desc, k) for k in BAKE_FIELDS}
+    out["albedo"] = [float(a) for a in desc.albedo]
+    return out
+
+
+def bake_desc_of_fields(fields, first_vertex=0, vertex_count=0):
+    """A prt_bake_desc of bake_fields' dict and a vertex range."""
+    unknown = set(fields) - set(BAKE_FIELDS)
+    if unknown:
+        raise ValueError("not prt_bake_desc settings: %s" % ", ".join(sorted(unknown)))
+    return _desc("prt_bake_desc", first_vertex=_index("first_vertex", first_vertex, 0, ctype="uint64"),
+                 vertex_count=_index("vertex_count", vertex_count, 0, ctype="uint64"), **fields)
+
+
+class BakeShard:
+    """prt_bake_shard: one vertex range of a sharded bake (prt.h, "Sharded bakes"). For an
+    interreflected bake with bounces, each bounce takes every shard's `source()` joined in
+    vertex order (`bounce(prev)`); `finish()` gives the range's Transport, the whole bake's rows
+    byte for byte."""
+
+    def __init__(self, scene, raw):
+        self._scene = scene  # the scene outlives its shards
+        self._ptr = ffi.gc(raw, lambda p, _s=scene._ptr, _destroy=lib.prt_bake_shard_destroy: _destroy(p))
+
+    def source(self):
+        """prt_bake_shard_source: the range's bounce source, a float32 copy (vertices x channels x
+        (order+1)^2 values, flat)."""
+        rows, floats = ffi.new("const float **"), ffi.new("size_t *")
+        ctx = self._scene.context
+        with ctx._lock:
+            _check(lib.prt_bake_shard_source(self._ptr, rows, floats), ctx)
+            return np.array(_view(self, rows[0], (floats[0],), "<f4"))
+
+    def bounce(self, prev):
+        """prt_bake_shard_bounce: one bounce from `prev`, every shard's source joined in order."""
+        prev = np.ascontiguousarray(prev, np.float32)
+        ctx = self._scene.context
+        with ctx._lock:
+            _check(lib.prt_bake_shard_bounce(self._ptr, ffi.from_buffer("float[]", prev), prev.size), ctx)
+
+    def finish(self):
+        """prt_bake_shard_finish: the range's Transport (once, after every bounce)."""
+        out = ffi.new("prt_transport **")
+        ctx = self._scene.context
+        with ctx._lock:
+            _check(lib.prt_bake_shard_finish(self._ptr, out), ctx)
         return Transport._adopt(out[0])
 
 
@@ -879,6 +962,38 @@ class Transport:
         if out["bounce_tail"] < 0:
             out["bounce_tail"] = None
         return out
+
+    @classmethod
+    def join(cls, parts):
+        """prt_transport_join: the Transports of consecutive vertex ranges of one bake, in order,
+        as one (the whole bake's bytes when they cover it; stats added up)."""
+        parts = list(parts)
+        if not all(isinstance(p, Transport) for p in parts):
+            raise TypeError("Transport.join takes prt.Transports")
+        arr = ffi.new("const prt_transport *[]", [p._ptr for p in parts] or 1)
+        out = ffi.new("prt_transport **")
+        _check(lib.prt_transport_join(arr, len(parts), out))
+        return cls._adopt(out[0])
+
+    def encode(self):
+        """prt_transport_encode: everything the transport holds as bytes, for another process of
+        the same prt build (Transports pickle through it)."""
+        n = ffi.new("size_t *")
+        _check(lib.prt_transport_encode(self._ptr, ffi.NULL, 0, n))
+        buf = bytearray(n[0])
+        _check(lib.prt_transport_encode(self._ptr, ffi.from_buffer(buf), len(buf), n))
+        return bytes(buf)
+
+    @classmethod
+    def decode(cls, data):
+        """prt_transport_decode: a Transport from encode()'s bytes."""
+        data = bytes(data)
+        out = ffi.new("prt_transport **")
+        _check(lib.prt_transport_decode(ffi.from_buffer(data), len(data), out))
+        return cls._adopt(out[0])
+
+    def __reduce__(self):
+        return (Transport.decode, (self.encode(),))
 
     def __repr__(self):
         return "<prt.Transport order %d, %d channel(s), %s, %d vertices>" % (
@@ -1189,7 +1304,7 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                   samples=None, sampler=None, estimator=None, seed=None, albedo=None, layout=None, ldr=None,
                   precision="float", transport_precision="float", progress=None, messages=None,
                   target_error=None, min_samples=None, error_map=False, window="none", window_width=0.0,
-                  max_order=None):
+                  max_order=None, bake=None):
     """prt_homework_bake: the homework's bake policy (prt_homework.h), as `prt bake` runs it.
     Settings left None take the xml's value or the library's default; target_error and
     min_samples as in Scene.bake; error_map=True writes transport.prtt with its error map.
@@ -1202,7 +1317,12 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
     output_dir, vertex_count, bake_seconds, channels, type, stats (the bake's, as
     Transport.stats), warnings (the warning texts, also passed to messages(kind, text) with the
     stage and note texts when given). Raises HomeworkBakeError (a prt.Error) naming the stage
-    and any rejected setting."""
+    and any rejected setting.
+
+    bake (prt_homework_bake_desc.bake): None, or bake(fields, vertex_count) -> Transport run in
+    place of prt_bake, with the settings prt_bake would be given (bake_fields' dict) and the
+    scene's vertex count; it must return what prt_bake would (prt.distributed bakes it on a
+    cluster). What it raises propagates."""
     keep = []  # the strings the descriptor points to
     def cstr(v):
         if v is None:
@@ -1261,10 +1381,28 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
     def on_message_error(_type, value, _traceback):
         raised.append(value)
 
+    def on_bake(_user, scene, bake_desc, out):
+        count = ffi.new("size_t *")
+        _check(lib.prt_scene_vertex_count(scene, count))
+        t = bake(bake_fields(bake_desc), count[0])
+        if not isinstance(t, Transport):
+            raise TypeError("homework_bake's bake returned %r, not a prt.Transport" % (t,))
+        # A copy the library owns (it destroys it): the Transport stays Python's.
+        arr = ffi.new("const prt_transport *[1]", [t._ptr])
+        _check(lib.prt_transport_join(arr, 1, out))
+        return lib.PRT_OK
+
+    def on_bake_error(_type, value, _traceback):
+        raised.append(value)
+        return lib.PRT_ERROR_CANCELLED
+
     progress_cb = ffi.callback("prt_progress_fn", on_progress, error=1, onerror=on_error)
     message_cb = ffi.callback("prt_homework_message_fn", on_message, onerror=on_message_error)
     desc.progress = progress_cb
     desc.message = message_cb
+    if bake is not None:
+        bake_cb = ffi.callback("prt_homework_bake_fn", on_bake, onerror=on_bake_error)
+        desc.bake = bake_cb
     result = _desc("prt_homework_bake_result")
     with ctx._lock:
         status = lib.prt_homework_bake(ctx._ptr, desc, result)

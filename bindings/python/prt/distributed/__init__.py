@@ -1,0 +1,235 @@
+"""prt.distributed: bakes sharded over a Dask cluster (docs/distributed.md).
+
+    from dask.distributed import Client
+    import prt.distributed
+    client = Client("tcp://scheduler:8786")
+    t = prt.distributed.bake(client, ["/shared/scene.obj"], type="interreflected", bounces=2,
+                             samples=4096, chunk_vertices=100_000)   # a prt.Transport
+
+Every worker loads the meshes once (from paths every worker can read; the scene is cached per
+worker process) and bakes chunks of consecutive vertices (prt_bake_shard_create: per-vertex
+seeding makes each chunk's rows the whole bake's). For interreflection there is one round per
+bounce: the client gathers every chunk's bounce source (vertices x channels x (order+1)^2
+floats), broadcasts it to the workers, and each chunk gathers the next bounce where its shard
+(and its first hits) lives. A task lost with its worker is run again by Dask; a chunk whose
+shard went with the worker is rebuilt from the bounces kept on the cluster (the same seeds, the
+same hits), so the result is still the whole bake's bytes. `python -m prt.distributed bake`
+is `prt bake` on a cluster.
+"""
+import os
+import threading
+import time
+import uuid
+
+import numpy as np
+
+from .. import _api
+
+__all__ = ["bake", "bake_fields", "DEFAULT_CHUNK_VERTICES"]
+
+# Vertices per task: ~100k vertices x 1024 samples is seconds of work on one core, against a few
+# milliseconds of scheduler overhead per task (bench/results/distributed.md).
+DEFAULT_CHUNK_VERTICES = 65536
+
+# ---------------------------------------------------------------------------------------------
+# On the workers: module state, one per worker process.
+
+_SCENES = {}   # (meshes, device) -> committed prt.Scene (its own Context)
+_SHARDS = {}   # (bake id, first vertex) -> [BakeShard, bounces done]
+_LOCK = threading.Lock()
+
+
+def _scene(meshes, device):
+    """The committed scene of `meshes`, loaded and its BVH built once per worker process."""
+    key = (tuple(meshes), device)
+    with _LOCK:
+        scene = _SCENES.get(key)
+        if scene is None:
+            scene = _api.Scene(_api.Context(device))
+            for m in meshes:
+                scene.load_mesh(m)
+            scene.commit()
+            _SCENES[key] = scene
+    return scene
+
+
+def _address():
+    try:
+        from distributed import get_worker
+        return get_worker().address
+    except (ImportError, ValueError):
+        return None
+
+
+def _vertex_count(meshes, device):
+    return _scene(meshes, device).vertex_count
+
+
+def _direct(meshes, device, fields, first, count):
+    """A chunk with nothing to exchange (no bounces): prt_bake of its range."""
+    scene = _scene(meshes, device)
+    return _address(), scene._bake(_api.bake_desc_of_fields(fields, first, count))
+
+
+def _start(bake_id, meshes, device, fields, first, count):
+    """Round 0 of an interreflection: the chunk's direct part; its shard stays here."""
+    shard = _scene(meshes, device).shard(fields, first, count)
+    with _LOCK:
+        _SHARDS[(bake_id, first)] = [shard, 0]
+    return _address(), shard.source(), False
+
+
+def _bounce(bake_id, meshes, device, fields, first, count, history, last):
+    """Round b = len(history): bounce b of the chunk from history[b-1] (every vertex's T_(b-1));
+    the chunk's shard is this worker's when it ran round b-1 here, else it is rebuilt from the
+    direct part and history. The last round returns the chunk's Transport."""
+    b = len(history)
+    with _LOCK:
+        entry = _SHARDS.get((bake_id, first))
+    rebuilt = entry is None or entry[1] != b - 1
+    if rebuilt:
+        shard = _scene(meshes, device).shard(fields, first, count)
+        for prev in history[:-1]:
+            shard.bounce(prev)
+        entry = [shard, b - 1]
+        with _LOCK:
+            _SHARDS[(bake_id, first)] = entry
+    entry[0].bounce(history[-1])
+    entry[1] = b
+    if last:
+        with _LOCK:
+            _SHARDS.pop((bake_id, first), None)
+        return _address(), entry[0].finish(), rebuilt
+    return _address(), entry[0].source(), rebuilt
+
+
+def _forget(bake_id):
+    """Drops this worker's shards of a bake (finished, failed or abandoned)."""
+    with _LOCK:
+        for key in [k for k in _SHARDS if k[0] == bake_id]:
+            del _SHARDS[key]
+
+
+# ---------------------------------------------------------------------------------------------
+# On the client
+
+def bake_fields(order=2, type="shadowed", **options):
+    """The prt_bake_desc settings (as Scene.bake takes and checks them) as the plain dict the
+    workers are sent."""
+    return _api.bake_fields(_api.bake_desc(order=order, type=type, **options))
+
+
+def _meshes(meshes):
+    if isinstance(meshes, (str, bytes, os.PathLike)):
+        meshes = [meshes]
+    out = [os.path.abspath(os.fsdecode(m)) for m in meshes]
+    if not out:
+        raise ValueError("meshes: give at least one mesh path")
+    return out
+
+
+class _Rounds:
+    """Waits on each round's futures, showing progress as asked, and keeps what the bake did."""
+
+    def __init__(self, client, progress, total):
+        self.client, self.progress, self.total, self.done = client, progress, total, 0
+        self.rounds = []  # per round: seconds, the worker of each chunk, chunks rebuilt
+
+    def wait(self, futures):
+        from distributed import as_completed
+        from distributed import progress as dask_progress
+        t0 = time.perf_counter()
+        if self.progress is True:
+            dask_progress(futures)  # Dask's own text progress bar (a notebook widget in Jupyter)
+        elif callable(self.progress):
+            for _ in as_completed(futures):
+                self.done += 1
+                self.progress(self.done / self.total)
+        results = self.client.gather(futures)
+        self.rounds.append({"seconds": time.perf_counter() - t0, "workers": [r[0] for r in results],
+                            "rebuilt": sum(1 for r in results if len(r) > 2 and r[2])})
+        return results
+
+
+def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, progress=True, device=None):
+    """bake() for settings already made (bake_fields' dict, as prt_homework_bake_desc.bake is
+    given them); vertex_count None asks a worker."""
+    meshes = _meshes(meshes)
+    fields = dict(fields)
+    if vertex_count is None:
+        vertex_count = client.submit(_vertex_count, meshes, device, pure=False).result()
+    chunk = DEFAULT_CHUNK_VERTICES if chunk_vertices is None else _api._index("chunk_vertices", chunk_vertices, 1)
+    ranges = [(f, min(chunk, vertex_count - f)) for f in range(0, vertex_count, chunk)] or [(0, 0)]
+    bounces = fields["bounces"] if fields["type"] == _api.lib.PRT_TRANSPORT_INTERREFLECTED else 0
+    if bounces < 0:
+        raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
+                         "every vertex after each bounce; give a number of bounces")
+    bake_id = uuid.uuid4().hex[:12]
+    rounds = _Rounds(client, progress, len(ranges) * (1 + bounces))
+    started = time.perf_counter()
+    history, sent = [], 0
+    try:
+        if bounces == 0:
+            futures = [client.submit(_direct, meshes, device, fields, f, n, key="prt-%s-direct-%d" % (bake_id, f))
+                       for f, n in ranges]
+            parts = [r[1] for r in rounds.wait(futures)]
+        else:
+            futures = [client.submit(_start, bake_id, meshes, device, fields, f, n, key="prt-%s-b0-%d" % (bake_id, f))
+                       for f, n in ranges]
+            results = rounds.wait(futures)
+            for b in range(1, bounces + 1):
+                prev = np.concatenate([r[1] for r in results])
+                # Every worker needs every vertex's rows: one broadcast, kept (for rebuilds) until
+                # the bake ends.
+                history.append(client.scatter(prev, broadcast=True, hash=False))
+                sent += prev.nbytes
+                last = b == bounces
+                futures = [client.submit(_bounce, bake_id, meshes, device, fields, f, n, list(history), last,
+                                         key="prt-%s-b%d-%d" % (bake_id, b, f),
+                                         workers=[r[0]] if r[0] else None, allow_other_workers=True)
+                           for (f, n), r in zip(ranges, results)]
+                results = rounds.wait(futures)
+            parts = [r[1] for r in results]
+    finally:
+        if bounces > 0:
+            try:
+                client.run(_forget, bake_id)
+            except Exception:  # a worker gone: its shards went with it
+                pass
+        del history
+    out = _api.Transport.join(parts)
+    out.distributed = {"chunks": len(ranges), "chunk_vertices": chunk, "rounds": rounds.rounds,
+                       "bytes_per_bounce": sent // bounces if bounces else 0,
+                       "seconds": time.perf_counter() - started}
+    return out
+
+
+def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounces=None, chunk_vertices=None,
+         progress=True, device=None, **options):
+    """Bakes `meshes` (a path, or paths every worker can read, in the order prt_scene_load_mesh
+    would add them) on the Dask cluster of `client`; returns a prt.Transport equal byte for byte
+    to Scene.bake of the same scene and settings (options: Scene.bake's sampler, estimator,
+    seed, albedo, units, precision, ray_offset, target_error, min_samples). target_error is met
+    per chunk (prt.h, "Sharded bakes"): the rows then depend on chunk_vertices. bounces "auto" is
+    refused. chunk_vertices: vertices per task (default DEFAULT_CHUNK_VERTICES). progress: True
+    for Dask's progress bar, a callable(fraction) called as tasks finish, False for none.
+    device: the workers' prt device (None: their PRT_DEVICE, else the first CPU device). env
+    (optional): an environment projected on the client at `order` into result.light.
+    result.distributed says what the bake did: chunks, rounds (seconds, the worker of each
+    chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds."""
+    if bounces is not None and isinstance(bounces, str) and bounces == "auto":
+        raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
+                         "every vertex after each bounce; give a number of bounces")
+    fields = bake_fields(order=order, type=type, samples=samples, bounces=bounces, **options)
+    out = bake_on(client, meshes, fields, chunk_vertices=chunk_vertices, progress=progress, device=device)
+    if env is not None:
+        out.light = _api.Context(device).project_file(env, order=order)
+    return out
+
+
+def model_seconds(vertices, samples, workers, rays_per_second, load_seconds, bvh_seconds, bounces=0,
+                  exchange_seconds=0.0):
+    """bench/results/distributed.md's model of a bake on N workers: scene load + BVH (each
+    worker, in parallel) + vertices x samples / (N x rays/s) + bounces x exchange."""
+    return (load_seconds + bvh_seconds + vertices * samples / (workers * rays_per_second)
+            + bounces * exchange_seconds)

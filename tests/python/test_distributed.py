@@ -1,0 +1,186 @@
+"""prt.distributed on a real Dask cluster (docs/distributed.md): a `dask scheduler` and two
+`dask worker` processes on 127.0.0.1, started here as users start them and stopped by pid at the
+end. Shadowed and interreflected (2 bounces) bakes through `python -m prt.distributed bake` write
+`prt bake`'s files byte for byte; a worker killed by its pid during a bake leaves the result the
+whole bake's bytes.
+
+Skipped without dask.distributed (scripts/install-deps.sh installs it), and under
+scripts/sanitize.sh (PRT_SANITIZE set, or an ASan runtime in LD_PRELOAD): worker processes with a
+preloaded ASan runtime are not what this tests.
+"""
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import prt
+from conftest import REPO, STUDIO, TEST_DATA, read_bytes
+
+if os.environ.get("PRT_SANITIZE") or "asan" in os.environ.get("LD_PRELOAD", ""):
+    pytest.skip("Dask worker processes are not run under the sanitizers (scripts/sanitize.sh)", allow_module_level=True)
+distributed = pytest.importorskip("distributed")
+import prt.distributed  # noqa: E402
+
+pytestmark = pytest.mark.dask
+
+TEAPOT = os.path.join(TEST_DATA, "meshes", "teapot_1k.obj")
+BINDINGS = os.path.join(REPO, "bindings", "python")
+
+
+def _env():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = BINDINGS + os.pathsep + env.get("PYTHONPATH", "")
+    env["PRT_LIBRARY"] = prt.library_path  # the library under test, in every worker
+    env["DASK_DISTRIBUTED__WORKER__DAEMON"] = "False"
+    return env
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _stop(proc):
+    """Stops a process this module started, by its pid: SIGTERM, then SIGKILL."""
+    if proc.poll() is None:
+        os.kill(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait()
+
+
+class Cluster:
+    """A scheduler and workers on 127.0.0.1 on free ports, each a process of ours."""
+
+    def __init__(self, tmp, workers=2):
+        self.procs, self.workers = [], []
+        self.log = open(os.path.join(tmp, "dask.log"), "w")
+        port = _free_port()
+        self.address = "tcp://127.0.0.1:%d" % port
+        self._spawn(["scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"])
+        for _ in range(workers):
+            self.add_worker()
+        self.client = distributed.Client(self.address, timeout=60)
+        self.client.wait_for_workers(workers, timeout=60)
+
+    def _spawn(self, args):
+        p = subprocess.Popen([sys.executable, "-m", "dask"] + args, env=_env(), stdout=self.log,
+                             stderr=subprocess.STDOUT, cwd=REPO)
+        self.procs.append(p)
+        return p
+
+    def add_worker(self):
+        # --no-nanny: the worker is this process itself, so its pid is the one to kill.
+        p = self._spawn(["worker", self.address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny",
+                         "--no-dashboard", "--memory-limit", "0"])
+        self.workers.append(p)
+        return p
+
+    def worker_pid(self, address):
+        return self.client.run(os.getpid, workers=[address])[address]
+
+    def close(self):
+        try:
+            self.client.close()
+        finally:
+            for p in reversed(self.procs):
+                _stop(p)
+            self.log.close()
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    c = Cluster(str(tmp_path_factory.mktemp("dask")))
+    yield c
+    c.close()
+
+
+@pytest.mark.parametrize("kind", [["--type", "shadowed", "--samples", "128", "--sampler", "hemisphere"],
+                                  ["--type", "interreflected", "--bounces", "2", "--samples", "64",
+                                   "--albedo", "0.8", "--error-map"]], ids=["shadowed", "interreflected"])
+def test_cli_writes_prt_bakes_files(cluster, cli, tmp_path, kind):
+    args = ["--mesh", TEAPOT, "--env", STUDIO, "--seed", "5"] + kind
+    a, b = str(tmp_path / "prt"), str(tmp_path / "dask")
+    cli("bake", *args, "-o", a, "--report", os.path.join(a, "report.json"))
+    subprocess.run([sys.executable, "-m", "prt.distributed", "bake", *args, "-o", b, "--report",
+                    os.path.join(b, "report.json"), "--scheduler", cluster.address, "--chunk-vertices", "64"],
+                   env=_env(), check=True, capture_output=True, text=True, timeout=120)
+    for name in ("light.txt", "transport.txt", "transport.prtt"):
+        assert read_bytes(os.path.join(a, name)) == read_bytes(os.path.join(b, name)), name
+    ra, rb = (json.load(open(os.path.join(d, "report.json"))) for d in (a, b))
+    assert list(ra) == list(rb)
+    for k in ("type", "order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
+              "bounces", "passes", "files", "error_map"):
+        assert ra[k] == rb[k], k
+    assert rb["estimated_error"] == pytest.approx(ra["estimated_error"], rel=1e-5)
+
+
+def _both_workers(result):
+    return len(set(result.distributed["rounds"][0]["workers"])) == 2
+
+
+def test_api_bake_equals_scene_bake_and_uses_both_workers(cluster, ctx):
+    scene = prt.Scene(ctx)
+    scene.load_mesh(TEAPOT)
+    scene.commit()
+    settings = dict(type="interreflected", bounces=2, samples=64, albedo=(0.9, 0.6, 0.3), seed=2)
+    whole = scene.bake(**settings)
+    fractions = []
+    t = prt.distributed.bake(cluster.client, TEAPOT, chunk_vertices=50, progress=fractions.append, **settings)
+    assert t.data.tobytes() == whole.data.tobytes()
+    assert t.std_error.tobytes() == whole.std_error.tobytes()
+    assert t.channels == 3
+    assert _both_workers(t)
+    assert len(t.distributed["rounds"]) == 3  # the direct part and two bounces
+    assert t.distributed["bytes_per_bounce"] == 530 * 3 * 9 * 4
+    assert fractions[-1] == 1.0 and len(fractions) == 11 * 3
+    with pytest.raises(ValueError, match="bounces 'auto' is not supported"):
+        prt.distributed.bake(cluster.client, TEAPOT, type="interreflected", bounces="auto", target_error=0.1)
+
+
+@pytest.mark.parametrize("bounces", [0, 2], ids=["shadowed", "interreflected"])
+def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bounces):
+    scene = prt.Scene(ctx)
+    scene.load_mesh(TEAPOT)
+    scene.commit()
+    settings = dict(type="interreflected", bounces=2, samples=256) if bounces else dict(type="shadowed", samples=512)
+    whole = scene.bake(seed=9, **settings)
+    chunks = 27  # 530 vertices in chunks of 20
+    killed = []
+
+    def kill_one(fraction):
+        # After the first task of the last round (of the only one, shadowed) finishes: the other
+        # worker holds chunks of this round, and for interreflection the shards of earlier ones.
+        if not killed and fraction * chunks * (1 + bounces) >= chunks * bounces + 1:
+            workers = sorted(cluster.client.scheduler_info()["workers"])
+            victim = workers[-1]
+            pid = cluster.worker_pid(victim)
+            os.kill(pid, signal.SIGKILL)
+            killed.append((victim, pid))
+
+    with distributed.get_task_stream(cluster.client) as stream:
+        t = prt.distributed.bake(cluster.client, TEAPOT, chunk_vertices=20, progress=kill_one, seed=9, **settings)
+    assert killed, "no worker was killed"
+    assert killed[0][0] in {task["worker"] for task in stream.data}  # it had baked chunks when it died
+    assert t.data.tobytes() == whole.data.tobytes()
+    assert t.std_error.tobytes() == whole.std_error.tobytes()
+    rounds = t.distributed["rounds"]
+    assert killed[0][0] not in rounds[-1]["workers"]  # the last round's results came from the survivor
+    if bounces:
+        assert len(set(rounds[0]["workers"])) == 2  # both baked direct parts before the kill
+        assert rounds[-1]["rebuilt"] > 0  # the killed worker's shards were rebuilt from the kept bounces
+    # A worker again for the next test, started as the others were.
+    for p in cluster.workers:
+        if p.pid == killed[0][1]:
+            p.wait(10)
+    cluster.add_worker()
+    cluster.client.wait_for_workers(2, timeout=60)
