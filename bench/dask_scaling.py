@@ -147,8 +147,9 @@ def main():
         rays = one[name + "_rays"]
         bounces = settings.get("bounces", 0)
         # The model with the measured parts (the scene is cached by the warm-up: no load in the time).
-        m = [rays / (n * rate) + bounces * r[
-            "exchange"] + r["per_task"] * one[name + "_info"]["chunks"] * (1 + bounces) / n for n, r in ((1, one), (2, two))]
+        tasks = one[name + "_info"]["chunks"] * (1 + bounces)
+        m = [prt.distributed.model_seconds(rays, 1, n, rate, 0.0, 0.0, bounces, r["exchange"]) + r["per_task"] * tasks / n
+             for n, r in ((1, one), (2, two))]
         print("| %s, %d samples%s, %.3g M rays | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
             name, settings["samples"], ", %d bounces" % bounces if bounces else "", rays / 1e6, one[name], two[name],
             one[name] / two[name], m[0], m[1]))

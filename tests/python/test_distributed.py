@@ -14,9 +14,7 @@ import signal
 import socket
 import subprocess
 import sys
-import time
 
-import numpy as np
 import pytest
 
 import prt

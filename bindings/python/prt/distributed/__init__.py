@@ -230,6 +230,7 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
 def model_seconds(vertices, samples, workers, rays_per_second, load_seconds, bvh_seconds, bounces=0,
                   exchange_seconds=0.0):
     """bench/results/distributed.md's model of a bake on N workers: scene load + BVH (each
-    worker, in parallel) + vertices x samples / (N x rays/s) + bounces x exchange."""
+    worker, in parallel) + vertices x samples / (N x rays/s) + bounces x exchange (vertices x
+    samples: the rays; bench/dask_scaling.py passes the bake's ray count with samples 1)."""
     return (load_seconds + bvh_seconds + vertices * samples / (workers * rays_per_second)
             + bounces * exchange_seconds)
