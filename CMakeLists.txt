@@ -100,6 +100,7 @@ add_library(prt_core STATIC
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
   lib/bake/texels.cpp
+  lib/bake/join.cpp
   lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
