@@ -80,6 +80,13 @@ def main():
     opts = dict(order=2, type="shadowed", samples=256, sampler="hemisphere")
     gp, gf = grid(8)
     scene(ctx, gp, gf).bake(**opts)  # the context's engine is made on first use: not timed
+    print("# Transport per texel against per vertex\n")
+    print("A unit floor under a box (0.3..0.7 x 0.3..0.7 x 0.05..0.4), shadowed, order 2, 256 hemisphere "
+          "samples. Texels: an N x N atlas on a floor of 2 triangles. Vertices: an N x N grid floor "
+          "(2 (N-1)^2 triangles) whose vertices are the texel centres: the same points, the same rays. "
+          "Best of 3 runs each, in one run of `python3 bench/texels.py` on this machine's 2 cores (PoCL CPU). "
+          "The last column is sum (T_texel - T_vertex)^2 / sum (se_texel^2 + se_vertex^2): 1 when they "
+          "differ by their sampling error only.\n")
     print("| atlas | texels baked | texel bake (s) | per-vertex grid bake (s) | time ratio texel/vertex | "
           "mean sq. difference / summed variance |")
     print("|---|---|---|---|---|---|")
