@@ -425,3 +425,26 @@ TEST_CASE("Texel bake errors name the field", "[texels]") {
   prt_transport_destroy(pv);
   prt_scene_destroy(s);
 }
+
+TEST_CASE("A texel bake meets a target error as a vertex bake does", "[texels]") {
+  Context ctx;
+  UvMesh floor = floor_grid(16);
+  const double lo[3] = {0.3, 0.3, 0.1}, hi[3] = {0.7, 0.7, 0.4};
+  Builder occluder = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.target_error = 0.01, d.min_samples = 16;
+  Texels t = bake_texels(ctx, s, d, 16, 16);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(t.t.get(), &st) == PRT_OK);
+  CHECK(st.vertices == 256);  // the texels baked
+  CHECK(st.passes > 1);       // the pilot's 16 directions do not reach 1%
+  CHECK(st.estimated_error <= 0.01);
+  CHECK(st.samples_max > st.samples_min);  // more where the error is: the box's shadow
+  // The estimate is the texels' own: recomputed from their standard errors (coverage 1: no gutter).
+  double var = 0, sq = 0;
+  for (size_t i = 0; i < 256 * 9; ++i)
+    var += double(t.info.std_error[i]) * t.info.std_error[i], sq += double(t.info.data[i]) * t.info.data[i];
+  CHECK(std::abs(std::sqrt(var / sq) - st.estimated_error) < 1e-6);
+  prt_scene_destroy(s);
+}
