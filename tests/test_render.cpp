@@ -13,6 +13,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIntAttribute.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -23,6 +30,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,6 +43,11 @@
 // directly, through the renderers' image library (prt_render_image, examples/render/CMakeLists.txt).
 #include "false_colour.hpp"
 #include "image_io.hpp"
+#if PRT_TEST_RENDER_COMMON
+// And the texel bake's CPU reference (texel_colour) through the renderers' loading code, where
+// they are built (prt_render_common, examples/render/CMakeLists.txt).
+#include "bake.hpp"
+#endif
 
 using namespace prt_test;
 namespace fs = std::filesystem;
@@ -1061,4 +1074,366 @@ TEST_CASE("render image_io: sRGB codes and the GIF encoder round trip", "[render
   CHECK(sum / double(grad[0].size()) < 4);
   stbi_image_free(dec);
   std::free(delays);
+}
+
+// --- transport per texel (prt-render --texels) --------------------------------------------------
+
+namespace {
+
+// A 2x2 quad at z = 0 facing +z with UV set 0 = ((x + 1) / 2, (y + 1) / 2), v up (OBJ's).
+const char* kQuadUvObj =
+    "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n"
+    "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+    "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";
+
+// A box in front of the quad's upper half (y > 0), without UVs: in the bake it shadows that half
+// only, so the texture is far from symmetric in v and sampling it flipped shows.
+const char* kOccluderObj =
+    "v -0.7 0.15 0.2\nv 0.7 0.15 0.2\nv 0.7 0.95 0.2\nv -0.7 0.95 0.2\n"
+    "v -0.7 0.15 0.6\nv 0.7 0.15 0.6\nv 0.7 0.95 0.6\nv -0.7 0.95 0.6\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+
+// The quad as the reference traces it, each corner's "colour" its UV (u, v, 0): trace()
+// interpolates it as the rasteriser interpolates the UV attribute.
+RefMesh quad_uv_mesh() {
+  const V3 p[4] = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  const double uv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  RefMesh m;
+  for (int i : {0, 1, 2, 0, 2, 3}) {
+    m.corner_pos.push_back(p[i]);
+    m.colour.push_back({uv[i][0], uv[i][1], 0});
+  }
+  return m;
+}
+
+// A texel transport as prt_bake_texels gives it: rows of channels x (order+1)^2 floats, row
+// y * w + x, y = 0 the atlas's top row.
+struct TexelRows {
+  int w = 0, h = 0, order = 0, channels = 1;
+  std::vector<float> data;
+  // Channel c, coefficient k at (u, v) (v up), bilinear with clamp to edge as GL_LINEAR: texel
+  // (x, y) has its centre at u = (x + 0.5) / w, v = 1 - (y + 0.5) / h, so the rows count down
+  // from v = 1. Written from that convention alone (not from the renderer's code).
+  double sample(int c, int k, double u, double v) const {
+    const double sx = u * w - 0.5, sy = (1 - v) * h - 0.5;
+    const double fx = std::floor(sx), fy = std::floor(sy), ax = sx - fx, ay = sy - fy;
+    auto cl = [](double i, int n) { return size_t(std::min(std::max(i, 0.0), double(n - 1))); };
+    const size_t x0 = cl(fx, w), x1 = cl(fx + 1, w), y0 = cl(fy, h), y1 = cl(fy + 1, h);
+    const size_t n = size_t(prt_sh_count(order)), row = size_t(channels) * n;
+    auto at = [&](size_t x, size_t y) { return double(data[(y * size_t(w) + x) * row + size_t(c) * n + size_t(k)]); };
+    return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x1, y0)) + ay * ((1 - ax) * at(x0, y1) + ax * at(x1, y1));
+  }
+  // sum over the common bands of L_k T_k(u, v) per channel.
+  void colour(const std::vector<double>& light, int light_order, double u, double v, double out[3]) const {
+    const int n = prt_sh_count(std::min(order, light_order));
+    for (int c = 0; c < 3; ++c) {
+      out[c] = 0;
+      for (int k = 0; k < n; ++k) out[c] += light[3 * size_t(k) + c] * sample(channels == 3 ? c : 0, k, u, v);
+    }
+  }
+};
+
+// Compares the image at every clear pixel of the quad with colour(u, v) at the pixel's UV.
+template <class Colour>
+Compared compare_uv(const Image& im, const View& view, const RefMesh& uv_mesh, double margin, Colour colour) {
+  Compared c;
+  for (int y = 0; y < im.h; ++y)
+    for (int x = 0; x < im.w; ++x) {
+      double uv[3], col[3];
+      if (trace(uv_mesh, view.eye, view.ray(x, y), margin, uv) != Hit::clear) continue;
+      colour(uv[0], uv[1], col);
+      for (int ch = 0; ch < 3; ++ch) {
+        const int diff = std::abs(int(im.at(x, y)[ch]) - code_ref(col[ch]));
+        c.max_diff = std::max(c.max_diff, diff);
+        c.sum_diff += diff;
+      }
+      ++c.pixels;
+    }
+  return c;
+}
+
+// The quad baked per texel (shadowed, order 2, one channel: no albedo) with the occluder in the
+// scene, written as transport_texels.exr.
+struct QuadTexels {
+  TempDir dir{"render-texels"};
+  std::string quad = dir.file("quad.obj"), exr = dir.file("transport_texels.exr");
+  TexelRows rows;
+};
+
+void bake_quad_texels(QuadTexels& q, uint32_t w, uint32_t h) {
+  write_file(q.quad, kQuadUvObj);
+  write_file(q.dir.file("occluder.obj"), kOccluderObj);
+  Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(scene, q.quad.c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_load_mesh(scene, q.dir.file("occluder.obj").c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  prt_bake_desc bd = {sizeof bd};
+  bd.order = 2;
+  bd.type = PRT_TRANSPORT_SHADOWED;
+  bd.samples = 1024;
+  prt_texel_desc td = {sizeof td};
+  td.width = w, td.height = h;
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake_texels(scene, &bd, &td, &t) == PRT_OK);
+  REQUIRE(prt_transport_write_exr(ctx, t, q.exr.c_str()) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  REQUIRE(info.texel_width == w);
+  q.rows.w = int(w), q.rows.h = int(h), q.rows.order = info.order, q.rows.channels = info.channels;
+  q.rows.data.assign(info.data, info.data + info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order)));
+  prt_transport_destroy(t);
+  prt_scene_destroy(scene);
+}
+
+// A texel EXR written by hand, as prt_transport_write_exr lays it out (docs/formats.md "Texel
+// transport"): value(c, k, x, y) per texel (y = 0 the top row); `edit` changes the header and
+// `names` the transport channels (default: T0.. or R.T0.., G.T0.., B.T0..) to make bad files.
+TexelRows write_texel_exr(const std::string& path, int w, int h, int order, int channels,
+                          const std::function<void(Imf::Header&)>& edit = {}, std::vector<std::string> names = {}) {
+  const int n = prt_sh_count(order);
+  Imf::Header header(w, h);
+  header.compression() = Imf::ZIP_COMPRESSION;
+  header.insert("prt.order", Imf::IntAttribute(order));
+  header.insert("prt.channels", Imf::IntAttribute(channels));
+  header.insert("prt.coefficients_per_channel", Imf::IntAttribute(n));
+  header.insert("prt.units", Imf::StringAttribute("radiance"));
+  header.insert("prt.type", Imf::StringAttribute("shadowed"));
+  header.insert("prt.uv_set", Imf::IntAttribute(0));
+  header.insert("prt.gutter", Imf::IntAttribute(4));
+  if (edit) edit(header);
+  static const char* kPrefix[3] = {"R.", "G.", "B."};
+  if (names.empty())
+    for (int c = 0; c < channels; ++c)
+      for (int k = 0; k < n; ++k) names.push_back(std::string(channels == 3 ? kPrefix[c] : "") + "T" + std::to_string(k));
+  TexelRows rows;
+  rows.w = w, rows.h = h, rows.order = order, rows.channels = channels;
+  const size_t per = names.size();
+  rows.data.resize(size_t(w) * size_t(h) * std::max(per, size_t(channels) * size_t(n)));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (size_t j = 0; j < per; ++j) {
+        const int c = int(j) / n, k = int(j) % n;
+        // A strong, smooth k = 0 term and smaller others, all different per texel and channel.
+        rows.data[(size_t(y) * w + x) * per + j] =
+            float(k == 0 ? 0.55 + 0.25 * std::sin(1.3 * x + 0.7 * y + c) : 0.2 * std::cos(0.9 * x - 1.7 * y + k + 0.5 * c));
+      }
+  for (const std::string& name : names) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+  Imf::FrameBuffer fb;
+  for (size_t j = 0; j < per; ++j)
+    fb.insert(names[j], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rows.data.data() + j), per * sizeof(float),
+                                   per * sizeof(float) * size_t(w)));
+  Imf::OutputFile file(path.c_str(), header);
+  file.setFrameBuffer(fb);
+  file.writePixels(h);
+  return rows;
+}
+
+// The quad's view: straight on, slightly off-centre, the quad filling most of the image.
+const View kQuadView{{0.15, -0.1, 3.0}, {0, 0, 0}, {0, 1, 0}, 42, 96, 96};
+
+}  // namespace
+
+TEST_CASE("prt-render --texels: a texel bake drawn per fragment matches the CPU bilinear sum at every clear pixel",
+          "[render][texels]") {
+  QuadTexels q;
+  bake_quad_texels(q, 24, 24);
+  const std::vector<double> light = make_light(2, 0.3);
+  write_light(q.dir.file("light.txt"), light);
+  auto ref = [&](double u, double v, double* col) { q.rows.colour(light, 2, u, v, col); };
+  auto flipped = [&](double u, double v, double* col) { q.rows.colour(light, 2, u, 1 - v, col); };
+  {
+    // The occluder darkens the upper half: the texture is not symmetric in v.
+    double lower[3], upper[3];
+    ref(0.5, 0.2, lower);
+    ref(0.5, 0.8, upper);
+    INFO("lower " << lower[0] << ", upper " << upper[0]);
+    REQUIRE(upper[0] < 0.8 * lower[0]);
+    REQUIRE(lower[0] < 0.9);  // nothing clamps
+  }
+  const RefMesh uv_mesh = quad_uv_mesh();
+  for (const char* msaa : {"1", "4"}) {
+    const std::string out = q.dir.file(std::string("out") + msaa + ".png");
+    RunResult r = render(concat({"--mesh", q.quad, "--light", q.dir.file("light.txt"), "--texels", q.exr, "--msaa", msaa,
+                                 "-o", out},
+                                kQuadView.args()));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    REQUIRE(r.err.empty());
+    const Image im = read_png(out);
+    const Compared c = compare_uv(im, kQuadView, uv_mesh, kMargin, ref);
+    INFO("msaa " << msaa << ": " << c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+    CHECK(c.pixels > kQuadView.w * kQuadView.h / 2);
+    CHECK(c.max_diff <= 1);
+    CHECK(c.mean() < 0.1);
+    // The test sees a flipped v: sampled at (u, 1 - v) the same texture is far off.
+    const Compared f = compare_uv(im, kQuadView, uv_mesh, kMargin, flipped);
+    INFO("against the v-flipped reference: max diff " << f.max_diff << ", mean " << f.mean());
+    CHECK(f.max_diff >= 20);
+    CHECK(f.mean() > 5);
+  }
+
+  // --exposure and --rotate as for per-vertex transport.
+  double rot[9];
+  REQUIRE(prt_rotation_axis_angle(0, 1, 0, 70, rot) == PRT_OK);
+  std::vector<double> turned(light.size());
+  REQUIRE(prt_sh_rotate(2, 3, rot, light.data(), turned.data()) == PRT_OK);
+  const std::string out = q.dir.file("turned.png");
+  RunResult r = render(concat({"--mesh", q.quad, "--light", q.dir.file("light.txt"), "--texels", q.exr, "--rotate", "70",
+                               "--exposure", "0.5", "-o", out},
+                              kQuadView.args()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Compared c = compare_uv(read_png(out), kQuadView, uv_mesh, kMargin, [&](double u, double v, double* col) {
+    q.rows.colour(turned, 2, u, v, col);
+    for (int ch = 0; ch < 3; ++ch) col[ch] *= std::pow(2.0, 0.5);
+  });
+  INFO("rotate 70, exposure 0.5: " << c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.1);
+}
+
+TEST_CASE("prt-render --texels: three channels of order 1 under an order-2 light with frames and the background",
+          "[render][texels]") {
+  // A hand-written 7 x 5 texture (different in every texel and channel): the bands drawn are
+  // those both sides have (0..1), the light's own background drawn behind.
+  QuadTexels q;
+  write_file(q.quad, kQuadUvObj);
+  const TexelRows rows = write_texel_exr(q.exr, 7, 5, 1, 3);
+  const std::vector<double> light = make_light(2, 0.5);
+  write_light(q.dir.file("light.txt"), light);
+  const std::vector<std::string> base =
+      concat({"--mesh", q.quad, "--light", q.dir.file("light.txt"), "--texels", q.exr}, kQuadView.args());
+  RunResult r = render(concat(base, {"--background", "--frames", "2", "-o", q.dir.file("f.png")}));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const RefMesh uv_mesh = quad_uv_mesh();
+  for (int frame = 0; frame < 2; ++frame) {
+    std::vector<double> l = light;
+    if (frame == 1) l = [&] {
+      double rot[9];
+      REQUIRE(prt_rotation_axis_angle(0, 1, 0, 180, rot) == PRT_OK);
+      std::vector<double> t(light.size());
+      REQUIRE(prt_sh_rotate(2, 3, rot, light.data(), t.data()) == PRT_OK);
+      return t;
+    }();
+    const Image im = read_png(q.dir.file("f-00" + std::to_string(frame) + ".png"));
+    const Compared c = compare_uv(im, kQuadView, uv_mesh, kMargin,
+                                  [&](double u, double v, double* col) { rows.colour(l, 2, u, v, col); });
+    INFO("frame " << frame << ": " << c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+    CHECK(c.pixels > kQuadView.w * kQuadView.h / 2);
+    CHECK(c.max_diff <= 1);
+    CHECK(c.mean() < 0.1);
+    CHECK(int(im.at(0, 0)[0]) > 0);  // the background, not black
+  }
+}
+
+#if PRT_TEST_RENDER_COMMON
+TEST_CASE("render texel_colour: the CPU reference of bake.hpp samples the EXR as the bake's rows say",
+          "[render][texels]") {
+  // load_bake turns the EXR's rows over for OpenGL; texel_colour must still give the value the
+  // bake put at each UV.
+  QuadTexels q;
+  write_file(q.quad, kQuadUvObj);
+  const TexelRows rows = write_texel_exr(q.exr, 7, 5, 2, 3);
+  const std::vector<double> light = make_light(3, 0.5);
+  write_light(q.dir.file("light.txt"), light);
+  prt_render::BakeInputs in;
+  in.mesh = q.quad, in.light = q.dir.file("light.txt"), in.texels = q.exr;
+  const prt_render::Bake b = prt_render::load_bake(in);
+  CHECK(b.texels);
+  CHECK(b.order == 2);
+  CHECK(b.channels == 3);
+  CHECK(b.corners == 6);
+  double worst = 0;
+  for (double u = -0.05; u <= 1.05; u += 0.037)
+    for (double v = -0.05; v <= 1.05; v += 0.041) {
+      double got[3], want[3];
+      prt_render::texel_colour(b, light, u, v, got);
+      rows.colour(light, 3, u, v, want);
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(got[c] - want[c]));
+    }
+  CHECK(worst < 1e-5);
+}
+#endif
+
+TEST_CASE("prt-render --texels: bad texel files and meshes exit 1 with one line naming the file", "[render][texels]") {
+  QuadTexels q;
+  write_file(q.quad, kQuadUvObj);
+  write_file(q.dir.file("no_uv.obj"), kSceneObj);
+  write_light(q.dir.file("light.txt"), make_light(2));
+  write_texel_exr(q.dir.file("good.exr"), 4, 4, 2, 1);
+  write_texel_exr(q.dir.file("no_order.exr"), 4, 4, 2, 1, [](Imf::Header& h) { h.erase("prt.order"); });
+  write_texel_exr(q.dir.file("no_units.exr"), 4, 4, 2, 1, [](Imf::Header& h) { h.erase("prt.units"); });
+  write_texel_exr(q.dir.file("order_string.exr"), 4, 4, 2, 1,
+                  [](Imf::Header& h) { h.erase("prt.order"), h.insert("prt.order", Imf::StringAttribute("2")); });
+  write_texel_exr(q.dir.file("k8.exr"), 4, 4, 2, 1,
+                  [](Imf::Header& h) { h.insert("prt.coefficients_per_channel", Imf::IntAttribute(8)); });
+  // prt.channels 3 over one channel's T0..T8.
+  write_texel_exr(q.dir.file("channels.exr"), 4, 4, 2, 1, [](Imf::Header& h) { h.insert("prt.channels", Imf::IntAttribute(3)); });
+  // One transport channel too many.
+  std::vector<std::string> ten;
+  for (int k = 0; k < 10; ++k) ten.push_back("T" + std::to_string(k));
+  write_texel_exr(q.dir.file("extra.exr"), 4, 4, 2, 1, {}, ten);
+  write_texel_exr(q.dir.file("uv1.exr"), 4, 4, 2, 1, [](Imf::Header& h) { h.insert("prt.uv_set", Imf::IntAttribute(1)); });
+  write_file(q.dir.file("not.exr"), "not an OpenEXR file\n");
+  const std::string L = q.dir.file("light.txt");
+  struct Case {
+    std::vector<std::string> args;
+    std::vector<std::string> expect;  // parts of the message
+  };
+  auto with = [&](const std::string& mesh, const std::string& exr) {
+    return std::vector<std::string>{"--mesh", mesh, "--light", L, "--texels", q.dir.file(exr)};
+  };
+  const std::vector<Case> cases = {
+      {with(q.quad, "no_order.exr"), {"no_order.exr", "prt.order"}},
+      {with(q.quad, "no_units.exr"), {"no_units.exr", "prt.units"}},
+      {with(q.quad, "order_string.exr"), {"order_string.exr", "prt.order", "string"}},
+      {with(q.quad, "k8.exr"), {"k8.exr", "prt.coefficients_per_channel 8", "(prt.order + 1)^2 = 9"}},
+      {with(q.quad, "channels.exr"), {"channels.exr", "R.T0", "prt.channels 3"}},
+      {with(q.quad, "extra.exr"), {"extra.exr", "10 transport channels", "9"}},
+      {with(q.dir.file("no_uv.obj"), "good.exr"), {"no_uv.obj", "no UV set 0", "good.exr"}},
+      {with(q.quad, "uv1.exr"), {"quad.obj", "no UV set 1", "uv1.exr"}},
+      {with(q.quad, "not.exr"), {"not.exr", "OpenEXR"}},
+      {with(q.quad, "missing.exr"), {"missing.exr"}},
+      {{"--mesh", q.quad, "--light", L, "--texels", q.dir.file("good.exr"), "--transport", q.dir.file("t.prtt")},
+       {"--texels", "--transport"}},
+      {{"--mesh", q.quad, "--light", L}, {"--transport", "--texels"}},
+  };
+  const std::vector<std::string> before = dir_entries(q.dir.path);
+  for (const Case& c : cases) {
+    RunResult r = render(concat(c.args, {"-o", q.dir.file("out.png")}));
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(one_error_line(r, "prt-render"));
+    for (const std::string& e : c.expect) CHECK(r.err.find(e) != std::string::npos);
+    CHECK(dir_entries(q.dir.path) == before);
+  }
+  // The good file draws.
+  RunResult r = render(concat(with(q.quad, "good.exr"), {"-o", q.dir.file("out.png")}));
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.empty());
+}
+
+TEST_CASE("prt-render --texels: triangles without the UV set are drawn black with a warning", "[render][texels]") {
+  // The quad and, in the same file, a triangle without vt in front of it (an occluder-only
+  // mesh of a texel bake).
+  QuadTexels q;
+  write_file(q.quad, std::string(kQuadUvObj) + "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0 0.5 0.5\nf 5 6 7\n");
+  write_texel_exr(q.exr, 4, 4, 2, 1);
+  write_light(q.dir.file("light.txt"), make_light(2, 0.3));
+  RunResult r = render(concat({"--mesh", q.quad, "--light", q.dir.file("light.txt"), "--texels", q.exr, "--msaa", "1",
+                               "-o", q.dir.file("out.png")},
+                              kQuadView.args()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("prt-render: warning: ") == 0);
+  CHECK(r.err.find("1 of 3 triangles have no UV set 0") != std::string::npos);
+  const Image im = read_png(q.dir.file("out.png"));
+  const unsigned char* centre = im.at(im.w / 2, im.h / 2);  // on the triangle
+  CHECK(int(centre[0]) + centre[1] + centre[2] == 0);
+  const unsigned char* corner = im.at(im.w / 10, im.h / 10);  // the quad only
+  CHECK(int(corner[0]) > 40);
 }

@@ -24,8 +24,14 @@ endif()
 add_library(prt_render_common STATIC bake.cpp gl.cpp options.cpp renderer.cpp)
 target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GLCOREARB_INCLUDE_DIR})
 # apps/common: option values and the one-line error contract shared with prt.
-target_link_libraries(prt_render_common PUBLIC prt prt_render_image prt_apps_common)
+# OpenEXR: reading a texel bake's transport_texels.exr (--texels).
+target_link_libraries(prt_render_common PUBLIC prt prt_render_image prt_apps_common PRIVATE OpenEXR::OpenEXR)
 target_compile_options(prt_render_common PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+if(TARGET prt_tests)
+  # tests/test_render.cpp checks the texel bake's CPU reference (bake.hpp's texel_colour).
+  target_link_libraries(prt_tests PRIVATE prt_render_common)
+  target_compile_definitions(prt_tests PRIVATE PRT_TEST_RENDER_COMMON=1)
+endif()
 
 if(OSMESA_INCLUDE_DIR AND OSMESA_LIBRARY)
   add_executable(prt_render render_main.cpp)

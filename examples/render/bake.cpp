@@ -1,5 +1,13 @@
 #include "bake.hpp"
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfStringAttribute.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -25,6 +33,113 @@ bool starts_with_magic(const std::string& path) {
   return f.gcount() == 4 && std::memcmp(magic, "PRTT", 4) == 0;
 }
 
+// A prt.* header attribute of the texel EXR: present and of its type, else an error naming both.
+template <class Attr>
+auto exr_attribute(const Imf::Header& h, const std::string& path, const char* name, const char* type) {
+  const Imf::Header::ConstIterator it = h.find(name);
+  if (it == h.end()) fail(path + ": no " + name + " header attribute (not a texel transport of prt bake --texels?)");
+  const Attr* t = dynamic_cast<const Attr*>(&it.attribute());
+  if (!t) fail(path + ": the " + name + " header attribute is a " + it.attribute().typeName() + ", not " + type);
+  return t->value();
+}
+
+// One line of an OpenEXR exception's message.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+// The texel EXR (docs/formats.md "Texel transport"): its header checked, the coefficients of
+// the bands drawn (b.order, set by the caller from the light's order once the header is read)
+// into b.texel_table.
+void read_texel_exr(const std::string& path, int light_order, Bake& b) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imf::Header& h = file.header();
+    const int order = exr_attribute<Imf::IntAttribute>(h, path, "prt.order", "an int");
+    const int channels = exr_attribute<Imf::IntAttribute>(h, path, "prt.channels", "an int");
+    const int per_channel = exr_attribute<Imf::IntAttribute>(h, path, "prt.coefficients_per_channel", "an int");
+    const std::string units = exr_attribute<Imf::StringAttribute>(h, path, "prt.units", "a string");
+    const int uv_set = exr_attribute<Imf::IntAttribute>(h, path, "prt.uv_set", "an int");
+    if (order < 0 || order > PRT_MAX_ORDER)
+      fail(path + ": prt.order " + std::to_string(order) + " is outside 0.." + std::to_string(PRT_MAX_ORDER));
+    if (channels != 1 && channels != 3) fail(path + ": prt.channels " + std::to_string(channels) + " is neither 1 nor 3");
+    if (per_channel != prt_sh_count(order))
+      fail(path + ": prt.coefficients_per_channel " + std::to_string(per_channel) + " is not (prt.order + 1)^2 = " +
+           std::to_string(prt_sh_count(order)));
+    if (units != "radiance" && units != "geometric")
+      fail(path + ": prt.units \"" + units + "\" is neither radiance nor geometric");
+    if (uv_set != 0 && uv_set != 1) fail(path + ": prt.uv_set " + std::to_string(uv_set) + " is neither 0 nor 1");
+
+    // The transport channels: exactly T0..T{k-1} (one channel) or R.T0.., G.T0.., B.T0.. (three).
+    static const char* kPrefix[3] = {"R.", "G.", "B."};
+    auto name = [&](int c, int k) { return std::string(channels == 3 ? kPrefix[c] : "") + "T" + std::to_string(k); };
+    size_t found = 0;
+    for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
+      std::string n = it.name();
+      if (n.size() > 2 && n[1] == '.' && (n[0] == 'R' || n[0] == 'G' || n[0] == 'B')) n = n.substr(2);
+      if (n.size() > 1 && n[0] == 'T' && n.find_first_not_of("0123456789", 1) == std::string::npos) ++found;
+    }
+    for (int c = 0; c < channels; ++c)
+      for (int k = 0; k < per_channel; ++k) {
+        const Imf::Channel* ch = h.channels().findChannel(name(c, k));
+        if (!ch)
+          fail(path + ": no channel " + name(c, k) + " (prt.channels " + std::to_string(channels) +
+               ", prt.coefficients_per_channel " + std::to_string(per_channel) + ")");
+        if (ch->type != Imf::FLOAT) fail(path + ": channel " + name(c, k) + " is not FLOAT");
+      }
+    if (found != size_t(channels) * size_t(per_channel))
+      fail(path + ": " + std::to_string(found) + " transport channels, but prt.channels x " +
+           "prt.coefficients_per_channel is " + std::to_string(channels * per_channel));
+
+    const Imath::Box2i dw = h.dataWindow();
+    const long w = long(dw.max.x) - dw.min.x + 1, hh = long(dw.max.y) - dw.min.y + 1;
+    if (w < 1 || hh < 1 || w > 16384 || hh > 16384)
+      fail(path + ": data window " + std::to_string(w) + " x " + std::to_string(hh) + " is outside 1..16384 texels");
+    b.texels = true;
+    b.transport_order = order;
+    b.channels = channels;
+    b.geometric = units == "geometric";
+    b.uv_set = uv_set;
+    b.texel_width = int(w), b.texel_height = int(hh);
+    b.rows = size_t(w) * size_t(hh);
+    b.order = std::min(order, light_order);
+
+    // Read in the file's order (row 0 at the top), then turned into the texture's layers.
+    const size_t n = size_t(prt_sh_count(b.order)), row = size_t(channels) * n;
+    std::vector<float> px(b.rows * row);
+    Imf::FrameBuffer fb;
+    const size_t xs = row * sizeof(float), ys = xs * size_t(w);
+    char* base = reinterpret_cast<char*>(px.data()) - long(dw.min.x) * long(xs) - long(dw.min.y) * long(ys);
+    for (int c = 0; c < channels; ++c)
+      for (size_t k = 0; k < n; ++k)
+        fb.insert(name(c, int(k)), Imf::Slice(Imf::FLOAT, base + (size_t(c) * n + k) * sizeof(float), xs, ys));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+
+    b.texel_layers = int((n + 3) / 4);
+    const size_t layer = size_t(w) * size_t(hh) * 4;
+    b.texel_table.assign(size_t(channels) * size_t(b.texel_layers) * layer, 0.0f);
+    for (long y = 0; y < hh; ++y)
+      for (long x = 0; x < w; ++x) {
+        const float* t = &px[(size_t(y) * size_t(w) + size_t(x)) * row];
+        const size_t at = (size_t(hh - 1 - y) * size_t(w) + size_t(x)) * 4;  // rows bottom to top
+        for (int c = 0; c < channels; ++c)
+          for (size_t k = 0; k < n; ++k) {
+            const float v = t[size_t(c) * n + k];
+            if (!std::isfinite(v))
+              fail(path + ": channel " + name(c, int(k)) + " is not finite at texel (" + std::to_string(x) + ", " +
+                   std::to_string(y) + ")");
+            b.texel_table[(size_t(c) * size_t(b.texel_layers) + k / 4) * layer + at + k % 4] = v;
+          }
+      }
+  } catch (const std::runtime_error&) {
+    throw;  // ours, naming the file already (OpenEXR's Iex exceptions are not runtime_errors)
+  } catch (const std::exception& e) {
+    fail(path + ": cannot read it as OpenEXR: " + one_line(e.what()));
+  }
+}
+
 }  // namespace
 
 Bake load_bake(const BakeInputs& in) {
@@ -43,57 +158,85 @@ Bake load_bake(const BakeInputs& in) {
   if (data.corner_triangle_count == 0) fail(in.mesh + ": no triangles");
   b.corners = 3 * data.corner_triangle_count;
 
-  // The transport: the binary file, or the homework's transport.txt (the library reads it for
-  // this scene's vertices: the counts and every vertex's corners checked).
-  const bool binary = starts_with_magic(in.transport);
-  const prt::Transport t = binary ? prt::Transport::read(ctx.get(), in.transport)
-                                  : prt::Transport::read_homework(ctx.get(), in.transport, scene);
-  const prt_transport_info info = t.info();
-  if (info.vertex_count != data.vertex_count)
-    fail(in.transport + ": " + std::to_string(info.vertex_count) + " vertices, but " + in.mesh +
-         " has " + std::to_string(data.vertex_count) + " (was it baked from this mesh?)");
-  b.transport_order = info.order;
-  b.channels = info.channels;
-  b.geometric = info.units == PRT_UNITS_GEOMETRIC;  // the homework's transport.txt holds T pi / rho
-  b.rows = info.vertex_count;
-  const prt::View<const float> table = t.data();
-  if (t.has_std_error()) {
-    const prt::View<const float> se = t.std_error();
-    const size_t per_row = size_t(info.channels) * size_t(prt_sh_count(info.order));
-    b.has_error_map = true;
-    b.vertex_error.assign(b.rows, 0.0);
-    for (size_t r = 0; r < b.rows; ++r) {
-      double sum = 0;
-      for (size_t i = 0; i < per_row; ++i) sum += double(se[r * per_row + i]) * double(se[r * per_row + i]);
-      b.vertex_error[r] = std::sqrt(sum);
+  // The transport per texel: the mesh's UVs of the set it was baked over.
+  std::vector<uint8_t> black;  // per triangle: without UVs of the set (texels only)
+  if (!in.texels.empty()) {
+    read_texel_exr(in.texels, b.light_order, b);
+    const float* uv = b.uv_set == 0 ? data.corner_uv0 : data.corner_uv1;
+    const std::string set = std::to_string(b.uv_set);
+    if (!uv)
+      fail(in.mesh + ": has no UV set " + set + " (OBJ vt, glTF TEXCOORD_" + set + "), which " + in.texels +
+           " was baked over (prt.uv_set)");
+    b.uv.assign(uv, uv + 2 * b.corners);
+    // Triangles of a mesh without the set were occluders only in the bake, with no transport:
+    // drawn black, as the empty texels are.
+    black.assign(data.corner_triangle_count, 0);
+    size_t without = 0;
+    for (size_t t = 0; t < data.corner_triangle_count; ++t) {
+      bool finite = true;
+      for (size_t i = 0; i < 6; ++i) finite = finite && std::isfinite(b.uv[6 * t + i]);
+      if (finite) continue;
+      ++without, black[t] = 1;
+      std::fill(&b.uv[6 * t], &b.uv[6 * t] + 6, 0.0f);
     }
-  }
+    if (without)
+      b.warnings.push_back(in.mesh + ": " + std::to_string(without) + " of " +
+                           std::to_string(data.corner_triangle_count) + " triangles have no UV set " + set +
+                           ": drawn black (occluders only in the texel bake)");
+  } else {
+    // The transport: the binary file, or the homework's transport.txt (the library reads it for
+    // this scene's vertices: the counts and every vertex's corners checked).
+    const bool binary = starts_with_magic(in.transport);
+    const prt::Transport t = binary ? prt::Transport::read(ctx.get(), in.transport)
+                                    : prt::Transport::read_homework(ctx.get(), in.transport, scene);
+    const prt_transport_info info = t.info();
+    if (info.vertex_count != data.vertex_count)
+      fail(in.transport + ": " + std::to_string(info.vertex_count) + " vertices, but " + in.mesh +
+           " has " + std::to_string(data.vertex_count) + " (was it baked from this mesh?)");
+    b.transport_order = info.order;
+    b.channels = info.channels;
+    b.geometric = info.units == PRT_UNITS_GEOMETRIC;  // the homework's transport.txt holds T pi / rho
+    b.rows = info.vertex_count;
+    const prt::View<const float> table = t.data();
+    if (t.has_std_error()) {
+      const prt::View<const float> se = t.std_error();
+      const size_t per_row = size_t(info.channels) * size_t(prt_sh_count(info.order));
+      b.has_error_map = true;
+      b.vertex_error.assign(b.rows, 0.0);
+      for (size_t r = 0; r < b.rows; ++r) {
+        double sum = 0;
+        for (size_t i = 0; i < per_row; ++i) sum += double(se[r * per_row + i]) * double(se[r * per_row + i]);
+        b.vertex_error[r] = std::sqrt(sum);
+      }
+    }
 
-  // Keep the bands both sides have: sum_k L_k T_k over the common ones.
-  b.order = std::min(b.transport_order, b.light_order);
-  const size_t n_full = size_t(prt_sh_count(b.transport_order));
-  const size_t n = size_t(prt_sh_count(b.order));
-  const size_t stride = size_t(b.channels) * n;
-  b.transport.resize(b.rows * stride);
-  for (size_t r = 0; r < b.rows; ++r)
-    for (int c = 0; c < b.channels; ++c)
-      std::memcpy(&b.transport[r * stride + c * n], &table[(r * b.channels + c) * n_full], n * sizeof(float));
+    // Keep the bands both sides have: sum_k L_k T_k over the common ones.
+    b.order = std::min(b.transport_order, b.light_order);
+    const size_t n_full = size_t(prt_sh_count(b.transport_order));
+    const size_t n = size_t(prt_sh_count(b.order));
+    const size_t stride = size_t(b.channels) * n;
+    b.transport.resize(b.rows * stride);
+    for (size_t r = 0; r < b.rows; ++r)
+      for (int c = 0; c < b.channels; ++c)
+        std::memcpy(&b.transport[r * stride + c * n], &table[(r * b.channels + c) * n_full], n * sizeof(float));
+  }
 
   // One vertex per corner.
   b.positions.resize(3 * b.corners);
   b.scale.resize(3 * b.corners);
-  b.row.resize(b.corners);
+  if (!b.texels) b.row.resize(b.corners);
   const double inv_pi = 1.0 / M_PI;
   for (size_t i = 0; i < b.corners; ++i) {
     const uint32_t v = data.corners[i];
     for (int a = 0; a < 3; ++a) b.positions[3 * i + a] = data.positions[3 * size_t(v) + a];
-    b.row[i] = v;
+    if (!b.texels) b.row[i] = v;
     for (int c = 0; c < 3; ++c) {
       double s = 1;
       if (b.geometric) {
         const double rho = data.has_albedo[v] ? data.albedo[3 * size_t(v) + c] : in.albedo[c];
         s = rho * inv_pi;
       }
+      if (!black.empty() && black[i / 3]) s = 0;
       b.scale[3 * i + c] = float(s);
     }
   }
@@ -115,6 +258,31 @@ void corner_colour(const Bake& b, const std::vector<double>& light, size_t corne
     double s = 0;
     for (size_t k = 0; k < n; ++k) s += light[3 * k + c] * tc[k];
     out[c] = s * b.scale[3 * corner + c];
+  }
+}
+
+void texel_colour(const Bake& b, const std::vector<double>& light, double u, double v, double out[3]) {
+  const size_t n = size_t(prt_sh_count(b.order));
+  const int w = b.texel_width, h = b.texel_height;
+  // GL_LINEAR: the four texels around (u W - 1/2, v H - 1/2), clamped to the edge.
+  const double sx = u * w - 0.5, sy = v * h - 0.5;
+  const double fx = std::floor(sx), fy = std::floor(sy);
+  const double ax = sx - fx, ay = sy - fy;
+  auto clampi = [](double i, int size) { return size_t(std::min(std::max(i, 0.0), double(size - 1))); };
+  const size_t x0 = clampi(fx, w), x1 = clampi(fx + 1, w), y0 = clampi(fy, h), y1 = clampi(fy + 1, h);
+  const size_t layer = size_t(w) * size_t(h) * 4;
+  auto at = [&](int c, size_t k, size_t x, size_t y) {
+    return double(b.texel_table[(size_t(c) * size_t(b.texel_layers) + k / 4) * layer + (y * size_t(w) + x) * 4 + k % 4]);
+  };
+  for (int c = 0; c < 3; ++c) {
+    const int tc = b.channels == 3 ? c : 0;
+    double s = 0;
+    for (size_t k = 0; k < n; ++k) {
+      const double t = (1 - ay) * ((1 - ax) * at(tc, k, x0, y0) + ax * at(tc, k, x1, y0)) +
+                       ay * ((1 - ax) * at(tc, k, x0, y1) + ax * at(tc, k, x1, y1));
+      s += light[3 * k + c] * t;
+    }
+    out[c] = s;
   }
 }
 

@@ -30,6 +30,7 @@ typedef void(APIENTRYP PRT_PFNGLDRAWARRAYSPROC)(GLenum mode, GLint first, GLsize
 typedef void(APIENTRYP PRT_PFNGLGENTEXTURESPROC)(GLsizei n, GLuint* textures);
 typedef void(APIENTRYP PRT_PFNGLDELETETEXTURESPROC)(GLsizei n, const GLuint* textures);
 typedef void(APIENTRYP PRT_PFNGLBINDTEXTUREPROC)(GLenum target, GLuint texture);
+typedef void(APIENTRYP PRT_PFNGLTEXPARAMETERIPROC)(GLenum target, GLenum pname, GLint param);
 
 #define PRT_GL_FUNCTIONS(X)                                                       \
   X(PRT_PFNGLGETSTRINGPROC, GetString, glGetString)                                   \
@@ -80,7 +81,9 @@ typedef void(APIENTRYP PRT_PFNGLBINDTEXTUREPROC)(GLenum target, GLuint texture);
   X(PRT_PFNGLGENTEXTURESPROC, GenTextures, glGenTextures)                             \
   X(PRT_PFNGLDELETETEXTURESPROC, DeleteTextures, glDeleteTextures)                    \
   X(PRT_PFNGLBINDTEXTUREPROC, BindTexture, glBindTexture)                             \
+  X(PRT_PFNGLTEXPARAMETERIPROC, TexParameteri, glTexParameteri)                       \
   X(PFNGLACTIVETEXTUREPROC, ActiveTexture, glActiveTexture)                       \
+  X(PFNGLTEXIMAGE3DPROC, TexImage3D, glTexImage3D)                                \
   X(PFNGLTEXBUFFERPROC, TexBuffer, glTexBuffer)                                   \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers, glGenFramebuffers)                 \
   X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers, glDeleteFramebuffers)        \

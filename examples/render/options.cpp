@@ -10,8 +10,12 @@ namespace prt_render {
 void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--mesh", o.inputs.mesh, "The baked mesh (.obj .ply .off .stl)")->required();
   app.add_option("--light", o.inputs.light, "The light: light.txt (prt light / prt bake)")->required();
-  app.add_option("--transport", o.inputs.transport,
-                 "The transport: the homework's transport.txt or prt's binary .prtt")->required();
+  CLI::Option* transport = app.add_option("--transport", o.inputs.transport,
+                                          "The transport per vertex: the homework's transport.txt or prt's binary .prtt");
+  app.add_option("--texels", o.inputs.texels,
+                 "Or the transport per texel: transport_texels.exr of prt bake --texels, sampled over the mesh's UV "
+                 "set of the bake (its prt.uv_set) per fragment, bilinearly")
+      ->excludes(transport);
   app.add_option("--albedo", o.albedo,
                  "R[,G,B] for geometric transport (transport.txt) where the mesh gives none; colour = "
                  "albedo/pi sum L T (default 1, the homework's)");
@@ -42,6 +46,8 @@ Vec3 parse_vec3(const std::string& text, const char* option) {
 }
 
 void finish_inputs(CommonOptions& o) {
+  if (o.inputs.transport.empty() && o.inputs.texels.empty())
+    throw std::runtime_error("no transport: give --transport FILE (per vertex) or --texels FILE.exr (per texel)");
   if (o.albedo.empty()) return;
   const std::array<float, 3> rho = prt_apps::parse_albedo(o.albedo);
   for (int c = 0; c < 3; ++c) o.inputs.albedo[c] = rho[size_t(c)];

@@ -29,7 +29,8 @@ void add_common_options(CLI::App& app, CommonOptions& o);
 // Parses "x,y,z"; throws std::runtime_error naming the option.
 Vec3 parse_vec3(const std::string& text, const char* option);
 
-// Parses --albedo into the inputs; throws std::runtime_error.
+// Checks that a transport is given (--transport or --texels) and parses --albedo into the
+// inputs; throws std::runtime_error.
 void finish_inputs(CommonOptions& o);
 
 // The default size (512 x 512; the homework's 768 x 768 with --homework-camera) where not given.

@@ -96,7 +96,9 @@ int run(Args& a) {
   if (show_error && a.exposure_given) throw std::runtime_error("--exposure does not apply to --show error");
   const Bake bake = load_bake(a.common.inputs);
   if (show_error && !bake.has_error_map)
-    throw std::runtime_error(a.common.inputs.transport + ": has no error map: bake with --error-map");
+    throw std::runtime_error((bake.texels ? a.common.inputs.texels : a.common.inputs.transport) +
+                             ": has no error map: bake with --error-map" +
+                             (bake.texels ? " (a per-vertex .prtt; texel bakes have none)" : ""));
   const Camera camera = make_camera(a.common, bake, w, h);
 
   OSMesa osmesa;
@@ -127,6 +129,7 @@ int run(Args& a) {
     files.add(a.gif, encode_gif(gif_frames, w, h, delay));
   }
   files.commit();
+  for (const std::string& w : bake.warnings) std::fprintf(stderr, "prt-render: warning: %s\n", w.c_str());
   return 0;
 }
 

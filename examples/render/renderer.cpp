@@ -59,6 +59,52 @@ void main() {
 }
 )";
 
+// A texel bake: the transport sampled per fragment at the interpolated UV (bilinear, clamp to
+// edge) from a 2D array texture, and summed against the light there.
+const char* kTexelVertex = R"(
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aScale;
+layout(location = 2) in vec2 aUV;
+uniform mat4 uViewProj;
+out vec3 vScale;
+out vec2 vUV;
+void main() {
+  vScale = aScale;
+  vUV = aUV;
+  gl_Position = uViewProj * vec4(aPosition, 1.0);
+}
+)";
+
+const char* kTexelFragment = R"(
+in vec3 vScale;
+in vec2 vUV;
+uniform sampler2DArray uTexels;  // RGBA32F: channel c's coefficients 4j..4j+3 in layer c uLayers + j
+uniform samplerBuffer uLight;    // RGBA32F: coefficient k = (r, g, b, 0)
+uniform int uCount;              // (order+1)^2
+uniform int uLayers;             // layers per channel, ceil(uCount / 4)
+void main() {
+  vec3 c = vec3(0.0);
+  for (int j = 0; j < uLayers; ++j) {
+    vec4 r = texture(uTexels, vec3(vUV, float(j)));
+#if CHANNELS == 3
+    vec4 g = texture(uTexels, vec3(vUV, float(uLayers + j)));
+    vec4 b = texture(uTexels, vec3(vUV, float(2 * uLayers + j)));
+#endif
+    for (int q = 0; q < 4; ++q) {
+      int k = 4 * j + q;
+      if (k >= uCount) break;
+      vec3 l = texelFetch(uLight, k).rgb;
+#if CHANNELS == 3
+      c += l * vec3(r[q], g[q], b[q]);
+#else
+      c += l * r[q];
+#endif
+    }
+  }
+  fragColor = encode(vScale * c);
+}
+)";
+
 const char* kOutput = R"(
 uniform float uExposure;
 uniform int uEncode;
@@ -195,10 +241,11 @@ GLuint link(const std::string& header, const char* vs, const char* fs, const cha
 }  // namespace
 
 Renderer::Renderer(const Bake& bake, bool force_buffer) : bake_(bake) {
-  mat3_ = bake.order == 2 && !force_buffer;
+  mat3_ = bake.order == 2 && !force_buffer && !bake.texels;
   const std::string header = "#version 330 core\n#define USE_MAT3 " + std::to_string(mat3_ ? 1 : 0) +
                              "\n#define CHANNELS " + std::to_string(bake.channels) + "\n";
-  mesh_program_ = link(header, kMeshVertex, kMeshFragment, "mesh");
+  mesh_program_ = bake.texels ? link(header, kTexelVertex, kTexelFragment, "texel")
+                              : link(header, kMeshVertex, kMeshFragment, "mesh");
   bg_program_ = link(header, kBackgroundVertex, kBackgroundFragment, "background");
   colour_program_ = link(header, kColourVertex, kMeshFragment, "false-colour");
 
@@ -217,7 +264,37 @@ Renderer::Renderer(const Bake& bake, bool force_buffer) : bake_(bake) {
   gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
 
   const size_t n = size_t(prt_sh_count(bake.order));
-  if (mat3_) {
+  if (bake.texels) {
+    gl.BindBuffer(GL_ARRAY_BUFFER, buffers_[2]);
+    gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(bake.uv.size() * sizeof(float)), bake.uv.data(), GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    GLint max_size = 0, max_layers = 0;
+    gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    gl.GetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+    const int layers = bake.channels * bake.texel_layers;
+    if (bake.texel_width > max_size || bake.texel_height > max_size)
+      throw std::runtime_error("the texel transport's " + std::to_string(bake.texel_width) + " x " +
+                               std::to_string(bake.texel_height) + " texels exceed this OpenGL's texture limit of " +
+                               std::to_string(max_size));
+    if (layers > max_layers)
+      throw std::runtime_error("the texel transport needs " + std::to_string(layers) +
+                               " RGBA texture layers, more than this OpenGL's limit of " + std::to_string(max_layers) +
+                               " (use a lower --order)");
+    gl.GenTextures(1, &texels_tex_);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, texels_tex_);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, bake.texel_width, bake.texel_height, layers, 0, GL_RGBA,
+                  GL_FLOAT, bake.texel_table.data());
+    // No mipmaps (the default minification filter would leave the texture incomplete: black);
+    // bilinear, and clamped so that the chart edges at the atlas border take no other side.
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+  } else if (mat3_) {
     // Per corner: channels x 9 floats; each mat3 takes three locations, one per column.
     const size_t per = size_t(bake.channels) * 9;
     std::vector<float> attrs(corners * per);
@@ -269,6 +346,7 @@ Renderer::~Renderer() {
   gl.DeleteBuffers(4, buffers_);
   gl.DeleteBuffers(1, &light_buf_);
   if (transport_tex_) gl.DeleteTextures(1, &transport_tex_);
+  if (texels_tex_) gl.DeleteTextures(1, &texels_tex_);
   gl.DeleteTextures(1, &light_tex_);
 }
 
@@ -311,6 +389,7 @@ void Renderer::draw(const Camera& camera, int width, int height, const DrawOptio
   gl.BindTexture(GL_TEXTURE_BUFFER, light_tex_);
   gl.ActiveTexture(GL_TEXTURE0);
   gl.BindTexture(GL_TEXTURE_BUFFER, transport_tex_);
+  gl.BindTexture(GL_TEXTURE_2D_ARRAY, texels_tex_);
 
   if (o.background) {
     const Basis b = camera_basis(camera);
@@ -339,7 +418,12 @@ void Renderer::draw(const Camera& camera, int width, int height, const DrawOptio
   gl.UniformMatrix4fv(gl.GetUniformLocation(program, "uViewProj"), 1, GL_FALSE, vp.data());
   gl.Uniform1f(gl.GetUniformLocation(program, "uExposure"), o.exposure);
   gl.Uniform1i(gl.GetUniformLocation(program, "uEncode"), o.encode_srgb ? 1 : 0);
-  if (!mat3_ && !colours_) {
+  if (bake_.texels && !colours_) {
+    gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uTexels"), 0);
+    gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uLight"), 1);
+    gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uCount"), prt_sh_count(bake_.order));
+    gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uLayers"), bake_.texel_layers);
+  } else if (!mat3_ && !colours_) {
     gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uTransport"), 0);
     gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uLight"), 1);
     gl.Uniform1i(gl.GetUniformLocation(mesh_program_, "uCount"), prt_sh_count(bake_.order));

@@ -8,6 +8,9 @@
 //  - at any other order (0..64) through buffer textures: the transport table (R32F,
 //    [row][channel][k]) indexed by each corner's row, and the light (RGBA32F, one texel per
 //    coefficient).
+// A texel bake (Bake::texels) is drawn per fragment instead: the transport as an RGBA32F
+// GL_TEXTURE_2D_ARRAY (4 coefficients a layer, bilinear, clamped to the edge) sampled at the
+// corners' interpolated UVs, summed against the light's buffer texture in the fragment shader.
 // The optional background evaluates the light's SH, sum_k L_k Y_k(d), for each pixel's view ray.
 #pragma once
 
@@ -53,8 +56,9 @@ class Renderer {
   GLuint mesh_program_ = 0, bg_program_ = 0, colour_program_ = 0;
   bool colours_ = false;  // set_corner_colours: buffers_[1] holds the colours
   GLuint vao_ = 0, empty_vao_ = 0;
-  GLuint buffers_[4] = {0, 0, 0, 0};  // positions, scale, transport attributes or rows, transport table
+  GLuint buffers_[4] = {0, 0, 0, 0};  // positions, scale, transport attributes or rows or UVs, transport table
   GLuint transport_tex_ = 0, light_tex_ = 0, light_buf_ = 0;
+  GLuint texels_tex_ = 0;  // a texel bake's GL_TEXTURE_2D_ARRAY
   Vec3 centre_;
   double radius_ = 1;
 };

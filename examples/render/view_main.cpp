@@ -155,6 +155,7 @@ int run(Args& a) {
   finish_inputs(a.common);
   default_size(a.common);
   const Bake bake = load_bake(a.common.inputs);
+  for (const std::string& w : bake.warnings) std::fprintf(stderr, "prt-view: warning: %s\n", w.c_str());
   const Camera camera = make_camera(a.common, bake, a.common.width, a.common.height);
 
   Glfw glfw(a.common.width, a.common.height, a.screenshot.empty());
