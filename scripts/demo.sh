@@ -7,6 +7,8 @@
 #     plus a turning-environment animation (prt-render, headless OSMesa);
 #  3. bakes and renders the Cornell box (data/scenes/cornell/prt.xml: two bounces, colour
 #     bleeding; the light windowed against ringing, --window nonneg);
+#  4. bakes the texel scene (data/scenes/texels: a floor quad with a box and a sphere on it, one
+#     UV atlas) per texel and per vertex, shadowed, and renders both from the same camera;
 # and says where the results are.
 set -e
 BUILD=${1:-build}
@@ -51,6 +53,20 @@ mkdir -p "$OUT/cornell"
   --transport "$OUT/cornell/transport.prtt" --eye 278,273,-800 --target 278,273,0 --fov 39.3 --exposure 1 \
   -o "$OUT/cornell.png"
 
+echo "== the texel scene, shadowed, per texel (512x512 atlas, 1024 samples) and per vertex:"
+TEXELS=data/scenes/texels/texels.obj
+TEXELS_VIEW="--eye 1.9,2.6,5.0 --target 0,0.3,0 --fov 40 --exposure 0.6"
+mkdir -p "$OUT/texels" "$OUT/texels_per_vertex"
+start=$(now)
+"$PRT" bake --mesh "$TEXELS" --env "$ENV" --type shadowed --samples 1024 --texels 512x512 -o "$OUT/texels"
+"$RENDER" --mesh "$TEXELS" --light "$OUT/texels/light.txt" --texels "$OUT/texels/transport_texels.exr" \
+  $TEXELS_VIEW -o "$OUT/texels.png"
+echo "   per texel: $(elapsed "$start")"
+# The floor is one quad: its 4 vertices see past the objects, so per vertex it has no shadows.
+"$PRT" bake --mesh "$TEXELS" --env "$ENV" --type shadowed --samples 1024 -o "$OUT/texels_per_vertex"
+"$RENDER" --mesh "$TEXELS" --light "$OUT/texels_per_vertex/light.txt" \
+  --transport "$OUT/texels_per_vertex/transport.prtt" $TEXELS_VIEW -o "$OUT/texels_per_vertex.png"
+
 echo
 echo "Results in $OUT/:"
 echo "  light_order2.txt, light_order8.txt      SH of $ENV (GAMES202 light.txt format)"
@@ -61,3 +77,5 @@ echo "  mary_shadowed_homework_camera.png       the same through the homework's 
 echo "  mary_turn.gif                           the environment turning around Mary (36 frames)"
 echo "  cornell/transport.prtt, cornell.png     the Cornell box with colour bleeding"
 echo "  cornell/cornell.glb                     the same bake inside a glTF asset (_PRT_T* vertex attributes)"
+echo "  texels/transport_texels.exr, texels.png the texel scene baked per texel (contact shadows on a 2-triangle floor)"
+echo "  texels_per_vertex.png                   the same scene baked per vertex: no shadows on the floor"
