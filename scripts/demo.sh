@@ -53,17 +53,17 @@ mkdir -p "$OUT/cornell"
   --transport "$OUT/cornell/transport.prtt" --eye 278,273,-800 --target 278,273,0 --fov 39.3 --exposure 1 \
   -o "$OUT/cornell.png"
 
-echo "== the texel scene, shadowed, per texel (512x512 atlas, 1024 samples) and per vertex:"
+echo "== the texel scene, shadowed, per texel (512x512 atlas, 1024 samples, window nonneg as the Cornell box) and per vertex:"
 TEXELS=data/scenes/texels/texels.obj
 TEXELS_VIEW="--eye 1.9,2.6,5.0 --target 0,0.3,0 --fov 40 --exposure 0.6"
 mkdir -p "$OUT/texels" "$OUT/texels_per_vertex"
 start=$(now)
-"$PRT" bake --mesh "$TEXELS" --env "$ENV" --type shadowed --samples 1024 --texels 512x512 -o "$OUT/texels"
+"$PRT" bake --mesh "$TEXELS" --env "$ENV" --type shadowed --samples 1024 --window nonneg --texels 512x512 -o "$OUT/texels"
 "$RENDER" --mesh "$TEXELS" --light "$OUT/texels/light.txt" --texels "$OUT/texels/transport_texels.exr" \
   $TEXELS_VIEW -o "$OUT/texels.png"
 echo "   per texel: $(elapsed "$start")"
 # The floor is one quad: its 4 vertices see past the objects, so per vertex it has no shadows.
-"$PRT" bake --mesh "$TEXELS" --env "$ENV" --type shadowed --samples 1024 -o "$OUT/texels_per_vertex"
+"$PRT" bake --mesh "$TEXELS" --env "$ENV" --type shadowed --samples 1024 --window nonneg -o "$OUT/texels_per_vertex"
 "$RENDER" --mesh "$TEXELS" --light "$OUT/texels_per_vertex/light.txt" \
   --transport "$OUT/texels_per_vertex/transport.prtt" $TEXELS_VIEW -o "$OUT/texels_per_vertex.png"
 
