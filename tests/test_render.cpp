@@ -1187,6 +1187,16 @@ void bake_quad_texels(QuadTexels& q, uint32_t w, uint32_t h) {
   prt_scene_destroy(scene);
 }
 
+// Header::erase of OpenEXR 3.1 drops the attribute from its map without deleting it (a leak
+// that LeakSanitizer reports): a header rebuilt without the attribute instead.
+void erase_attribute(Imf::Header& h, const std::string& name) {
+  Imf::Header out(h.displayWindow(), h.dataWindow(), h.pixelAspectRatio(), h.screenWindowCenter(),
+                  h.screenWindowWidth(), h.lineOrder(), h.compression());
+  for (auto it = h.begin(); it != h.end(); ++it)
+    if (name != it.name()) out.insert(it.name(), it.attribute());
+  h = out;
+}
+
 // A texel EXR written by hand, as prt_transport_write_exr lays it out (docs/formats.md "Texel
 // transport"): value(c, k, x, y) per texel (y = 0 the top row); `edit` changes the header and
 // `names` the transport channels (default: T0.. or R.T0.., G.T0.., B.T0..) to make bad files.
@@ -1364,10 +1374,10 @@ TEST_CASE("prt-render --texels: bad texel files and meshes exit 1 with one line 
   write_file(q.dir.file("no_uv.obj"), kSceneObj);
   write_light(q.dir.file("light.txt"), make_light(2));
   write_texel_exr(q.dir.file("good.exr"), 4, 4, 2, 1);
-  write_texel_exr(q.dir.file("no_order.exr"), 4, 4, 2, 1, [](Imf::Header& h) { h.erase("prt.order"); });
-  write_texel_exr(q.dir.file("no_units.exr"), 4, 4, 2, 1, [](Imf::Header& h) { h.erase("prt.units"); });
+  write_texel_exr(q.dir.file("no_order.exr"), 4, 4, 2, 1, [](Imf::Header& h) { erase_attribute(h, "prt.order"); });
+  write_texel_exr(q.dir.file("no_units.exr"), 4, 4, 2, 1, [](Imf::Header& h) { erase_attribute(h, "prt.units"); });
   write_texel_exr(q.dir.file("order_string.exr"), 4, 4, 2, 1,
-                  [](Imf::Header& h) { h.erase("prt.order"), h.insert("prt.order", Imf::StringAttribute("2")); });
+                  [](Imf::Header& h) { erase_attribute(h, "prt.order"), h.insert("prt.order", Imf::StringAttribute("2")); });
   write_texel_exr(q.dir.file("k8.exr"), 4, 4, 2, 1,
                   [](Imf::Header& h) { h.insert("prt.coefficients_per_channel", Imf::IntAttribute(8)); });
   // prt.channels 3 over one channel's T0..T8.

@@ -216,6 +216,8 @@ TEST_CASE("A target-error range allocates over its own vertices", "[shard]") {
     CHECK(std::memcmp(b.data(), a.data() + 200 * 9, b.size() * 4) == 0);
     // A strict target: more passes, allocated over the range; it meets the target on its own.
     d.target_error = 0.02;
+    prt_transport_destroy(part.t);  // each bake gets a fresh handle: the old one is not leaked
+    part.t = nullptr;
     REQUIRE(prt_bake(s, &d, &part.t) == PRT_OK);
     REQUIRE(prt_bake(s, &d, &again.t) == PRT_OK);
     REQUIRE(prt_transport_stats(part.t, &st) == PRT_OK);
@@ -229,6 +231,8 @@ TEST_CASE("A target-error range allocates over its own vertices", "[shard]") {
     REQUIRE(prt_bake(s, &d, &whole.t) == PRT_OK);
     prt_bake_desc all = d;
     all.vertex_count = 0;
+    prt_transport_destroy(again.t);
+    again.t = nullptr;
     REQUIRE(prt_bake(s, &all, &again.t) == PRT_OK);
     CHECK(values(whole.t) == values(again.t));
   }
