@@ -83,6 +83,7 @@ add_library(prt_core STATIC
   lib/mesh/geometry.cpp
   lib/mesh/from_desc.cpp
   lib/mesh/gltf.cpp
+  lib/mesh/gltf_access.cpp
   lib/mesh/tinygltf_impl.cpp
   lib/io/homework_xml.cpp
   lib/io/light_txt.cpp
@@ -99,6 +100,7 @@ add_library(prt_core STATIC
   lib/bake/samples.cpp
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
+  lib/bake/baker.cpp
   lib/bake/texels.cpp
   lib/bake/join.cpp
   lib/bake/exact.cpp
@@ -113,7 +115,8 @@ set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTION
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json)
 
-add_library(prt SHARED lib/api/api.cpp lib/api/homework.cpp)
+add_library(prt SHARED lib/api/api.cpp lib/api/api_bake.cpp lib/api/homework.cpp lib/api/homework_order.cpp
+            lib/api/homework_txt.cpp)
 target_link_libraries(prt PRIVATE prt_core)
 target_include_directories(prt PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)

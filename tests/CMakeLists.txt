@@ -12,7 +12,9 @@ target_compile_definitions(prt_tests PRIVATE
   PRT_CLI="$<TARGET_FILE:prt_cli>")
 # The public API is tested through the shared library's symbols, compiled in statically here
 # so that internal units can be tested from the same binary.
-target_sources(prt_tests PRIVATE ${CMAKE_SOURCE_DIR}/lib/api/api.cpp ${CMAKE_SOURCE_DIR}/lib/api/homework.cpp)
+target_sources(prt_tests PRIVATE ${CMAKE_SOURCE_DIR}/lib/api/api.cpp ${CMAKE_SOURCE_DIR}/lib/api/api_bake.cpp
+                                 ${CMAKE_SOURCE_DIR}/lib/api/homework.cpp ${CMAKE_SOURCE_DIR}/lib/api/homework_order.cpp
+                                 ${CMAKE_SOURCE_DIR}/lib/api/homework_txt.cpp)
 add_dependencies(prt_tests prt_cli)
 
 set(PRT_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")

@@ -6,8 +6,10 @@
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
 #include <cstring>
 #include <memory>
 
@@ -58,6 +60,18 @@ UvMesh floor_grid(int n, double chart_shift = 0) {
       m.b.tri(at(i, j), at(i + 1, j), at(i + 1, j + 1));
       m.b.tri(at(i, j), at(i + 1, j + 1), at(i, j + 1));
     }
+  return m;
+}
+
+// A floor quad (0, 0, 0) to (w, h, 0), normal +z, each corner's UV uv(x, y) of its position.
+UvMesh floor_quad(double w, double h, const std::function<std::array<float, 2>(float, float)>& uv) {
+  UvMesh m;
+  const double o[3] = {0, 0, 0}, u[3] = {w, 0, 0}, v[3] = {0, h, 0}, n[3] = {0, 0, 1};
+  m.b.quad(o, u, v, n);
+  for (size_t i = 0; i < m.b.p.size() / 3; ++i) {
+    const std::array<float, 2> t = uv(m.b.p[3 * i], m.b.p[3 * i + 1]);
+    m.uv.insert(m.uv.end(), {t[0], t[1]});
+  }
   return m;
 }
 
@@ -128,10 +142,8 @@ double error_ratio(const std::vector<double>& d2, const std::vector<double>& var
 
 TEST_CASE("An unoccluded plane's texels are the closed form", "[texels]") {
   Context ctx;
-  UvMesh quad;
-  const double o[3] = {0, 0, 0}, u[3] = {2, 0, 0}, v[3] = {0, 2, 0}, n[3] = {0, 0, 1};
-  quad.b.quad(o, u, v, n);  // corners (0,0) (2,0) (2,2) (0,2): UV = position / 2
-  for (size_t i = 0; i < quad.b.p.size() / 3; ++i) quad.uv.insert(quad.uv.end(), {quad.b.p[3 * i] / 2, quad.b.p[3 * i + 1] / 2});
+  // Corners (0,0) (2,0) (2,2) (0,2): UV = position / 2.
+  const UvMesh quad = floor_quad(2, 2, [](float x, float y) { return std::array<float, 2>{x / 2, y / 2}; });
   prt_scene* s = scene_with(ctx, {quad.desc()});
   std::vector<double> y(9);
   prt::sh_eval_unit(2, 0, 0, 1, y.data());
@@ -158,10 +170,7 @@ TEST_CASE("A rasterised texel takes the surface point at its centre", "[texels]"
   Context ctx;
   // A floor of 2 triangles over [0, 4] x [0, 2] with UV (x/4, y/2): texel (x, y) of an 8 x 4
   // atlas is the point ((x + 0.5) / 2, 2 - (y + 0.5) / 2).
-  UvMesh quad;
-  const double o[3] = {0, 0, 0}, u[3] = {4, 0, 0}, v[3] = {0, 2, 0}, n[3] = {0, 0, 1};
-  quad.b.quad(o, u, v, n);
-  for (size_t i = 0; i < quad.b.p.size() / 3; ++i) quad.uv.insert(quad.uv.end(), {quad.b.p[3 * i] / 4, quad.b.p[3 * i + 1] / 2});
+  const UvMesh quad = floor_quad(4, 2, [](float x, float y) { return std::array<float, 2>{x / 4, y / 2}; });
   prt_scene* s = scene_with(ctx, {quad.desc()});
   const prt::TexelPoints tp = prt::rasterize_texels(*s, 0, 8, 4);
   REQUIRE(tp.texel.size() == 32);  // every centre inside exactly one triangle: the diagonal's tie goes to one
@@ -176,10 +185,9 @@ TEST_CASE("A rasterised texel takes the surface point at its centre", "[texels]"
   }
   // A chart that covers no texel centre, [1.6, 2.4]^2 in texel space: the four texels it
   // overlaps take its nearest points, its corners.
-  UvMesh small;
-  small.b.quad(o, u, v, n);
-  for (size_t i = 0; i < small.b.p.size() / 3; ++i)
-    small.uv.insert(small.uv.end(), {0.4f + 0.2f * small.b.p[3 * i] / 4, 0.4f + 0.2f * small.b.p[3 * i + 1] / 2});
+  const UvMesh small = floor_quad(4, 2, [](float x, float y) {
+    return std::array<float, 2>{0.4f + 0.2f * x / 4, 0.4f + 0.2f * y / 2};
+  });
   prt_scene* s2 = scene_with(ctx, {small.desc()});
   const prt::TexelPoints sp = prt::rasterize_texels(*s2, 0, 4, 4);
   REQUIRE(sp.texel.size() == 4);
@@ -284,12 +292,8 @@ TEST_CASE("No seam across a UV chart border beyond the Monte Carlo error", "[tex
 
 TEST_CASE("Gutters fill the rings around the charts and nothing else", "[texels]") {
   Context ctx;
-  UvMesh quad;
-  const double o[3] = {0, 0, 0}, u[3] = {1, 0, 0}, v[3] = {0, 1, 0}, n[3] = {0, 0, 1};
-  quad.b.quad(o, u, v, n);
   // The chart covers texels [8, 16) x [8, 16) of a 32 x 32 atlas.
-  for (size_t i = 0; i < quad.b.p.size() / 3; ++i)
-    quad.uv.insert(quad.uv.end(), {0.25f + 0.25f * quad.b.p[3 * i], 0.5f + 0.25f * quad.b.p[3 * i + 1]});
+  const UvMesh quad = floor_quad(1, 1, [](float x, float y) { return std::array<float, 2>{0.25f + 0.25f * x, 0.5f + 0.25f * y}; });
   prt_scene* s = scene_with(ctx, {quad.desc()});
   prt_bake_desc d = {sizeof d};
   d.order = 1;

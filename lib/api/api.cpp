@@ -1,6 +1,7 @@
-// The C boundary: every prt.h entry point. Each one validates its arguments and runs the C++
-// core inside guard() (api/boundary.hpp), which turns exceptions into a prt_status and the
-// context's (or the thread's) last error message. No exception leaves this file.
+// The C boundary: every prt.h entry point but the bakes' and the transports' (api_bake.cpp) and
+// the homework's (homework.cpp). Each one validates its arguments and runs the C++ core inside
+// guard() (api/boundary.hpp), which turns exceptions into a prt_status and the context's (or the
+// thread's) last error message. No exception leaves this file.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -16,13 +17,9 @@
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
-#include "bake/bake.hpp"
-#include "bake/texels.hpp"
 #include "env/project.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
-#include "io/exr_write.hpp"
-#include "io/gltf_write.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/scene.hpp"
 #include "image/image.hpp"
@@ -47,29 +44,6 @@ using prt::api::require;
 using prt::api::require_order;
 
 void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.data(), v.size() * sizeof(double)); }
-
-// What apply_albedo leaves to its caller: the bake's stats, and the standard errors scaled as the
-// values are (T = rho/pi G with rho/pi >= 0, so se(T) = rho/pi se(G)): apply_albedo itself of a
-// transport whose values are G's standard errors. The estimated error is then that of T (the same
-// as G's unless the albedo varies over the vertices). Only what apply_albedo did not fill.
-void carry_errors(const prt_transport& g, const prt_scene& scene, const float albedo[3], prt_transport& t) {
-  if (t.std_error.empty() && !g.std_error.empty()) {
-    prt_transport e;
-    e.order = g.order;
-    e.channels = g.channels;
-    e.units = g.units;
-    e.vertex_count = g.vertex_count;
-    e.type = g.type;
-    std::copy(g.albedo, g.albedo + 3, e.albedo);
-    e.type_known = g.type_known;
-    e.data = g.std_error;
-    t.std_error = std::move(prt::apply_albedo(e, scene, albedo)->data);
-  }
-  if (t.stats.vertices == 0 && g.stats.vertices != 0) {
-    t.stats = g.stats;
-    if (!t.std_error.empty()) t.stats.estimated_error = prt::estimated_error_of(t.data, t.std_error);
-  }
-}
 
 }  // namespace
 
@@ -347,205 +321,6 @@ PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const
             "warning index " + std::to_string(index) + " is out of range (the scene has " +
                 std::to_string(scene->warnings.size()) + ")");
     *message = scene->warnings[index].c_str();
-  });
-}
-
-PRT_API prt_status prt_bake(prt_scene* scene, const prt_bake_desc* desc, prt_transport** out) {
-  if (!scene) return null_handle("scene");
-  return guard(scene->ctx, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    *out = prt::bake(*scene, bake_desc_of(desc)).release();
-  });
-}
-
-PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
-                                   prt_transport** out) {
-  if (!scene) return null_handle("scene");
-  return guard(scene->ctx, [&] {
-    require(out != nullptr, "out is NULL");
-    require(texels != nullptr, "texels is NULL");
-    *out = nullptr;
-    *out = prt::bake_texels(*scene, bake_desc_of(desc), read_desc(texels)).release();
-  });
-}
-
-PRT_API prt_status prt_bake_shard_create(prt_scene* scene, const prt_bake_desc* desc, prt_bake_shard** out) {
-  if (!scene) return null_handle("scene");
-  return guard(scene->ctx, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    *out = prt::shard_create(*scene, bake_desc_of(desc)).release();
-  });
-}
-
-PRT_API prt_status prt_bake_shard_source(const prt_bake_shard* shard, const float** rows, size_t* floats) {
-  if (!shard) return null_handle("shard");
-  return guard(shard->ctx, [&] {
-    require(rows != nullptr, "rows is NULL");
-    const std::vector<float>& v = prt::shard_source(*shard);
-    *rows = v.data();
-    if (floats) *floats = v.size();
-  });
-}
-
-PRT_API prt_status prt_bake_shard_bounce(prt_bake_shard* shard, const float* prev, size_t floats) {
-  if (!shard) return null_handle("shard");
-  return guard(shard->ctx, [&] {
-    require(prev != nullptr, "prev is NULL");
-    prt::shard_bounce(*shard, prev, floats);
-  });
-}
-
-PRT_API prt_status prt_bake_shard_finish(prt_bake_shard* shard, prt_transport** out) {
-  if (!shard) return null_handle("shard");
-  return guard(shard->ctx, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    *out = prt::shard_finish(*shard).release();
-  });
-}
-
-PRT_API void prt_bake_shard_destroy(prt_bake_shard* shard) { delete shard; }
-
-PRT_API prt_status prt_transport_join(const prt_transport* const* parts, size_t count, prt_transport** out) {
-  return guard(nullptr, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    require(parts != nullptr, "parts is NULL");
-    *out = prt::join(parts, count).release();
-  });
-}
-
-PRT_API prt_status prt_transport_encode(const prt_transport* t, void* buf, size_t capacity, size_t* length) {
-  return guard(nullptr, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(length != nullptr || buf != nullptr, "buf and length are NULL");
-    const std::string bytes = prt::encode(*t);
-    if (length) *length = bytes.size();
-    if (!buf) return;
-    require(capacity >= bytes.size(), "capacity " + std::to_string(capacity) + " is below the " +
-                                          std::to_string(bytes.size()) + " bytes of the encoded transport");
-    std::memcpy(buf, bytes.data(), bytes.size());
-  });
-}
-
-PRT_API prt_status prt_transport_decode(const void* bytes, size_t length, prt_transport** out) {
-  return guard(nullptr, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    require(bytes != nullptr, "bytes is NULL");
-    *out = prt::decode(bytes, length).release();
-  });
-}
-
-PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info) {
-  return guard(nullptr, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(info != nullptr, "info is NULL");
-    check_desc(info);
-    prt_transport_info d = {sizeof d};
-    d.order = t->order;
-    d.channels = t->channels;
-    d.units = t->units;
-    d.vertex_count = t->vertex_count;
-    d.data = t->data.data();
-    d.std_error = t->std_error.empty() ? nullptr : t->std_error.data();
-    d.texel_width = t->texel_width;
-    d.texel_height = t->texel_height;
-    d.coverage = t->coverage.empty() ? nullptr : t->coverage.data();
-    write_desc(info, d);
-  });
-}
-
-PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats) {
-  return guard(nullptr, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(stats != nullptr, "stats is NULL");
-    check_desc(stats);
-    prt_bake_stats d = t->stats;
-    d.size = sizeof d;
-    write_desc(stats, d);
-  });
-}
-
-PRT_API void prt_transport_destroy(prt_transport* t) { delete t; }
-
-PRT_API prt_status prt_transport_apply_albedo(const prt_transport* geometric, const prt_scene* scene,
-                                             const float albedo[3], prt_transport** out) {
-  if (!scene) return null_handle("scene");
-  return guard(scene->ctx, [&] {
-    require(geometric != nullptr, "transport is NULL");
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    std::unique_ptr<prt_transport> t = prt::apply_albedo(*geometric, *scene, albedo);
-    carry_errors(*geometric, *scene, albedo, *t);
-    *out = t.release();
-  });
-}
-
-PRT_API prt_status prt_transport_write(prt_context* ctx, const prt_transport* t, const char* path) {
-  return guard(ctx, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(path != nullptr, "path is NULL");
-    prt::write_transport_file(path, *t);
-  });
-}
-
-PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_transport* t, const char* path) {
-  return guard(ctx, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(path != nullptr, "path is NULL");
-    prt::write_transport_file(path, *t, true);
-  });
-}
-
-PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport* t, const char* path) {
-  return guard(ctx, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(path != nullptr, "path is NULL");
-    require(t->texel_width > 0, "the transport is per vertex, not a texel bake (prt_bake_texels)");
-    prt::write_texel_exr(path, *t);
-  });
-}
-
-PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
-                                           const double* light, int light_order, const char* path) {
-  return guard(ctx, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(scene != nullptr, "scene is NULL");
-    require(path != nullptr, "path is NULL");
-    require(!light || prt_sh_count(light_order) > 0,
-            "light_order " + std::to_string(light_order) + " is outside 0.." + std::to_string(PRT_MAX_ORDER));
-    prt::write_gltf_file(path, *t, *scene, light, light_order);
-  });
-}
-
-PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out) {
-  return guard(ctx, [&] {
-    require(path != nullptr, "path is NULL");
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    *out = prt::read_transport_file(path).release();
-  });
-}
-
-PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
-                                               const prt_scene* scene, const char* path) {
-  return guard(ctx, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(scene != nullptr, "scene is NULL");
-    require(path != nullptr, "path is NULL");
-    require(t->units == PRT_UNITS_GEOMETRIC && t->channels == 1,
-            "transport.txt holds one channel of geometric transport (PRT_UNITS_GEOMETRIC)");
-    require(t->vertex_count == scene->vertex_count(),
-            "the transport has " + std::to_string(t->vertex_count) + " vertices but the scene " +
-                std::to_string(scene->vertex_count()));
-    const size_t coeffs = size_t(prt::sh_count(t->order));
-    prt::write_file(path, [&](prt::Sink& sink) {
-      prt::format_transport_to(sink, t->vertex_count, scene->file_corners, t->data.data(),
-                               coeffs * size_t(t->channels), int(coeffs));
-    });
   });
 }
 

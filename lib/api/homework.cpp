@@ -1,5 +1,6 @@
 // The C boundary of prt_homework.h's newer entry points: the homework's bake policy
-// (prt_homework_bake: what `prt bake` and prt.homework.bake run) and the transport.txt reader.
+// (prt_homework_bake: what `prt bake` and prt.homework.bake run); the transport.txt reader is
+// homework_txt.cpp.
 // prt_homework_bake is built on the public calls of prt.h, each of which leaves its own message
 // in the context when it fails; this file adds the messages of its own checks.
 #include <unistd.h>
@@ -19,6 +20,7 @@
 
 #include "api/boundary.hpp"
 #include "api/desc.hpp"
+#include "api/homework_order.hpp"
 #include "bake/bake.hpp"
 #include "bake/texels.hpp"
 #include "core/context.hpp"
@@ -51,7 +53,10 @@ static_assert(desc_layout_complete<prt_homework_bake_desc>() && desc_layout_comp
 
 namespace {
 
+using prt::api::kDefaultMaxOrder;
 using prt::api::read_desc;
+using prt::api::Truncation;
+using prt::api::truncation_errors;
 
 using prt::api::enum_int;
 using prt::api::guard;
@@ -64,67 +69,6 @@ void check(prt_status s) {  // a public call's failure: its message is in the sl
 
 const char* type_name(prt_transport_type t) {
   return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
-}
-
-// The sample of vertices the truncation error is measured on (docs/lighting.md section 4): all
-// of them up to kRuns * kRunLength, else kRuns evenly spread runs of kRunLength consecutive
-// vertices (a run is one prt_bake of a vertex range; the spread covers the mesh).
-constexpr size_t kRuns = 16, kRunLength = 16;
-// The sample's directions per vertex, at least: its bands above the chosen order must be the
-// transport's and not its sampling noise, which would count as truncation.
-constexpr uint32_t kSampleDirections = 4096;
-constexpr int kDefaultMaxOrder = 16;
-
-struct Truncation {
-  std::vector<double> error;  // error[n]: the relative RMS error of the radiance at order n
-  size_t vertices = 0;
-};
-
-// The exit radiance sum_k L_kc T_vk of the sample's vertices at each order n <= max_order
-// against order max_order: sqrt(sum_vc (R_vc(n) - R_vc(max))^2 / sum_vc R_vc(max)^2), with the
-// light at max_order unwindowed and the geometric transport (albedo 1). The sample is baked with
-// the bake's sampler, estimator and seed; an interreflection's by its shadowed (direct) part.
-Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_count, const std::vector<double>& light,
-                             int max_order) {
-  d.order = max_order;
-  if (d.type == PRT_TRANSPORT_INTERREFLECTED) d.type = PRT_TRANSPORT_SHADOWED;
-  d.bounces = 0;
-  d.target_error = 0;
-  d.min_samples = 0;
-  if (d.type == PRT_TRANSPORT_SHADOWED) d.samples = std::max(d.samples ? d.samples : 1024u, kSampleDirections);
-  d.units = PRT_UNITS_GEOMETRIC;
-  d.progress = nullptr;
-  d.progress_user = nullptr;
-  const size_t coeffs = size_t(prt_sh_count(max_order));
-  const size_t runs = vertex_count <= kRuns * kRunLength ? 1 : kRuns;
-  const size_t length = runs == 1 ? vertex_count : kRunLength;
-  Truncation t;
-  std::vector<double> num(size_t(max_order) + 1, 0.0), partial(num.size());
-  double den = 0;
-  for (size_t r = 0; r < runs && length > 0; ++r) {
-    d.first_vertex = runs == 1 ? 0 : r * (vertex_count - length) / (runs - 1);
-    d.vertex_count = length;
-    prt_transport* raw = nullptr;
-    check(prt_bake(scene, &d, &raw));
-    const std::unique_ptr<prt_transport, void (*)(prt_transport*)> owned(raw, prt_transport_destroy);
-    prt_transport_info info = {sizeof info};
-    check(prt_transport_get(raw, &info));
-    for (size_t v = 0; v < info.vertex_count; ++v)
-      for (int c = 0; c < 3; ++c) {
-        const float* T = info.data + (v * size_t(info.channels) + size_t(std::min(c, info.channels - 1))) * coeffs;
-        double sum = 0;
-        for (int l = 0; l <= max_order; ++l) {
-          for (int k = l * l; k < (l + 1) * (l + 1); ++k) sum += light[3 * size_t(k) + size_t(c)] * double(T[k]);
-          partial[size_t(l)] = sum;
-        }
-        for (int n = 0; n <= max_order; ++n) num[size_t(n)] += (partial[size_t(n)] - sum) * (partial[size_t(n)] - sum);
-        den += sum * sum;
-      }
-    t.vertices += info.vertex_count;
-  }
-  t.error.resize(num.size());
-  for (size_t n = 0; n < num.size(); ++n) t.error[n] = den > 0 ? std::sqrt(num[n] / den) : 0.0;
-  return t;
 }
 
 struct Handles {
@@ -469,123 +413,6 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   }
 }
 
-// ---------------------------------------------------------------------------------------------
-// transport.txt
-
-int order_of_count(size_t n) {
-  for (int l = 0; l <= PRT_MAX_ORDER; ++l)
-    if (size_t(l + 1) * size_t(l + 1) == n) return l;
-  return -1;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) prt::fail(PRT_ERROR_IO, path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream s;
-  s << f.rdbuf();
-  if (f.bad()) prt::fail(PRT_ERROR_IO, path + ": cannot read: " + std::strerror(errno ? errno : EIO));
-  return s.str();
-}
-
-bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::unique_ptr<prt_transport> read_homework(const std::string& path, const prt_scene* scene) {
-  prt_scene_data data = {sizeof data};
-  check(prt_scene_get_data(scene, &data));
-  const std::string text = read_text(path);
-  auto bad = [&](size_t line, const std::string& what) {
-    prt::fail(PRT_ERROR_BAD_INPUT, path + " line " + std::to_string(line) + ": " + what);
-  };
-  size_t pos = 0, line_no = 0;
-  // One line's tokens, [begin, end) each; false at the end of the text.
-  std::vector<std::pair<const char*, const char*>> tokens;
-  auto next_line = [&]() {
-    tokens.clear();
-    if (pos >= text.size()) return false;
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    ++line_no;
-    const char* p = text.data() + pos;
-    const char* e = text.data() + end;
-    pos = end + 1;
-    while (true) {
-      while (p < e && blank(*p)) ++p;
-      if (p == e) break;
-      const char* t = p;
-      while (p < e && !blank(*p)) ++p;
-      tokens.emplace_back(t, p);
-    }
-    return true;
-  };
-  if (!next_line() || tokens.empty()) prt::fail(PRT_ERROR_BAD_INPUT, path + " line 1: expected the vertex count");
-  unsigned long long count = 0;
-  {
-    const auto [t, e] = tokens[0];
-    const auto res = std::from_chars(t, e, count);
-    if (tokens.size() != 1 || res.ec != std::errc() || res.ptr != e)
-      bad(1, "expected the vertex count, got \"" + std::string(tokens[0].first, tokens.back().second) + "\"");
-  }
-  if (count != data.vertex_count)
-    bad(1, "the vertex count is " + std::to_string(count) + ", but the scene has " +
-               std::to_string(data.vertex_count) + " vertices (was it baked from this scene?)");
-  const size_t corners = 3 * data.corner_triangle_count;
-  auto t = std::make_unique<prt_transport>();
-  t->channels = 1;
-  t->units = PRT_UNITS_GEOMETRIC;
-  t->vertex_count = data.vertex_count;
-  t->type_known = false;
-  size_t coeffs = 0;
-  std::vector<size_t> first_line;  // per vertex: the line that gave it its numbers (0: none yet)
-  std::vector<float> row;
-  for (size_t c = 0; c < corners; ++c) {
-    if (!next_line()) bad(line_no + 1, "end of file: " + std::to_string(c) + " corner lines, but the scene has " +
-                                          std::to_string(corners) + " corners (3 per triangle; was it baked from it?)");
-    if (tokens.empty()) bad(line_no, "empty line");
-    if (c == 0) {
-      coeffs = tokens.size();
-      const int order = order_of_count(coeffs);
-      if (order < 0)
-        bad(line_no, std::to_string(coeffs) + " coefficients is not (L+1)^2 for an order L <= " +
-                         std::to_string(PRT_MAX_ORDER));
-      t->order = order;
-      t->data.assign(prt::checked_mul(data.vertex_count, coeffs, "transport.txt"), 0.0f);
-      first_line.assign(data.vertex_count, 0);
-      row.resize(coeffs);
-    } else if (tokens.size() != coeffs) {
-      bad(line_no, std::to_string(tokens.size()) + " coefficients, but line 2 has " + std::to_string(coeffs));
-    }
-    for (size_t k = 0; k < coeffs; ++k) {
-      const char* b = tokens[k].first;
-      const char* e = tokens[k].second;
-      if (b < e && *b == '+') ++b;
-      float v = 0;
-      const auto res = std::from_chars(b, e, v);
-      if (res.ec != std::errc() || res.ptr != e || !std::isfinite(v))
-        bad(line_no, "\"" + std::string(tokens[k].first, e) + "\" is not a finite number");
-      row[k] = v;
-    }
-    const uint32_t v = data.corners[c];
-    float* dst = t->data.data() + size_t(v) * coeffs;
-    if (first_line[v] == 0) {
-      std::memcpy(dst, row.data(), coeffs * sizeof(float));
-      first_line[v] = line_no;
-    } else if (std::memcmp(dst, row.data(), coeffs * sizeof(float)) != 0) {
-      bad(line_no, "corner " + std::to_string(c) + " gives vertex " + std::to_string(v) +
-                       " other numbers than line " + std::to_string(first_line[v]) +
-                       " (a vertex's corners must agree: was it baked from this scene?)");
-    }
-  }
-  while (next_line())
-    if (!tokens.empty())
-      bad(line_no, "more than the " + std::to_string(corners) + " corner lines of the scene's " +
-                       std::to_string(data.corner_triangle_count) + " triangles (was it baked from this scene?)");
-  if (corners == 0) prt::fail(PRT_ERROR_BAD_INPUT, path + ": the scene has no triangles");
-  t->stats.order = t->order;  // what the file records: no type, rays nor errors
-  t->stats.vertices = t->vertex_count;
-  t->stats.estimated_error = -1.0;
-  return t;
-}
-
 }  // namespace
 
 extern "C" {
@@ -615,17 +442,6 @@ PRT_API prt_status prt_homework_bake(prt_context* ctx, const prt_homework_bake_d
     if (ok) prt::api::write_desc(result, *r);
   }
   return s;
-}
-
-PRT_API prt_status prt_transport_read_homework(prt_context* ctx, const char* path, const prt_scene* scene,
-                                              prt_transport** out) {
-  return guard(ctx, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    require(path != nullptr, "path is NULL");
-    require(scene != nullptr, "scene is NULL");
-    *out = read_homework(path, scene).release();
-  });
 }
 
 }  // extern "C"

@@ -3,7 +3,8 @@
 //   obj.cpp            OBJ: the scan, the MTL Kd, and the check against OpenMesh's reading
 //   layout_check.cpp   OFF/PLY: the layout checks made before OpenMesh reads a file
 //   ply_off_stl.cpp    PLY/OFF/STL through OpenMesh
-//   gltf.cpp           glTF 2.0 (.gltf, .glb) through tinygltf (tinygltf_impl.cpp)
+//   gltf.cpp           glTF 2.0 (.gltf, .glb) through tinygltf (tinygltf_impl.cpp): the scene walk
+//   gltf_access.*      its checked accessors and baseColorTexture, the extensionsRequired check
 //   openmesh_import.*  the OpenMesh reader driver (Recorder) and its log capture
 //   identity.cpp       the vertex identity rule and the vertex order (FileMesh -> MeshData)
 //   geometry.cpp       traceable_triangles, the area-weighted normals

@@ -1,0 +1,373 @@
+// The Baker's work (baker.hpp): chunk by chunk, samples and rays (samples.cpp, lib/trace), the
+// transport sums on the compute engine, the control variate and the error estimate; with a
+// target error, passes that add samples where the error is; for interreflection the bounces'
+// gathers.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include "bake/baker.hpp"
+#include "bake/exact.hpp"
+#include "bake/sampler.hpp"
+#include "common/checked.hpp"
+#include "common/math.hpp"
+#include "compute/engine.hpp"
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "scene/scene.hpp"
+#include "sh/sh.hpp"
+
+namespace prt {
+
+namespace {
+
+// A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
+std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
+size_t hit_budget() { return g_hit_budget.load(std::memory_order_relaxed); }
+
+// The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
+double variance_of_mean(const double* x, size_t stride, size_t r) {
+  double mean = 0;
+  for (size_t i = 0; i < r; ++i) mean += x[i * stride];
+  mean /= double(r);
+  double s = 0;
+  for (size_t i = 0; i < r; ++i) s += (x[i * stride] - mean) * (x[i * stride] - mean);
+  return s / (double(r) * double(r - 1));
+}
+
+
+}  // namespace
+
+void set_hit_budget_for_tests(size_t bytes) {
+  g_hit_budget.store(bytes ? bytes : kMaxStoredHitBytes, std::memory_order_relaxed);
+}
+
+namespace bake_detail {
+
+// The closed form of the geometric unshadowed transport, A_l Y_k(n), in double.
+void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y, std::vector<double>& out) {
+  const float* n = &s.normals[3 * v];
+  sh_eval_unit(order, n[0], n[1], n[2], y.data());
+  for (int l = 0; l <= order; ++l) {
+    const double a = clamped_cosine_band(l);
+    for (int m = -l; m <= l; ++m) out[size_t(sh_index(l, m))] = a * y[size_t(sh_index(l, m))];
+  }
+}
+
+void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
+  const compute::Engine& engine = s_.ctx->engine();
+  std::map<uint32_t, std::vector<uint32_t>> levels;  // samples -> vertices, in vertex order
+  for (const auto& [v, n] : plan) levels[n].push_back(v);
+  size_t done = 0;
+  std::vector<double> y(coeffs_), closed(coeffs_), g(coeffs_), var(coeffs_), est(kReplicates * coeffs_);
+  const bool cv = o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  const size_t rows = size_t(rows_per_vertex(o_));
+  Chunk c;
+  for (const auto& [n, vertices] : levels) {
+    const size_t cap = chunk_capacity(o_, n);
+    for (size_t first = 0; first < vertices.size(); first += cap) {
+      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
+      c.samples = n;
+      c.pass = pass;
+      trace_chunk(s_, o_, c, threads_);
+      // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
+      const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
+      std::vector<double> bsums;
+      if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
+      const double w = row_scale(o_, n);
+      for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const size_t v = c.vertex[i];
+        if (cv) closed_form(s_, v, o_.order, y, closed);
+        if (hemi) {
+          // Each replicate's estimate of the summed part, their mean, and its variance.
+          for (size_t r = 0; r < rows; ++r)
+            for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
+          for (size_t k = 0; k < coeffs_; ++k) {
+            double sum = 0;
+            for (size_t r = 0; r < rows; ++r) sum += sums[(i * rows + r) * coeffs_ + k];
+            const double part = w / double(rows) * sum;
+            g[k] = cv ? closed[k] - part : part;
+            var[k] = variance_of_mean(&est[k], coeffs_, rows);
+          }
+        } else {
+          // As prt 0.2 summed it; the batches (sample k in batch k mod R) give the variance.
+          for (size_t k = 0; k < coeffs_; ++k) g[k] = cv ? closed[k] - w * sums[i * coeffs_ + k] : w * sums[i * coeffs_ + k];
+          for (uint32_t b = 0; b < kReplicates; ++b) {
+            const uint32_t mb = n / kReplicates + (b < n % kReplicates ? 1 : 0);
+            const double wb = mb ? w * double(n) / double(mb) : 0.0;
+            for (size_t k = 0; k < coeffs_; ++k) est[b * coeffs_ + k] = wb * bsums[(i * kReplicates + b) * coeffs_ + k];
+          }
+          for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
+        }
+        store(v, g.data(), var.data());
+        samples_[v - base_] = n;
+        pass_[v - base_] = pass;
+        rays_[v - base_] += c.rays[i];
+        if (o_.bounces > 0) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
+        if (keep_hits_) {
+          VertexHits& h = hits_[v - base_];
+          hit_bytes_ = hit_bytes_ - h.bytes() + c.hits[i].bytes();
+          h = std::move(c.hits[i]);
+        }
+      }
+      if (keep_hits_ && hit_bytes_ > hit_budget()) {
+        keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
+        std::vector<VertexHits>().swap(hits_);
+      }
+      done += c.vertex.size();
+      report(p0 + (p1 - p0) * double(done) / double(plan.size()));
+    }
+  }
+}
+
+double Baker::estimated_error() const {
+  double v = 0, t = 0;
+  for (size_t i = 0; i < data_.size(); ++i) v += double(var_[i]), t += double(data_[i]) * data_[i];
+  return t > 0 ? std::sqrt(v / t) : (v > 0 ? INFINITY : 0.0);
+}
+
+// The next pass's samples per vertex: n_v = clamp(mu a_v^(1/(1+alpha))) with a_v = var_v
+// n_v^alpha (the vertex's variance model var(n) = a_v n^-alpha), which minimises sum n_v
+// subject to sum a_v n_v^-alpha = E^2 sum T^2; mu by bisection (clamping makes it a
+// water-filling). Counts only grow, rounded up to the sampler's granularity.
+std::vector<uint32_t> Baker::allocate(double alpha) const {
+  double total = 0;
+  for (float d : data_) total += double(d) * d;
+  // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
+  const double budget = 0.81 * direct_target() * direct_target() * total;
+  std::vector<double> a(count_, 0.0);
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  for (size_t i = 0; i < count_; ++i) {
+    if (samples_[i] == 0) continue;
+    double v = vertex_variance(i);
+    if (v == 0) {
+      // No sample of the vertex fell in the summed part (no ray was blocked, say): the
+      // replicates agree, yet a part as small as one sample may have been missed. For the
+      // allocation only (the estimate stays the replicates'), count it as one sample of
+      // weight 1/2 in each value: (K/n)^2 / 4 each, K/n the weight of one sample.
+      const double one = row_scale(o_, samples_[i]) / (hemi ? kReplicates : 1);
+      double sc2 = 0;
+      for (size_t c = 0; c < channels_; ++c) sc2 += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
+      v = sc2 * double(coeffs_) * one * one / 4;
+    }
+    a[i] = v * std::pow(double(samples_[i]), alpha);
+  }
+  const double lo_n = double(o_.min_samples), hi_n = double(o_.samples);
+  auto n_of = [&](size_t i, double log_mu) {
+    const double n = a[i] > 0 ? std::exp(log_mu + std::log(a[i]) / (1 + alpha)) : lo_n;
+    return std::clamp(n, std::max(lo_n, double(samples_[i])), hi_n);
+  };
+  auto variance = [&](double log_mu) {
+    double v = 0;
+    for (size_t i = 0; i < count_; ++i)
+      if (a[i] > 0) v += a[i] * std::pow(n_of(i, log_mu), -alpha);
+    return v;
+  };
+  double lo = -60, hi = 60;  // log mu, to 120 / 2^50 ~ 1e-13
+  for (int it = 0; it < 50; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (variance(mid) > budget ? lo : hi) = mid;
+  }
+  std::vector<uint32_t> n(count_, 0);
+  for (size_t i = 0; i < count_; ++i) {
+    if (samples_[i] == 0) continue;
+    const double want = n_of(i, hi);
+    const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
+    uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
+    q = std::min<uint64_t>(q, o_.samples);
+    n[i] = std::max(samples_[i], effective_samples(o_.sampler, uint32_t(q)));
+    if (n[i] > o_.samples) n[i] = samples_[i];
+  }
+  return n;
+}
+
+void Baker::begin_bounces() {
+  const compute::Engine& engine = s_.ctx->engine();
+  for (size_t i = 0; i < count_; ++i)
+    if (samples_[i] > 0) levels_[{samples_[i], pass_[i]}].push_back(uint32_t(base_ + i));
+  // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
+  uint64_t hits_total = 0;
+  for (uint32_t h : hit_count_) hits_total += h;
+  const bool dark = std::all_of(albedo_.begin(), albedo_.end(), [](float a) { return a == 0.0f; });
+  gathering_ = hits_total > 0 && !dark;
+  if (gathering_) tri_ = engine.resident(s_.triangles.data(), s_.triangles.size());
+  next_.assign(src_.size(), 0.0f);
+}
+
+double Baker::bounce(const float* prev, int b) {
+  std::fill(next_.begin(), next_.end(), 0.0f);
+  double change = 0;  // the sum of squares of this bounce's contribution
+  if (!gathering_) {  // every gather of the range is 0: data_ stays, T_b is 0
+    src_.swap(next_);
+    return change;
+  }
+  const compute::Engine& engine = s_.ctx->engine();
+  const size_t row = size_t(nch_) * coeffs_;
+  const size_t rows = size_t(rows_per_vertex(o_));
+  const bool hemi = hemisphere_sampler(o_.sampler);
+  std::vector<double> h(kReplicates * row);
+  Chunk c;
+  const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev, s_.vertex_count() * row);
+  size_t done = 0;
+  for (const auto& [level, vertices] : levels_) {
+    const uint32_t n = level.first;
+    const size_t cap = chunk_capacity(o_, n);
+    for (size_t first = 0; first < vertices.size(); first += cap) {
+      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
+      std::vector<const VertexHits*> list;
+      if (!keep_hits_) {
+        c.samples = n;
+        c.pass = level.second;
+        trace_chunk(s_, o_, c, threads_);
+        for (uint32_t r : c.rays) bounce_rays_ += r;
+        for (const VertexHits& vh : c.hits) list.push_back(&vh);
+      } else {
+        for (uint32_t v : c.vertex) list.push_back(&hits_[v - base_]);
+      }
+      const ChunkHits hits = flatten(list);
+      // One bounce's gather: per row, the sum of w * interpolated T_prev.
+      const std::vector<double> gathered = engine.gather(hits.input(), *tri_, *prev_buf, int(row));
+      const double w = row_scale(o_, n);
+      for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const size_t v = c.vertex[i], li = v - base_;
+        for (size_t r = 0; r < rows; ++r)
+          for (size_t j = 0; j < row; ++j) h[r * row + j] = w * gathered[(i * rows + r) * row + j];
+        for (int ch = 0; ch < nch_; ++ch) {
+          const double rho = albedo_[3 * v + size_t(ch)];
+          for (size_t k = 0; k < coeffs_; ++k) {
+            const size_t j = size_t(ch) * coeffs_ + k;
+            double hk = 0;  // H_b, the mean over the rows
+            for (size_t r = 0; r < rows; ++r) hk += h[r * row + j];
+            hk /= double(rows);
+            const double tb = rho / kPi * hk;  // T_b
+            next_[li * row + j] = float(tb);
+            float& out = data_[(li * channels_ + size_t(ch)) * coeffs_ + k];
+            const bool geometric = t_.units == PRT_UNITS_GEOMETRIC;
+            const double add = geometric ? hk : tb;
+            out = float(double(out) + add);
+            change += add * add;
+            if (hemi) {
+              // The bounce's own sampling variance, added to the direct one's (their
+              // covariance, negative as more occlusion lowers the direct term and raises the
+              // bounce, is left out: the sum over-estimates).
+              const double sc = geometric ? 1.0 : rho / kPi;
+              var_[(li * channels_ + size_t(ch)) * coeffs_ + k] += float(sc * sc * variance_of_mean(&h[j], row, rows));
+            }
+          }
+        }
+      }
+      done += c.vertex.size();
+      report((double(b) + double(done) / double(std::max<size_t>(1, count_ - exact_))) / (1.0 + o_.bounces));
+    }
+  }
+  src_.swap(next_);  // after the gathers: prev may be src_ itself
+  return change;
+}
+
+void Baker::bounces() {
+  begin_bounces();
+  if (!gathering_) {
+    bounce_tail_ = 0;
+    return;
+  }
+  double last_change = 0;  // the relative RMS of the previous bounce's contribution
+  for (int b = 1; b <= o_.bounces; ++b) {
+    const double change = bounce(src_.data(), b);  // src_ is every vertex's: the Baker covers the scene
+    bounces_done_ = b;
+    // The series' tail, extrapolated geometrically from the last two bounces: with r =
+    // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
+    double total = 0;
+    for (float d : data_) total += double(d) * d;
+    const double c_b = total > 0 ? std::sqrt(change / total) : 0.0;
+    if (b >= 2 && last_change > 0) {
+      const double r = c_b / last_change;
+      bounce_tail_ = r < 1 ? c_b * r / (1 - r) : INFINITY;
+    }
+    last_change = c_b;
+    if (c_b == 0) {
+      bounce_tail_ = 0;  // nothing more to carry
+      if (o_.auto_bounces) break;
+    }
+    if (o_.auto_bounces && b >= 2 && estimated_error() + bounce_tail_ <= o_.target_error) break;
+  }
+}
+
+void Baker::run() {
+  std::vector<double> y(coeffs_), g(coeffs_), zero(coeffs_, 0.0);
+  report(0.0);
+  // Exact vertices: the closed form, no rays (the control variate's occluded part is empty).
+  std::vector<uint8_t> exact;
+  if (o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE)
+    exact = open_hemisphere_vertices(s_.positions, s_.normals, base_, count_, 0.5 * o_.offset, threads_);
+  std::vector<std::pair<uint32_t, uint32_t>> plan;
+  const bool adaptive = o_.target_error > 0;
+  const uint32_t first_n = adaptive ? o_.min_samples : o_.samples;
+  for (size_t i = 0; i < count_; ++i) {
+    if (!exact.empty() && exact[i]) {
+      closed_form(s_, base_ + i, o_.order, y, g);
+      store(base_ + i, g.data(), zero.data());
+      ++exact_;
+    } else {
+      plan.emplace_back(uint32_t(base_ + i), first_n);
+    }
+  }
+  keep_hits_ = o_.bounces > 0;
+  if (o_.bounces > 0) hit_count_.assign(count_, 0);
+  if (keep_hits_) hits_.resize(count_), hit_bytes_ = count_ * sizeof(VertexHits);
+  const double direct_share = 1.0 / (1.0 + o_.bounces);
+  sample(plan, 0, 0.0, adaptive ? 0.5 * direct_share : direct_share);
+  passes_ = 1;
+  if (adaptive) {
+    // Convergence of the variance with n, var ~ n^-alpha: 1 for independent samples; for the
+    // QMC samplers 1.6 from the pilot to the next pass (measured on bunny_5k and Mary, whose
+    // fixed-N bakes give 1.5 between 256 and 4096 samples and a little more from the pilot's
+    // 64: bench/results/adaptive.md), then fitted to the passes.
+    double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
+    constexpr int kMaxPasses = 6;
+    while (passes_ < kMaxPasses && estimated_error() > direct_target()) {
+      const std::vector<uint32_t> n = allocate(alpha);
+      // The pass after the pilot samples every vertex again, from an independent stream: the
+      // pilot only chooses the counts, so the estimates (and their error) do not depend on the
+      // choice they made. Later passes sample again the vertices whose count grew.
+      std::vector<std::pair<uint32_t, uint32_t>> more;
+      std::vector<double> before;
+      std::vector<uint32_t> n_before;
+      for (size_t i = 0; i < count_; ++i)
+        if (samples_[i] > 0 && (passes_ == 1 || n[i] > samples_[i])) {
+          more.emplace_back(uint32_t(base_ + i), n[i]);
+          before.push_back(vertex_variance(i));
+          n_before.push_back(samples_[i]);
+        }
+      if (more.empty()) break;  // every vertex at the cap
+      const double f0 = 1.0 - std::pow(0.5, passes_), f1 = 1.0 - std::pow(0.5, passes_ + 1);
+      sample(more, uint32_t(passes_), f0 * direct_share, f1 * direct_share);
+      ++passes_;
+      // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices
+      // sampled again (with more samples).
+      double after = 0;
+      std::vector<size_t> grew;
+      for (size_t j = 0; j < more.size(); ++j)
+        if (more[j].second > n_before[j]) grew.push_back(j), after += vertex_variance(more[j].first - base_);
+      auto predicted = [&](double a) {
+        double p = 0;
+        for (size_t j : grew) p += before[j] * std::pow(double(n_before[j]) / more[j].second, a);
+        return p;
+      };
+      double lo = 0.5, hi = 2.5;
+      if (after > 0 && predicted(lo) > after && predicted(hi) < after) {
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (predicted(mid) > after ? lo : hi) = mid;
+        }
+        alpha = 0.5 * (lo + hi);
+      }
+    }
+  }
+}
+
+}  // namespace bake_detail
+
+}  // namespace prt

@@ -1,0 +1,141 @@
+// The Baker: one bake's state over a range of vertices, and what it does with it (baker.cpp):
+// the exact vertices, the sampling passes (the target-error allocation among them) and the
+// bounces' gathers. bake.cpp drives it for prt_bake and for the shards of a sharded bake.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "bake/bake.hpp"
+#include "bake/options.hpp"
+#include "bake/samples.hpp"
+#include "common/checked.hpp"
+#include "common/math.hpp"
+#include "compute/engine.hpp"
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "scene/scene.hpp"
+#include "sh/sh.hpp"
+
+namespace prt::bake_detail {
+
+// The closed form of the geometric unshadowed transport of vertex v, A_l Y_k(n), in double
+// (y: scratch of (order+1)^2).
+void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y, std::vector<double>& out);
+
+// One bake's state over the vertices it samples, [base, base + count) of the scene.
+class Baker {
+ public:
+  Baker(prt_scene& s, const BakeOptions& o, const std::vector<float>& albedo, bool grey, size_t base, size_t count,
+        prt_transport& t)
+      : s_(s), o_(o), base_(base), count_(count), t_(t), albedo_(albedo), grey_(grey) {
+    coeffs_ = size_t(sh_count(o.order));
+    nch_ = grey_ ? 1 : 3;
+    channels_ = size_t(t.channels);
+    data_.assign(count * channels_ * coeffs_, 0.0f);
+    var_.assign(data_.size(), 0.0f);
+    samples_.assign(count, 0);
+    pass_.assign(count, 0);
+    rays_.assign(count, 0);
+    const unsigned hw = std::thread::hardware_concurrency();
+    threads_ = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : hw);
+    if (o.bounces > 0) src_.assign(checked_mul(count, size_t(nch_) * coeffs_, "interreflection"), 0.0f);
+  }
+
+  // The direct part: exact vertices, the sampling passes.
+  void run();
+  // Interreflection: all o.bounces bounces, each gathering from src_ (the Baker covers every
+  // vertex), with the auto-bounce stop and the tail from the sums over them.
+  void bounces();
+  // The levels to gather, the triangles on the engine, and whether a bounce can add anything
+  // (some first hit in the range, some albedo).
+  void begin_bounces();
+  // Bounce b's gather for the range from `prev`, T_(b-1) of every vertex of the scene (rho/pi
+  // applied): adds it into data_ (and var_), and leaves T_b of the range in src_. Returns the
+  // sum of squares of what it added. Per vertex, it does what the whole bake does for it: a
+  // shard's rows are the whole bake's.
+  double bounce(const float* prev, int b);
+  bool gathering() const { return gathering_; }
+  void report_done() { report(1.0); }
+
+ private:
+  void report(double fraction) {
+    fraction = std::max(fraction, last_progress_);
+    last_progress_ = fraction;
+    if (o_.progress && o_.progress(o_.progress_user, fraction) != 0)
+      fail(PRT_ERROR_CANCELLED, "the bake was cancelled by its progress callback");
+  }
+  // The output scale of channel c of vertex v: 1 in geometric units, rho/pi in radiance units.
+  double scale(size_t v, int c) const {
+    return t_.units == PRT_UNITS_GEOMETRIC ? 1.0 : albedo_[3 * v + size_t(c)] / kPi;
+  }
+  // Stores geometric transport g and its per-coefficient variance of vertex v.
+  void store(size_t v, const double* g, const double* var) {
+    const size_t i = v - base_;
+    for (size_t c = 0; c < channels_; ++c) {
+      const double sc = scale(v, int(c));
+      for (size_t k = 0; k < coeffs_; ++k) {
+        data_[(i * channels_ + c) * coeffs_ + k] = float(sc * g[k]);
+        var_[(i * channels_ + c) * coeffs_ + k] = float(sc * sc * var[k]);
+      }
+    }
+    for (int c = 0; c < nch_ && o_.bounces > 0; ++c)
+      for (size_t k = 0; k < coeffs_; ++k)
+        src_[i * size_t(nch_) * coeffs_ + size_t(c) * coeffs_ + k] = float(albedo_[3 * v + size_t(c)] / kPi * g[k]);
+  }
+  // Samples the vertices of `plan` (vertex, samples), grouped by sample count.
+  void sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1);
+  // The sum of the variances of vertex i's values (output units).
+  double vertex_variance(size_t i) const {
+    double v = 0;
+    for (size_t j = 0; j < channels_ * coeffs_; ++j) v += double(var_[i * channels_ * coeffs_ + j]);
+    return v;
+  }
+  // The estimated relative RMS error over the sampled vertices.
+  double estimated_error() const;
+  std::vector<uint32_t> allocate(double alpha) const;
+
+  prt_scene& s_;
+  const BakeOptions& o_;
+  size_t base_, count_;
+  prt_transport& t_;
+  const std::vector<float>& albedo_;  // 3 per scene vertex
+  bool grey_;
+  size_t coeffs_ = 0, channels_ = 1;
+  int nch_ = 1;
+  unsigned threads_ = 1;
+  double last_progress_ = 0;
+
+ public:
+  std::vector<float> data_, var_;  // [vertex - base][channel][k]; var in output units squared
+  std::vector<uint32_t> samples_;  // 0 = exact
+  std::vector<uint32_t> pass_;     // the pass that sampled the vertex last
+  std::vector<uint64_t> rays_;     // per vertex, all passes
+  std::vector<float> src_;         // interreflection: T_{b-1} of the range, rho/pi applied
+  std::vector<VertexHits> hits_;   // interreflection: per sampled vertex, while they fit
+  bool keep_hits_ = false;
+  size_t hit_bytes_ = 0;
+  uint64_t bounce_rays_ = 0;
+  size_t exact_ = 0;
+  int passes_ = 0;
+  std::vector<uint32_t> hit_count_;  // interreflection: first hits per sampled vertex
+  int bounces_done_ = 0;
+  double bounce_tail_ = -1;
+
+ private:
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels_;  // (samples, pass) -> vertices
+  std::unique_ptr<compute::Resident> tri_;
+  bool gathering_ = false;
+  std::vector<float> next_;
+
+ public:
+  // The sampling passes' aim: the target, less room for the bounces' tail when they are chosen.
+  double direct_target() const { return o_.auto_bounces ? 0.8 * o_.target_error : o_.target_error; }
+};
+
+}  // namespace prt::bake_detail
