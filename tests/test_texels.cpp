@@ -452,3 +452,36 @@ TEST_CASE("A texel bake meets a target error as a vertex bake does", "[texels]")
   CHECK(std::abs(std::sqrt(var / sq) - st.estimated_error) < 1e-6);
   prt_scene_destroy(s);
 }
+
+namespace {
+int cancel_at_half(void*, double fraction) { return fraction >= 0.5 ? 1 : 0; }
+}  // namespace
+
+TEST_CASE("A texel bake lends the scene its BVH and gives it back when the bake fails", "[texels]") {
+  Context ctx;
+  UvMesh floor = floor_grid(8);
+  const double lo[3] = {0.3, 0.3, 0.1}, hi[3] = {0.7, 0.7, 0.4};
+  Builder occluder = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 64;
+  const Texels first = bake_texels(ctx, s, d, 8, 8);
+  const std::vector<float> bytes(first.info.data, first.info.data + 64 * 9);
+  // Cancelled halfway: the error, and the scene still traces (its BVH back in place).
+  prt_bake_desc cancelled = d;
+  cancelled.progress = cancel_at_half;
+  prt_texel_desc td = {sizeof td};
+  td.width = td.height = 8;
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake_texels(s, &cancelled, &td, &t) == PRT_ERROR_CANCELLED);
+  REQUIRE(t == nullptr);
+  prt_transport* v = nullptr;
+  REQUIRE(prt_bake(s, &d, &v) == PRT_OK);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(v, &st) == PRT_OK);
+  CHECK(st.rays > 0);  // the box occludes the floor: rays were traced through the scene's BVH
+  prt_transport_destroy(v);
+  const Texels again = bake_texels(ctx, s, d, 8, 8);
+  CHECK(std::memcmp(again.info.data, bytes.data(), bytes.size() * 4) == 0);  // the same bytes as before
+  prt_scene_destroy(s);
+}

@@ -27,6 +27,11 @@ struct Reported {
   prt_status status;
 };
 
+// A public call's failure, from inside another entry point: its message is in the slot already.
+inline void check(prt_status s) {
+  if (s != PRT_OK) throw Reported{s};
+}
+
 template <typename F>
 prt_status guard(prt_context* ctx, F&& body) {
   std::string& slot = error_slot(ctx);

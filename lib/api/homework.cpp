@@ -60,16 +60,11 @@ using prt::api::truncation_errors;
 
 using prt::api::enum_int;
 using prt::api::guard;
+using prt::api::check;
 using prt::api::Reported;
 using prt::api::require;
 
-void check(prt_status s) {  // a public call's failure: its message is in the slot already
-  if (s != PRT_OK) throw Reported{s};
-}
-
-const char* type_name(prt_transport_type t) {
-  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
-}
+using prt::transport_type_name;
 
 struct Handles {
   prt_output_set* set = nullptr;
@@ -191,7 +186,7 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   if ((set & PRT_HOMEWORK_SET_BOUNCES) && d.type != PRT_TRANSPORT_INTERREFLECTED) {
     r.rejected = PRT_HOMEWORK_SET_BOUNCES;
     prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.bounces applies to interreflected "
-                                                      "transport only (this bake is ") + type_name(d.type) + ")");
+                                                      "transport only (this bake is ") + transport_type_name(d.type) + ")");
   }
   if (d.type == PRT_TRANSPORT_UNSHADOWED) {
     // An automatic order is what target_error chooses then; the closed form has no error to target.
@@ -332,9 +327,9 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     const prt_transport& g = *h.geometric;
     require(g.vertex_count == r.vertex_count && g.order == d.order && g.units == PRT_UNITS_GEOMETRIC && g.type == d.type,
             "prt_homework_bake_desc.bake returned a transport of " + std::to_string(g.vertex_count) + " vertices, order " +
-                std::to_string(g.order) + ", type " + type_name(g.type) + (g.units == PRT_UNITS_GEOMETRIC ? "" : ", radiance units") +
+                std::to_string(g.order) + ", type " + transport_type_name(g.type) + (g.units == PRT_UNITS_GEOMETRIC ? "" : ", radiance units") +
                 "; the bake is of " + std::to_string(r.vertex_count) + " vertices, order " + std::to_string(d.order) +
-                ", type " + type_name(d.type) + ", geometric units");
+                ", type " + transport_type_name(d.type) + ", geometric units");
   } else {
     check(prt_bake(h.scene, &d, &h.geometric));
   }
@@ -384,7 +379,7 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
     prt_transport_info ri = {sizeof ri};
     check(prt_transport_get(h.radiance, &ri));
     if (!ri.std_error && ri.vertex_count > 0)
-      prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.error_map: this ") + type_name(d.type) +
+      prt::fail(PRT_ERROR_INVALID_ARGUMENT, std::string("prt_homework_bake_desc.error_map: this ") + transport_type_name(d.type) +
                                                 " bake estimated no standard errors to write as an error map");
     check(prt_transport_write_error_map(ctx, h.radiance, staged("transport.prtt").c_str()));
     files |= PRT_HOMEWORK_FILE_ERROR_MAP;

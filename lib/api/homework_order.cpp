@@ -11,10 +11,6 @@ namespace prt::api {
 
 namespace {
 
-void check(prt_status s) {  // a public call's failure: its message is in the slot already
-  if (s != PRT_OK) throw Reported{s};
-}
-
 // The sample of vertices the truncation error is measured on (docs/lighting.md section 4): all
 // of them up to kRuns * kRunLength, else kRuns evenly spread runs of kRunLength consecutive
 // vertices (a run is one prt_bake of a vertex range; the spread covers the mesh).

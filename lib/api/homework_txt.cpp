@@ -22,12 +22,8 @@
 namespace {
 
 using prt::api::guard;
-using prt::api::Reported;
+using prt::api::check;
 using prt::api::require;
-
-void check(prt_status s) {  // a public call's failure: its message is in the slot already
-  if (s != PRT_OK) throw Reported{s};
-}
 
 int order_of_count(size_t n) {
   for (int l = 0; l <= PRT_MAX_ORDER; ++l)

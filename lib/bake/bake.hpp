@@ -44,6 +44,11 @@ struct prt_bake_shard {
 
 namespace prt {
 
+// "unshadowed", "shadowed" or "interreflected": the type as the files and messages name it.
+inline const char* transport_type_name(prt_transport_type t) {
+  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
+}
+
 std::unique_ptr<prt_transport> bake(prt_scene& scene, const prt_bake_desc& desc);
 
 // A sharded bake (prt.h, prt_bake_shard_create): the direct part of desc's vertex range, and

@@ -4,7 +4,7 @@
 // they are never hit and change no vertex's normal): the Baker then gives them everything a
 // vertex gets (the closed form, exact vertices, samplers, the target-error passes) and, for
 // interreflection, gathers their bounces from the scene's vertices' transport, which is what
-// the hits interpolate. The copy's BVH is built again over the same triangles.
+// the hits interpolate. The copy traces with the scene's own BVH, lent to it for the bake.
 #include "bake/texels.hpp"
 
 #include <algorithm>
@@ -186,6 +186,7 @@ void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::
                    std::vector<float>& values, std::vector<float>* extra) {
   std::vector<uint32_t> ring;
   std::vector<float> mean, mean_extra;
+  std::vector<double> sum(row), sum_extra(row);
   for (int r = 0; r < rings; ++r) {
     ring.clear(), mean.clear(), mean_extra.clear();
     for (uint32_t y = 0; y < height; ++y)
@@ -193,30 +194,22 @@ void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::
         const size_t i = size_t(y) * width + x;
         if (coverage[i] != 0) continue;
         size_t n = 0;
-        const size_t at = mean.size();
-        mean.resize(at + row, 0.0f);
-        if (extra) mean_extra.resize(at + row, 0.0f);
-        std::vector<double> sum(row, 0.0), sum_extra(extra ? row : 0, 0.0);
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const long nx = long(x) + dx, ny = long(y) + dy;
             if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= long(width) || ny >= long(height)) continue;
             const size_t j = size_t(ny) * width + size_t(nx);
             if (coverage[j] == 0) continue;
-            ++n;
+            if (n++ == 0) std::fill(sum.begin(), sum.end(), 0.0), std::fill(sum_extra.begin(), sum_extra.end(), 0.0);
             for (size_t q = 0; q < row; ++q) sum[q] += values[j * row + q];
             if (extra)
               for (size_t q = 0; q < row; ++q) sum_extra[q] += (*extra)[j * row + q];
           }
-        if (n == 0) {
-          mean.resize(at);
-          if (extra) mean_extra.resize(at);
-          continue;
-        }
+        if (n == 0) continue;
         ring.push_back(uint32_t(i));
-        for (size_t q = 0; q < row; ++q) mean[at + q] = float(sum[q] / double(n));
+        for (size_t q = 0; q < row; ++q) mean.push_back(float(sum[q] / double(n)));
         if (extra)
-          for (size_t q = 0; q < row; ++q) mean_extra[at + q] = float(sum_extra[q] / double(n));
+          for (size_t q = 0; q < row; ++q) mean_extra.push_back(float(sum_extra[q] / double(n)));
       }
     if (ring.empty()) break;
     // Applied after the scan, so each ring sees only the texels filled before it.
@@ -296,7 +289,17 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     aug.triangles = s.triangles;
     aug.mesh_first_triangle = s.mesh_first_triangle;
     aug.mesh_first_vertex = s.mesh_first_vertex;
-    scene_commit(aug);
+    // The scene's own BVH, lent for the bake: the points are on no triangle, so the triangles
+    // to trace are the same (Embree keeps its own copy of their vertices), and a scene is used
+    // by one thread at a time (docs/threads.md). Given back however the bake ends.
+    std::copy(s.bbox_min, s.bbox_min + 3, aug.bbox_min);
+    std::copy(s.bbox_max, s.bbox_max + 3, aug.bbox_max);
+    aug.bvh = std::move(s.bvh);
+    aug.committed = true;
+    struct GiveBack {
+      prt_scene &from, &to;
+      ~GiveBack() { to.bvh = std::move(from.bvh); }
+    } give_back{aug, s};
     prt_bake_desc pd = d;
     pd.first_vertex = s.vertex_count();
     pd.vertex_count = points;

@@ -29,9 +29,7 @@ std::string texel_exr_bytes(const prt_transport& t) {
   header.insert("prt.channels", Imf::IntAttribute(t.channels));
   header.insert("prt.coefficients_per_channel", Imf::IntAttribute(int(k)));
   header.insert("prt.units", Imf::StringAttribute(t.units == PRT_UNITS_GEOMETRIC ? "geometric" : "radiance"));
-  header.insert("prt.type", Imf::StringAttribute(t.type == PRT_TRANSPORT_UNSHADOWED ? "unshadowed"
-                                                 : t.type == PRT_TRANSPORT_SHADOWED ? "shadowed"
-                                                                                    : "interreflected"));
+  header.insert("prt.type", Imf::StringAttribute(transport_type_name(t.type)));
   header.insert("prt.uv_set", Imf::IntAttribute(t.uv_set));
   header.insert("prt.gutter", Imf::IntAttribute(t.gutter));
   static const char* kPrefix[3] = {"R.", "G.", "B."};

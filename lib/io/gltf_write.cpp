@@ -28,10 +28,6 @@ namespace prt {
 
 namespace {
 
-const char* type_text(prt_transport_type t) {
-  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
-}
-
 // Appends `bytes` to the buffer as a bufferView of its own (4-byte aligned), returns its index.
 int add_view(tinygltf::Model& m, const void* bytes, size_t n, int target) {
   std::vector<unsigned char>& data = m.buffers[0].data;
@@ -83,7 +79,7 @@ tinygltf::Value prt_extras(const prt_transport& t, const double* light, int ligh
   prt["channels"] = tinygltf::Value(t.channels);
   prt["coefficients_per_channel"] = tinygltf::Value(int(coeffs));
   prt["units"] = tinygltf::Value(std::string(t.units == PRT_UNITS_GEOMETRIC ? "geometric" : "radiance"));
-  prt["type"] = tinygltf::Value(std::string(t.type_known ? type_text(t.type) : "unknown"));
+  prt["type"] = tinygltf::Value(std::string(t.type_known ? transport_type_name(t.type) : "unknown"));
   prt["attribute_prefix"] = tinygltf::Value(std::string("_PRT_T"));
   prt["attributes"] = tinygltf::Value(int((row + 3) / 4));
   // Integers in the JSON where they fit tinygltf's int (a double, exact to 2^53, past it).

@@ -240,6 +240,31 @@ struct Loader : Access {
         warnings.push_back(where + ": no NORMAL attribute: area-weighted vertex normals computed");
     }
 
+    // TEXCOORD_0 and _1 for texel bakes, v flipped to OBJ's (v up; docs/conventions.md §6).
+    // Read once: the baseColorTexture below samples at them too (glTF's v, as read).
+    std::vector<float> uvs[2];
+    std::vector<double> uv_read[2];
+    for (int set = 0; set < 2; ++set) {
+      const std::string name = "TEXCOORD_" + std::to_string(set);
+      const int uv_acc = attr(name.c_str());
+      if (uv_acc < 0) continue;
+      size_t n = 0;
+      uv_read[set] = read(uv_acc, where, name.c_str(), TINYGLTF_TYPE_VEC2, any_int, &n);
+      const std::vector<double>& uv = uv_read[set];
+      if (n != nv)
+        bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") has " + std::to_string(n) +
+            " elements, POSITION " + std::to_string(nv));
+      uvs[set].resize(2 * nv);
+      for (size_t i = 0; i < nv; ++i) {
+        if (!std::isfinite(uv[2 * i]) || !std::isfinite(uv[2 * i + 1]))
+          bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") element " +
+              std::to_string(i) + " is not finite");
+        uvs[set][2 * i] = float(uv[2 * i]);
+        uvs[set][2 * i + 1] = float(1.0 - uv[2 * i + 1]);
+      }
+      any_uv[set] = true;
+    }
+
     // Albedo: factor x texture x COLOR_0.
     std::vector<float> alb;
     const int c_acc = attr("COLOR_0");
@@ -263,8 +288,10 @@ struct Loader : Access {
                                "'s baseColorTexture uses " + name +
                                ", which the primitive does not have: texture not used");
           } else {
-            size_t n = 0;
-            const std::vector<double> uv = read(uv_acc, where, name.c_str(), TINYGLTF_TYPE_VEC2, any_int, &n);
+            size_t n = nv;
+            std::vector<double> other;  // a set the loop above does not read
+            if (set >= 2) other = read(uv_acc, where, name.c_str(), TINYGLTF_TYPE_VEC2, any_int, &n);
+            const std::vector<double>& uv = set < 2 ? uv_read[set] : other;
             if (n != nv)
               bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") has " +
                   std::to_string(n) + " elements, POSITION " + std::to_string(nv));
@@ -292,28 +319,6 @@ struct Loader : Access {
       for (size_t i = 0; i < 3 * nv; ++i)
         alb[i] = std::isfinite(rgb[i]) ? float(std::min(1.0, std::max(0.0, rgb[i]))) : 1.0f;
       any_albedo = true;
-    }
-
-    // TEXCOORD_0 and _1 for texel bakes, v flipped to OBJ's (v up; docs/conventions.md §5).
-    std::vector<float> uvs[2];
-    for (int set = 0; set < 2; ++set) {
-      const std::string name = "TEXCOORD_" + std::to_string(set);
-      const int uv_acc = attr(name.c_str());
-      if (uv_acc < 0) continue;
-      size_t n = 0;
-      const std::vector<double> uv = read(uv_acc, where, name.c_str(), TINYGLTF_TYPE_VEC2, any_int, &n);
-      if (n != nv)
-        bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") has " + std::to_string(n) +
-            " elements, POSITION " + std::to_string(nv));
-      uvs[set].resize(2 * nv);
-      for (size_t i = 0; i < nv; ++i) {
-        if (!std::isfinite(uv[2 * i]) || !std::isfinite(uv[2 * i + 1]))
-          bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") element " +
-              std::to_string(i) + " is not finite");
-        uvs[set][2 * i] = float(uv[2 * i]);
-        uvs[set][2 * i + 1] = float(1.0 - uv[2 * i + 1]);
-      }
-      any_uv[set] = true;
     }
 
     // Faces, one per triangle; a mirror reverses the winding.
