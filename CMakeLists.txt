@@ -109,14 +109,23 @@ target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 # exact.cpp's pruning bound is rounding-safe only without fused multiply-adds (see the file).
-set_source_files_properties(lib/bake/exact.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# trace.cpp's hit barycentrics are the same bits on every x86-64 CPU only without them too
+# (a build with -march=native would otherwise fuse where the CPU has FMA).
+set_source_files_properties(lib/bake/exact.cpp lib/trace/trace.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # tinygltf's implementation is Debian's code, not prt's: its warnings are not ours to fix.
 set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json)
 
-add_library(prt SHARED lib/api/api.cpp lib/api/api_bake.cpp lib/api/homework.cpp lib/api/homework_order.cpp
+# The C boundary, compiled once: the shared library, the tests and the benchmarks link these
+# objects (each used to compile them again, 9 times a build).
+add_library(prt_api OBJECT lib/api/api.cpp lib/api/api_bake.cpp lib/api/homework.cpp lib/api/homework_order.cpp
             lib/api/homework_txt.cpp)
+target_link_libraries(prt_api PUBLIC prt_core)
+target_compile_definitions(prt_api PRIVATE PRT_BUILDING_LIBRARY)
+target_compile_options(prt_api PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+
+add_library(prt SHARED $<TARGET_OBJECTS:prt_api>)
 target_link_libraries(prt PRIVATE prt_core)
 target_include_directories(prt PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)

@@ -1,12 +1,12 @@
 foreach(b bench_project bench_bake bench_interreflect bench_memory bench_adaptive bench_exact)
-  add_executable(${b} ${b}.cpp ${CMAKE_SOURCE_DIR}/lib/api/api.cpp ${CMAKE_SOURCE_DIR}/lib/api/api_bake.cpp)
+  add_executable(${b} ${b}.cpp $<TARGET_OBJECTS:prt_api>)
   target_link_libraries(${b} PRIVATE prt_core)
   target_compile_definitions(${b} PRIVATE PRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 
 # bench_rotate: prt_sh_rotate, and google/spherical-harmonics' Rotation as the baseline of the
 # same run when PRT_GOOGLE_SH_DIR names a checkout of it (it needs Eigen 3: libeigen3-dev).
-add_executable(bench_rotate bench_rotate.cpp ${CMAKE_SOURCE_DIR}/lib/api/api.cpp ${CMAKE_SOURCE_DIR}/lib/api/api_bake.cpp)
+add_executable(bench_rotate bench_rotate.cpp $<TARGET_OBJECTS:prt_api>)
 target_link_libraries(bench_rotate PRIVATE prt_core)
 set(PRT_GOOGLE_SH_DIR "" CACHE PATH "A checkout of google/spherical-harmonics for bench_rotate's baseline")
 if(PRT_GOOGLE_SH_DIR)

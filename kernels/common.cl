@@ -3,6 +3,12 @@
 // (sh.cl, project.cl, transport.cl) once for float (suffix _f) and, with fp64, once for double
 // (_d); gather.cl is not REAL-generic and comes once, last. The host side of every kernel is
 // lib/compute/opencl/engine.cpp, which decodes the acc_t sums below in one place.
+// OpenCL C contracts a * b + c into a fused multiply-add by default, wherever the device has
+// one: PoCL compiles for the host CPU, so an AVX2 or AVX-512 machine would fuse what an SSE4.2
+// one rounds twice. Off, every x86-64 target rounds each operation as written (the same bytes
+// on any CPU, docs/reliability.md).
+#pragma OPENCL FP_CONTRACT OFF
+
 #ifdef PRT_HAS_FP64
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 // Sums over millions of texels or samples accumulate in double: a float sum of 6 x 1024^2

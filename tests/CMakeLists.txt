@@ -12,9 +12,7 @@ target_compile_definitions(prt_tests PRIVATE
   PRT_CLI="$<TARGET_FILE:prt_cli>")
 # The public API is tested through the shared library's symbols, compiled in statically here
 # so that internal units can be tested from the same binary.
-target_sources(prt_tests PRIVATE ${CMAKE_SOURCE_DIR}/lib/api/api.cpp ${CMAKE_SOURCE_DIR}/lib/api/api_bake.cpp
-                                 ${CMAKE_SOURCE_DIR}/lib/api/homework.cpp ${CMAKE_SOURCE_DIR}/lib/api/homework_order.cpp
-                                 ${CMAKE_SOURCE_DIR}/lib/api/homework_txt.cpp)
+target_sources(prt_tests PRIVATE $<TARGET_OBJECTS:prt_api>)
 add_dependencies(prt_tests prt_cli)
 
 set(PRT_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
@@ -30,6 +28,27 @@ catch_discover_tests(prt_tests
 # engine: PRT_DEVICE=host must pass everything else.
 add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
+
+# The golden table under every ISA (issue 22 §1): Embree's intersectors forced to SSE4.2, AVX2 or
+# AVX-512 (PRT_EMBREE_ISA, read in lib/trace only) and PoCL's kernel compiler to the matching
+# CPU (its kernel library variant and LLVM CPU name), each with a kernel cache of its own. The
+# table is one for all (tests/test_golden.cpp); an ISA this CPU lacks makes prt_tests exit 77,
+# which CTest reports as skipped.
+foreach(isa sse4.2 avx2 avx512)
+  if(isa STREQUAL "sse4.2")
+    set(pocl_lib sse41)
+    set(pocl_cpu nehalem)
+  elseif(isa STREQUAL "avx2")
+    set(pocl_lib avx2)
+    set(pocl_cpu haswell)
+  else()
+    set(pocl_lib avx512)
+    set(pocl_cpu skylake-avx512)
+  endif()
+  add_test(NAME golden_isa_${isa} COMMAND prt_tests "[golden]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache-${isa};PRT_EMBREE_ISA=${isa};POCL_KERNELLIB_NAME=${pocl_lib};POCL_LLVM_CPU_NAME=${pocl_cpu}")
+endforeach()
 
 # A C99 compile test of the public header, as a C program linked against the shared library.
 add_executable(header_c99 header_c99.c)

@@ -3,10 +3,14 @@
 // tests/data/golden/hashes.tsv, which was written before the change being guarded.
 //
 // PRT_UPDATE_GOLDEN=1 rewrites the table instead of comparing: do that only at a commit whose
-// outputs are known good (and say so in its message), never to make a refactor pass. The
-// hashes are of this machine kind's PoCL (the kernels are compiled for the host CPU): on a CPU
-// with other vector units a float kernel may round differently; the failure names every
-// output that differs, so such a case shows as "all float-kernel outputs" at once.
+// outputs are known good (and say so in its message), never to make a refactor pass.
+//
+// The table is valid on any x86-64 CPU, whatever ISA Embree and PoCL pick (issue 22): the
+// kernels contract no multiply-add (kernels/common.cl), and a closest hit's barycentrics are
+// prt's own, with ties at edges and vertices given to a canonical triangle (lib/trace). CTest
+// runs these cases under every ISA this CPU has (golden_isa_sse4.2, _avx2, _avx512: Embree
+// forced by PRT_EMBREE_ISA, PoCL by POCL_KERNELLIB_NAME and POCL_LLVM_CPU_NAME) against this
+// one table. The failure names every output that differs.
 #include <catch2/catch.hpp>
 
 #include <cstdint>

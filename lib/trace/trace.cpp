@@ -1,6 +1,9 @@
 #include "trace/trace.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -27,10 +30,36 @@ void on_error(void* user, RTCError code, const char* message) {
   d->error = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
 }
 
+// PRT_EMBREE_ISA (tests only): the Embree ISA to force, as rtcNewDevice's "isa=" config; empty
+// or unset lets Embree pick the best the CPU has. An ISA this CPU lacks is refused here, since
+// Embree would either fall back silently or execute instructions the CPU does not have.
+std::string forced_isa() {
+  const char* env = std::getenv("PRT_EMBREE_ISA");
+  if (!env || !*env) return {};
+  const std::string isa = env;
+  bool supported = false;
+  __builtin_cpu_init();
+  if (isa == "sse4.2")
+    supported = __builtin_cpu_supports("sse4.2");
+  else if (isa == "avx2")
+    supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  else if (isa == "avx512")  // Embree's avx512 is Skylake-X's set
+    supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+                __builtin_cpu_supports("avx512cd");
+  else
+    fail(PRT_ERROR_INVALID_ARGUMENT, "PRT_EMBREE_ISA: '" + isa + "' is not sse4.2, avx2 or avx512");
+  if (!supported) fail(PRT_ERROR_UNSUPPORTED, "PRT_EMBREE_ISA: this CPU has no " + isa);
+  return isa;
+}
+
 }  // namespace
 
+std::string forced_embree_isa() { return forced_isa(); }
+
 Device::Device(int threads) : impl_(std::make_unique<Impl>()) {
-  const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : std::string();
+  std::string config = threads > 0 ? "threads=" + std::to_string(threads) : std::string();
+  if (const std::string isa = forced_isa(); !isa.empty()) config += (config.empty() ? "isa=" : ",isa=") + isa;
   impl_->device = rtcNewDevice(config.c_str());
   if (!impl_->device)
     fail(PRT_ERROR_EMBREE, "rtcNewDevice failed: Embree error " + std::to_string(int(rtcGetDeviceError(nullptr))));
@@ -72,6 +101,35 @@ void fail_next_build_for_tests(bool fail) { g_fail_next_build.store(fail); }
 struct Scene::Impl {
   RTCScene scene = nullptr;
   std::vector<size_t> mesh_first_triangle;
+  // Per geometry, its vertex and index buffers (owned by the geometry, which the scene keeps):
+  // closest() recomputes every hit's barycentrics from them.
+  std::vector<const float*> vertices;
+  std::vector<const uint32_t*> indices;
+  std::vector<uint32_t> mesh_first_vertex;  // global index of each geometry's vertex 0
+  size_t vertex_end = 0;                     // one past the last geometry's last vertex
+  // Where a hit lies on an edge or a vertex, which triangle Embree reports is a tie its
+  // traversal breaks, differently per ISA; closest() gives such a hit to one canonical
+  // triangle instead (edge_snap). What it needs, made on the first closest():
+  //   position[v]: an id per distinct position (vertices at the same point, such as the two
+  //     sides of a UV seam or of a mirrored mesh, share it);
+  //   incident[incident_first[p] ..]: the traced triangles touching position p, ascending.
+  std::once_flag adjacency_once;
+  std::vector<uint32_t> position, incident_first, incident;
+  double snap = 0;  // the distance within which a hit point is on an edge or a vertex
+  void build_adjacency();
+  size_t geometry_of(uint32_t triangle) const {
+    return size_t(std::upper_bound(mesh_first_triangle.begin(), mesh_first_triangle.end(), size_t(triangle)) -
+                  mesh_first_triangle.begin()) - 1;
+  }
+  // The global vertex indices of a global triangle, and the vertex buffer they index locally.
+  void corners(uint32_t triangle, uint32_t global[3], const float* p[3]) const {
+    const size_t g = geometry_of(triangle);
+    const uint32_t* tri = indices[g] + 3 * (size_t(triangle) - mesh_first_triangle[g]);
+    for (int k = 0; k < 3; ++k) {
+      global[k] = mesh_first_vertex[g] + tri[k];
+      p[k] = vertices[g] + 3 * size_t(tri[k]);
+    }
+  }
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
   }
@@ -84,6 +142,13 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
   const RTCDevice dev = device.impl().device;
   const size_t vertex_count = positions.size() / 3;
   impl_->mesh_first_triangle = mesh_first_triangle;
+  impl_->mesh_first_vertex = mesh_first_vertex;
+  impl_->vertex_end = vertex_count;
+  // The snapping distance: ~170 float spacings of the scene's largest coordinate or size, far
+  // above the last-bit disagreements of Embree's ISAs and far below any feature of a mesh.
+  double extent = 0;
+  for (float c : positions) extent = std::max(extent, std::abs(double(c)));
+  impl_->snap = 1e-5 * extent;
   impl_->scene = rtcNewScene(dev);
   device.check("rtcNewScene");
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
@@ -107,6 +172,8 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
     }
     std::memcpy(vb, positions.data() + 3 * v0, 3 * (v1 - v0) * sizeof(float));
     for (size_t i = 3 * t0; i < 3 * t1; ++i) ib[i - 3 * t0] = uint32_t(triangles[i] - v0);
+    impl_->vertices.push_back(vb);
+    impl_->indices.push_back(ib);
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(impl_->scene, g, unsigned(m));
     rtcReleaseGeometry(g);
@@ -118,6 +185,57 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
 }
 
 Scene::~Scene() = default;
+
+void Scene::Impl::build_adjacency() {
+  const size_t geometries = vertices.size();
+  size_t vertex_total = 0;
+  std::vector<size_t> counts(geometries);
+  for (size_t g = 0; g < geometries; ++g) {
+    // A geometry's vertices run to the next one's first (or to the end, see the constructor).
+    const size_t end = g + 1 < geometries ? mesh_first_vertex[g + 1] : vertex_end;
+    counts[g] = end - mesh_first_vertex[g];
+    vertex_total = std::max(vertex_total, end);
+  }
+  // Vertices sorted by position (by value: -0 and +0 are one point), one id per distinct one.
+  std::vector<uint32_t> order;
+  std::vector<const float*> at(vertex_total, nullptr);
+  for (size_t g = 0; g < geometries; ++g)
+    for (size_t i = 0; i < counts[g]; ++i) at[mesh_first_vertex[g] + i] = vertices[g] + 3 * i;
+  for (uint32_t v = 0; v < vertex_total; ++v)
+    if (at[v]) order.push_back(v);
+  auto less = [&](uint32_t a, uint32_t b) {
+    const float *p = at[a], *q = at[b];
+    if (p[0] != q[0]) return p[0] < q[0];
+    if (p[1] != q[1]) return p[1] < q[1];
+    if (p[2] != q[2]) return p[2] < q[2];
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), less);
+  position.assign(vertex_total, 0);
+  uint32_t ids = 0;
+  for (size_t i = 0; i < order.size(); ++i) {
+    const float *p = at[order[i]], *q = i ? at[order[i - 1]] : nullptr;
+    if (i && !(p[0] == q[0] && p[1] == q[1] && p[2] == q[2])) ++ids;
+    position[order[i]] = ids;
+  }
+  const uint32_t id_count = order.empty() ? 0 : ids + 1;
+  // Triangles per position, ascending (a counting sort over the triangles in order).
+  const uint32_t triangle_count = uint32_t(mesh_first_triangle.back());
+  incident_first.assign(size_t(id_count) + 1, 0);
+  uint32_t v[3];
+  const float* p[3];
+  for (uint32_t t = 0; t < triangle_count; ++t) {
+    corners(t, v, p);
+    for (int k = 0; k < 3; ++k) ++incident_first[position[v[k]] + 1];
+  }
+  for (size_t i = 0; i < id_count; ++i) incident_first[i + 1] += incident_first[i];
+  incident.assign(incident_first.back(), 0);
+  std::vector<uint32_t> fill(incident_first.begin(), incident_first.end() - 1);
+  for (uint32_t t = 0; t < triangle_count; ++t) {
+    corners(t, v, p);
+    for (int k = 0; k < 3; ++k) incident[fill[position[v[k]]]++] = t;
+  }
+}
 
 RTCScene embree_scene(const Scene& scene) { return scene.impl().scene; }
 
@@ -142,6 +260,148 @@ void make_rays(const Origin& o, const float* x, const float* y, const float* z, 
     r.flags = 0;
   }
 }
+
+// The barycentrics (u, v) of the point where the ray org + t dir meets the plane of triangle
+// (p0, p1, p2), P = (1-u-v) p0 + u p1 + v p2, unclamped. Embree's own u, v come from its
+// ISA-specific intersector (SSE, AVX2, AVX-512 round differently in the last bits); these come
+// from the float inputs alone, in double (Moller-Trumbore), with no fused multiply-add
+// (trace.cpp is built with -ffp-contract=off), so every x86-64 CPU gets the same bits.
+void plane_barycentrics(const RTCRay& r, const float* const p[3], double& u, double& v) {
+  const float *p0 = p[0], *p1 = p[1], *p2 = p[2];
+  const double e1[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+  const double e2[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+  const double d[3] = {r.dir_x, r.dir_y, r.dir_z};
+  const double s[3] = {double(r.org_x) - p0[0], double(r.org_y) - p0[1], double(r.org_z) - p0[2]};
+  const double pv[3] = {d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0]};
+  const double det = e1[0] * pv[0] + e1[1] * pv[1] + e1[2] * pv[2];
+  const double qv[3] = {s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]};
+  u = v = 1.0 / 3.0;  // a ray in the triangle's plane (det 0): its centre
+  if (det != 0.0 && std::isfinite(det)) {
+    const double uu = (s[0] * pv[0] + s[1] * pv[1] + s[2] * pv[2]) / det;
+    const double vv = (d[0] * qv[0] + d[1] * qv[1] + d[2] * qv[2]) / det;
+    if (std::isfinite(uu) && std::isfinite(vv)) u = uu, v = vv;
+  }
+}
+
+double dist2(const double a[3], const float* b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return x * x + y * y + z * z;
+}
+
+// The parameter s in [0, 1] of the point of segment a->b nearest to the ray's line: where a
+// ray crosses an edge, the same number whichever of the edge's triangles Embree reported.
+double edge_parameter(const RTCRay& r, const float* a, const float* b) {
+  const double d[3] = {r.dir_x, r.dir_y, r.dir_z};
+  const double e[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+  const double w[3] = {double(r.org_x) - a[0], double(r.org_y) - a[1], double(r.org_z) - a[2]};
+  const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], de = d[0] * e[0] + d[1] * e[1] + d[2] * e[2];
+  const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2], dw = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+  const double ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
+  const double denom = dd * ee - de * de;
+  double s = 0.5;
+  if (denom > 1e-12 * dd * ee)
+    s = (dd * ew - de * dw) / denom;
+  else if (ee > 0)  // the ray runs along the edge: the point nearest its origin
+    s = ew / ee;
+  if (!(s > 0.0)) s = 0.0;  // NaN too
+  return s < 1.0 ? s : 1.0;
+}
+
+}  // namespace
+
+// Embree's closest hit on `triangle`, as prt's hit. Inside the triangle, prt's barycentrics of
+// the point. Within `snap` of one of its vertices or edges, the hit goes to the canonical
+// triangle of that vertex or edge (the lowest-numbered traced triangle touching its
+// position(s): the two sides of a seam or a mirror plane, the faces of a crease, a fan), with
+// weights that depend on the ray and the edge alone: so when Embree's ISAs break the tie
+// differently (docs/reliability.md: 8.6% of the Cornell box's hits from its corner vertices,
+// 40 of Mary's 256,529), the bytes do not follow.
+void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
+  const RTCRay& r = *static_cast<const RTCRay*>(ray);
+  Impl& im = *impl_;
+  uint32_t gv[3];
+  const float* p[3];
+  im.corners(triangle, gv, p);
+  double u, v;
+  plane_barycentrics(r, p, u, v);
+  if (im.snap > 0) {
+    std::call_once(im.adjacency_once, [&im] { im.build_adjacency(); });
+    double x[3];
+    for (int a = 0; a < 3; ++a) x[a] = (1.0 - u - v) * p[0][a] + u * p[1][a] + v * p[2][a];
+    const double limit = im.snap * im.snap;
+    int vertex = -1;
+    double best = limit;
+    for (int k = 0; k < 3; ++k)
+      if (const double d2 = dist2(x, p[k]); d2 <= best) vertex = k, best = d2;
+    if (vertex >= 0) {
+      const uint32_t pid = im.position[gv[vertex]];
+      const uint32_t c = im.incident[im.incident_first[pid]];
+      uint32_t cv[3];
+      const float* cp[3];
+      im.corners(c, cv, cp);
+      out.triangle = c;
+      out.u = im.position[cv[1]] == pid ? 1.0f : 0.0f;
+      out.v = im.position[cv[2]] == pid ? 1.0f : 0.0f;
+      return;
+    }
+    int edge = -1;
+    best = limit;
+    for (int k = 0; k < 3; ++k) {
+      const float *a = p[k], *b = p[(k + 1) % 3];
+      const double e[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+      const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+      double t = ee > 0 ? ((x[0] - a[0]) * e[0] + (x[1] - a[1]) * e[1] + (x[2] - a[2]) * e[2]) / ee : 0.0;
+      t = t < 0 ? 0 : (t > 1 ? 1 : t);
+      const double q[3] = {a[0] + t * e[0], a[1] + t * e[1], a[2] + t * e[2]};
+      const double d2 = (x[0] - q[0]) * (x[0] - q[0]) + (x[1] - q[1]) * (x[1] - q[1]) + (x[2] - q[2]) * (x[2] - q[2]);
+      if (d2 <= best) edge = k, best = d2;
+    }
+    if (edge >= 0) {
+      int ka = edge, kb = (edge + 1) % 3;
+      uint32_t pa = im.position[gv[ka]], pb = im.position[gv[kb]];
+      if (pb < pa) std::swap(pa, pb), std::swap(ka, kb);
+      // The lowest triangle touching both positions (both lists ascend; the reported one is
+      // in both, so the walk ends).
+      const uint32_t *i = &im.incident[im.incident_first[pa]], *ie = &im.incident[im.incident_first[pa + 1]];
+      const uint32_t *j = &im.incident[im.incident_first[pb]], *je = &im.incident[im.incident_first[pb + 1]];
+      uint32_t c = triangle;
+      while (i < ie && j < je) {
+        if (*i == *j) {
+          c = *i;
+          break;
+        }
+        if (*i < *j) ++i; else ++j;
+      }
+      const double s = edge_parameter(r, p[ka], p[kb]);
+      uint32_t cv[3];
+      const float* cp[3];
+      im.corners(c, cv, cp);
+      double w[3] = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        if (im.position[cv[k]] == pa) w[k] = 1.0 - s;
+        if (im.position[cv[k]] == pb) w[k] = s;
+      }
+      out.triangle = c;
+      out.u = float(w[1]);
+      out.v = float(w[2]);
+      return;
+    }
+  }
+  // Embree decided the ray hits this triangle; where double places the point a rounding
+  // outside it, take the nearest weights inside.
+  u = u < 0.0 ? 0.0 : u;
+  v = v < 0.0 ? 0.0 : v;
+  if (u + v > 1.0) {
+    const double sum = u + v;
+    u /= sum;
+    v /= sum;
+  }
+  out.triangle = triangle;
+  out.u = float(u);
+  out.v = float(v);
+}
+
+namespace {
 
 RTCIntersectContext incoherent() {
   RTCIntersectContext ictx;
@@ -177,9 +437,11 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
   rtcIntersect1M(impl_->scene, &ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
   for (size_t i = 0; i < count; ++i) {
     const RTCHit& h = rh[i].hit;
-    hits[i] = h.geomID == RTC_INVALID_GEOMETRY_ID
-                  ? Hit{kMissed, 0.0f, 0.0f}
-                  : Hit{uint32_t(impl_->mesh_first_triangle[h.geomID] + h.primID), h.u, h.v};
+    if (h.geomID == RTC_INVALID_GEOMETRY_ID) {
+      hits[i] = Hit{kMissed, 0.0f, 0.0f};
+      continue;
+    }
+    resolve(&rh[i].ray, uint32_t(impl_->mesh_first_triangle[h.geomID] + h.primID), hits[i]);
   }
 }
 

@@ -10,11 +10,19 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace prt::trace {
 
-// One per prt_context: the ray tracer's device, with `threads` worker threads (0 = all cores).
+// The Embree ISA that PRT_EMBREE_ISA forces ("sse4.2", "avx2", "avx512"), empty when unset;
+// throws PRT_ERROR_INVALID_ARGUMENT for another name and PRT_ERROR_UNSUPPORTED for an ISA this
+// CPU lacks. A test-only switch: results are the same bytes under every ISA (the golden tests
+// run under each one the machine has).
+std::string forced_embree_isa();
+
+// One per prt_context: the ray tracer's device, with `threads` worker threads (0 = all cores),
+// and the ISA PRT_EMBREE_ISA forces, if any.
 class Device {
  public:
   explicit Device(int threads);
@@ -42,7 +50,8 @@ struct Origin {
 };
 
 // A closest hit: the global triangle index (kMissed for none) and the barycentrics of the hit
-// point, P = (1-u-v) P0 + u P1 + v P2.
+// point, P = (1-u-v) P0 + u P1 + v P2, computed by prt from the ray and the triangle in double
+// (not Embree's, which depend on the ISA it picked), in [0, 1] with u + v <= 1.
 struct Hit {
   uint32_t triangle;
   float u, v;
@@ -87,6 +96,8 @@ class Scene {
   Impl& impl() const { return *impl_; }
 
  private:
+  // Embree's hit (ray: an RTCRay) on a global triangle, as prt's Hit (see trace.cpp).
+  void resolve(const void* ray, uint32_t triangle, Hit& out) const;
   std::unique_ptr<Impl> impl_;
 };
 
