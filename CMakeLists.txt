@@ -84,6 +84,7 @@ add_library(prt_core STATIC
   lib/mesh/from_desc.cpp
   lib/mesh/gltf.cpp
   lib/mesh/gltf_access.cpp
+  lib/mesh/gltf_files.cpp
   lib/mesh/tinygltf_impl.cpp
   lib/io/homework_xml.cpp
   lib/io/light_txt.cpp
@@ -92,6 +93,7 @@ add_library(prt_core STATIC
   lib/io/gltf_write.cpp
   lib/io/exr_write.cpp
   lib/io/file.cpp
+  lib/common/asset_path.cpp
   lib/common/read_file.cpp
   lib/common/text.cpp
   lib/scene/scene.cpp

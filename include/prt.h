@@ -307,8 +307,23 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
  * vertices come first, in file order: file vertex i is vertex *first_vertex + i, always
  * (vertices on no face included; two file vertices are never merged, even when identical);
  * vertices split off a file vertex (a second normal or albedo) follow, in order of first use in
- * the faces. */
+ * the faces. The files it names are read only inside its own folder (prt_mesh_load_desc). */
 PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex);
+
+/* Options of prt_scene_load_mesh_with. */
+typedef struct prt_mesh_load_desc {
+  size_t size;
+  /* The folder the files a mesh file names (a glTF's buffer and image URIs, an OBJ's mtllib)
+   * must resolve inside, after percent-decoding and normalising, through symlinks (absolute
+   * paths and schemes other than data: are refused everywhere; docs/reliability.md section 11).
+   * NULL or "": the mesh file's own folder. A wider folder is for trusted pipelines; it must
+   * exist (else PRT_ERROR_IO). A reference outside is PRT_ERROR_BAD_INPUT naming its URI. */
+  const char* asset_root;
+} prt_mesh_load_desc;
+
+/* prt_scene_load_mesh with options; desc may be NULL (the defaults: prt_scene_load_mesh). */
+PRT_API prt_status prt_scene_load_mesh_with(prt_scene* scene, const char* path, const prt_mesh_load_desc* desc,
+                                            uint32_t* first_vertex);
 
 /* Builds the Embree BVH. Call after the last mesh and before baking. */
 PRT_API prt_status prt_scene_commit(prt_scene* scene);

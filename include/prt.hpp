@@ -215,6 +215,14 @@ class Scene {
   prt_scene* release() noexcept { return scene_.release(); }
 
   // prt_scene_load_mesh; returns the file's first vertex.
+  // prt_scene_load_mesh_with: the files the mesh names are read inside asset_root ("" = its folder).
+  uint32_t load_mesh(const std::string& path, const std::string& asset_root) {
+    prt_mesh_load_desc d = {sizeof d};
+    d.asset_root = asset_root.empty() ? nullptr : asset_root.c_str();
+    uint32_t first = 0;
+    check(prt_scene_load_mesh_with(get(), path.c_str(), &d, &first), ctx_);
+    return first;
+  }
   uint32_t load_mesh(const std::string& path) {
     uint32_t first = 0;
     check(prt_scene_load_mesh(get(), path.c_str(), &first), ctx_);

@@ -215,6 +215,8 @@ typedef struct prt_homework_bake_desc {
    * truncation sample (max_order) is still baked by prt_bake. */
   prt_homework_bake_fn bake;
   void* bake_user;
+  /* The mesh's asset root, as prt_mesh_load_desc.asset_root (NULL: the mesh file's folder). */
+  const char* asset_root;
 } prt_homework_bake_desc;
 
 typedef struct prt_homework_bake_result {

@@ -253,21 +253,32 @@ PRT_API prt_status prt_scene_add_mesh(prt_scene* scene, const prt_mesh_desc* mes
     require(mesh != nullptr, "mesh is NULL");
     const uint32_t first = prt::scene_add(*scene, prt::mesh_from_desc(read_desc(mesh)), "prt_mesh_desc");
     scene->mesh_sources.emplace_back();
+    scene->mesh_asset_roots.emplace_back();
+    if (first_vertex) *first_vertex = first;
+  });
+}
+
+PRT_API prt_status prt_scene_load_mesh_with(prt_scene* scene, const char* path, const prt_mesh_load_desc* desc,
+                                            uint32_t* first_vertex) {
+  if (!scene) return null_handle("scene");
+  return guard(scene->ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    prt_mesh_load_desc d = {sizeof d};
+    if (desc) d = read_desc(desc);
+    const std::string root = d.asset_root ? d.asset_root : "";
+    const uint32_t first = prt::scene_add(*scene, prt::load_mesh(path, root), path);
+    // The file, absolute (a glTF's graph is read again when the bake is written as glTF), and
+    // the root its references were read under.
+    char* real = ::realpath(path, nullptr);
+    scene->mesh_sources.emplace_back(real ? real : path);
+    std::free(real);
+    scene->mesh_asset_roots.push_back(root);
     if (first_vertex) *first_vertex = first;
   });
 }
 
 PRT_API prt_status prt_scene_load_mesh(prt_scene* scene, const char* path, uint32_t* first_vertex) {
-  if (!scene) return null_handle("scene");
-  return guard(scene->ctx, [&] {
-    require(path != nullptr, "path is NULL");
-    const uint32_t first = prt::scene_add(*scene, prt::load_mesh(path), path);
-    // The file, absolute (a glTF's graph is read again when the bake is written as glTF).
-    char* real = ::realpath(path, nullptr);
-    scene->mesh_sources.emplace_back(real ? real : path);
-    std::free(real);
-    if (first_vertex) *first_vertex = first;
-  });
+  return prt_scene_load_mesh_with(scene, path, nullptr, first_vertex);
 }
 
 PRT_API prt_status prt_scene_commit(prt_scene* scene) {

@@ -46,6 +46,9 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(layout), F_(ldr), F_(precision), F_(
 PRT_DESC_LAYOUT(S_, F_(size), F_(positions), F_(position_stride), F_(normals), F_(normal_stride), F_(albedo),
                 F_(albedo_stride), F_(vertex_count), F_(indices), F_(triangle_count), F_(uv), F_(uv_stride));
 #undef S_
+#define S_ prt_mesh_load_desc
+PRT_DESC_LAYOUT(S_, F_(size), F_(asset_root));
+#undef S_
 #define S_ prt_scene_data
 PRT_DESC_LAYOUT(S_, F_(size), F_(vertex_count), F_(positions), F_(normals), F_(albedo), F_(has_albedo),
                 F_(triangle_count), F_(triangles), F_(corner_triangle_count), F_(corners), F_(corner_uv0),

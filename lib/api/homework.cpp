@@ -38,7 +38,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), 
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
                 F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
                 F_(outputs_user), F_(window), F_(window_width), F_(max_order), F_(texel_width), F_(texel_height),
-                F_(uv_set), F_(gutter), F_(bake), F_(bake_user));
+                F_(uv_set), F_(gutter), F_(bake), F_(bake_user), F_(asset_root));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
@@ -263,7 +263,9 @@ void bake(prt_context* ctx, const prt_homework_bake_desc& in, prt_homework_bake_
   r.stage = PRT_HOMEWORK_STAGE_LOAD;
   say(PRT_HOMEWORK_MESSAGE_STAGE, "loading " + mesh);
   check(prt_scene_create(ctx, &h.scene));
-  check(prt_scene_load_mesh(h.scene, mesh.c_str(), nullptr));
+  prt_mesh_load_desc load = {sizeof load};
+  load.asset_root = in.asset_root;
+  check(prt_scene_load_mesh_with(h.scene, mesh.c_str(), &load, nullptr));
   // What the loader dropped or repaired (for Mary: its missing Marry.mtl): shown, not fatal.
   check(prt_scene_warning_count(h.scene, &n));
   for (size_t i = 0; i < n; ++i) {

@@ -18,10 +18,13 @@
 #include <vector>
 
 #include "bake/bake.hpp"
+#include "common/asset_path.hpp"
 #include "common/checked.hpp"
 #include "core/error.hpp"
 #include "common/read_file.hpp"
 #include "io/file.hpp"
+#include "mesh/gltf_access.hpp"
+#include "mesh/gltf_files.hpp"
 #include "scene/scene.hpp"
 
 namespace prt {
@@ -134,29 +137,39 @@ std::string serialise(tinygltf::Model& m, bool binary) {
 // names, materials, UVs and images kept, each triangle primitive given the _PRT_T attributes of
 // its vertices in lib/mesh/gltf.cpp's order (the default scene's nodes depth first, a node's
 // triangle primitives with POSITION in order, a mesh used by two nodes there twice: each node
-// after the first to use a mesh gets a copy of it). Buffers and image files are embedded.
-std::string round_trip(const prt_transport& t, const prt_scene& s, const std::string& source, const double* light,
-                       int light_order, bool binary) {
+// after the first to use a mesh gets a copy of it). Buffers and image files are embedded: only
+// those inside the asset root it was loaded with (common/asset_path.hpp), as the load read them.
+std::string round_trip(const prt_transport& t, const prt_scene& s, const std::string& source,
+                       const std::string& asset_root, const double* light, int light_order, bool binary) {
   tinygltf::Model m;
   tinygltf::TinyGLTF reader;
+  const std::string bytes = read_whole_file(source);
+  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  const AssetRoot root = prt::asset_root(source, asset_root);
+  mesh_detail::GltfFiles files;
+  const std::string base = mesh_detail::guard_gltf_reads(reader, files, source, mesh_detail::json_text(bytes, glb), root);
   reader.SetImageLoader(
       [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
         return true;  // the images' bytes are kept, not decoded
       },
       nullptr);
   std::string err, warn;
-  const bool ok = ends_with(source, ".glb") ? reader.LoadBinaryFromFile(&m, &err, &warn, source)
-                                            : reader.LoadASCIIFromFile(&m, &err, &warn, source);
+  const unsigned size = unsigned(std::min<size_t>(bytes.size(), 0xffffffffu));
+  const bool ok = glb ? reader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                    size, base)
+                      : reader.LoadASCIIFromString(&m, &err, &warn, bytes.data(), size, base);
   if (!ok) fail(PRT_ERROR_IO, source + ": cannot read it again to keep its scene graph: " + err);
-  const std::string dir = source.substr(0, source.find_last_of('/') + 1);
   if (m.buffers.empty()) m.buffers.resize(1);
   for (tinygltf::Buffer& b : m.buffers) b.uri.clear();  // embedded (buffer 0: a .glb's BIN chunk)
   // Images in files become bufferViews of their bytes; data URIs stay as they are.
-  for (tinygltf::Image& im : m.images) {
-    if (im.uri.empty() || im.uri.rfind("data:", 0) == 0) continue;
+  for (size_t i = 0; i < m.images.size(); ++i) {
+    tinygltf::Image& im = m.images[i];
+    if (im.uri.empty() || is_data_uri(im.uri)) continue;
+    // Checked again (guard_gltf_reads refused the asset otherwise): percent-decoded, inside the root.
+    const std::string file = resolve_asset_ref(source, root, "image " + std::to_string(i) + " uri", im.uri, RefKind::uri);
     std::string bytes;
     try {
-      bytes = read_whole_file(dir + im.uri);
+      bytes = read_whole_file(file);
     } catch (const Error&) {
       continue;  // left as a reference, relative to where the asset is written
     }
@@ -225,7 +238,8 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
   if (n > size_t(std::numeric_limits<uint32_t>::max()))
     fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has more vertices than glTF's 32-bit indices address");
   if (s.mesh_sources.size() == 1 && (ends_with(s.mesh_sources[0], ".gltf") || ends_with(s.mesh_sources[0], ".glb")))
-    return round_trip(t, s, s.mesh_sources[0], light, light_order, binary);
+    return round_trip(t, s, s.mesh_sources[0], s.mesh_asset_roots.empty() ? std::string() : s.mesh_asset_roots[0],
+                      light, light_order, binary);
 
   tinygltf::Model m;
   m.asset.version = "2.0";

@@ -26,6 +26,10 @@
 // material gets the spec's default material (albedo 1). The mesh has albedo when any triangle
 // primitive has a material or COLOR_0; clamped to [0, 1].
 //
+// FILES. Only the buffer and image URIs that resolve inside the asset root (the file's folder,
+// or prt_mesh_load_desc.asset_root) are read, checked before tinygltf starts (gltf_files.hpp);
+// a URI refused there is PRT_ERROR_BAD_INPUT "<path>: buffer B uri '<uri>' <why>" (or image I).
+//
 // ERRORS (PRT_ERROR_BAD_INPUT unless said, each starting with the path): tinygltf refusing the
 // file (its message: bad JSON, a buffer URI that does not resolve, a bad GLB chunk); a bad
 // bufferView or buffer index, an accessor reaching past its bufferView or a bufferView past its
@@ -45,6 +49,7 @@
 #include "common/read_file.hpp"
 #include "core/error.hpp"
 #include "mesh/gltf_access.hpp"
+#include "mesh/gltf_files.hpp"
 #include "mesh/internal.hpp"
 
 namespace prt::mesh_detail {
@@ -421,15 +426,16 @@ struct Loader : Access {
 
 }  // namespace
 
-FileMesh load_gltf(const std::string& path, std::vector<std::string>& warnings) {
+FileMesh load_gltf(const std::string& path, const AssetRoot& root, std::vector<std::string>& warnings) {
   const std::string bytes = read_whole_file(path);
   const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  check_required_extensions(path, json_text(bytes, glb));
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+  const std::string text = json_text(bytes, glb);
+  check_required_extensions(path, text);
 
   tinygltf::Model model;
   tinygltf::TinyGLTF reader;
+  GltfFiles files;
+  const std::string dir = guard_gltf_reads(reader, files, path, text, root);
   std::string err, warn;
   bool ok = false;
   try {

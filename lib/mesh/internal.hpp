@@ -5,6 +5,7 @@
 //   ply_off_stl.cpp    PLY/OFF/STL through OpenMesh
 //   gltf.cpp           glTF 2.0 (.gltf, .glb) through tinygltf (tinygltf_impl.cpp): the scene walk
 //   gltf_access.*      its checked accessors and baseColorTexture, the extensionsRequired check
+//   gltf_files.*       the files tinygltf may read: the checked buffer and image URIs only
 //   openmesh_import.*  the OpenMesh reader driver (Recorder) and its log capture
 //   identity.cpp       the vertex identity rule and the vertex order (FileMesh -> MeshData)
 //   geometry.cpp       traceable_triangles, the area-weighted normals
@@ -20,6 +21,7 @@
 #include <system_error>
 #include <vector>
 
+#include "common/asset_path.hpp"
 #include "mesh/mesh.hpp"
 
 namespace prt::mesh_detail {
@@ -103,7 +105,8 @@ inline bool unit(const double* s, float* out) {
 // The jobs.
 
 // OBJ (obj.cpp). `warnings` gets the MTL's and the materials' warnings.
-FileMesh load_obj(const std::string& path, std::vector<std::string>& warnings);
+// Its mtllib files are read only inside `root` (common/asset_path.hpp).
+FileMesh load_obj(const std::string& path, const AssetRoot& root, std::vector<std::string>& warnings);
 
 // OFF/PLY layout checks on the file's bytes (layout_check.cpp): a PRT_ERROR_BAD_INPUT (or
 // UNSUPPORTED) error for a layout OpenMesh's reader would loop on, read past the end of, or
@@ -117,7 +120,8 @@ FileMesh load_ply_off_stl(const std::string& path, const std::string& ext,
 
 // glTF 2.0, .gltf or .glb (gltf.cpp): every triangle primitive of the default scene in world
 // space, one face per triangle; `warnings` gets the skipped primitives and computed normals.
-FileMesh load_gltf(const std::string& path, std::vector<std::string>& warnings);
+// Its buffer and image files are read only inside `root` (gltf_files.hpp).
+FileMesh load_gltf(const std::string& path, const AssetRoot& root, std::vector<std::string>& warnings);
 
 // Each polygon (corner lists, as vertex indices) adds its vector area to each of its distinct
 // vertices. `tri_ok` says which fan triangles count (nullptr: all). (geometry.cpp)

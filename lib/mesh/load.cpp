@@ -11,20 +11,23 @@
 // file -> PRT_ERROR_BAD_INPUT "<path>: cannot read mesh (OpenMesh failed)[: its message]", or
 // PRT_ERROR_UNSUPPORTED when its message says "Unsupported..." (e.g. a PLY list count of type
 // uint). A missing .mtl, undefined materials, faces with < 3 corners and repaired normals are
-// warnings (MeshData::warnings), not errors.
+// warnings (MeshData::warnings), not errors. A glTF buffer or image URI or an OBJ mtllib that
+// does not resolve inside the asset root (common/asset_path.hpp) -> PRT_ERROR_BAD_INPUT naming
+// it, before anything of it is read; a given asset_root that does not exist -> PRT_ERROR_IO.
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 
+#include "common/asset_path.hpp"
 #include "common/text.hpp"
 #include "core/error.hpp"
 #include "mesh/internal.hpp"
 
 namespace prt {
 
-MeshData load_mesh(const std::string& path) {
+MeshData load_mesh(const std::string& path, const std::string& asset_root) {
   // The file first (missing -> IO), then the format.
   struct stat st;
   if (::stat(path.c_str(), &st) != 0)
@@ -47,8 +50,10 @@ MeshData load_mesh(const std::string& path) {
                                     "' (supported: .obj .ply .off .stl .gltf .glb)");
 
   std::vector<std::string> warnings;
-  mesh_detail::FileMesh m = ext == ".obj"                     ? mesh_detail::load_obj(path, warnings)
-                            : ext == ".gltf" || ext == ".glb" ? mesh_detail::load_gltf(path, warnings)
+  const bool refs = ext == ".obj" || ext == ".gltf" || ext == ".glb";  // formats that name other files
+  const AssetRoot root = refs ? prt::asset_root(path, asset_root) : AssetRoot();
+  mesh_detail::FileMesh m = ext == ".obj"                     ? mesh_detail::load_obj(path, root, warnings)
+                            : ext == ".gltf" || ext == ".glb" ? mesh_detail::load_gltf(path, root, warnings)
                                                               : mesh_detail::load_ply_off_stl(path, ext, warnings);
   return mesh_detail::build(path, m, std::move(warnings));
 }

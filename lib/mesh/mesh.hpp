@@ -40,8 +40,10 @@ struct MeshData {
 // Loads a mesh file (format by extension: .obj .ply .off .stl .gltf .glb, case-insensitive).
 // Throws prt::Error: PRT_ERROR_IO (cannot open), PRT_ERROR_BAD_INPUT (malformed, NaN/Inf
 // position naming the vertex, no triangles, index out of range), PRT_ERROR_UNSUPPORTED
-// (unknown extension). Every message starts with the file path.
-MeshData load_mesh(const std::string& path);
+// (unknown extension). Every message starts with the file path. The files the mesh file names
+// (a glTF's buffers and images, an OBJ's mtllib) are read only inside `asset_root` (empty: the
+// file's own folder; common/asset_path.hpp): any other is PRT_ERROR_BAD_INPUT naming it.
+MeshData load_mesh(const std::string& path, const std::string& asset_root = std::string());
 
 // Copies a caller's prt_mesh_desc into MeshData form, validating every field
 // (PRT_ERROR_INVALID_ARGUMENT "prt_mesh_desc: ..."); normals computed with

@@ -238,8 +238,14 @@ bool same_bits(const float* a, const float* b) { return std::memcmp(a, b, 3 * si
 
 }  // namespace
 
-FileMesh load_obj(const std::string& path, std::vector<std::string>& warnings) {
+FileMesh load_obj(const std::string& path, const AssetRoot& root, std::vector<std::string>& warnings) {
   ObjScan s = scan_obj(path);
+  // The material libraries, checked before OpenMesh reads them too (its OBJ reader opens each
+  // mtllib beside the file, whatever the name).
+  std::vector<std::string> mtl_files;
+  for (const auto& lib : s.mtllibs)
+    mtl_files.push_back(resolve_asset_ref(path, root, "line " + std::to_string(lib.second) + ": mtllib", lib.first,
+                                          RefKind::path));
 
   Recorder rec;
   read_with_openmesh(path, rec, OpenMesh::IO::Options::VertexNormal, s.file_size);
@@ -318,15 +324,11 @@ FileMesh load_obj(const std::string& path, std::vector<std::string>& warnings) {
   }
 
   // Materials: Kd from the .mtl files (relative to the obj's folder, as OpenMesh looks for
-  // them), read here at full precision.
+  // them, and checked above), read here at full precision. Their map_Kd textures are not read.
   std::unordered_map<std::string, std::array<float, 3>> kd;
   std::vector<std::string> missing;
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-  for (const auto& lib : s.mtllibs) {
-    const std::string file = !lib.first.empty() && lib.first[0] == '/' ? lib.first : dir + lib.first;
-    if (!read_mtl(file, kd, warnings, lib.first)) missing.push_back(lib.first);
-  }
+  for (size_t i = 0; i < s.mtllibs.size(); ++i)
+    if (!read_mtl(mtl_files[i], kd, warnings, s.mtllibs[i].first)) missing.push_back(s.mtllibs[i].first);
   std::vector<const std::array<float, 3>*> face_kd(n_faces, nullptr);
   size_t with_kd = 0;
   std::vector<uint8_t> undefined_reported(s.material_names.size(), 0);

@@ -31,6 +31,8 @@ struct prt_scene {
   std::vector<uint32_t> mesh_first_vertex;
   // Per mesh: the file it was loaded from (absolute), or empty (prt_mesh_desc).
   std::vector<std::string> mesh_sources;
+  // Per mesh: the asset_root it was loaded with ("" for the file's folder), for reading it again.
+  std::vector<std::string> mesh_asset_roots;
   // Every triangle as given or as in the file (degenerate ones too), global indices: the
   // corner order of the homework's transport.txt.
   std::vector<uint32_t> file_corners;

@@ -69,3 +69,30 @@ g["accessors"][0]["sparse"] = {"count": 1, "indices": {"bufferView": 2, "compone
 write("gltf_bad_sparse_index.gltf", g)
 g = triangle(); g["nodes"][0]["children"] = [0]
 write("gltf_node_cycle.gltf", g)
+
+# External references that leave the asset's folder (docs/reliability.md, "Asset references"):
+# each must be refused before a byte is read, with an error naming the URI. The traversal's
+# byteLength is that of a typical /etc/passwd; it does not matter, since nothing is read.
+up = "../" * 16  # more than any checkout is deep: the walk ends at /
+g = triangle(); g["buffers"][0] = {"byteLength": 1221, "uri": up + "etc/passwd"}
+write("gltf_uri_traversal.gltf", g)
+g = triangle(); g["buffers"][0] = {"byteLength": 1221, "uri": "%2e%2e/" * 16 + "etc/passwd"}
+write("gltf_uri_percent_traversal.gltf", g)
+g = triangle(); g["buffers"][0] = {"byteLength": 1221, "uri": "/etc/passwd"}
+write("gltf_uri_absolute.gltf", g)
+g = triangle(); g["buffers"][0] = {"byteLength": 1221, "uri": "file:///etc/passwd"}
+write("gltf_uri_file_scheme.gltf", g)
+g = triangle(); g["buffers"][0] = {"byteLength": 44, "uri": "http://example.com/triangle.bin"}
+write("gltf_uri_http.gltf", g)
+g = triangle()
+g["images"] = [{"uri": up + "etc/passwd"}]
+g["textures"] = [{"source": 0}]
+g["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+g["meshes"][0]["primitives"][0]["material"] = 0
+write("gltf_image_traversal.gltf", g)
+# The same in a .glb: an external buffer named by the JSON chunk, no BIN chunk.
+g = triangle(); g["buffers"][0] = {"byteLength": 1221, "uri": up + "etc/passwd"}
+js = json.dumps(g).encode()
+js += b" " * (-len(js) % 4)
+with open(os.path.join(out, "glb_uri_traversal.glb"), "wb") as f:
+    f.write(struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(js)) + struct.pack("<I4s", len(js), b"JSON") + js)
