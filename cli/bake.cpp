@@ -53,7 +53,7 @@ std::function<std::string(const std::string&)> int_or_auto(int max) {
 struct Bake final : BakeCommand {
   std::string& device;
   std::string scene_xml, mesh, env, output, type = "shadowed", sampler, estimator = "default", albedo, report,
-      gltf;
+      gltf, asset_root;
   int order = 2, bounces = 1, max_order = 0;
   std::string bounces_text, order_text = "2", texels;
   uint32_t texel_width = 0, texel_height = 0;
@@ -75,6 +75,9 @@ struct Bake final : BakeCommand {
     cmd->add_option("SCENE", scene_xml, "The homework's nori scene (prt.xml)");
     cmd->add_option("--mesh", mesh, "Mesh file (.obj .ply .off .stl .gltf .glb)");
     cmd->add_option("--env", env, "Environment: cube-map folder or lat-long .exr/.hdr");
+    cmd->add_option("--asset-root", asset_root,
+                    "The folder the files a mesh names (glTF buffers and images, OBJ mtllib) must resolve inside "
+                    "(default: the mesh file's own folder; for trusted pipelines)");
     type_opt = cmd->add_option("--type", type, "unshadowed, shadowed or interreflected (alias: interreflection)")
                    ->check(CLI::IsMember({"unshadowed", "shadowed", "interreflected", "interreflection"}));
     bounces_opt = cmd->add_option("--bounces", bounces_text,
@@ -220,6 +223,7 @@ struct Bake final : BakeCommand {
     d.max_order = max_order;
     d.window = window.window;
     d.window_width = window.width;
+    d.asset_root = asset_root.empty() ? nullptr : asset_root.c_str();
     if (*type_opt) d.set |= PRT_HOMEWORK_SET_TYPE, d.type = parse_type(type);
     if (*bounces_opt) d.set |= PRT_HOMEWORK_SET_BOUNCES, d.bounces = bounces;
     if (*samples_opt) d.set |= PRT_HOMEWORK_SET_SAMPLES, d.samples = samples;

@@ -665,11 +665,24 @@ class Scene:
         del keep  # the arrays the descriptor points into lived until here
         return first[0]
 
-    def load_mesh(self, path):
-        """prt_scene_load_mesh (.obj .ply .off .stl .gltf .glb); returns the index of its first vertex."""
+    def load_mesh(self, path, asset_root=None):
+        """prt_scene_load_mesh (.obj .ply .off .stl .gltf .glb); returns the index of its first vertex.
+
+        The files the mesh file names (a glTF's buffer and image URIs, an OBJ's mtllib) are read
+        only when they resolve inside its own folder (after normalising, through symlinks);
+        asset_root, a folder, widens that for a trusted pipeline (prt_scene_load_mesh_with,
+        prt_mesh_load_desc.asset_root; docs/reliability.md, "Asset references"). A reference
+        outside is a prt.Error (PRT_ERROR_BAD_INPUT) naming its URI."""
         first = ffi.new("uint32_t *")
+        if asset_root is None:
+            with self.context._lock:
+                _check(lib.prt_scene_load_mesh(self._ptr, _path(path), first), self.context)
+            return first[0]
+        root = ffi.new("char[]", _path(asset_root))
+        desc = _desc("prt_mesh_load_desc", asset_root=root)
         with self.context._lock:
-            _check(lib.prt_scene_load_mesh(self._ptr, _path(path), first), self.context)
+            _check(lib.prt_scene_load_mesh_with(self._ptr, _path(path), desc, first), self.context)
+        del root  # the string the descriptor points to lived until here
         return first[0]
 
     def add_trimesh(self, mesh, albedo=None, normals=False):
@@ -1368,14 +1381,15 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                   samples=None, sampler=None, estimator=None, seed=None, albedo=None, layout=None, ldr=None,
                   precision="float", transport_precision="float", progress=None, messages=None,
                   target_error=None, min_samples=None, error_map=False, window="none", window_width=0.0,
-                  max_order=None, bake=None):
+                  max_order=None, bake=None, asset_root=None):
     """prt_homework_bake: the homework's bake policy (prt_homework.h), as `prt bake` runs it.
     Settings left None take the xml's value or the library's default; target_error and
     min_samples as in Scene.bake; error_map=True writes transport.prtt with its error map.
     order="auto" (with target_error) takes the smallest order whose truncation leaves the exit
     radiance of a sample of vertices within target_error of max_order's (default 16); a fixed
     order below a max_order given has its truncation error measured (docs/lighting.md section
-    4). window, window_width: the light's band window, as Context.project_file's.
+    4). window, window_width: the light's band window, as Context.project_file's. asset_root:
+    as Scene.load_mesh's, for the mesh (prt_homework_bake_desc.asset_root).
     Returns a dict: light ((order+1)^2, 3) float64, scene (committed), transport (geometric),
     radiance, files (the names written), error_map (whether transport.prtt has one),
     output_dir, vertex_count, bake_seconds, channels, type, stats (the bake's, as
@@ -1403,6 +1417,7 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                  window=_enum("window", window), window_width=_width(window_width),
                  max_order=0 if max_order is None else _index("max_order", max_order, 1, MAX_ORDER))
     desc.scene_xml, desc.mesh, desc.env, desc.output_dir = cstr(scene_xml), cstr(mesh), cstr(env), cstr(output_dir)
+    desc.asset_root = cstr(asset_root)
     given = {"type": None if type is None else _enum("type", type),
              "bounces": None if bounces is None else _index("bounces", bounces, 0, 64),
              "samples": None if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
