@@ -279,7 +279,7 @@ TEST_CASE("asset references: a glTF bake written as glTF reads the source under 
   prt_scene_destroy(scene);
 }
 
-TEST_CASE("asset references: prt bake refuses a buffer outside the mesh's folder; --asset-root allows it",
+TEST_CASE("asset references: prt bake refuses a buffer outside the mesh's folder, --asset-root allows it",
           "[cli][assets]") {
   Layout l;
   const std::string mesh = l.put("scene.gltf", gltf("../secret.bin"));
