@@ -145,7 +145,9 @@ add_executable(prt_cli cli/main.cpp cli/light.cpp cli/bake.cpp cli/rotate.cpp)
 target_include_directories(prt_cli PRIVATE cli)
 target_link_libraries(prt_cli PRIVATE prt prt_apps_common)
 target_compile_options(prt_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
-set_target_properties(prt_cli PROPERTIES OUTPUT_NAME prt)
+# One translation unit: CLI11 is header-only and its templates were compiled four times (a
+# fifth of a build's time); the files keep their own names apart (cli/common.hpp).
+set_target_properties(prt_cli PROPERTIES OUTPUT_NAME prt UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 
 include(GNUInstallDirs)
 install(TARGETS prt EXPORT prtTargets

@@ -1,62 +1,88 @@
 #!/bin/sh
-# Builds the whole test suite with AddressSanitizer + UndefinedBehaviorSanitizer
-# (-DPRT_SANITIZE=ON: -fsanitize=address,undefined -fno-omit-frame-pointer
-# -fno-sanitize-recover=undefined) in build-asan/ and runs ctest there. Any ASan report, any UB,
-# or a leak outside scripts/lsan.supp fails the run. BUILD=dir overrides the folder.
+# Builds the test suite and the libFuzzer targets with clang's AddressSanitizer +
+# UndefinedBehaviorSanitizer (-DPRT_SANITIZE=ON -DPRT_FUZZ=ON: -fsanitize=address,undefined
+# -fno-omit-frame-pointer -fno-sanitize-recover=undefined; prt_core also instrumented for
+# libFuzzer's coverage) in one tree, build-asan/, and runs the sanitized subset of the CTest
+# entries there. Any ASan report, any UB, or a leak outside scripts/lsan.supp fails the run.
+# scripts/fuzz-smoke.sh then runs the fuzz targets of the same tree (CI: BUILD=build-asan).
+# BUILD=dir overrides the folder, CC/CXX the compilers (clang; clang++).
 #
-# What the sanitizers are told, and why (docs/reliability.md):
+# What the sanitizers are told, and why (docs/reliability.md, section 5):
+#  * intercept_tls_get_addr=0: LeakSanitizer scans the dynamic TLS blocks that its
+#    __tls_get_addr interceptor records. Up to GCC 13 and LLVM 16 the interceptor takes a block
+#    for one with glibc 2.19's header when its address is 16 mod 4096, which since glibc 2.25 is
+#    a malloc coincidence, and then scans a garbage range: "Tracer caught signal 11" at exit,
+#    after every assertion passed (google/sanitizers#1322). That crashed CI twice and made a
+#    good change reverted. Without the interceptor no dynamic TLS is recorded, so the exit scan
+#    cannot crash this way. What it no longer scans: the TLS of dlopen()ed modules (PoCL, LLVM,
+#    Mesa). prt's own thread_locals are in the static TLS of libprt or of the test binary
+#    (loaded at start, not dlopen()ed), which LeakSanitizer still scans; so leaks of prt's code
+#    are still found (tests/test_misuse.cpp's deliberate leak check says so).
 #  * detect_leaks=1 with scripts/lsan.supp: when PoCL compiles a kernel (a cold POCL_CACHE_DIR,
-#    as in CI), PoCL and its LLVM leave allocations they never free (LSan: a direct leak from
-#    libpocl, indirect ones from libLLVM-15); the file suppresses leaks whose stacks reach those
+#    as in CI), PoCL and its LLVM leave allocations they never free (a direct leak from libpocl,
+#    indirect ones from libLLVM-15); the file suppresses leaks whose stacks reach those
 #    libraries only. With a warm cache nothing needs suppressing.
 #  * allocator_may_return_null=1: a request for terabytes (a test of an absurd size) must come
 #    back as std::bad_alloc -> PRT_ERROR_OUT_OF_MEMORY, as it does without ASan.
-#  * protect_shadow_gap=0: PoCL's pthread device maps memory where ASan's shadow gap is; with the
-#    gap protected, LeakSanitizer's exit-time thread scan can crash ("Tracer caught signal 11").
-#  * Three groups run apart, each for a stated reason:
+#  * protect_shadow_gap=0: PoCL's pthread device maps memory where ASan's shadow gap is.
+#  * What runs apart or not at all, each for a stated reason:
 #    - python_bindings loads the instrumented libprt into python3, which is not instrumented: it
-#      runs with the ASan runtime preloaded and leak checking off (CPython keeps its memory at
-#      exit). install_consumer is not run here: it builds a C program against the installed
-#      library with the system compiler, which a preloaded ASan runtime breaks (it reports the
-#      compiler's own allocations); it tests packaging, and `make test` runs it.
-#      python_distributed (prt.distributed on real `dask scheduler`/`dask worker` processes) is
-#      not run here: Dask's worker processes with a preloaded ASan runtime are not what it tests
-#      (its module skips itself where PRT_SANITIZE is set or LD_PRELOAD names an ASan runtime).
+#      runs with clang's ASan runtime preloaded and leak checking off (CPython keeps its memory
+#      at exit). install_consumer is not run here: it builds a C program against the installed
+#      library with the system compiler, which a preloaded ASan runtime breaks; it tests
+#      packaging, and `make test` runs it. python_distributed (Dask worker processes) is not run
+#      (its module skips itself where PRT_SANITIZE is set).
 #    - the renderers' tests (prt-render, prt-view: OpenGL through Mesa, under Xvfb) run with leak
 #      checking off: Mesa's drivers, dlopen()ed and unloaded at exit, keep allocations LSan can
 #      only show as "<unknown module>", so no suppression can name them. ASan and UBSan stay on.
+#    - NOT_AGAIN: entries that run code paths the rest of this subset already runs, on more
+#      data (docs/reliability.md lists what each covers): the numerical oracles that bake
+#      2^16-2^18 samples per vertex (35-45 s each under ASan; the smaller [accuracy] and
+#      [interreflect] tests run the same code), 10^7 samples on one triangle (the same bake
+#      loop as every shadowed test), the host-engine suite (the whole suite again on the host
+#      engine: its kernels' host twins are run by the [opencl] tests that compare the two),
+#      the golden tables under forced ISAs (the golden cases run once here) and the Python
+#      suite on the host engine (python_bindings runs the same bindings).
+#      `make test` runs them all.
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 BUILD=${BUILD:-build-asan}
 JOBS=${JOBS:-$(nproc)}
+CC=${CC:-clang}
+CXX=${CXX:-clang++}
+command -v "$CXX" >/dev/null 2>&1 || { echo "sanitize: $CXX not found (scripts/install-deps.sh test installs clang)" >&2; exit 1; }
 mkdir -p "$BUILD"
 echo '*' > "$BUILD/.gitignore"  # a build folder that git (and copies of the tree) ignore
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRT_SANITIZE=ON -DPRT_BUILD_BENCH=OFF >/dev/null
+CC=$CC CXX=$CXX cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRT_SANITIZE=ON -DPRT_FUZZ=ON \
+  -DPRT_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 BUILD=$(cd "$BUILD" && pwd)
 
 export POCL_CACHE_DIR="$BUILD/pocl-cache"
 mkdir -p "$POCL_CACHE_DIR"
-export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1:protect_shadow_gap=0:strict_string_checks=1"
+export ASAN_OPTIONS="detect_leaks=1:intercept_tls_get_addr=0:allocator_may_return_null=1:protect_shadow_gap=0:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-
-status=0
-# LSAN_DTLS: a test whose process LeakSanitizer cannot scan. GCC 12's LSan crashes at exit
-# ("Tracer caught signal 11" after "DTLS 10 at 0x...1839-0x...293b", a garbage range) on a
-# dlopen()ed module's dynamic TLS in glibc 2.36 when this process reads an OpenEXR file before
-# PoCL starts (the OpenCL runtime is made on first use). A crash of the leak checker itself, not
-# of prt: it runs with ASan and UBSan on and leak checking off.
-LSAN_DTLS="^prt light writes light.txt equal to the C API's projection\$"
 export PRT_SANITIZE=1  # tests/python/test_distributed.py skips itself
+
 SEPARATE='^(python_bindings|python_bindings_host|python_distributed|install_consumer|prt-render.*|prt-view.*|render .*)$'
-# HEAVY: the numerical oracles that bake 2^16-2^18 samples per vertex (docs/accuracy.md). They
-# run the code paths of the smaller [accuracy] and [interreflect] tests that stay here, and took
-# 35-45 s each under ASan (a third of this script); `make test` runs them.
-HEAVY='^(The error estimate is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum)$'
-(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$LSAN_DTLS|$HEAVY") || status=1
-(cd "$BUILD" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -R "$LSAN_DTLS") || status=1
+NOT_AGAIN='^(The error estimate is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum|extremes: 10\^7 samples.*|host_engine_suite|golden_isa_.*)$'
+status=0
+# The leak checker is on and sees prt's leaks under these options: the canary test leaks a
+# scene on purpose, and its run must fail with LeakSanitizer's report naming prt_scene_create.
+if (cd "$BUILD" && bin/prt_tests "[lsan-canary]" >"$BUILD/lsan-canary.log" 2>&1); then
+  echo "sanitize: the canary leak was not reported: LeakSanitizer is not checking" >&2
+  status=1
+elif grep -q 'ERROR: LeakSanitizer: detected memory leaks' "$BUILD/lsan-canary.log" &&
+     grep -q 'prt_scene_create' "$BUILD/lsan-canary.log"; then
+  echo "sanitize: LeakSanitizer reports the canary leak (prt_scene_create), as it must"
+else
+  echo "sanitize: the canary run failed without LeakSanitizer's report of it:" >&2
+  tail -n 30 "$BUILD/lsan-canary.log" >&2
+  status=1
+fi
+(cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$NOT_AGAIN") || status=1
 
 # The renderers' tests, leak checking off (Mesa).
 if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q 'Total Tests: [1-9]'); then
@@ -64,9 +90,8 @@ if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q
      ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*)$') || status=1
 fi
 
-# python3 hosting the instrumented library, with the runtime preloaded.
-ASAN_LIB=$(${CC:-cc} -print-file-name=libasan.so)
-UBSAN_LIB=$(${CC:-cc} -print-file-name=libubsan.so)
-(cd "$BUILD" && LD_PRELOAD="$ASAN_LIB $UBSAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-   ctest --output-on-failure -R '^(python_bindings|python_bindings_host)$') || status=1
+# python3 hosting the instrumented library, with clang's runtime (ASan with UBSan in it) preloaded.
+ASAN_LIB=$($CC -print-file-name=libclang_rt.asan-x86_64.so)
+(cd "$BUILD" && LD_PRELOAD="$ASAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
+   ctest --output-on-failure -R '^python_bindings$') || status=1
 exit $status

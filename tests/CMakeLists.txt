@@ -13,6 +13,20 @@ target_compile_definitions(prt_tests PRIVATE
 # The public API is tested through the shared library's symbols, compiled in statically here
 # so that internal units can be tested from the same binary.
 target_sources(prt_tests PRIVATE $<TARGET_OBJECTS:prt_api>)
+# The tests' own code is compiled unoptimised: it calls the library, whose code (prt_core,
+# prt_api) keeps the build's optimisation, and -O0 compiles a test file 6x faster than -O3
+# (test_misuse.cpp: 3.3 s against 19.4 s), a third of a build. Under the sanitizers it is not
+# instrumented either: ASan and UBSan check the library's code, which is what the suite tests
+# (the allocator is ASan's all the same, so leaks and bad frees of prt's memory are found).
+# Catch2's header is precompiled once for every file but main.cpp, Catch's runner, which
+# defines CATCH_CONFIG_RUNNER before including it (and, all of Catch's implementation, was the
+# slowest file of a build: 129 s under clang's sanitizers at -O2).
+target_compile_options(prt_tests PRIVATE -O0 -g0)
+if(PRT_SANITIZE)
+  target_compile_options(prt_tests PRIVATE -fno-sanitize=all)
+endif()
+target_precompile_headers(prt_tests PRIVATE <catch2/catch.hpp> <string> <vector>)
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 add_dependencies(prt_tests prt_cli)
 
 set(PRT_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
@@ -53,7 +67,10 @@ endforeach()
 # A C99 compile test of the public header, as a C program linked against the shared library.
 add_executable(header_c99 header_c99.c)
 target_link_libraries(header_c99 PRIVATE prt)
-set_target_properties(header_c99 PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+# Compiled as C99, linked by the C++ driver: under clang's sanitizers the instrumented C++
+# library needs UBSan's C++ runtime (vptr and function-type checks) and libstdc++'s type
+# info, which the C driver does not link.
+set_target_properties(header_c99 PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF LINKER_LANGUAGE CXX)
 target_compile_options(header_c99 PRIVATE -Wall -Wextra -pedantic -Werror -Wno-missing-field-initializers)
 add_test(NAME header_c99 COMMAND header_c99)
 set_tests_properties(header_c99 PROPERTIES ENVIRONMENT "${PRT_TEST_ENV}")

@@ -50,7 +50,9 @@ void copy_out(const std::vector<double>& v, double* out) { std::memcpy(out, v.da
 extern "C" {
 
 PRT_API const char* prt_status_string(prt_status status) {
-  switch (status) {
+  // Any int may come from C: read as one, never loaded as the enum (boundary.hpp, enum_int;
+  // clang's UBSan caught the switch loading 999 and -1).
+  switch (prt::api::enum_int(status)) {
     case PRT_OK: return "PRT_OK";
     case PRT_ERROR_INVALID_ARGUMENT: return "PRT_ERROR_INVALID_ARGUMENT";
     case PRT_ERROR_OUT_OF_MEMORY: return "PRT_ERROR_OUT_OF_MEMORY";
