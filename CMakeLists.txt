@@ -14,7 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-option(PRT_BUILD_TESTS "Build the tests" ON)
+option(PRT_BUILD_TESTS "Build the tests (needs Catch2 2: Debian's catch2)" ON)
 option(PRT_BUILD_BENCH "Build the benchmarks" ON)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer over everything (library, CLI, tests, bench);
@@ -148,9 +148,17 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/prtConfigVersion.cmake COMP
 install(FILES ${CMAKE_BINARY_DIR}/prtConfig.cmake ${CMAKE_BINARY_DIR}/prtConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/prt)
 
+# Without Catch2 the library, the tools and the renderers still configure and build: `make demo`
+# installs only what they need (scripts/install-deps.sh demo). `make test` installs Catch2 and
+# configures again; its ctest fails (--no-tests=error) rather than pass with no test built.
 if(PRT_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
+  find_package(Catch2 2 QUIET)
+  if(Catch2_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(WARNING "Catch2 2 not found (Debian: catch2, which `make test` installs): the tests are not built")
+  endif()
 endif()
 if(PRT_BUILD_BENCH)
   add_subdirectory(bench)

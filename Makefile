@@ -1,15 +1,20 @@
 # The two commands of the README: `make demo` and `make test`. Both install what is missing
 # (Debian 12, as root or through sudo), configure and build with CMake into build/, then run.
+# `make demo` installs and builds only what scripts/demo.sh runs (scripts/install-deps.sh demo);
+# `make test` adds the tests, the sanitizer, valgrind and fuzz tools and the Python test packages.
 BUILD ?= build
 JOBS ?= $(shell nproc)
 export POCL_CACHE_DIR ?= $(CURDIR)/$(BUILD)/pocl-cache
+# What scripts/demo.sh runs: the tool (bin/prt) and the headless renderer (bin/prt-render), with
+# libprt under them; not the tests, the benchmarks or prt-view.
+DEMO_TARGETS = prt_cli prt_render
 
 .PHONY: all build deps test demo bench clean
 
 all: build
 
 deps:
-	@scripts/install-deps.sh
+	@scripts/install-deps.sh test
 
 $(BUILD)/CMakeCache.txt:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -17,15 +22,24 @@ $(BUILD)/CMakeCache.txt:
 build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
+# Configured again every time: a build/ that `make demo` configured first had no Catch2 (so no
+# tests) and no GLFW (so no prt-view); CMake looks again for what it did not find.
 test: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRT_BUILD_TESTS=ON
 	@$(MAKE) --no-print-directory build
 	@mkdir -p $(POCL_CACHE_DIR)
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
 
-demo: deps
-	@$(MAKE) --no-print-directory build
-	@mkdir -p $(POCL_CACHE_DIR)
-	@scripts/demo.sh $(BUILD)
+# Says how long each part took (install, build, run) and the load average it ran under.
+demo:
+	@set -e; t0=$$(date +%s); \
+	scripts/install-deps.sh demo; t1=$$(date +%s); \
+	$(MAKE) --no-print-directory $(BUILD)/CMakeCache.txt; \
+	cmake --build $(BUILD) -j $(JOBS) --target $(DEMO_TARGETS); t2=$$(date +%s); \
+	mkdir -p $(POCL_CACHE_DIR); \
+	scripts/demo.sh $(BUILD); t3=$$(date +%s); \
+	echo "make demo: $$((t3 - t0)) s: install $$((t1 - t0)) s, build $$((t2 - t1)) s, run $$((t3 - t2)) s" \
+	     "(load average $$(cut -d' ' -f1-3 /proc/loadavg), $$(nproc) cores)"
 
 bench: deps
 	@$(MAKE) --no-print-directory build
