@@ -22,7 +22,7 @@ from conftest import REPO, STUDIO, TEST_DATA, read_bytes
 
 if os.environ.get("PRT_SANITIZE") or "asan" in os.environ.get("LD_PRELOAD", ""):
     pytest.skip("Dask worker processes are not run under the sanitizers (scripts/sanitize.sh)", allow_module_level=True)
-distributed = pytest.importorskip("distributed")
+distributed = pytest.importorskip("distributed", reason="prt.distributed needs dask.distributed (pip install \"dask[distributed]\")")
 import prt.distributed  # noqa: E402
 
 pytestmark = pytest.mark.dask

@@ -8,10 +8,13 @@ import subprocess
 
 import numpy as np
 import pytest
-import trimesh
 
 import prt
 from conftest import BUNNY, STUDIO, TEST_DATA
+
+# Every test here reads the written asset back with trimesh, an optional dependency: without it
+# the module is skipped, not a collection error (pip install "./bindings/python[test]").
+trimesh = pytest.importorskip("trimesh", reason="trimesh reads the glTF back (pip install trimesh)")
 
 
 def glb_json(path):
@@ -63,9 +66,10 @@ def test_write_gltf_matches_the_transport_bit_for_bit(tmp_path, ctx):
 
 
 def test_prt_bake_gltf_writes_it_with_the_other_outputs(tmp_path):
-    cli = os.environ.get("PRT_CLI")
-    if not cli:
-        pytest.skip("PRT_CLI is not set (ctest sets it)")
+    # The tool beside the library when PRT_CLI (which ctest sets) is not, as conftest's cli: a bare
+    # `pytest tests/python` runs this too.
+    cli = os.environ.get("PRT_CLI") or os.path.join(os.path.dirname(os.path.dirname(prt.library_path)), "bin", "prt")
+    assert os.access(cli, os.X_OK), "set PRT_CLI to the command-line tool (%s is not there)" % cli
     cornell = os.path.join(TEST_DATA, "meshes", "cornell_box.obj")
     out = tmp_path / "out"
     r = subprocess.run([cli, "bake", "--mesh", cornell, "--env", STUDIO, "--type", "interreflected", "--bounces", "1",

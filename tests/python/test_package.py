@@ -5,10 +5,14 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from conftest import REPO
 
 
 def test_the_package_carries_every_header_and_imports(tmp_path):
+    # A venv of Python 3.12 or later has no setuptools unless asked ([test] brings it).
+    pytest.importorskip("setuptools", reason="setup.py needs setuptools (pip install setuptools)")
     env = {k: v for k, v in os.environ.items() if k not in ("PRT_LIBRARY", "PRT_INCLUDE")}
     target = tmp_path / "site"
     # What pip runs for a source install (setup.py's build_py copies the library and headers),
