@@ -165,6 +165,14 @@ if(PRT_BUILD_BENCH)
 endif()
 add_subdirectory(examples/render)
 
+# What `make demo` builds: the two programs scripts/demo.sh runs, as one target, so that make
+# compiles their sources side by side (`--target a b` builds one target after the other).
+add_custom_target(prt_demo)
+add_dependencies(prt_demo prt_cli)
+if(TARGET prt_render)
+  add_dependencies(prt_demo prt_render)
+endif()
+
 # libFuzzer targets for the parsers (clang only; fuzz/CMakeLists.txt instruments prt_core).
 option(PRT_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 if(PRT_FUZZ)

@@ -6,8 +6,8 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 export POCL_CACHE_DIR ?= $(CURDIR)/$(BUILD)/pocl-cache
 # What scripts/demo.sh runs: the tool (bin/prt) and the headless renderer (bin/prt-render), with
-# libprt under them; not the tests, the benchmarks or prt-view.
-DEMO_TARGETS = prt_cli prt_render
+# libprt under them; not the tests, the benchmarks or prt-view (CMake's target prt_demo).
+DEMO_TARGETS = prt_demo
 
 .PHONY: all build deps test demo bench clean
 
