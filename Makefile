@@ -30,11 +30,12 @@ test: deps
 	@mkdir -p $(POCL_CACHE_DIR)
 	cd $(BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
 
-# Says how long each part took (install, build, run) and the load average it ran under.
+# Says how long each part took (install, build, run) and the load average it ran under. Configured
+# every time too, so that a build/ from before prt_demo existed learns it.
 demo:
 	@set -e; t0=$$(date +%s); \
 	scripts/install-deps.sh demo; t1=$$(date +%s); \
-	$(MAKE) --no-print-directory $(BUILD)/CMakeCache.txt; \
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release; \
 	cmake --build $(BUILD) -j $(JOBS) --target $(DEMO_TARGETS); t2=$$(date +%s); \
 	mkdir -p $(POCL_CACHE_DIR); \
 	scripts/demo.sh $(BUILD); t3=$$(date +%s); \
