@@ -23,9 +23,10 @@ build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 # Configured again every time: a build/ that `make demo` configured first had no Catch2 (so no
-# tests) and no GLFW (so no prt-view); CMake looks again for what it did not find.
+# tests) and no GLFW (so no prt-view); CMake looks again for what it did not find. No build type
+# is given: a new build/ is Release (CMakeLists.txt), an existing one keeps its own.
 test: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRT_BUILD_TESTS=ON
+	cmake -S . -B $(BUILD) -DPRT_BUILD_TESTS=ON
 	@$(MAKE) --no-print-directory build
 	@mkdir -p $(POCL_CACHE_DIR)
 	cd $(BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
@@ -35,7 +36,7 @@ test: deps
 demo:
 	@set -e; t0=$$(date +%s); \
 	scripts/install-deps.sh demo; t1=$$(date +%s); \
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release; \
+	cmake -S . -B $(BUILD); \
 	cmake --build $(BUILD) -j $(JOBS) --target $(DEMO_TARGETS); t2=$$(date +%s); \
 	mkdir -p $(POCL_CACHE_DIR); \
 	scripts/demo.sh $(BUILD); t3=$$(date +%s); \
