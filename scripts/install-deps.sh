@@ -32,12 +32,19 @@ missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
+# dpkg's --force-unsafe-io: no fsync per unpacked file. On a fresh machine the demo's ~380
+# packages took 140 s to install with it off and 63 s with it on (13-18 s of that is download),
+# the largest part of `make demo`. The cost: a crash or power cut during the install can leave
+# zero-length files in the packages being installed (reinstall them). PRT_APT_SAFE_IO=1 keeps
+# dpkg's safe default.
+UNSAFE_IO="-o Dpkg::Options::=--force-unsafe-io"
+[ "${PRT_APT_SAFE_IO:-0}" = 1 ] && UNSAFE_IO=""
 if [ -n "$missing" ]; then
   echo "Installing:$missing"
   SUDO=""
   [ "$(id -u)" -ne 0 ] && SUDO=sudo
   $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get $UNSAFE_IO install -y -qq --no-install-recommends $missing
 fi
 [ "$WHAT" = demo ] && exit 0
 
