@@ -15,7 +15,7 @@ endif()
 
 set(PRT_FUZZ_SANITIZERS address,undefined)
 target_compile_options(prt_core PRIVATE -fsanitize=fuzzer-no-link,${PRT_FUZZ_SANITIZERS}
-                       -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+                       -fno-omit-frame-pointer -fno-sanitize-recover=undefined -gline-tables-only)
 target_link_options(prt_core INTERFACE -fsanitize=${PRT_FUZZ_SANITIZERS})
 
 # Every executable that links prt_core's instrumented objects, directly or through the shared
@@ -39,7 +39,7 @@ set(PRT_FUZZ_TARGETS fuzz_mesh fuzz_gltf fuzz_exr fuzz_hdr fuzz_ldr fuzz_xml fuz
 foreach(t ${PRT_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE prt_core)
-  target_compile_options(${t} PRIVATE -fsanitize=fuzzer,${PRT_FUZZ_SANITIZERS} -g)
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer,${PRT_FUZZ_SANITIZERS} -gline-tables-only)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer,${PRT_FUZZ_SANITIZERS})
 endforeach()
 add_custom_target(prt_fuzz_all DEPENDS ${PRT_FUZZ_TARGETS})

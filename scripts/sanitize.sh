@@ -54,8 +54,11 @@ CXX=${CXX:-clang++}
 command -v "$CXX" >/dev/null 2>&1 || { echo "sanitize: $CXX not found (scripts/install-deps.sh test installs clang)" >&2; exit 1; }
 mkdir -p "$BUILD"
 echo '*' > "$BUILD/.gitignore"  # a build folder that git (and copies of the tree) ignore
+# -O1 (ASan's own advice) with line tables only: stack traces keep file:line, and the tree
+# builds in about half the time of -O2 -g.
 CC=$CC CXX=$CXX cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRT_SANITIZE=ON -DPRT_FUZZ=ON \
-  -DPRT_BUILD_BENCH=OFF >/dev/null
+  -DPRT_BUILD_BENCH=OFF "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 BUILD=$(cd "$BUILD" && pwd)
 

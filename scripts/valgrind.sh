@@ -17,7 +17,7 @@ export POCL_CACHE_DIR=${POCL_CACHE_DIR:-$(cd "$BUILD" && pwd)/pocl-cache}
 mkdir -p "$POCL_CACHE_DIR"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-mkdir -p "$TMP/warm" "$TMP/shadowed" "$TMP/inter" "$TMP/x"
+mkdir -p "$TMP/warm" "$TMP/shadowed" "$TMP/inter" "$TMP/x" "$TMP/x4" "$TMP/x5"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nv 0 0 -0.5\nv 2 0 -0.5\nv 0 2 -0.5\nf 5 6 7\n' >"$TMP/tet.obj"
 HDR=$ROOT/tests/data/env/forest_posx.hdr
 BAD=$ROOT/tests/data/malformed
@@ -29,36 +29,53 @@ BAD=$ROOT/tests/data/malformed
 
 status=0
 n=0
-# vg EXPECTED_EXIT ARGS...: runs prt under memcheck; the tool's own exit code must be EXPECTED_EXIT.
+JOBS=${JOBS:-$(nproc)}
+running=0
+# vg EXPECTED_EXIT ARGS...: runs prt under memcheck, JOBS runs at a time (memcheck is one
+# thread); the tool's own exit code must be EXPECTED_EXIT. Results are read in order at the end.
 vg() {
   expect=$1
   shift
   n=$((n + 1))
-  log="$TMP/vg$n.log"
-  set +e
-  valgrind --tool=memcheck --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
-    --show-leak-kinds=definite --num-callers=30 --suppressions="$ROOT/scripts/valgrind.supp" \
-    --log-file="$log" "$PRT" "$@" >"$TMP/out$n.txt" 2>&1
-  rc=$?
-  set -e
-  errors=$(sed -n 's/.*ERROR SUMMARY: \([0-9]*\) errors.*/\1/p' "$log" | tail -1)
-  if [ "$rc" = "$expect" ] && [ "${errors:-1}" = 0 ]; then
-    echo "ok   prt $* (exit $rc, 0 memcheck errors)"
-  else
-    echo "FAIL prt $* (exit $rc, expected $expect; ${errors:-?} memcheck errors)"
-    cat "$log"
-    status=1
+  (
+    log="$TMP/vg$n.log"
+    set +e
+    valgrind --tool=memcheck --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+      --show-leak-kinds=definite --num-callers=30 --suppressions="$ROOT/scripts/valgrind.supp" \
+      --log-file="$log" "$PRT" "$@" >"$TMP/out$n.txt" 2>&1
+    rc=$?
+    errors=$(sed -n 's/.*ERROR SUMMARY: \([0-9]*\) errors.*/\1/p' "$log" | tail -1)
+    if [ "$rc" = "$expect" ] && [ "${errors:-1}" = 0 ]; then
+      echo "ok   prt $* (exit $rc, 0 memcheck errors)" >"$TMP/result$n"
+    else
+      { echo "FAIL prt $* (exit $rc, expected $expect; ${errors:-?} memcheck errors)"; cat "$log"; } >"$TMP/result$n"
+    fi
+  ) &
+  running=$((running + 1))
+  if [ "$running" -ge "$JOBS" ]; then
+    wait
+    running=0
   fi
 }
 vg 0 light "$HDR" --order 4 -o "$TMP/light.txt"
 vg 0 bake --mesh "$TMP/tet.obj" --env "$HDR" --type shadowed --samples 16 -o "$TMP/shadowed"
 vg 0 bake --mesh "$TMP/tet.obj" --env "$HDR" --type interreflection --bounces 1 --samples 8 -o "$TMP/inter"
-vg 1 light /no/such/environment.hdr -o "$TMP/x.txt"
-vg 1 light "$BAD/exr_truncated.exr" -o "$TMP/x.txt"
-vg 1 light "$BAD/hdr_zero_run.hdr" -o "$TMP/x.txt"
-vg 1 bake --mesh "$BAD/ply_garbage_header.ply" --env "$HDR" -o "$TMP/x"
-vg 1 bake --mesh "$BAD/off_fuzz_no_counts.off" --env "$HDR" -o "$TMP/x"
+vg 1 light /no/such/environment.hdr -o "$TMP/x1.txt"
+vg 1 light "$BAD/exr_truncated.exr" -o "$TMP/x2.txt"
+vg 1 light "$BAD/hdr_zero_run.hdr" -o "$TMP/x3.txt"
+vg 1 bake --mesh "$BAD/ply_garbage_header.ply" --env "$HDR" -o "$TMP/x4"
+vg 1 bake --mesh "$BAD/off_fuzz_no_counts.off" --env "$HDR" -o "$TMP/x5"
 vg 1 bake "$BAD/xml_bad_type.prt.xml"
-vg 1 rotate "$BAD/light_nan.txt" --axis 0,1,0 --angle 90 -o "$TMP/x.txt"
-vg 1 light "$HDR" --order 99 -o "$TMP/x.txt"
+vg 1 rotate "$BAD/light_nan.txt" --axis 0,1,0 --angle 90 -o "$TMP/x6.txt"
+vg 1 light "$HDR" --order 99 -o "$TMP/x7.txt"
+wait
+ok=0
+bad=0
+i=1
+while [ "$i" -le "$n" ]; do
+  cat "$TMP/result$i"
+  if grep -q '^ok ' "$TMP/result$i"; then ok=$((ok + 1)); else bad=$((bad + 1)); status=1; fi
+  i=$((i + 1))
+done
+echo "valgrind: $ok passed, $bad failed"
 exit $status

@@ -39,8 +39,13 @@ catch_discover_tests(prt_tests
 
 # The whole suite but the tests about OpenCL itself ([opencl]: kernels against the host engine,
 # PoCL failures, device listing, golden hashes of PoCL's float bits) on the host reference
-# engine: PRT_DEVICE=host must pass everything else.
-add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+# engine: PRT_DEVICE=host must pass everything else. Left out as well, because they would run
+# exactly what the default run does (no engine in them, or one the default run already checks
+# on the same data): [sh] and [rotate] (SH math on the host, no engine), [render] (the
+# renderers: their bakes are the [bake] tests'), the [oracle]s and the 10^7-sample extreme
+# (the estimators' statistics, engine-independent; 17 s and 13 s here). 230 of 273 cases.
+add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[oracle]~[render]~\"extremes: 10^7*\""
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
 
 # The golden table under every ISA (issue 22 §1): Embree's intersectors forced to SSE4.2, AVX2 or
