@@ -26,12 +26,13 @@
 #    back as std::bad_alloc -> PRT_ERROR_OUT_OF_MEMORY, as it does without ASan.
 #  * protect_shadow_gap=0: PoCL's pthread device maps memory where ASan's shadow gap is.
 #  * What runs apart or not at all, each for a stated reason:
-#    - python_bindings loads the instrumented libprt into python3, which is not instrumented: it
-#      runs with clang's ASan runtime preloaded and leak checking off (CPython keeps its memory
-#      at exit). install_consumer is not run here: it builds a C program against the installed
-#      library with the system compiler, which a preloaded ASan runtime breaks; it tests
-#      packaging, and `make test` runs it. python_distributed (Dask worker processes) is not run
-#      (its module skips itself where PRT_SANITIZE is set).
+#    - The Python suites (python_bindings, python_bindings_host, python_distributed) are not run
+#      here: python3 is not instrumented, so the library would need clang's shared ASan runtime
+#      preloaded, and the CLI processes the tests start (linked with clang's static runtime)
+#      then refuse to run ("linked against incompatible ASan runtimes"). The bindings call the
+#      same C entry points the C++ suite calls here; `make test` runs them. install_consumer
+#      (a C program built against the installed library by the system compiler) tests
+#      packaging, and `make test` runs it.
 #    - the renderers' tests (prt-render, prt-view: OpenGL through Mesa, under Xvfb) run with leak
 #      checking off: Mesa's drivers, dlopen()ed and unloaded at exit, keep allocations LSan can
 #      only show as "<unknown module>", so no suppression can name them. ASan and UBSan stay on.
@@ -44,7 +45,9 @@
 #      the golden tables under forced ISAs (the golden cases run once here) and the Python
 #      suite on the host engine (python_bindings runs the same bindings).
 #      `make test` runs them all.
+# `sanitize.sh build` only configures and builds the tree (CI starts it beside `make test`).
 set -eu
+MODE=${1:-all}
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 BUILD=${BUILD:-build-asan}
@@ -60,6 +63,7 @@ CC=$CC CXX=$CXX cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRT_S
   -DPRT_BUILD_BENCH=OFF "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
+[ "$MODE" = build ] && exit 0
 BUILD=$(cd "$BUILD" && pwd)
 
 export POCL_CACHE_DIR="$BUILD/pocl-cache"
@@ -93,8 +97,4 @@ if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q
      ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*)$') || status=1
 fi
 
-# python3 hosting the instrumented library, with clang's runtime (ASan with UBSan in it) preloaded.
-ASAN_LIB=$($CC -print-file-name=libclang_rt.asan-x86_64.so)
-(cd "$BUILD" && LD_PRELOAD="$ASAN_LIB" ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-   ctest --output-on-failure -R '^python_bindings$') || status=1
 exit $status
