@@ -61,12 +61,14 @@ echo '*' > "$BUILD/.gitignore"  # a build folder that git (and copies of the tre
 # builds in about half the time of -O2 -g.
 CC=$CC CXX=$CXX cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRT_SANITIZE=ON -DPRT_FUZZ=ON \
   -DPRT_BUILD_BENCH=OFF "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" >/dev/null
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  "-DPRT_POCL_CACHE_DIR=${POCL_CACHE_DIR:-$(cd "$BUILD" && pwd)/pocl-cache}" >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 [ "$MODE" = build ] && exit 0
 BUILD=$(cd "$BUILD" && pwd)
 
-export POCL_CACHE_DIR="$BUILD/pocl-cache"
+# PoCL's kernel cache: POCL_CACHE_DIR when set (CI: the Release tree's, warm), else the tree's own.
+export POCL_CACHE_DIR="${POCL_CACHE_DIR:-$BUILD/pocl-cache}"
 mkdir -p "$POCL_CACHE_DIR"
 export ASAN_OPTIONS="detect_leaks=1:intercept_tls_get_addr=0:allocator_may_return_null=1:protect_shadow_gap=0:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"

@@ -6,6 +6,13 @@
 # scripts/valgrind.supp. BUILD=dir picks the build (default build/, built here if needed).
 # The kernels are compiled once outside valgrind first, so that PoCL's LLVM does not run under
 # it (much slower, and its own allocations are not prt's).
+# Eight runs (2026-12: from eleven): memcheck has reported nothing in any CI run so far
+# (docs/reliability.md section 9); what it alone finds is a read of uninitialised memory, so it
+# keeps the runs that go through prt's main paths (projection, shadowed and interreflected
+# bakes) and one error path per front door (missing file, malformed mesh, prt.xml, light.txt,
+# option). The three malformed files it dropped (truncated EXR, corrupt HDR run, OFF without
+# counts) are read under ASan + UBSan by the malformed corpus and by fuzz_exr, fuzz_hdr and
+# fuzz_mesh from seeds of their own.
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -61,10 +68,7 @@ vg 0 light "$HDR" --order 4 -o "$TMP/light.txt"
 vg 0 bake --mesh "$TMP/tet.obj" --env "$HDR" --type shadowed --samples 16 -o "$TMP/shadowed"
 vg 0 bake --mesh "$TMP/tet.obj" --env "$HDR" --type interreflection --bounces 1 --samples 8 -o "$TMP/inter"
 vg 1 light /no/such/environment.hdr -o "$TMP/x1.txt"
-vg 1 light "$BAD/exr_truncated.exr" -o "$TMP/x2.txt"
-vg 1 light "$BAD/hdr_zero_run.hdr" -o "$TMP/x3.txt"
 vg 1 bake --mesh "$BAD/ply_garbage_header.ply" --env "$HDR" -o "$TMP/x4"
-vg 1 bake --mesh "$BAD/off_fuzz_no_counts.off" --env "$HDR" -o "$TMP/x5"
 vg 1 bake "$BAD/xml_bad_type.prt.xml"
 vg 1 rotate "$BAD/light_nan.txt" --axis 0,1,0 --angle 90 -o "$TMP/x6.txt"
 vg 1 light "$HDR" --order 99 -o "$TMP/x7.txt"

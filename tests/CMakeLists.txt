@@ -29,7 +29,11 @@ target_precompile_headers(prt_tests PRIVATE <catch2/catch.hpp> <string> <vector>
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 add_dependencies(prt_tests prt_cli)
 
-set(PRT_TEST_ENV "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+# PoCL's kernel cache for the tests: the build's own by default. scripts/sanitize.sh in CI points
+# it at the Release tree's, which `make test` has just filled (the same PoCL, device, kernels
+# and options give the same binaries), so the sanitized run compiles no kernel again.
+set(PRT_POCL_CACHE_DIR "${CMAKE_BINARY_DIR}/pocl-cache" CACHE PATH "PoCL's kernel cache for the tests")
+set(PRT_TEST_ENV "POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR}")
 # Test names must not contain ';' (CTest splits on it); -w NoTests fails a name that matches
 # nothing instead of passing it silently.
 catch_discover_tests(prt_tests
@@ -106,17 +110,17 @@ if(Python3_FOUND)
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings PROPERTIES
-    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+    ENVIRONMENT "POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
   # The same on the host engine, but the tests marked opencl.
   add_test(NAME python_bindings_host
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not opencl and not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings_host PROPERTIES
-    ENVIRONMENT "PRT_DEVICE=host;POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
+    ENVIRONMENT "PRT_DEVICE=host;POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
   # prt.distributed on a real Dask cluster of local processes (skipped without dask.distributed,
   # which scripts/install-deps.sh installs).
   add_test(NAME python_distributed
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m dask ${CMAKE_SOURCE_DIR}/tests/python/test_distributed.py)
   set_tests_properties(python_distributed PROPERTIES
-    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    ENVIRONMENT "POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}"
     TIMEOUT 300)
 endif()
