@@ -178,6 +178,18 @@ if(PRT_BUILD_BENCH)
 endif()
 add_subdirectory(examples/render)
 
+# Under the sanitizers the front ends and Debian's tinygltf compile unoptimised: their work is
+# parsing arguments and JSON, the library's hot paths keep the tree's -O1, and CLI11's and
+# tinygltf's templates at -O1 under ASan were a quarter of the sanitized tree's build.
+if(PRT_SANITIZE)
+  foreach(t prt_cli prt_apps_common prt_render_common prt_render_image prt_render prt_view)
+    if(TARGET ${t})
+      target_compile_options(${t} PRIVATE -O0)
+    endif()
+  endforeach()
+  set_property(SOURCE lib/mesh/tinygltf_impl.cpp APPEND PROPERTY COMPILE_OPTIONS -O0)
+endif()
+
 # What `make demo` builds: the two programs scripts/demo.sh runs, as one target, so that make
 # compiles their sources side by side (`--target a b` builds one target after the other).
 add_custom_target(prt_demo)

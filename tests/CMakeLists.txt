@@ -53,24 +53,19 @@ add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[orac
 set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
 
 # The golden table under every ISA (issue 22 §1): Embree's intersectors forced to SSE4.2, AVX2 or
-# AVX-512 (PRT_EMBREE_ISA, read in lib/trace only) and PoCL's kernel compiler to the matching
-# CPU (its kernel library variant and LLVM CPU name), each with a kernel cache of its own. The
-# table is one for all (tests/test_golden.cpp); an ISA this CPU lacks makes prt_tests exit 77,
-# which CTest reports as skipped.
+# AVX-512 (PRT_EMBREE_ISA, read in lib/trace only). Under SSE4.2 PoCL's kernel compiler is forced
+# down too (its SSE4.1 kernel library and LLVM CPU nehalem: no FMA, which is what FP contraction
+# changed), with a kernel cache of its own; above it PoCL compiles for this CPU as in every other
+# test (the default run is PoCL's best ISA here). The table is one for all
+# (tests/test_golden.cpp); an ISA this CPU lacks makes prt_tests exit 77, which CTest reports as
+# skipped.
 foreach(isa sse4.2 avx2 avx512)
+  set(env "${PRT_TEST_ENV};PRT_EMBREE_ISA=${isa}")
   if(isa STREQUAL "sse4.2")
-    set(pocl_lib sse41)
-    set(pocl_cpu nehalem)
-  elseif(isa STREQUAL "avx2")
-    set(pocl_lib avx2)
-    set(pocl_cpu haswell)
-  else()
-    set(pocl_lib avx512)
-    set(pocl_cpu skylake-avx512)
+    set(env "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache-${isa};PRT_EMBREE_ISA=${isa};POCL_KERNELLIB_NAME=sse41;POCL_LLVM_CPU_NAME=nehalem")
   endif()
   add_test(NAME golden_isa_${isa} COMMAND prt_tests "[golden]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77
-    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache-${isa};PRT_EMBREE_ISA=${isa};POCL_KERNELLIB_NAME=${pocl_lib};POCL_LLVM_CPU_NAME=${pocl_cpu}")
+  set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${env}")
 endforeach()
 
 # A C99 compile test of the public header, as a C program linked against the shared library.

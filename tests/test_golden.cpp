@@ -9,8 +9,8 @@
 // kernels contract no multiply-add (kernels/common.cl), and a closest hit's barycentrics are
 // prt's own, with ties at edges and vertices given to a canonical triangle (lib/trace). CTest
 // runs these cases under every ISA this CPU has (golden_isa_sse4.2, _avx2, _avx512: Embree
-// forced by PRT_EMBREE_ISA, PoCL by POCL_KERNELLIB_NAME and POCL_LLVM_CPU_NAME) against this
-// one table. The failure names every output that differs.
+// forced by PRT_EMBREE_ISA; under SSE4.2 PoCL too, by POCL_KERNELLIB_NAME and
+// POCL_LLVM_CPU_NAME) against this one table. The failure names every output that differs.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
