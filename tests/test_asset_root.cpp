@@ -82,22 +82,29 @@ struct Loaded {
   float albedo0 = 0;  // vertex 0's red albedo (0 when it has none)
 };
 
-Loaded load(prt_context* ctx, const std::string& path) {
+// Loads `path` through prt_scene_load_mesh (root NULL and !with) or prt_scene_load_mesh_with
+// with `root` as the asset root.
+Loaded load_mesh(prt_context* ctx, const std::string& path, const char* root, bool with) {
   prt_scene* scene = nullptr;
   REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
   Loaded r;
-  r.status = prt_scene_load_mesh(scene, path.c_str(), nullptr);
+  prt_mesh_load_desc d = {sizeof d};
+  d.asset_root = root;
+  r.status = with ? prt_scene_load_mesh_with(scene, path.c_str(), &d, nullptr)
+                  : prt_scene_load_mesh(scene, path.c_str(), nullptr);
   r.message = prt_last_error(ctx);
   REQUIRE(prt_scene_vertex_count(scene, &r.vertices) == PRT_OK);
   if (r.status == PRT_OK) {
-    prt_scene_data d = {sizeof d};
-    REQUIRE(prt_scene_get_data(scene, &d) == PRT_OK);
-    r.x1 = d.positions[3];
-    r.albedo0 = d.has_albedo[0] ? d.albedo[0] : 0.0f;
+    prt_scene_data sd = {sizeof sd};
+    REQUIRE(prt_scene_get_data(scene, &sd) == PRT_OK);
+    r.x1 = sd.positions[3];
+    r.albedo0 = sd.has_albedo[0] ? sd.albedo[0] : 0.0f;
   }
   prt_scene_destroy(scene);
   return r;
 }
+
+Loaded load(prt_context* ctx, const std::string& path) { return load_mesh(ctx, path, nullptr, false); }
 
 #define CHECK_REFUSED(r, uri_text)                                                          \
   do {                                                                                      \
@@ -183,22 +190,7 @@ TEST_CASE("asset references: relative references inside the folder still load", 
 namespace {
 
 Loaded load_with(prt_context* ctx, const std::string& path, const char* root) {
-  prt_scene* scene = nullptr;
-  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
-  Loaded r;
-  prt_mesh_load_desc d = {sizeof d};
-  d.asset_root = root;
-  r.status = prt_scene_load_mesh_with(scene, path.c_str(), &d, nullptr);
-  r.message = prt_last_error(ctx);
-  REQUIRE(prt_scene_vertex_count(scene, &r.vertices) == PRT_OK);
-  if (r.status == PRT_OK) {
-    prt_scene_data sd = {sizeof sd};
-    REQUIRE(prt_scene_get_data(scene, &sd) == PRT_OK);
-    r.x1 = sd.positions[3];
-    r.albedo0 = sd.has_albedo[0] ? sd.albedo[0] : 0.0f;
-  }
-  prt_scene_destroy(scene);
-  return r;
+  return load_mesh(ctx, path, root, true);
 }
 
 }  // namespace
