@@ -86,9 +86,7 @@ add_library(prt_core STATIC
   lib/mesh/gltf_access.cpp
   lib/mesh/gltf_files.cpp
   lib/mesh/tinygltf_impl.cpp
-  lib/io/homework_xml.cpp
   lib/io/light_txt.cpp
-  lib/io/transport_txt.cpp
   lib/io/prtt.cpp
   lib/io/gltf_write.cpp
   lib/io/exr_write.cpp
@@ -121,8 +119,11 @@ target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR Ope
 
 # The C boundary, compiled once: the shared library, the tests and the benchmarks link these
 # objects (each used to compile them again, 9 times a build).
-add_library(prt_api OBJECT lib/api/api.cpp lib/api/api_bake.cpp lib/api/homework.cpp lib/api/homework_order.cpp
-            lib/api/homework_txt.cpp)
+# The homework (lib/homework): a client of prt.h inside the library, compiled with the C boundary.
+add_library(prt_api OBJECT lib/api/api.cpp lib/api/api_bake.cpp lib/api/api_output.cpp lib/api/homework.cpp
+            lib/homework/bake.cpp lib/homework/desc.cpp lib/homework/order.cpp lib/homework/plan.cpp
+            lib/homework/report.cpp lib/homework/settings.cpp lib/homework/text.cpp lib/homework/transport_txt.cpp
+            lib/homework/xml.cpp)
 target_link_libraries(prt_api PUBLIC prt_core)
 target_compile_definitions(prt_api PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_api PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

@@ -1,5 +1,5 @@
-// `prt bake`'s account of a bake: the one-line summary on stderr and the --report JSON
-// (docs/formats.md, "Bake report"). Both read prt_bake_stats (prt_transport_stats).
+// `prt light`'s --report JSON (`prt bake`'s summary and report are the library's:
+// prt_homework_job_text).
 #pragma once
 
 #include <cerrno>
@@ -15,44 +15,10 @@
 
 namespace prt_cli {
 
-inline const char* type_name(prt_transport_type t) {
-  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
-}
-
 inline std::string printf_string(const char* format, double v) {
   char b[64];
   std::snprintf(b, sizeof b, format, v);
   return b;
-}
-
-// 812 rays, 12.3 k rays, 1.23 M rays, 4.56 G rays.
-inline std::string count_text(uint64_t n, const char* unit) {
-  const double v = double(n);
-  if (n < 1000) return std::to_string(n) + " " + unit;
-  if (v < 1e6) return printf_string("%.3g k ", v / 1e3) + unit;
-  if (v < 1e9) return printf_string("%.3g M ", v / 1e6) + unit;
-  return printf_string("%.3g G ", v / 1e9) + unit;
-}
-
-// "prt: shadowed order 2: estimated error 3.1e-03 (target 0.003), 1.23 M rays, 812 of 2501
-// vertices exact, samples 64..4096 (mean 930), bake 0.41 s" (one line, no newline).
-inline std::string summary_line(prt_transport_type type, int order, size_t vertices, const prt_bake_stats& s,
-                                double bake_seconds, const char* what = "vertices") {
-  std::string line = std::string("prt: ") + type_name(type) + " order " + std::to_string(order) + ": estimated error ";
-  line += s.estimated_error >= 0 && std::isfinite(s.estimated_error) ? printf_string("%.1e", s.estimated_error)
-                                                                      : std::string("unknown");
-  if (s.target_error > 0) line += printf_string(" (target %.3g)", s.target_error);
-  line += ", " + count_text(s.rays, "rays");
-  line += ", " + std::to_string(s.exact_vertices) + " of " + std::to_string(vertices) + " " + what + " exact";
-  if (s.samples_max == 0)
-    line += ", no samples";
-  else if (s.samples_min == s.samples_max)
-    line += ", samples " + std::to_string(s.samples_min);
-  else
-    line += ", samples " + std::to_string(s.samples_min) + ".." + std::to_string(s.samples_max) + " (mean " +
-            printf_string("%.0f", s.samples_mean) + ")";
-  line += printf_string(", bake %.2f s", bake_seconds);
-  return line;
 }
 
 // A JSON object, written one member at a time.

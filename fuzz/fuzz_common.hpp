@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "homework/failure.hpp"
 
 namespace prt_fuzz {
 
@@ -57,6 +58,7 @@ void run(F&& parse) {
   try {
     parse();
   } catch (const prt::Error&) {
+  } catch (const prt::homework::Failure&) {  // lib/homework's parsers
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "prt_fuzz: std::bad_alloc escaped the parser\n");
     std::abort();

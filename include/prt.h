@@ -149,6 +149,22 @@ PRT_API prt_status prt_context_device(const prt_context* ctx, prt_device_info* i
 PRT_API prt_status prt_context_warning_count(const prt_context* ctx, size_t* count);
 PRT_API prt_status prt_context_warning(const prt_context* ctx, size_t index, const char** message);
 
+/* What a warning is about, so that a caller acts on it without reading its text. The values are
+ * stable: new kinds are only ever appended. */
+typedef enum prt_warning_kind {
+  PRT_WARNING_OTHER = 0,
+  PRT_WARNING_RINGING = 1,      /* the light's reconstruction dips below -1% of its maximum (a window
+                                   would fix it: prt_project_desc.window) */
+  PRT_WARNING_IMAGE = 2,        /* an image projected as given that looks wrong (a lat-long not 2:1) */
+  PRT_WARNING_TARGET_ERROR = 3, /* a bake's target_error not reached within its caps */
+  PRT_WARNING_PILOT = 4,        /* an adaptive bake's pilot too small to see every occluder */
+  PRT_WARNING_RAY_OFFSET = 5,   /* the ray offset is large or small against the scene's size */
+  PRT_WARNING_TEXELS = 6        /* a texel bake's atlas: overlapping charts, corners without UVs */
+} prt_warning_kind;
+
+/* The kind of warning number `index` (as prt_context_warning). */
+PRT_API prt_status prt_context_warning_kind(const prt_context* ctx, size_t index, prt_warning_kind* kind);
+
 /* ---------------------------------------------------------------------------------------
  * Spherical harmonics on the host (double precision)
  * ------------------------------------------------------------------------------------- */
@@ -525,6 +541,22 @@ typedef struct prt_transport_info {
 
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info);
 
+/* A transport made from the caller's values (copied), as a version 1 .prtt reads: no recorded
+ * type, albedo, statistics or error map. */
+typedef struct prt_transport_data {
+  size_t size;
+  int order;          /* 0..PRT_MAX_ORDER */
+  int channels;       /* 1 or 3 */
+  prt_units units;
+  size_t vertex_count;
+  const float* data;  /* as prt_transport_info.data: vertex_count*channels*(order+1)^2 finite floats
+                         (may be NULL when vertex_count is 0) */
+} prt_transport_data;
+
+/* Creates a transport of desc's values; a value that is not finite is PRT_ERROR_INVALID_ARGUMENT
+ * naming its vertex. No context: the message is the calling thread's. */
+PRT_API prt_status prt_transport_create(const prt_transport_data* desc, prt_transport** out);
+
 /* What a bake did and the error it left (docs/accuracy.md). */
 typedef struct prt_bake_stats {
   size_t size;
@@ -682,6 +714,15 @@ PRT_API void prt_output_set_destroy(prt_output_set* set);
  * write leaves nothing behind. (SIGKILL cannot be handled: the next write into that folder
  * removes what a dead process left.) */
 PRT_API void prt_remove_temporaries(void);
+
+/* A file written by the rule above, streamed: prt_output_write calls produce(user, stream) once,
+ * which writes the bytes with prt_output_stream_write (buffered, in any pieces) and returns
+ * PRT_OK, and then the file is synced and moved onto path. Any other status (or a failed
+ * stream write, whose message is ctx's) leaves the old file as it was and is returned. */
+typedef struct prt_output_stream prt_output_stream;
+typedef prt_status (*prt_output_fn)(void* user, prt_output_stream* stream);
+PRT_API prt_status prt_output_write(prt_context* ctx, const char* path, prt_output_fn produce, void* user);
+PRT_API prt_status prt_output_stream_write(prt_output_stream* stream, const void* bytes, size_t size);
 
 /* ---------------------------------------------------------------------------------------
  * Rotating SH coefficients (docs/rotation.md)

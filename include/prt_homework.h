@@ -260,6 +260,93 @@ typedef struct prt_homework_bake_result {
 PRT_API prt_status prt_homework_bake(prt_context* ctx, const prt_homework_bake_desc* desc,
                                      prt_homework_bake_result* result);
 
+/* ---------------------------------------------------------------------------------------
+ * The homework's bake as a job of named options: what `prt bake`, prt.homework.bake and
+ * `python -m prt.distributed bake` run, so that each front end is only its spelling of the
+ * options, and all print the same summary and report
+ * ------------------------------------------------------------------------------------- */
+
+/* How a job's messages name its options. */
+typedef enum prt_homework_spelling {
+  PRT_HOMEWORK_SPELLING_FIELDS = 0,  /* prt_homework_bake_desc.target_error (prt_homework_bake's) */
+  PRT_HOMEWORK_SPELLING_FLAGS = 1,   /* --target-error, and SCENE.xml for the scene (`prt bake`) */
+  PRT_HOMEWORK_SPELLING_KEYWORDS = 2 /* target_error (Python's keyword arguments) */
+} prt_homework_spelling;
+
+/* One option of the homework's bake (the table every front end builds its options from). */
+typedef struct prt_homework_option_info {
+  size_t size;
+  const char* name;       /* "target_error": the keyword; the flag is "--target-error" */
+  const char* field;      /* the prt_homework_bake_desc field(s) it corresponds to */
+  char short_name;        /* a one-letter flag ('o', 'l'), or 0 */
+  int positional;         /* 1: the CLI takes it as its positional argument (the scene) */
+  const char* value_name; /* "N", "FILE", "L|auto", ...; NULL: a flag, which takes no value */
+  const char* help;       /* one paragraph, as `prt bake --help` shows it */
+} prt_homework_option_info;
+
+/* The number of options, and option `index` (0 <= index < count). Static strings. */
+PRT_API int prt_homework_option_count(void);
+PRT_API prt_status prt_homework_option_get(int index, prt_homework_option_info* info);
+
+typedef struct prt_homework_job prt_homework_job;
+
+/* A job in ctx (which it borrows: destroy the job first). Its clock starts here: the report's
+ * "seconds" is the time from here to writing the report. */
+PRT_API prt_status prt_homework_job_create(prt_context* ctx, prt_homework_spelling spelling, prt_homework_job** out);
+PRT_API void prt_homework_job_destroy(prt_homework_job* job);
+
+/* Sets option `name` ("target_error" or "target-error") from its text: value NULL (or "true")
+ * for a flag; numbers as in C; "auto" for order and bounces; "WxH" for texels; "R" or "R,G,B" for
+ * albedo; enums by their names (type unshadowed|shadowed|interreflected, sampler, estimator
+ * default|plain|cv, window, layout gl|games202, ldr srgb|gamma2.2|linear, precision float|double).
+ * A bad value is PRT_ERROR_INVALID_ARGUMENT naming the option in the job's spelling
+ * (prt_homework_job_rejected gives its name). Each option given overrides prt.xml's value and
+ * the default, as PRT_HOMEWORK_SET_ bits do. */
+PRT_API prt_status prt_homework_job_set(prt_homework_job* job, const char* name, const char* value);
+
+/* The caller's hooks into a job's run: as prt_homework_bake_desc's progress, message, bake and
+ * keep fields (zero: none). */
+typedef struct prt_homework_job_hooks {
+  size_t size;
+  prt_progress_fn progress;
+  void* progress_user;
+  prt_homework_message_fn message;
+  void* message_user;
+  prt_homework_bake_fn bake;
+  void* bake_user;
+  int keep;
+} prt_homework_job_hooks;
+
+PRT_API prt_status prt_homework_job_set_hooks(prt_homework_job* job, const prt_homework_job_hooks* hooks);
+
+/* Runs the bake as prt_homework_bake does, with the options set, and also writes the report
+ * (option report: prt_homework_job_text's PRT_HOMEWORK_TEXT_REPORT) and the glTF asset (option
+ * gltf: prt_transport_write_gltf) with the other outputs: into the same set when they are in the
+ * output folder, else each into a set of its own (prepared before any work, committed right after
+ * the bake's). result (may be NULL) as prt_homework_bake's. A job runs once. */
+PRT_API prt_status prt_homework_job_run(prt_homework_job* job, prt_homework_bake_result* result);
+
+/* The option the job's last failure names ("bounces", ...; the one whose value was refused, or
+ * that the bake would not use), or NULL when it names none. Owned by the job. */
+PRT_API const char* prt_homework_job_rejected(const prt_homework_job* job);
+
+/* The light written (light.txt's rgb[3k + c]) after a successful run: *rgb (owned by the job) and
+ * *order. */
+PRT_API prt_status prt_homework_job_light(const prt_homework_job* job, const double** rgb, int* order);
+
+/* The texts every front end prints after a run. */
+typedef enum prt_homework_text {
+  PRT_HOMEWORK_TEXT_SUMMARY = 0, /* "prt: shadowed order 2: estimated error 3.1e-03, 1.23 M rays, ..." */
+  PRT_HOMEWORK_TEXT_WRITTEN = 1, /* "prt: wrote DIR/light.txt, DIR/transport.txt, DIR/transport.prtt" */
+  PRT_HOMEWORK_TEXT_REPORT = 2   /* the report's JSON (docs/formats.md, "Bake report"), measured now */
+} prt_homework_text;
+
+/* Formats text `which` into buf (NUL terminated, no newline but the report's own), as
+ * prt_light_format does: *length (may be NULL) gets the length; with buf NULL or capacity too
+ * small only *length is set (PRT_ERROR_INVALID_ARGUMENT when buf is too small). */
+PRT_API prt_status prt_homework_job_text(const prt_homework_job* job, prt_homework_text which, char* buf,
+                                         size_t capacity, size_t* length);
+
 #ifdef __cplusplus
 }
 #endif

@@ -17,6 +17,10 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "homework/failure.hpp"
+#include "homework/transport_txt.hpp"
+#include "homework/xml.hpp"
+#include "io/file.hpp"
 #include "io/formats.hpp"
 #include "support.hpp"
 
@@ -50,6 +54,11 @@ std::string require_error(F&& f, prt_status status, const std::string& text,
   try {
     f();
   } catch (const prt::Error& e) {
+    threw = true;
+    message = e.what();
+    INFO("message: " << message);
+    CHECK(status_name(e.status()) == status_name(status));
+  } catch (const prt::homework::Failure& e) {  // lib/homework's parsers
     threw = true;
     message = e.what();
     INFO("message: " << message);
@@ -122,7 +131,7 @@ std::string g9(double v) {
 
 TEST_CASE("prt.xml: the homework's own scene", "[formats]") {
   const std::string xml = prt_test::data_path("games202/prt.xml");
-  prt::HomeworkScene s = prt::read_homework_scene(xml);
+  prt::homework::HomeworkScene s = prt::homework::read_homework_scene(xml);
   CHECK(s.type == "shadowed");
   CHECK(s.bounce == 1);
   CHECK(s.sample_count == 100);
@@ -141,7 +150,7 @@ TEST_CASE("prt.xml: defaults, paths and albedo forms", "[formats]") {
 
   SECTION("only the cubemap: defaults for type, bounce and count") {
     write_file(xml, scene_xml("    <string name=\"cubemap\" value=\"env\"/>\n", kMesh));
-    prt::HomeworkScene s = prt::read_homework_scene(xml);
+    prt::homework::HomeworkScene s = prt::homework::read_homework_scene(xml);
     CHECK(s.type == "unshadowed");
     CHECK(s.bounce == 1);
     CHECK(s.sample_count == 100);
@@ -156,7 +165,7 @@ TEST_CASE("prt.xml: defaults, paths and albedo forms", "[formats]") {
                               "    <string name=\"cubemap\" value=\"env\"/>\n"
                               "    <float name=\"ignored\" value=\"x\"/>\n",
                               kMesh));
-    prt::HomeworkScene s = prt::read_homework_scene(xml);
+    prt::homework::HomeworkScene s = prt::homework::read_homework_scene(xml);
     CHECK(s.type == "interreflection");
     CHECK(s.bounce == 3);
     CHECK(s.sample_count == 4096);
@@ -164,7 +173,7 @@ TEST_CASE("prt.xml: defaults, paths and albedo forms", "[formats]") {
   SECTION("absolute paths stay absolute") {
     write_file(xml, scene_xml("    <string name=\"cubemap\" value=\"/data/env/Indoor\"/>\n",
                               "  <mesh type=\"obj\"><string name=\"filename\" value=\"/m/x.obj\"/></mesh>\n"));
-    prt::HomeworkScene s = prt::read_homework_scene(xml);
+    prt::homework::HomeworkScene s = prt::homework::read_homework_scene(xml);
     CHECK(s.cubemap == "/data/env/Indoor");
     CHECK(s.mesh == "/m/x.obj");
   }
@@ -172,9 +181,9 @@ TEST_CASE("prt.xml: defaults, paths and albedo forms", "[formats]") {
     write_file(xml, scene_xml(kIntegrator, kMesh));
     fs::path old = fs::current_path();
     fs::current_path(dir.path);
-    prt::HomeworkScene s;
+    prt::homework::HomeworkScene s;
     try {
-      s = prt::read_homework_scene("scene.xml");
+      s = prt::homework::read_homework_scene("scene.xml");
     } catch (...) {
       fs::current_path(old);
       throw;
@@ -187,7 +196,7 @@ TEST_CASE("prt.xml: defaults, paths and albedo forms", "[formats]") {
     write_file(xml, "<?xml version=\"1.0\"?>\n<!-- c -->\n<scene><group>"
                     "<integrator type=\"prt\"><string name=\"cubemap\" value=\"e\"/></integrator>"
                     "</group>" + kMesh + "</scene>");
-    CHECK(prt::read_homework_scene(xml).cubemap == dir.file("e"));
+    CHECK(prt::homework::read_homework_scene(xml).cubemap == dir.file("e"));
   }
 
   auto with_albedo = [&](const std::string& value) {
@@ -198,25 +207,25 @@ TEST_CASE("prt.xml: defaults, paths and albedo forms", "[formats]") {
                               "      <color name=\"albedo\" value=\"" + value + "\"/>\n"
                               "    </bsdf>\n"
                               "  </mesh>\n"));
-    return prt::read_homework_scene(xml);
+    return prt::homework::read_homework_scene(xml);
   };
   SECTION("albedo \"r, g, b\"") {
-    prt::HomeworkScene s = with_albedo("0.5, 0.25, 1");
+    prt::homework::HomeworkScene s = with_albedo("0.5, 0.25, 1");
     CHECK(s.has_albedo);
     CHECK(s.albedo[0] == 0.5f);
     CHECK(s.albedo[1] == 0.25f);
     CHECK(s.albedo[2] == 1.0f);
   }
   SECTION("albedo \"r,g,b\" and \"r g b\"") {
-    prt::HomeworkScene a = with_albedo("0.1,0.2,0.3");
+    prt::homework::HomeworkScene a = with_albedo("0.1,0.2,0.3");
     CHECK(a.albedo[0] == 0.1f);
     CHECK(a.albedo[2] == 0.3f);
-    prt::HomeworkScene b = with_albedo("  0.1 0.2\t0.3 ");
+    prt::homework::HomeworkScene b = with_albedo("  0.1 0.2\t0.3 ");
     CHECK(b.albedo[1] == 0.2f);
     CHECK(b.albedo[2] == 0.3f);
   }
   SECTION("albedo as one value") {
-    prt::HomeworkScene s = with_albedo("0.75");
+    prt::homework::HomeworkScene s = with_albedo("0.75");
     CHECK(s.has_albedo);
     CHECK(s.albedo[0] == 0.75f);
     CHECK(s.albedo[1] == 0.75f);
@@ -244,7 +253,7 @@ TEST_CASE("prt.xml: malformed scenes name the file, element and value", "[format
   const std::string at = xml + ": ";
   auto bad = [&](const std::string& text, prt_status status, const std::string& expected) {
     write_file(xml, text);
-    return require_error([&] { prt::read_homework_scene(xml); }, status, expected, at);
+    return require_error([&] { prt::homework::read_homework_scene(xml); }, status, expected, at);
   };
   auto replace = [](std::string s, const std::string& from, const std::string& to) {
     size_t i = s.find(from);
@@ -348,7 +357,7 @@ TEST_CASE("prt.xml: malformed scenes name the file, element and value", "[format
   }
   SECTION("missing file") {
     const std::string missing = dir.file("none.xml");
-    require_error([&] { prt::read_homework_scene(missing); }, PRT_ERROR_IO,
+    require_error([&] { prt::homework::read_homework_scene(missing); }, PRT_ERROR_IO,
                   missing + ": cannot open: No such file or directory", missing + ": ");
   }
 }
@@ -489,7 +498,7 @@ TEST_CASE("transport.txt: exact bytes of a tiny case", "[formats]") {
       "1 0.100000001 -0.5 0 \n"
       "123456.789 -0 7 0.25 \n"
       "1.00000002e+20 3 0.333333343 16 \n";
-  CHECK(prt::format_transport(4, corners, t, stride, 4) == expected);
+  CHECK(prt::homework::format_transport(4, corners, t, stride, 4) == expected);
 
   // What engine.js does: drop the first line; per line split on ' ', drop the last (empty) token.
   std::vector<std::string> lines = split_lines(expected);
@@ -499,7 +508,7 @@ TEST_CASE("transport.txt: exact bytes of a tiny case", "[formats]") {
     CHECK(lines[i].find("  ") == std::string::npos);
   }
   // No corners: just the count.
-  CHECK(prt::format_transport(4, {}, t, stride, 4) == "4\n");
+  CHECK(prt::homework::format_transport(4, {}, t, stride, 4) == "4\n");
 }
 
 TEST_CASE("transport.txt: a bigger mesh, every value as %.9g", "[formats]") {
@@ -513,7 +522,7 @@ TEST_CASE("transport.txt: a bigger mesh, every value as %.9g", "[formats]") {
   std::vector<uint32_t> corners(3 * triangles);
   for (uint32_t& c : corners) c = pick(rng);
 
-  std::string text = prt::format_transport(vertices, corners, t.data(), coeffs, coeffs);
+  std::string text = prt::homework::format_transport(vertices, corners, t.data(), coeffs, coeffs);
   std::vector<std::string> lines = split_lines(text);
   REQUIRE(lines.size() == 1 + 3 * triangles);
   CHECK(lines[0] == "2000");
@@ -536,11 +545,11 @@ TEST_CASE("transport.txt: a bigger mesh, every value as %.9g", "[formats]") {
 
 TEST_CASE("transport.txt: bad arguments", "[formats]") {
   const float t[8] = {1, 2, 3, 4, 5, 6, 7, std::numeric_limits<float>::infinity()};
-  require_error([&] { prt::format_transport(2, {0, 0, 2}, t, 4, 4); }, PRT_ERROR_INVALID_ARGUMENT,
+  require_error([&] { prt::homework::format_transport(2, {0, 0, 2}, t, 4, 4); }, PRT_ERROR_INVALID_ARGUMENT,
                 "corner 2 names vertex 2 of 2");
-  require_error([&] { prt::format_transport(2, {0, 1}, t, 4, 4); }, PRT_ERROR_INVALID_ARGUMENT,
+  require_error([&] { prt::homework::format_transport(2, {0, 1}, t, 4, 4); }, PRT_ERROR_INVALID_ARGUMENT,
                 "vertex 1 coefficient 3 is not finite");
-  require_error([&] { prt::format_transport(2, {0}, t, 3, 4); }, PRT_ERROR_INVALID_ARGUMENT,
+  require_error([&] { prt::homework::format_transport(2, {0}, t, 3, 4); }, PRT_ERROR_INVALID_ARGUMENT,
                 "stride 3 is below the coefficient count 4");
 }
 

@@ -19,6 +19,7 @@
 
 #include "core/error.hpp"
 #include "io/file.hpp"
+#include "homework/transport_txt.hpp"
 #include "io/formats.hpp"
 #include "prt.h"
 #include "support.hpp"
@@ -390,11 +391,9 @@ TEST_CASE("prt bake -o DIR is created one level deep and checked before any work
 // ---------------------------------------------------------------------------------------------
 
 namespace {
-struct CountingSink final : prt::Sink {
+struct CountingSink {
   size_t emits = 0, largest = 0, total = 0;
-
- protected:
-  void emit(const char*, size_t n) override {
+  void operator()(const char*, size_t n) {
     ++emits;
     largest = std::max(largest, n);
     total += n;
@@ -410,9 +409,9 @@ TEST_CASE("transport.txt is streamed in 1 MiB blocks, never built whole", "[outp
   std::vector<uint32_t> corners(3 * vertices);
   for (size_t i = 0; i < corners.size(); ++i) corners[i] = uint32_t((i * 7) % vertices);
   CountingSink sink;
-  prt::format_transport_to(sink, vertices, corners, t.data(), 9, 9);
-  sink.flush();
-  const std::string whole = prt::format_transport(vertices, corners, t.data(), 9, 9);
+  prt::homework::format_transport_to([&](const char* d, size_t n) { sink(d, n); }, vertices, corners.data(),
+                                     corners.size(), t.data(), 9, 9);
+  const std::string whole = prt::homework::format_transport(vertices, corners, t.data(), 9, 9);
   CHECK(sink.total == whole.size());
   CHECK(whole.size() > 3 * (size_t(1) << 20) / 2);
   CHECK(sink.emits >= 2);

@@ -126,7 +126,18 @@ PRT_API prt_status prt_context_warning(const prt_context* ctx, size_t index, con
     require(index < ctx->warnings.size(), "warning index " + std::to_string(index) +
                                               " is out of range (the last call left " +
                                               std::to_string(ctx->warnings.size()) + ")");
-    *message = ctx->warnings[index].c_str();
+    *message = ctx->warnings[index].text.c_str();
+  });
+}
+
+PRT_API prt_status prt_context_warning_kind(const prt_context* ctx, size_t index, prt_warning_kind* kind) {
+  return guard(nullptr, [&] {
+    require(ctx != nullptr, "ctx is NULL");
+    require(kind != nullptr, "kind is NULL");
+    require(index < ctx->warnings.size(), "warning index " + std::to_string(index) +
+                                              " is out of range (the last call left " +
+                                              std::to_string(ctx->warnings.size()) + ")");
+    *kind = ctx->warnings[index].kind;
   });
 }
 
@@ -183,7 +194,7 @@ PRT_API prt_status prt_env_project_latlong(prt_context* ctx, const prt_image* im
     prt::ProjectOptions opt = project_options(desc, false);
     opt.warnings = &ctx->warnings;
     const std::string w = prt::latlong_aspect_warning("lat-long image", image->width, image->height);
-    if (!w.empty() && image->width > 0 && image->height > 0) ctx->warnings.push_back(w);
+    if (!w.empty() && image->width > 0 && image->height > 0) ctx->warnings.push_back({w, PRT_WARNING_IMAGE});
     copy_out(prt::project_latlong(ctx->engine(), prt::image_from_view(*image, "lat-long image"), opt), out);
   });
 }
@@ -210,7 +221,7 @@ PRT_API prt_status prt_light_window(prt_context* ctx, int order, prt_window wind
     const prt::Window win = prt::make_window(w, width, order, light, "width");
     if (w == PRT_WINDOW_NONE) {
       const std::string warning = prt::ringing_warning(light, order);
-      if (!warning.empty()) ctx->warnings.push_back(warning);
+      if (!warning.empty()) ctx->warnings.push_back({warning, PRT_WARNING_RINGING});
     } else {
       prt::apply_window(light, order, win.weights);
     }
@@ -337,18 +348,6 @@ PRT_API prt_status prt_scene_warning(const prt_scene* scene, size_t index, const
   });
 }
 
-PRT_API prt_status prt_homework_scene_read(prt_context* ctx, const char* path, prt_homework_scene* out) {
-  return guard(ctx, [&] {
-    require(path != nullptr, "path is NULL");
-    require(out != nullptr, "out is NULL");
-    check_desc(out);
-    const prt::HomeworkScene hs = prt::read_homework_scene(path);
-    auto full = std::make_unique<prt_homework_scene>();  // 8 KiB: not on the stack
-    prt::homework_scene_to_c(hs, path, *full);
-    write_desc(out, *full);
-  });
-}
-
 PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, size_t capacity,
                                     size_t* length) {
   return guard(nullptr, [&] {
@@ -431,46 +430,5 @@ PRT_API prt_status prt_light_read(prt_context* ctx, const char* path, double* rg
     copy_out(v, rgb);
   });
 }
-
-struct prt_output_set {
-  prt_context* ctx = nullptr;
-  std::unique_ptr<prt::OutputSet> set;
-  std::vector<std::string> staged;  // keeps the strings prt_output_set_stage hands out
-};
-
-PRT_API prt_status prt_output_set_create(prt_context* ctx, const char* dir, prt_output_set** out) {
-  return guard(ctx, [&] {
-    require(out != nullptr, "out is NULL");
-    *out = nullptr;
-    require(dir != nullptr, "dir is NULL");
-    auto s = std::make_unique<prt_output_set>();
-    s->ctx = ctx;
-    s->set = std::make_unique<prt::OutputSet>(dir);
-    s->staged.reserve(64);
-    *out = s.release();
-  });
-}
-
-PRT_API prt_status prt_output_set_stage(prt_output_set* set, const char* name, const char** path) {
-  if (!set) return null_handle("set");
-  return guard(set->ctx, [&] {
-    require(path != nullptr, "path is NULL");
-    *path = nullptr;
-    require(name != nullptr && *name != '\0', "name is NULL or empty");
-    require(std::strchr(name, '/') == nullptr, std::string("name '") + name + "' is not a file name (it has a '/')");
-    require(set->staged.size() < 64, "an output set holds at most 64 files");
-    set->staged.push_back(set->set->stage(name));
-    *path = set->staged.back().c_str();
-  });
-}
-
-PRT_API prt_status prt_output_set_commit(prt_output_set* set) {
-  if (!set) return null_handle("set");
-  return guard(set->ctx, [&] { set->set->commit(); });
-}
-
-PRT_API void prt_output_set_destroy(prt_output_set* set) { delete set; }
-
-PRT_API void prt_remove_temporaries(void) { prt::remove_temporaries_now(); }
 
 }  // extern "C"

@@ -2,6 +2,7 @@
 // sharded bake, and every prt_transport_* call. As api.cpp: each entry point validates its
 // arguments and runs the C++ core inside guard(); no exception leaves this file.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include "api/options.hpp"
 #include "bake/bake.hpp"
 #include "bake/texels.hpp"
+#include "common/checked.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "io/exr_write.hpp"
@@ -147,6 +149,38 @@ PRT_API prt_status prt_transport_decode(const void* bytes, size_t length, prt_tr
   });
 }
 
+PRT_API prt_status prt_transport_create(const prt_transport_data* desc, prt_transport** out) {
+  return guard(nullptr, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    require(desc != nullptr, "desc is NULL");
+    const prt_transport_data d = read_desc(desc);
+    require(d.order >= 0 && d.order <= PRT_MAX_ORDER, "prt_transport_data.order " + std::to_string(d.order) +
+                                                           " is outside 0.." + std::to_string(PRT_MAX_ORDER));
+    require(d.channels == 1 || d.channels == 3,
+            "prt_transport_data.channels " + std::to_string(d.channels) + " is not 1 or 3");
+    const int units = prt::api::enum_int(d.units);
+    require(units == PRT_UNITS_RADIANCE || units == PRT_UNITS_GEOMETRIC,
+            "prt_transport_data.units " + std::to_string(units) + " is not a prt_units");
+    require(d.data != nullptr || d.vertex_count == 0, "prt_transport_data.data is NULL");
+    const size_t row = size_t(prt::sh_count(d.order)) * size_t(d.channels);
+    auto t = std::make_unique<prt_transport>();
+    t->order = d.order;
+    t->channels = d.channels;
+    t->units = prt_units(units);
+    t->vertex_count = d.vertex_count;
+    t->type_known = false;
+    t->data.assign(d.data, d.data + prt::checked_mul(d.vertex_count, row, "prt_transport_data"));
+    for (size_t i = 0; i < t->data.size(); ++i)
+      require(std::isfinite(t->data[i]), "prt_transport_data.data: vertex " + std::to_string(i / row) + " value " +
+                                             std::to_string(i % row) + " is not finite");
+    t->stats.order = t->order;  // what such a transport records: no type, rays nor errors
+    t->stats.vertices = t->vertex_count;
+    t->stats.estimated_error = -1.0;
+    *out = t.release();
+  });
+}
+
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info) {
   return guard(nullptr, [&] {
     require(t != nullptr, "transport is NULL");
@@ -235,25 +269,6 @@ PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_tr
     require(out != nullptr, "out is NULL");
     *out = nullptr;
     *out = prt::read_transport_file(path).release();
-  });
-}
-
-PRT_API prt_status prt_transport_write_homework(prt_context* ctx, const prt_transport* t,
-                                               const prt_scene* scene, const char* path) {
-  return guard(ctx, [&] {
-    require(t != nullptr, "transport is NULL");
-    require(scene != nullptr, "scene is NULL");
-    require(path != nullptr, "path is NULL");
-    require(t->units == PRT_UNITS_GEOMETRIC && t->channels == 1,
-            "transport.txt holds one channel of geometric transport (PRT_UNITS_GEOMETRIC)");
-    require(t->vertex_count == scene->vertex_count(),
-            "the transport has " + std::to_string(t->vertex_count) + " vertices but the scene " +
-                std::to_string(scene->vertex_count()));
-    const size_t coeffs = size_t(prt::sh_count(t->order));
-    prt::write_file(path, [&](prt::Sink& sink) {
-      prt::format_transport_to(sink, t->vertex_count, scene->file_corners, t->data.data(),
-                               coeffs * size_t(t->channels), int(coeffs));
-    });
   });
 }
 

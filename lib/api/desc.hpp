@@ -66,6 +66,9 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_coun
 #define S_ prt_texel_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(width), F_(height), F_(uv_set), F_(gutter));
 #undef S_
+#define S_ prt_transport_data
+PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data));
+#undef S_
 #define S_ prt_bake_stats
 PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(order), F_(vertices), F_(exact_vertices), F_(rays), F_(samples_min),
                 F_(samples_max), F_(samples_mean), F_(estimated_error), F_(target_error), F_(bounces), F_(passes),
@@ -92,7 +95,8 @@ static_assert(desc_layout_complete<prt_device_info>() && desc_layout_complete<pr
                   desc_layout_complete<prt_project_desc>() && desc_layout_complete<prt_mesh_desc>() &&
                   desc_layout_complete<prt_scene_data>() && desc_layout_complete<prt_bake_desc>() &&
                   desc_layout_complete<prt_transport_info>() && desc_layout_complete<prt_homework_scene>() &&
-                  desc_layout_complete<prt_bake_stats>() && desc_layout_complete<prt_texel_desc>(),
+                  desc_layout_complete<prt_bake_stats>() && desc_layout_complete<prt_texel_desc>() &&
+                  desc_layout_complete<prt_transport_data>(),
               "a descriptor's field table (DescLayout) does not match prt.h");
 
 // Checks a descriptor's size field; returns the bytes of the struct the caller has.

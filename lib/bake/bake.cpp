@@ -89,14 +89,17 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
   st.bounces = b.bounces_done_;
   st.bounce_tail = std::isfinite(b.bounce_tail_) ? b.bounce_tail_ : -1;
   if (o.auto_bounces && b.bounces_done_ == o.bounces && !(b.bounce_tail_ + st.estimated_error <= o.target_error))
-    s.ctx->warnings.push_back("prt_bake: after " + std::to_string(o.bounces) +
-                              " bounces (the most PRT_BOUNCES_AUTO does) the estimated tail " +
-                              std::to_string(b.bounce_tail_) + " plus the sampling error is above target_error " +
-                              std::to_string(o.target_error));
+    s.ctx->warnings.push_back({"prt_bake: after " + std::to_string(o.bounces) +
+                                   " bounces (the most PRT_BOUNCES_AUTO does) the estimated tail " +
+                                   std::to_string(b.bounce_tail_) + " plus the sampling error is above target_error " +
+                                   std::to_string(o.target_error),
+                               PRT_WARNING_TARGET_ERROR});
   if (o.target_error > 0 && st.estimated_error > o.target_error)
-    s.ctx->warnings.push_back("prt_bake: the estimated error " + std::to_string(st.estimated_error) +
-                              " is above target_error " + std::to_string(o.target_error) + " with every vertex at " +
-                              std::to_string(o.samples) + " samples (the cap, prt_bake_desc.samples): raise it");
+    s.ctx->warnings.push_back({"prt_bake: the estimated error " + std::to_string(st.estimated_error) +
+                                   " is above target_error " + std::to_string(o.target_error) +
+                                   " with every vertex at " + std::to_string(o.samples) +
+                                   " samples (the cap, prt_bake_desc.samples): raise it",
+                               PRT_WARNING_TARGET_ERROR});
 }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }

@@ -142,14 +142,15 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   // A pilot of a few directions can miss every occluder of a vertex: its variance, and so the
   // estimated error that stops the bake, is then 0 (docs/reliability.md section 8).
   if (adaptive && o.min_samples < kMinSafePilot)
-    s.ctx->warnings.push_back("prt_bake: a pilot of " + std::to_string(o.min_samples) +
+    s.ctx->warnings.emplace_back("prt_bake: a pilot of " + std::to_string(o.min_samples) +
                               " directions per vertex (min_samples) can miss every occluder of a vertex, whose "
                               "estimated error is then 0 and stops the bake early; use " +
                               std::to_string(kMinSafePilot) + " or more (default " +
-                              std::to_string(kDefaultMinSamples) + ")");
+                              std::to_string(kDefaultMinSamples) + ")",
+                              PRT_WARNING_PILOT);
   if (o.type != PRT_TRANSPORT_UNSHADOWED) {  // the rays that need the offset
     const std::string w = ray_offset_warning(s, o.offset, d.ray_offset > 0 ? d.ray_offset : kDefaultRayOffset);
-    if (!w.empty()) s.ctx->warnings.push_back(w);
+    if (!w.empty()) s.ctx->warnings.push_back({w, PRT_WARNING_RAY_OFFSET});
   }
   return o;
 }

@@ -330,7 +330,7 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
   t->texel_width = td.width, t->texel_height = td.height;
   t->uv_set = td.uv_set, t->gutter = gutter;
   t->stats.vertices = points;
-  for (std::string& n : notes) s.ctx->warnings.push_back(std::move(n));
+  for (std::string& n : notes) s.ctx->warnings.push_back({std::move(n), PRT_WARNING_TEXELS});
   return t;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "compute/engine.hpp"
+#include "core/warning.hpp"
 #include "prt.h"
 #include "trace/trace.hpp"
 
@@ -27,7 +28,7 @@ struct prt_context {
   // The ray tracer's device (lib/trace), made with the context.
   std::unique_ptr<prt::trace::Device> tracer;
   // Warnings of the last call on this context (prt_context_warning): cleared as each call starts.
-  std::vector<std::string> warnings;
+  std::vector<prt::Warning> warnings;
   int threads = 0;  // host threads for ray casting (and the host engine); 0 = all cores
   std::string last_error;
 

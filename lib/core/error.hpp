@@ -23,4 +23,5 @@ class Error : public std::runtime_error {
   throw Error(status, message);
 }
 
+
 }  // namespace prt

@@ -39,7 +39,7 @@ void checked_window(const ProjectOptions& opt) { check_window(opt.window, opt.wi
 std::vector<double> finish(std::vector<double> light, const ProjectOptions& opt) {
   if (opt.window == PRT_WINDOW_NONE) {
     const std::string w = ringing_warning(light.data(), opt.order);
-    if (!w.empty() && opt.warnings) opt.warnings->push_back(w);
+    if (!w.empty() && opt.warnings) opt.warnings->push_back({w, PRT_WARNING_RINGING});
     return light;
   }
   apply_window(light.data(), opt.order, make_window(opt.window, opt.window_width, opt.order, light.data()).weights);
@@ -135,7 +135,7 @@ std::vector<double> project_file(const compute::Engine& engine, const std::strin
   }
   const Image image = load_image(path, ldr);
   const std::string w = latlong_aspect_warning(path, image.width, image.height);
-  if (!w.empty() && opt.warnings) opt.warnings->push_back(w);
+  if (!w.empty() && opt.warnings) opt.warnings->push_back({w, PRT_WARNING_IMAGE});
   return project_latlong(engine, image, opt);
 }
 

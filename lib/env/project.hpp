@@ -7,6 +7,7 @@
 
 #include "compute/engine.hpp"
 #include "image/image.hpp"
+#include "core/warning.hpp"
 #include "prt.h"
 
 namespace prt {
@@ -20,7 +21,7 @@ struct ProjectOptions {
   prt_window window = PRT_WINDOW_NONE;
   double window_width = 0;
   // Where what is suspicious but not wrong goes (a lat-long image that is not 2:1); may be NULL.
-  std::vector<std::string>* warnings = nullptr;
+  std::vector<Warning>* warnings = nullptr;
 };
 
 // The warning for a lat-long image of width x height that is not twice as wide as high, or "".

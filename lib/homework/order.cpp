@@ -1,13 +1,13 @@
-// The truncation error of a bake's order (homework_order.hpp), built on prt.h's public calls.
-#include "api/homework_order.hpp"
+// The truncation error of a bake's order (order.hpp), built on prt.h's public calls.
+#include "homework/order.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
-#include "api/boundary.hpp"
+#include "homework/failure.hpp"
 
-namespace prt::api {
+namespace prt::homework {
 
 namespace {
 
@@ -25,7 +25,7 @@ constexpr uint32_t kSampleDirections = 4096;
 // against order max_order: sqrt(sum_vc (R_vc(n) - R_vc(max))^2 / sum_vc R_vc(max)^2), with the
 // light at max_order unwindowed and the geometric transport (albedo 1). The sample is baked with
 // the bake's sampler, estimator and seed; an interreflection's by its shadowed (direct) part.
-Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_count, const std::vector<double>& light,
+Truncation truncation_errors(prt_context* ctx, prt_scene* scene, prt_bake_desc d, size_t vertex_count, const std::vector<double>& light,
                              int max_order) {
   d.order = max_order;
   if (d.type == PRT_TRANSPORT_INTERREFLECTED) d.type = PRT_TRANSPORT_SHADOWED;
@@ -46,10 +46,10 @@ Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_co
     d.first_vertex = runs == 1 ? 0 : r * (vertex_count - length) / (runs - 1);
     d.vertex_count = length;
     prt_transport* raw = nullptr;
-    check(prt_bake(scene, &d, &raw));
+    check(ctx, prt_bake(scene, &d, &raw));
     const std::unique_ptr<prt_transport, void (*)(prt_transport*)> owned(raw, prt_transport_destroy);
     prt_transport_info info = {sizeof info};
-    check(prt_transport_get(raw, &info));
+    check(ctx, prt_transport_get(raw, &info));
     for (size_t v = 0; v < info.vertex_count; ++v)
       for (int c = 0; c < 3; ++c) {
         const float* T = info.data + (v * size_t(info.channels) + size_t(std::min(c, info.channels - 1))) * coeffs;
@@ -68,4 +68,4 @@ Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_co
   return t;
 }
 
-}  // namespace prt::api
+}  // namespace prt::homework

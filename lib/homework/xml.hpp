@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "prt.h"
+#include "prt_homework.h"
 
-namespace prt {
+namespace prt::homework {
 
 // The parts of a homework nori scene a bake needs. Paths are resolved relative to the xml.
 struct HomeworkScene {
@@ -19,7 +19,7 @@ struct HomeworkScene {
   float albedo[3] = {1, 1, 1};
 };
 
-// Reads prt.xml. Throws prt::Error (PRT_ERROR_IO / PRT_ERROR_BAD_INPUT) naming the file, and
+// Reads prt.xml. Throws Failure (PRT_ERROR_IO / PRT_ERROR_BAD_INPUT) naming the file, and
 // the element or attribute: a missing integrator of type prt, a type outside the three, a
 // non-integer or negative count, no mesh, a mesh that is not obj, a malformed xml (with the
 // parser's offset/line).
@@ -33,4 +33,4 @@ prt_transport_type homework_transport_type(const std::string& type);
 void homework_scene_to_c(const HomeworkScene& hs, const std::string& xml_path,
                          prt_homework_scene& out);
 
-}  // namespace prt
+}  // namespace prt::homework

@@ -1,5 +1,5 @@
 // prt.xml (docs/formats.md describes every rule implemented here).
-#include "io/homework_xml.hpp"
+#include "homework/xml.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -10,13 +10,12 @@
 
 #include <pugixml.hpp>
 
-#include "common/read_file.hpp"
-#include "common/text.hpp"
-#include "core/error.hpp"
+#include "homework/failure.hpp"
+#include "homework/text.hpp"
 
 namespace fs = std::filesystem;
 
-namespace prt {
+namespace prt::homework {
 namespace {
 
 // Integer with optional sign, surrounding whitespace allowed, within int's range.
@@ -179,7 +178,7 @@ void parse_albedo(const XmlContext& x, const pugi::xml_node& n, float out[3]) {
 HomeworkScene read_homework_scene(const std::string& xml_path) {
   XmlContext x;
   x.path = xml_path;
-  x.buffer = read_whole_file(xml_path);
+  x.buffer = read_file(xml_path);
 
   pugi::xml_document doc;
   pugi::xml_parse_result r = doc.load_buffer(x.buffer.data(), x.buffer.size(),
@@ -315,4 +314,4 @@ void homework_scene_to_c(const HomeworkScene& hs, const std::string& xml_path,
   for (int i = 0; i < 3; ++i) out.albedo[i] = hs.albedo[i];
 }
 
-}  // namespace prt
+}  // namespace prt::homework

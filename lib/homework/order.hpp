@@ -7,10 +7,7 @@
 
 #include "prt.h"
 
-namespace prt::api {
-
-// max_order when the descriptor leaves it 0.
-constexpr int kDefaultMaxOrder = 16;
+namespace prt::homework {
 
 struct Truncation {
   std::vector<double> error;  // error[n]: the relative RMS error of the radiance at order n
@@ -19,8 +16,8 @@ struct Truncation {
 
 // The exit radiance sum_k L_kc T_vk of the sample's vertices at each order n <= max_order
 // against order max_order, for bake d of `scene` (vertex_count vertices) and light (3
-// (max_order+1)^2 coefficients, unwindowed). A failed public call throws api::Reported.
-Truncation truncation_errors(prt_scene* scene, prt_bake_desc d, size_t vertex_count, const std::vector<double>& light,
+// (max_order+1)^2 coefficients, unwindowed). A failed call throws Failure with its message (ctx is scene's context).
+Truncation truncation_errors(prt_context* ctx, prt_scene* scene, prt_bake_desc d, size_t vertex_count, const std::vector<double>& light,
                              int max_order);
 
-}  // namespace prt::api
+}  // namespace prt::homework
