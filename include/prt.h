@@ -25,6 +25,13 @@
  * `size` and never past `size` bytes. A size below sizeof(size_t), one that cuts a field, or
  * one above this header's sizeof (a caller newer than the library) is
  * PRT_ERROR_INVALID_ARGUMENT naming the struct.
+ *
+ * Versions: prt_version() and PRT_VERSION_* are CMake's project(VERSION), the one place of the
+ * version. "Appended in 0.3" marks what 0.3.0 added to a struct; "appended after 0.3.0" what this
+ * tree adds since, which the next release (0.4.0) ships.
+ *
+ * The homework's files and bake (prt.xml, transport.txt, prt_homework_bake and its jobs) are
+ * prt_homework.h's, a client of this header: include it for them (this header does not).
  */
 #ifndef PRT_H
 #define PRT_H
@@ -303,7 +310,7 @@ typedef struct prt_mesh_desc {
   size_t vertex_count;
   const uint32_t* indices; /* triangle_count x 3, each < vertex_count */
   size_t triangle_count;
-  /* Appended in 0.4 (an older caller's smaller size leaves them 0): */
+  /* Appended after 0.3.0 (an older caller's smaller size leaves them 0): */
   const float* uv;         /* vertex_count x 2 texture coordinates (u, v), v up (OBJ's; glTF's
                               v is 1 - this), finite: UV set 0 of a texel bake; NULL: none */
   size_t uv_stride;        /* bytes, a multiple of 4, at least 8; 0 = packed (2 floats) */
@@ -360,7 +367,7 @@ typedef struct prt_scene_data {
   const uint32_t* triangles;  /* triangle_count x 3 */
   size_t corner_triangle_count; /* every triangle as given or as in the files, in order */
   const uint32_t* corners;    /* corner_triangle_count x 3 (transport.txt's corner order) */
-  /* Appended in 0.4: */
+  /* Appended after 0.3.0: */
   const float* corner_uv0;    /* corner_triangle_count x 3 x 2: each corner's UV set 0 (v up),
                                  NaN for a corner without; NULL when no mesh has set 0 */
   const float* corner_uv1;    /* the same for UV set 1 (glTF TEXCOORD_1) */
@@ -532,7 +539,7 @@ typedef struct prt_transport_info {
                             (0 where exact): unbiased for the hemisphere samplers, 1.5-4x too
                             large for the sphere ones (docs/accuracy.md); NULL when not known
                             (read from a file without an error map) */
-  /* Appended in 0.4: */
+  /* Appended after 0.3.0: */
   uint32_t texel_width;  /* a texel bake (prt_bake_texels): its atlas, vertex_count = width x */
   uint32_t texel_height; /* height rows, row y * width + x; 0 and 0 for a per-vertex transport */
   const float* coverage; /* a texel bake: per texel, 1 baked, 0.5 filled by the gutter, 0 empty;
@@ -618,6 +625,9 @@ PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_tra
 PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
                                            const double* light, int light_order, const char* path);
 
+/* Reads a binary transport file; every field is validated. */
+PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
+
 /* ---------------------------------------------------------------------------------------
  * Baking per texel (docs/conventions.md section 6, docs/formats.md "Texel transport")
  * ------------------------------------------------------------------------------------- */
@@ -655,19 +665,6 @@ PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, 
  * coverage; header attributes prt.order, prt.channels, prt.units, prt.type, prt.uv_set,
  * prt.gutter. A per-vertex transport is PRT_ERROR_INVALID_ARGUMENT. */
 PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport* t, const char* path);
-
-/* Reads a binary transport file; every field is validated. */
-PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
-
-/* Formats the homework's light.txt for coefficients rgb[3k + c] of `order` into buf (NUL
- * terminated). *length (may be NULL) gets the text's length without the NUL; with buf NULL or
- * capacity too small, only *length is set (PRT_ERROR_INVALID_ARGUMENT when buf is too small). */
-PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, size_t capacity,
-                                    size_t* length);
-
-/* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`, by the output rule
- * below. */
-PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path);
 
 /* ---------------------------------------------------------------------------------------
  * Writing outputs (docs/reliability.md section 10)
@@ -760,6 +757,16 @@ PRT_API prt_status prt_sh_rotation_matrix(int order, const double rotation[9], d
 PRT_API prt_status prt_sh_rotate(int order, int channels, const double rotation[9], const double* in,
                                  double* out);
 
+/* Formats the homework's light.txt for coefficients rgb[3k + c] of `order` into buf (NUL
+ * terminated). *length (may be NULL) gets the text's length without the NUL; with buf NULL or
+ * capacity too small, only *length is set (PRT_ERROR_INVALID_ARGUMENT when buf is too small). */
+PRT_API prt_status prt_light_format(const double* rgb, int order, char* buf, size_t capacity,
+                                    size_t* length);
+
+/* Writes the homework's light.txt for coefficients rgb[3k + c] of `order`, by the output rule
+ * below. */
+PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int order, const char* path);
+
 /* Reads the homework's light.txt (conventions §4; what prt_light_write writes): (L+1)^2 lines of
  * "r g b", L <= PRT_MAX_ORDER. *order (required) gets L. rgb gets rgb[3k + c], which needs
  * 3(L+1)^2 doubles: with rgb NULL only *order is set; with capacity (in doubles) too small,
@@ -773,10 +780,5 @@ PRT_API prt_status prt_light_read(prt_context* ctx, const char* path, double* rg
 #ifdef __cplusplus
 }
 #endif
-
-/* The GAMES202 homework's prt.xml, transport.txt and bake policy (prt_homework_scene_read,
- * prt_transport_write_homework, prt_transport_read_homework, prt_homework_bake): declared apart,
- * included here so that code including only prt.h sees them. */
-#include "prt_homework.h"
 
 #endif /* PRT_H */

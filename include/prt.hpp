@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "prt.h"
+#include "prt_homework.h"
 
 namespace prt {
 inline namespace cpp {

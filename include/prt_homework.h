@@ -1,12 +1,12 @@
 /*
- * prt_homework.h - the GAMES202 homework's files and bake policy, beside prt.h.
+ * prt_homework.h - the GAMES202 homework's files and bake policy, a client of prt.h.
  *
  * What is specific to the homework (its nori scene prt.xml, its transport.txt, and the way its
  * skeleton bakes: stratified samples, its cube-map face table, gamma 2.2, the outputs in the
- * cube-map folder) is declared here, apart from the general API, as zstd keeps zdict.h apart.
- * prt.h includes this header at its end, so code that includes only prt.h still sees all of it;
- * this header includes prt.h. The conventions of prt.h hold here too (descriptor sizes, zero =
- * default, prt_last_error, the output rule).
+ * cube-map folder) is declared here, apart from the general API, as zstd keeps zdict.h apart:
+ * this header includes prt.h, prt.h does not include it. Its implementation (lib/homework) is
+ * built on prt.h's public calls only. The conventions of prt.h hold here too (descriptor sizes,
+ * zero = default, prt_last_error, the output rule).
  */
 #ifndef PRT_HOMEWORK_H
 #define PRT_HOMEWORK_H
@@ -202,7 +202,7 @@ typedef struct prt_homework_bake_desc {
    * PRT_ORDER_AUTO, light (when not NULL) needs 3 (max_order+1)^2 doubles, of which the first
    * 3 (order+1)^2 are written. */
   int max_order;
-  /* Appended in 0.4: */
+  /* Appended after 0.3.0: */
   /* Non-zero: a texel bake (prt_bake_texels) of width x height with UV set uv_set and gutter
    * (prt_texel_desc's fields and defaults) instead of the per-vertex one: the files are then
    * light.txt and transport_texels.exr (radiance units, albedo applied;

@@ -1,5 +1,6 @@
 /* The public header compiles as strict C99 and its entry points link from C. */
 #include "prt.h"
+#include "prt_homework.h"
 
 #include <stdio.h>
 #include <string.h>

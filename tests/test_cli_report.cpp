@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "prt.h"
+#include "prt_homework.h"
 #include "support.hpp"
 
 using prt_test::run_cli;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "prt.h"
+#include "prt_homework.h"
 #include "support.hpp"
 
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "prt.h"
+#include "prt_homework.h"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

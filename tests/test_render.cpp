@@ -37,6 +37,7 @@
 
 #include <stb_image.h>
 
+#include "prt_homework.h"
 #include "support.hpp"
 
 // The GIF encoder, sRGB helpers and the error map's false colours and legend are unit-tested

@@ -74,10 +74,6 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(order), F_(vertices), F_(exact_vertic
                 F_(samples_max), F_(samples_mean), F_(estimated_error), F_(target_error), F_(bounces), F_(passes),
                 F_(bake_seconds), F_(bounce_tail));
 #undef S_
-#define S_ prt_homework_scene
-PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(bounce), F_(sample_count), F_(cubemap), F_(mesh), F_(has_albedo),
-                F_(albedo));
-#undef S_
 #undef F_
 
 // A table lists every field, in order: each one starts where the one before ends, rounded up
@@ -94,7 +90,7 @@ constexpr bool desc_layout_complete() {
 static_assert(desc_layout_complete<prt_device_info>() && desc_layout_complete<prt_context_desc>() &&
                   desc_layout_complete<prt_project_desc>() && desc_layout_complete<prt_mesh_desc>() &&
                   desc_layout_complete<prt_scene_data>() && desc_layout_complete<prt_bake_desc>() &&
-                  desc_layout_complete<prt_transport_info>() && desc_layout_complete<prt_homework_scene>() &&
+                  desc_layout_complete<prt_transport_info>() &&
                   desc_layout_complete<prt_bake_stats>() && desc_layout_complete<prt_texel_desc>() &&
                   desc_layout_complete<prt_transport_data>(),
               "a descriptor's field table (DescLayout) does not match prt.h");

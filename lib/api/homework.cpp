@@ -29,6 +29,10 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F
                 F_(files), F_(warning_count), F_(output_dir), F_(scene), F_(transport), F_(radiance), F_(stats), F_(order),
                 F_(truncation_error), F_(truncation_vertices), F_(window_parameter));
 #undef S_
+#define S_ prt_homework_scene
+PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(bounce), F_(sample_count), F_(cubemap), F_(mesh), F_(has_albedo),
+                F_(albedo));
+#undef S_
 #define S_ prt_homework_option_info
 PRT_DESC_LAYOUT(S_, F_(size), F_(name), F_(field), F_(short_name), F_(positional), F_(value_name), F_(help));
 #undef S_
@@ -37,7 +41,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(progress), F_(progress_user), F_(message), F_(m
                 F_(keep));
 #undef S_
 #undef F_
-static_assert(desc_layout_complete<prt_homework_bake_desc>() && desc_layout_complete<prt_homework_bake_result>() &&
+static_assert(desc_layout_complete<prt_homework_scene>() && desc_layout_complete<prt_homework_bake_desc>() && desc_layout_complete<prt_homework_bake_result>() &&
                   desc_layout_complete<prt_homework_option_info>() && desc_layout_complete<prt_homework_job_hooks>(),
               "a descriptor's field table (DescLayout) does not match prt_homework.h");
 
