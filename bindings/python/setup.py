@@ -103,7 +103,7 @@ class BuildPyWithLibrary(build_py):
         shutil.copyfile(os.path.realpath(library), os.path.join(target, LIB_NAME))
         shutil.copymode(os.path.realpath(library), os.path.join(target, LIB_NAME))
         shutil.copyfile(_header(), os.path.join(target, "prt.h"))
-        # prt.h includes prt_homework.h (the homework's calls), which lies beside it.
+        # prt_homework.h (the homework's calls, a client of prt.h) lies beside it; the loader reads both.
         shutil.copyfile(os.path.join(os.path.dirname(_header()), "prt_homework.h"),
                         os.path.join(target, "prt_homework.h"))
         version_header = _version_header(library)

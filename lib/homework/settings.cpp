@@ -70,6 +70,8 @@ const OptionSpec kOptions[kOptCount] = {
     {kLdr, "ldr", "ldr", 0, false, "LDR", "8-bit decode: srgb, gamma2.2 or linear (prt.xml: gamma2.2)"},
     {kPrecision, "precision", "precision", 0, false, "PRECISION",
      "SH evaluation in the projection's kernels: float or double"},
+    {kTransportPrecision, "transport_precision", "transport_precision", 0, false, "PRECISION",
+     "SH evaluation in the transport's kernels: float or double"},
     {kOutput, "output", "output_dir", 'o', false, "DIR",
      "Output folder, created if its parent exists (default: the cube-map folder for prt.xml, as the homework; else .)"},
 };
@@ -292,6 +294,10 @@ void set_option(Settings& s, const std::string& name, const char* value, int* re
       break;
     case kPrecision:
       s.precision = prt_precision(
+          choose(opt, v, {{"float", PRT_PRECISION_FLOAT}, {"double", PRT_PRECISION_DOUBLE}}, "float or double"));
+      break;
+    case kTransportPrecision:
+      s.transport_precision = prt_precision(
           choose(opt, v, {{"float", PRT_PRECISION_FLOAT}, {"double", PRT_PRECISION_DOUBLE}}, "float or double"));
       break;
     case kOptCount: break;

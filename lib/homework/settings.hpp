@@ -21,7 +21,7 @@ enum class Spelling { kFields = PRT_HOMEWORK_SPELLING_FIELDS, kFlags = PRT_HOMEW
 enum Opt : int {
   kScene, kMesh, kEnv, kAssetRoot, kType, kBounces, kSamples, kTargetError, kMinSamples, kReport, kGltf, kTexels,
   kUv, kGutter, kErrorMap, kOrder, kMaxOrder, kWindow, kWindowWidth, kAlbedo, kSampler, kEstimator, kSeed, kLayout,
-  kLdr, kPrecision, kOutput, kOptCount
+  kLdr, kPrecision, kTransportPrecision, kOutput, kOptCount
 };
 
 struct OptionSpec {

@@ -148,5 +148,5 @@ def test_homework_bake_chooses_its_order_and_windows_its_light(tmp_path, ctx):
     assert 0 < r["truncation_error"] < 1
     with pytest.raises(ValueError, match="auto"):
         prt._api.homework_bake(ctx, order="six", mesh=cornell, env=studio, output_dir=tmp_path / "d")
-    with pytest.raises(prt.Error, match="PRT_ORDER_AUTO needs a target_error"):
+    with pytest.raises(prt.Error, match="order='auto' needs target_error"):
         prt._api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "d")

@@ -11,8 +11,8 @@ Failures raise prt.Error (status, status_name, message). See bindings/python/REA
 The friendlier prt.xml -> files pipeline is in prt.homework.
 """
 from ._api import (  # noqa: F401
-    MAX_ORDER, STATUS, VERSION, BakeShard, Context, Error, HomeworkScene, OutputSet, Scene, SceneData, TexelTransport,
-    Transport, devices,
+    MAX_ORDER, STATUS, VERSION, BakeShard, Context, Error, HomeworkScene, ImageWarning, OutputSet, RingingWarning,
+    Scene, SceneData, TexelTransport, Transport, Warning, devices, output_write,
     ffi, header_path, lib, library_path, light_bands, light_format, light_range, light_read, light_write,
     read_homework_scene,
     remove_temporaries, rotation_axis_angle, sh_count, sh_eval, sh_rotate, sh_rotation_blocks, sh_rotation_matrix,
@@ -33,7 +33,7 @@ def version():
     return VERSION
 
 
-__all__ = ["BakeShard", "Context", "Error", "HomeworkScene", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "TexelTransport", "Transport",
+__all__ = ["BakeShard", "Context", "Error", "HomeworkScene", "ImageWarning", "RingingWarning", "Warning", "output_write", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "TexelTransport", "Transport",
            "VERSION", "devices", "light_bands", "light_format", "light_range", "light_read", "light_write", "read_homework_scene",
            "rotation_axis_angle", "sh_count", "sh_eval", "sh_rotate", "sh_rotation_blocks",
            "sh_rotation_matrix", "version", "homework"] + sorted(_STATUS)

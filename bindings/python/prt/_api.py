@@ -379,6 +379,31 @@ class _ContextLock:
         self._lock.release()
 
 
+class Warning(UserWarning):
+    """A warning of the library (prt_context_warning); its subclass says its kind
+    (prt_context_warning_kind), so that a filter needs no text."""
+
+
+class RingingWarning(Warning):
+    """PRT_WARNING_RINGING: the light's reconstruction dips below -1% of its maximum."""
+
+
+class ImageWarning(Warning):
+    """PRT_WARNING_IMAGE: an image projected as given that looks wrong (a lat-long not 2:1)."""
+
+
+_WARNING_CATEGORIES = {1: RingingWarning, 2: ImageWarning}
+
+
+class _Warning(str):
+    """A warning's text with its category."""
+
+    def __new__(cls, text, kind):
+        self = super().__new__(cls, text)
+        self.category = _WARNING_CATEGORIES.get(kind, Warning)
+        return self
+
+
 class Context:
     """prt_context: an OpenCL device with the kernels built, and an Embree device.
 
@@ -416,7 +441,7 @@ class Context:
             _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self)
             found = self._warnings()
         for w in found:  # the library's warnings (a lat-long that is not 2:1, ringing), as Python warnings
-            warnings.warn(w, stacklevel=3)
+            warnings.warn(w, w.category, stacklevel=3)
         return out
 
     def _warnings(self):
@@ -426,8 +451,10 @@ class Context:
         out = []
         for i in range(n[0]):
             msg = ffi.new("const char **")
+            kind = ffi.new("prt_warning_kind *")
             _check(lib.prt_context_warning(self._ptr, i, msg))
-            out.append(ffi.string(msg[0]).decode("utf-8", "replace"))
+            _check(lib.prt_context_warning_kind(self._ptr, i, kind))
+            out.append(_Warning(ffi.string(msg[0]).decode("utf-8", "replace"), int(kind[0])))
         return out
 
     # window= on the project_* calls: "none" (default), "hann", "lanczos" or "nonneg"
@@ -485,7 +512,7 @@ class Context:
                                         ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", w), p), self)
             found = self._warnings()
         for msg in found:
-            warnings.warn(msg, stacklevel=2)
+            warnings.warn(msg, msg.category, stacklevel=2)
         return arr, w, p[0]
 
 
@@ -844,7 +871,7 @@ class Scene:
             found = [] if _texels is None else self.context._warnings()
         for w in found:
             if w.startswith("prt_bake_texels: "):  # what the atlas has wrong (overlaps, missing UVs)
-                warnings.warn(w, stacklevel=3)
+                warnings.warn(w, w.category, stacklevel=3)
         return (Transport if _texels is None else TexelTransport)._adopt(out[0])
 
     def bake_texels(self, width, height, uv=0, gutter=4, **bake_options):
@@ -966,6 +993,23 @@ class Transport:
 
     def __init__(self):
         raise TypeError("Transports come from Scene.bake, Transport.read or Transport.apply_albedo")
+
+    @classmethod
+    def from_array(cls, data, units="geometric"):
+        """prt_transport_create: a transport of (vertex_count, channels, (order+1)^2) values
+        (channels 1 or 3), with no recorded type or statistics (as a version 1 .prtt)."""
+        a = np.ascontiguousarray(data, np.float32)
+        if a.ndim != 3 or a.shape[1] not in (1, 3):
+            raise ValueError("data must be (vertex_count, 1 or 3, (order+1)^2), not %s" % (a.shape,))
+        order = int(round(a.shape[2] ** 0.5)) - 1
+        if (order + 1) ** 2 != a.shape[2]:
+            raise ValueError("%d coefficients is not (order+1)^2" % a.shape[2])
+        d = _desc("prt_transport_data", order=order, channels=a.shape[1], units=_enum("units", units),
+                  vertex_count=a.shape[0])
+        d.data = ffi.cast("const float *", a.ctypes.data)
+        out = ffi.new("prt_transport **")
+        _check(lib.prt_transport_create(d, out))
+        return cls._adopt(out[0])
 
     @classmethod
     def _adopt(cls, raw):
@@ -1322,6 +1366,19 @@ def remove_temporaries():
     lib.prt_remove_temporaries()
 
 
+def output_write(ctx, path, data):
+    """prt_output_write: bytes written to path by the output rule (atomically replaced, links
+    followed, devices written directly; docs/reliability.md section 10)."""
+    data = bytes(data)
+
+    def produce(_user, stream):
+        return lib.prt_output_stream_write(stream, data, len(data))
+
+    cb = ffi.callback("prt_output_fn", produce, error=lib.PRT_ERROR_INTERNAL)
+    ptr = ctx._ptr if ctx is not None else ffi.NULL
+    _check(lib.prt_output_write(ptr, _path(path), cb, ffi.NULL), ctx)
+
+
 def light_write(ctx, rgb, order, path):
     """prt_light_write: the homework's light.txt, atomically. ctx may be None."""
     arr, order = _coefficients(rgb, order)
@@ -1359,14 +1416,9 @@ class HomeworkScene:
     albedo: tuple = None
 
 
-_HOMEWORK_SET = {name: getattr(lib, "PRT_HOMEWORK_SET_" + name.upper())
-                 for name in ("type", "bounces", "samples", "sampler", "estimator", "seed", "albedo", "layout", "ldr",
-                              "target_error", "min_samples")}
-
-
 class HomeworkBakeError(Error):
-    """prt_homework_bake failed: `stage` is where ("settings", "output_dir", "project", "load",
-    "bake", "write") and `rejected` the setting the type does not use (None if not that)."""
+    """A homework bake failed: `stage` is where ("settings", "output_dir", "project", "load",
+    "bake", "write") and `rejected` the option the failure names (None if it names none)."""
 
     def __init__(self, status, message, stage, rejected):
         super().__init__(status, message)
@@ -1381,135 +1433,41 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                   samples=None, sampler=None, estimator=None, seed=None, albedo=None, layout=None, ldr=None,
                   precision="float", transport_precision="float", progress=None, messages=None,
                   target_error=None, min_samples=None, error_map=False, window="none", window_width=0.0,
-                  max_order=None, bake=None, asset_root=None):
-    """prt_homework_bake: the homework's bake policy (prt_homework.h), as `prt bake` runs it.
-    Settings left None take the xml's value or the library's default; target_error and
-    min_samples as in Scene.bake; error_map=True writes transport.prtt with its error map.
-    order="auto" (with target_error) takes the smallest order whose truncation leaves the exit
-    radiance of a sample of vertices within target_error of max_order's (default 16); a fixed
-    order below a max_order given has its truncation error measured (docs/lighting.md section
-    4). window, window_width: the light's band window, as Context.project_file's. asset_root:
-    as Scene.load_mesh's, for the mesh (prt_homework_bake_desc.asset_root).
-    Returns a dict: light ((order+1)^2, 3) float64, scene (committed), transport (geometric),
-    radiance, files (the names written), error_map (whether transport.prtt has one),
-    output_dir, vertex_count, bake_seconds, channels, type, stats (the bake's, as
-    Transport.stats), warnings (the warning texts, also passed to messages(kind, text) with the
-    stage and note texts when given). Raises HomeworkBakeError (a prt.Error) naming the stage
-    and any rejected setting.
+                  max_order=None, bake=None, asset_root=None, report=None, gltf=None, texels=None, uv=None,
+                  gutter=None):
+    """The homework's bake (prt_homework_job_*, prt_homework.h), as `prt bake` runs it: each
+    keyword is the option of the same name (prt._job.options()), checked by the library, whose
+    messages name the keywords. Settings left None take the xml's value or the library's
+    default; order="auto" (with target_error) takes the smallest order whose truncation leaves
+    the exit radiance of a sample of vertices within target_error of max_order's (default 16);
+    report and gltf: the bake's report and glTF asset, written with the other outputs; texels
+    "WxH": a texel bake (uv, gutter). Returns prt._job.run's dict. Raises HomeworkBakeError (a
+    prt.Error) naming the stage and the option a failure names (`rejected`).
 
-    bake (prt_homework_bake_desc.bake): None, or bake(fields, vertex_count) -> Transport run in
-    place of prt_bake, with the settings prt_bake would be given (bake_fields' dict) and the
-    scene's vertex count; it must return what prt_bake would (prt.distributed bakes it on a
-    cluster). What it raises propagates."""
-    keep = []  # the strings the descriptor points to
-    def cstr(v):
-        if v is None:
-            return ffi.NULL
-        c = ffi.new("char[]", _path(v))
-        keep.append(c)
-        return c
-    auto = isinstance(order, str) and order == "auto"
-    if isinstance(order, str) and not auto:
-        raise ValueError("order must be an int or \"auto\", not %r" % (order,))
-    desc = _desc("prt_homework_bake_desc", order=lib.PRT_ORDER_AUTO if auto else _order(order), keep=1,
-                 precision=_enum("precision", precision),
-                 transport_precision=_enum("precision", transport_precision),
-                 window=_enum("window", window), window_width=_width(window_width),
-                 max_order=0 if max_order is None else _index("max_order", max_order, 1, MAX_ORDER))
-    desc.scene_xml, desc.mesh, desc.env, desc.output_dir = cstr(scene_xml), cstr(mesh), cstr(env), cstr(output_dir)
-    desc.asset_root = cstr(asset_root)
-    given = {"type": None if type is None else _enum("type", type),
-             "bounces": None if bounces is None else _index("bounces", bounces, 0, 64),
-             "samples": None if samples is None else _index("samples", samples, 1, 2 ** 26, "uint32"),
-             "sampler": None if sampler is None else _enum("sampler", sampler),
-             "estimator": None if estimator is None else _enum("estimator", estimator),
-             "seed": None if seed is None else _index("seed", seed, ctype="uint64"),
-             "layout": None if layout is None else _enum("layout", layout),
-             "ldr": None if ldr is None else _enum("ldr", ldr),
-             "target_error": None if target_error is None else float(target_error),
-             "min_samples": None if min_samples is None else _index("min_samples", min_samples, 1, 2 ** 26,
-                                                                     "uint32")}
-    desc.error_map = 1 if error_map else 0
-    for name, value in given.items():
-        if value is not None:
-            desc.set |= _HOMEWORK_SET[name]
-            setattr(desc, name, value)
+    bake: None, or bake(fields, vertex_count) -> Transport run in place of prt_bake, with the
+    settings prt_bake would be given (bake_fields' dict) and the scene's vertex count; it must
+    return what prt_bake would (prt.distributed bakes it on a cluster). What it raises propagates."""
+    from . import _job
+    opts = {}
+    for name, value in (("scene", scene_xml), ("mesh", mesh), ("env", env), ("output", output_dir),
+                        ("asset_root", asset_root), ("type", type), ("bounces", bounces), ("samples", samples),
+                        ("sampler", sampler), ("estimator", estimator), ("seed", seed), ("layout", layout),
+                        ("ldr", ldr), ("precision", precision), ("transport_precision", transport_precision),
+                        ("target_error", target_error), ("min_samples", min_samples), ("window", window),
+                        ("window_width", window_width), ("max_order", max_order), ("order", order),
+                        ("report", report), ("gltf", gltf), ("texels", texels), ("uv", uv), ("gutter", gutter)):
+        if value is None:
+            continue
+        if isinstance(value, (bool, np.bool_)) or (name in ("bounces", "samples", "seed", "min_samples", "max_order",
+                                                            "uv", "gutter") and not isinstance(value, (int, np.integer))):
+            raise TypeError("%s must be an int, not %r" % (name, value))
+        opts[name] = os.fspath(value) if isinstance(value, os.PathLike) else repr(float(value)) \
+            if isinstance(value, float) else str(value)
     if albedo is not None:
-        desc.set |= _HOMEWORK_SET["albedo"]
-        desc.albedo = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
-    light = np.zeros((lib.prt_sh_count(desc.max_order or 16) if auto else lib.prt_sh_count(desc.order), 3),
-                     np.float64)
-    desc.light = ffi.cast("double *", light.ctypes.data)
-    raised, warnings = [], []
-
-    def on_progress(_user, fraction):  # as Scene.bake's: Ctrl-C and exceptions cancel
-        return 1 if progress is not None and progress(fraction) else 0
-
-    def on_error(_type, value, _traceback):
-        raised.append(value)
-        return 1
-
-    def on_message(_user, kind, text):
-        text = ffi.string(text).decode("utf-8", "replace")
-        if kind == lib.PRT_HOMEWORK_MESSAGE_WARNING:
-            warnings.append(text)
-        if messages is not None:
-            messages({lib.PRT_HOMEWORK_MESSAGE_STAGE: "stage", lib.PRT_HOMEWORK_MESSAGE_WARNING: "warning"}.get(
-                kind, "note"), text)
-
-    def on_message_error(_type, value, _traceback):
-        raised.append(value)
-
-    def on_bake(_user, scene, bake_desc, out):
-        count = ffi.new("size_t *")
-        _check(lib.prt_scene_vertex_count(scene, count))
-        t = bake(bake_fields(bake_desc), count[0])
-        if not isinstance(t, Transport):
-            raise TypeError("homework_bake's bake returned %r, not a prt.Transport" % (t,))
-        # A copy the library owns (it destroys it): the Transport stays Python's.
-        arr = ffi.new("const prt_transport *[1]", [t._ptr])
-        _check(lib.prt_transport_join(arr, 1, out))
-        return lib.PRT_OK
-
-    def on_bake_error(_type, value, _traceback):
-        raised.append(value)
-        return lib.PRT_ERROR_CANCELLED
-
-    progress_cb = ffi.callback("prt_progress_fn", on_progress, error=1, onerror=on_error)
-    message_cb = ffi.callback("prt_homework_message_fn", on_message, onerror=on_message_error)
-    desc.progress = progress_cb
-    desc.message = message_cb
-    if bake is not None:
-        bake_cb = ffi.callback("prt_homework_bake_fn", on_bake, onerror=on_bake_error)
-        desc.bake = bake_cb
-    result = _desc("prt_homework_bake_result")
-    with ctx._lock:
-        status = lib.prt_homework_bake(ctx._ptr, desc, result)
-        message = ffi.string(lib.prt_last_error(ctx._ptr)).decode("utf-8", "replace")
-    try:
-        if status == lib.PRT_OK:
-            scene = Scene._adopt(ctx, result.scene)
-            transport = Transport._adopt(result.transport)
-            radiance = Transport._adopt(result.radiance)
-        if raised:
-            raise raised[0]
-        if status != lib.PRT_OK:
-            rejected = [k for k, bit in _HOMEWORK_SET.items() if bit == result.rejected]
-            raise HomeworkBakeError(status, message, _STAGES[result.stage], rejected[0] if rejected else None)
-    finally:
-        raised.clear()
-    names = [n for bit, n in ((lib.PRT_HOMEWORK_FILE_LIGHT, "light.txt"),
-                              (lib.PRT_HOMEWORK_FILE_TRANSPORT_TXT, "transport.txt"),
-                              (lib.PRT_HOMEWORK_FILE_PRTT, "transport.prtt")) if result.files & bit]
-    light = light[:lib.prt_sh_count(result.order)]
-    return {"light": light, "order": result.order,
-            "truncation_error": None if result.truncation_error < 0 else result.truncation_error,
-            "truncation_vertices": result.truncation_vertices, "window_parameter": result.window_parameter,
-            "scene": scene, "transport": transport, "radiance": radiance, "files": names,
-            "error_map": bool(result.files & lib.PRT_HOMEWORK_FILE_ERROR_MAP),
-            "output_dir": os.fsdecode(ffi.string(result.output_dir)), "vertex_count": result.vertex_count,
-            "bake_seconds": result.bake_seconds, "channels": result.channels,
-            "type": _enum_name("type", result.type), "stats": transport.stats, "warnings": warnings}
+        opts["albedo"] = ",".join(repr(float(v)) for v in np.broadcast_to(np.asarray(albedo, np.float64), (3,)))
+    if error_map:
+        opts["error_map"] = None
+    return _job.run(ctx, opts, "keywords", progress=progress, messages=messages, bake=bake)
 
 
 def read_homework_scene(ctx, path):

@@ -114,6 +114,11 @@ def load():
     try:
         with open(header, encoding="utf-8") as f:
             text = f.read()
+        # The homework's calls (prt_homework.h, which includes prt.h; prt.h does not include it).
+        homework = os.path.join(os.path.dirname(header), "prt_homework.h")
+        if os.path.exists(homework):
+            with open(homework, encoding="utf-8") as f:
+                text += "\n" + f.read()
     except OSError as e:
         raise ImportError("prt: cannot read the header %s (found the library %s through %s): %s"
                           % (header, library, how, e)) from e

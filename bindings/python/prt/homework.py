@@ -73,7 +73,7 @@ def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, sam
                               error_map=error_map)
     except prt.HomeworkBakeError as e:
         if e.rejected is not None:
-            raise ValueError("%s %s: leave it out" % (e.rejected, e.message.split(" ", 1)[1])) from e
+            raise ValueError(e.message + ": leave it out") from e
         if e.stage == "output_dir":
             raise _folder_error(e, hs.cubemap if out_dir is None else os.fspath(out_dir)) from None
         raise
