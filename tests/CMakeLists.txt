@@ -102,6 +102,11 @@ endforeach()
 # The Python bindings (bindings/python), through the library just built.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
+  # The architecture (docs/architecture.md): every #include of lib/, include/, cli/, apps/ and
+  # examples/ against the floors of tests/tools/check_architecture.py's rule table, and no cycle
+  # among the folders of lib/. No build needed: it reads the sources.
+  add_test(NAME architecture
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_architecture.py ${CMAKE_SOURCE_DIR})
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings PROPERTIES
