@@ -64,7 +64,7 @@ add_library(prt_core STATIC
   lib/compute/opencl/runtime.cpp
   lib/compute/opencl/engine.cpp
   lib/trace/trace.cpp
-  lib/core/context.cpp
+  lib/context/context.cpp
   lib/sh/sh.cpp
   lib/sh/window.cpp
   lib/sh/rotate.cpp

@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "bake/sampler.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "prt.hpp"
-#include "shadowed_bake.hpp"
 #include "scene/scene.hpp"
+#include "shadowed_bake.hpp"
 #include "trace/embree.hpp"
 
 namespace {

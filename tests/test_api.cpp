@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "prt.h"
 #include "support.hpp"
 #include "trace/embree.hpp"

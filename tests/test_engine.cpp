@@ -23,7 +23,7 @@
 
 #include "compute/engine.hpp"
 #include "compute/opencl/engine.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "env/cube.hpp"
 #include "prt.h"
 #include "sh/sh.hpp"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "prt.h"
 #include "scene/scene.hpp"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "sh/sh.hpp"
 #include "support.hpp"
 

@@ -14,7 +14,7 @@
 #include <memory>
 
 #include "bake/texels.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
 #include "support.hpp"

@@ -14,19 +14,19 @@
 #include "api/desc.hpp"
 #include "api/options.hpp"
 #include "compute/engine.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
 #include "env/project.hpp"
+#include "image/image.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
 #include "mesh/mesh.hpp"
-#include "scene/scene.hpp"
-#include "image/image.hpp"
 #include "prt.h"
+#include "scene/scene.hpp"
+#include "sh/rotate.hpp"
 #include "sh/sh.hpp"
 #include "sh/window.hpp"
-#include "sh/rotate.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "api/options.hpp"
 #include "bake/bake.hpp"
 #include "bake/texels.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "io/exr_write.hpp"
 #include "io/file.hpp"

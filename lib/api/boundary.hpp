@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "prt.h"
 

@@ -23,9 +23,9 @@
 #include "api/homework_order.hpp"
 #include "bake/bake.hpp"
 #include "bake/texels.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "sh/window.hpp"
 #include "prt.h"
 

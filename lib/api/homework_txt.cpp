@@ -15,7 +15,7 @@
 
 #include "api/boundary.hpp"
 #include "bake/bake.hpp"
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 #include "prt.h"
 

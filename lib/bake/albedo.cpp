@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <string>
 
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
+#include "core/math.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
-#include "common/math.hpp"
 
 namespace prt {
 

@@ -12,7 +12,7 @@
 #include "bake/albedo.hpp"
 #include "bake/baker.hpp"
 #include "bake/options.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"

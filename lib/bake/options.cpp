@@ -7,7 +7,7 @@
 
 #include "bake/sampler.hpp"
 #include "compute/engine.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 

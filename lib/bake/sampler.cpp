@@ -1,5 +1,5 @@
 #include "bake/sampler.hpp"
-#include "common/math.hpp"
+#include "core/math.hpp"
 
 #include <algorithm>
 #include <cmath>

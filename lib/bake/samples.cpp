@@ -6,8 +6,8 @@
 
 #include "bake/bake.hpp"
 #include "bake/sampler.hpp"
-#include "common/math.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
+#include "core/math.hpp"
 #include "scene/scene.hpp"
 #include "trace/trace.hpp"
 

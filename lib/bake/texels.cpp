@@ -13,8 +13,8 @@
 #include <string>
 
 #include "bake/options.hpp"
-#include "common/checked.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"

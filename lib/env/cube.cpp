@@ -1,5 +1,5 @@
+#include "core/math.hpp"
 #include "env/cube.hpp"
-#include "common/math.hpp"
 
 #include <cmath>
 

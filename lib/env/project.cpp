@@ -5,12 +5,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include "common/checked.hpp"
+#include "common/text.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
 #include "sh/sh.hpp"
 #include "sh/window.hpp"
-#include "common/text.hpp"
 
 namespace fs = std::filesystem;
 

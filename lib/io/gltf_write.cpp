@@ -19,9 +19,9 @@
 
 #include "bake/bake.hpp"
 #include "common/asset_path.hpp"
-#include "common/checked.hpp"
-#include "core/error.hpp"
 #include "common/read_file.hpp"
+#include "core/checked.hpp"
+#include "core/error.hpp"
 #include "io/file.hpp"
 #include "mesh/gltf_access.hpp"
 #include "mesh/gltf_files.hpp"

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "bake/bake.hpp"  // struct prt_transport
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 #include "io/file.hpp"
 

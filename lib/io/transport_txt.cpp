@@ -4,8 +4,8 @@
 #include <charconv>
 #include <cmath>
 
-#include "common/checked.hpp"
 #include "common/text.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 
 namespace prt {

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <limits>
 
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 #include "mesh/mesh.hpp"
 

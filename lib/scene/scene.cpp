@@ -5,7 +5,7 @@
 #include <cstring>
 #include <limits>
 
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "mesh/mesh.hpp"
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "common/math.hpp"
 #include "core/error.hpp"
+#include "core/math.hpp"
 #include "sh/sh.hpp"
 
 namespace prt {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "common/math.hpp"
+#include "core/math.hpp"
 
 namespace prt {
 

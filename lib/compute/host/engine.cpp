@@ -7,11 +7,11 @@
 #include <thread>
 #include <vector>
 
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
+#include "core/math.hpp"
 #include "prt_version.h"
 #include "sh/sh.hpp"
-#include "common/math.hpp"
 
 namespace prt::compute {
 

@@ -1,7 +1,7 @@
 #include "compute/opencl/engine.hpp"
 
 #include "compute/opencl/runtime.hpp"
-#include "common/checked.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
 #include "sh/sh.hpp"
 

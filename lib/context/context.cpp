@@ -1,4 +1,4 @@
-#include "core/context.hpp"
+#include "context/context.hpp"
 
 #include <cstdlib>
 
