@@ -86,6 +86,8 @@ add_library(prt_core STATIC
   lib/mesh/gltf_access.cpp
   lib/mesh/gltf_files.cpp
   lib/mesh/tinygltf_impl.cpp
+  lib/transport/transport.cpp
+  lib/transport/join.cpp
   lib/io/homework_xml.cpp
   lib/io/light_txt.cpp
   lib/io/transport_txt.cpp
@@ -104,7 +106,6 @@ add_library(prt_core STATIC
   lib/bake/bake.cpp
   lib/bake/baker.cpp
   lib/bake/texels.cpp
-  lib/bake/join.cpp
   lib/bake/exact.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

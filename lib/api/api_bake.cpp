@@ -20,6 +20,7 @@
 #include "prt.h"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "transport/transport.hpp"
 
 namespace {
 
@@ -129,7 +130,7 @@ PRT_API prt_status prt_transport_encode(const prt_transport* t, void* buf, size_
   return guard(nullptr, [&] {
     require(t != nullptr, "transport is NULL");
     require(length != nullptr || buf != nullptr, "buf and length are NULL");
-    const std::string bytes = prt::encode(*t);
+    const std::string bytes = prt::encode_with_stats(*t);
     if (length) *length = bytes.size();
     if (!buf) return;
     require(capacity >= bytes.size(), "capacity " + std::to_string(capacity) + " is below the " +
@@ -143,7 +144,7 @@ PRT_API prt_status prt_transport_decode(const void* bytes, size_t length, prt_tr
     require(out != nullptr, "out is NULL");
     *out = nullptr;
     require(bytes != nullptr, "bytes is NULL");
-    *out = prt::decode(bytes, length).release();
+    *out = prt::decode_with_stats(bytes, length).release();
   });
 }
 

@@ -1,7 +1,9 @@
 // Per-vertex transport (conventions section 3): the closed form where one exists, Monte Carlo
 // where not, with visibility rays from lib/trace and the sums on the context's compute engine
 // (lib/compute). Files: options.cpp (validation), samples.cpp (samples and rays of a chunk),
-// albedo.cpp (albedo, storage, apply_albedo), bake.cpp (orchestration).
+// albedo.cpp (each vertex's albedo, apply_albedo), baker.cpp (one bake's state),
+// exact.cpp (the vertices that need no rays), bake.cpp (orchestration), texels.cpp
+// (per texel). The transport itself is lib/transport's.
 #pragma once
 
 #include <memory>
@@ -9,32 +11,7 @@
 #include <vector>
 
 #include "prt.h"
-
-struct prt_transport {
-  int order = 0;
-  int channels = 1;
-  prt_units units = PRT_UNITS_RADIANCE;
-  size_t vertex_count = 0;
-  std::vector<float> data;  // [vertex][channel][k]
-  prt_transport_type type = PRT_TRANSPORT_UNSHADOWED;
-  // The albedo the bake gave vertices without their own (prt_bake_desc.albedo, all 0 = 1): what
-  // an interreflected G's bounces saw, so what apply_albedo must be given.
-  float albedo[3] = {1, 1, 1};
-  // false when read from a version-1 .prtt, which records neither type nor albedo.
-  bool type_known = true;
-  // The standard error of each value of data, same layout; empty when not known (read from a
-  // file without an error map).
-  std::vector<float> std_error;
-  // What the bake did (prt_transport_stats); for a transport read from a file, what the file
-  // records (estimated_error -1 when it has no error map).
-  prt_bake_stats stats = {sizeof(prt_bake_stats)};
-  // A texel bake (lib/bake/texels.cpp): the atlas (vertex_count = width * height rows, row
-  // y * width + x), each texel's coverage (1 baked, 0.5 gutter, 0 empty), and how it was made;
-  // width 0 for a per-vertex transport.
-  uint32_t texel_width = 0, texel_height = 0;
-  std::vector<float> coverage;
-  int uv_set = 0, gutter = 0;
-};
+#include "transport/transport.hpp"
 
 // prt_bake_shard_*: what the C API holds; the state is lib/bake/bake.cpp's.
 struct prt_bake_shard {
@@ -43,11 +20,6 @@ struct prt_bake_shard {
 };
 
 namespace prt {
-
-// "unshadowed", "shadowed" or "interreflected": the type as the files and messages name it.
-inline const char* transport_type_name(prt_transport_type t) {
-  return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";
-}
 
 std::unique_ptr<prt_transport> bake(prt_scene& scene, const prt_bake_desc& desc);
 
@@ -61,12 +33,6 @@ size_t shard_row_floats(const prt_bake_shard& shard);
 void shard_bounce(prt_bake_shard& shard, const float* prev, size_t floats);
 // The range's transport, once every bounce is done; a second call fails.
 std::unique_ptr<prt_transport> shard_finish(prt_bake_shard& shard);
-
-// Transports of consecutive vertex ranges as one (prt_transport_join), and a transport as bytes
-// and back (prt_transport_encode / _decode: the .prtt file after the stats).
-std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t count);
-std::string encode(const prt_transport& t);
-std::unique_ptr<prt_transport> decode(const void* bytes, size_t length);
 
 // T = rho/pi * G for a geometric transport (prt_transport_apply_albedo): any albedo for an
 // unshadowed or shadowed one, the bake's for an interreflected one (checked where some vertex

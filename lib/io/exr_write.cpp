@@ -13,10 +13,10 @@
 #include <exception>
 #include <vector>
 
-#include "bake/bake.hpp"
 #include "core/error.hpp"
 #include "io/file.hpp"
 #include "sh/sh.hpp"
+#include "transport/transport.hpp"
 
 namespace prt {
 

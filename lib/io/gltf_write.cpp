@@ -17,7 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "bake/bake.hpp"
 #include "common/asset_path.hpp"
 #include "common/read_file.hpp"
 #include "core/checked.hpp"
@@ -26,6 +25,7 @@
 #include "mesh/gltf_access.hpp"
 #include "mesh/gltf_files.hpp"
 #include "scene/scene.hpp"
+#include "transport/transport.hpp"
 
 namespace prt {
 

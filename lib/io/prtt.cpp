@@ -8,10 +8,10 @@
 #include <cstring>
 #include <limits>
 
-#include "bake/bake.hpp"  // struct prt_transport
 #include "core/checked.hpp"
 #include "core/error.hpp"
 #include "io/file.hpp"
+#include "transport/transport.hpp"
 
 namespace prt {
 namespace {
@@ -344,16 +344,6 @@ TransportFile read_transport_from(std::FILE* f, const std::string& path) {
 
 }  // namespace
 
-double estimated_error_of(const std::vector<float>& data, const std::vector<float>& std_error) {
-  if (std_error.size() != data.size()) return -1.0;
-  double var = 0.0, sq = 0.0;
-  for (float e : std_error) var += double(e) * double(e);
-  for (float d : data) sq += double(d) * double(d);
-  if (var == 0.0) return 0.0;
-  if (!(sq > 0.0) || !std::isfinite(var) || !std::isfinite(sq)) return -1.0;
-  return std::sqrt(var) / std::sqrt(sq);
-}
-
 TransportFile transport_file_of(const prt_transport& t, bool error_map) {
   if (error_map && t.std_error.empty() && !t.data.empty())
     fail(PRT_ERROR_INVALID_ARGUMENT,
@@ -405,6 +395,37 @@ void write_transport_file(const std::string& path, const prt_transport& t, bool 
 
 std::unique_ptr<prt_transport> read_transport_file(const std::string& path) {
   return transport_of_file(read_transport(path));
+}
+
+namespace {
+
+// "PRTX", u32 sizeof(prt_bake_stats), the stats as this build lays them out, then the .prtt.
+constexpr char kMagic[4] = {'P', 'R', 'T', 'X'};
+constexpr size_t kHead = 8 + sizeof(prt_bake_stats);
+
+}  // namespace
+
+std::string encode_with_stats(const prt_transport& t) {
+  const std::string file = encode_transport(transport_file_of(t, !t.std_error.empty() && t.type_known));
+  std::string out(kHead, '\0');
+  std::memcpy(&out[0], kMagic, 4);
+  const uint32_t n = uint32_t(sizeof(prt_bake_stats));
+  std::memcpy(&out[4], &n, 4);
+  std::memcpy(&out[8], &t.stats, sizeof t.stats);
+  return out + file;
+}
+
+std::unique_ptr<prt_transport> decode_with_stats(const void* bytes, size_t length) {
+  const auto* p = static_cast<const unsigned char*>(bytes);
+  uint32_t n = 0;
+  if (length >= 8) std::memcpy(&n, p + 4, 4);
+  if (length < kHead || std::memcmp(p, kMagic, 4) != 0 || n != sizeof(prt_bake_stats))
+    fail(PRT_ERROR_BAD_INPUT, "prt_transport_decode: not the bytes of prt_transport_encode of this prt build (" +
+                                  std::to_string(length) + " bytes)");
+  std::unique_ptr<prt_transport> t = transport_of_file(decode_transport(p + kHead, length - kHead, "prt_transport_decode"));
+  std::memcpy(&t->stats, p + 8, sizeof t->stats);
+  t->stats.size = sizeof t->stats;
+  return t;
 }
 
 }  // namespace prt

@@ -1,5 +1,5 @@
-// prt's binary per-vertex transport file, .prtt (docs/formats.md), and its conversion from and
-// to a prt_transport.
+// prt's binary per-vertex transport file, .prtt (docs/formats.md), its conversion from and to a
+// prt_transport, and the same file after the bake's stats (prt_transport_encode / _decode).
 #pragma once
 
 #include <cstdint>
@@ -53,14 +53,16 @@ TransportFile decode_transport(const void* bytes, size_t length, const std::stri
 TransportFile transport_file_of(const prt_transport& t, bool error_map = false);
 std::unique_ptr<prt_transport> transport_of_file(TransportFile&& f);
 
-// The relative RMS error sqrt(sum se^2) / sqrt(sum data^2) (prt_bake_stats.estimated_error), in
-// double: 0 when every se is 0 (an empty transport too); -1 when the sizes differ (se empty: not
-// known), or when some se is not 0 but every value of data is.
-double estimated_error_of(const std::vector<float>& data, const std::vector<float>& std_error);
-
 // prt_transport_write / prt_transport_write_error_map / prt_transport_read: encode_transport +
 // write_file (io/file.hpp), and read_transport + transport_of_file.
 void write_transport_file(const std::string& path, const prt_transport& t, bool error_map = false);
 std::unique_ptr<prt_transport> read_transport_file(const std::string& path);
+
+// A transport as bytes and back, between processes of one prt build (prt_transport_encode /
+// _decode): "PRTX", u32 sizeof(prt_bake_stats), the stats as this build lays them out, then the
+// .prtt file (with its error map when std_error is known and the type too). decode checks the
+// file as read_transport does, naming "prt_transport_decode" where it would the path.
+std::string encode_with_stats(const prt_transport& t);
+std::unique_ptr<prt_transport> decode_with_stats(const void* bytes, size_t length);
 
 }  // namespace prt

@@ -1,24 +1,14 @@
 // Sharded bakes' transports (docs/distributed.md): the parts of consecutive vertex ranges joined
-// into one, and a transport as bytes to move it between processes (prt.distributed pickles
-// transports with them).
+// into one (prt_transport_join). As bytes between processes: io/prtt.cpp, encode_with_stats.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
 
-#include "bake/bake.hpp"
 #include "core/error.hpp"
-#include "io/prtt.hpp"
+#include "transport/transport.hpp"
 
 namespace prt {
-
-namespace {
-
-// "PRTX", u32 sizeof(prt_bake_stats), the stats as this build lays them out, then the .prtt.
-constexpr char kMagic[4] = {'P', 'R', 'T', 'X'};
-constexpr size_t kHead = 8 + sizeof(prt_bake_stats);
-
-}  // namespace
 
 std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t count) {
   if (count == 0) fail(PRT_ERROR_INVALID_ARGUMENT, "count is 0: nothing to join");
@@ -74,29 +64,6 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
   st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
   st.estimated_error = errors ? estimated_error_of(t->data, t->std_error) : -1.0;
   if (count > 1) st.bounce_tail = -1;  // extrapolated from sums over every vertex: the parts do not have them
-  return t;
-}
-
-std::string encode(const prt_transport& t) {
-  const std::string file = encode_transport(transport_file_of(t, !t.std_error.empty() && t.type_known));
-  std::string out(kHead, '\0');
-  std::memcpy(&out[0], kMagic, 4);
-  const uint32_t n = uint32_t(sizeof(prt_bake_stats));
-  std::memcpy(&out[4], &n, 4);
-  std::memcpy(&out[8], &t.stats, sizeof t.stats);
-  return out + file;
-}
-
-std::unique_ptr<prt_transport> decode(const void* bytes, size_t length) {
-  const auto* p = static_cast<const unsigned char*>(bytes);
-  uint32_t n = 0;
-  if (length >= 8) std::memcpy(&n, p + 4, 4);
-  if (length < kHead || std::memcmp(p, kMagic, 4) != 0 || n != sizeof(prt_bake_stats))
-    fail(PRT_ERROR_BAD_INPUT, "prt_transport_decode: not the bytes of prt_transport_encode of this prt build (" +
-                                  std::to_string(length) + " bytes)");
-  std::unique_ptr<prt_transport> t = transport_of_file(decode_transport(p + kHead, length - kHead, "prt_transport_decode"));
-  std::memcpy(&t->stats, p + 8, sizeof t->stats);
-  t->stats.size = sizeof t->stats;
   return t;
 }
 
