@@ -106,15 +106,15 @@ add_library(prt_core STATIC
   lib/bake/bake.cpp
   lib/bake/baker.cpp
   lib/bake/texels.cpp
-  lib/bake/exact.cpp
+  lib/bake/open_hemisphere.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE PRT_BUILDING_LIBRARY)
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
-# exact.cpp's pruning bound is rounding-safe only without fused multiply-adds (see the file).
+# open_hemisphere.cpp's pruning bound is rounding-safe only without fused multiply-adds (see the file).
 # trace.cpp's hit barycentrics are the same bits on every x86-64 CPU only without them too
 # (a build with -march=native would otherwise fuse where the CPU has FMA).
-set_source_files_properties(lib/bake/exact.cpp lib/trace/trace.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(lib/bake/open_hemisphere.cpp lib/trace/trace.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # tinygltf's implementation is Debian's code, not prt's: its warnings are not ours to fix.
 set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads

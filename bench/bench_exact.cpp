@@ -1,4 +1,4 @@
-// open_hemisphere_vertices (lib/bake/exact.hpp): the time to find the vertices with nothing above
+// open_hemisphere_vertices (lib/bake/open_hemisphere.hpp): the time to find the vertices with nothing above
 // their tangent plane (eps = offset / 2 = 0.5e-5 x the bounding-box diagonal, the bake's default),
 // on bunny_5k, the Cornell box and ~1M-vertex synthetic surfaces, on 1 and 2 threads; and the
 // O(V^2) brute force on bunny_5k. Wall and process CPU time, the median of several runs.
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/exact.hpp"
+#include "bake/open_hemisphere.hpp"
 #include "prt.h"
 
 namespace {

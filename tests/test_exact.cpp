@@ -1,4 +1,4 @@
-// Exact vertices (lib/bake/exact.hpp): vertices with nothing above their tangent plane, whose
+// Exact vertices (lib/bake/open_hemisphere.hpp): vertices with nothing above their tangent plane, whose
 // shadowed transport needs no rays. The BVH search against the O(V^2) brute force, closed-form
 // cases (convex shapes, a cube, planes, a cube with a box above it), degenerate inputs, and the
 // claim itself: no ray of the bake from an exact vertex hits anything (Embree).
@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "bake/exact.hpp"
+#include "bake/open_hemisphere.hpp"
 #include "core/error.hpp"
 #include "prt.h"
 #include "scene/scene.hpp"

@@ -2,7 +2,7 @@
 // where not, with visibility rays from lib/trace and the sums on the context's compute engine
 // (lib/compute). Files: options.cpp (validation), samples.cpp (samples and rays of a chunk),
 // albedo.cpp (each vertex's albedo, apply_albedo), baker.cpp (one bake's state),
-// exact.cpp (the vertices that need no rays), bake.cpp (orchestration), texels.cpp
+// open_hemisphere.cpp (the vertices that need no rays), bake.cpp (orchestration), texels.cpp
 // (per texel). The transport itself is lib/transport's.
 #pragma once
 

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "bake/baker.hpp"
-#include "bake/exact.hpp"
+#include "bake/open_hemisphere.hpp"
 #include "bake/sampler.hpp"
 #include "compute/engine.hpp"
 #include "context/context.hpp"

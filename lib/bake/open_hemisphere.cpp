@@ -1,5 +1,5 @@
-// Exact vertices (exact.hpp): a BVH over the vertex positions and, per vertex, a branch-and-bound
-// search for a point above its tangent plane.
+// Open-hemisphere vertices (open_hemisphere.hpp): a BVH over the vertex positions and, per
+// vertex, a branch-and-bound search for a point above its tangent plane.
 //
 // The bound of a node. Each node has an orthonormal frame (m, T1, T2) at a centre c (m: the mean
 // of its points' normals, or its box's thinnest axis), in which a point is q = c + h m + w1 T1 +
@@ -23,7 +23,7 @@
 // force. (The margin is ~1e-9 x the scene's size, far below eps.) exact_height is evaluated in one
 // fixed order (lib CMakeLists builds this file with -ffp-contract=off), so the brute force over
 // it agrees bit for bit.
-#include "bake/exact.hpp"
+#include "bake/open_hemisphere.hpp"
 
 #include <algorithm>
 #include <atomic>

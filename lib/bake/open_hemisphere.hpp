@@ -1,5 +1,6 @@
-// "Exact" vertices: those whose shadowed transport needs no rays, because nothing of the scene
-// lies in the open half-space above their tangent plane.
+// Open-hemisphere vertices ("exact" in prt_bake_stats.exact_vertices): those whose shadowed
+// transport needs no rays, because nothing of the scene lies in the open half-space above their
+// tangent plane.
 //
 // A vertex p with unit normal n is exact when every scene point q has (q - p).n <= eps, i.e. p
 // attains the scene's support function max_q q.n within eps in its own normal direction. Over
@@ -19,8 +20,8 @@ namespace prt {
 // `positions`, exact_height(q, p, n) <= eps, with p and n the position and normal of vertex
 // `first + i`. positions and normals: 3 floats per vertex, the same size, a multiple of 3.
 // For finite positions and non-zero finite normals, exactly the flags of the O(V^2) brute force
-// over exact_height (the pruning is rounding-safe, see exact.cpp); deterministic and independent
-// of thread count. threads: 0 = all cores.
+// over exact_height (the pruning is rounding-safe, see open_hemisphere.cpp); deterministic and
+// independent of thread count. threads: 0 = all cores.
 // Conservative where it cannot certify: a vertex whose normal is not finite or is zero gets 0; a
 // non-finite position anywhere makes every flag 0; so does a NaN eps (eps < 0: none is exact,
 // the vertex itself is at height 0).
