@@ -61,21 +61,21 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
   const size_t row = size_t(t.channels) * size_t(sh_count(o.order));
   prt_bake_stats& st = t.stats;
   const size_t off = (o.first_vertex - base) * row;
-  std::copy(b.data_.begin() + long(off), b.data_.begin() + long(off + t.data.size()), t.data.begin());
+  std::copy(b.data().begin() + long(off), b.data().begin() + long(off + t.data.size()), t.data.begin());
   double var = 0, sq = 0;
   for (size_t j = 0; j < t.data.size(); ++j) {
-    const double v = b.var_[off + j];
+    const double v = b.var()[off + j];
     var += v;
     sq += double(t.data[j]) * t.data[j];
     t.std_error[j] = float(std::sqrt(v));
   }
   st.estimated_error = sq > 0 ? std::sqrt(var / sq) : 0.0;
-  uint64_t rays = b.bounce_rays_, total = 0;
+  uint64_t rays = b.bounce_rays(), total = 0;
   uint32_t lo = 0, hi = 0;
   size_t drawn = 0;
-  for (size_t i = 0; i < count; ++i) rays += b.rays_[i];
+  for (size_t i = 0; i < count; ++i) rays += b.rays()[i];
   for (size_t i = o.first_vertex - base; i < o.first_vertex - base + o.vertex_count; ++i) {
-    const uint32_t n = b.samples_[i];
+    const uint32_t n = b.samples()[i];
     if (n == 0) {
       ++st.exact_vertices;
       continue;
@@ -85,13 +85,13 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
   st.rays = rays;
   st.samples_min = lo, st.samples_max = hi;
   st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
-  st.passes = b.passes_;
-  st.bounces = b.bounces_done_;
-  st.bounce_tail = std::isfinite(b.bounce_tail_) ? b.bounce_tail_ : -1;
-  if (o.auto_bounces && b.bounces_done_ == o.bounces && !(b.bounce_tail_ + st.estimated_error <= o.target_error))
+  st.passes = b.passes();
+  st.bounces = b.bounces_done();
+  st.bounce_tail = std::isfinite(b.bounce_tail()) ? b.bounce_tail() : -1;
+  if (o.auto_bounces && b.bounces_done() == o.bounces && !(b.bounce_tail() + st.estimated_error <= o.target_error))
     s.ctx->warnings.push_back("prt_bake: after " + std::to_string(o.bounces) +
                               " bounces (the most PRT_BOUNCES_AUTO does) the estimated tail " +
-                              std::to_string(b.bounce_tail_) + " plus the sampling error is above target_error " +
+                              std::to_string(b.bounce_tail()) + " plus the sampling error is above target_error " +
                               std::to_string(o.target_error));
   if (o.target_error > 0 && st.estimated_error > o.target_error)
     s.ctx->warnings.push_back("prt_bake: the estimated error " + std::to_string(st.estimated_error) +
@@ -175,7 +175,7 @@ const std::vector<float>& shard_source(const prt_bake_shard& shard) {
   if (!sh.b)
     fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_shard_source: the shard has no bounces to gather (an interreflected "
                                      "prt_bake_desc with bounces > 0 has)");
-  return sh.b->src_;
+  return sh.b->source();
 }
 
 size_t shard_row_floats(const prt_bake_shard& shard) {
@@ -201,7 +201,7 @@ void shard_bounce(prt_bake_shard& shard, const float* prev, size_t floats) {
   sh.b->bounce(prev, sh.done + 1);
   ++sh.done;
   // A range without first hits gathers nothing, as the whole bake of a scene without any.
-  if (sh.b->gathering()) sh.b->bounces_done_ = sh.done;
+  if (sh.b->gathering()) sh.b->set_bounces_done(sh.done);
   sh.seconds += seconds_since(t0);
 }
 

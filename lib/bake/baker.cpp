@@ -205,7 +205,7 @@ double Baker::bounce(const float* prev, int b) {
     return change;
   }
   const compute::Engine& engine = s_.ctx->engine();
-  const size_t row = size_t(nch_) * coeffs_;
+  const size_t row = channels_ * coeffs_;
   const size_t rows = size_t(rows_per_vertex(o_));
   const bool hemi = hemisphere_sampler(o_.sampler);
   std::vector<double> h(kReplicates * row);
@@ -235,16 +235,16 @@ double Baker::bounce(const float* prev, int b) {
         const size_t v = c.vertex[i], li = v - base_;
         for (size_t r = 0; r < rows; ++r)
           for (size_t j = 0; j < row; ++j) h[r * row + j] = w * gathered[(i * rows + r) * row + j];
-        for (int ch = 0; ch < nch_; ++ch) {
-          const double rho = albedo_[3 * v + size_t(ch)];
+        for (size_t ch = 0; ch < channels_; ++ch) {
+          const double rho = albedo_[3 * v + ch];
           for (size_t k = 0; k < coeffs_; ++k) {
-            const size_t j = size_t(ch) * coeffs_ + k;
+            const size_t j = ch * coeffs_ + k;
             double hk = 0;  // H_b, the mean over the rows
             for (size_t r = 0; r < rows; ++r) hk += h[r * row + j];
             hk /= double(rows);
             const double tb = rho / kPi * hk;  // T_b
             next_[li * row + j] = float(tb);
-            float& out = data_[(li * channels_ + size_t(ch)) * coeffs_ + k];
+            float& out = data_[(li * channels_ + ch) * coeffs_ + k];
             const bool geometric = t_.units == PRT_UNITS_GEOMETRIC;
             const double add = geometric ? hk : tb;
             out = float(double(out) + add);
@@ -254,7 +254,7 @@ double Baker::bounce(const float* prev, int b) {
               // covariance, negative as more occlusion lowers the direct term and raises the
               // bounce, is left out: the sum over-estimates).
               const double sc = geometric ? 1.0 : rho / kPi;
-              var_[(li * channels_ + size_t(ch)) * coeffs_ + k] += float(sc * sc * variance_of_mean(&h[j], row, rows));
+              var_[(li * channels_ + ch) * coeffs_ + k] += float(sc * sc * variance_of_mean(&h[j], row, rows));
             }
           }
         }

@@ -35,8 +35,12 @@ class Baker {
         prt_transport& t)
       : s_(s), o_(o), base_(base), count_(count), t_(t), albedo_(albedo), grey_(grey) {
     coeffs_ = size_t(sh_count(o.order));
-    nch_ = grey_ ? 1 : 3;
     channels_ = size_t(t.channels);
+    // Bounces are interreflection's only, whose transport has a channel per albedo channel: the
+    // bounce rows (src_) have as many as the output rows.
+    if (o.bounces > 0 && channels_ != (grey_ ? 1u : 3u))
+      fail(PRT_ERROR_INTERNAL, "an interreflected transport of " + std::to_string(channels_) + " channels for " +
+                                   (grey_ ? "a grey" : "a coloured") + " albedo");
     data_.assign(count * channels_ * coeffs_, 0.0f);
     var_.assign(data_.size(), 0.0f);
     samples_.assign(count, 0);
@@ -44,7 +48,7 @@ class Baker {
     rays_.assign(count, 0);
     const unsigned hw = std::thread::hardware_concurrency();
     threads_ = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : hw);
-    if (o.bounces > 0) src_.assign(checked_mul(count, size_t(nch_) * coeffs_, "interreflection"), 0.0f);
+    if (o.bounces > 0) src_.assign(checked_mul(count, channels_ * coeffs_, "interreflection"), 0.0f);
   }
 
   // The direct part: exact vertices, the sampling passes.
@@ -62,6 +66,20 @@ class Baker {
   double bounce(const float* prev, int b);
   bool gathering() const { return gathering_; }
   void report_done() { report(1.0); }
+  // A shard's bounce gathered (bake.cpp): the bounces its stats count.
+  void set_bounces_done(int n) { bounces_done_ = n; }
+
+  // What the bake's rows and stats are made of (bake.cpp, finish).
+  const std::vector<float>& data() const { return data_; }  // [vertex - base][channel][k]
+  const std::vector<float>& var() const { return var_; }    // the same layout, output units squared
+  const std::vector<uint32_t>& samples() const { return samples_; }  // per vertex; 0 = exact
+  const std::vector<uint64_t>& rays() const { return rays_; }        // per vertex, all passes
+  uint64_t bounce_rays() const { return bounce_rays_; }
+  int passes() const { return passes_; }
+  int bounces_done() const { return bounces_done_; }
+  double bounce_tail() const { return bounce_tail_; }
+  // Interreflection: T_(b-1) of the range, rho/pi applied (a shard's prt_bake_shard_source).
+  const std::vector<float>& source() const { return src_; }
 
  private:
   void report(double fraction) {
@@ -84,9 +102,9 @@ class Baker {
         var_[(i * channels_ + c) * coeffs_ + k] = float(sc * sc * var[k]);
       }
     }
-    for (int c = 0; c < nch_ && o_.bounces > 0; ++c)
+    for (size_t c = 0; c < channels_ && o_.bounces > 0; ++c)
       for (size_t k = 0; k < coeffs_; ++k)
-        src_[i * size_t(nch_) * coeffs_ + size_t(c) * coeffs_ + k] = float(albedo_[3 * v + size_t(c)] / kPi * g[k]);
+        src_[i * channels_ * coeffs_ + c * coeffs_ + k] = float(albedo_[3 * v + c] / kPi * g[k]);
   }
   // Samples the vertices of `plan` (vertex, samples), grouped by sample count.
   void sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1);
@@ -106,12 +124,10 @@ class Baker {
   prt_transport& t_;
   const std::vector<float>& albedo_;  // 3 per scene vertex
   bool grey_;
-  size_t coeffs_ = 0, channels_ = 1;
-  int nch_ = 1;
+  size_t coeffs_ = 0;
+  size_t channels_ = 1;  // the transport's (t.channels): of the output rows, var_ and src_
   unsigned threads_ = 1;
   double last_progress_ = 0;
-
- public:
   std::vector<float> data_, var_;  // [vertex - base][channel][k]; var in output units squared
   std::vector<uint32_t> samples_;  // 0 = exact
   std::vector<uint32_t> pass_;     // the pass that sampled the vertex last
@@ -126,14 +142,11 @@ class Baker {
   std::vector<uint32_t> hit_count_;  // interreflection: first hits per sampled vertex
   int bounces_done_ = 0;
   double bounce_tail_ = -1;
-
- private:
   std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels_;  // (samples, pass) -> vertices
   std::unique_ptr<compute::Resident> tri_;
   bool gathering_ = false;
   std::vector<float> next_;
 
- public:
   // The sampling passes' aim: the target, less room for the bounces' tail when they are chosen.
   double direct_target() const { return o_.auto_bounces ? 0.8 * o_.target_error : o_.target_error; }
 };
