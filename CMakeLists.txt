@@ -93,7 +93,7 @@ add_library(prt_core STATIC
   lib/io/transport_txt.cpp
   lib/io/prtt.cpp
   lib/io/gltf_write.cpp
-  lib/io/exr_write.cpp
+  lib/io/texel_exr.cpp
   lib/io/file.cpp
   lib/common/asset_path.cpp
   lib/common/read_file.cpp

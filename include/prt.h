@@ -521,6 +521,8 @@ typedef struct prt_transport_info {
   uint32_t texel_height; /* height rows, row y * width + x; 0 and 0 for a per-vertex transport */
   const float* coverage; /* a texel bake: per texel, 1 baked, 0.5 filled by the gutter, 0 empty;
                             else NULL */
+  int uv_set;            /* a texel bake: the UV set it was baked over (prt_texel_desc.uv_set) */
+  int gutter;            /* a texel bake: the gutter's rings (0: none); 0 for a per-vertex one */
 } prt_transport_info;
 
 PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info* info);
@@ -623,6 +625,16 @@ PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, 
  * coverage; header attributes prt.order, prt.channels, prt.units, prt.type, prt.uv_set,
  * prt.gutter. A per-vertex transport is PRT_ERROR_INVALID_ARGUMENT. */
 PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport* t, const char* path);
+
+/* Reads the OpenEXR image prt_transport_write_exr writes back into a texel transport as
+ * prt_bake_texels makes it (texel_width x texel_height rows, coverage; its uv_set, gutter, type
+ * and units; no std_error, stats of the file: type, order, vertices = the texels baked), its
+ * float bits unchanged. Every attribute (present, of its type, in range: prt.order,
+ * prt.channels, prt.coefficients_per_channel = (order+1)^2, prt.units, prt.type, prt.uv_set,
+ * prt.gutter) and every channel (exactly the transport's and coverage, FLOAT, full resolution,
+ * finite; coverage 0, 0.5 or 1) is validated, and the data window (as prt_texel_desc's atlas):
+ * PRT_ERROR_BAD_INPUT naming the file and the field; PRT_ERROR_IO when it cannot be read. */
+PRT_API prt_status prt_transport_read_exr(prt_context* ctx, const char* path, prt_transport** out);
 
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);

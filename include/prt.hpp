@@ -147,6 +147,12 @@ class Transport {
     check(prt_transport_read(ctx, path.c_str(), &raw), ctx);
     return Transport(raw);
   }
+  // prt_transport_read_exr: a texel bake's OpenEXR image. ctx may be NULL.
+  static Transport read_exr(prt_context* ctx, const std::string& path) {
+    prt_transport* raw = nullptr;
+    check(prt_transport_read_exr(ctx, path.c_str(), &raw), ctx);
+    return Transport(raw);
+  }
   // prt_transport_read_homework: the homework's transport.txt, for `scene`'s vertices.
   static Transport read_homework(prt_context* ctx, const std::string& path, const Scene& scene);
 

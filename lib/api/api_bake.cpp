@@ -13,10 +13,10 @@
 #include "bake/texels.hpp"
 #include "context/context.hpp"
 #include "core/error.hpp"
-#include "io/exr_write.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
 #include "io/gltf_write.hpp"
+#include "io/texel_exr.hpp"
 #include "prt.h"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
@@ -163,6 +163,8 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
     d.texel_width = t->texel_width;
     d.texel_height = t->texel_height;
     d.coverage = t->coverage.empty() ? nullptr : t->coverage.data();
+    d.uv_set = t->uv_set;
+    d.gutter = t->gutter;
     write_desc(info, d);
   });
 }
@@ -215,6 +217,15 @@ PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport
     require(path != nullptr, "path is NULL");
     require(t->texel_width > 0, "the transport is per vertex, not a texel bake (prt_bake_texels)");
     prt::write_texel_exr(path, *t);
+  });
+}
+
+PRT_API prt_status prt_transport_read_exr(prt_context* ctx, const char* path, prt_transport** out) {
+  return guard(ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = prt::read_texel_exr(path).release();
   });
 }
 

@@ -61,7 +61,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(type), F_(bounces), F_(samples), F_(
 #undef S_
 #define S_ prt_transport_info
 PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data), F_(std_error),
-                F_(texel_width), F_(texel_height), F_(coverage));
+                F_(texel_width), F_(texel_height), F_(coverage), F_(uv_set), F_(gutter));
 #undef S_
 #define S_ prt_texel_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(width), F_(height), F_(uv_set), F_(gutter));

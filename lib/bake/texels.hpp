@@ -11,10 +11,8 @@
 
 namespace prt {
 
-// The atlas limits: each side 1..kMaxTexelSide, and at most kMaxTexels texels in all (the
-// rasteriser keeps ~20 bytes per texel, the transport channels x (order+1)^2 floats).
-constexpr uint32_t kMaxTexelSide = 16384;
-constexpr uint64_t kMaxTexels = uint64_t(1) << 26;
+// The atlas limits are a texel transport's, kMaxTexelSide and kMaxTexels (transport.hpp): the
+// rasteriser keeps ~20 bytes per texel, the transport channels x (order+1)^2 floats.
 
 // The surface points of an atlas: one per covered texel, in texel order (row y * width + x, y = 0
 // the top row, whose centres are at v = 1 - 0.5 / height).

@@ -38,6 +38,11 @@ struct prt_transport {
 
 namespace prt {
 
+// A texel transport's atlas: each side 1..kMaxTexelSide, at most kMaxTexels texels in all (what
+// prt_bake_texels bakes and io/texel_exr reads).
+constexpr uint32_t kMaxTexelSide = 16384;
+constexpr uint64_t kMaxTexels = uint64_t(1) << 26;
+
 // "unshadowed", "shadowed" or "interreflected": the type as the files and messages name it.
 inline const char* transport_type_name(prt_transport_type t) {
   return t == PRT_TRANSPORT_UNSHADOWED ? "unshadowed" : t == PRT_TRANSPORT_SHADOWED ? "shadowed" : "interreflected";

@@ -1,5 +1,6 @@
 """Scene.bake_texels and TexelTransport.write_exr (issue 16 sections 3 and 5): the texel array's
-layout, its coverage and gutter, a glTF's TEXCOORD_0 as the UV set, and the EXR the C writer makes."""
+layout, its coverage and gutter, a glTF's TEXCOORD_0 as the UV set, and the EXR the C writer makes
+(and Transport.read_exr reads back)."""
 import os
 import warnings
 
@@ -57,6 +58,9 @@ def test_bake_texels_shadowed_sees_the_occluder_and_writes_an_exr(tmp_path):
     assert data[:4] == b"\x76\x2f\x31\x01"  # the OpenEXR magic
     for name in (b"prt.order", b"prt.units", b"radiance", b"shadowed", b"coverage", b"T8"):
         assert name in data
+    back = prt.Transport.read_exr(ctx, str(path))  # prt_transport_read_exr: the same bits
+    assert isinstance(back, prt.TexelTransport) and (back.width, back.height) == (32, 32)
+    assert back.texels.tobytes() == texels.tobytes() and back.coverage.tobytes() == coverage.tobytes()
     with pytest.raises(prt.Error) as e:
         s.bake(order=2, samples=16).write_exr(str(tmp_path / "v.exr"))
     assert e.value.status_name == "PRT_ERROR_INVALID_ARGUMENT"

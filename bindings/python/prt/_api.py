@@ -1095,6 +1095,18 @@ class Transport:
         return cls._adopt(out[0])
 
     @classmethod
+    def read_exr(cls, ctx, path):
+        """prt_transport_read_exr: a texel bake's transport_texels.exr as a TexelTransport, every
+        attribute and channel validated. ctx may be None."""
+        out = ffi.new("prt_transport **")
+        if ctx is None:
+            _check(lib.prt_transport_read_exr(ffi.NULL, _path(path), out))
+        else:
+            with ctx._lock:
+                _check(lib.prt_transport_read_exr(ctx._ptr, _path(path), out), ctx)
+        return TexelTransport._adopt(out[0])
+
+    @classmethod
     def read_homework(cls, path, scene):
         """prt_transport_read_homework: the homework's transport.txt, for the vertices of `scene`
         (the scene it was baked from: its corners map lines to vertices, and a vertex's corners
