@@ -1198,8 +1198,9 @@ void erase_attribute(Imf::Header& h, const std::string& name) {
 }
 
 // A texel EXR written by hand, as prt_transport_write_exr lays it out (docs/formats.md "Texel
-// transport"): value(c, k, x, y) per texel (y = 0 the top row); `edit` changes the header and
-// `names` the transport channels (default: T0.. or R.T0.., G.T0.., B.T0..) to make bad files.
+// transport"): value(c, k, x, y) per texel (y = 0 the top row), coverage 1 (every texel baked);
+// `edit` changes the header and `names` the transport channels (default: T0.. or R.T0.., G.T0..,
+// B.T0..) to make bad files.
 TexelRows write_texel_exr(const std::string& path, int w, int h, int order, int channels,
                           const std::function<void(Imf::Header&)>& edit = {}, std::vector<std::string> names = {}) {
   const int n = prt_sh_count(order);
@@ -1230,10 +1231,14 @@ TexelRows write_texel_exr(const std::string& path, int w, int h, int order, int 
             float(k == 0 ? 0.55 + 0.25 * std::sin(1.3 * x + 0.7 * y + c) : 0.2 * std::cos(0.9 * x - 1.7 * y + k + 0.5 * c));
       }
   for (const std::string& name : names) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+  header.channels().insert("coverage", Imf::Channel(Imf::FLOAT));
+  std::vector<float> coverage(size_t(w) * size_t(h), 1.0f);
   Imf::FrameBuffer fb;
   for (size_t j = 0; j < per; ++j)
     fb.insert(names[j], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rows.data.data() + j), per * sizeof(float),
                                    per * sizeof(float) * size_t(w)));
+  fb.insert("coverage", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(coverage.data()), sizeof(float),
+                                   sizeof(float) * size_t(w)));
   Imf::OutputFile file(path.c_str(), header);
   file.setFrameBuffer(fb);
   file.writePixels(h);

@@ -23,9 +23,9 @@ endif()
 
 add_library(prt_render_common STATIC bake.cpp gl.cpp options.cpp renderer.cpp)
 target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GLCOREARB_INCLUDE_DIR})
-# apps/common: option values and the one-line error contract shared with prt.
-# OpenEXR: reading a texel bake's transport_texels.exr (--texels).
-target_link_libraries(prt_render_common PUBLIC prt prt_render_image prt_apps_common PRIVATE OpenEXR::OpenEXR)
+# apps/common: option values and the one-line error contract shared with prt. A texel bake's
+# transport_texels.exr (--texels) is read by the library (prt_transport_read_exr).
+target_link_libraries(prt_render_common PUBLIC prt prt_render_image prt_apps_common)
 target_compile_options(prt_render_common PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 if(TARGET prt_tests)
   # tests/test_render.cpp checks the texel bake's CPU reference (bake.hpp's texel_colour).

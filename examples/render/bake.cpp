@@ -1,12 +1,5 @@
 #include "bake.hpp"
 
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
-#include <ImfIntAttribute.h>
-#include <ImfStringAttribute.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -33,111 +26,36 @@ bool starts_with_magic(const std::string& path) {
   return f.gcount() == 4 && std::memcmp(magic, "PRTT", 4) == 0;
 }
 
-// A prt.* header attribute of the texel EXR: present and of its type, else an error naming both.
-template <class Attr>
-auto exr_attribute(const Imf::Header& h, const std::string& path, const char* name, const char* type) {
-  const Imf::Header::ConstIterator it = h.find(name);
-  if (it == h.end()) fail(path + ": no " + name + " header attribute (not a texel transport of prt bake --texels?)");
-  const Attr* t = dynamic_cast<const Attr*>(&it.attribute());
-  if (!t) fail(path + ": the " + name + " header attribute is a " + it.attribute().typeName() + ", not " + type);
-  return t->value();
-}
+// The texel EXR (docs/formats.md "Texel transport"), read and checked by the library
+// (prt_transport_read_exr): the coefficients of the bands drawn (b.order: those the light has
+// too) into b.texel_table.
+void load_texels(prt_context* ctx, const std::string& path, int light_order, Bake& b) {
+  const prt::Transport t = prt::Transport::read_exr(ctx, path);
+  const prt_transport_info info = t.info();
+  const int w = int(info.texel_width), hh = int(info.texel_height);
+  b.texels = true;
+  b.transport_order = info.order;
+  b.channels = info.channels;
+  b.geometric = info.units == PRT_UNITS_GEOMETRIC;
+  b.uv_set = info.uv_set;
+  b.texel_width = w, b.texel_height = hh;
+  b.rows = info.vertex_count;
+  b.order = std::min(info.order, light_order);
 
-// One line of an OpenEXR exception's message.
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  return s;
-}
-
-// The texel EXR (docs/formats.md "Texel transport"): its header checked, the coefficients of
-// the bands drawn (b.order, set by the caller from the light's order once the header is read)
-// into b.texel_table.
-void read_texel_exr(const std::string& path, int light_order, Bake& b) {
-  try {
-    Imf::InputFile file(path.c_str());
-    const Imf::Header& h = file.header();
-    const int order = exr_attribute<Imf::IntAttribute>(h, path, "prt.order", "an int");
-    const int channels = exr_attribute<Imf::IntAttribute>(h, path, "prt.channels", "an int");
-    const int per_channel = exr_attribute<Imf::IntAttribute>(h, path, "prt.coefficients_per_channel", "an int");
-    const std::string units = exr_attribute<Imf::StringAttribute>(h, path, "prt.units", "a string");
-    const int uv_set = exr_attribute<Imf::IntAttribute>(h, path, "prt.uv_set", "an int");
-    if (order < 0 || order > PRT_MAX_ORDER)
-      fail(path + ": prt.order " + std::to_string(order) + " is outside 0.." + std::to_string(PRT_MAX_ORDER));
-    if (channels != 1 && channels != 3) fail(path + ": prt.channels " + std::to_string(channels) + " is neither 1 nor 3");
-    if (per_channel != prt_sh_count(order))
-      fail(path + ": prt.coefficients_per_channel " + std::to_string(per_channel) + " is not (prt.order + 1)^2 = " +
-           std::to_string(prt_sh_count(order)));
-    if (units != "radiance" && units != "geometric")
-      fail(path + ": prt.units \"" + units + "\" is neither radiance nor geometric");
-    if (uv_set != 0 && uv_set != 1) fail(path + ": prt.uv_set " + std::to_string(uv_set) + " is neither 0 nor 1");
-
-    // The transport channels: exactly T0..T{k-1} (one channel) or R.T0.., G.T0.., B.T0.. (three).
-    static const char* kPrefix[3] = {"R.", "G.", "B."};
-    auto name = [&](int c, int k) { return std::string(channels == 3 ? kPrefix[c] : "") + "T" + std::to_string(k); };
-    size_t found = 0;
-    for (auto it = h.channels().begin(); it != h.channels().end(); ++it) {
-      std::string n = it.name();
-      if (n.size() > 2 && n[1] == '.' && (n[0] == 'R' || n[0] == 'G' || n[0] == 'B')) n = n.substr(2);
-      if (n.size() > 1 && n[0] == 'T' && n.find_first_not_of("0123456789", 1) == std::string::npos) ++found;
+  // The file's rows (row 0 at the top) turned into the texture's layers.
+  const size_t n_full = size_t(prt_sh_count(info.order)), n = size_t(prt_sh_count(b.order));
+  const size_t row = size_t(b.channels) * n_full;
+  b.texel_layers = int((n + 3) / 4);
+  const size_t layer = size_t(w) * size_t(hh) * 4;
+  b.texel_table.assign(size_t(b.channels) * size_t(b.texel_layers) * layer, 0.0f);
+  for (int y = 0; y < hh; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float* texel = &info.data[(size_t(y) * size_t(w) + size_t(x)) * row];
+      const size_t at = (size_t(hh - 1 - y) * size_t(w) + size_t(x)) * 4;  // rows bottom to top
+      for (int c = 0; c < b.channels; ++c)
+        for (size_t k = 0; k < n; ++k)
+          b.texel_table[(size_t(c) * size_t(b.texel_layers) + k / 4) * layer + at + k % 4] = texel[size_t(c) * n_full + k];
     }
-    for (int c = 0; c < channels; ++c)
-      for (int k = 0; k < per_channel; ++k) {
-        const Imf::Channel* ch = h.channels().findChannel(name(c, k));
-        if (!ch)
-          fail(path + ": no channel " + name(c, k) + " (prt.channels " + std::to_string(channels) +
-               ", prt.coefficients_per_channel " + std::to_string(per_channel) + ")");
-        if (ch->type != Imf::FLOAT) fail(path + ": channel " + name(c, k) + " is not FLOAT");
-      }
-    if (found != size_t(channels) * size_t(per_channel))
-      fail(path + ": " + std::to_string(found) + " transport channels, but prt.channels x " +
-           "prt.coefficients_per_channel is " + std::to_string(channels * per_channel));
-
-    const Imath::Box2i dw = h.dataWindow();
-    const long w = long(dw.max.x) - dw.min.x + 1, hh = long(dw.max.y) - dw.min.y + 1;
-    if (w < 1 || hh < 1 || w > 16384 || hh > 16384)
-      fail(path + ": data window " + std::to_string(w) + " x " + std::to_string(hh) + " is outside 1..16384 texels");
-    b.texels = true;
-    b.transport_order = order;
-    b.channels = channels;
-    b.geometric = units == "geometric";
-    b.uv_set = uv_set;
-    b.texel_width = int(w), b.texel_height = int(hh);
-    b.rows = size_t(w) * size_t(hh);
-    b.order = std::min(order, light_order);
-
-    // Read in the file's order (row 0 at the top), then turned into the texture's layers.
-    const size_t n = size_t(prt_sh_count(b.order)), row = size_t(channels) * n;
-    std::vector<float> px(b.rows * row);
-    Imf::FrameBuffer fb;
-    const size_t xs = row * sizeof(float), ys = xs * size_t(w);
-    char* base = reinterpret_cast<char*>(px.data()) - long(dw.min.x) * long(xs) - long(dw.min.y) * long(ys);
-    for (int c = 0; c < channels; ++c)
-      for (size_t k = 0; k < n; ++k)
-        fb.insert(name(c, int(k)), Imf::Slice(Imf::FLOAT, base + (size_t(c) * n + k) * sizeof(float), xs, ys));
-    file.setFrameBuffer(fb);
-    file.readPixels(dw.min.y, dw.max.y);
-
-    b.texel_layers = int((n + 3) / 4);
-    const size_t layer = size_t(w) * size_t(hh) * 4;
-    b.texel_table.assign(size_t(channels) * size_t(b.texel_layers) * layer, 0.0f);
-    for (long y = 0; y < hh; ++y)
-      for (long x = 0; x < w; ++x) {
-        const float* t = &px[(size_t(y) * size_t(w) + size_t(x)) * row];
-        const size_t at = (size_t(hh - 1 - y) * size_t(w) + size_t(x)) * 4;  // rows bottom to top
-        for (int c = 0; c < channels; ++c)
-          for (size_t k = 0; k < n; ++k) {
-            const float v = t[size_t(c) * n + k];
-            if (!std::isfinite(v))
-              fail(path + ": channel " + name(c, int(k)) + " is not finite at texel (" + std::to_string(x) + ", " +
-                   std::to_string(y) + ")");
-            b.texel_table[(size_t(c) * size_t(b.texel_layers) + k / 4) * layer + at + k % 4] = v;
-          }
-      }
-  } catch (const std::runtime_error&) {
-    throw;  // ours, naming the file already (OpenEXR's Iex exceptions are not runtime_errors)
-  } catch (const std::exception& e) {
-    fail(path + ": cannot read it as OpenEXR: " + one_line(e.what()));
-  }
 }
 
 }  // namespace
@@ -161,7 +79,7 @@ Bake load_bake(const BakeInputs& in) {
   // The transport per texel: the mesh's UVs of the set it was baked over.
   std::vector<uint8_t> black;  // per triangle: without UVs of the set (texels only)
   if (!in.texels.empty()) {
-    read_texel_exr(in.texels, b.light_order, b);
+    load_texels(ctx.get(), in.texels, b.light_order, b);
     const float* uv = b.uv_set == 0 ? data.corner_uv0 : data.corner_uv1;
     const std::string set = std::to_string(b.uv_set);
     if (!uv)
