@@ -368,7 +368,7 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
     require(rgb != nullptr, "rgb is NULL");
     require(path != nullptr, "path is NULL");
     require_order(order);
-    prt::write_file(path, prt::format_light(rgb, prt::sh_count(order)));
+    prt::write_light_file(path, rgb, prt::sh_count(order));
   });
 }
 

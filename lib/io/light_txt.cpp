@@ -7,6 +7,7 @@
 #include "common/read_file.hpp"
 #include "common/text.hpp"
 #include "core/error.hpp"
+#include "io/file.hpp"
 
 namespace prt {
 
@@ -28,6 +29,10 @@ std::string format_light(const double* rgb, int coeffs) {
   }
   out.resize(static_cast<size_t>(p - out.data()));
   return out;
+}
+
+void write_light_file(const std::string& path, const double* rgb, int coeffs) {
+  write_file(path, format_light(rgb, coeffs));
 }
 
 std::vector<double> read_light(const std::string& path, int* order) {
