@@ -37,10 +37,10 @@ LIB_FLOORS = {
     "context": (3, {"core", "compute", "trace"}),   # struct prt_context
     "env": (3, {"core", "common", "sh", "compute", "image"}),  # environment projection
     # 4
-    "scene": (4, {"core", "common", "context", "trace", "mesh"}),  # struct prt_scene
+    "scene": (4, {"core", "context", "trace", "mesh"}),  # struct prt_scene: meshes flattened, commit
     # 5
-    "io": (5, {"core", "common", "sh", "image", "mesh", "scene", "transport"}),  # file formats
-    "bake": (5, {"core", "common", "sh", "compute", "trace", "context", "scene", "transport"}),
+    "io": (5, {"core", "common", "sh", "mesh", "scene", "transport"}),  # formats, the one writer
+    "bake": (5, {"core", "sh", "compute", "trace", "context", "scene", "transport"}),  # the bakes
     # 6: the C boundary, on everything.
     "api": (6, {"core", "homework", "common", "sh", "trace", "compute", "image", "mesh", "transport",
                 "context", "env", "scene", "io", "bake"}),
@@ -262,8 +262,8 @@ def main(argv):
                 if tarea == area or (tkind == "area" and tarea == PUBLIC):
                     continue
                 if tkind == "lib":
-                    errors.append(f"{at}: {area}/ includes {target}: only lib/api and the library's own "
-                                  f"files include lib/ (the tools and examples use include/)")
+                    errors.append(f"{at}: {area}/ includes {target}: nothing outside lib/ includes lib/ "
+                                  f"(the tools and examples use the public headers of include/)")
                 elif tarea not in OTHER_AREAS.get(area, set()):
                     errors.append(f"{at}: {area}/ includes {target}: {area}/ may include only include/" +
                                   "".join(f", {a}/" for a in sorted(OTHER_AREAS.get(area, set()))) +
