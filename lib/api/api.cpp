@@ -14,19 +14,19 @@
 #include "api/desc.hpp"
 #include "api/options.hpp"
 #include "compute/engine.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
 #include "core/error.hpp"
 #include "env/cube.hpp"
 #include "env/project.hpp"
+#include "image/image.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
 #include "mesh/mesh.hpp"
-#include "scene/scene.hpp"
-#include "image/image.hpp"
 #include "prt.h"
+#include "scene/scene.hpp"
+#include "sh/rotate.hpp"
 #include "sh/sh.hpp"
 #include "sh/window.hpp"
-#include "sh/rotate.hpp"
 
 namespace {
 
@@ -367,7 +367,7 @@ PRT_API prt_status prt_light_write(prt_context* ctx, const double* rgb, int orde
     require(rgb != nullptr, "rgb is NULL");
     require(path != nullptr, "path is NULL");
     require_order(order);
-    prt::write_file(path, prt::format_light(rgb, prt::sh_count(order)));
+    prt::write_light_file(path, rgb, prt::sh_count(order));
   });
 }
 

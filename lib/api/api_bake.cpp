@@ -12,16 +12,17 @@
 #include "api/options.hpp"
 #include "bake/bake.hpp"
 #include "bake/texels.hpp"
-#include "common/checked.hpp"
-#include "core/context.hpp"
+#include "context/context.hpp"
+#include "core/checked.hpp"
 #include "core/error.hpp"
-#include "io/exr_write.hpp"
 #include "io/file.hpp"
 #include "io/formats.hpp"
 #include "io/gltf_write.hpp"
+#include "io/texel_exr.hpp"
 #include "prt.h"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "transport/transport.hpp"
 
 namespace {
 
@@ -131,7 +132,7 @@ PRT_API prt_status prt_transport_encode(const prt_transport* t, void* buf, size_
   return guard(nullptr, [&] {
     require(t != nullptr, "transport is NULL");
     require(length != nullptr || buf != nullptr, "buf and length are NULL");
-    const std::string bytes = prt::encode(*t);
+    const std::string bytes = prt::encode_with_stats(*t);
     if (length) *length = bytes.size();
     if (!buf) return;
     require(capacity >= bytes.size(), "capacity " + std::to_string(capacity) + " is below the " +
@@ -145,7 +146,7 @@ PRT_API prt_status prt_transport_decode(const void* bytes, size_t length, prt_tr
     require(out != nullptr, "out is NULL");
     *out = nullptr;
     require(bytes != nullptr, "bytes is NULL");
-    *out = prt::decode(bytes, length).release();
+    *out = prt::decode_with_stats(bytes, length).release();
   });
 }
 
@@ -196,6 +197,8 @@ PRT_API prt_status prt_transport_get(const prt_transport* t, prt_transport_info*
     d.texel_width = t->texel_width;
     d.texel_height = t->texel_height;
     d.coverage = t->coverage.empty() ? nullptr : t->coverage.data();
+    d.uv_set = t->uv_set;
+    d.gutter = t->gutter;
     write_desc(info, d);
   });
 }
@@ -248,6 +251,15 @@ PRT_API prt_status prt_transport_write_exr(prt_context* ctx, const prt_transport
     require(path != nullptr, "path is NULL");
     require(t->texel_width > 0, "the transport is per vertex, not a texel bake (prt_bake_texels)");
     prt::write_texel_exr(path, *t);
+  });
+}
+
+PRT_API prt_status prt_transport_read_exr(prt_context* ctx, const char* path, prt_transport** out) {
+  return guard(ctx, [&] {
+    require(path != nullptr, "path is NULL");
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = prt::read_texel_exr(path).release();
   });
 }
 
