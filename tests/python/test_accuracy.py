@@ -85,8 +85,8 @@ def test_bake_stats_and_the_new_options(bunny):
             bunny.bake(type="shadowed", target_error=bad)
     with pytest.raises(ValueError, match=r"min_samples must be in \[1, 67108864\]"):
         bunny.bake(type="shadowed", target_error=0.1, min_samples=0)
-    assert prt._api._ENUMS["sampler"]["hemisphere"] == prt.lib.PRT_SAMPLER_HEMISPHERE == 4
-    assert prt._api._ENUMS["sampler"]["cosine"] == prt.lib.PRT_SAMPLER_COSINE == 5
+    assert prt._ffi._ENUMS["sampler"]["hemisphere"] == prt.lib.PRT_SAMPLER_HEMISPHERE == 4
+    assert prt._ffi._ENUMS["sampler"]["cosine"] == prt.lib.PRT_SAMPLER_COSINE == 5
 
 
 def test_bake_passes_target_error_and_the_samplers_to_the_library(bunny):
@@ -198,24 +198,24 @@ def test_prt_bake_target_error_with_unshadowed_is_refused(tmp_path, cli_path):
 def test_homework_bake_takes_target_error_min_samples_and_error_map(tmp_path, ctx):
     from conftest import HOMEWORK_XML
     from prt import homework
-    r = prt._api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "a", samples=16,
+    r = prt._homework_api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "a", samples=16,
                                target_error=0.2, min_samples=8)
     assert r["error_map"] is False
     assert set(r["stats"]) >= {"type", "estimated_error", "rays", "samples_mean"}
     assert r["files"] == ["light.txt", "transport.txt", "transport.prtt"]
     # Refused where the type has no error to target, naming the setting; nothing written.
-    with pytest.raises(prt._api.HomeworkBakeError) as e:
-        prt._api.homework_bake(ctx, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "b", type="unshadowed",
+    with pytest.raises(prt._homework_api.HomeworkBakeError) as e:
+        prt._homework_api.homework_bake(ctx, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "b", type="unshadowed",
                                target_error=0.1)
     assert e.value.rejected == "target_error" and e.value.stage == "settings"
-    with pytest.raises(prt._api.HomeworkBakeError) as e:
-        prt._api.homework_bake(ctx, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "b", min_samples=4)
+    with pytest.raises(prt._homework_api.HomeworkBakeError) as e:
+        prt._homework_api.homework_bake(ctx, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "b", min_samples=4)
     assert e.value.rejected == "min_samples"
     assert not (tmp_path / "b").exists()
     with pytest.raises(ValueError, match="target_error does not apply to unshadowed transport"):
         homework.bake(HOMEWORK_XML, out_dir=tmp_path / "c", ctx=ctx, type="unshadowed", target_error=0.1)
     # error_map: the file holds the radiance transport's errors.
-    r = prt._api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "d", samples=16,
+    r = prt._homework_api.homework_bake(ctx, order=1, mesh=BUNNY, env=STUDIO, output_dir=tmp_path / "d", samples=16,
                                error_map=True)
     assert r["error_map"] is True
     back = prt.Transport.read(ctx, tmp_path / "d" / "transport.prtt")

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import prt
-from prt import _api
+from prt import _ffi, _mesh
 
 from conftest import BUNNY, HOMEWORK_XML, STUDIO, TEST_DATA
 
@@ -205,7 +205,7 @@ def test_progress_must_not_reenter_the_baking_context(ctx, bunny):
 
 def test_transport_data_is_a_view_of_the_c_buffer(bunny):
     t = bunny.bake(order=2, samples=8, seed=1)
-    info = _api._desc("prt_transport_info")
+    info = _ffi._desc("prt_transport_info")
     assert prt.lib.prt_transport_get(t._ptr, info) == prt.OK
     assert t.data.ctypes.data == int(prt.ffi.cast("uintptr_t", info.data))
     assert t.data.shape == (bunny.vertex_count, 1, 9) and t.data.dtype == np.float32
@@ -260,17 +260,17 @@ def test_scene_warnings_name_the_mesh(ctx):
 
 def test_matching_arrays_are_passed_without_copies():
     positions, _ = quad()
-    assert _api._rows(positions, "p")[0] is positions
+    assert _mesh._rows(positions, "p")[0] is positions
     interleaved = np.zeros((4, 6), np.float32)  # position and normal per vertex
     view = interleaved[:, :3]
-    passed, stride = _api._rows(view, "p")
+    passed, stride = _mesh._rows(view, "p")
     assert passed is view and stride == 24
     for other in (positions.astype(np.float64), np.asfortranarray(positions), positions.astype(">f4")):
-        converted, stride = _api._rows(other, "p")
+        converted, stride = _mesh._rows(other, "p")
         assert converted.flags.c_contiguous and converted.dtype == np.float32 and stride == 0
         assert not np.shares_memory(converted, other)
     tri = np.zeros((2, 3), np.uint32)
-    assert _api._triangles(tri) is tri
+    assert _mesh._triangles(tri) is tri
 
 
 def test_converted_and_strided_inputs_bake_the_same_bits(ctx, bunny):

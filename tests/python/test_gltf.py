@@ -61,11 +61,11 @@ def test_homework_bake_takes_asset_root(ctx, tmp_path):
     from conftest import STUDIO
     scene_path = _traversal_layout(tmp_path)
     try:
-        prt._api.homework_bake(ctx, order=1, mesh=str(scene_path), env=STUDIO, type="unshadowed",
+        prt._homework_api.homework_bake(ctx, order=1, mesh=str(scene_path), env=STUDIO, type="unshadowed",
                           output_dir=str(tmp_path / "out"))
         raise AssertionError("a buffer outside the asset's folder was read")
     except prt.Error as e:
         assert "resolves outside the asset's folder" in e.message
-    r = prt._api.homework_bake(ctx, order=1, mesh=str(scene_path), env=STUDIO, type="unshadowed",
+    r = prt._homework_api.homework_bake(ctx, order=1, mesh=str(scene_path), env=STUDIO, type="unshadowed",
                           output_dir=str(tmp_path / "out"), asset_root=str(tmp_path))
     assert r["vertex_count"] == 3

@@ -7,7 +7,7 @@ import cffi
 import pytest
 
 import prt
-from prt import _api, _loader
+from prt import _ffi, _loader
 from prt._header import HeaderError, preprocess
 
 from conftest import REPO
@@ -56,18 +56,23 @@ def test_the_homework_header_is_read_with_prt_h():
 def test_every_declared_function_is_loaded_and_bound():
     names = declared_functions()
     assert len(names) >= 30
-    with open(_api.__file__, encoding="utf-8") as f:
-        source = f.read()
+    package = os.path.dirname(prt.__file__)
+    source = ""
+    for folder, _dirs, files in os.walk(package):
+        for name in sorted(files):
+            if name.endswith(".py"):
+                with open(os.path.join(folder, name), encoding="utf-8") as f:
+                    source += f.read()
     for name in names:
         assert hasattr(prt.lib, name), "%s is declared in %s but %s lacks it: rebuild the library" % (
             name, prt.header_path, prt.library_path)
         assert re.search(r"\blib\.%s\b" % name, source), (
-            "%s is declared in prt.h but prt/_api.py does not call it: add it to the binding" % name)
+            "%s is declared in prt.h but no module of prt/ calls it: add it to the binding" % name)
 
 
 def test_enum_values_come_from_the_header():
     assert prt.lib.PRT_ERROR_CANCELLED == prt.ERROR_CANCELLED == 9
-    assert prt.lib.PRT_SAMPLER_STRATIFIED == _api._ENUMS["sampler"]["stratified"]
+    assert prt.lib.PRT_SAMPLER_STRATIFIED == _ffi._ENUMS["sampler"]["stratified"]
 
 
 def test_extern_c_guards_attributes_and_continuations():

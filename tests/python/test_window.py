@@ -127,7 +127,7 @@ def test_homework_bake_chooses_its_order_and_windows_its_light(tmp_path, ctx):
     light is the projection at that order with the window (docs/lighting.md section 4)."""
     studio = STUDIO
     cornell = os.path.join(TEST_DATA, "meshes", "cornell_box.obj")
-    r = prt._api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "a",
+    r = prt._homework_api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "a",
                                type="unshadowed", target_error=0.05, window="nonneg")
     order = r["order"]
     assert 0 <= order <= 16
@@ -139,14 +139,14 @@ def test_homework_bake_chooses_its_order_and_windows_its_light(tmp_path, ctx):
     np.testing.assert_array_equal(r["light"], expected)
     assert not [w for w in r["warnings"] if w.startswith("ringing: ")]  # the window removed it
     # A fixed order without max_order measures nothing; with window "none" it warns of ringing.
-    r = prt._api.homework_bake(ctx, order=4, mesh=cornell, env=studio, output_dir=tmp_path / "b",
+    r = prt._homework_api.homework_bake(ctx, order=4, mesh=cornell, env=studio, output_dir=tmp_path / "b",
                                type="unshadowed")
     assert r["order"] == 4 and r["truncation_error"] is None and r["truncation_vertices"] == 0
     assert [w for w in r["warnings"] if w.startswith("ringing: ") and "window nonneg removes it" in w]
-    r = prt._api.homework_bake(ctx, order=4, mesh=cornell, env=studio, output_dir=tmp_path / "c",
+    r = prt._homework_api.homework_bake(ctx, order=4, mesh=cornell, env=studio, output_dir=tmp_path / "c",
                                type="unshadowed", max_order=8)
     assert 0 < r["truncation_error"] < 1
     with pytest.raises(ValueError, match="auto"):
-        prt._api.homework_bake(ctx, order="six", mesh=cornell, env=studio, output_dir=tmp_path / "d")
+        prt._homework_api.homework_bake(ctx, order="six", mesh=cornell, env=studio, output_dir=tmp_path / "d")
     with pytest.raises(prt.Error, match="PRT_ORDER_AUTO needs a target_error"):
-        prt._api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "d")
+        prt._homework_api.homework_bake(ctx, order="auto", mesh=cornell, env=studio, output_dir=tmp_path / "d")

@@ -10,21 +10,23 @@
 Failures raise prt.Error (status, status_name, message). See bindings/python/README.md.
 The friendlier prt.xml -> files pipeline is in prt.homework.
 """
-from ._api import (  # noqa: F401
-    MAX_ORDER, STATUS, VERSION, BakeShard, Context, Error, HomeworkScene, OutputSet, Scene, SceneData, TexelTransport,
-    Transport, devices,
-    ffi, header_path, lib, library_path, light_bands, light_format, light_range, light_read, light_write,
-    read_homework_scene,
-    remove_temporaries, rotation_axis_angle, sh_count, sh_eval, sh_rotate, sh_rotation_blocks, sh_rotation_matrix,
-)
-from ._api import STATUS as _STATUS
+from ._context import Context, devices
+from ._ffi import MAX_ORDER, STATUS, VERSION, Error, ffi, header_path, lib, library_path
+from ._ffi import STATUS as _STATUS
+from ._homework_api import HomeworkScene, read_homework_scene
+from ._images import light_bands, light_range
+from ._outputs import OutputSet, light_format, light_read, light_write, remove_temporaries
+from ._scene import BakeShard, Scene, SceneData
+from ._sh import rotation_axis_angle, sh_count, sh_eval, sh_rotate, sh_rotation_blocks, sh_rotation_matrix
+from ._texels import TexelTransport
+from ._transport import Transport
 
 globals().update(_STATUS)  # prt.OK, prt.ERROR_IO, ... (the prt_status values)
 
 __version__ = VERSION
 
-# After the names above: homework imports prt._api (never this package's names), so there is no
-# cycle, and `import prt` is enough for prt.homework.bake(...).
+# After the names above: homework imports prt._homework_api (never this package's names), so there
+# is no cycle, and `import prt` is enough for prt.homework.bake(...).
 from . import homework  # noqa: E402
 
 

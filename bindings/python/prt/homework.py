@@ -13,7 +13,7 @@ import os
 
 import numpy as np
 
-from . import _api as prt
+from . import _homework_api as prt
 
 __all__ = ["BakeResult", "bake", "read_light", "read_transport_txt"]
 

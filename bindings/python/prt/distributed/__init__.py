@@ -23,7 +23,11 @@ import uuid
 
 import numpy as np
 
-from .. import _api
+from .. import _bake_settings
+from .._context import Context
+from .._ffi import _index, lib
+from .._scene import Scene
+from .._transport import Transport
 
 __all__ = ["bake", "bake_fields", "DEFAULT_CHUNK_VERTICES"]
 
@@ -45,7 +49,7 @@ def _scene(meshes, device):
     with _LOCK:
         scene = _SCENES.get(key)
         if scene is None:
-            scene = _api.Scene(_api.Context(device))
+            scene = Scene(Context(device))
             for m in meshes:
                 scene.load_mesh(m)
             scene.commit()
@@ -68,7 +72,7 @@ def _vertex_count(meshes, device):
 def _direct(meshes, device, fields, first, count):
     """A chunk with nothing to exchange (no bounces): prt_bake of its range."""
     scene = _scene(meshes, device)
-    return _address(), scene._bake(_api.bake_desc_of_fields(fields, first, count))
+    return _address(), scene._bake(_bake_settings.bake_desc_of_fields(fields, first, count))
 
 
 def _start(bake_id, meshes, device, fields, first, count):
@@ -116,7 +120,7 @@ def _forget(bake_id):
 def bake_fields(order=2, type="shadowed", **options):
     """The prt_bake_desc settings (as Scene.bake takes and checks them) as the plain dict the
     workers are sent."""
-    return _api.bake_fields(_api.bake_desc(order=order, type=type, **options))
+    return _bake_settings.bake_fields(_bake_settings.bake_desc(order=order, type=type, **options))
 
 
 def _meshes(meshes):
@@ -158,9 +162,9 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
     fields = dict(fields)
     if vertex_count is None:
         vertex_count = client.submit(_vertex_count, meshes, device, pure=False).result()
-    chunk = DEFAULT_CHUNK_VERTICES if chunk_vertices is None else _api._index("chunk_vertices", chunk_vertices, 1)
+    chunk = DEFAULT_CHUNK_VERTICES if chunk_vertices is None else _index("chunk_vertices", chunk_vertices, 1)
     ranges = [(f, min(chunk, vertex_count - f)) for f in range(0, vertex_count, chunk)] or [(0, 0)]
-    bounces = fields["bounces"] if fields["type"] == _api.lib.PRT_TRANSPORT_INTERREFLECTED else 0
+    bounces = fields["bounces"] if fields["type"] == lib.PRT_TRANSPORT_INTERREFLECTED else 0
     if bounces < 0:
         raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
                          "every vertex after each bounce; give a number of bounces")
@@ -197,7 +201,7 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
             except Exception:  # a worker gone: its shards went with it
                 pass
         del history
-    out = _api.Transport.join(parts)
+    out = Transport.join(parts)
     out.distributed = {"chunks": len(ranges), "chunk_vertices": chunk, "rounds": rounds.rounds,
                        "bytes_per_bounce": sent // bounces if bounces else 0,
                        "seconds": time.perf_counter() - started}
@@ -223,7 +227,7 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
     fields = bake_fields(order=order, type=type, samples=samples, bounces=bounces, **options)
     out = bake_on(client, meshes, fields, chunk_vertices=chunk_vertices, progress=progress, device=device)
     if env is not None:
-        out.light = _api.Context(device).project_file(env, order=order)
+        out.light = Context(device).project_file(env, order=order)
     return out
 
 

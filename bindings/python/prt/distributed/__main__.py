@@ -13,7 +13,10 @@ import os
 import sys
 import time
 
-from .. import _api
+from .._context import Context
+from .._ffi import MAX_ORDER, VERSION, Error
+from .._homework_api import homework_bake, read_homework_scene
+from .._outputs import OutputSet
 from . import DEFAULT_CHUNK_VERTICES, bake_on
 
 _TYPES = {"unshadowed": "unshadowed", "shadowed": "shadowed", "interreflected": "interreflected",
@@ -70,7 +73,7 @@ def parser():
     b.add_argument("--min-samples", type=int)
     b.add_argument("--report", help="Also write prt bake's JSON report to FILE")
     b.add_argument("--error-map", action="store_true")
-    b.add_argument("--order", "-l", default="2", type=_int_or_auto(0, _api.MAX_ORDER, "order"))
+    b.add_argument("--order", "-l", default="2", type=_int_or_auto(0, MAX_ORDER, "order"))
     b.add_argument("--max-order", type=int)
     b.add_argument("--window", default="none", choices=["none", "hann", "lanczos", "nonneg"])
     b.add_argument("--window-width", type=float, default=0.0)
@@ -96,7 +99,7 @@ def _report(args, r, stats, sampler, seconds):
     window = args.window
     param = r["window_parameter"]
     order_auto = args.order == "auto"
-    j = {"prt_version": _api.VERSION, "type": r["type"], "order": r["order"],
+    j = {"prt_version": VERSION, "type": r["type"], "order": r["order"],
          "order_mode": "auto" if order_auto else "fixed",
          "max_order": (args.max_order or 16) if order_auto or args.max_order else None,
          "truncation_error": r["truncation_error"],
@@ -159,8 +162,8 @@ def bake(args):
         raise SystemExit("prt.distributed: bake: give either SCENE.xml or --mesh and --env, not both")
     if not args.scene and not (args.mesh and args.env):
         raise SystemExit("prt.distributed: bake: give SCENE.xml, or both --mesh FILE and --env ENV")
-    ctx = _api.Context()
-    mesh = _api.read_homework_scene(ctx, args.scene).mesh if args.scene else args.mesh
+    ctx = Context()
+    mesh = read_homework_scene(ctx, args.scene).mesh if args.scene else args.mesh
     sampler = args.sampler or ("stratified" if args.scene else "default")
     with contextlib.ExitStack() as stack:
         client = _client(args, stack)
@@ -171,18 +174,18 @@ def bake(args):
 
         estimator = {None: None, "default": "default", "plain": "plain", "cv": "control_variate"}[args.estimator]
         try:
-            r = _api.homework_bake(
+            r = homework_bake(
                 ctx, order=args.order, scene_xml=args.scene, mesh=args.mesh, env=args.env, output_dir=args.output,
                 type=_TYPES[args.type] if args.type else None, bounces=args.bounces, samples=args.samples,
                 sampler=args.sampler, estimator=estimator, seed=args.seed, albedo=args.albedo, layout=args.layout,
                 ldr=args.ldr, precision=args.precision, target_error=args.target_error,
                 min_samples=args.min_samples, error_map=args.error_map, window=args.window,
                 window_width=args.window_width, max_order=args.max_order, bake=on_cluster)
-        except _api.Error as e:
+        except Error as e:
             raise SystemExit("prt.distributed: %s" % e.message)
     if args.report:
         folder, name = os.path.split(os.path.abspath(args.report))
-        with _api.OutputSet(None, folder) as outs:
+        with OutputSet(None, folder) as outs:
             with open(outs.stage(name), "w", encoding="utf-8") as f:
                 f.write(_report(args, r, r["stats"], sampler, time.perf_counter() - started))
     for w in r["warnings"]:

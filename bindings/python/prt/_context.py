@@ -1,0 +1,169 @@
+"""Devices and contexts: the OpenCL devices (prt_device_get), `Context` (prt_context) with its
+device, its warnings and the environment projections it runs (prt_env_project_file, _cube,
+_latlong) and prt_light_window, and the lock that lets Python threads share a Context (prt allows
+one thread at a time per context, and its error message is read under the same hold).
+"""
+import threading
+import warnings
+
+import numpy as np
+
+from ._ffi import _check, _desc, _enum, _index, _order, _path, _width, ffi, lib
+from ._images import _image, _light_array
+
+
+def _device_dict(info):
+    return {
+        "platform_index": info.platform_index,
+        "device_index": info.device_index,
+        "is_cpu": bool(info.is_cpu),
+        "has_fp64": bool(info.has_fp64),
+        "compute_units": info.compute_units,
+        "platform_name": ffi.string(info.platform_name).decode("utf-8", "replace"),
+        "device_name": ffi.string(info.device_name).decode("utf-8", "replace"),
+        "device_version": ffi.string(info.device_version).decode("utf-8", "replace"),
+    }
+
+
+def devices():
+    """The OpenCL devices over all platforms, as dicts (prt_device_get); [] without a runtime."""
+    count = ffi.new("int *")
+    _check(lib.prt_device_count(count))
+    result = []
+    for i in range(count[0]):
+        info = _desc("prt_device_info")
+        _check(lib.prt_device_get(i, info))
+        result.append(_device_dict(info))
+    return result
+
+
+class _ContextLock:
+    """prt allows one thread at a time per context; calls release the GIL, so Python threads
+    sharing a Context take turns here. The call and the read of its error message happen under
+    the same hold, so a message is never another thread's. Re-entering from the thread that holds
+    it (a progress callback using the baking context) is an error rather than a deadlock."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._owner = None
+
+    def __enter__(self):
+        if self._owner == threading.get_ident():
+            raise RuntimeError("this Context is in use by a call on this thread (a progress "
+                               "callback must not use the context it is baking in)")
+        self._lock.acquire()
+        self._owner = threading.get_ident()
+
+    def __exit__(self, *exc):
+        self._owner = None
+        self._lock.release()
+
+
+class Context:
+    """prt_context: an OpenCL device with the kernels built, and an Embree device.
+
+    device: None ($PRT_DEVICE, else the first CPU device), "cpu", "gpu", "P:D" or part of the
+    "platform / device" name. threads: Embree host threads, 0 = all cores."""
+
+    def __init__(self, device=None, threads=0):
+        dev = ffi.new("char[]", device.encode()) if device is not None else ffi.NULL
+        desc = _desc("prt_context_desc", device=dev, threads=_index("threads", threads, 0))
+        out = ffi.new("prt_context **")
+        _check(lib.prt_context_create(desc, out))
+        self._ptr = ffi.gc(out[0], lib.prt_context_destroy)
+        self._lock = _ContextLock()
+
+    def __repr__(self):
+        d = self.device
+        return "<prt.Context %s / %s>" % (d["platform_name"], d["device_name"])
+
+    @property
+    def device(self):
+        """The selected device (prt_context_device) as a dict."""
+        info = _desc("prt_device_info")
+        with self._lock:
+            _check(lib.prt_context_device(self._ptr, info), self)
+        return _device_dict(info)
+
+    # --- environment projection: each returns ((order+1)^2, 3) float64, out[k, c] = L_k of c.
+
+    def _project(self, call, arg, order, layout, ldr, precision, window="none", window_width=0.0):
+        desc = _desc("prt_project_desc", order=_order(order), layout=_enum("layout", layout),
+                     ldr=_enum("ldr", ldr), precision=_enum("precision", precision),
+                     window=_enum("window", window), window_width=_width(window_width))
+        out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
+        with self._lock:
+            _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self)
+            found = self._warnings()
+        for w in found:  # the library's warnings (a lat-long that is not 2:1, ringing), as Python warnings
+            warnings.warn(w, stacklevel=3)
+        return out
+
+    def _warnings(self):
+        """prt_context_warning_count / prt_context_warning: what the last call found suspicious."""
+        n = ffi.new("size_t *")
+        _check(lib.prt_context_warning_count(self._ptr, n))
+        out = []
+        for i in range(n[0]):
+            msg = ffi.new("const char **")
+            _check(lib.prt_context_warning(self._ptr, i, msg))
+            out.append(ffi.string(msg[0]).decode("utf-8", "replace"))
+        return out
+
+    # window= on the project_* calls: "none" (default), "hann", "lanczos" or "nonneg"
+    # (docs/lighting.md); window_width: W of hann and lanczos (0: the order). With "none", a
+    # light that rings below -1% of its maximum warns (UserWarning), naming the window that
+    # removes it.
+
+    def project_file(self, path, order=2, layout="gl", ldr="srgb", precision="float", window="none",
+                     window_width=0.0):
+        """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
+        return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision, window,
+                             window_width)
+
+    def project_cube(self, faces, order=2, layout="gl", precision="float", ldr=None, window="none",
+                     window_width=0.0):
+        """prt_env_project_cube: six faces (posx, negx, posy, negy, posz, negz, or a dict with
+        those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4). float16/32/64 faces are
+        linear radiance (ldr must be left out); uint8 and uint16 faces are decoded as the
+        library decodes PNG files: ldr "srgb" (the default), "gamma2.2" or "linear", over
+        code / 255 or code / 65535. Other pixel types are a TypeError."""
+        if isinstance(faces, dict):
+            faces = [faces[k] for k in ("posx", "negx", "posy", "negy", "posz", "negz")]
+        faces = list(faces)
+        if len(faces) != 6:
+            raise ValueError("project_cube needs 6 faces, got %d" % len(faces))
+        images = ffi.new("prt_image[6]")
+        keep = []  # the face arrays and their pointers, alive until the call returns
+        for i, face in enumerate(faces):
+            fields, arr = _image(face, "face %d" % i, ldr)
+            keep.append((fields["pixels"], arr))
+            for k, v in fields.items():
+                setattr(images[i], k, v)
+        return self._project(lib.prt_env_project_cube, images, order, layout, "srgb", precision, window,
+                             window_width)
+
+    def project_latlong(self, image, order=2, precision="float", ldr=None, window="none", window_width=0.0):
+        """prt_env_project_latlong: one equirectangular image (conventions §2.2), pixel types
+        as project_cube. A width other than twice the height is projected as given (each
+        pixel's solid angle follows its row) but warns (UserWarning): it is most likely not a
+        lat-long map."""
+        fields, arr = _image(image, "image", ldr)
+        img = ffi.new("prt_image *", fields)
+        return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision, window,
+                             window_width)
+
+    def light_window(self, light, window, window_width=0.0):
+        """prt_light_window: (windowed light, weights w_0..w_order, parameter) for a light
+        ((order+1)^2, 3) as the project_* calls return; parameter is W (hann, lanczos), t
+        (nonneg: w_l = exp(-t l(l+1))) or 0 (none, which warns as a projection does)."""
+        arr, order = _light_array(light)
+        w = np.empty(order + 1, np.float64)
+        p = ffi.new("double *")
+        with self._lock:
+            _check(lib.prt_light_window(self._ptr, order, _enum("window", window), _width(window_width),
+                                        ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", w), p), self)
+            found = self._warnings()
+        for msg in found:
+            warnings.warn(msg, stacklevel=2)
+        return arr, w, p[0]

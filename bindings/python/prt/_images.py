@@ -1,0 +1,106 @@
+"""Images and the lights projected from them, as the C API reads them: 8- and 16-bit pixels
+decoded as the library decodes PNG files (the decode table, built once per curve and bit
+depth), numpy images as prt_image views (`_image`, for Context.project_cube and
+project_latlong), ((order+1)^2, 3) light arrays, and the context-free light calls light_bands and
+light_range. (Context.light_window and the projections themselves are Context methods.)
+"""
+import numpy as np
+
+from ._ffi import _check, _enum, _pointer, ffi, lib
+
+
+def _decode_curve(ldr, c):
+    """lib/image/image.cpp's decode_ldr, in double: code value fraction c -> linear radiance."""
+    if ldr == lib.PRT_LDR_SRGB:
+        return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4))
+    if ldr == lib.PRT_LDR_GAMMA22:
+        return np.power(c, 2.2)
+    return c
+
+
+_LDR_TABLES = {}
+
+
+def _ldr_table(ldr, bits):
+    """Code value -> float32 radiance, as the library decodes 8-bit and 16-bit PNG/JPEG pixels
+    (lib/image/image.cpp ldr_table): code / (2^bits - 1) in double, the curve, then float."""
+    key = (ldr, bits)
+    if key not in _LDR_TABLES:
+        codes = np.arange(1 << bits, dtype=np.float64) / float((1 << bits) - 1)
+        table = _decode_curve(ldr, codes).astype(np.float32)
+        table.flags.writeable = False
+        _LDR_TABLES[key] = table
+    return _LDR_TABLES[key]
+
+
+def _pixels(a, name, ldr):
+    """The pixel array as prt takes it: float16/32/64 as linear radiance (ldr must be None);
+    uint8 and uint16 decoded with `ldr` (None: srgb), as the library decodes PNG files. Any
+    other dtype is a TypeError naming it."""
+    arr = np.asarray(a)
+    kind, size = arr.dtype.kind, arr.dtype.itemsize
+    if kind == "f" and size in (2, 4, 8):
+        if ldr is not None:
+            raise ValueError("ldr=%r applies to uint8 and uint16 images only; %s is %s, which is "
+                             "linear radiance (leave ldr out)" % (ldr, name, arr.dtype.name))
+        return arr
+    if kind == "u" and size in (1, 2):
+        table = _ldr_table(_enum("ldr", "srgb" if ldr is None else ldr), 8 * size)
+        return table[arr]
+    raise TypeError("%s has pixel type %s; expected float16, float32 or float64 (linear radiance) "
+                    "or uint8 or uint16 (decoded with ldr=)" % (name, arr.dtype.name))
+
+
+def _image(a, name, ldr=None):
+    """A prt_image over a (h, w), (h, w, 1), (h, w, 3) or (h, w, 4) array (float32 used in place;
+    other floats converted; uint8/uint16 decoded, see _pixels), and the array it points into.
+    Rows may be strided (a crop of a bigger image); pixels within a row must be packed, else
+    the image is copied."""
+    arr = np.asarray(a)
+    if arr.ndim == 2:
+        arr = arr[:, :, None]
+    if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4):
+        raise ValueError("%s must have shape (h, w), (h, w, 1), (h, w, 3) or (h, w, 4), got %s"
+                         % (name, np.shape(a)))
+    arr = _pixels(arr, name, ldr)
+    h, w, c = arr.shape
+    f4 = np.dtype(np.float32)
+    if not (arr.dtype == f4 and arr.flags.aligned and arr.strides[2] == 4 and arr.strides[1] == 4 * c
+            and arr.strides[0] >= 4 * c * w):
+        arr = np.ascontiguousarray(arr, dtype=f4)
+    img = {"pixels": _pointer("float", arr), "width": w, "height": h, "channels": c,
+           "row_stride": arr.strides[0]}
+    return img, arr
+
+
+def _light_array(light):
+    """A C-contiguous float64 copy of a ((order+1)^2, 3) light and its order."""
+    arr = np.array(light, np.float64, order="C", copy=True)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError("light must have shape ((order+1)^2, 3), got %s" % (arr.shape,))
+    order = int(round(np.sqrt(arr.shape[0]))) - 1
+    if order < 0 or (order + 1) ** 2 != arr.shape[0]:
+        raise ValueError("light has %d rows, not a square (order+1)^2" % arr.shape[0])
+    return arr, order
+
+
+def light_bands(light):
+    """prt_light_bands: (energy, irradiance), each (order+1, 3): per band l and channel,
+    sum_m L_lm^2 and sum_m (A_l L_lm)^2 (clamped-cosine A_l: a diffuse receiver's irradiance)."""
+    arr, order = _light_array(light)
+    e = np.empty((order + 1, 3), np.float64)
+    irr = np.empty((order + 1, 3), np.float64)
+    _check(lib.prt_light_bands(order, ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", e),
+                               ffi.from_buffer("double[]", irr)))
+    return e, irr
+
+
+def light_range(light):
+    """prt_light_range: (min, max), each (3,), of the light's reconstruction over the window
+    check grid (8(L+1) x 16(L+1) directions, poles included)."""
+    arr, order = _light_array(light)
+    lo = np.empty(3, np.float64)
+    hi = np.empty(3, np.float64)
+    _check(lib.prt_light_range(order, ffi.from_buffer("double[]", arr), ffi.from_buffer("double[]", lo),
+                               ffi.from_buffer("double[]", hi)))
+    return lo, hi

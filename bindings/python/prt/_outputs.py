@@ -1,0 +1,124 @@
+"""The library's writers and readers of the homework's light.txt (light_format, light_write,
+light_read), output sets (`OutputSet`, prt_output_set: files that replace their old versions
+together, or not at all) and prt_remove_temporaries.
+"""
+import os
+
+import numpy as np
+
+from ._ffi import MAX_ORDER, _check, _order, _path, ffi, lib
+from ._sh import sh_count
+
+
+def _coefficients(rgb, order=None):
+    """rgb as a C-contiguous float64 ((order+1)^2, 3) array; order inferred when None."""
+    arr = np.ascontiguousarray(rgb, dtype=np.float64)
+    if arr.ndim == 1 and arr.size % 3 == 0:
+        arr = arr.reshape(-1, 3)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError("coefficients must have shape ((order+1)^2, 3), got %s" % (np.shape(rgb),))
+    if order is None:
+        order = int(round(np.sqrt(arr.shape[0]))) - 1
+        if (order + 1) ** 2 != arr.shape[0]:
+            raise ValueError("%d rows is not (order+1)^2" % arr.shape[0])
+    order = _order(order)
+    if lib.prt_sh_count(order) and lib.prt_sh_count(order) != arr.shape[0]:
+        raise ValueError("order %d needs %d rows of coefficients, got %d"
+                         % (order, lib.prt_sh_count(order), arr.shape[0]))
+    return arr, order
+
+
+def light_format(rgb, order=None):
+    """prt_light_format: the homework's light.txt text for coefficients ((order+1)^2, 3)."""
+    arr, order = _coefficients(rgb, order)
+    ptr = ffi.from_buffer("double[]", arr)
+    length = ffi.new("size_t *")
+    _check(lib.prt_light_format(ptr, order, ffi.NULL, 0, length))
+    buf = ffi.new("char[]", length[0] + 1)
+    _check(lib.prt_light_format(ptr, order, buf, length[0] + 1, length))
+    return ffi.string(buf, length[0]).decode()
+
+
+class OutputSet:
+    """prt_output_set: files that replace their old versions together, or not at all.
+
+        with prt.OutputSet(ctx, "out") as outs:       # creates "out" (one level), checks it
+            prt.light_write(ctx, light, 2, outs.stage("light.txt"))
+            t.write(outs.stage("transport.prtt"), ctx)
+        # committed at the end of the block (under a lock on the folder); on an exception
+        # nothing is replaced and the staged files are removed.
+    """
+
+    def __init__(self, ctx, folder):
+        self._ctx = ctx
+        p = ffi.new("prt_output_set **")
+        if ctx is None:
+            _check(lib.prt_output_set_create(ffi.NULL, _path(folder), p))
+        else:
+            with ctx._lock:
+                _check(lib.prt_output_set_create(ctx._ptr, _path(folder), p), ctx)
+        self._ptr = ffi.gc(p[0], lib.prt_output_set_destroy)
+        self.folder = os.fspath(folder)
+
+    def _call(self, fn, *args):
+        if self._ctx is None:
+            _check(fn(self._ptr, *args))
+        else:
+            with self._ctx._lock:
+                _check(fn(self._ptr, *args), self._ctx)
+
+    def stage(self, name):
+        """prt_output_set_stage: the temporary path to write output `name` to."""
+        out = ffi.new("const char **")
+        self._call(lib.prt_output_set_stage, os.fsencode(name), out)
+        return os.fsdecode(ffi.string(out[0]))
+
+    def commit(self):
+        """prt_output_set_commit: every staged file onto its name, together."""
+        self._call(lib.prt_output_set_commit)
+
+    def close(self):
+        """Removes the staged files of an uncommitted set (prt_output_set_destroy)."""
+        if self._ptr is not None:
+            ffi.release(self._ptr)
+            self._ptr = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        try:
+            if exc_type is None:
+                self.commit()
+        finally:
+            self.close()
+
+
+def remove_temporaries():
+    """prt_remove_temporaries: removes the temporary files this process's writers hold now."""
+    lib.prt_remove_temporaries()
+
+
+def light_write(ctx, rgb, order, path):
+    """prt_light_write: the homework's light.txt, atomically. ctx may be None."""
+    arr, order = _coefficients(rgb, order)
+    ptr = ffi.from_buffer("double[]", arr)
+    if ctx is None:
+        _check(lib.prt_light_write(ffi.NULL, ptr, order, _path(path)))
+    else:
+        with ctx._lock:
+            _check(lib.prt_light_write(ctx._ptr, ptr, order, _path(path)), ctx)
+
+
+def light_read(ctx, path):
+    """prt_light_read: the homework's light.txt (its 6-digit files or prt's 9-digit ones).
+    Returns (rgb ((order+1)^2, 3) float64, order). ctx may be None."""
+    buf = np.empty((sh_count(MAX_ORDER), 3), np.float64)  # what any valid file fits in
+    order = ffi.new("int *")
+    args = (_path(path), ffi.from_buffer("double[]", buf), buf.size, order)
+    if ctx is None:
+        _check(lib.prt_light_read(ffi.NULL, *args))
+    else:
+        with ctx._lock:
+            _check(lib.prt_light_read(ctx._ptr, *args), ctx)
+    return buf[:sh_count(order[0])], order[0]

@@ -1,0 +1,202 @@
+"""Transports: `Transport` (prt_transport), a read-only numpy view over the C buffer with its
+standard errors and stats; joined, encoded and pickled; written as .prtt, glTF, texel EXR and
+the homework's transport.txt, and read back; apply_albedo and the outgoing radiance under a
+light. (Texel bakes are its subclass TexelTransport, in _texels.)
+"""
+import numpy as np
+
+from ._ffi import Error, _check, _desc, _enum_name, _path, _view, ffi, lib
+from ._images import _light_array
+
+
+def _is_scene(obj):
+    """Whether obj is a prt.Scene, told by the prt_scene handle it holds (_scene imports this
+    module, so the class is not imported here)."""
+    ptr = getattr(obj, "_ptr", None)
+    return isinstance(ptr, ffi.CData) and ffi.typeof(ptr) == ffi.typeof("prt_scene *")
+
+
+_STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
+                 "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail")
+
+
+class Transport:
+    """prt_transport: per-vertex transport. `data` is a read-only (vertex_count, channels,
+    (order+1)^2) float32 numpy view over the C buffer (no copy), valid as long as it is
+    referenced, even after the Transport itself is dropped. `std_error` is the estimated standard
+    error of each value of `data`, a view of the same shape, or None when not known (a transport
+    read from a file without an error map)."""
+
+    def __init__(self):
+        raise TypeError("Transports come from Scene.bake, Transport.read or Transport.apply_albedo")
+
+    @classmethod
+    def _adopt(cls, raw):
+        if raw == ffi.NULL:
+            raise Error(lib.PRT_ERROR_INTERNAL, "prt returned no transport")
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(raw, lib.prt_transport_destroy)
+        info = _desc("prt_transport_info")
+        _check(lib.prt_transport_get(self._ptr, info))
+        self.order = info.order
+        self.channels = info.channels
+        self.units = _enum_name("units", info.units)
+        self.vertex_count = info.vertex_count
+        shape = (info.vertex_count, info.channels, lib.prt_sh_count(info.order))
+        self.data = _view(self._ptr, info.data, shape, "<f4")
+        self.std_error = None if info.std_error == ffi.NULL else _view(self._ptr, info.std_error, shape, "<f4")
+        return self
+
+    @property
+    def stats(self):
+        """prt_transport_stats: what the bake did and the error it left, as a dict of the
+        prt_bake_stats fields: type (a string), order, vertices, exact_vertices, rays,
+        samples_min, samples_max, samples_mean, estimated_error (the relative RMS error
+        sqrt(sum se^2) / sqrt(sum T^2); None when not known: read from a file without an error
+        map), target_error (None when the bake had none), bounces, passes, bake_seconds (0 when
+        read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
+        when not known)."""
+        st = _desc("prt_bake_stats")
+        _check(lib.prt_transport_stats(self._ptr, st))
+        out = {"type": _enum_name("type", st.type)}
+        for name in _STATS_FIELDS:
+            out[name] = getattr(st, name)
+        if out["estimated_error"] < 0:
+            out["estimated_error"] = None
+        if out["target_error"] == 0:
+            out["target_error"] = None
+        if out["bounce_tail"] < 0:
+            out["bounce_tail"] = None
+        return out
+
+    @classmethod
+    def join(cls, parts):
+        """prt_transport_join: the Transports of consecutive vertex ranges of one bake, in order,
+        as one (the whole bake's bytes when they cover it; stats added up)."""
+        parts = list(parts)
+        if not all(isinstance(p, Transport) for p in parts):
+            raise TypeError("Transport.join takes prt.Transports")
+        arr = ffi.new("const prt_transport *[]", [p._ptr for p in parts] or 1)
+        out = ffi.new("prt_transport **")
+        _check(lib.prt_transport_join(arr, len(parts), out))
+        return cls._adopt(out[0])
+
+    def encode(self):
+        """prt_transport_encode: everything the transport holds as bytes, for another process of
+        the same prt build (Transports pickle through it)."""
+        n = ffi.new("size_t *")
+        _check(lib.prt_transport_encode(self._ptr, ffi.NULL, 0, n))
+        buf = bytearray(n[0])
+        _check(lib.prt_transport_encode(self._ptr, ffi.from_buffer(buf), len(buf), n))
+        return bytes(buf)
+
+    @classmethod
+    def decode(cls, data):
+        """prt_transport_decode: a Transport from encode()'s bytes."""
+        data = bytes(data)
+        out = ffi.new("prt_transport **")
+        _check(lib.prt_transport_decode(ffi.from_buffer(data), len(data), out))
+        return cls._adopt(out[0])
+
+    def __reduce__(self):
+        return (Transport.decode, (self.encode(),))
+
+    def __repr__(self):
+        return "<prt.Transport order %d, %d channel(s), %s, %d vertices>" % (
+            self.order, self.channels, self.units, self.vertex_count)
+
+    @property
+    def coefficient_count(self):
+        return lib.prt_sh_count(self.order)
+
+    def write(self, path, ctx=None, error_map=False):
+        """prt_transport_write: the binary .prtt file (docs/formats.md), atomically. With
+        error_map=True, prt_transport_write_error_map: the file holds std_error too (an Error
+        PRT_ERROR_INVALID_ARGUMENT when it is None)."""
+        call = lib.prt_transport_write_error_map if error_map else lib.prt_transport_write
+        if ctx is None:
+            _check(call(ffi.NULL, self._ptr, _path(path)))
+        else:
+            with ctx._lock:
+                _check(call(ctx._ptr, self._ptr, _path(path)), ctx)
+
+    def write_gltf(self, path, scene, light=None):
+        """prt_transport_write_gltf: the bake inside a glTF 2.0 asset (docs/formats.md, "glTF
+        output"): a .glb for a path ending in .glb, else a .gltf with its buffer embedded. scene
+        is the Scene it was baked from (all of it); light (None, or a ((L+1)^2, 3) array) is
+        recorded in the primitive's extras.prt with its order L."""
+        if not _is_scene(scene):
+            raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
+        if light is None:
+            ptr, order, keep = ffi.NULL, 0, None
+        else:
+            keep, order = _light_array(light)
+            ptr = ffi.from_buffer("double[]", keep)
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_write_gltf(ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)), ctx)
+
+    def write_exr(self, path, ctx=None):
+        """prt_transport_write_exr: a texel bake as transport_texels.exr (docs/formats.md,
+        "Texel transport"), atomically; a per-vertex transport is an Error
+        PRT_ERROR_INVALID_ARGUMENT."""
+        if ctx is None:
+            _check(lib.prt_transport_write_exr(ffi.NULL, self._ptr, _path(path)))
+        else:
+            with ctx._lock:
+                _check(lib.prt_transport_write_exr(ctx._ptr, self._ptr, _path(path)), ctx)
+
+    @classmethod
+    def read(cls, ctx, path):
+        """prt_transport_read: a .prtt file, every field validated. ctx may be None."""
+        out = ffi.new("prt_transport **")
+        if ctx is None:
+            _check(lib.prt_transport_read(ffi.NULL, _path(path), out))
+        else:
+            with ctx._lock:
+                _check(lib.prt_transport_read(ctx._ptr, _path(path), out), ctx)
+        return cls._adopt(out[0])
+
+    @classmethod
+    def read_homework(cls, path, scene):
+        """prt_transport_read_homework: the homework's transport.txt, for the vertices of `scene`
+        (the scene it was baked from: its corners map lines to vertices, and a vertex's corners
+        must agree). One channel, geometric units. Errors name the file and line (Error
+        PRT_ERROR_BAD_INPUT, PRT_ERROR_IO)."""
+        ctx = scene.context
+        out = ffi.new("prt_transport **")
+        with ctx._lock:
+            _check(lib.prt_transport_read_homework(ctx._ptr, _path(path), scene._ptr, out), ctx)
+        return cls._adopt(out[0])
+
+    def write_homework(self, scene, path):
+        """prt_transport_write_homework: the homework's transport.txt for a geometric-units
+        transport baked from `scene` (one line per triangle corner)."""
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_write_homework(ctx._ptr, self._ptr, scene._ptr, _path(path)), ctx)
+
+    def apply_albedo(self, scene, albedo=None):
+        """prt_transport_apply_albedo: radiance-units transport from this geometric one, with each
+        vertex's own albedo, else `albedo` (None: 1, 1, 1; a grey value or (r, g, b))."""
+        rho = ffi.NULL if albedo is None else ffi.new(
+            "float[3]", np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist())
+        out = ffi.new("prt_transport **")
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_apply_albedo(self._ptr, scene._ptr, rho, out), ctx)
+        return Transport._adopt(out[0])
+
+    def radiance(self, light):
+        """Outgoing radiance per vertex, (vertex_count, 3) float64: sum_k L_k T_k per channel,
+        for light coefficients ((order+1)^2, 3) as the project_* calls return (radiance units
+        only: apply_albedo a geometric transport first)."""
+        if self.units != "radiance":
+            raise ValueError("radiance() needs a radiance-units transport; call apply_albedo(scene) first")
+        light = np.asarray(light, np.float64)
+        if light.shape != (self.coefficient_count, 3):
+            raise ValueError("light must have shape (%d, 3), got %s" % (self.coefficient_count, light.shape))
+        t = self.data.astype(np.float64)
+        if self.channels == 1:
+            return t[:, 0, :] @ light
+        return np.einsum("vck,kc->vc", t, light)
