@@ -187,6 +187,14 @@ typedef enum prt_ldr_decode {
   PRT_LDR_LINEAR = 2   /* c/255 */
 } prt_ldr_decode;
 
+/* The table the library decodes LDR pixels with (PNG and JPEG files, glTF baseColorTextures):
+ * out[code] = the linear float of code value `code` under `ldr`, code / (2^bits - 1) through the
+ * curve in double, rounded to float. bits 8 gives 256 values, 16 (16-bit PNG) 65536; count is
+ * out's size, at least that. A 1-pixel image of a code decodes to exactly out[code]. An unknown
+ * ldr, bits other than 8 or 16, a NULL out or a count too small is PRT_ERROR_INVALID_ARGUMENT.
+ * No context. */
+PRT_API prt_status prt_ldr_decode_table(prt_ldr_decode ldr, int bits, float* out, size_t count);
+
 /* Floating-point type of the SH evaluation inside the kernels. Sums are always accumulated in
  * double when the device has fp64 (compensated float otherwise). The host engine evaluates and
  * sums in double for both. */

@@ -544,6 +544,73 @@ TEST_CASE("16-bit PNG keeps 16 bits in every curve", "[image]") {
   CHECK(img.pixel(1, 0)[0] == float(1 / 65535.0));
 }
 
+TEST_CASE("prt_ldr_decode_table is the table PNG pixels decode with, bit for bit", "[image]") {
+  TempDir dir("image-ldr-table");
+  const prt_ldr_decode curves[] = {PRT_LDR_SRGB, PRT_LDR_GAMMA22, PRT_LDR_LINEAR};
+  std::vector<float> table8[3], table16[3];
+  for (int k = 0; k < 3; ++k) {
+    table8[k].assign(256, -1.0f);
+    table16[k].assign(65536, -1.0f);
+    REQUIRE(prt_ldr_decode_table(curves[k], 8, table8[k].data(), table8[k].size()) == PRT_OK);
+    REQUIRE(prt_ldr_decode_table(curves[k], 16, table16[k].data(), table16[k].size()) == PRT_OK);
+  }
+  auto same_bits = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  SECTION("8 bits: a 1-pixel PNG of every code, in every curve") {
+    size_t wrong = 0;
+    for (int code = 0; code < 256; ++code) {
+      const std::string path = dir.file("code" + std::to_string(code) + ".png");
+      write_png8(path, 1, 1, std::vector<unsigned char>(3, (unsigned char)code));
+      for (int k = 0; k < 3; ++k) {
+        const prt::Image img = prt::load_image(path, curves[k]);
+        for (int c = 0; c < 3; ++c) wrong += !same_bits(img.rgb[size_t(c)], table8[k][size_t(code)]);
+      }
+    }
+    CHECK(wrong == 0);
+    // The curves themselves (the values prt.h's enum describes), within the one rounding.
+    for (int k = 0; k < 3; ++k)
+      for (int code = 0; code < 256; ++code) CHECK(float_close(table8[k][size_t(code)], ldr_formula(curves[k], code / 255.0)));
+  }
+  SECTION("16 bits: a 1-pixel PNG of sample codes, in every curve") {
+    std::vector<uint16_t> sample = {0, 1, 2, 255, 256, 257, 2650, 32767, 32768, 65534, 65535};
+    for (uint32_t code = 3; code < 65536; code += 4099) sample.push_back(uint16_t(code));
+    for (uint16_t code : sample) {
+      INFO("code " << code);
+      const std::string path = dir.file("deep" + std::to_string(code) + ".png");
+      write_png16(path, 1, 1, std::vector<uint16_t>(3, code));
+      for (int k = 0; k < 3; ++k) {
+        const prt::Image img = prt::load_image(path, curves[k]);
+        for (int c = 0; c < 3; ++c) CHECK(same_bits(img.rgb[size_t(c)], table16[k][code]));
+        CHECK(float_close(table16[k][code], ldr_formula(curves[k], code / 65535.0)));
+      }
+    }
+  }
+  SECTION("a bad curve, bit depth, buffer or count is PRT_ERROR_INVALID_ARGUMENT") {
+    std::vector<float> out(65537, -1.0f);
+    CHECK(prt_ldr_decode_table(PRT_LDR_SRGB, 8, out.data(), out.size()) == PRT_OK);  // more room is fine
+    CHECK(out[255] == 1.0f);
+    CHECK(out[256] == -1.0f);  // and left alone
+    struct Bad {
+      int ldr, bits;
+      float* out;
+      size_t count;
+      const char* message;
+    };
+    const Bad bad[] = {{3, 8, out.data(), 256, "ldr 3 is not a prt_ldr_decode"},
+                       {-1, 8, out.data(), 256, "ldr -1 is not a prt_ldr_decode"},
+                       {0, 0, out.data(), 256, "bits is 0, not 8 or 16"},
+                       {0, 12, out.data(), 65536, "bits is 12, not 8 or 16"},
+                       {0, 8, nullptr, 256, "out is NULL"},
+                       {0, 8, out.data(), 255, "count 255 is less than the table's 256 values"},
+                       {2, 16, out.data(), 256, "count 256 is less than the table's 65536 values"}};
+    for (const Bad& b : bad) {
+      prt_ldr_decode ldr;
+      std::memcpy(&ldr, &b.ldr, sizeof ldr);  // any int a C caller may pass
+      CHECK(prt_ldr_decode_table(ldr, b.bits, b.out, b.count) == PRT_ERROR_INVALID_ARGUMENT);
+      CHECK_THAT(prt_last_error(nullptr), Equals(b.message));
+    }
+  }
+}
+
 TEST_CASE("the bundled PNG and JPEG faces load, any extension case", "[image]") {
   prt::Image png = prt::load_image(env_file("forest_posx.png"), PRT_LDR_SRGB);
   CHECK(png.width == 256);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "api/boundary.hpp"
 #include "api/desc.hpp"
@@ -235,6 +236,20 @@ PRT_API prt_status prt_light_bands(int order, const double* light, double* energ
     require_order(order);
     require(light != nullptr, "light is NULL");
     prt::light_bands(light, order, energy, irradiance);
+  });
+}
+
+PRT_API prt_status prt_ldr_decode_table(prt_ldr_decode ldr, int bits, float* out, size_t count) {
+  return guard(nullptr, [&] {
+    const int mode = prt::api::enum_int(ldr);
+    require(mode == PRT_LDR_SRGB || mode == PRT_LDR_GAMMA22 || mode == PRT_LDR_LINEAR,
+            "ldr " + std::to_string(mode) + " is not a prt_ldr_decode");
+    require(bits == 8 || bits == 16, "bits is " + std::to_string(bits) + ", not 8 or 16");
+    require(out != nullptr, "out is NULL");
+    const std::vector<float>& table = prt::ldr_decode_table(prt_ldr_decode(mode), bits);
+    require(count >= table.size(), "count " + std::to_string(count) + " is less than the table's " +
+                                       std::to_string(table.size()) + " values");
+    std::copy(table.begin(), table.end(), out);
   });
 }
 

@@ -30,4 +30,11 @@ Image load_image(const std::string& path, prt_ldr_decode ldr);
 // negatives clamp to 0, a NULL pointer or non-positive size is PRT_ERROR_INVALID_ARGUMENT.
 Image image_from_view(const prt_image& view, const std::string& what);
 
+// The LDR decode: code value -> linear float for `bits` 8 (256 entries) or 16 (65536), code /
+// (2^bits - 1) in double through `ldr`'s curve, rounded to float. The one table: load_image
+// decodes PNG and JPEG pixels with it, the glTF loader its baseColorTextures, and
+// prt_ldr_decode_table hands it out. Built once per (curve, bits), thread-safe. ldr must be a
+// prt_ldr_decode enumerator and bits 8 or 16 (the callers check).
+const std::vector<float>& ldr_decode_table(prt_ldr_decode ldr, int bits);
+
 }  // namespace prt

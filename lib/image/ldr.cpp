@@ -25,40 +25,10 @@ struct StbFree {
 
 // ---- PNG and JPEG (stb_image) ----------------------------------------------------------
 
-double decode_ldr(prt_ldr_decode ldr, double c) {
-  switch (ldr) {
-    case PRT_LDR_SRGB:
-      return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-    case PRT_LDR_GAMMA22:
-      return std::pow(c, 2.2);
-    case PRT_LDR_LINEAR:
-      break;
-  }
-  return c;
-}
-
-// Code value -> linear float, computed in double once per (curve, bit depth) and kept: the
-// 16-bit tables cost 65536 pow() calls each. Function-local statics are thread-safe to build.
-template <int Bits>
-const std::vector<float>& ldr_table(prt_ldr_decode ldr) {
-  auto build = [](prt_ldr_decode mode) {
-    constexpr int max_code = (1 << Bits) - 1;
-    std::vector<float> t(size_t(max_code) + 1);
-    for (int i = 0; i <= max_code; ++i) {
-      t[size_t(i)] = float(decode_ldr(mode, double(i) / max_code));
-    }
-    return t;
-  };
-  static const std::vector<float> srgb = build(PRT_LDR_SRGB);
-  static const std::vector<float> gamma22 = build(PRT_LDR_GAMMA22);
-  static const std::vector<float> linear = build(PRT_LDR_LINEAR);
-  return ldr == PRT_LDR_SRGB ? srgb : ldr == PRT_LDR_GAMMA22 ? gamma22 : linear;
-}
-
 template <int Bits, typename Code>
 Image decode_codes(const std::string& path, const Code* codes, int w, int h, prt_ldr_decode ldr) {
   Image img = make_image(path, w, h);
-  const float* table = ldr_table<Bits>(ldr).data();
+  const float* table = ldr_decode_table(ldr, Bits).data();
   for (size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = table[codes[i]];
   return img;  // table entries are finite and >= 0: no validation pass needed
 }
@@ -116,3 +86,44 @@ Image load_ldr(const std::string& path, FILE* f, prt_ldr_decode ldr) {
 }
 
 }  // namespace prt::image_detail
+
+namespace prt {
+namespace {
+
+double decode_ldr(prt_ldr_decode ldr, double c) {
+  switch (ldr) {
+    case PRT_LDR_SRGB:
+      return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+    case PRT_LDR_GAMMA22:
+      return std::pow(c, 2.2);
+    case PRT_LDR_LINEAR:
+      break;
+  }
+  return c;
+}
+
+// Computed in double once per (curve, bit depth) and kept: the 16-bit tables cost 65536 pow()
+// calls each. Function-local statics are thread-safe to build.
+template <int Bits>
+const std::vector<float>& ldr_table(prt_ldr_decode ldr) {
+  auto build = [](prt_ldr_decode mode) {
+    constexpr int max_code = (1 << Bits) - 1;
+    std::vector<float> t(size_t(max_code) + 1);
+    for (int i = 0; i <= max_code; ++i) {
+      t[size_t(i)] = float(decode_ldr(mode, double(i) / max_code));
+    }
+    return t;
+  };
+  static const std::vector<float> srgb = build(PRT_LDR_SRGB);
+  static const std::vector<float> gamma22 = build(PRT_LDR_GAMMA22);
+  static const std::vector<float> linear = build(PRT_LDR_LINEAR);
+  return ldr == PRT_LDR_SRGB ? srgb : ldr == PRT_LDR_GAMMA22 ? gamma22 : linear;
+}
+
+}  // namespace
+
+const std::vector<float>& ldr_decode_table(prt_ldr_decode ldr, int bits) {
+  return bits == 16 ? ldr_table<16>(ldr) : ldr_table<8>(ldr);
+}
+
+}  // namespace prt

@@ -40,8 +40,8 @@ def test_integer_latlong_equals_the_same_pixels_as_a_png(ctx, tmp_path, ldr, dty
     write_png(tmp_path / "env.png", pixels)
     from_file = ctx.project_file(tmp_path / "env.png", order=3, ldr=ldr)
     from_numpy = ctx.project_latlong(pixels, order=3, ldr=ldr)
-    # The same decode table as lib/image/image.cpp (code / (2^bits - 1) in double, then the
-    # curve, rounded to float): the same floats, so the same projection.
+    # The library's own decode table (prt_ldr_decode_table, what lib/image/ldr.cpp decodes PNG
+    # pixels with): the same floats, so the same projection.
     np.testing.assert_allclose(from_numpy, from_file, rtol=1e-12, atol=0)
     assert np.array_equal(from_numpy, from_file)
     # Four channels (alpha ignored) and grey give what the file gives for the same pixels.
@@ -50,6 +50,26 @@ def test_integer_latlong_equals_the_same_pixels_as_a_png(ctx, tmp_path, ldr, dty
     write_png(tmp_path / "grey.png", pixels[..., 1])
     assert np.array_equal(ctx.project_latlong(pixels[..., 1], order=3, ldr=ldr),
                           ctx.project_file(tmp_path / "grey.png", order=3, ldr=ldr))
+
+
+def test_integer_pixels_decode_through_the_librarys_own_table():
+    import prt
+    from prt import _images
+    for name in ("srgb", "gamma2.2", "linear"):
+        ldr = prt._ffi._enum("ldr", name)
+        for bits in (8, 16):
+            table = _images._ldr_table(ldr, bits)
+            assert table.dtype == np.float32 and table.shape == (1 << bits,) and not table.flags.writeable
+            assert _images._ldr_table(ldr, bits) is table  # read once per (ldr, bits)
+            out = np.zeros(1 << bits, np.float32)
+            assert prt.lib.prt_ldr_decode_table(ldr, bits, prt.ffi.from_buffer("float[]", out), out.size) == prt.OK
+            assert out.tobytes() == table.tobytes()
+            assert table[0] == 0 and table[-1] == 1
+    codes = np.arange(256, dtype=np.uint8).reshape(16, 16)
+    assert _images._pixels(codes, "image", None).tobytes() == _images._ldr_table(prt.lib.PRT_LDR_SRGB, 8)[codes].tobytes()
+    with pytest.raises(prt.Error) as e:
+        _images._ldr_table(prt.lib.PRT_LDR_SRGB, 12)
+    assert e.value.status == prt.ERROR_INVALID_ARGUMENT and "bits is 12, not 8 or 16" in e.value.message
 
 
 def test_uint8_decodes_as_srgb_by_default_like_files(ctx, tmp_path):

@@ -1,6 +1,6 @@
 """Images and the lights projected from them, as the C API reads them: 8- and 16-bit pixels
-decoded as the library decodes PNG files (the decode table, built once per curve and bit
-depth), numpy images as prt_image views (`_image`, for Context.project_cube and
+decoded through the library's own LDR decode table (prt_ldr_decode_table, read once per curve
+and bit depth), numpy images as prt_image views (`_image`, for Context.project_cube and
 project_latlong), ((order+1)^2, 3) light arrays, and the context-free light calls light_bands and
 light_range. (Context.light_window and the projections themselves are Context methods.)
 """
@@ -8,29 +8,21 @@ import numpy as np
 
 from ._ffi import _check, _enum, _pointer, ffi, lib
 
-
-def _decode_curve(ldr, c):
-    """lib/image/image.cpp's decode_ldr, in double: code value fraction c -> linear radiance."""
-    if ldr == lib.PRT_LDR_SRGB:
-        return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4))
-    if ldr == lib.PRT_LDR_GAMMA22:
-        return np.power(c, 2.2)
-    return c
-
-
 _LDR_TABLES = {}
 
 
 def _ldr_table(ldr, bits):
-    """Code value -> float32 radiance, as the library decodes 8-bit and 16-bit PNG/JPEG pixels
-    (lib/image/image.cpp ldr_table): code / (2^bits - 1) in double, the curve, then float."""
+    """Code value -> float32 radiance for 8-bit or 16-bit pixels: the library's own table
+    (prt_ldr_decode_table), the floats it decodes PNG and JPEG pixels to. Read from the library
+    once per (ldr, bits) and kept, read-only."""
     key = (ldr, bits)
-    if key not in _LDR_TABLES:
-        codes = np.arange(1 << bits, dtype=np.float64) / float((1 << bits) - 1)
-        table = _decode_curve(ldr, codes).astype(np.float32)
+    table = _LDR_TABLES.get(key)
+    if table is None:
+        table = np.empty(1 << bits, np.float32)
+        _check(lib.prt_ldr_decode_table(ldr, bits, ffi.from_buffer("float[]", table), table.size))
         table.flags.writeable = False
-        _LDR_TABLES[key] = table
-    return _LDR_TABLES[key]
+        table = _LDR_TABLES.setdefault(key, table)  # another thread's, if it was first
+    return table
 
 
 def _pixels(a, name, ldr):
