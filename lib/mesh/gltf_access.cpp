@@ -9,14 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "image/image.hpp"
 
 namespace prt::mesh_detail {
 
 namespace {
-
-double srgb_to_linear(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
 
 long long wrap(long long i, long long size, int mode) {
   if (mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return std::min(std::max(i, 0ll), size - 1);
@@ -29,22 +26,24 @@ long long wrap(long long i, long long size, int mode) {
   return p < 0 ? p + size : p;
 }
 
-// Linear RGB of texel (x, y) (row 0 is the top of the image: glTF's v = 0).
+// Linear RGB of texel (x, y) (row 0 is the top of the image: glTF's v = 0): the sRGB codes
+// through lib/image's decode table, the floats a PNG of the same codes decodes to.
 void texel(const tinygltf::Image& im, long long x, long long y, double* rgb) {
   const size_t c = size_t(im.component), bytes = im.bits == 16 ? 2 : 1;
   const unsigned char* p =
       im.image.data() + (size_t(y) * size_t(im.width) + size_t(x)) * c * bytes;
+  const float* srgb = ldr_decode_table(PRT_LDR_SRGB, bytes == 2 ? 16 : 8).data();
   for (int k = 0; k < 3; ++k) {
     const size_t ch = c >= 3 ? size_t(k) : 0;  // grey (+ alpha) images: one channel
-    double v;
+    size_t code;
     if (bytes == 2) {
       uint16_t s;
       std::memcpy(&s, p + 2 * ch, 2);
-      v = s / 65535.0;
+      code = s;
     } else {
-      v = p[ch] / 255.0;
+      code = p[ch];
     }
-    rgb[k] = srgb_to_linear(v);
+    rgb[k] = srgb[code];
   }
 }
 
