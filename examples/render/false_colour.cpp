@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "prt.h"
+
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wsign-compare"
@@ -56,8 +58,14 @@ std::array<uint8_t, 3> viridis(double t) {
 }
 
 double srgb_decode(uint8_t code) {
-  const double c = code / 255.0;
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  // The library's own table (prt_ldr_decode_table), read once: the floats prt decodes an 8-bit
+  // sRGB PNG with. It cannot fail for these arguments; if it did, NaN would show it.
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    if (prt_ldr_decode_table(PRT_LDR_SRGB, 8, t.data(), t.size()) != PRT_OK) t.fill(NAN);
+    return t;
+  }();
+  return table[code];
 }
 
 int text_width(const std::string& text, int scale) {

@@ -14,7 +14,8 @@ namespace prt_render {
 // sRGB, linear between 17 of its 256 entries.
 std::array<uint8_t, 3> viridis(double t);
 
-// The exact inverse of the sRGB curve: 8-bit code -> linear value in [0, 1].
+// The sRGB decode of an 8-bit code, a linear value in [0, 1]: the library's own table
+// (prt_ldr_decode_table), so a false colour decodes as an sRGB PNG of it would.
 double srgb_decode(uint8_t code);
 
 // Where the legend goes in a width x height image, in pixels: the colour bar's rectangle (its
