@@ -7,7 +7,7 @@ import cffi
 import pytest
 
 import prt
-from prt import _api, _loader
+from prt import _ffi, _loader
 from prt._header import HeaderError, preprocess
 
 from conftest import REPO
@@ -57,10 +57,10 @@ def test_the_homework_header_is_read_beside_prt_h():
 def test_every_declared_function_is_loaded_and_bound():
     names = declared_functions()
     assert len(names) >= 30
-    package = os.path.dirname(_api.__file__)  # the binding: every module of the package
+    package = os.path.dirname(prt.__file__)
     source = ""
     for folder, _dirs, files in os.walk(package):
-        for name in files:
+        for name in sorted(files):
             if name.endswith(".py"):
                 with open(os.path.join(folder, name), encoding="utf-8") as f:
                     source += f.read()
@@ -76,7 +76,7 @@ def test_every_declared_function_is_loaded_and_bound():
 
 def test_enum_values_come_from_the_header():
     assert prt.lib.PRT_ERROR_CANCELLED == prt.ERROR_CANCELLED == 9
-    assert prt.lib.PRT_SAMPLER_STRATIFIED == _api._ENUMS["sampler"]["stratified"]
+    assert prt.lib.PRT_SAMPLER_STRATIFIED == _ffi._ENUMS["sampler"]["stratified"]
 
 
 def test_extern_c_guards_attributes_and_continuations():

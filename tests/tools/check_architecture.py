@@ -31,7 +31,7 @@ LIB_FLOORS = {
     # 2
     "compute": (2, {"core", "common", "sh"}),  # the engine: OpenCL and the host oracle
     "image": (2, {"core", "common"}),         # EXR, HDR, PNG, JPEG decoding
-    "mesh": (2, {"core", "common"}),          # mesh file loaders
+    "mesh": (3, {"core", "common", "image"}),  # mesh file loaders (a glTF texture decodes through lib/image)
     "transport": (2, {"core", "sh"}),         # struct prt_transport: storage, rows, join
     # 3
     "context": (3, {"core", "compute", "trace"}),   # struct prt_context

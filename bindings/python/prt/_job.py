@@ -7,9 +7,11 @@ import os
 
 import numpy as np
 
-from . import _api
-
-ffi, lib = _api.ffi, _api.lib
+from . import _homework_api
+from ._bake_settings import bake_fields
+from ._ffi import _check, _enum_name, ffi, lib
+from ._scene import Scene
+from ._transport import Transport
 
 __all__ = ["options", "run", "JobError"]
 
@@ -17,7 +19,7 @@ _STAGES = ("settings", "output_dir", "project", "load", "bake", "write", "done")
 _SPELLINGS = {"fields": 0, "flags": 1, "keywords": 2}
 
 
-JobError = _api.HomeworkBakeError
+JobError = _homework_api.HomeworkBakeError
 
 
 class OptionError(JobError, ValueError):
@@ -35,7 +37,7 @@ def options():
     out = []
     for i in range(lib.prt_homework_option_count()):
         info = ffi.new("prt_homework_option_info *", {"size": ffi.sizeof("prt_homework_option_info")})
-        _api._check(lib.prt_homework_option_get(i, info))
+        _check(lib.prt_homework_option_get(i, info))
         short = info.short_name  # a C char: bytes of one byte (b"\\x00" for none)
         short = short.decode() if isinstance(short, bytes) else chr(short)
         short = short if short not in ("", "\x00") else None
@@ -46,9 +48,9 @@ def options():
 
 def _job_text(job, which):
     n = ffi.new("size_t *")
-    _api._check(lib.prt_homework_job_text(job, which, ffi.NULL, 0, n))
+    _check(lib.prt_homework_job_text(job, which, ffi.NULL, 0, n))
     buf = ffi.new("char[]", n[0] + 1)
-    _api._check(lib.prt_homework_job_text(job, which, buf, n[0] + 1, n))
+    _check(lib.prt_homework_job_text(job, which, buf, n[0] + 1, n))
     return ffi.string(buf).decode("utf-8", "replace")
 
 
@@ -64,7 +66,7 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
     raised, warnings = [], []
     job_p = ffi.new("prt_homework_job **")
     with ctx._lock:
-        _api._check(lib.prt_homework_job_create(ctx._ptr, _SPELLINGS[spelling], job_p), ctx)
+        _check(lib.prt_homework_job_create(ctx._ptr, _SPELLINGS[spelling], job_p), ctx)
     job = ffi.gc(job_p[0], lib.prt_homework_job_destroy)
 
     def failed(status, stage="settings", cls=JobError):
@@ -99,13 +101,13 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
 
     def on_bake(_user, scene, bake_desc, out):
         count = ffi.new("size_t *")
-        _api._check(lib.prt_scene_vertex_count(scene, count))
-        t = bake(_api.bake_fields(bake_desc), count[0])
-        if not isinstance(t, _api.Transport):
+        _check(lib.prt_scene_vertex_count(scene, count))
+        t = bake(bake_fields(bake_desc), count[0])
+        if not isinstance(t, Transport):
             raise TypeError("the bake hook returned %r, not a prt.Transport" % (t,))
         # A copy the library owns (it destroys it): the Transport stays Python's.
         arr = ffi.new("const prt_transport *[1]", [t._ptr])
-        _api._check(lib.prt_transport_join(arr, 1, out))
+        _check(lib.prt_transport_join(arr, 1, out))
         return lib.PRT_OK
 
     def on_bake_error(_type, value, _traceback):
@@ -122,14 +124,14 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
     hooks.keep = 1
     result = ffi.new("prt_homework_bake_result *", {"size": ffi.sizeof("prt_homework_bake_result")})
     with ctx._lock:
-        _api._check(lib.prt_homework_job_set_hooks(job, hooks), ctx)
+        _check(lib.prt_homework_job_set_hooks(job, hooks), ctx)
         status = lib.prt_homework_job_run(job, result)
         error = None if status == lib.PRT_OK else failed(status, _STAGES[result.stage])
     try:
         if status == lib.PRT_OK:
-            scene = _api.Scene._adopt(ctx, result.scene)
-            transport = _api.Transport._adopt(result.transport) if result.transport != ffi.NULL else None
-            radiance = _api.Transport._adopt(result.radiance)
+            scene = Scene._adopt(ctx, result.scene)
+            transport = Transport._adopt(result.transport) if result.transport != ffi.NULL else None
+            radiance = Transport._adopt(result.radiance)
         if raised:
             raise raised[0]
         if error is not None:
@@ -137,7 +139,7 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
     finally:
         raised.clear()
     rgb, order = ffi.new("const double **"), ffi.new("int *")
-    _api._check(lib.prt_homework_job_light(job, rgb, order))
+    _check(lib.prt_homework_job_light(job, rgb, order))
     n = lib.prt_sh_count(order[0])
     light = np.frombuffer(ffi.buffer(rgb[0], 3 * n * 8), np.float64).reshape(n, 3).copy()
     names = [name for bit, name in ((lib.PRT_HOMEWORK_FILE_LIGHT, "light.txt"),
@@ -151,6 +153,6 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
             "error_map": bool(result.files & lib.PRT_HOMEWORK_FILE_ERROR_MAP),
             "output_dir": os.fsdecode(ffi.string(result.output_dir)), "vertex_count": result.vertex_count,
             "bake_seconds": result.bake_seconds, "channels": result.channels,
-            "type": _api._enum_name("type", result.type), "stats": (transport or radiance).stats,
+            "type": _enum_name("type", result.type), "stats": (transport or radiance).stats,
             "warnings": warnings, "summary": _job_text(job, lib.PRT_HOMEWORK_TEXT_SUMMARY),
             "written": _job_text(job, lib.PRT_HOMEWORK_TEXT_WRITTEN)}

@@ -12,7 +12,10 @@ import argparse
 import os
 import sys
 
-from .. import _api, _job
+from .. import _job
+from .._context import Context
+from .._ffi import Error
+from .._homework_api import read_homework_scene
 from . import DEFAULT_CHUNK_VERTICES, bake_on
 
 
@@ -58,11 +61,11 @@ def bake(args):
         if value is None or value is False:
             continue
         opts[o["name"]] = None if value is True else value
-    ctx = _api.Context()
+    ctx = Context()
     scene = getattr(args, "scene", None)
     try:
-        mesh = _api.read_homework_scene(ctx, scene).mesh if scene else args.mesh
-    except _api.Error as e:
+        mesh = read_homework_scene(ctx, scene).mesh if scene else args.mesh
+    except Error as e:
         raise SystemExit("prt.distributed: %s" % e.message)
     held = []
     with contextlib.ExitStack() as stack:
@@ -80,7 +83,7 @@ def bake(args):
             client = _client(args, stack)
         try:
             r = _job.run(ctx, opts, "flags", messages=on_message, bake=on_cluster)
-        except _api.Error as e:
+        except Error as e:
             raise SystemExit("prt.distributed: %s" % e.message)
     for line in held:
         print(line, file=sys.stderr)
