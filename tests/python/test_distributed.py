@@ -159,8 +159,11 @@ def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bou
         # After the first task of the last round (of the only one, shadowed) finishes: the other
         # worker holds chunks of this round, and for interreflection the shards of earlier ones.
         if not killed and fraction * chunks * (1 + bounces) >= chunks * bounces + 1:
-            workers = sorted(cluster.client.scheduler_info()["workers"])
-            victim = workers[-1]
+            # The worker holding the most finished chunks (one that has baked: a worker still
+            # starting its first task would leave nothing to recompute).
+            held = cluster.client.run(lambda dask_worker: sum(
+                1 for ts in dask_worker.state.tasks.values() if ts.state == "memory"))
+            victim = max(sorted(held), key=lambda w: held[w])
             pid = cluster.worker_pid(victim)
             os.kill(pid, signal.SIGKILL)
             killed.append((victim, pid))

@@ -139,18 +139,36 @@ class _Rounds:
         self.client, self.progress, self.total, self.done = client, progress, total, 0
         self.rounds = []  # per round: seconds, the worker of each chunk, chunks rebuilt
 
-    def wait(self, futures):
+    # Submissions of a round after Dask cancelled its futures (a worker killed while it held a
+    # dependency: "already forgotten"); the tasks are pure, so a resubmission gives the same bytes.
+    ATTEMPTS = 3
+
+    def wait(self, submit):
+        """Runs one round: submit(attempt) -> its futures, in chunk order."""
         from distributed import as_completed
         from distributed import progress as dask_progress
+        from distributed.client import FutureCancelledError
         t0 = time.perf_counter()
-        if self.progress is True:
-            dask_progress(futures)  # Dask's own text progress bar (a notebook widget in Jupyter)
-        elif callable(self.progress):
-            for _ in as_completed(futures):
-                self.done += 1
-                self.progress(self.done / self.total)
-        results = self.client.gather(futures)
-        self.rounds.append({"seconds": time.perf_counter() - t0, "workers": [r[0] for r in results],
+        counted = set()  # the chunks whose completion progress has shown
+        for attempt in range(self.ATTEMPTS):
+            futures = submit(attempt)
+            try:
+                if self.progress is True:
+                    dask_progress(futures)  # Dask's own text progress bar (a notebook widget in Jupyter)
+                elif callable(self.progress):
+                    index = {f.key: i for i, f in enumerate(futures)}
+                    for f in as_completed(futures):
+                        if index[f.key] not in counted:
+                            counted.add(index[f.key])
+                            self.done += 1
+                            self.progress(self.done / self.total)
+                results = self.client.gather(futures)
+                break
+            except FutureCancelledError:
+                if attempt + 1 == self.ATTEMPTS:
+                    raise
+        self.rounds.append({"seconds": time.perf_counter() - t0, "attempts": attempt + 1,
+                            "workers": [r[0] for r in results],
                             "rebuilt": sum(1 for r in results if len(r) > 2 and r[2])})
         return results
 
@@ -174,13 +192,13 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
     history, sent = [], 0
     try:
         if bounces == 0:
-            futures = [client.submit(_direct, meshes, device, fields, f, n, key="prt-%s-direct-%d" % (bake_id, f))
-                       for f, n in ranges]
-            parts = [r[1] for r in rounds.wait(futures)]
+            parts = [r[1] for r in rounds.wait(lambda a: [
+                client.submit(_direct, meshes, device, fields, f, n, key="prt-%s-direct-%d-%d" % (bake_id, f, a))
+                for f, n in ranges])]
         else:
-            futures = [client.submit(_start, bake_id, meshes, device, fields, f, n, key="prt-%s-b0-%d" % (bake_id, f))
-                       for f, n in ranges]
-            results = rounds.wait(futures)
+            results = rounds.wait(lambda a: [
+                client.submit(_start, bake_id, meshes, device, fields, f, n, key="prt-%s-b0-%d-%d" % (bake_id, f, a))
+                for f, n in ranges])
             for b in range(1, bounces + 1):
                 prev = np.concatenate([r[1] for r in results])
                 # Every worker needs every vertex's rows: one broadcast, kept (for rebuilds) until
@@ -188,11 +206,11 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
                 history.append(client.scatter(prev, broadcast=True, hash=False))
                 sent += prev.nbytes
                 last = b == bounces
-                futures = [client.submit(_bounce, bake_id, meshes, device, fields, f, n, list(history), last,
-                                         key="prt-%s-b%d-%d" % (bake_id, b, f),
-                                         workers=[r[0]] if r[0] else None, allow_other_workers=True)
-                           for (f, n), r in zip(ranges, results)]
-                results = rounds.wait(futures)
+                results = rounds.wait(lambda a, b=b, last=last, results=results: [
+                    client.submit(_bounce, bake_id, meshes, device, fields, f, n, list(history), last,
+                                  key="prt-%s-b%d-%d-%d" % (bake_id, b, f, a),
+                                  workers=[r[0]] if r[0] else None, allow_other_workers=True)
+                    for (f, n), r in zip(ranges, results)])
             parts = [r[1] for r in results]
     finally:
         if bounces > 0:
