@@ -156,6 +156,7 @@ install(TARGETS prt EXPORT prtTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS prt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/prt.h include/prt_homework.h include/prt.hpp ${CMAKE_BINARY_DIR}/generated/prt_version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/prt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})  # prt.h's parts, one per object
 install(EXPORT prtTargets NAMESPACE prt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/prt)
 include(CMakePackageConfigHelpers)
 file(WRITE ${CMAKE_BINARY_DIR}/prtConfig.cmake "include(\${CMAKE_CURRENT_LIST_DIR}/prtTargets.cmake)\n")

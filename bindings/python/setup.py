@@ -103,6 +103,11 @@ class BuildPyWithLibrary(build_py):
         shutil.copyfile(os.path.realpath(library), os.path.join(target, LIB_NAME))
         shutil.copymode(os.path.realpath(library), os.path.join(target, LIB_NAME))
         shutil.copyfile(_header(), os.path.join(target, "prt.h"))
+        # prt.h's parts (include/prt/, one header per object), which it includes.
+        parts = os.path.join(os.path.dirname(_header()), "prt")
+        if os.path.isdir(parts):
+            shutil.rmtree(os.path.join(target, "prt"), ignore_errors=True)
+            shutil.copytree(parts, os.path.join(target, "prt"))
         # prt_homework.h (the homework's calls, a client of prt.h) lies beside it; the loader reads both.
         shutil.copyfile(os.path.join(os.path.dirname(_header()), "prt_homework.h"),
                         os.path.join(target, "prt_homework.h"))

@@ -135,8 +135,12 @@ def test_quoted_includes_are_read_from_the_include_dirs(tmp_path):
 
 
 def test_the_version_comes_from_the_generated_header():
-    assert '#include "prt_version.h"' in real_header()
-    assert "#define PRT_VERSION_MAJOR" not in real_header()  # one place: CMakeLists.txt
+    # prt.h's part prt/prt_common.h includes it (prt.h is one header per object over its parts).
+    with open(os.path.join(os.path.dirname(prt.header_path), "prt", "prt_common.h"), encoding="utf-8") as f:
+        common = f.read()
+    assert '#include "prt/prt_common.h"' in real_header()
+    assert '#include "prt_version.h"' in common
+    assert "#define PRT_VERSION_MAJOR" not in real_header() + common  # one place: CMakeLists.txt
     with open(os.path.join(REPO, "CMakeLists.txt"), encoding="utf-8") as f:
         declared = re.search(r"project\(prt VERSION (\d+\.\d+\.\d+)", f.read()).group(1)
     assert prt.VERSION == declared  # the library's, the header's and CMakeLists.txt's agree
