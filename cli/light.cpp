@@ -16,9 +16,6 @@ namespace prt_cli {
 
 namespace {
 
-// The library's ringing warnings begin so (lib/sh/window.cpp); the CLI checks the light it writes.
-bool is_ringing_warning(const std::string& w) { return w.rfind("ringing: ", 0) == 0; }
-
 std::string fmt(const char* format, double v) { return printf_string(format, v); }
 
 // sqrt(sum_{l > order} E_l / sum_l E_l) of the band energies E_l (summed over RGB) of `full`.
@@ -136,9 +133,12 @@ struct Light final : BakeCommand {
 
     // Warnings go to stderr once the outputs are written (an error is one line on its own).
     std::vector<double> rgb = ctx.project_file(env, desc(order));
+    // The projection's warnings but its ringing one: the CLI checks the light it writes instead.
     std::vector<std::string> warnings;
-    for (const std::string& w : ctx.warnings())
-      if (!is_ringing_warning(w)) warnings.push_back(w);
+    const std::vector<std::string> found = ctx.warnings();
+    const std::vector<prt_warning_kind> kinds = ctx.warning_kinds();
+    for (size_t i = 0; i < found.size(); ++i)
+      if (kinds[i] != PRT_WARNING_RINGING) warnings.push_back(found[i]);
     std::vector<double> weights(order + 1);
     double parameter = 0;
     prt::check(prt_light_window(ctx.get(), order, window.window, window.width, rgb.data(), weights.data(), &parameter),

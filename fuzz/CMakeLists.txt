@@ -42,4 +42,7 @@ foreach(t ${PRT_FUZZ_TARGETS})
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer,${PRT_FUZZ_SANITIZERS} -gline-tables-only)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer,${PRT_FUZZ_SANITIZERS})
 endforeach()
+# prt.xml is lib/homework's (a client of prt.h, compiled with the C boundary): its parser and the
+# text helpers it uses are compiled into the target itself, instrumented as the target is.
+target_sources(fuzz_xml PRIVATE ${CMAKE_SOURCE_DIR}/lib/homework/xml.cpp ${CMAKE_SOURCE_DIR}/lib/homework/text.cpp)
 add_custom_target(prt_fuzz_all DEPENDS ${PRT_FUZZ_TARGETS})

@@ -122,6 +122,15 @@ class Context {
     return out;
   }
 
+  // The kind of each of warnings() (prt_context_warning_kind), in the same order.
+  std::vector<prt_warning_kind> warning_kinds() const {
+    size_t n = 0;
+    check(prt_context_warning_count(get(), &n), get());
+    std::vector<prt_warning_kind> out(n, PRT_WARNING_OTHER);
+    for (size_t i = 0; i < n; ++i) check(prt_context_warning_kind(get(), i, &out[i]), get());
+    return out;
+  }
+
   // prt_env_project_file: 3 (order+1)^2 coefficients rgb[3k + c].
   std::vector<double> project_file(const std::string& path, const prt_project_desc& desc) const {
     std::vector<double> rgb(3 * size_t(prt_sh_count(desc.order)));

@@ -10,7 +10,8 @@
 Failures raise prt.Error (status, status_name, message). See bindings/python/README.md.
 The friendlier prt.xml -> files pipeline is in prt.homework.
 """
-from ._context import Context, ImageWarning, RingingWarning, Warning, devices
+from ._context import (Context, ImageWarning, PilotWarning, RayOffsetWarning, RingingWarning, TargetErrorWarning,
+                       TexelsWarning, Warning, devices)
 from ._ffi import MAX_ORDER, STATUS, VERSION, Error, ffi, header_path, lib, library_path
 from ._ffi import STATUS as _STATUS
 from ._homework_api import HomeworkScene, read_homework_scene
@@ -35,7 +36,7 @@ def version():
     return VERSION
 
 
-__all__ = ["BakeShard", "Context", "Error", "HomeworkScene", "ImageWarning", "RingingWarning", "Warning", "output_write", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "TexelTransport", "Transport",
+__all__ = ["BakeShard", "Context", "Error", "HomeworkScene", "ImageWarning", "PilotWarning", "RayOffsetWarning", "RingingWarning", "TargetErrorWarning", "TexelsWarning", "Warning", "output_write", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "TexelTransport", "Transport",
            "VERSION", "devices", "light_bands", "light_format", "light_range", "light_read", "light_write", "read_homework_scene",
            "rotation_axis_angle", "sh_count", "sh_eval", "sh_rotate", "sh_rotation_blocks",
            "sh_rotation_matrix", "version", "homework"] + sorted(_STATUS)

@@ -72,7 +72,24 @@ class ImageWarning(Warning):
     """PRT_WARNING_IMAGE: an image projected as given that looks wrong (a lat-long not 2:1)."""
 
 
-_WARNING_CATEGORIES = {1: RingingWarning, 2: ImageWarning}
+class TargetErrorWarning(Warning):
+    """PRT_WARNING_TARGET_ERROR: a bake's target_error not reached within its caps."""
+
+
+class PilotWarning(Warning):
+    """PRT_WARNING_PILOT: an adaptive bake's pilot too small to see every occluder."""
+
+
+class RayOffsetWarning(Warning):
+    """PRT_WARNING_RAY_OFFSET: the ray offset is large or small against the scene's size."""
+
+
+class TexelsWarning(Warning):
+    """PRT_WARNING_TEXELS: a texel bake's atlas (overlapping charts, corners without UVs)."""
+
+
+_WARNING_CATEGORIES = {1: RingingWarning, 2: ImageWarning, 3: TargetErrorWarning, 4: PilotWarning,
+                       5: RayOffsetWarning, 6: TexelsWarning}
 
 
 class _Warning(str):

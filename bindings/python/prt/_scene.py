@@ -9,7 +9,7 @@ import warnings
 import numpy as np
 
 from ._bake_settings import bake_desc, bake_desc_of_fields
-from ._context import Context
+from ._context import Context, TexelsWarning
 from ._ffi import Error, _check, _desc, _path, _pointer, _view, ffi, lib
 from ._mesh import _albedo_rows, _rows, _trimesh_arrays, _triangles
 from ._texels import TexelTransport, texel_desc
@@ -270,8 +270,8 @@ class Scene:
                 raised.clear()  # the traceback refers to this frame: no cycle through `raised`
             found = [] if _texels is None else self.context._warnings()
         for w in found:
-            if w.startswith("prt_bake_texels: "):  # what the atlas has wrong (overlaps, missing UVs)
-                warnings.warn(w, stacklevel=3)
+            if w.category is TexelsWarning:  # what the atlas has wrong (overlaps, missing UVs)
+                warnings.warn(w, w.category, stacklevel=3)
         return (Transport if _texels is None else TexelTransport)._adopt(out[0])
 
     def bake_texels(self, width, height, uv=0, gutter=4, **bake_options):

@@ -5,7 +5,7 @@ light. (Texel bakes are its subclass TexelTransport, in _texels.)
 """
 import numpy as np
 
-from ._ffi import Error, _check, _desc, _enum_name, _path, _view, ffi, lib
+from ._ffi import Error, _check, _desc, _enum, _enum_name, _path, _view, ffi, lib
 from ._images import _light_array
 
 
