@@ -16,3 +16,8 @@ if(PRT_GOOGLE_SH_DIR)
   target_link_libraries(bench_rotate PRIVATE Eigen3::Eigen)
   target_compile_definitions(bench_rotate PRIVATE PRT_HAVE_GOOGLE_SH)
 endif()
+
+# bench_enclosure: prt.h's calls only (linked to libprt), so it also builds against an older
+# library for a before/after table in one run.
+add_executable(bench_enclosure bench_enclosure.cpp)
+target_link_libraries(bench_enclosure PRIVATE prt)

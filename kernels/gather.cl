@@ -1,34 +1,42 @@
-// Interreflection gather (conventions section 3): for each vertex of a chunk,
-//   out[v][j] = sum over its occluded samples h of w_h * T_prev(x'_h)[j],
-// with T_prev at the first hit x'_h interpolated from its triangle's vertices by Embree's
+// Interreflection gather (conventions section 3): for each row i (a vertex, or a replicate of
+// one) from `first`,
+//   out[i][j] = sum over its hits h of w_h * T_prev(x'_h)[j],
+// with T_prev at the first hit x'_h interpolated from its triangle's vertices by the hit's
 // barycentrics (u, v): T = (1-u-v) T0 + u T1 + v T2. j runs over channels x coefficients.
-// Sums in acc_t, hits in their stored order: deterministic. On fp64 devices a double per
-// output; without fp64 compensated (Kahan) float sums, as prt.h promises and as project.cl and
-// transport.cl do: row i holds PRT_ACC_SLOTS * stride values, the compensations `stride` on.
+// Each hit (16 bytes: triangle, u, v, w) is read once per block of PRT_GATHER_BLOCK outputs (once
+// per bounce for rows up to the block: order 2 RGB, order 4 grey), its corners' rows together;
+// every output's sum runs over the hits in their stored order, in acc_t: deterministic, and the
+// same sums term for term as one output at a time. On fp64 devices a double per output; without
+// fp64 compensated (Kahan) float sums, as prt.h promises and as project.cl and transport.cl do:
+// row i holds PRT_ACC_SLOTS * stride values, the compensations `stride` on.
 #ifndef PRT_GATHER_DEFINED
 #define PRT_GATHER_DEFINED
-__kernel void interreflect_gather(__global const uint* offsets, __global const uint* hit_triangle,
-                                  __global const float* hit_u, __global const float* hit_v,
-                                  __global const float* hit_w, __global const uint* triangles,
-                                  __global const float* prev, int stride, __global acc_t* out) {
+#define PRT_GATHER_BLOCK 32
+__kernel void interreflect_gather(__global const uint* offsets, ulong first, __global const uint4* hits,
+                                  __global const uint* triangles, __global const float* prev, int stride,
+                                  __global acc_t* out) {
   const size_t i = get_global_id(0);
-  const uint begin = offsets[i], end = offsets[i + 1];
+  const uint begin = offsets[first + i], end = offsets[first + i + 1];
   __global acc_t* row = out + i * (size_t)(PRT_ACC_SLOTS * stride);
-  for (int j = 0; j < stride; ++j) {
-    acc_t acc[PRT_ACC_SLOTS];
-    for (int s = 0; s < PRT_ACC_SLOTS; ++s) acc[s] = 0;
+  for (int j0 = 0; j0 < stride; j0 += PRT_GATHER_BLOCK) {
+    const int nj = min(PRT_GATHER_BLOCK, stride - j0);
+    acc_t acc[PRT_ACC_SLOTS * PRT_GATHER_BLOCK];
+    for (int s = 0; s < PRT_ACC_SLOTS * PRT_GATHER_BLOCK; ++s) acc[s] = 0;
     for (uint h = begin; h < end; ++h) {
-      const uint t = hit_triangle[h];
-      const float u = hit_u[h], v = hit_v[h];
-      const float t0 = prev[(size_t)triangles[3 * t] * stride + j];
-      const float t1 = prev[(size_t)triangles[3 * t + 1] * stride + j];
-      const float t2 = prev[(size_t)triangles[3 * t + 2] * stride + j];
-      PRT_ACC_ADD(acc, 0, 1, hit_w[h] * ((1.0f - u - v) * t0 + u * t1 + v * t2));
+      const uint4 hit = hits[h];
+      const float u = as_float(hit.y), v = as_float(hit.z), w = as_float(hit.w);
+      const float a = 1.0f - u - v;
+      __global const float* p0 = prev + (size_t)triangles[3 * (size_t)hit.x] * stride + j0;
+      __global const float* p1 = prev + (size_t)triangles[3 * (size_t)hit.x + 1] * stride + j0;
+      __global const float* p2 = prev + (size_t)triangles[3 * (size_t)hit.x + 2] * stride + j0;
+      for (int j = 0; j < nj; ++j) PRT_ACC_ADD(acc, j, PRT_GATHER_BLOCK, w * (a * p0[j] + u * p1[j] + v * p2[j]));
     }
-    row[j] = acc[0];
+    for (int j = 0; j < nj; ++j) {
+      row[j0 + j] = acc[j];
 #if PRT_ACC_SLOTS == 2
-    row[stride + j] = acc[1];
+      row[stride + j0 + j] = acc[PRT_GATHER_BLOCK + j];
 #endif
+    }
   }
 }
 #endif

@@ -173,35 +173,45 @@ TEST_CASE("OpenCL interreflection gather matches the host engine", "[engine][ope
   std::mt19937 rng(15);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   const size_t vertices = 60, triangles = 80, count = 33;
-  const int row = 27;  // 3 channels x order 2
-  std::vector<uint32_t> tri(3 * triangles);
-  for (auto& i : tri) i = uint32_t(rng() % vertices);
-  std::vector<float> prev(vertices * row);
-  for (auto& p : prev) p = u(rng) - 0.3f;
-  std::vector<uint32_t> offsets = {0}, hit;
-  std::vector<float> hu, hv, hw;
-  std::vector<double> scale;
-  for (size_t i = 0; i < count; ++i) {
-    const size_t n = i == 0 ? 0 : rng() % 200;
-    double s = 0;
-    for (size_t h = 0; h < n; ++h) {
-      const float a = u(rng), b = u(rng) * (1 - a);
-      hit.push_back(uint32_t(rng() % triangles)), hu.push_back(a), hv.push_back(b), hw.push_back(u(rng));
-      s += hw.back();
+  // 3 channels x order 2 (one block of the kernel's outputs), and 3 x order 4 (three blocks).
+  for (const int row : {27, 75}) {
+    std::vector<uint32_t> tri(3 * triangles);
+    for (auto& i : tri) i = uint32_t(rng() % vertices);
+    std::vector<float> prev(vertices * size_t(row));
+    for (auto& p : prev) p = u(rng) - 0.3f;
+    std::vector<uint32_t> offsets = {0};
+    std::vector<prt::compute::GatherHit> hits;
+    std::vector<double> scale;
+    for (size_t i = 0; i < count; ++i) {
+      const size_t n = i == 0 ? 0 : rng() % 200;
+      double s = 0;
+      for (size_t h = 0; h < n; ++h) {
+        const float a = u(rng), b = u(rng) * (1 - a);
+        hits.push_back({uint32_t(rng() % triangles), a, b, u(rng)});
+        s += hits.back().w;
+      }
+      offsets.push_back(uint32_t(hits.size()));
+      scale.insert(scale.end(), size_t(row), s * 0.7);  // |T| < 0.7
     }
-    offsets.push_back(uint32_t(hit.size()));
-    scale.insert(scale.end(), row, s * 0.7);  // |T| < 0.7
-  }
-  const prt::compute::GatherInput in{offsets.data(), hit.data(), hu.data(), hv.data(), hw.data(), count};
-  const auto ht = e.host->resident(tri.data(), tri.size());
-  const auto hp = e.host->resident(prev.data(), prev.size());
-  const std::vector<double> ref = e.host->gather(in, *ht, *hp, row);
-  for (const Engine* engine : {e.cl.get(), e.cl32.get()}) {
-    const auto t = engine->resident(tri.data(), tri.size());
-    const auto p = engine->resident(prev.data(), prev.size());
-    const double err = worst(engine->gather(in, *t, *p, row), ref, scale);
-    INFO((engine->has_fp64() ? "double sums" : "compensated float sums") << ": worst error " << err);
-    CHECK(err < 1e-6);
+    const prt::compute::GatherInput in{offsets.data(), hits.data(), count};
+    const auto hh = e.host->resident(in);
+    const auto ht = e.host->resident(tri.data(), tri.size());
+    const auto hp = e.host->resident(prev.data(), prev.size());
+    const std::vector<double> ref = e.host->gather(*hh, 0, count, *ht, *hp, row);
+    for (const Engine* engine : {e.cl.get(), e.cl32.get()}) {
+      const auto h = engine->resident(in);
+      const auto t = engine->resident(tri.data(), tri.size());
+      const auto p = engine->resident(prev.data(), prev.size());
+      const std::vector<double> all = engine->gather(*h, 0, count, *t, *p, row);
+      const double err = worst(all, ref, scale);
+      INFO("row " << row << ", " << (engine->has_fp64() ? "double sums" : "compensated float sums") << ": worst error "
+                  << err);
+      CHECK(err < 1e-6);
+      // A range of the rows is those rows of the whole gather, bit for bit.
+      const std::vector<double> part = engine->gather(*h, 5, 20, *t, *p, row);
+      REQUIRE(part.size() == 20 * size_t(row));
+      CHECK(std::equal(part.begin(), part.end(), all.begin() + 5 * row));
+    }
   }
 }
 

@@ -194,6 +194,20 @@ void Baker::begin_bounces() {
   const bool dark = std::all_of(albedo_.begin(), albedo_.end(), [](float a) { return a == 0.0f; });
   gathering_ = hits_total > 0 && !dark;
   if (gathering_) tri_ = engine.resident(s_.triangles.data(), s_.triangles.size());
+  if (gathering_ && keep_hits_) {
+    // The kept hits, once, in the order bounce() gathers them; each vertex's are freed as they
+    // are copied, so the flat copy replaces them rather than doubling them.
+    ChunkHits flat;
+    flat.hits.reserve(size_t(hits_total));
+    for (const auto& [level, vertices] : levels_)
+      for (uint32_t v : vertices) {
+        VertexHits& vh = hits_[v - base_];
+        flat.append(vh);
+        VertexHits().hits.swap(vh.hits);
+      }
+    hits_res_ = engine.resident(flat.input());
+    std::vector<VertexHits>().swap(hits_);
+  }
   next_.assign(src_.size(), 0.0f);
 }
 
@@ -211,25 +225,28 @@ double Baker::bounce(const float* prev, int b) {
   std::vector<double> h(kReplicates * row);
   Chunk c;
   const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev, s_.vertex_count() * row);
-  size_t done = 0;
+  size_t done = 0, first_row = 0;
   for (const auto& [level, vertices] : levels_) {
     const uint32_t n = level.first;
     const size_t cap = chunk_capacity(o_, n);
     for (size_t first = 0; first < vertices.size(); first += cap) {
       c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
-      std::vector<const VertexHits*> list;
+      // One bounce's gather: per row, the sum of w * interpolated T_prev; the kept hits are on
+      // the engine already, the others are traced again (the same seeds) and sent.
+      std::vector<double> gathered;
       if (!keep_hits_) {
         c.samples = n;
         c.pass = level.second;
         trace_chunk(s_, o_, c, threads_);
         for (uint32_t r : c.rays) bounce_rays_ += r;
+        std::vector<const VertexHits*> list;
         for (const VertexHits& vh : c.hits) list.push_back(&vh);
+        const ChunkHits hits = flatten(list);
+        gathered = engine.gather(*engine.resident(hits.input()), 0, hits.rows(), *tri_, *prev_buf, int(row));
       } else {
-        for (uint32_t v : c.vertex) list.push_back(&hits_[v - base_]);
+        gathered = engine.gather(*hits_res_, first_row, c.vertex.size() * rows, *tri_, *prev_buf, int(row));
+        first_row += c.vertex.size() * rows;
       }
-      const ChunkHits hits = flatten(list);
-      // One bounce's gather: per row, the sum of w * interpolated T_prev.
-      const std::vector<double> gathered = engine.gather(hits.input(), *tri_, *prev_buf, int(row));
       const double w = row_scale(o_, n);
       for (size_t i = 0; i < c.vertex.size(); ++i) {
         const size_t v = c.vertex[i], li = v - base_;

@@ -144,6 +144,9 @@ class Baker {
   double bounce_tail_ = -1;
   std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels_;  // (samples, pass) -> vertices
   std::unique_ptr<compute::Resident> tri_;
+  // The kept hits on the engine, uploaded once at the bounces' start in their gather order
+  // (levels_, then chunks, then vertices); hits_ is freed as they go up.
+  std::unique_ptr<compute::Resident> hits_res_;
   bool gathering_ = false;
   std::vector<float> next_;
 

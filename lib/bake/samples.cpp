@@ -7,6 +7,7 @@
 #include "bake/bake.hpp"
 #include "bake/sampler.hpp"
 #include "context/context.hpp"
+#include "core/error.hpp"
 #include "core/math.hpp"
 #include "scene/scene.hpp"
 #include "trace/trace.hpp"
@@ -151,23 +152,20 @@ double row_scale(const BakeOptions& o, uint32_t n) {
   }
 }
 
+void ChunkHits::append(const VertexHits& vh) {
+  if (hits.size() + vh.hits.size() > UINT32_MAX) fail(PRT_ERROR_OVERFLOW, "interreflection: more than 2^32 stored hits");
+  const uint32_t base = uint32_t(hits.size());
+  hits.insert(hits.end(), vh.hits.begin(), vh.hits.end());
+  for (uint32_t end : vh.row_end) offsets.push_back(base + end);
+}
+
 ChunkHits flatten(const std::vector<const VertexHits*>& vertices) {
   ChunkHits h;
-  h.offsets.push_back(0);
-  for (const VertexHits* vh : vertices) {
-    uint32_t begin = 0;
-    for (uint32_t end : vh->row_end) {
-      for (uint32_t j = begin; j < end; ++j) {
-        const FirstHit& x = vh->hits[j];
-        h.triangle.push_back(x.triangle);
-        h.u.push_back(x.u);
-        h.v.push_back(x.v);
-        h.w.push_back(x.w);
-      }
-      h.offsets.push_back(uint32_t(h.triangle.size()));
-      begin = end;
-    }
-  }
+  size_t n = 0, rows = 0;
+  for (const VertexHits* vh : vertices) n += vh->hits.size(), rows += vh->row_end.size();
+  h.hits.reserve(n);
+  h.offsets.reserve(rows + 1);
+  for (const VertexHits* vh : vertices) h.append(*vh);
   return h;
 }
 

@@ -16,11 +16,10 @@
 
 namespace prt {
 
-struct FirstHit {
-  uint32_t triangle;  // global triangle index (prt_scene::triangles)
-  float u, v;         // barycentrics: P = (1-u-v) P0 + u P1 + v P2
-  float w;            // the sample's weight: the cosine at the vertex (1 for COSINE)
-};
+// A sample's first hit, stored as the gather reads it (16 bytes): the global triangle index
+// (prt_scene::triangles), barycentrics (P = (1-u-v) P0 + u P1 + v P2) and the sample's weight
+// (the cosine at the vertex; 1 for COSINE).
+using FirstHit = compute::GatherHit;
 
 // One vertex's first hits, row by row: row r holds hits [row_end[r-1], row_end[r]).
 struct VertexHits {
@@ -64,12 +63,13 @@ double row_scale(const BakeOptions& o, uint32_t n);
 
 // The first hits of a chunk's rows in CSR form: row i has hits [offsets[i], offsets[i+1]).
 struct ChunkHits {
-  std::vector<uint32_t> offsets, triangle;
-  std::vector<float> u, v, w;
-  size_t bytes() const { return 4 * (offsets.size() + triangle.size() + u.size() + v.size() + w.size()); }
-  compute::GatherInput input() const {
-    return {offsets.data(), triangle.data(), u.data(), v.data(), w.data(), offsets.size() - 1};
-  }
+  std::vector<uint32_t> offsets{0};
+  std::vector<FirstHit> hits;
+  size_t bytes() const { return 4 * offsets.size() + sizeof(FirstHit) * hits.size(); }
+  size_t rows() const { return offsets.size() - 1; }
+  compute::GatherInput input() const { return {offsets.data(), hits.data(), rows()}; }
+  // Appends a vertex's rows after the ones already there.
+  void append(const VertexHits& vh);
 };
 
 ChunkHits flatten(const std::vector<const VertexHits*>& vertices);

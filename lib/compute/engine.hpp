@@ -83,12 +83,20 @@ struct TransportInput {
   size_t count;
 };
 
-// The first hits of a chunk's vertices in CSR form: vertex i has hits [offsets[i], offsets[i+1]).
+// One stored first hit, 16 bytes, read whole by the gather: the hit triangle (a global index),
+// its barycentrics (P = (1-u-v) P0 + u P1 + v P2) and the sample's weight.
+struct GatherHit {
+  uint32_t triangle;
+  float u, v, w;
+};
+static_assert(sizeof(GatherHit) == 16, "a gather hit is 16 bytes (the kernel reads it as a uint4)");
+
+// First hits in CSR form: row i (a vertex, or one replicate of a vertex) has hits
+// [offsets[i], offsets[i+1]).
 struct GatherInput {
   const uint32_t* offsets;  // count + 1
-  const uint32_t* triangle;  // global triangle index, per hit
-  const float *u, *v, *w;    // barycentrics (P = (1-u-v) P0 + u P1 + v P2) and weight, per hit
-  size_t count;              // vertices
+  const GatherHit* hits;    // offsets[count]
+  size_t count;             // rows
 };
 
 // Read-only data kept on the engine across calls (the scene's triangles, the previous bounce).
@@ -113,13 +121,17 @@ class Engine {
   // (order+1)^2 sums per vertex, out[v * coeffs + k].
   virtual std::vector<double> transport_sums(const TransportInput& in, int order, bool dbl) const = 0;
 
-  // Copies data onto the engine for gather().
+  // Copies data onto the engine for gather(): the scene's triangles, the previous bounce, and the
+  // hits (uploaded once, read by every bounce).
   virtual std::unique_ptr<Resident> resident(const uint32_t* data, size_t n) const = 0;
   virtual std::unique_ptr<Resident> resident(const float* data, size_t n) const = 0;
+  virtual std::unique_ptr<Resident> resident(const GatherInput& hits) const = 0;
 
-  // `row` sums per vertex, out[v * row + j]; `triangles` holds 3 vertex indices per triangle,
-  // `prev` `row` values per vertex (both made by resident()).
-  virtual std::vector<double> gather(const GatherInput& in, const Resident& triangles,
+  // `row` sums for each of the `count` rows from row `first` of the resident hits,
+  // out[(i - first) * row + j]; `triangles` holds 3 vertex indices per triangle, `prev` `row`
+  // values per vertex (all three made by resident()). Each hit is read once: every channel and
+  // coefficient of its row together.
+  virtual std::vector<double> gather(const Resident& hits, size_t first, size_t count, const Resident& triangles,
                                      const Resident& prev, int row) const = 0;
 
   // The basis Y_k at each unit direction (dirs: 3 per direction), out[i * coeffs + k], as the

@@ -73,6 +73,7 @@ inline void sincospi(double x, double* s, double* c) {
 struct HostResident : Resident {
   std::vector<uint32_t> u32;
   std::vector<float> f32;
+  std::vector<GatherHit> hits;  // with u32 as their offsets
 };
 
 class HostEngine final : public Engine {
@@ -177,26 +178,32 @@ class HostEngine final : public Engine {
     return r;
   }
 
-  std::vector<double> gather(const GatherInput& in, const Resident& triangles, const Resident& prev,
-                             int row) const override {
+  std::unique_ptr<Resident> resident(const GatherInput& in) const override {
+    auto r = std::make_unique<HostResident>();
+    r->u32.assign(in.offsets, in.offsets + in.count + 1);
+    r->hits.assign(in.hits, in.hits + in.offsets[in.count]);
+    return r;
+  }
+
+  std::vector<double> gather(const Resident& hits, size_t first, size_t count, const Resident& triangles,
+                             const Resident& prev, int row) const override {
+    const auto& in = dynamic_cast<const HostResident&>(hits);
     const auto& tri = dynamic_cast<const HostResident&>(triangles).u32;
     const auto& p = dynamic_cast<const HostResident&>(prev).f32;
     const size_t stride = size_t(row);
-    std::vector<double> out(checked_mul(in.count, stride, "interreflection gather"));
-    parallel_for(in.count, [&](size_t first, size_t last) {
-      for (size_t i = first; i < last; ++i)
-        for (size_t j = 0; j < stride; ++j) {
-          double acc = 0;
-          for (uint32_t h = in.offsets[i]; h < in.offsets[i + 1]; ++h) {
-            const size_t t = in.triangle[h];
-            const double u = in.u[h], v = in.v[h];
-            const double t0 = p[size_t(tri[3 * t]) * stride + j];
-            const double t1 = p[size_t(tri[3 * t + 1]) * stride + j];
-            const double t2 = p[size_t(tri[3 * t + 2]) * stride + j];
-            acc += double(in.w[h]) * ((1 - u - v) * t0 + u * t1 + v * t2);
-          }
-          out[i * stride + j] = acc;
+    std::vector<double> out(checked_mul(count, stride, "interreflection gather"));
+    parallel_for(count, [&](size_t lo, size_t hi) {
+      for (size_t i = lo; i < hi; ++i) {
+        double* acc = &out[i * stride];  // each row's sums, every hit read once, in stored order
+        for (uint32_t h = in.u32[first + i]; h < in.u32[first + i + 1]; ++h) {
+          const GatherHit& x = in.hits[h];
+          const double u = x.u, v = x.v, w = x.w;
+          const float* t0 = &p[size_t(tri[3 * size_t(x.triangle)]) * stride];
+          const float* t1 = &p[size_t(tri[3 * size_t(x.triangle) + 1]) * stride];
+          const float* t2 = &p[size_t(tri[3 * size_t(x.triangle) + 2]) * stride];
+          for (size_t j = 0; j < stride; ++j) acc[j] += w * ((1 - u - v) * t0[j] + u * t1[j] + v * t2[j]);
         }
+      }
     });
     return out;
   }

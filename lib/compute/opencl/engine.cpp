@@ -1,5 +1,7 @@
 #include "compute/opencl/engine.hpp"
 
+#include <algorithm>
+
 #include "compute/opencl/runtime.hpp"
 #include "core/checked.hpp"
 #include "core/error.hpp"
@@ -53,6 +55,12 @@ size_t local_size(const cl::Runtime& rt) { return rt.is_cpu() ? 1 : 0; }
 
 struct ClResident : Resident {
   cl::Mem mem;
+};
+
+// A gather's hits on the device: the rows' offsets and the 16-byte hits.
+struct ClHits : Resident {
+  cl::Mem offsets, hits;
+  size_t count = 0;
 };
 
 class ClEngine final : public Engine {
@@ -125,27 +133,30 @@ class ClEngine final : public Engine {
     return r;
   }
 
-  std::vector<double> gather(const GatherInput& in, const Resident& triangles, const Resident& prev,
-                             int row) const override {
+  std::unique_ptr<Resident> resident(const GatherInput& in) const override {
+    auto r = std::make_unique<ClHits>();
     const size_t n = in.offsets[in.count];
-    cl::Mem off = rt_.buffer(CL_MEM_READ_ONLY, (in.count + 1) * sizeof(uint32_t), in.offsets);
-    cl::Mem tri = rt_.buffer(CL_MEM_READ_ONLY, n * sizeof(uint32_t), n ? in.triangle : nullptr);
-    cl::Mem bu = rt_.buffer(CL_MEM_READ_ONLY, n * sizeof(float), n ? in.u : nullptr);
-    cl::Mem bv = rt_.buffer(CL_MEM_READ_ONLY, n * sizeof(float), n ? in.v : nullptr);
-    cl::Mem bw = rt_.buffer(CL_MEM_READ_ONLY, n * sizeof(float), n ? in.w : nullptr);
-    cl::Mem out = rt_.buffer(CL_MEM_WRITE_ONLY, sum_bytes(rt_, in.count, size_t(row), "interreflection gather"));
+    r->offsets = rt_.buffer(CL_MEM_READ_ONLY, (in.count + 1) * sizeof(uint32_t), in.offsets);
+    r->hits = rt_.buffer(CL_MEM_READ_ONLY, std::max<size_t>(1, n) * sizeof(GatherHit), n ? in.hits : nullptr);
+    r->count = in.count;
+    return r;
+  }
+
+  std::vector<double> gather(const Resident& hits, size_t first, size_t count, const Resident& triangles,
+                             const Resident& prev, int row) const override {
+    const auto& h = dynamic_cast<const ClHits&>(hits);
+    if (count == 0) return {};
+    cl::Mem out = rt_.buffer(CL_MEM_WRITE_ONLY, sum_bytes(rt_, count, size_t(row), "interreflection gather"));
     cl::Kernel k = rt_.kernel("interreflect_gather");
-    cl::set_arg(k, 0, off);
-    cl::set_arg(k, 1, tri);
-    cl::set_arg(k, 2, bu);
-    cl::set_arg(k, 3, bv);
-    cl::set_arg(k, 4, bw);
-    cl::set_arg(k, 5, dynamic_cast<const ClResident&>(triangles).mem);
-    cl::set_arg(k, 6, dynamic_cast<const ClResident&>(prev).mem);
-    cl::set_arg(k, 7, cl_int(row));
-    cl::set_arg(k, 8, out);
-    rt_.run(k, in.count, local_size(rt_));
-    return read_sums(rt_, out, in.count, size_t(row));
+    cl::set_arg(k, 0, h.offsets);
+    cl::set_arg(k, 1, cl_ulong(first));
+    cl::set_arg(k, 2, h.hits);
+    cl::set_arg(k, 3, dynamic_cast<const ClResident&>(triangles).mem);
+    cl::set_arg(k, 4, dynamic_cast<const ClResident&>(prev).mem);
+    cl::set_arg(k, 5, cl_int(row));
+    cl::set_arg(k, 6, out);
+    rt_.run(k, count, local_size(rt_));
+    return read_sums(rt_, out, count, size_t(row));
   }
 
   std::vector<double> sh_basis(int order, const std::vector<double>& dirs, bool dbl) const override {
