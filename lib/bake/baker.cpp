@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <malloc.h>
 #include <map>
 #include <thread>
 
 #include "bake/baker.hpp"
+
 #include "bake/open_hemisphere.hpp"
 #include "bake/sampler.hpp"
 #include "compute/engine.hpp"
@@ -195,18 +197,27 @@ void Baker::begin_bounces() {
   gathering_ = hits_total > 0 && !dark;
   if (gathering_) tri_ = engine.resident(s_.triangles.data(), s_.triangles.size());
   if (gathering_ && keep_hits_) {
-    // The kept hits, once, in the order bounce() gathers them; each vertex's are freed as they
-    // are copied, so the flat copy replaces them rather than doubling them.
-    ChunkHits flat;
-    flat.hits.reserve(size_t(hits_total));
+    // The kept hits, once, in the order bounce() gathers them, written straight into the
+    // engine's memory; each vertex's are freed as they are copied (and the heap trimmed), so the
+    // resident copy replaces them rather than doubling them.
+    size_t rows = 0;
     for (const auto& [level, vertices] : levels_)
-      for (uint32_t v : vertices) {
-        VertexHits& vh = hits_[v - base_];
-        flat.append(vh);
-        VertexHits().hits.swap(vh.hits);
-      }
-    hits_res_ = engine.resident(flat.input());
+      for (uint32_t v : vertices) rows += hits_[v - base_].row_end.size();
+    if (hits_total > UINT32_MAX) fail(PRT_ERROR_OVERFLOW, "interreflection: more than 2^32 stored hits");
+    hits_res_ = engine.resident(rows, size_t(hits_total), [&](uint32_t* offsets, FirstHit* hits) {
+      size_t r = 0, h = 0;
+      offsets[0] = 0;
+      for (const auto& [level, vertices] : levels_)
+        for (uint32_t v : vertices) {
+          VertexHits& vh = hits_[v - base_];
+          std::copy(vh.hits.begin(), vh.hits.end(), hits + h);
+          for (uint32_t end : vh.row_end) offsets[++r] = uint32_t(h + end);
+          h += vh.hits.size();
+          VertexHits().hits.swap(vh.hits);
+        }
+    });
     std::vector<VertexHits>().swap(hits_);
+    malloc_trim(0);
   }
   next_.assign(src_.size(), 0.0f);
 }

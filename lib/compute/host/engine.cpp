@@ -178,6 +178,14 @@ class HostEngine final : public Engine {
     return r;
   }
 
+  std::unique_ptr<Resident> resident(size_t rows, size_t hits, const FillHits& fill) const override {
+    auto r = std::make_unique<HostResident>();
+    r->u32.resize(rows + 1);
+    r->hits.resize(hits);
+    fill(r->u32.data(), r->hits.data());
+    return r;
+  }
+
   std::unique_ptr<Resident> resident(const GatherInput& in) const override {
     auto r = std::make_unique<HostResident>();
     r->u32.assign(in.offsets, in.offsets + in.count + 1);

@@ -133,6 +133,25 @@ class ClEngine final : public Engine {
     return r;
   }
 
+  std::unique_ptr<Resident> resident(size_t rows, size_t hits, const FillHits& fill) const override {
+    auto r = std::make_unique<ClHits>();
+    r->offsets = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, (rows + 1) * sizeof(uint32_t), nullptr);
+    r->hits = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, std::max<size_t>(1, hits) * sizeof(GatherHit), nullptr);
+    r->count = rows;
+    void* off = rt_.map_write(r->offsets, (rows + 1) * sizeof(uint32_t));
+    void* hit = rt_.map_write(r->hits, std::max<size_t>(1, hits) * sizeof(GatherHit));
+    try {
+      fill(static_cast<uint32_t*>(off), static_cast<GatherHit*>(hit));
+    } catch (...) {
+      rt_.unmap(r->hits, hit);
+      rt_.unmap(r->offsets, off);
+      throw;
+    }
+    rt_.unmap(r->hits, hit);
+    rt_.unmap(r->offsets, off);
+    return r;
+  }
+
   std::unique_ptr<Resident> resident(const GatherInput& in) const override {
     auto r = std::make_unique<ClHits>();
     const size_t n = in.offsets[in.count];

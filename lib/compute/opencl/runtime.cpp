@@ -189,6 +189,19 @@ void Runtime::read(const Mem& mem, size_t bytes, void* dst) const {
         "clEnqueueReadBuffer");
 }
 
+void* Runtime::map_write(const Mem& mem, size_t bytes) const {
+  cl_int err = CL_SUCCESS;
+  void* p = clEnqueueMapBuffer(queue_.get(), mem.get(), CL_TRUE, CL_MAP_WRITE, 0, bytes ? bytes : 1, 0, nullptr,
+                               nullptr, &err);
+  check(err, "clEnqueueMapBuffer");
+  return p;
+}
+
+void Runtime::unmap(const Mem& mem, void* mapped) const {
+  check(clEnqueueUnmapMemObject(queue_.get(), mem.get(), mapped, 0, nullptr, nullptr), "clEnqueueUnmapMemObject");
+  finish();
+}
+
 void Runtime::run(const Kernel& k, size_t global, size_t local) const {
   check(clEnqueueNDRangeKernel(queue_.get(), k.get(), 1, nullptr, &global, local ? &local : nullptr,
                                0, nullptr, nullptr),

@@ -97,6 +97,9 @@ class Runtime {
   // Device buffers. `host` (may be NULL) is copied in at creation.
   Mem buffer(cl_mem_flags flags, size_t bytes, const void* host = nullptr) const;
   void read(const Mem& mem, size_t bytes, void* dst) const;
+  // The buffer's first `bytes` mapped for writing (blocking), and unmapped again (then finished).
+  void* map_write(const Mem& mem, size_t bytes) const;
+  void unmap(const Mem& mem, void* mapped) const;
   void run(const Kernel& k, size_t global, size_t local = 0) const;
   void finish() const;
 
