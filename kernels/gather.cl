@@ -1,5 +1,5 @@
 // Interreflection gather (conventions section 3): for each row i (a vertex, or a replicate of
-// one) from `first`,
+// one) from `first`, whose hits are [begins[i], ends[i]),
 //   out[i][j] = sum over its hits h of w_h * T_prev(x'_h)[j],
 // with T_prev at the first hit x'_h interpolated from its triangle's vertices by the hit's
 // barycentrics (u, v): T = (1-u-v) T0 + u T1 + v T2. j runs over channels x coefficients.
@@ -12,11 +12,11 @@
 #ifndef PRT_GATHER_DEFINED
 #define PRT_GATHER_DEFINED
 #define PRT_GATHER_BLOCK 32
-__kernel void interreflect_gather(__global const uint* offsets, ulong first, __global const uint4* hits,
-                                  __global const uint* triangles, __global const float* prev, int stride,
-                                  __global acc_t* out) {
+__kernel void interreflect_gather(__global const uint* begins, __global const uint* ends, ulong first,
+                                  __global const uint4* hits, __global const uint* triangles,
+                                  __global const float* prev, int stride, __global acc_t* out) {
   const size_t i = get_global_id(0);
-  const uint begin = offsets[first + i], end = offsets[first + i + 1];
+  const uint begin = begins[first + i], end = ends[first + i];
   __global acc_t* row = out + i * (size_t)(PRT_ACC_SLOTS * stride);
   for (int j0 = 0; j0 < stride; j0 += PRT_GATHER_BLOCK) {
     const int nj = min(PRT_GATHER_BLOCK, stride - j0);

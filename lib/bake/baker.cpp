@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <malloc.h>
 #include <map>
 #include <thread>
 
@@ -109,15 +108,11 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
         pass_[v - base_] = pass;
         rays_[v - base_] += c.rays[i];
         if (o_.bounces > 0) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
-        if (keep_hits_) {
-          VertexHits& h = hits_[v - base_];
-          hit_bytes_ = hit_bytes_ - h.bytes() + c.hits[i].bytes();
-          h = std::move(c.hits[i]);
-        }
+        if (keep_hits_) keep(spans_[v - base_], c.hits[i]);
       }
       if (keep_hits_ && hit_bytes_ > hit_budget()) {
         keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
-        std::vector<VertexHits>().swap(hits_);
+        drop_hits();
       }
       done += c.vertex.size();
       report(p0 + (p1 - p0) * double(done) / double(plan.size()));
@@ -197,29 +192,68 @@ void Baker::begin_bounces() {
   gathering_ = hits_total > 0 && !dark;
   if (gathering_) tri_ = engine.resident(s_.triangles.data(), s_.triangles.size());
   if (gathering_ && keep_hits_) {
-    // The kept hits, once, in the order bounce() gathers them, written straight into the
-    // engine's memory; each vertex's are freed as they are copied (and the heap trimmed), so the
-    // resident copy replaces them rather than doubling them.
+    // The live hits onto the engine, in the order they were stored (each block freed once copied),
+    // and every row's range in the order bounce() gathers them.
+    std::vector<uint32_t> by_position;
     size_t rows = 0;
     for (const auto& [level, vertices] : levels_)
-      for (uint32_t v : vertices) rows += hits_[v - base_].row_end.size();
-    if (hits_total > UINT32_MAX) fail(PRT_ERROR_OVERFLOW, "interreflection: more than 2^32 stored hits");
-    hits_res_ = engine.resident(rows, size_t(hits_total), [&](uint32_t* offsets, FirstHit* hits) {
-      size_t r = 0, h = 0;
-      offsets[0] = 0;
+      for (uint32_t v : vertices) by_position.push_back(v - base_), rows += spans_[v - base_].row_end.size();
+    std::sort(by_position.begin(), by_position.end(), [&](uint32_t a, uint32_t b) {
+      return std::make_pair(spans_[a].block, spans_[a].offset) < std::make_pair(spans_[b].block, spans_[b].offset);
+    });
+    std::vector<size_t> start(count_, 0);
+    size_t live = 0;
+    for (uint32_t li : by_position) start[li] = live, live += spans_[li].count;
+    if (live > UINT32_MAX) fail(PRT_ERROR_OVERFLOW, "interreflection: more than 2^32 stored hits");
+    hits_res_ = engine.resident(rows, live, [&](uint32_t* begin, uint32_t* end, FirstHit* hits) {
+      size_t freed = 0;  // blocks [0, freed) are released
+      for (uint32_t li : by_position) {
+        const HitSpan& sp = spans_[li];
+        if (sp.count == 0) continue;
+        for (; freed < sp.block; ++freed) blocks_[freed].reset();
+        std::copy(blocks_[sp.block].get() + sp.offset, blocks_[sp.block].get() + sp.offset + sp.count,
+                  hits + start[li]);
+      }
+      size_t r = 0;
       for (const auto& [level, vertices] : levels_)
         for (uint32_t v : vertices) {
-          VertexHits& vh = hits_[v - base_];
-          std::copy(vh.hits.begin(), vh.hits.end(), hits + h);
-          for (uint32_t end : vh.row_end) offsets[++r] = uint32_t(h + end);
-          h += vh.hits.size();
-          VertexHits().hits.swap(vh.hits);
+          uint32_t from = 0;
+          for (uint32_t to : spans_[v - base_].row_end) {
+            begin[r] = uint32_t(start[v - base_] + from), end[r] = uint32_t(start[v - base_] + to);
+            from = to, ++r;
+          }
         }
     });
-    std::vector<VertexHits>().swap(hits_);
-    malloc_trim(0);
+    drop_hits();
   }
   next_.assign(src_.size(), 0.0f);
+}
+
+void Baker::keep(HitSpan& s, const VertexHits& h) {
+  // Blocks of 2^22 hits (64 MiB: mapped apart by the allocator, so freeing one gives it back);
+  // a vertex with more hits than that gets a block of its own.
+  constexpr size_t kBlockHits = size_t(1) << 22;
+  const size_t n = h.hits.size();
+  if (blocks_.empty() || block_used_.back() + n > block_size_.back()) {
+    const size_t size = std::max(kBlockHits, n);
+    blocks_.emplace_back(new FirstHit[size]);
+    block_used_.push_back(0);
+    block_size_.push_back(size);
+    hit_bytes_ += size * sizeof(FirstHit);
+  }
+  hit_bytes_ += 4 * (h.row_end.size() - s.row_end.size());
+  s.block = uint32_t(blocks_.size() - 1);
+  s.offset = block_used_.back();
+  s.count = uint32_t(n);
+  s.row_end = h.row_end;
+  std::copy(h.hits.begin(), h.hits.end(), blocks_.back().get() + s.offset);
+  block_used_.back() += n;
+}
+
+void Baker::drop_hits() {
+  std::vector<HitSpan>().swap(spans_);
+  std::vector<std::unique_ptr<FirstHit[]>>().swap(blocks_);
+  block_used_.clear(), block_size_.clear();
 }
 
 double Baker::bounce(const float* prev, int b) {
@@ -344,7 +378,7 @@ void Baker::run() {
   }
   keep_hits_ = o_.bounces > 0;
   if (o_.bounces > 0) hit_count_.assign(count_, 0);
-  if (keep_hits_) hits_.resize(count_), hit_bytes_ = count_ * sizeof(VertexHits);
+  if (keep_hits_) spans_.resize(count_), hit_bytes_ = count_ * sizeof(HitSpan);
   const double direct_share = 1.0 / (1.0 + o_.bounces);
   sample(plan, 0, 0.0, adaptive ? 0.5 * direct_share : direct_share);
   passes_ = 1;

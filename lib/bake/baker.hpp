@@ -133,7 +133,21 @@ class Baker {
   std::vector<uint32_t> pass_;     // the pass that sampled the vertex last
   std::vector<uint64_t> rays_;     // per vertex, all passes
   std::vector<float> src_;         // interreflection: T_{b-1} of the range, rho/pi applied
-  std::vector<VertexHits> hits_;   // interreflection: per sampled vertex, while they fit
+  // Interreflection: the kept first hits, while they fit. The passes store each vertex's latest
+  // hits into large blocks in the order they come (a vertex sampled again leaves its old ones
+  // behind); at the bounces' start the live ones go onto the engine in that order, each block
+  // freed as soon as it is copied, so the resident copy replaces them.
+  struct HitSpan {
+    uint32_t block = 0;
+    size_t offset = 0;
+    uint32_t count = 0;
+    std::vector<uint32_t> row_end;  // as VertexHits'
+  };
+  std::vector<HitSpan> spans_;                         // per vertex of the range
+  std::vector<std::unique_ptr<FirstHit[]>> blocks_;    // the stored hits
+  std::vector<size_t> block_used_, block_size_;
+  void keep(HitSpan& s, const VertexHits& h);
+  void drop_hits();
   bool keep_hits_ = false;
   size_t hit_bytes_ = 0;
   uint64_t bounce_rays_ = 0;
@@ -144,8 +158,8 @@ class Baker {
   double bounce_tail_ = -1;
   std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> levels_;  // (samples, pass) -> vertices
   std::unique_ptr<compute::Resident> tri_;
-  // The kept hits on the engine, uploaded once at the bounces' start in their gather order
-  // (levels_, then chunks, then vertices); hits_ is freed as they go up.
+  // The kept hits on the engine, uploaded once at the bounces' start (their rows in gather
+  // order: levels_, then chunks, then vertices).
   std::unique_ptr<compute::Resident> hits_res_;
   bool gathering_ = false;
   std::vector<float> next_;

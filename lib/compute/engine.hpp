@@ -127,9 +127,10 @@ class Engine {
   virtual std::unique_ptr<Resident> resident(const uint32_t* data, size_t n) const = 0;
   virtual std::unique_ptr<Resident> resident(const float* data, size_t n) const = 0;
   virtual std::unique_ptr<Resident> resident(const GatherInput& hits) const = 0;
-  // The same, written in place: fill(offsets, hits) writes rows + 1 offsets and `hits` hits into
-  // the engine's own memory (mapped on an OpenCL device), so that no second copy is made.
-  using FillHits = std::function<void(uint32_t* offsets, GatherHit* hits)>;
+  // The same, written in place: fill(begin, end, hits) writes each of the `rows` rows' hit range
+  // [begin[i], end[i]) and the `hits` hits into the engine's own memory (mapped on an OpenCL
+  // device), so that no second copy is made; rows need not be in the hits' order.
+  using FillHits = std::function<void(uint32_t* begin, uint32_t* end, GatherHit* hits)>;
   virtual std::unique_ptr<Resident> resident(size_t rows, size_t hits, const FillHits& fill) const = 0;
 
   // `row` sums for each of the `count` rows from row `first` of the resident hits,

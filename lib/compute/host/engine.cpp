@@ -73,7 +73,8 @@ inline void sincospi(double x, double* s, double* c) {
 struct HostResident : Resident {
   std::vector<uint32_t> u32;
   std::vector<float> f32;
-  std::vector<GatherHit> hits;  // with u32 as their offsets
+  std::vector<GatherHit> hits;  // with u32 the rows' first hits and end their ends
+  std::vector<uint32_t> end;
 };
 
 class HostEngine final : public Engine {
@@ -180,15 +181,17 @@ class HostEngine final : public Engine {
 
   std::unique_ptr<Resident> resident(size_t rows, size_t hits, const FillHits& fill) const override {
     auto r = std::make_unique<HostResident>();
-    r->u32.resize(rows + 1);
+    r->u32.resize(rows);
+    r->end.resize(rows);
     r->hits.resize(hits);
-    fill(r->u32.data(), r->hits.data());
+    fill(r->u32.data(), r->end.data(), r->hits.data());
     return r;
   }
 
   std::unique_ptr<Resident> resident(const GatherInput& in) const override {
     auto r = std::make_unique<HostResident>();
-    r->u32.assign(in.offsets, in.offsets + in.count + 1);
+    r->u32.assign(in.offsets, in.offsets + in.count);
+    r->end.assign(in.offsets + 1, in.offsets + in.count + 1);
     r->hits.assign(in.hits, in.hits + in.offsets[in.count]);
     return r;
   }
@@ -203,7 +206,7 @@ class HostEngine final : public Engine {
     parallel_for(count, [&](size_t lo, size_t hi) {
       for (size_t i = lo; i < hi; ++i) {
         double* acc = &out[i * stride];  // each row's sums, every hit read once, in stored order
-        for (uint32_t h = in.u32[first + i]; h < in.u32[first + i + 1]; ++h) {
+        for (uint32_t h = in.u32[first + i]; h < in.end[first + i]; ++h) {
           const GatherHit& x = in.hits[h];
           const double u = x.u, v = x.v, w = x.w;
           const float* t0 = &p[size_t(tri[3 * size_t(x.triangle)]) * stride];

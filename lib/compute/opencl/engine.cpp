@@ -59,7 +59,7 @@ struct ClResident : Resident {
 
 // A gather's hits on the device: the rows' offsets and the 16-byte hits.
 struct ClHits : Resident {
-  cl::Mem offsets, hits;
+  cl::Mem begin, end, hits;  // per row its hits [begin, end); the hits
   size_t count = 0;
 };
 
@@ -135,27 +135,35 @@ class ClEngine final : public Engine {
 
   std::unique_ptr<Resident> resident(size_t rows, size_t hits, const FillHits& fill) const override {
     auto r = std::make_unique<ClHits>();
-    r->offsets = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, (rows + 1) * sizeof(uint32_t), nullptr);
-    r->hits = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, std::max<size_t>(1, hits) * sizeof(GatherHit), nullptr);
+    const size_t row_bytes = std::max<size_t>(1, rows) * sizeof(uint32_t);
+    const size_t hit_bytes = std::max<size_t>(1, hits) * sizeof(GatherHit);
+    r->begin = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, row_bytes, nullptr);
+    r->end = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, row_bytes, nullptr);
+    r->hits = rt_.buffer(CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, hit_bytes, nullptr);
     r->count = rows;
-    void* off = rt_.map_write(r->offsets, (rows + 1) * sizeof(uint32_t));
-    void* hit = rt_.map_write(r->hits, std::max<size_t>(1, hits) * sizeof(GatherHit));
+    void* b = rt_.map_write(r->begin, row_bytes);
+    void* e = rt_.map_write(r->end, row_bytes);
+    void* h = rt_.map_write(r->hits, hit_bytes);
+    auto unmap = [&] {
+      rt_.unmap(r->hits, h);
+      rt_.unmap(r->end, e);
+      rt_.unmap(r->begin, b);
+    };
     try {
-      fill(static_cast<uint32_t*>(off), static_cast<GatherHit*>(hit));
+      fill(static_cast<uint32_t*>(b), static_cast<uint32_t*>(e), static_cast<GatherHit*>(h));
     } catch (...) {
-      rt_.unmap(r->hits, hit);
-      rt_.unmap(r->offsets, off);
+      unmap();
       throw;
     }
-    rt_.unmap(r->hits, hit);
-    rt_.unmap(r->offsets, off);
+    unmap();
     return r;
   }
 
   std::unique_ptr<Resident> resident(const GatherInput& in) const override {
     auto r = std::make_unique<ClHits>();
     const size_t n = in.offsets[in.count];
-    r->offsets = rt_.buffer(CL_MEM_READ_ONLY, (in.count + 1) * sizeof(uint32_t), in.offsets);
+    r->begin = rt_.buffer(CL_MEM_READ_ONLY, std::max<size_t>(1, in.count) * sizeof(uint32_t), in.count ? in.offsets : nullptr);
+    r->end = rt_.buffer(CL_MEM_READ_ONLY, std::max<size_t>(1, in.count) * sizeof(uint32_t), in.count ? in.offsets + 1 : nullptr);
     r->hits = rt_.buffer(CL_MEM_READ_ONLY, std::max<size_t>(1, n) * sizeof(GatherHit), n ? in.hits : nullptr);
     r->count = in.count;
     return r;
@@ -167,13 +175,14 @@ class ClEngine final : public Engine {
     if (count == 0) return {};
     cl::Mem out = rt_.buffer(CL_MEM_WRITE_ONLY, sum_bytes(rt_, count, size_t(row), "interreflection gather"));
     cl::Kernel k = rt_.kernel("interreflect_gather");
-    cl::set_arg(k, 0, h.offsets);
-    cl::set_arg(k, 1, cl_ulong(first));
-    cl::set_arg(k, 2, h.hits);
-    cl::set_arg(k, 3, dynamic_cast<const ClResident&>(triangles).mem);
-    cl::set_arg(k, 4, dynamic_cast<const ClResident&>(prev).mem);
-    cl::set_arg(k, 5, cl_int(row));
-    cl::set_arg(k, 6, out);
+    cl::set_arg(k, 0, h.begin);
+    cl::set_arg(k, 1, h.end);
+    cl::set_arg(k, 2, cl_ulong(first));
+    cl::set_arg(k, 3, h.hits);
+    cl::set_arg(k, 4, dynamic_cast<const ClResident&>(triangles).mem);
+    cl::set_arg(k, 5, dynamic_cast<const ClResident&>(prev).mem);
+    cl::set_arg(k, 6, cl_int(row));
+    cl::set_arg(k, 7, out);
     rt_.run(k, count, local_size(rt_));
     return read_sums(rt_, out, count, size_t(row));
   }
