@@ -172,6 +172,29 @@ TEST_CASE("each bounce adds less than the one before and T converges", "[interre
   }
 }
 
+TEST_CASE("an adaptive interreflection gathers the hits each vertex kept last, as a re-traced one does", "[interreflect][determinism]") {
+  // Passes sample some vertices again: their earlier hits stay behind in the kept blocks until
+  // the bounces copy the live ones onto the engine. Kept and re-traced hits give the same bytes.
+  GrooveBake gb(kPi / 2);
+  auto d = desc(2, 0.8f, 0);
+  d.sampler = PRT_SAMPLER_DEFAULT;  // a hemisphere sampler: its replicates give the error
+  d.target_error = 0.01;  // several passes: a pilot, then more samples where the error is
+  d.min_samples = 64;
+  prt_transport* t = nullptr;
+  REQUIRE(prt_bake(gb.scene, &d, &t) == PRT_OK);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(t, &st) == PRT_OK);
+  prt_transport_destroy(t);
+  CHECK(st.passes >= 2);  // some vertices were sampled again
+  CHECK(st.samples_max > st.samples_min);
+  const auto kept = gb.run(d);
+  prt::set_hit_budget_for_tests(1);
+  const auto retraced = gb.run(d);
+  prt::set_hit_budget_for_tests(0);
+  REQUIRE(kept.size() == retraced.size());
+  CHECK(std::memcmp(kept.data(), retraced.data(), kept.size() * sizeof(float)) == 0);
+}
+
 TEST_CASE("interreflection is deterministic, with kept or re-traced hits, on 1 or 2 threads", "[interreflect][determinism]") {
   GrooveBake gb(kPi / 2);
   auto d = desc(3, 0.6f, 512);
