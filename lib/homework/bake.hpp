@@ -50,7 +50,6 @@ struct Job {
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   std::unique_ptr<prt_homework_bake_result> result;  // 4 KiB: not on the stack
   std::vector<double> light;  // the light written (light.txt's), 3 (order+1)^2
-  std::vector<std::string> rejected_names;  // keeps prt_homework_job_rejected's string
   int rejected = -1;  // the Opt a failure names, or -1
   bool ran = false;
 
