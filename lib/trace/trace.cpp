@@ -435,13 +435,30 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
   }
   RTCIntersectContext ictx = incoherent();
   rtcIntersect1M(impl_->scene, &ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
+  // resolve() waits on memory, not arithmetic: the hit triangle's corner indices and then their
+  // positions are random in the mesh (Embree's leaves hold their own copy). So they are fetched
+  // ahead: the indices kAhead hits on, the positions kAhead / 2 on (their indices by then in
+  // cache). A prefetch changes no result.
+  constexpr size_t kAhead = 16;
+  const Impl& im = *impl_;
+  auto triangle_of = [&](size_t i) { return uint32_t(im.mesh_first_triangle[rh[i].hit.geomID] + rh[i].hit.primID); };
+  auto hit = [&](size_t i) { return i < count && rh[i].hit.geomID != RTC_INVALID_GEOMETRY_ID; };
   for (size_t i = 0; i < count; ++i) {
-    const RTCHit& h = rh[i].hit;
-    if (h.geomID == RTC_INVALID_GEOMETRY_ID) {
+    if (hit(i + kAhead)) {
+      const uint32_t t = triangle_of(i + kAhead);
+      const size_t g = rh[i + kAhead].hit.geomID;
+      __builtin_prefetch(im.indices[g] + 3 * (size_t(t) - im.mesh_first_triangle[g]));
+    }
+    if (hit(i + kAhead / 2)) {
+      const size_t g = rh[i + kAhead / 2].hit.geomID;
+      const uint32_t* tri = im.indices[g] + 3 * size_t(rh[i + kAhead / 2].hit.primID);
+      for (int k = 0; k < 3; ++k) __builtin_prefetch(im.vertices[g] + 3 * size_t(tri[k]));
+    }
+    if (!hit(i)) {
       hits[i] = Hit{kMissed, 0.0f, 0.0f};
       continue;
     }
-    resolve(&rh[i].ray, uint32_t(impl_->mesh_first_triangle[h.geomID] + h.primID), hits[i]);
+    resolve(&rh[i].ray, triangle_of(i), hits[i]);
   }
 }
 
