@@ -35,7 +35,7 @@ function(prt_fuzz_link_runtimes dir)
 endfunction()
 prt_fuzz_link_runtimes(${CMAKE_SOURCE_DIR})
 
-set(PRT_FUZZ_TARGETS fuzz_mesh fuzz_gltf fuzz_exr fuzz_hdr fuzz_ldr fuzz_xml fuzz_light fuzz_transport)
+set(PRT_FUZZ_TARGETS fuzz_mesh fuzz_gltf fuzz_exr fuzz_hdr fuzz_ldr fuzz_xml fuzz_light fuzz_transport fuzz_texel_exr)
 foreach(t ${PRT_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE prt_core)

@@ -47,7 +47,7 @@ one() {
     echo "fuzz_$t: ${SECS}s ... FAILED" >"$BUILD/fuzz-work/$t.result"
   fi
 }
-TARGETS="mesh gltf exr hdr ldr xml light transport"
+TARGETS="mesh gltf exr hdr ldr xml light transport texel_exr"
 mkdir -p "$BUILD/fuzz-work"
 rm -f "$BUILD"/fuzz-work/*.result
 # JOBS targets at a time (each libFuzzer process is one thread).
