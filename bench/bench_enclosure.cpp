@@ -138,6 +138,8 @@ int main(int argc, char** argv) {
       {"shadowed, --target-error 1e-2", PRT_TRANSPORT_SHADOWED, 0, 0, 0.5f, 1e-2},
       {"--bounces auto --target-error 1e-2, albedo 0.5", PRT_TRANSPORT_INTERREFLECTED, 0, PRT_BOUNCES_AUTO, 0.5f, 1e-2},
       {"--bounces auto --target-error 1e-2, albedo 0.9", PRT_TRANSPORT_INTERREFLECTED, 0, PRT_BOUNCES_AUTO, 0.9f, 1e-2},
+      {"shadowed --target-error 3e-3", PRT_TRANSPORT_SHADOWED, 0, 0, 0.5f, 3e-3},
+      {"--bounces auto --target-error 3e-3, albedo 0.9", PRT_TRANSPORT_INTERREFLECTED, 0, PRT_BOUNCES_AUTO, 0.9f, 3e-3},
   };
   std::printf("| bake | samples | rays | bounces | estimated error | bounce tail | time (s) | peak RSS (MiB) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");

@@ -97,6 +97,18 @@ typedef struct prt_bake_stats {
                                 done, extrapolated geometrically from the last two; 0 when the
                                 series is done (no albedo, or nothing occluded); -1 when fewer
                                 than 2 bounces were done or not known */
+  /* Appended after 0.3.0: the two terms of an interreflected bake. With target_error the direct
+   * term (occlusion rays) and the bounces (their own closest-hit rays) have budgets of their
+   * own; otherwise the direct pass's closest-hit rays are the direct rays and serve the bounces,
+   * whose bounce_rays are those traced again (the kept hits over their memory budget). The
+   * errors are relative to the whole transport (direct_error^2 + bounce_error^2 =
+   * estimated_error^2); 0 when not known (read from a file), -1 for joined parts. */
+  uint64_t direct_rays;
+  uint64_t bounce_rays;
+  double direct_error;
+  double bounce_error;
+  double direct_seconds;
+  double bounce_seconds;
 } prt_bake_stats;
 
 PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);

@@ -6,6 +6,7 @@
 #include "bake/bake.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -24,6 +25,8 @@ namespace {
 using bake_detail::Baker;
 using bake_detail::closed_form;
 using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_split{true};  // set_split_budgets_for_tests
 
 // The transport of a bake's output rows, before the Baker fills it; the stats known up front.
 std::unique_ptr<prt_transport> start_transport(const BakeOptions& o, bool grey) {
@@ -83,6 +86,18 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
     lo = drawn ? std::min(lo, n) : n, hi = std::max(hi, n), total += n, ++drawn;
   }
   st.rays = rays;
+  st.direct_rays = rays - b.bounce_rays();
+  st.bounce_rays = b.bounce_rays();
+  if (o.bounces > 0) {
+    double dvar = 0;
+    for (size_t j = 0; j < t.data.size(); ++j) dvar += b.direct_var()[off + j];
+    st.direct_error = sq > 0 ? std::sqrt(dvar / sq) : 0.0;
+    st.bounce_error = sq > 0 ? std::sqrt(std::max(0.0, var - dvar) / sq) : 0.0;
+  } else {
+    st.direct_error = st.estimated_error;
+  }
+  st.direct_seconds = b.direct_seconds();
+  st.bounce_seconds = b.bounce_seconds();
   st.samples_min = lo, st.samples_max = hi;
   st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
   st.passes = b.passes();
@@ -136,6 +151,7 @@ std::unique_ptr<prt_transport> bake_validated(prt_scene& s, const BakeOptions& o
   const bool all = o.bounces > 0;
   const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
   Baker b(s, o, albedo, grey, base, count, *t);
+  b.set_split(g_split.load(std::memory_order_relaxed));
   b.run();
   if (o.bounces > 0) b.bounces();
   b.report_done();
@@ -145,6 +161,8 @@ std::unique_ptr<prt_transport> bake_validated(prt_scene& s, const BakeOptions& o
 }
 
 }  // namespace
+
+void set_split_budgets_for_tests(bool on) { g_split.store(on, std::memory_order_relaxed); }
 
 std::unique_ptr<prt_transport> bake(prt_scene& s, const prt_bake_desc& d) {
   const auto t0 = Clock::now();

@@ -51,5 +51,9 @@ constexpr size_t kMaxStoredHitBytes = size_t(1) << 30;
 
 // Tests force the re-trace path with a small budget; 0 restores the default.
 void set_hit_budget_for_tests(size_t bytes);
+// Whether a whole interreflected bake with target_error gives the direct term and the bounces
+// separate budgets (the default, true); false: the single set of closest-hit samples of 0.3.0
+// (a test hook, for the comparison of the two).
+void set_split_budgets_for_tests(bool on);
 
 }  // namespace prt

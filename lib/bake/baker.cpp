@@ -4,6 +4,7 @@
 // gathers.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <thread>
@@ -26,17 +27,8 @@ namespace {
 
 // A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
 std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
-size_t hit_budget() { return g_hit_budget.load(std::memory_order_relaxed); }
 
-// The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
-double variance_of_mean(const double* x, size_t stride, size_t r) {
-  double mean = 0;
-  for (size_t i = 0; i < r; ++i) mean += x[i * stride];
-  mean /= double(r);
-  double s = 0;
-  for (size_t i = 0; i < r; ++i) s += (x[i * stride] - mean) * (x[i * stride] - mean);
-  return s / (double(r) * double(r - 1));
-}
+
 
 
 }  // namespace
@@ -46,6 +38,8 @@ void set_hit_budget_for_tests(size_t bytes) {
 }
 
 namespace bake_detail {
+
+size_t hit_budget() { return g_hit_budget.load(std::memory_order_relaxed); }
 
 // The closed form of the geometric unshadowed transport, A_l Y_k(n), in double.
 void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y, std::vector<double>& out) {
@@ -66,6 +60,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
   const bool cv = o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
   const bool hemi = hemisphere_sampler(o_.sampler);
   const size_t rows = size_t(rows_per_vertex(o_));
+  const BakeOptions& to = split_ ? direct_o_ : o_;  // separate budgets: occlusion rays
   Chunk c;
   for (const auto& [n, vertices] : levels) {
     const size_t cap = chunk_capacity(o_, n);
@@ -73,7 +68,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
       c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
       c.samples = n;
       c.pass = pass;
-      trace_chunk(s_, o_, c, threads_);
+      trace_chunk(s_, to, c, threads_);
       // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
       const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
       std::vector<double> bsums;
@@ -107,10 +102,10 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
         samples_[v - base_] = n;
         pass_[v - base_] = pass;
         rays_[v - base_] += c.rays[i];
-        if (o_.bounces > 0) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
-        if (keep_hits_) keep(spans_[v - base_], c.hits[i]);
+        if (o_.bounces > 0 && !split_) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
+        if (keep_hits_ && !split_) keep(spans_[v - base_], c.hits[i]);
       }
-      if (keep_hits_ && hit_bytes_ > hit_budget()) {
+      if (keep_hits_ && !split_ && hit_bytes_ > hit_budget()) {
         keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
         drop_hits();
       }
@@ -182,9 +177,14 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
 }
 
 void Baker::begin_bounces() {
+  const auto t0 = Clock::now();
   const compute::Engine& engine = s_.ctx->engine();
+  levels_.clear();
+  hits_res_.reset();
+  if (!split_) dvar_ = var_;
   for (size_t i = 0; i < count_; ++i)
-    if (samples_[i] > 0) levels_[{samples_[i], pass_[i]}].push_back(uint32_t(base_ + i));
+    if (samples_[i] > 0)
+      levels_[{split_ ? bounce_n_ : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
   // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
   uint64_t hits_total = 0;
   for (uint32_t h : hit_count_) hits_total += h;
@@ -227,6 +227,41 @@ void Baker::begin_bounces() {
     drop_hits();
   }
   next_.assign(src_.size(), 0.0f);
+  bounce_seconds_ += seconds_since(t0);
+}
+
+void Baker::series(bool pilot) {
+  const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
+  if (split_) bacc_.assign(count_ * rows * row, 0.0);
+  double last_change = 0;  // the relative RMS of the previous bounce's contribution
+  for (int b = 1; b <= o_.bounces; ++b) {
+    const double change = bounce(src_.data(), b);  // src_ is every vertex's: the Baker covers the scene
+    bounces_done_ = b;
+    // The series' tail, extrapolated geometrically from the last two bounces: with r =
+    // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
+    double total = 0, var = 0;
+    for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], var += double(var_[j]);
+    const double c_b = total > 0 ? std::sqrt(change / total) : 0.0;
+    if (b >= 2 && last_change > 0) {
+      const double r = c_b / last_change;
+      bounce_tail_ = r < 1 ? c_b * r / (1 - r) : INFINITY;
+    }
+    last_change = c_b;
+    if (c_b == 0) {
+      bounce_tail_ = 0;  // nothing more to carry
+      if (o_.auto_bounces) break;
+    }
+    if (!o_.auto_bounces || b < 2) continue;
+    if (pilot) {
+      // The room left for the tail; at most 8 bounces: the later ones add little variance, and a
+      // slow series (an albedo of 1 in a closed corner) must not inflate the pilot's sum.
+      if (bounce_tail_ <= o_.target_error - sampling_target() || b >= 8) break;
+    } else {
+      if (split_) var += bounce_variance();
+      const double error = split_ ? (total > 0 ? std::sqrt(var / total) : 0.0) : estimated_error();
+      if (error + bounce_tail_ <= o_.target_error) break;
+    }
+  }
 }
 
 void Baker::keep(HitSpan& s, const VertexHits& h) {
@@ -263,17 +298,19 @@ double Baker::bounce(const float* prev, int b) {
     src_.swap(next_);
     return change;
   }
+  const auto t0 = Clock::now();
   const compute::Engine& engine = s_.ctx->engine();
+  const BakeOptions& bo = split_ ? bounce_o_ : o_;  // separate budgets: the bounce rays' sampler
   const size_t row = channels_ * coeffs_;
-  const size_t rows = size_t(rows_per_vertex(o_));
-  const bool hemi = hemisphere_sampler(o_.sampler);
+  const size_t rows = size_t(rows_per_vertex(bo));
+  const bool hemi = hemisphere_sampler(bo.sampler);
   std::vector<double> h(kReplicates * row);
   Chunk c;
   const std::unique_ptr<compute::Resident> prev_buf = engine.resident(prev, s_.vertex_count() * row);
   size_t done = 0, first_row = 0;
   for (const auto& [level, vertices] : levels_) {
     const uint32_t n = level.first;
-    const size_t cap = chunk_capacity(o_, n);
+    const size_t cap = chunk_capacity(bo, n);
     for (size_t first = 0; first < vertices.size(); first += cap) {
       c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
       // One bounce's gather: per row, the sum of w * interpolated T_prev; the kept hits are on
@@ -282,7 +319,7 @@ double Baker::bounce(const float* prev, int b) {
       if (!keep_hits_) {
         c.samples = n;
         c.pass = level.second;
-        trace_chunk(s_, o_, c, threads_);
+        trace_chunk(s_, bo, c, threads_);
         for (uint32_t r : c.rays) bounce_rays_ += r;
         std::vector<const VertexHits*> list;
         for (const VertexHits& vh : c.hits) list.push_back(&vh);
@@ -292,7 +329,7 @@ double Baker::bounce(const float* prev, int b) {
         gathered = engine.gather(*hits_res_, first_row, c.vertex.size() * rows, *tri_, *prev_buf, int(row));
         first_row += c.vertex.size() * rows;
       }
-      const double w = row_scale(o_, n);
+      const double w = row_scale(bo, n);
       for (size_t i = 0; i < c.vertex.size(); ++i) {
         const size_t v = c.vertex[i], li = v - base_;
         for (size_t r = 0; r < rows; ++r)
@@ -311,7 +348,12 @@ double Baker::bounce(const float* prev, int b) {
             const double add = geometric ? hk : tb;
             out = float(double(out) + add);
             change += add * add;
-            if (hemi) {
+            if (split_) {
+              // Each replicate's sum over the bounces: the variance of their mean (bounces())
+              // counts the bounces' covariance (one set of hits serves them all).
+              const double sc = geometric ? 1.0 : rho / kPi;
+              for (size_t r = 0; r < rows; ++r) bacc_[(li * rows + r) * row + j] += sc * h[r * row + j];
+            } else if (hemi) {
               // The bounce's own sampling variance, added to the direct one's (their
               // covariance, negative as more occlusion lowers the direct term and raises the
               // bounce, is left out: the sum over-estimates).
@@ -326,38 +368,36 @@ double Baker::bounce(const float* prev, int b) {
     }
   }
   src_.swap(next_);  // after the gathers: prev may be src_ itself
+  bounce_seconds_ += seconds_since(t0);
   return change;
 }
 
 void Baker::bounces() {
-  begin_bounces();
+  if (!split_) {
+    begin_bounces();
+  } else {
+    // At most one more bounce-hit pass, at the N_b the pilot chose, from another stream.
+    if (bounce_final_n_ != bounce_n_) trace_bounce_hits(bounce_final_n_, kBouncePass + 1);
+    dvar_ = var_;
+  }
   if (!gathering_) {
     bounce_tail_ = 0;
     return;
   }
-  double last_change = 0;  // the relative RMS of the previous bounce's contribution
-  for (int b = 1; b <= o_.bounces; ++b) {
-    const double change = bounce(src_.data(), b);  // src_ is every vertex's: the Baker covers the scene
-    bounces_done_ = b;
-    // The series' tail, extrapolated geometrically from the last two bounces: with r =
-    // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
-    double total = 0;
-    for (float d : data_) total += double(d) * d;
-    const double c_b = total > 0 ? std::sqrt(change / total) : 0.0;
-    if (b >= 2 && last_change > 0) {
-      const double r = c_b / last_change;
-      bounce_tail_ = r < 1 ? c_b * r / (1 - r) : INFINITY;
-    }
-    last_change = c_b;
-    if (c_b == 0) {
-      bounce_tail_ = 0;  // nothing more to carry
-      if (o_.auto_bounces) break;
-    }
-    if (o_.auto_bounces && b >= 2 && estimated_error() + bounce_tail_ <= o_.target_error) break;
+  series(false);
+  if (split_) {
+    // The bounces' variance, independent of the direct term's (their rays are others).
+    const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
+    for (size_t i = 0; i < count_; ++i)
+      for (size_t j = 0; j < row; ++j)
+        var_[i * row + j] += float(variance_of_mean(&bacc_[i * rows * row + j], row, rows));
+    std::vector<double>().swap(bacc_);
   }
 }
 
 void Baker::run() {
+  const auto t0 = Clock::now();
+  const double bounce_before = bounce_seconds_;
   std::vector<double> y(coeffs_), g(coeffs_), zero(coeffs_, 0.0);
   report(0.0);
   // Exact vertices: the closed form, no rays (the control variate's occluded part is empty).
@@ -376,12 +416,13 @@ void Baker::run() {
       plan.emplace_back(uint32_t(base_ + i), first_n);
     }
   }
-  keep_hits_ = o_.bounces > 0;
+  keep_hits_ = o_.bounces > 0 && !split_;
   if (o_.bounces > 0) hit_count_.assign(count_, 0);
   if (keep_hits_) spans_.resize(count_), hit_bytes_ = count_ * sizeof(HitSpan);
   const double direct_share = 1.0 / (1.0 + o_.bounces);
   sample(plan, 0, 0.0, adaptive ? 0.5 * direct_share : direct_share);
   passes_ = 1;
+  if (split_) bounce_pilot();  // N_b and the direct term's share of the target
   if (adaptive) {
     // Convergence of the variance with n, var ~ n^-alpha: 1 for independent samples; for the
     // QMC samplers 1.6 from the pilot to the next pass (measured on bunny_5k and Mary, whose
@@ -428,6 +469,7 @@ void Baker::run() {
       }
     }
   }
+  direct_seconds_ += seconds_since(t0) - (bounce_seconds_ - bounce_before);
 }
 
 }  // namespace bake_detail

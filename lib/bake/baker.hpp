@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -23,6 +24,30 @@
 #include "sh/sh.hpp"
 
 namespace prt::bake_detail {
+
+using Clock = std::chrono::steady_clock;
+inline double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The kept hits' budget (kMaxStoredHitBytes, or set_hit_budget_for_tests's).
+size_t hit_budget();
+
+// Separate budgets: the bounce hits' streams (the direct passes use 0 .. 5), and the cost of a
+// bounce sample against a direct one: a closest-hit ray costs about two occlusion rays, and the
+// gathers over its hit are cheap beside it (bench_enclosure). A constant, not a measured time:
+// the split, so the bytes, must not depend on the machine.
+constexpr uint32_t kBouncePass = 64;
+constexpr double kBounceSampleCost = 2.0;
+
+// The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
+inline double variance_of_mean(const double* x, size_t stride, size_t r) {
+  double mean = 0;
+  for (size_t i = 0; i < r; ++i) mean += x[i * stride];
+  mean /= double(r);
+  double s = 0;
+  for (size_t i = 0; i < r; ++i) s += (x[i * stride] - mean) * (x[i * stride] - mean);
+  return s / (double(r) * double(r - 1));
+}
+
 
 // The closed form of the geometric unshadowed transport of vertex v, A_l Y_k(n), in double
 // (y: scratch of (order+1)^2).
@@ -49,7 +74,15 @@ class Baker {
     const unsigned hw = std::thread::hardware_concurrency();
     threads_ = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : hw);
     if (o.bounces > 0) src_.assign(checked_mul(count, channels_ * coeffs_, "interreflection"), 0.0f);
+    direct_o_ = o, direct_o_.bounces = 0;  // occlusion rays, as a shadowed bake's
+    bounce_o_ = o, bounce_o_.sampler = PRT_SAMPLER_COSINE;
   }
+
+  // Separate budgets (a whole interreflected bake with target_error; bake.cpp): the direct term
+  // from occlusion rays as a shadowed bake samples it, the bounces from their own closest-hit
+  // rays, N_b cosine directions per vertex chosen from the bounces' own variance (run(),
+  // bounce_pilot()). Call before run().
+  void set_split(bool on) { split_ = on && o_.bounces > 0 && o_.target_error > 0; }
 
   // The direct part: exact vertices, the sampling passes.
   void run();
@@ -75,6 +108,10 @@ class Baker {
   const std::vector<uint32_t>& samples() const { return samples_; }  // per vertex; 0 = exact
   const std::vector<uint64_t>& rays() const { return rays_; }        // per vertex, all passes
   uint64_t bounce_rays() const { return bounce_rays_; }
+  // The direct term's variances (var_ before the bounces added theirs), and the two terms' times.
+  const std::vector<float>& direct_var() const { return dvar_.empty() ? var_ : dvar_; }
+  double direct_seconds() const { return direct_seconds_; }
+  double bounce_seconds() const { return bounce_seconds_; }
   int passes() const { return passes_; }
   int bounces_done() const { return bounces_done_; }
   double bounce_tail() const { return bounce_tail_; }
@@ -116,6 +153,18 @@ class Baker {
   }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;
+  // Separate budgets: the bounce hits of the sampled vertices, n cosine directions each from
+  // stream `pass` (kept as the direct pass keeps its own otherwise), then begin_bounces().
+  void trace_bounce_hits(uint32_t n, uint32_t pass);
+  // The pilot of the bounces (min_samples directions) from the pilot's direct term: their
+  // variance and sum choose N_b and the direct term's share of the target (direct_target_).
+  void bounce_pilot();
+  // The bounces' series (b = 1, 2, ...) with the auto-bounce stop; pilot: the stop on the tail
+  // alone, against the room the target leaves it.
+  void series(bool pilot);
+  // Separate budgets: the sum of the variances of the bounces' sum so far (output units), from
+  // each vertex's replicate sums over the bounces (bacc_): their covariance included.
+  double bounce_variance() const;
   std::vector<uint32_t> allocate(double alpha) const;
 
   prt_scene& s_;
@@ -164,8 +213,21 @@ class Baker {
   bool gathering_ = false;
   std::vector<float> next_;
 
-  // The sampling passes' aim: the target, less room for the bounces' tail when they are chosen.
-  double direct_target() const { return o_.auto_bounces ? 0.8 * o_.target_error : o_.target_error; }
+  // The aim of the whole bake's sampling error: the target, less room for the bounces' tail
+  // when they are chosen.
+  double sampling_target() const { return o_.auto_bounces ? 0.8 * o_.target_error : o_.target_error; }
+  // The sampling passes' aim (relative to the direct term's sum under separate budgets).
+  double direct_target() const { return direct_target_set_ ? direct_target_ : sampling_target(); }
+
+  bool split_ = false;
+  BakeOptions direct_o_, bounce_o_;  // separate budgets: the direct rays' and the bounce rays' options
+  bool direct_target_set_ = false;
+  double direct_target_ = 0;
+  uint32_t bounce_n_ = 0, bounce_pass_ = 0;  // separate budgets: the kept hits' directions and stream
+  uint32_t bounce_final_n_ = 0;              // separate budgets: N_b, the pilot's choice
+  std::vector<double> bacc_;  // separate budgets: [vertex - base][replicate][row] sums over the bounces
+  std::vector<float> dvar_;   // var_ of the direct term alone
+  double direct_seconds_ = 0, bounce_seconds_ = 0;
 };
 
 }  // namespace prt::bake_detail

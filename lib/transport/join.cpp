@@ -24,6 +24,8 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
   st.vertices = st.exact_vertices = 0;
   st.rays = 0;
   st.bake_seconds = 0;
+  st.direct_rays = st.bounce_rays = 0;
+  st.direct_seconds = st.bounce_seconds = 0;
   uint64_t total = 0;  // samples over the vertices that drew any
   size_t drawn = 0;
   for (size_t i = 0; i < count; ++i) {
@@ -50,6 +52,8 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
     st.exact_vertices += s.exact_vertices;
     st.rays += s.rays;
     st.bake_seconds += s.bake_seconds;
+    st.direct_rays += s.direct_rays, st.bounce_rays += s.bounce_rays;
+    st.direct_seconds += s.direct_seconds, st.bounce_seconds += s.bounce_seconds;
     st.bounces = std::max(st.bounces, s.bounces);
     st.passes = std::max(st.passes, s.passes);
     const size_t n = s.vertices - std::min(s.vertices, s.exact_vertices);
@@ -64,6 +68,7 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
   st.samples_mean = drawn ? double(total) / double(drawn) : 0.0;
   st.estimated_error = errors ? estimated_error_of(t->data, t->std_error) : -1.0;
   if (count > 1) st.bounce_tail = -1;  // extrapolated from sums over every vertex: the parts do not have them
+  if (count > 1) st.direct_error = st.bounce_error = -1;  // relative to each part's own sum
   return t;
 }
 
