@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "homework/bake.hpp"
 
@@ -209,6 +210,16 @@ std::string report_json(const Job& job) {
     j.number("bounce_tail", s.bounce_tail);
   else
     j.null("bounce_tail");
+  // The two terms of an interreflection (prt_bake_stats' appended fields).
+  j.integer("direct_rays", uint64_t(s.direct_rays));
+  j.integer("bounce_rays", uint64_t(s.bounce_rays));
+  for (const auto& [key, v] : {std::pair<const char*, double>{"direct_error", s.direct_error}, {"bounce_error", s.bounce_error}})
+    if (known && v >= 0 && r.type == PRT_TRANSPORT_INTERREFLECTED)
+      j.number(key, v);
+    else
+      j.null(key);
+  j.number("direct_seconds", s.direct_seconds);
+  j.number("bounce_seconds", s.bounce_seconds);
   j.integer("passes", s.passes);
   j.number("bake_seconds", bake_seconds(r));
   j.string("sampler", st.has(kSampler) ? sampler_name(st.sampler) : st.has(kScene) ? "stratified" : "default");

@@ -17,7 +17,8 @@ def _is_scene(obj):
 
 
 _STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
-                 "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail")
+                 "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail",
+                 "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds")
 
 
 class Transport:
@@ -55,7 +56,9 @@ class Transport:
         sqrt(sum se^2) / sqrt(sum T^2); None when not known: read from a file without an error
         map), target_error (None when the bake had none), bounces, passes, bake_seconds (0 when
         read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
-        when not known)."""
+        when not known), and per term (the direct light, the bounces) direct_rays, bounce_rays,
+        direct_error, bounce_error (relative to the whole transport, their squares adding up to
+        estimated_error's; None for joined parts), direct_seconds and bounce_seconds."""
         st = _desc("prt_bake_stats")
         _check(lib.prt_transport_stats(self._ptr, st))
         out = {"type": _enum_name("type", st.type)}
@@ -67,6 +70,9 @@ class Transport:
             out["target_error"] = None
         if out["bounce_tail"] < 0:
             out["bounce_tail"] = None
+        for name in ("direct_error", "bounce_error"):
+            if out[name] < 0:
+                out[name] = None
         return out
 
     @classmethod
