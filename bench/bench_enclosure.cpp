@@ -3,10 +3,6 @@
 // in a child process (its own time and peak RSS). Only prt.h's public calls, so the same file
 // builds against an older libprt for a before/after table in one run.
 // Usage: bench_enclosure [samples] [rings]   (default 2048 directions, 68 rings: 9,281 vertices)
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "child.hpp"
 #include "prt.h"
 
 namespace {
@@ -68,57 +65,47 @@ struct Result {
 };
 
 Result run_child(const Mesh& m, const Bake& b) {
-  int fd[2];
-  if (pipe(fd) != 0) std::exit(1);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
-    prt_context* ctx = nullptr;
-    prt_scene* scene = nullptr;
-    prt_mesh_desc md = {sizeof md};
-    md.positions = m.positions.data();
-    md.normals = m.normals.data();
-    md.vertex_count = m.positions.size() / 3;
-    md.indices = m.indices.data();
-    md.triangle_count = m.indices.size() / 3;
-    const float rho[3] = {b.albedo, b.albedo, b.albedo};
-    if (prt_context_create(nullptr, &ctx) != PRT_OK || prt_scene_create(ctx, &scene) != PRT_OK ||
-        prt_scene_add_mesh(scene, &md, nullptr) != PRT_OK || prt_scene_commit(scene) != PRT_OK) {
-      std::fprintf(stderr, "bench_enclosure: %s\n", prt_last_error(ctx));
-      _exit(1);
-    }
-    prt_bake_desc d = {sizeof d};
-    d.order = 2;
-    d.type = b.type;
-    d.samples = b.samples;
-    d.bounces = b.bounces;
-    d.target_error = b.target_error;
-    d.seed = 1;
-    std::memcpy(d.albedo, rho, sizeof rho);
-    prt_transport* t = nullptr;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (prt_bake(scene, &d, &t) != PRT_OK) {
-      std::fprintf(stderr, "bench_enclosure: %s: %s\n", b.label, prt_last_error(ctx));
-      _exit(1);
-    }
-    Result r;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    prt_bake_stats s = {sizeof s};
-    prt_transport_stats(t, &s);
-    r.error = s.estimated_error, r.tail = s.bounce_tail, r.rays = s.rays, r.bounces = s.bounces;
-    struct rusage u;
-    getrusage(RUSAGE_SELF, &u);
-    r.peak_kb = u.ru_maxrss;
-    r.ok = true;
-    if (write(fd[1], &r, sizeof r) != ssize_t(sizeof r)) _exit(1);
-    _exit(0);
-  }
-  close(fd[1]);
   Result r;
-  if (read(fd[0], &r, sizeof r) != ssize_t(sizeof r)) r.ok = false;
-  close(fd[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  long peak_kb = 0;
+  r.ok = prt_bench::in_child(
+      [&] {
+        prt_context* ctx = nullptr;
+        prt_scene* scene = nullptr;
+        prt_mesh_desc md = {sizeof md};
+        md.positions = m.positions.data();
+        md.normals = m.normals.data();
+        md.vertex_count = m.positions.size() / 3;
+        md.indices = m.indices.data();
+        md.triangle_count = m.indices.size() / 3;
+        if (prt_context_create(nullptr, &ctx) != PRT_OK || prt_scene_create(ctx, &scene) != PRT_OK ||
+            prt_scene_add_mesh(scene, &md, nullptr) != PRT_OK || prt_scene_commit(scene) != PRT_OK) {
+          std::fprintf(stderr, "bench_enclosure: %s\n", prt_last_error(ctx));
+          _exit(1);
+        }
+        prt_bake_desc d = {sizeof d};
+        d.order = 2;
+        d.type = b.type;
+        d.samples = b.samples;
+        d.bounces = b.bounces;
+        d.target_error = b.target_error;
+        d.seed = 1;
+        d.albedo[0] = d.albedo[1] = d.albedo[2] = b.albedo;
+        prt_transport* t = nullptr;
+        const auto t0 = std::chrono::steady_clock::now();
+        if (prt_bake(scene, &d, &t) != PRT_OK) {
+          std::fprintf(stderr, "bench_enclosure: %s: %s\n", b.label, prt_last_error(ctx));
+          _exit(1);
+        }
+        Result c;
+        c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        prt_bake_stats s = {sizeof s};
+        prt_transport_stats(t, &s);
+        c.error = s.estimated_error, c.tail = s.bounce_tail, c.rays = s.rays, c.bounces = s.bounces;
+        c.ok = true;
+        return c;
+      },
+      &r, &peak_kb);
+  r.peak_kb = peak_kb;
   return r;
 }
 

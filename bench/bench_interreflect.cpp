@@ -4,10 +4,6 @@
 // gather alone (compute::Engine::gather on resident hits) as hits per second beside the
 // machine's memory bandwidth, measured in the same run by a STREAM-like copy.
 // Usage: bench_interreflect [samples] [mesh...]
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "child.hpp"
 #include "compute/engine.hpp"
 #include "context/context.hpp"
 #include "prt.h"
@@ -28,47 +25,34 @@ struct Run {
   long peak_kb = 0;
 };
 
-// In a child: load, commit, bake with B bounces; report time and peak RSS through a pipe.
+// In a child: load, commit, bake with B bounces; its time and peak RSS.
 Run run_child(const std::string& mesh, int bounces, uint32_t samples) {
-  int fd[2];
-  if (pipe(fd) != 0) std::exit(1);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
-    prt_context* ctx = nullptr;
-    prt_scene* scene = nullptr;
-    if (prt_context_create(nullptr, &ctx) != PRT_OK || prt_scene_create(ctx, &scene) != PRT_OK ||
-        prt_scene_load_mesh(scene, mesh.c_str(), nullptr) != PRT_OK || prt_scene_commit(scene) != PRT_OK) {
-      std::fprintf(stderr, "bench_interreflect: %s\n", prt_last_error(ctx));
-      _exit(1);
-    }
-    prt_bake_desc d = {sizeof d};
-    d.order = 2;
-    d.type = PRT_TRANSPORT_INTERREFLECTED;
-    d.bounces = bounces;
-    d.samples = samples;
-    d.albedo[0] = d.albedo[1] = d.albedo[2] = 0.8f;
-    prt_transport* t = nullptr;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (prt_bake(scene, &d, &t) != PRT_OK) {
-      std::fprintf(stderr, "bench_interreflect: %s\n", prt_last_error(ctx));
-      _exit(1);
-    }
-    Run r;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    r.peak_kb = ru.ru_maxrss;
-    if (write(fd[1], &r, sizeof r) != sizeof r) _exit(1);
-    _exit(0);
-  }
-  close(fd[1]);
   Run r;
-  const bool ok = read(fd[0], &r, sizeof r) == sizeof r;
-  close(fd[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) std::exit(1);
+  const bool ok = prt_bench::in_child(
+      [&] {
+        prt_context* ctx = nullptr;
+        prt_scene* scene = nullptr;
+        if (prt_context_create(nullptr, &ctx) != PRT_OK || prt_scene_create(ctx, &scene) != PRT_OK ||
+            prt_scene_load_mesh(scene, mesh.c_str(), nullptr) != PRT_OK || prt_scene_commit(scene) != PRT_OK) {
+          std::fprintf(stderr, "bench_interreflect: %s\n", prt_last_error(ctx));
+          _exit(1);
+        }
+        prt_bake_desc d = {sizeof d};
+        d.order = 2;
+        d.type = PRT_TRANSPORT_INTERREFLECTED;
+        d.bounces = bounces;
+        d.samples = samples;
+        d.albedo[0] = d.albedo[1] = d.albedo[2] = 0.8f;
+        prt_transport* t = nullptr;
+        const auto t0 = std::chrono::steady_clock::now();
+        if (prt_bake(scene, &d, &t) != PRT_OK) {
+          std::fprintf(stderr, "bench_interreflect: %s\n", prt_last_error(ctx));
+          _exit(1);
+        }
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      },
+      &r.seconds, &r.peak_kb);
+  if (!ok) std::exit(1);
   return r;
 }
 

@@ -8,9 +8,11 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <tuple>
 
 #include "homework/failure.hpp"
 #include "homework/order.hpp"
+#include "homework/text.hpp"
 #include "homework/transport_txt.hpp"
 
 namespace prt::homework {
@@ -104,17 +106,17 @@ class Stages {
   }
   void check(prt_status s) { homework::check(ctx_, s); }
 
-  // The context's warnings of the last call; with ringing false, all but the ringing one.
-  std::vector<std::string> context_warnings(bool keep_ringing = true) {
+  // The context's warnings of the last call, each with its kind.
+  std::vector<std::pair<prt_warning_kind, std::string>> context_warnings() {
     size_t n = 0;
     check(prt_context_warning_count(ctx_, &n));
-    std::vector<std::string> out;
+    std::vector<std::pair<prt_warning_kind, std::string>> out;
     for (size_t i = 0; i < n; ++i) {
       const char* w = nullptr;
       prt_warning_kind kind = PRT_WARNING_OTHER;
       check(prt_context_warning(ctx_, i, &w));
       check(prt_context_warning_kind(ctx_, i, &kind));
-      if (keep_ringing || kind != PRT_WARNING_RINGING) out.push_back(w);
+      out.emplace_back(kind, w);
     }
     return out;
   }
@@ -129,9 +131,7 @@ class Stages {
       auto e = std::make_unique<Extra>();
       e->option = o;
       e->path = o == kReport ? s.report : s.gltf;
-      const size_t slash = e->path.find_last_of('/');
-      e->folder = slash == std::string::npos ? "." : slash == 0 ? "/" : e->path.substr(0, slash);
-      e->name = slash == std::string::npos ? e->path : e->path.substr(slash + 1);
+      std::tie(e->folder, e->name) = split_path(e->path);
       check(prt_output_set_create(ctx_, e->folder.c_str(), &e->own));
       extras_.push_back(std::move(e));
     }
@@ -147,19 +147,14 @@ class Stages {
     p_.project.order = order;
     job_.light.assign(3 * size_t(prt_sh_count(order)), 0.0);
     check(prt_env_project_file(ctx_, p_.env.c_str(), &p_.project, job_.light.data()));
-    std::vector<std::string> warnings = context_warnings(false);
+    std::vector<std::string> warnings;
+    for (const auto& [kind, w] : context_warnings())
+      if (kind != PRT_WARNING_RINGING) warnings.push_back(w);
     const Settings& s = job_.settings;
     check(prt_light_window(ctx_, order, s.window, s.window_width, job_.light.data(), nullptr, &r_.window_parameter));
-    size_t n = 0;
-    check(prt_context_warning_count(ctx_, &n));
-    for (size_t i = 0; i < n; ++i) {
-      const char* w = nullptr;
-      prt_warning_kind kind = PRT_WARNING_OTHER;
-      check(prt_context_warning(ctx_, i, &w));
-      check(prt_context_warning_kind(ctx_, i, &kind));
+    for (const auto& [kind, w] : context_warnings())
       if (kind == PRT_WARNING_RINGING)
-        warnings.push_back(std::string(w) + (s.window == PRT_WINDOW_NONE ? " (" + window_hint(s.spelling) + ")" : ""));
-    }
+        warnings.push_back(w + (s.window == PRT_WINDOW_NONE ? " (" + window_hint(s.spelling) + ")" : ""));
     for (const std::string& w : warnings) say(PRT_HOMEWORK_MESSAGE_WARNING, w);
   }
 
@@ -264,7 +259,7 @@ class Stages {
     r_.bake_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // What the bake found (a target_error it could not reach within the cap), before the next
     // call clears it.
-    for (const std::string& w : context_warnings()) say(PRT_HOMEWORK_MESSAGE_WARNING, w);
+    for (const auto& [kind, w] : context_warnings()) say(PRT_HOMEWORK_MESSAGE_WARNING, w);
     // Radiance units for the binary file (albedo applied); the homework's files as it has them.
     if (!p_.texels) check(prt_transport_apply_albedo(h_.geometric, h_.scene, d.albedo, &h_.radiance));
     prt_transport* baked = p_.texels ? h_.radiance : h_.geometric;

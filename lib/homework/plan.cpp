@@ -9,18 +9,12 @@
 
 #include "homework/bake.hpp"
 #include "homework/failure.hpp"
+#include "homework/text.hpp"
 #include "homework/xml.hpp"
 
 namespace prt::homework {
 
 namespace {
-
-// The folder and file name of an output path ("report.json" is ./report.json).
-std::pair<std::string, std::string> split_path(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return {".", path};
-  return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
-}
 
 bool same_file(const std::string& a, const std::string& b) {
   const auto [fa, na] = split_path(a);

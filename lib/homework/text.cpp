@@ -34,6 +34,12 @@ bool parse_double(const char* b, const char* e, double* out) {
   return true;
 }
 
+std::pair<std::string, std::string> split_path(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return {".", path};
+  return {slash == 0 ? "/" : path.substr(0, slash), path.substr(slash + 1)};
+}
+
 std::string read_file(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) fail(PRT_ERROR_IO, path + ": cannot open: " + std::strerror(errno));

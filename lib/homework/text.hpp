@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 namespace prt::homework {
 
@@ -18,6 +19,9 @@ std::string in_quotes(const std::string& s);
 // The whole of [b, e) as a double (a leading '+' accepted); false when it is not all a number or
 // is out of double's range.
 bool parse_double(const char* b, const char* e, double* out);
+
+// The folder and file name of a path ("report.json" is ./report.json, "/x" is / and x).
+std::pair<std::string, std::string> split_path(const std::string& path);
 
 // The whole file; Failure PRT_ERROR_IO "<path>: cannot open: <reason>" or "cannot read".
 std::string read_file(const std::string& path);
