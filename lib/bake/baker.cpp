@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <thread>
 
@@ -376,23 +378,48 @@ void Baker::bounces() {
   if (!split_) {
     begin_bounces();
   } else {
-    // At most one more bounce-hit pass, at the N_b the pilot chose, from another stream.
-    if (bounce_final_n_ != bounce_n_) trace_bounce_hits(bounce_final_n_, kBouncePass + 1);
+    // The first bounce-hit pass, at the N_b the pilot chose, from another stream.
+    if (bounce_final_n_ != bounce_n_) trace_bounce_hits(bounce_final_n_, kBouncePass + 1), bounce_passes_ = 1;
     dvar_ = var_;
   }
   if (!gathering_) {
     bounce_tail_ = 0;
     return;
   }
-  series(false);
-  if (split_) {
-    // The bounces' variance, independent of the direct term's (their rays are others).
-    const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
-    for (size_t i = 0; i < count_; ++i)
-      for (size_t j = 0; j < row; ++j)
-        var_[i * row + j] += float(variance_of_mean(&bacc_[i * rows * row + j], row, rows));
-    std::vector<double>().swap(bacc_);
+  if (!split_) {
+    series(false);
+    return;
   }
+  // Separate budgets: the series, and while the bounces' variance is above its share (and the
+  // target not met), a pass of more directions (from the next stream; the rate fitted to the
+  // last two passes), the series redone from the direct term.
+  const std::vector<float> direct = data_, direct_src = src_;
+  double last_v = 0;
+  uint32_t last_n = 0;
+  for (;;) {
+    series(false);
+    const double vb = bounce_variance();
+    double total = 0, vd = 0;
+    for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], vd += double(var_[j]);
+    const double error = total > 0 ? std::sqrt((vd + vb) / total) : 0.0;
+    if (error + bounce_tail_ <= o_.target_error || vb <= bounce_share_ || bounce_passes_ >= kMaxBouncePasses) break;
+    double alpha = kBounceAlpha;
+    if (last_n > 0 && last_n < bounce_n_ && last_v > vb && vb > 0)
+      alpha = std::clamp(std::log(last_v / vb) / std::log(double(bounce_n_) / last_n), 0.5, 2.5);
+    const uint32_t n = next_bounce_n(bounce_n_, vb, alpha);
+    if (n <= bounce_n_) break;  // at the cap (samples, or the kept hits' budget)
+    last_v = vb, last_n = bounce_n_;
+    data_ = direct, src_ = direct_src;
+    bounces_done_ = 0, bounce_tail_ = -1;
+    trace_bounce_hits(n, kBouncePass + 1 + uint32_t(bounce_passes_));
+    ++bounce_passes_;
+  }
+  // The bounces' variance, independent of the direct term's (their rays are others).
+  const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
+  for (size_t i = 0; i < count_; ++i)
+    for (size_t j = 0; j < row; ++j)
+      var_[i * row + j] += float(variance_of_mean(&bacc_[i * rows * row + j], row, rows));
+  std::vector<double>().swap(bacc_);
 }
 
 void Baker::run() {

@@ -37,6 +37,11 @@ size_t hit_budget();
 // the split, so the bytes, must not depend on the machine.
 constexpr uint32_t kBouncePass = 64;
 constexpr double kBounceSampleCost = 2.0;
+// The bounces' variance against N_b, var ~ N_b^-alpha, from the pilot to the first pass (the
+// direct passes' first rate); later passes fit it. At most kMaxBouncePasses bounce-hit passes
+// after the pilot.
+constexpr double kBounceAlpha = 1.6;
+constexpr int kMaxBouncePasses = 3;
 
 // The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
 inline double variance_of_mean(const double* x, size_t stride, size_t r) {
@@ -166,6 +171,11 @@ class Baker {
   // each vertex's replicate sums over the bounces (bacc_): their covariance included.
   double bounce_variance() const;
   std::vector<uint32_t> allocate(double alpha) const;
+  // Separate budgets: N_b for the bounces' variance share from variance v at n directions and
+  // the rate alpha (at least n, at most the cap and bounce_hit_cap()).
+  uint32_t next_bounce_n(uint32_t n, double v, double alpha) const;
+  // The most directions per vertex whose hits fit the kept hits' budget.
+  uint32_t bounce_hit_cap() const;
 
   prt_scene& s_;
   const BakeOptions& o_;
@@ -225,6 +235,9 @@ class Baker {
   double direct_target_ = 0;
   uint32_t bounce_n_ = 0, bounce_pass_ = 0;  // separate budgets: the kept hits' directions and stream
   uint32_t bounce_final_n_ = 0;              // separate budgets: N_b, the pilot's choice
+  double bounce_share_ = 0;                  // separate budgets: the bounces' share of the variance budget
+  double bounce_hits_per_sample_ = 0;        // separate budgets: the pilot's hits per direction and vertex
+  int bounce_passes_ = 0;                    // separate budgets: bounce-hit passes after the pilot
   std::vector<double> bacc_;  // separate budgets: [vertex - base][replicate][row] sums over the bounces
   std::vector<float> dvar_;   // var_ of the direct term alone
   double direct_seconds_ = 0, bounce_seconds_ = 0;

@@ -81,17 +81,44 @@ void Baker::bounce_pilot() {
   const double vb_share = v - vd_share;
   direct_target_ = t2d > 0 ? std::sqrt(vd_share / t2d) : 0.0;
   direct_target_set_ = true;
-  // N_b from the pilot's variance at n0 (var ~ 1/N: the cosine sampler's strata converge at
-  // least as fast), aimed 10% below its share as allocate() aims.
-  uint32_t nb = n0;
-  if (vb > 0) {
-    const double want = vb_share > 0 ? double(n0) * vb / (0.81 * vb_share) : double(o_.samples);
-    const uint64_t granule = 8 * kReplicates;
-    uint64_t q = (uint64_t(std::ceil(std::min(want, double(o_.samples)) - 1e-9)) + granule - 1) / granule * granule;
-    q = std::min<uint64_t>(q, o_.samples);
-    nb = std::max(n0, effective_samples(bounce_o_.sampler, uint32_t(q)));
-  }
-  bounce_final_n_ = nb;
+  // N_b from the pilot's variance at n0, var ~ N^-alpha with the direct passes' first rate
+  // (1.6: the bounce integrand, T_(b-1) at the hits and 0 through the openings, has the
+  // visibility's edges; bounces() fits the rate if a second pass is needed), aimed 10% below
+  // the share as allocate() aims.
+  bounce_share_ = vb_share;
+  bounce_hits_per_sample_ = 0;
+  size_t drawn = 0;
+  uint64_t hits = 0;
+  for (size_t i = 0; i < count_; ++i)
+    if (samples_[i] > 0) ++drawn, hits += hit_count_[i];
+  if (drawn > 0) bounce_hits_per_sample_ = double(hits) / (double(drawn) * double(n0));
+  bounce_final_n_ = next_bounce_n(n0, vb, kBounceAlpha);
+}
+
+uint32_t Baker::next_bounce_n(uint32_t n, double v, double alpha) const {
+  if (!(v > 0)) return n;
+  double want = bounce_share_ > 0 ? double(n) * std::pow(v / (0.81 * bounce_share_), 1.0 / alpha) : double(o_.samples);
+  want = std::min(want, double(o_.samples));
+  // The kept hits must fit their budget (bake.hpp): past it every bounce would trace its rays
+  // again. N_b stops where the pilot's hits per direction say they would not fit.
+  const uint32_t cap = bounce_hit_cap();
+  want = std::min(want, double(cap));
+  const uint64_t granule = 8 * kReplicates;
+  uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
+  q = std::min<uint64_t>(q, std::min<uint64_t>(o_.samples, cap));
+  return std::max(n, effective_samples(bounce_o_.sampler, uint32_t(q)));
+}
+
+uint32_t Baker::bounce_hit_cap() const {
+  size_t drawn = 0;
+  for (size_t i = 0; i < count_; ++i) drawn += samples_[i] > 0;
+  if (drawn == 0 || !(bounce_hits_per_sample_ > 0)) return o_.samples;
+  // 90% of the budget, for the row ends and a vertex's share above the mean.
+  const double per_direction = double(drawn) * bounce_hits_per_sample_ * double(sizeof(FirstHit));
+  const double n = 0.9 * double(hit_budget()) / per_direction;
+  const uint64_t granule = 8 * kReplicates;
+  const uint64_t q = std::max<uint64_t>(granule, uint64_t(n) / granule * granule);
+  return uint32_t(std::min<uint64_t>(q, o_.samples));
 }
 
 }  // namespace prt::bake_detail
