@@ -235,20 +235,24 @@ void Baker::begin_bounces() {
 void Baker::series(bool pilot) {
   const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
   if (split_) bacc_.assign(count_ * rows * row, 0.0);
-  double last_change = 0;  // the relative RMS of the previous bounce's contribution
+  // The relative RMS of the previous two bounces' contributions.
+  double last_change = 0, change_before = 0;
   for (int b = 1; b <= o_.bounces; ++b) {
     const double change = bounce(src_.data(), b);  // src_ is every vertex's: the Baker covers the scene
     bounces_done_ = b;
-    // The series' tail, extrapolated geometrically from the last two bounces: with r =
-    // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
+    // The series' tail, extrapolated geometrically: with the ratio r < 1 per bounce, the bounces
+    // after b add about c_b r / (1 - r) (relative RMS). r is taken over the last two bounces,
+    // r = sqrt(c_b / c_(b-2)), from the third on: two surfaces that light each other alternately
+    // (a part seen only from another) make c_b / c_(b-1) swing about r, and one step's ratio
+    // above 1 would call a converging series divergent.
     double total = 0, var = 0;
     for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], var += double(var_[j]);
     const double c_b = total > 0 ? std::sqrt(change / total) : 0.0;
     if (b >= 2 && last_change > 0) {
-      const double r = c_b / last_change;
+      const double r = b >= 3 && change_before > 0 ? std::sqrt(c_b / change_before) : c_b / last_change;
       bounce_tail_ = r < 1 ? c_b * r / (1 - r) : INFINITY;
     }
-    last_change = c_b;
+    change_before = last_change, last_change = c_b;
     if (c_b == 0) {
       bounce_tail_ = 0;  // nothing more to carry
       if (o_.auto_bounces) break;

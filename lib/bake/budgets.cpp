@@ -115,7 +115,7 @@ uint32_t Baker::bounce_hit_cap() const {
   if (drawn == 0 || !(bounce_hits_per_sample_ > 0)) return o_.samples;
   // 90% of the budget, for the row ends and a vertex's share above the mean.
   const double per_direction = double(drawn) * bounce_hits_per_sample_ * double(sizeof(FirstHit));
-  const double n = 0.9 * double(hit_budget()) / per_direction;
+  const double n = 0.9 * double(kMaxStoredHitBytes) / per_direction;  // not the test hook: the same N_b with kept or re-traced hits
   const uint64_t granule = 8 * kReplicates;
   const uint64_t q = std::max<uint64_t>(granule, uint64_t(n) / granule * granule);
   return uint32_t(std::min<uint64_t>(q, o_.samples));
