@@ -248,7 +248,8 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
                                          std::to_string(d.first_vertex) + " and " + std::to_string(d.vertex_count) + ")");
   if (s.corner_uv[td.uv_set].empty())
     fail(PRT_ERROR_BAD_INPUT, "no mesh of the scene has UV set " + std::to_string(td.uv_set) +
-                                  " (OBJ vt, glTF TEXCOORD_" + std::to_string(td.uv_set) + ", prt_mesh_desc.uv)");
+                                  (td.uv_set == 0 ? " (OBJ vt, glTF TEXCOORD_0, prt_mesh_desc.uv)"
+                                                  : " (glTF TEXCOORD_1; OBJ files and prt_mesh_desc.uv have set 0 only)"));
   {
     // The bake's own errors first, as prt_bake gives them; its warnings come from the bake below.
     const size_t before = s.ctx->warnings.size();

@@ -114,3 +114,52 @@ def test_a_gltf_texcoord_is_the_uv_set(tmp_path):
     _, coverage = s.bake_texels(8, 8, type="unshadowed", gutter=0)
     assert (coverage[:4, :4] == 1).all()  # the image's top-left quarter: rows 0..3
     assert coverage.sum() == 16
+
+
+def _textured_floor_trimesh(trimesh):
+    """The floor of floor() as a trimesh.Trimesh with TextureVisuals (uv = (x, y)), no material."""
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float64)
+    return trimesh.Trimesh(p, [[0, 1, 2], [0, 2, 3]], process=False,
+                           visual=trimesh.visual.TextureVisuals(uv=p[:, :2]))
+
+
+def test_a_trimesh_with_uvs_bakes_texels_as_add_mesh_uv(ctx):
+    # Issue 27, item 2. Before: add_trimesh dropped TextureVisuals.uv, and the texel bake failed
+    # with "no mesh of the scene has UV set 0".
+    trimesh = pytest.importorskip("trimesh", reason="trimesh is optional (pip install trimesh)")
+    mesh = _textured_floor_trimesh(trimesh)
+    scene = prt.Scene.from_trimesh(ctx, mesh, albedo=1.0)
+    reference = prt.Scene(ctx)
+    reference.add_mesh(mesh.vertices, mesh.faces, albedo=1.0, uv=mesh.visual.uv)
+    reference.commit()
+    got = scene.bake_texels(8, 8, type="unshadowed")
+    want = reference.bake_texels(8, 8, type="unshadowed")
+    assert got.texels.tobytes() == want.texels.tobytes() and got.coverage.tobytes() == want.coverage.tobytes()
+    assert (got.coverage == 1).sum() > 0
+
+
+def test_a_trimesh_scene_with_a_texture_and_a_transform_needs_no_dump(ctx, monkeypatch):
+    # Issue 27, item 2: Scene.dump() copies each geometry, and copying a textured material needs
+    # PIL (and other trimesh calls scipy), which `pip install trimesh` does not bring: a
+    # from_trimesh of such a trimesh.Scene failed inside trimesh. The binding places the
+    # geometries itself, as trimesh's apply_transform would (a reflection reverses the winding).
+    trimesh = pytest.importorskip("trimesh", reason="trimesh is optional (pip install trimesh)")
+    mesh = _textured_floor_trimesh(trimesh)
+    shift = np.diag([-1.0, 1, 1, 1])
+    shift[:3, 3] = (3, 0, 0)
+    tscene = trimesh.Scene()
+    tscene.add_geometry(mesh, transform=shift)
+    monkeypatch.setattr(type(tscene), "dump", lambda *a, **k: pytest.fail("Scene.dump() was called"))
+    scene = prt.Scene.from_trimesh(ctx, tscene, albedo=1.0)
+    d = scene.data
+    np.testing.assert_array_equal(d.positions, trimesh.transformations.transform_points(mesh.vertices, shift).astype(np.float32))
+    np.testing.assert_array_equal(d.corners, np.fliplr(mesh.faces))  # the winding of a reflection, reversed
+    np.testing.assert_allclose(d.normals, np.tile([0, 0, 1], (4, 1)), atol=1e-7)  # still facing up
+    texels, coverage = scene.bake_texels(8, 8, type="unshadowed")
+    assert (coverage == 1).sum() > 0
+
+
+def test_uv_set_1_on_an_obj_does_not_tie_obj_to_set_1(bunny):
+    # Issue 27, item 3. Before: "no mesh of the scene has UV set 1 (OBJ vt, glTF TEXCOORD_1, ...)".
+    with pytest.raises(prt.Error, match=r"UV set 1 \(glTF TEXCOORD_1; OBJ files and add_mesh\(uv=\) have set 0 only\)"):
+        bunny.bake_texels(8, 8, uv=1, samples=4)

@@ -12,7 +12,8 @@ The friendlier prt.xml -> files pipeline is in prt.homework.
 """
 from ._context import (Context, ImageWarning, PilotWarning, RayOffsetWarning, RingingWarning, TargetErrorWarning,
                        TexelsWarning, Warning, devices)
-from ._ffi import MAX_ORDER, STATUS, VERSION, Error, ffi, header_path, lib, library_path
+from ._ffi import (MAX_ORDER, STATUS, VERSION, Error, FileNotFoundError, InvalidArgumentError, OSError, OutOfMemoryError,
+                   PermissionError, ffi, header_path, lib, library_path)
 from ._ffi import STATUS as _STATUS
 from ._homework_api import HomeworkScene, read_homework_scene
 from ._images import light_bands, light_range
@@ -36,7 +37,8 @@ def version():
     return VERSION
 
 
-__all__ = ["BakeShard", "Context", "Error", "HomeworkScene", "ImageWarning", "PilotWarning", "RayOffsetWarning", "RingingWarning", "TargetErrorWarning", "TexelsWarning", "Warning", "output_write", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "TexelTransport", "Transport",
+__all__ = ["BakeShard", "Context", "Error", "FileNotFoundError", "InvalidArgumentError", "OSError", "OutOfMemoryError",
+           "PermissionError", "HomeworkScene", "ImageWarning", "PilotWarning", "RayOffsetWarning", "RingingWarning", "TargetErrorWarning", "TexelsWarning", "Warning", "output_write", "MAX_ORDER", "OutputSet", "remove_temporaries", "STATUS", "Scene", "SceneData", "TexelTransport", "Transport",
            "VERSION", "devices", "light_bands", "light_format", "light_range", "light_read", "light_write", "read_homework_scene",
            "rotation_axis_angle", "sh_count", "sh_eval", "sh_rotate", "sh_rotation_blocks",
            "sh_rotation_matrix", "version", "homework"] + sorted(_STATUS)

@@ -129,13 +129,13 @@ class Context:
 
     # --- environment projection: each returns ((order+1)^2, 3) float64, out[k, c] = L_k of c.
 
-    def _project(self, call, arg, order, layout, ldr, precision, window="none", window_width=0.0):
+    def _project(self, call, arg, order, layout, ldr, precision, window="none", window_width=0.0, path=None):
         desc = _desc("prt_project_desc", order=_order(order), layout=_enum("layout", layout),
                      ldr=_enum("ldr", ldr), precision=_enum("precision", precision),
                      window=_enum("window", window), window_width=_width(window_width))
         out = np.empty((max(lib.prt_sh_count(desc.order), 1), 3), np.float64)
         with self._lock:
-            _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self)
+            _check(call(self._ptr, arg, desc, ffi.from_buffer("double[]", out)), self, path)
             found = self._warnings()
         for w in found:  # the library's warnings (a lat-long that is not 2:1, ringing), as Python warnings
             warnings.warn(w, w.category, stacklevel=3)
@@ -163,7 +163,7 @@ class Context:
                      window_width=0.0):
         """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
         return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision, window,
-                             window_width)
+                             window_width, path)
 
     def project_cube(self, faces, order=2, layout="gl", precision="float", ldr=None, window="none",
                      window_width=0.0):

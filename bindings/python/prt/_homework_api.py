@@ -86,10 +86,10 @@ def read_homework_scene(ctx, path):
     """prt_homework_scene_read: the homework's nori scene file. ctx may be None."""
     out = _desc("prt_homework_scene")
     if ctx is None:
-        _check(lib.prt_homework_scene_read(ffi.NULL, _path(path), out))
+        _check(lib.prt_homework_scene_read(ffi.NULL, _path(path), out), path=path)
     else:
         with ctx._lock:
-            _check(lib.prt_homework_scene_read(ctx._ptr, _path(path), out), ctx)
+            _check(lib.prt_homework_scene_read(ctx._ptr, _path(path), out), ctx, path)
     return HomeworkScene(
         type=_enum_name("type", out.type),
         bounce=out.bounce, sample_count=out.sample_count,

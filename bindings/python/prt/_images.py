@@ -6,7 +6,7 @@ light_range. (Context.light_window and the projections themselves are Context me
 """
 import numpy as np
 
-from ._ffi import _check, _enum, _pointer, ffi, lib
+from ._ffi import _check, _enum, _pointer, _real, ffi, lib
 
 _LDR_TABLES = {}
 
@@ -67,7 +67,7 @@ def _image(a, name, ldr=None):
 
 def _light_array(light):
     """A C-contiguous float64 copy of a ((order+1)^2, 3) light and its order."""
-    arr = np.array(light, np.float64, order="C", copy=True)
+    arr = np.array(_real(light, "light"), np.float64, order="C", copy=True)
     if arr.ndim != 2 or arr.shape[1] != 3:
         raise ValueError("light must have shape ((order+1)^2, 3), got %s" % (arr.shape,))
     order = int(round(np.sqrt(arr.shape[0]))) - 1

@@ -6,13 +6,13 @@ import os
 
 import numpy as np
 
-from ._ffi import MAX_ORDER, _check, _order, _path, ffi, lib
+from ._ffi import MAX_ORDER, _check, _order, _path, _real, ffi, lib
 from ._sh import sh_count
 
 
 def _coefficients(rgb, order=None):
     """rgb as a C-contiguous float64 ((order+1)^2, 3) array; order inferred when None."""
-    arr = np.ascontiguousarray(rgb, dtype=np.float64)
+    arr = np.ascontiguousarray(_real(rgb, "coefficients"), dtype=np.float64)
     if arr.ndim == 1 and arr.size % 3 == 0:
         arr = arr.reshape(-1, 3)
     if arr.ndim != 2 or arr.shape[1] != 3:
@@ -130,8 +130,8 @@ def light_read(ctx, path):
     order = ffi.new("int *")
     args = (_path(path), ffi.from_buffer("double[]", buf), buf.size, order)
     if ctx is None:
-        _check(lib.prt_light_read(ffi.NULL, *args))
+        _check(lib.prt_light_read(ffi.NULL, *args), path=path)
     else:
         with ctx._lock:
-            _check(lib.prt_light_read(ctx._ptr, *args), ctx)
+            _check(lib.prt_light_read(ctx._ptr, *args), ctx, path)
     return buf[:sh_count(order[0])], order[0]

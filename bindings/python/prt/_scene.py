@@ -10,8 +10,8 @@ import numpy as np
 
 from ._bake_settings import bake_desc, bake_desc_of_fields
 from ._context import Context, TexelsWarning
-from ._ffi import Error, _check, _desc, _path, _pointer, _view, ffi, lib
-from ._mesh import _albedo_rows, _rows, _trimesh_arrays, _triangles
+from ._ffi import Error, _check, _desc, _path, _pointer, _real, _view, ffi, lib
+from ._mesh import _albedo_rows, _rows, _trimesh_arrays, _trimesh_parts, _triangles
 from ._texels import TexelTransport, texel_desc
 from ._transport import Transport
 
@@ -81,7 +81,7 @@ class Scene:
             desc.albedo = _pointer("float", alb)
             keep.append(alb)
         if uv is not None:
-            tex = np.ascontiguousarray(uv, np.float32)
+            tex = np.ascontiguousarray(_real(uv, "uv"), np.float32)
             if tex.shape != (n, 2):
                 raise ValueError("uv must be (%d, 2), one (u, v) per vertex, not %r" % (n, tex.shape))
             desc.uv = _pointer("float", tex)
@@ -103,12 +103,12 @@ class Scene:
         first = ffi.new("uint32_t *")
         if asset_root is None:
             with self.context._lock:
-                _check(lib.prt_scene_load_mesh(self._ptr, _path(path), first), self.context)
+                _check(lib.prt_scene_load_mesh(self._ptr, _path(path), first), self.context, path)
             return first[0]
         root = ffi.new("char[]", _path(asset_root))
         desc = _desc("prt_mesh_load_desc", asset_root=root)
         with self.context._lock:
-            _check(lib.prt_scene_load_mesh_with(self._ptr, _path(path), desc, first), self.context)
+            _check(lib.prt_scene_load_mesh_with(self._ptr, _path(path), desc, first), self.context, path)
         del root  # the string the descriptor points to lived until here
         return first[0]
 
@@ -130,16 +130,10 @@ class Scene:
         normals=True passes trimesh's vertex normals; False lets prt compute area-weighted ones
         as load_mesh does. Note trimesh merges vertices on load unless process=False, so its
         vertex order is not prt's load_mesh order. Returns the first vertex index."""
-        if hasattr(mesh, "vertices") and hasattr(mesh, "faces"):
-            parts = [mesh]
-        elif hasattr(mesh, "dump"):
-            parts = list(mesh.dump())
-        else:
-            raise TypeError("expected a trimesh.Trimesh or trimesh.Scene, not %r" % type(mesh).__name__)
         first = None
-        for part in parts:
-            positions, faces, nrm, colours = _trimesh_arrays(part, normals, albedo is None)
-            f = self.add_mesh(positions, faces, normals=nrm, albedo=colours if albedo is None else albedo)
+        for part, transform in _trimesh_parts(mesh):
+            positions, faces, nrm, colours, uv = _trimesh_arrays(part, normals, albedo is None, transform)
+            f = self.add_mesh(positions, faces, normals=nrm, albedo=colours if albedo is None else albedo, uv=uv)
             first = f if first is None else first
         return first if first is not None else self.vertex_count
 

@@ -4,19 +4,19 @@ blocks or one dense matrix, and sh_rotate (prt_sh_rotate) along any axis of an a
 """
 import numpy as np
 
-from ._ffi import _check, _order, ffi, lib
+from ._ffi import _check, _index, _order, _real, ffi, lib
 
 
 def sh_count(order):
     """(order+1)^2, or 0 when order is outside [0, MAX_ORDER]."""
-    return lib.prt_sh_count(_order(order))
+    return lib.prt_sh_count(_index("order", order))
 
 
 def sh_eval(order, direction):
     """prt_sh_eval: the (order+1)^2 real SH basis functions (conventions §1) at a direction (3,)
     -> ((order+1)^2,), or at each row of an (n, 3) array -> (n, (order+1)^2). float64."""
     order = _order(order)
-    d = np.asarray(direction, np.float64)
+    d = _real(direction, "direction", np.float64)
     if d.shape[-1:] != (3,) or d.ndim > 2:
         raise ValueError("direction must have shape (3,) or (n, 3), got %s" % (d.shape,))
     rows = d.reshape(-1, 3)
@@ -75,7 +75,7 @@ def sh_rotate(coefficients, rotation, axis=0):
     """prt_sh_rotate: rotates SH coefficients along `axis` by R (L' = M(R) L): axis 0 for a
     ((order+1)^2, 3) light, -1 for a transport's (vertices, channels, (order+1)^2) data. One C
     call over every other axis as its channels; returns a new float64 array."""
-    c = np.asarray(coefficients, np.float64)
+    c = _real(coefficients, "coefficients", np.float64)
     moved = np.moveaxis(c, axis, 0)
     n = moved.shape[0]
     order = int(round(np.sqrt(n))) - 1

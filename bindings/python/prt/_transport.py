@@ -5,7 +5,7 @@ light. (Texel bakes are its subclass TexelTransport, in _texels.)
 """
 import numpy as np
 
-from ._ffi import Error, _check, _desc, _enum, _enum_name, _path, _view, ffi, lib
+from ._ffi import Error, _check, _desc, _enum, _enum_name, _path, _real, _view, ffi, lib
 from ._images import _light_array
 
 
@@ -157,10 +157,10 @@ class Transport:
         """prt_transport_read: a .prtt file, every field validated. ctx may be None."""
         out = ffi.new("prt_transport **")
         if ctx is None:
-            _check(lib.prt_transport_read(ffi.NULL, _path(path), out))
+            _check(lib.prt_transport_read(ffi.NULL, _path(path), out), path=path)
         else:
             with ctx._lock:
-                _check(lib.prt_transport_read(ctx._ptr, _path(path), out), ctx)
+                _check(lib.prt_transport_read(ctx._ptr, _path(path), out), ctx, path)
         return cls._adopt(out[0])
 
     @classmethod
@@ -186,10 +186,10 @@ class Transport:
         attribute and channel validated. ctx may be None."""
         out = ffi.new("prt_transport **")
         if ctx is None:
-            _check(lib.prt_transport_read_exr(ffi.NULL, _path(path), out))
+            _check(lib.prt_transport_read_exr(ffi.NULL, _path(path), out), path=path)
         else:
             with ctx._lock:
-                _check(lib.prt_transport_read_exr(ctx._ptr, _path(path), out), ctx)
+                _check(lib.prt_transport_read_exr(ctx._ptr, _path(path), out), ctx, path)
         from ._texels import TexelTransport  # a subclass of this one: imported when called
         return TexelTransport._adopt(out[0])
 
@@ -202,7 +202,7 @@ class Transport:
         ctx = scene.context
         out = ffi.new("prt_transport **")
         with ctx._lock:
-            _check(lib.prt_transport_read_homework(ctx._ptr, _path(path), scene._ptr, out), ctx)
+            _check(lib.prt_transport_read_homework(ctx._ptr, _path(path), scene._ptr, out), ctx, path)
         return cls._adopt(out[0])
 
     def write_homework(self, scene, path):
@@ -229,9 +229,15 @@ class Transport:
         only: apply_albedo a geometric transport first)."""
         if self.units != "radiance":
             raise ValueError("radiance() needs a radiance-units transport; call apply_albedo(scene) first")
-        light = np.asarray(light, np.float64)
+        light = _real(light, "light", np.float64)
         if light.shape != (self.coefficient_count, 3):
-            raise ValueError("light must have shape (%d, 3), got %s" % (self.coefficient_count, light.shape))
+            k = light.shape[0] if light.ndim == 2 else None
+            given = ("a light of order %d" % (round(k ** 0.5) - 1) if k and round(k ** 0.5) ** 2 == k
+                     else "shape %s" % (light.shape,))
+            raise ValueError("light must have shape (%d, 3) for this order-%d transport, got %s, %s: project "
+                             "the light at order=%d (or slice light[:%d] of a higher order's)" % (
+                                 self.coefficient_count, self.order, light.shape, given, self.order,
+                                 self.coefficient_count))
         t = self.data.astype(np.float64)
         if self.channels == 1:
             return t[:, 0, :] @ light
