@@ -6,8 +6,9 @@
 //             renormalised; where the file has none, or a zero/non-finite one, the
 //             area-weighted normal of the file vertex (below);
 //   albedo:   the corner's face material Kd (OBJ, usemtl + mtllib; a face without one gets 1,
-//             with a warning), or the vertex colour (PLY, COFF; 8-bit values / 255), clamped to
-//             [0, 1]; or none at all (albedo empty) when the file has no colour.
+//             with a warning), times the OBJ vertex colour (`v x y z r g b`) where the file has
+//             them, or the vertex colour (PLY, COFF; 8-bit values / 255), clamped to [0, 1]; or
+//             none at all (albedo empty) when the file has no colour.
 // The corners of ONE file vertex (one `v` line, one PLY/OFF vertex) with the same normal and
 // albedo (exact float equality, -0 == +0) are one prt vertex; each other (normal, albedo) it is
 // used with is a split vertex. Two file vertices are never merged, not even when their triples

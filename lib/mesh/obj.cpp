@@ -1,5 +1,6 @@
 // OBJ files: a light scan of the file (names bad vertices, checks the face indices, keeps the
-// faces OpenMesh drops, takes usemtl/mtllib), the MTL Kd at full precision, and OpenMesh's
+// faces OpenMesh drops, takes usemtl/mtllib and `v x y z r g b` vertex colours), the MTL Kd at
+// full precision, and OpenMesh's
 // reading checked against the scan (see the quirks in openmesh_import.hpp).
 #include <algorithm>
 #include <array>
@@ -19,6 +20,13 @@ struct ObjScan {
   std::vector<float> v;  // 3 per `v`
   std::vector<float> vn;
   std::vector<float> vt;  // 2 per `vt` (u, v; a third coordinate is ignored)
+  // Vertex colours (`v x y z r g b`, as trimesh and MeshLab write them): 3 per `v`, 1 where a
+  // line has none; v_coloured says which lines had one.
+  std::vector<float> v_colour;
+  std::vector<uint8_t> v_coloured;
+  size_t coloured = 0;                       // `v` lines with a colour
+  size_t clamped = 0, clamped_line = 0;      // colours outside [0, 1], and the first one's line
+  size_t odd_count = 0, odd_line = 0, odd_numbers = 0;  // `v` lines of 5 or 7+ numbers
   size_t v_count = 0, vn_count = 0, vt_count = 0;
   size_t file_size = 0;
   std::vector<uint32_t> face_start{0};
@@ -93,6 +101,34 @@ ObjScan scan_obj(const std::string& path) {
                                         std::to_string(line_no) + ")");
         // OpenMesh cannot read it either, and would shift every later normal index.
         obj_fail(path, line_no, "normal " + std::to_string(number) + " is not finite");
+      }
+      if (is_v) {
+        // After x y z: nothing, w (the spec's weight, not used), or r g b (a vertex colour).
+        size_t numbers = 3;
+        while (numbers + 1 < tok.size() && tok[numbers + 1][0] != '#') ++numbers;
+        float rgb[3] = {1.0f, 1.0f, 1.0f};
+        if (numbers == 6) {
+          for (int k = 0; k < 3; ++k) {
+            if (!parse_float(tok[4 + k], rgb[k]))
+              obj_fail(path, line_no, "vertex " + std::to_string(number) + ": colour '" + std::string(tok[4 + k]) +
+                                          "' is not a number");
+            if (!std::isfinite(rgb[k]))
+              obj_fail(path, line_no, "vertex " + std::to_string(number) + " has a non-finite colour");
+            if (rgb[k] < 0.0f || rgb[k] > 1.0f) {
+              if (!s.clamped++) s.clamped_line = line_no;
+              rgb[k] = std::min(1.0f, std::max(0.0f, rgb[k]));
+            }
+            // A colour written from 8 bits (code / 255 printed with 6 or more decimals, as trimesh
+            // and MeshLab write it) is that code / 255 in float, as a PLY's 8-bit colour is read.
+            const double code = std::nearbyint(double(rgb[k]) * 255.0);
+            if (std::fabs(double(rgb[k]) - code / 255.0) <= 5.5e-7) rgb[k] = float(code) / 255.0f;
+          }
+          ++s.coloured;
+        } else if (numbers != 3 && numbers != 4 && !s.odd_count++) {
+          s.odd_line = line_no, s.odd_numbers = numbers;
+        }
+        s.v_colour.insert(s.v_colour.end(), rgb, rgb + 3);
+        s.v_coloured.push_back(numbers == 6);
       }
       std::vector<float>& dst = is_v ? s.v : s.vn;
       dst.insert(dst.end(), x, x + 3);
@@ -347,8 +383,34 @@ FileMesh load_obj(const std::string& path, const AssetRoot& root, std::vector<st
   }
   for (const auto& name : missing)
     warnings.push_back("mtllib " + name + " not found: " +
-                       (with_kd ? "its materials have no colour" : "no albedo"));
-  if (with_kd > 0) {
+                       (with_kd || s.coloured ? "its materials have no colour" : "no albedo"));
+  if (s.clamped)
+    warnings.push_back("line " + std::to_string(s.clamped_line) + ": " + std::to_string(s.clamped) +
+                       " vertex colour values outside [0, 1] clamped (colours are read as 0..1, not 0..255)");
+  if (s.odd_count)
+    warnings.push_back("line " + std::to_string(s.odd_line) + ": " + std::to_string(s.odd_count) + " `v` lines have " +
+                       std::to_string(s.odd_numbers) +
+                       " numbers: only x y z read (a colour is `v x y z r g b`)");
+  if (s.coloured > 0) {
+    // Vertex colours: each corner's albedo is its `v` line's colour, times its face's Kd where
+    // the face has one (as glTF multiplies COLOR_0 by baseColorFactor); a corner with neither
+    // has albedo 1.
+    m.corner_albedo.assign(3 * n_corners, 1.0f);
+    m.corner_has_albedo.assign(n_corners, 0);
+    for (size_t f = 0; f < n_faces; ++f) {
+      for (uint32_t c = s.face_start[f]; c < s.face_start[f + 1]; ++c) {
+        const uint32_t v = m.corner_vertex[c];
+        for (int k = 0; k < 3; ++k)
+          m.corner_albedo[3 * c + k] = s.v_colour[3 * v + k] * (face_kd[f] ? (*face_kd[f])[size_t(k)] : 1.0f);
+        m.corner_has_albedo[c] = s.v_coloured[v] || face_kd[f];
+      }
+    }
+    if (s.coloured < s.v_count)
+      warnings.push_back(std::to_string(s.v_count - s.coloured) + " of " + std::to_string(s.v_count) +
+                         " `v` lines have no colour: albedo 1 for them" + (with_kd ? " (times their face's Kd)" : ""));
+    m.vertex_albedo = std::move(s.v_colour);
+    m.vertex_has_albedo = std::move(s.v_coloured);
+  } else if (with_kd > 0) {
     m.corner_albedo.assign(3 * n_corners, 1.0f);
     m.corner_has_albedo.assign(n_corners, 0);
     for (size_t f = 0; f < n_faces; ++f) {

@@ -108,3 +108,56 @@ def test_the_cornell_box_through_trimesh_has_its_kd(ctx):
     rows = [np.unique(np.hstack([d.positions, d.albedo]), axis=0) for d in (a, b)]
     assert np.array_equal(rows[0], rows[1])
     assert {tuple(r) for r in np.unique(a.albedo, axis=0)} == {(1, 1, 1), (1, 0, 0), (0, 1, 0)}
+
+
+def _coloured_sphere(trimesh):
+    mesh = trimesh.creation.icosphere(subdivisions=2)
+    # Positions in 1/64ths: exact in float32 and in the OBJ's 8 decimals, so that the two files
+    # hold the same positions and differ only in how they write the colours.
+    mesh.vertices = np.round(mesh.vertices * 128) / 64
+    mesh.visual.vertex_colors = np.random.RandomState(7).randint(0, 256, (len(mesh.vertices), 4)).astype(np.uint8)
+    return mesh
+
+
+def test_obj_vertex_colours_are_albedo_as_the_same_mesh_through_ply(ctx, tmp_path):
+    # Issue 27, item 1. Before: trimesh's `v x y z r g b` lines were read for their positions
+    # only: has_albedo False, one channel, no warning. Now the colour is the albedo, and a
+    # trimesh-written OBJ bakes the bytes of the same mesh written as PLY (8-bit colours).
+    trimesh = pytest.importorskip("trimesh", reason="trimesh is optional (pip install trimesh)")
+    mesh = _coloured_sphere(trimesh)
+    obj, ply = str(tmp_path / "sphere.obj"), str(tmp_path / "sphere.ply")
+    mesh.export(obj, include_normals=False)
+    mesh.export(ply)
+    assert " ".join(open(obj).read().split("\nv ")[1].split()[:6]).count(".") == 6  # x y z r g b
+    bakes = []
+    for path in (obj, ply):
+        scene = prt.Scene(ctx)
+        scene.load_mesh(path)
+        scene.commit()
+        assert scene.warnings == [] and scene.data.has_albedo.all()
+        bakes.append(scene.bake(order=2, type="interreflected", bounces=1, samples=32, seed=3))
+    assert bakes[0].channels == 3
+    np.testing.assert_array_equal(prt.Scene(ctx).data.albedo, np.zeros((0, 3), np.float32))
+    assert bakes[0].data.tobytes() == bakes[1].data.tobytes()
+    assert bakes[0].std_error.tobytes() == bakes[1].std_error.tobytes()
+
+
+def test_obj_vertex_colours_times_kd_and_their_warnings(ctx, tmp_path):
+    # The rules of docs/conventions.md section 5: colour x Kd, 1 where a line has none (a
+    # warning), values outside [0, 1] clamped (a warning naming the line), other counts of
+    # numbers after x y z read as x y z only (a warning), a colour that is not a number an error.
+    (tmp_path / "m.mtl").write_text("newmtl half\nKd 0.5 0.5 0.5\n")
+    (tmp_path / "a.obj").write_text(
+        "mtllib m.mtl\nv 0 0 0 1 0.5 0.25\nv 1 0 0 2 1 1\nv 1 1 0\nv 0 1 0 0.2 0.2 0.2 0.2\n"
+        "usemtl half\nf 1 2 3\nf 1 3 4\n")
+    scene = prt.Scene(ctx)
+    scene.load_mesh(str(tmp_path / "a.obj"))
+    d = scene.data
+    np.testing.assert_array_equal(d.albedo[:4], np.float32([[0.5, 0.25, 0.125], [0.5, 0.5, 0.5], [0.5] * 3, [0.5] * 3]))
+    text = "\n".join(scene.warnings)
+    assert "a.obj: line 3: 1 vertex colour values outside [0, 1] clamped" in text
+    assert "line 5: 1 `v` lines have 7 numbers: only x y z read" in text
+    assert "2 of 4 `v` lines have no colour: albedo 1 for them (times their face's Kd)" in text
+    (tmp_path / "b.obj").write_text("v 0 0 0 1 red 1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(prt.Error, match=r"b\.obj: line 1: vertex 1: colour 'red' is not a number"):
+        prt.Scene(ctx).load_mesh(str(tmp_path / "b.obj"))
