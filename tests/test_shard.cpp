@@ -116,7 +116,11 @@ void check_same(prt_context* ctx, prt_scene* s, const prt_bake_desc& d, const st
   CHECK(sb.samples_mean == sa.samples_mean);
   CHECK(sb.bounces == sa.bounces);
   CHECK(sb.passes == sa.passes);
-  CHECK(sb.estimated_error == Approx(sa.estimated_error).epsilon(1e-5));  // from the float std_error
+  // Both from the float std_error and data (estimated_error_of), so equal to the last bit (issue 27).
+  CHECK(sb.estimated_error == sa.estimated_error);
+  CHECK(sb.target_error == sa.target_error);
+  CHECK(sb.direct_rays == sa.direct_rays);
+  CHECK(sb.bounce_rays == sa.bounce_rays);
   // The rays are equal where both keep their hits (the parts then re-trace nothing either).
   CHECK(sb.rays == sa.rays);
   // Files are their data's: the same .prtt bytes.

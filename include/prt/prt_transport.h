@@ -19,8 +19,9 @@ extern "C" {
 /* The transports of consecutive vertex ranges of one bake, in order, as one: data and std_error
  * concatenated (the whole bake's bytes when the ranges cover it), the stats added up (vertices,
  * exact_vertices, rays, bake_seconds: the parts' time, not the wall time), samples min, max and
- * mean over them, estimated_error from the joined std_error (the whole bake's to float
- * rounding), bounces and passes the most of any part, bounce_tail -1 for more than one part.
+ * mean over them, estimated_error from the joined data and std_error (the whole bake's, to
+ * the bit: a bake computes its own from them too), bounces and passes the most of any part,
+ * bounce_tail, direct_error and bounce_error -1 for more than one part.
  * Parts of another order, channel count, units, type, albedo or target_error are
  * PRT_ERROR_INVALID_ARGUMENT naming the part. */
 PRT_API prt_status prt_transport_join(const prt_transport* const* parts, size_t count, prt_transport** out);
@@ -86,7 +87,8 @@ typedef struct prt_bake_stats {
   uint32_t samples_min;      /* directions per vertex over the vertices that drew any (0 when */
   uint32_t samples_max;      /* none did) */
   double samples_mean;
-  double estimated_error;    /* relative RMS error of the transport, sqrt(sum var)/sqrt(sum T^2);
+  double estimated_error;    /* relative RMS error of the transport, sqrt(sum se^2)/sqrt(sum T^2)
+                                over the stored float values and standard errors;
                                 0 when every vertex is exact; -1 when not known (read from file) */
   double target_error;       /* prt_bake_desc.target_error; 0 = none */
   int bounces;

@@ -72,7 +72,10 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
     sq += double(t.data[j]) * t.data[j];
     t.std_error[j] = float(std::sqrt(v));
   }
-  st.estimated_error = sq > 0 ? std::sqrt(var / sq) : 0.0;
+  // From the values stored (float data and std_error), as prt_transport_join, a .prtt read with
+  // its error map and prt_transport_decode compute it: a sharded bake's joined parts, on one
+  // machine or a cluster, then give the whole bake's estimated_error to the last bit.
+  st.estimated_error = std::max(0.0, estimated_error_of(t.data, t.std_error));
   uint64_t rays = b.bounce_rays(), total = 0;
   uint32_t lo = 0, hi = 0;
   size_t drawn = 0;

@@ -119,7 +119,26 @@ def test_cli_writes_prt_bakes_files(cluster, cli, tmp_path, kind):
     for k in ("type", "order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
               "bounces", "passes", "files", "error_map"):
         assert ra[k] == rb[k], k
-    assert rb["estimated_error"] == pytest.approx(ra["estimated_error"], rel=1e-5)
+    assert rb["estimated_error"] == ra["estimated_error"]  # the same bits (issue 27)
+
+
+# What a bake on a cluster cannot equal (docs/distributed.md, "What is equal"): the timings
+# (measured: no two bakes agree), and the stats made of sums over every vertex inside one bake
+# (the bounce series' tail, the direct/bounce split of the error): None from a sharded bake.
+NOT_EQUAL = {"bake_seconds": None, "direct_seconds": None, "bounce_seconds": None,
+             "bounce_tail": None, "direct_error": None, "bounce_error": None}
+
+
+def assert_same_bake(t, whole):
+    """t (from the cluster) is `whole` (Scene.bake) byte for byte but for NOT_EQUAL: the .prtt
+    file and encode()'s bytes after its stats, and every other stat exactly."""
+    head = 8 + prt.ffi.sizeof("prt_bake_stats")  # encode(): "PRTX", the stats' size, the stats, the .prtt
+    assert t.encode()[head:] == whole.encode()[head:]
+    a, b = t.stats, whole.stats
+    assert {k: v for k, v in a.items() if k not in NOT_EQUAL} == {k: v for k, v in b.items() if k not in NOT_EQUAL}
+    for k in ("bounce_tail", "direct_error", "bounce_error"):
+        assert a[k] is None
+    assert a["estimated_error"] is not None  # before issue 27 it differed in the ninth digit
 
 
 def _both_workers(result):
@@ -137,6 +156,7 @@ def test_api_bake_equals_scene_bake_and_uses_both_workers(cluster, ctx):
     assert t.data.tobytes() == whole.data.tobytes()
     assert t.std_error.tobytes() == whole.std_error.tobytes()
     assert t.channels == 3
+    assert_same_bake(t, whole)
     assert _both_workers(t)
     assert len(t.distributed["rounds"]) == 3  # the direct part and two bounces
     assert t.distributed["bytes_per_bounce"] == 530 * 3 * 9 * 4
@@ -174,6 +194,7 @@ def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bou
     assert killed[0][0] in {task["worker"] for task in stream.data}  # it had baked chunks when it died
     assert t.data.tobytes() == whole.data.tobytes()
     assert t.std_error.tobytes() == whole.std_error.tobytes()
+    assert_same_bake(t, whole)
     rounds = t.distributed["rounds"]
     assert killed[0][0] not in rounds[-1]["workers"]  # the last round's results came from the survivor
     if bounces:
