@@ -33,7 +33,11 @@ from . import homework  # noqa: E402
 
 
 def version():
-    """The library's version string (prt_version)."""
+    """The library's version string (prt_version).
+
+    >>> prt.version() == prt.VERSION == prt.__version__
+    True
+    """
     return VERSION
 
 

@@ -26,7 +26,11 @@ def _device_dict(info):
 
 
 def devices():
-    """The OpenCL devices over all platforms, as dicts (prt_device_get); [] without a runtime."""
+    """The OpenCL devices over all platforms, as dicts (prt_device_get); [] without a runtime.
+
+    >>> isinstance(prt.devices(), list)
+    True
+    """
     count = ffi.new("int *")
     _check(lib.prt_device_count(count))
     result = []
@@ -105,7 +109,12 @@ class Context:
     """prt_context: an OpenCL device with the kernels built, and an Embree device.
 
     device: None ($PRT_DEVICE, else the first CPU device), "cpu", "gpu", "P:D" or part of the
-    "platform / device" name. threads: Embree host threads, 0 = all cores."""
+    "platform / device" name. threads: Embree host threads, 0 = all cores.
+
+    >>> ctx = prt.Context()              # or prt.Context("host"), prt.Context("gpu"), threads=4
+    >>> sorted(ctx.device)[:3]
+    ['compute_units', 'device_index', 'device_name']
+    """
 
     def __init__(self, device=None, threads=0):
         dev = ffi.new("char[]", device.encode()) if device is not None else ffi.NULL
@@ -121,7 +130,11 @@ class Context:
 
     @property
     def device(self):
-        """The selected device (prt_context_device) as a dict."""
+        """The selected device (prt_context_device) as a dict.
+
+        >>> ctx.device["is_cpu"] in (True, False)
+        True
+        """
         info = _desc("prt_device_info")
         with self._lock:
             _check(lib.prt_context_device(self._ptr, info), self)
@@ -161,7 +174,12 @@ class Context:
 
     def project_file(self, path, order=2, layout="gl", ldr="srgb", precision="float", window="none",
                      window_width=0.0):
-        """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file."""
+        """prt_env_project_file: a cube-map folder (posx..negz images) or one lat-long file.
+
+        >>> light = ctx.project_file("data/env/studio.exr", order=2, window="nonneg")
+        >>> light.shape, light.dtype                    # light[k, c]: coefficient k of channel c
+        ((9, 3), dtype('float64'))
+        """
         return self._project(lib.prt_env_project_file, _path(path), order, layout, ldr, precision, window,
                              window_width, path)
 
@@ -171,7 +189,13 @@ class Context:
         those keys), each (n, n), (n, n, 1), (n, n, 3) or (n, n, 4). float16/32/64 faces are
         linear radiance (ldr must be left out); uint8 and uint16 faces are decoded as the
         library decodes PNG files: ldr "srgb" (the default), "gamma2.2" or "linear", over
-        code / 255 or code / 65535. Other pixel types are a TypeError."""
+        code / 255 or code / 65535. Other pixel types are a TypeError.
+
+        >>> face = np.full((8, 8, 3), 0.5, np.float32)              # linear radiance 0.5 everywhere
+        >>> light = ctx.project_cube([face] * 6, order=1)
+        >>> round(float(light[0, 0] / (0.5 * 2 * np.sqrt(np.pi))), 6)     # L00 = 0.5 * sqrt(4 pi)
+        1.0
+        """
         if isinstance(faces, dict):
             faces = [faces[k] for k in ("posx", "negx", "posy", "negy", "posz", "negz")]
         faces = list(faces)
@@ -191,7 +215,15 @@ class Context:
         """prt_env_project_latlong: one equirectangular image (conventions §2.2), pixel types
         as project_cube. A width other than twice the height is projected as given (each
         pixel's solid angle follows its row) but warns (UserWarning): it is most likely not a
-        lat-long map."""
+        lat-long map.
+
+        >>> image = np.ones((16, 32, 3), np.float32)                # 2:1, radiance 1
+        >>> round(float(ctx.project_latlong(image, order=2)[0, 0]), 6)    # sqrt(4 pi)
+        3.544908
+        >>> pixels = np.full((16, 32, 3), 255, np.uint8)            # 8-bit: decoded as sRGB, as a PNG
+        >>> round(float(ctx.project_latlong(pixels, order=0)[0, 0]), 6)
+        3.544908
+        """
         fields, arr = _image(image, "image", ldr)
         img = ffi.new("prt_image *", fields)
         return self._project(lib.prt_env_project_latlong, img, order, "gl", "srgb", precision, window,
@@ -200,7 +232,13 @@ class Context:
     def light_window(self, light, window, window_width=0.0):
         """prt_light_window: (windowed light, weights w_0..w_order, parameter) for a light
         ((order+1)^2, 3) as the project_* calls return; parameter is W (hann, lanczos), t
-        (nonneg: w_l = exp(-t l(l+1))) or 0 (none, which warns as a projection does)."""
+        (nonneg: w_l = exp(-t l(l+1))) or 0 (none, which warns as a projection does).
+
+        >>> light = ctx.project_file("data/env/studio.exr", order=2)    # ringing: a RingingWarning
+        >>> windowed, weights, t = ctx.light_window(light, "nonneg")
+        >>> float(weights[0]), bool(weights[2] < weights[1] < 1)
+        (1.0, True)
+        """
         arr, order = _light_array(light)
         w = np.empty(order + 1, np.float64)
         p = ffi.new("double *")

@@ -19,7 +19,12 @@ from ._transport import Transport  # noqa: F401  (prt.homework's prt.Transport)
 @dataclasses.dataclass(frozen=True)
 class HomeworkScene:
     """What a bake needs from the homework's prt.xml (prt_homework_scene). Paths are resolved
-    relative to the xml; albedo is None when the file gives none."""
+    relative to the xml; albedo is None when the file gives none.
+
+    >>> hs = prt.read_homework_scene(None, "tests/data/games202/prt.xml")
+    >>> hs.type, hs.bounce, hs.sample_count, os.path.basename(hs.mesh)
+    ('shadowed', 1, 100, 'mary.obj')
+    """
     type: str
     bounce: int
     sample_count: int
@@ -58,7 +63,14 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
 
     bake: None, or bake(fields, vertex_count) -> Transport run in place of prt_bake, with the
     settings prt_bake would be given (bake_fields' dict) and the scene's vertex count; it must
-    return what prt_bake would (prt.distributed bakes it on a cluster). What it raises propagates."""
+    return what prt_bake would (prt.distributed bakes it on a cluster). What it raises propagates.
+
+    >>> from prt._homework_api import homework_bake
+    >>> r = homework_bake(ctx, mesh="tests/data/meshes/bunny_5k.obj", env="data/env/studio.exr",
+    ...                   window="nonneg", samples=16, output_dir=tmp)
+    >>> sorted(r["files"]), r["vertex_count"]
+    (['light.txt', 'transport.prtt', 'transport.txt'], 2501)
+    """
     from . import _job
     opts = {}
     for name, value in (("scene", scene_xml), ("mesh", mesh), ("env", env), ("output", output_dir),
@@ -83,7 +95,11 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
 
 
 def read_homework_scene(ctx, path):
-    """prt_homework_scene_read: the homework's nori scene file. ctx may be None."""
+    """prt_homework_scene_read: the homework's nori scene file. ctx may be None.
+
+    >>> prt.read_homework_scene(ctx, "tests/data/games202/prt.xml").albedo is None
+    True
+    """
     out = _desc("prt_homework_scene")
     if ctx is None:
         _check(lib.prt_homework_scene_read(ffi.NULL, _path(path), out), path=path)

@@ -78,7 +78,12 @@ def _light_array(light):
 
 def light_bands(light):
     """prt_light_bands: (energy, irradiance), each (order+1, 3): per band l and channel,
-    sum_m L_lm^2 and sum_m (A_l L_lm)^2 (clamped-cosine A_l: a diffuse receiver's irradiance)."""
+    sum_m L_lm^2 and sum_m (A_l L_lm)^2 (clamped-cosine A_l: a diffuse receiver's irradiance).
+
+    >>> energy, irradiance = prt.light_bands(np.ones((9, 3)))
+    >>> energy[:, 0]                                   # sum_m L_lm^2 per band
+    array([1., 3., 5.])
+    """
     arr, order = _light_array(light)
     e = np.empty((order + 1, 3), np.float64)
     irr = np.empty((order + 1, 3), np.float64)
@@ -89,7 +94,12 @@ def light_bands(light):
 
 def light_range(light):
     """prt_light_range: (min, max), each (3,), of the light's reconstruction over the window
-    check grid (8(L+1) x 16(L+1) directions, poles included)."""
+    check grid (8(L+1) x 16(L+1) directions, poles included).
+
+    >>> lo, hi = prt.light_range(np.r_[[[1.0, 1, 1]], np.zeros((3, 3))])   # a constant light
+    >>> bool((hi - lo).max() < 1e-12)
+    True
+    """
     arr, order = _light_array(light)
     lo = np.empty(3, np.float64)
     hi = np.empty(3, np.float64)

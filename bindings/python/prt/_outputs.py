@@ -29,7 +29,11 @@ def _coefficients(rgb, order=None):
 
 
 def light_format(rgb, order=None):
-    """prt_light_format: the homework's light.txt text for coefficients ((order+1)^2, 3)."""
+    """prt_light_format: the homework's light.txt text for coefficients ((order+1)^2, 3).
+
+    >>> print(prt.light_format(np.ones((1, 3))), end="")
+    1 1 1
+    """
     arr, order = _coefficients(rgb, order)
     ptr = ffi.from_buffer("double[]", arr)
     length = ffi.new("size_t *")
@@ -47,6 +51,11 @@ class OutputSet:
             t.write(outs.stage("transport.prtt"), ctx)
         # committed at the end of the block (under a lock on the folder); on an exception
         # nothing is replaced and the staged files are removed.
+
+    >>> with prt.OutputSet(ctx, tmp) as outs:
+    ...     prt.light_write(ctx, np.ones((1, 3)), 0, outs.stage("light.txt"))
+    >>> os.path.exists(os.path.join(tmp, "light.txt"))
+    True
     """
 
     def __init__(self, ctx, folder):
@@ -68,17 +77,33 @@ class OutputSet:
                 _check(fn(self._ptr, *args), self._ctx)
 
     def stage(self, name):
-        """prt_output_set_stage: the temporary path to write output `name` to."""
+        """prt_output_set_stage: the temporary path to write output `name` to.
+
+        >>> outs = prt.OutputSet(ctx, tmp); path = outs.stage("a.txt"); outs.close()
+        >>> os.path.dirname(path) == tmp
+        True
+        """
         out = ffi.new("const char **")
         self._call(lib.prt_output_set_stage, os.fsencode(name), out)
         return os.fsdecode(ffi.string(out[0]))
 
     def commit(self):
-        """prt_output_set_commit: every staged file onto its name, together."""
+        """prt_output_set_commit: every staged file onto its name, together.
+
+        >>> outs = prt.OutputSet(ctx, tmp)
+        >>> with open(outs.stage("b.txt"), "w") as f: _ = f.write("b")
+        >>> outs.commit(); outs.close(); open(os.path.join(tmp, "b.txt")).read()
+        'b'
+        """
         self._call(lib.prt_output_set_commit)
 
     def close(self):
-        """Removes the staged files of an uncommitted set (prt_output_set_destroy)."""
+        """Removes the staged files of an uncommitted set (prt_output_set_destroy).
+
+        >>> outs = prt.OutputSet(ctx, tmp); _ = outs.stage("c.txt"); outs.close()
+        >>> os.path.exists(os.path.join(tmp, "c.txt"))
+        False
+        """
         if self._ptr is not None:
             ffi.release(self._ptr)
             self._ptr = None
@@ -95,13 +120,21 @@ class OutputSet:
 
 
 def remove_temporaries():
-    """prt_remove_temporaries: removes the temporary files this process's writers hold now."""
+    """prt_remove_temporaries: removes the temporary files this process's writers hold now.
+
+    >>> prt.remove_temporaries()
+    """
     lib.prt_remove_temporaries()
 
 
 def output_write(ctx, path, data):
     """prt_output_write: bytes written to path by the output rule (atomically replaced, links
-    followed, devices written directly; docs/reliability.md section 10)."""
+    followed, devices written directly; docs/reliability.md section 10).
+
+    >>> prt.output_write(ctx, os.path.join(tmp, "d.bin"), b"prt")
+    >>> open(os.path.join(tmp, "d.bin"), "rb").read()
+    b'prt'
+    """
     data = bytes(data)
 
     def produce(_user, stream):
@@ -113,7 +146,10 @@ def output_write(ctx, path, data):
 
 
 def light_write(ctx, rgb, order, path):
-    """prt_light_write: the homework's light.txt, atomically. ctx may be None."""
+    """prt_light_write: the homework's light.txt, atomically. ctx may be None.
+
+    >>> prt.light_write(ctx, np.ones((9, 3)), 2, os.path.join(tmp, "light.txt"))
+    """
     arr, order = _coefficients(rgb, order)
     ptr = ffi.from_buffer("double[]", arr)
     if ctx is None:
@@ -125,7 +161,12 @@ def light_write(ctx, rgb, order, path):
 
 def light_read(ctx, path):
     """prt_light_read: the homework's light.txt (its 6-digit files or prt's 9-digit ones).
-    Returns (rgb ((order+1)^2, 3) float64, order). ctx may be None."""
+    Returns (rgb ((order+1)^2, 3) float64, order). ctx may be None.
+
+    >>> prt.light_write(None, np.ones((9, 3)), 2, os.path.join(tmp, "light.txt"))
+    >>> rgb, order = prt.light_read(None, os.path.join(tmp, "light.txt")); rgb.shape, order
+    ((9, 3), 2)
+    """
     buf = np.empty((sh_count(MAX_ORDER), 3), np.float64)  # what any valid file fits in
     order = ffi.new("int *")
     args = (_path(path), ffi.from_buffer("double[]", buf), buf.size, order)

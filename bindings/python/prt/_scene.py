@@ -18,7 +18,12 @@ from ._transport import Transport
 
 @dataclasses.dataclass(frozen=True)
 class SceneData:
-    """Scene.data: a scene's flattened meshes (prt_scene_data)."""
+    """Scene.data: a scene's flattened meshes (prt_scene_data).
+
+    >>> positions, normals, albedo, has_albedo, triangles, corners = scene.data
+    >>> positions.shape, triangles.dtype
+    ((2501, 3), dtype('uint32'))
+    """
     positions: np.ndarray
     normals: np.ndarray
     albedo: np.ndarray
@@ -31,7 +36,14 @@ class SceneData:
 
 
 class Scene:
-    """prt_scene: triangle meshes traced by Embree. Keeps its Context alive."""
+    """prt_scene: triangle meshes traced by Embree. Keeps its Context alive.
+
+    >>> s = prt.Scene(ctx)
+    >>> s.load_mesh("tests/data/meshes/bunny_5k.obj")
+    0
+    >>> s.commit().vertex_count
+    2501
+    """
 
     def __init__(self, ctx):
         if not isinstance(ctx, Context):
@@ -64,7 +76,15 @@ class Scene:
         (n, 3) float32 (strided rows fine; other dtypes/layouts are converted); albedo: None
         (no albedo of its own: the bake's applies), a grey value, (r, g, b) or (n, 3), each in
         [0, 1]; uv: None or (n, 2) texture coordinates, v up (UV set 0 of bake_texels);
-        indices: (m, 3) uint32 (other integer types are converted). prt copies the mesh."""
+        indices: (m, 3) uint32 (other integer types are converted). prt copies the mesh.
+
+        >>> p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float32)
+        >>> s = prt.Scene(ctx)
+        >>> s.add_mesh(p, [[0, 1, 2], [0, 2, 3]], albedo=(0.8, 0.5, 0.2), uv=p[:, :2])
+        0
+        >>> s.add_mesh(p + (0, 0, 1), [[0, 2, 1], [0, 3, 2]])                # a second mesh: its first vertex
+        4
+        """
         pos, pos_stride = _rows(positions, "positions")
         n = pos.shape[0]
         tri = _triangles(indices)
@@ -99,7 +119,14 @@ class Scene:
         only when they resolve inside its own folder (after normalising, through symlinks);
         asset_root, a folder, widens that for a trusted pipeline (prt_scene_load_mesh_with,
         prt_mesh_load_desc.asset_root; docs/reliability.md, "Asset references"). A reference
-        outside is a prt.Error (PRT_ERROR_BAD_INPUT) naming its URI."""
+        outside is a prt.Error (PRT_ERROR_BAD_INPUT) naming its URI.
+
+        >>> s = prt.Scene(ctx)
+        >>> s.load_mesh("data/scenes/cornell/cornell_box_tess.obj") == 0      # its MTL Kd is the albedo
+        True
+        >>> bool(s.data.has_albedo.all())
+        True
+        """
         first = ffi.new("uint32_t *")
         if asset_root is None:
             with self.context._lock:
@@ -129,7 +156,16 @@ class Scene:
 
         normals=True passes trimesh's vertex normals; False lets prt compute area-weighted ones
         as load_mesh does. Note trimesh merges vertices on load unless process=False, so its
-        vertex order is not prt's load_mesh order. Returns the first vertex index."""
+        vertex order is not prt's load_mesh order. Returns the first vertex index.
+
+        >>> import trimesh
+        >>> sphere = trimesh.creation.icosphere(subdivisions=2)
+        >>> sphere.visual.vertex_colors = (255, 128, 0, 255)
+        >>> s = prt.Scene(ctx); s.add_trimesh(sphere)
+        0
+        >>> s.data.albedo[0]
+        array([1.       , 0.5019608, 0.       ], dtype=float32)
+        """
         first = None
         for part, transform in _trimesh_parts(mesh):
             positions, faces, nrm, colours, uv = _trimesh_arrays(part, normals, albedo is None, transform)
@@ -139,7 +175,12 @@ class Scene:
 
     @classmethod
     def from_trimesh(cls, ctx, mesh, albedo=None, normals=False, commit=True):
-        """A new scene holding `mesh` (see add_trimesh), committed unless commit=False."""
+        """A new scene holding `mesh` (see add_trimesh), committed unless commit=False.
+
+        >>> import trimesh
+        >>> prt.Scene.from_trimesh(ctx, trimesh.creation.box()).vertex_count
+        8
+        """
         scene = cls(ctx)
         scene.add_trimesh(mesh, albedo=albedo, normals=normals)
         if commit:
@@ -147,7 +188,13 @@ class Scene:
         return scene
 
     def commit(self):
-        """prt_scene_commit: builds the BVH. Call after the last mesh, before baking."""
+        """prt_scene_commit: builds the BVH. Call after the last mesh, before baking.
+
+        >>> s = prt.Scene(ctx); s.load_mesh("tests/data/meshes/bunny_5k.obj")
+        0
+        >>> s.commit() is s                        # so that Scene(ctx).load_mesh(...) ... .commit().bake()
+        True
+        """
         with self.context._lock:
             _check(lib.prt_scene_commit(self._ptr), self.context)
         self._committed = True
@@ -159,7 +206,12 @@ class Scene:
         positions, normals (unit), albedo (V, 3) float32; has_albedo (V,) bool; triangles (the
         traced ones) and corners (every triangle as given, transport.txt's order) (T, 3) uint32.
         Read-only views of the scene's memory once it is committed (it cannot change any more);
-        copies before, since adding a mesh would move the memory."""
+        copies before, since adding a mesh would move the memory.
+
+        >>> d = scene.data
+        >>> d.albedo.shape, bool(d.has_albedo.any()), d.corners.shape    # the bunny has no colour
+        ((2501, 3), False, (4998, 3))
+        """
         d = _desc("prt_scene_data")
         with self.context._lock:
             _check(lib.prt_scene_get_data(self._ptr, d), self.context)
@@ -179,7 +231,11 @@ class Scene:
     def warnings(self):
         """prt_scene_warning: what loading the meshes dropped or repaired, as a list of str,
         each starting with the mesh's path (e.g. "mary.obj: mtllib Marry.mtl not found: no
-        albedo"). Not errors."""
+        albedo"). Not errors.
+
+        >>> scene.warnings                          # the bunny loads clean
+        []
+        """
         count = ffi.new("size_t *")
         message = ffi.new("const char **")
         out = []
@@ -192,6 +248,11 @@ class Scene:
 
     @property
     def vertex_count(self):
+        """prt_scene_vertex_count: the scene's vertices (the rows of its bakes).
+
+        >>> scene.vertex_count
+        2501
+        """
         count = ffi.new("size_t *")
         with self.context._lock:
             _check(lib.prt_scene_vertex_count(self._ptr, count), self.context)
@@ -224,7 +285,18 @@ class Scene:
 
         progress(fraction) runs on the thread that called bake; returning True cancels (Error
         PRT_ERROR_CANCELLED), raising cancels and the exception propagates from bake(). Ctrl-C
-        also cancels a bake (it raises KeyboardInterrupt)."""
+        also cancels a bake (it raises KeyboardInterrupt).
+
+        >>> t = scene.bake(order=2, type="shadowed", samples=64, seed=1)
+        >>> t.data.shape, t.data.dtype                        # (vertices, channels, (order+1)^2)
+        ((2501, 1, 9), dtype('float32'))
+        >>> t = scene.bake(type="interreflected", bounces=1, samples=16, albedo=(0.8, 0.6, 0.4))
+        >>> t.data.shape                                      # a coloured albedo: three channels
+        (2501, 3, 9)
+        >>> t = scene.bake(type="shadowed", target_error=0.05, samples=256)   # as many samples as needed
+        >>> t.stats["estimated_error"] <= 0.05
+        True
+        """
         desc = bake_desc(order=order, type=type, samples=samples, sampler=sampler, estimator=estimator, seed=seed,
                          albedo=albedo, units=units, precision=precision, bounces=bounces,
                          monte_carlo_unshadowed=monte_carlo_unshadowed, ray_offset=ray_offset,
@@ -276,13 +348,29 @@ class Scene:
         texels filled around the charts, 0 .. 64 (0: none). Returns a TexelTransport, which
         unpacks as `texels, coverage = scene.bake_texels(...)`: texels (height, width, channels,
         (order+1)^2) float32, row 0 the top of the image (v = 1); coverage (height, width) float32,
-        1 baked, 0.5 gutter, 0 empty. Overlapping charts are a UserWarning with the texel count."""
+        1 baked, 0.5 gutter, 0 empty. Overlapping charts are a UserWarning with the texel count.
+
+        >>> s = prt.Scene(ctx)
+        >>> s.load_mesh("data/scenes/texels/texels.obj")       # its vt are UV set 0
+        0
+        >>> texels, coverage = s.commit().bake_texels(32, 32, type="shadowed", samples=16)
+        >>> texels.shape, coverage.shape                      # (height, width, channels, (order+1)^2)
+        ((32, 32, 3, 9), (32, 32))
+        """
         return self.bake(_texels=texel_desc(width, height, uv, gutter), **bake_options)
 
     def shard(self, fields, first_vertex, vertex_count):
         """prt_bake_shard_create: a BakeShard of vertices [first_vertex, first_vertex +
         vertex_count) for a bake whose settings are `fields` (bake_fields' dict). Its direct part
-        is baked here."""
+        is baked here.
+
+        >>> from prt._bake_settings import bake_desc, bake_fields
+        >>> fields = bake_fields(bake_desc(type="shadowed", samples=16))
+        >>> parts = [scene.shard(fields, 0, 1000).finish(), scene.shard(fields, 1000, 1501).finish()]
+        >>> whole = scene.bake(type="shadowed", samples=16)
+        >>> prt.Transport.join(parts).data.tobytes() == whole.data.tobytes()
+        True
+        """
         desc = bake_desc_of_fields(fields, first_vertex, vertex_count)
         out = ffi.new("prt_bake_shard **")
         with self.context._lock:
@@ -294,7 +382,17 @@ class BakeShard:
     """prt_bake_shard: one vertex range of a sharded bake (prt.h, "Sharded bakes"). For an
     interreflected bake with bounces, each bounce takes every shard's `source()` joined in
     vertex order (`bounce(prev)`); `finish()` gives the range's Transport, the whole bake's rows
-    byte for byte."""
+    byte for byte.
+
+    >>> from prt._bake_settings import bake_desc, bake_fields
+    >>> fields = bake_fields(bake_desc(type="interreflected", bounces=1, samples=8))
+    >>> shards = [scene.shard(fields, 0, 1000), scene.shard(fields, 1000, 1501)]
+    >>> prev = np.concatenate([s.source() for s in shards])    # every vertex's T_0
+    >>> for s in shards: s.bounce(prev)
+    >>> t = prt.Transport.join([s.finish() for s in shards])
+    >>> t.data.tobytes() == scene.bake(type="interreflected", bounces=1, samples=8).data.tobytes()
+    True
+    """
 
     def __init__(self, scene, raw):
         self._scene = scene  # the scene outlives its shards
@@ -302,7 +400,13 @@ class BakeShard:
 
     def source(self):
         """prt_bake_shard_source: the range's bounce source, a float32 copy (vertices x channels x
-        (order+1)^2 values, flat)."""
+        (order+1)^2 values, flat).
+
+        >>> from prt._bake_settings import bake_desc, bake_fields
+        >>> shard = scene.shard(bake_fields(bake_desc(type="interreflected", samples=8)), 0, 10)
+        >>> shard.source().shape                             # 10 vertices x 1 channel x 9
+        (90,)
+        """
         rows, floats = ffi.new("const float **"), ffi.new("size_t *")
         ctx = self._scene.context
         with ctx._lock:
@@ -310,14 +414,24 @@ class BakeShard:
             return np.array(_view(self, rows[0], (floats[0],), "<f4"))
 
     def bounce(self, prev):
-        """prt_bake_shard_bounce: one bounce from `prev`, every shard's source joined in order."""
+        """prt_bake_shard_bounce: one bounce from `prev`, every shard's source joined in order.
+
+        >>> from prt._bake_settings import bake_desc, bake_fields
+        >>> shard = scene.shard(bake_fields(bake_desc(type="interreflected", samples=8)), 0, 2501)
+        >>> shard.bounce(shard.source())                     # one shard covering the scene: its own source
+        """
         prev = np.ascontiguousarray(prev, np.float32)
         ctx = self._scene.context
         with ctx._lock:
             _check(lib.prt_bake_shard_bounce(self._ptr, ffi.from_buffer("float[]", prev), prev.size), ctx)
 
     def finish(self):
-        """prt_bake_shard_finish: the range's Transport (once, after every bounce)."""
+        """prt_bake_shard_finish: the range's Transport (once, after every bounce).
+
+        >>> from prt._bake_settings import bake_desc, bake_fields
+        >>> scene.shard(bake_fields(bake_desc(type="shadowed", samples=8)), 0, 10).finish().vertex_count
+        10
+        """
         out = ffi.new("prt_transport **")
         ctx = self._scene.context
         with ctx._lock:

@@ -8,13 +8,23 @@ from ._ffi import _check, _index, _order, _real, ffi, lib
 
 
 def sh_count(order):
-    """(order+1)^2, or 0 when order is outside [0, MAX_ORDER]."""
+    """(order+1)^2, or 0 when order is outside [0, MAX_ORDER].
+
+    >>> prt.sh_count(2), prt.sh_count(64)
+    (9, 4225)
+    """
     return lib.prt_sh_count(_index("order", order))
 
 
 def sh_eval(order, direction):
     """prt_sh_eval: the (order+1)^2 real SH basis functions (conventions §1) at a direction (3,)
-    -> ((order+1)^2,), or at each row of an (n, 3) array -> (n, (order+1)^2). float64."""
+    -> ((order+1)^2,), or at each row of an (n, 3) array -> (n, (order+1)^2). float64.
+
+    >>> prt.sh_eval(1, (0, 0, 1)).round(6) + 0     # Y00, Y1-1 = -0.488603 y, Y10 = 0.488603 z, Y11
+    array([0.282095, 0.      , 0.488603, 0.      ])
+    >>> prt.sh_eval(2, np.eye(3)).shape            # one row per direction
+    (3, 9)
+    """
     order = _order(order)
     d = _real(direction, "direction", np.float64)
     if d.shape[-1:] != (3,) or d.ndim > 2:
@@ -38,7 +48,11 @@ def _rotation(rotation):
 
 def rotation_axis_angle(axis, degrees):
     """prt_rotation_axis_angle: the right-handed rotation by `degrees` about `axis`, (3, 3)
-    float64 (exact at multiples of 90 degrees)."""
+    float64 (exact at multiples of 90 degrees).
+
+    >>> prt.rotation_axis_angle((0, 0, 1), 90).round(6) @ (1, 0, 0)    # +x to +y
+    array([0., 1., 0.])
+    """
     x, y, z = (float(v) for v in np.asarray(axis, np.float64).reshape(3))
     out = np.empty((3, 3), np.float64)
     _check(lib.prt_rotation_axis_angle(x, y, z, float(degrees), ffi.from_buffer("double[]", out)))
@@ -48,7 +62,11 @@ def rotation_axis_angle(axis, degrees):
 def sh_rotation_blocks(order, rotation):
     """prt_sh_rotation_matrix: M(R) as its band blocks, a list of (2l+1, 2l+1) float64 views
     into the one packed buffer the C call fills; block l rotates coefficients l^2..(l+1)^2-1.
-    Rotating an environment by R gives L'(w) = L(R^-1 w), coefficients L' = M(R) L."""
+    Rotating an environment by R gives L'(w) = L(R^-1 w), coefficients L' = M(R) L.
+
+    >>> [b.shape for b in prt.sh_rotation_blocks(2, np.eye(3))]
+    [(1, 1), (3, 3), (5, 5)]
+    """
     order = _order(order)
     r = _rotation(rotation)
     packed = np.empty(max(lib.prt_sh_rotation_size(order), 1), np.float64)
@@ -62,7 +80,11 @@ def sh_rotation_blocks(order, rotation):
 
 
 def sh_rotation_matrix(order, rotation):
-    """M(R) as one dense ((order+1)^2, (order+1)^2) block-diagonal float64 matrix."""
+    """M(R) as one dense ((order+1)^2, (order+1)^2) block-diagonal float64 matrix.
+
+    >>> np.allclose(prt.sh_rotation_matrix(2, np.eye(3)), np.eye(9))
+    True
+    """
     blocks = sh_rotation_blocks(order, rotation)
     n = sh_count(order)
     m = np.zeros((n, n), np.float64)
@@ -74,7 +96,13 @@ def sh_rotation_matrix(order, rotation):
 def sh_rotate(coefficients, rotation, axis=0):
     """prt_sh_rotate: rotates SH coefficients along `axis` by R (L' = M(R) L): axis 0 for a
     ((order+1)^2, 3) light, -1 for a transport's (vertices, channels, (order+1)^2) data. One C
-    call over every other axis as its channels; returns a new float64 array."""
+    call over every other axis as its channels; returns a new float64 array.
+
+    >>> light = np.zeros((4, 3)); light[2] = 1                   # order 1, all along +z
+    >>> R = prt.rotation_axis_angle((1, 0, 0), 90)              # +z to -y
+    >>> prt.sh_rotate(light, R)[:, 0].round(6)                   # now along -y: the Y1-1 row
+    array([0., 1., 0., 0.])
+    """
     c = _real(coefficients, "coefficients", np.float64)
     moved = np.moveaxis(c, axis, 0)
     n = moved.shape[0]

@@ -21,7 +21,16 @@ class TexelTransport(Transport):
     """A texel bake (Scene.bake_texels): a Transport of width x height rows, with `texels`, a
     read-only (height, width, channels, (order+1)^2) float32 view of `data`, and `coverage`, a
     read-only (height, width) float32 view (1 baked, 0.5 gutter, 0 empty). Unpacks as
-    (texels, coverage)."""
+    (texels, coverage).
+
+    >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj")
+    >>> t = s.commit().bake_texels(16, 8, samples=8)
+    >>> t
+    <prt.TexelTransport order 2, 3 channel(s), radiance, 16 x 8 texels>
+    >>> texels, coverage = t                        # row 0 is the top of the image (v = 1)
+    >>> texels.shape, sorted(set(np.unique(coverage)) - {0.0, 0.5, 1.0})
+    ((8, 16, 3, 9), [])
+    """
 
     @classmethod
     def _adopt(cls, raw):

@@ -26,7 +26,14 @@ class Transport:
     (order+1)^2) float32 numpy view over the C buffer (no copy), valid as long as it is
     referenced, even after the Transport itself is dropped. `std_error` is the estimated standard
     error of each value of `data`, a view of the same shape, or None when not known (a transport
-    read from a file without an error map)."""
+    read from a file without an error map).
+
+    >>> t = scene.bake(order=2, samples=16)
+    >>> t
+    <prt.Transport order 2, 1 channel(s), radiance, 2501 vertices>
+    >>> t.data.flags.writeable, t.std_error.shape
+    (False, (2501, 1, 9))
+    """
 
     def __init__(self):
         raise TypeError("Transports come from Scene.bake, Transport.read or Transport.apply_albedo")
@@ -58,7 +65,12 @@ class Transport:
         read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
         when not known), and per term (the direct light, the bounces) direct_rays, bounce_rays,
         direct_error, bounce_error (relative to the whole transport, their squares adding up to
-        estimated_error's; None for joined parts), direct_seconds and bounce_seconds."""
+        estimated_error's; None for joined parts), direct_seconds and bounce_seconds.
+
+        >>> st = scene.bake(samples=16).stats
+        >>> st["type"], st["vertices"], st["samples_max"], st["bounce_tail"]
+        ('shadowed', 2501, 16, None)
+        """
         st = _desc("prt_bake_stats")
         _check(lib.prt_transport_stats(self._ptr, st))
         out = {"type": _enum_name("type", st.type)}
@@ -78,7 +90,13 @@ class Transport:
     @classmethod
     def join(cls, parts):
         """prt_transport_join: the Transports of consecutive vertex ranges of one bake, in order,
-        as one (the whole bake's bytes when they cover it; stats added up)."""
+        as one (the whole bake's bytes when they cover it; stats added up).
+
+        >>> t = scene.bake(samples=16)
+        >>> a = prt.Transport.from_array(t.data[:1000], "radiance"); b = prt.Transport.from_array(t.data[1000:], "radiance")
+        >>> prt.Transport.join([a, b]).data.tobytes() == t.data.tobytes()
+        True
+        """
         parts = list(parts)
         if not all(isinstance(p, Transport) for p in parts):
             raise TypeError("Transport.join takes prt.Transports")
@@ -89,7 +107,12 @@ class Transport:
 
     def encode(self):
         """prt_transport_encode: everything the transport holds as bytes, for another process of
-        the same prt build (Transports pickle through it)."""
+        the same prt build (Transports pickle through it).
+
+        >>> t = scene.bake(samples=16)
+        >>> prt.Transport.decode(t.encode()).data.tobytes() == t.data.tobytes()
+        True
+        """
         n = ffi.new("size_t *")
         _check(lib.prt_transport_encode(self._ptr, ffi.NULL, 0, n))
         buf = bytearray(n[0])
@@ -98,7 +121,13 @@ class Transport:
 
     @classmethod
     def decode(cls, data):
-        """prt_transport_decode: a Transport from encode()'s bytes."""
+        """prt_transport_decode: a Transport from encode()'s bytes.
+
+        >>> import pickle
+        >>> t = scene.bake(samples=16)
+        >>> pickle.loads(pickle.dumps(t)).stats == t.stats          # pickles through encode / decode
+        True
+        """
         data = bytes(data)
         out = ffi.new("prt_transport **")
         _check(lib.prt_transport_decode(ffi.from_buffer(data), len(data), out))
@@ -113,12 +142,23 @@ class Transport:
 
     @property
     def coefficient_count(self):
+        """(order+1)^2: the last axis of data.
+
+        >>> scene.bake(order=3, samples=8).coefficient_count
+        16
+        """
         return lib.prt_sh_count(self.order)
 
     def write(self, path, ctx=None, error_map=False):
         """prt_transport_write: the binary .prtt file (docs/formats.md), atomically. With
         error_map=True, prt_transport_write_error_map: the file holds std_error too (an Error
-        PRT_ERROR_INVALID_ARGUMENT when it is None)."""
+        PRT_ERROR_INVALID_ARGUMENT when it is None).
+
+        >>> t = scene.bake(samples=16)
+        >>> t.write(os.path.join(tmp, "t.prtt"), error_map=True)
+        >>> prt.Transport.read(ctx, os.path.join(tmp, "t.prtt")).std_error.tobytes() == t.std_error.tobytes()
+        True
+        """
         call = lib.prt_transport_write_error_map if error_map else lib.prt_transport_write
         if ctx is None:
             _check(call(ffi.NULL, self._ptr, _path(path)))
@@ -130,7 +170,13 @@ class Transport:
         """prt_transport_write_gltf: the bake inside a glTF 2.0 asset (docs/formats.md, "glTF
         output"): a .glb for a path ending in .glb, else a .gltf with its buffer embedded. scene
         is the Scene it was baked from (all of it); light (None, or a ((L+1)^2, 3) array) is
-        recorded in the primitive's extras.prt with its order L."""
+        recorded in the primitive's extras.prt with its order L.
+
+        >>> light = ctx.project_file("data/env/studio.exr", order=2, window="nonneg")
+        >>> scene.bake(samples=16).write_gltf(os.path.join(tmp, "bunny.glb"), scene, light=light)
+        >>> open(os.path.join(tmp, "bunny.glb"), "rb").read(4)
+        b'glTF'
+        """
         if not _is_scene(scene):
             raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
         if light is None:
@@ -145,7 +191,13 @@ class Transport:
     def write_exr(self, path, ctx=None):
         """prt_transport_write_exr: a texel bake as transport_texels.exr (docs/formats.md,
         "Texel transport"), atomically; a per-vertex transport is an Error
-        PRT_ERROR_INVALID_ARGUMENT."""
+        PRT_ERROR_INVALID_ARGUMENT.
+
+        >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj")
+        >>> s.commit().bake_texels(16, 16, samples=8).write_exr(os.path.join(tmp, "texels.exr"))
+        >>> prt.Transport.read_exr(None, os.path.join(tmp, "texels.exr")).texels.shape
+        (16, 16, 3, 9)
+        """
         if ctx is None:
             _check(lib.prt_transport_write_exr(ffi.NULL, self._ptr, _path(path)))
         else:
@@ -154,7 +206,12 @@ class Transport:
 
     @classmethod
     def read(cls, ctx, path):
-        """prt_transport_read: a .prtt file, every field validated. ctx may be None."""
+        """prt_transport_read: a .prtt file, every field validated. ctx may be None.
+
+        >>> scene.bake(samples=16).write(os.path.join(tmp, "t.prtt"))
+        >>> prt.Transport.read(None, os.path.join(tmp, "t.prtt")).vertex_count
+        2501
+        """
         out = ffi.new("prt_transport **")
         if ctx is None:
             _check(lib.prt_transport_read(ffi.NULL, _path(path), out), path=path)
@@ -166,7 +223,12 @@ class Transport:
     @classmethod
     def from_array(cls, data, units="geometric"):
         """prt_transport_create: a transport of (vertex_count, channels, (order+1)^2) values
-        (channels 1 or 3), with no recorded type or statistics (as a version 1 .prtt)."""
+        (channels 1 or 3), with no recorded type or statistics (as a version 1 .prtt).
+
+        >>> t = prt.Transport.from_array(np.zeros((4, 1, 9), np.float32))
+        >>> t.order, t.units, t.std_error is None
+        (2, 'geometric', True)
+        """
         a = np.ascontiguousarray(data, np.float32)
         if a.ndim != 3 or a.shape[1] not in (1, 3):
             raise ValueError("data must be (vertex_count, 1 or 3, (order+1)^2), not %s" % (a.shape,))
@@ -183,7 +245,14 @@ class Transport:
     @classmethod
     def read_exr(cls, ctx, path):
         """prt_transport_read_exr: a texel bake's transport_texels.exr as a TexelTransport, every
-        attribute and channel validated. ctx may be None."""
+        attribute and channel validated. ctx may be None.
+
+        >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj")
+        >>> s.commit().bake_texels(8, 8, samples=8).write_exr(os.path.join(tmp, "t.exr"))
+        >>> texels, coverage = prt.Transport.read_exr(ctx, os.path.join(tmp, "t.exr"))
+        >>> float(coverage.max())
+        1.0
+        """
         out = ffi.new("prt_transport **")
         if ctx is None:
             _check(lib.prt_transport_read_exr(ffi.NULL, _path(path), out), path=path)
@@ -198,7 +267,14 @@ class Transport:
         """prt_transport_read_homework: the homework's transport.txt, for the vertices of `scene`
         (the scene it was baked from: its corners map lines to vertices, and a vertex's corners
         must agree). One channel, geometric units. Errors name the file and line (Error
-        PRT_ERROR_BAD_INPUT, PRT_ERROR_IO)."""
+        PRT_ERROR_BAD_INPUT, PRT_ERROR_IO).
+
+        >>> t = scene.bake(samples=16, units="geometric")
+        >>> t.write_homework(scene, os.path.join(tmp, "transport.txt"))
+        >>> back = prt.Transport.read_homework(os.path.join(tmp, "transport.txt"), scene)
+        >>> bool(np.allclose(back.data, t.data, rtol=1e-6))      # 9 significant digits
+        True
+        """
         ctx = scene.context
         out = ffi.new("prt_transport **")
         with ctx._lock:
@@ -207,14 +283,25 @@ class Transport:
 
     def write_homework(self, scene, path):
         """prt_transport_write_homework: the homework's transport.txt for a geometric-units
-        transport baked from `scene` (one line per triangle corner)."""
+        transport baked from `scene` (one line per triangle corner).
+
+        >>> scene.bake(samples=16, units="geometric").write_homework(scene, os.path.join(tmp, "transport.txt"))
+        >>> open(os.path.join(tmp, "transport.txt")).readline()       # the vertex count, then 3 lines per triangle
+        '2501\\n'
+        """
         ctx = scene.context
         with ctx._lock:
             _check(lib.prt_transport_write_homework(ctx._ptr, self._ptr, scene._ptr, _path(path)), ctx)
 
     def apply_albedo(self, scene, albedo=None):
         """prt_transport_apply_albedo: radiance-units transport from this geometric one, with each
-        vertex's own albedo, else `albedo` (None: 1, 1, 1; a grey value or (r, g, b))."""
+        vertex's own albedo, else `albedo` (None: 1, 1, 1; a grey value or (r, g, b)).
+
+        >>> g = scene.bake(samples=16, units="geometric")
+        >>> r = g.apply_albedo(scene, albedo=(0.8, 0.5, 0.2))        # rho / pi per channel
+        >>> r.units, r.channels, bool(np.allclose(r.data[:, 1], g.data[:, 0] * np.float32(0.5 / np.pi)))
+        ('radiance', 3, True)
+        """
         rho = ffi.NULL if albedo is None else ffi.new(
             "float[3]", np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist())
         out = ffi.new("prt_transport **")
@@ -226,7 +313,18 @@ class Transport:
     def radiance(self, light):
         """Outgoing radiance per vertex, (vertex_count, 3) float64: sum_k L_k T_k per channel,
         for light coefficients ((order+1)^2, 3) as the project_* calls return (radiance units
-        only: apply_albedo a geometric transport first)."""
+        only: apply_albedo a geometric transport first).
+
+        >>> light = ctx.project_file("data/env/studio.exr", order=2, window="nonneg")     # (9, 3)
+        >>> scene.bake(samples=16).radiance(light).shape               # grey: (V, 1, 9) against (9, 3)
+        (2501, 3)
+        >>> coloured = scene.bake(samples=16, albedo=(0.8, 0.5, 0.2), type="interreflected")
+        >>> coloured.data.shape                                        # one transport per channel
+        (2501, 3, 9)
+        >>> rgb = coloured.radiance(light)                             # rgb[v, c] = sum_k T[v, c, k] light[k, c]
+        >>> bool(np.allclose(rgb, np.einsum("vck,kc->vc", coloured.data, light)))
+        True
+        """
         if self.units != "radiance":
             raise ValueError("radiance() needs a radiance-units transport; call apply_albedo(scene) first")
         light = _real(light, "light", np.float64)

@@ -62,7 +62,12 @@ def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, sam
     else FileNotFoundError (NotADirectoryError for a file) naming it; an OSError naming it when
     no file can be created there (each also a prt.Error with the library's message). bounces,
     samples, sampler and seed given here that the type does not use are a ValueError (bounces
-    except for interreflected; for unshadowed, the sampling options)."""
+    except for interreflected; for unshadowed, the sampling options).
+
+    >>> r = prt.homework.bake("tests/data/games202/prt.xml", out_dir=tmp, ctx=ctx, samples=16)
+    >>> r.light.shape, r.transport.units, sorted(r.files)
+    ((9, 3), 'geometric', ['binary', 'light', 'transport'])
+    """
     ctx = ctx or prt.Context()
     hs = prt.read_homework_scene(ctx, xml_path)
     try:
@@ -85,12 +90,23 @@ def bake(xml_path, out_dir=None, ctx=None, order=2, type=None, bounces=None, sam
 
 
 def read_light(path):
-    """light.txt -> (rgb ((order+1)^2, 3) float64, order): prt.light_read without a context."""
+    """light.txt -> (rgb ((order+1)^2, 3) float64, order): prt.light_read without a context.
+
+    >>> _ = prt.homework.bake("tests/data/games202/prt.xml", out_dir=tmp, ctx=ctx, samples=16)
+    >>> rgb, order = prt.homework.read_light(os.path.join(tmp, "light.txt")); order
+    2
+    """
     return prt.light_read(None, path)
 
 
 def read_transport_txt(path, scene):
     """Reads transport.txt for the vertices of `scene` (the scene it was baked from), through
     prt_transport_read_homework: a prt.Transport, one channel, geometric units. Errors name the
-    file and line (prt.Error PRT_ERROR_BAD_INPUT)."""
+    file and line (prt.Error PRT_ERROR_BAD_INPUT).
+
+    >>> r = prt.homework.bake("tests/data/games202/prt.xml", out_dir=tmp, ctx=ctx, samples=16)
+    >>> t = prt.homework.read_transport_txt(r.files["transport"], r.scene)
+    >>> t.vertex_count == r.scene.vertex_count, t.channels
+    (True, 1)
+    """
     return prt.Transport.read_homework(path, scene)

@@ -238,7 +238,16 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
     device: the workers' prt device (None: their PRT_DEVICE, else the first CPU device). env
     (optional): an environment projected on the client at `order` into result.light.
     result.distributed says what the bake did: chunks, rounds (seconds, the worker of each
-    chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds."""
+    chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds.
+
+    >>> from dask.distributed import Client, LocalCluster
+    >>> client = Client(LocalCluster(n_workers=1, threads_per_worker=1, processes=False))
+    >>> t = prt.distributed.bake(client, "tests/data/meshes/teapot_1k.obj", samples=16, progress=False)
+    >>> s = prt.Scene(ctx); _ = s.load_mesh("tests/data/meshes/teapot_1k.obj")
+    >>> t.data.tobytes() == s.commit().bake(samples=16).data.tobytes()     # the local bake's rows
+    True
+    >>> client.close()
+    """
     if bounces is not None and isinstance(bounces, str) and bounces == "auto":
         raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
                          "every vertex after each bounce; give a number of bounces")
