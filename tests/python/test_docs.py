@@ -54,7 +54,7 @@ def test_the_readmes_python_blocks_run_without_a_warning(path, section, monkeypa
         for module in ("trimesh", "distributed"):
             if re.search(r"^\s*(import|from) %s\b" % module, block, flags=re.M) and not _have(module):
                 pytest.skip("block %d of %s needs %s" % (i + 1, path, module))
-        block = block.replace('"out/', '"%s/' % tmp_path)  # what a block writes goes to a scratch folder
+        block = block.replace('out = "out"', 'out = %r' % str(tmp_path))  # what the blocks write: a scratch folder
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             try:
