@@ -230,8 +230,9 @@ def test_bounces_auto_needs_a_target_and_reports_its_tail(ctx):
     t = scene.bake(type="interreflected", bounces="auto", target_error=3e-2, albedo=0.7, order=2)
     assert t.stats["bounces"] >= 2
     assert t.stats["bounce_tail"] is not None and 0 <= t.stats["bounce_tail"] <= 3e-2
-    with pytest.raises(prt.Error, match="PRT_BOUNCES_AUTO"):
-        scene.bake(type="interreflected", bounces="auto")
+    with pytest.raises(prt.Error, match="bounces='auto' needs type interreflected and a target_error") as e:
+        scene.bake(type="interreflected", bounces="auto")  # in the Python spelling (issue 27)
+    assert "prt_bake_desc.bounces PRT_BOUNCES_AUTO" in e.value.c_message
     with pytest.raises(ValueError, match="auto"):
         scene.bake(type="interreflected", bounces="many")
     assert scene.bake(type="shadowed", samples=64).stats["bounce_tail"] is None
