@@ -189,6 +189,30 @@ TEST_CASE("OBJ materials: Kd at full precision - undefined materials and a missi
   CHECK(n.warnings[0] == "mtllib gone.mtl not found: no albedo");
 }
 
+TEST_CASE("OBJ vertex colours (v x y z r g b) are the albedo, times Kd; 8-bit codes read as code / 255", "[mesh]") {
+  // Issue 27: trimesh and MeshLab write vertex colours on the `v` lines; they were dropped.
+  TempDir dir("mesh-vcolour");
+  // 0.00392157 is 1/255 printed with 8 decimals: read as 1.0f / 255.0f, as a PLY's 8-bit colour.
+  write_file(dir.file("c.obj"), "v 0 0 0 0.00392157 0.5 1\nv 1 0 0 0.25 0.25 0.25 # grey\nv 0 1 0 1 0 0\nf 1 2 3\n");
+  const MeshData m = prt::load_mesh(dir.file("c.obj"));
+  REQUIRE(m.albedo.size() == m.positions.size());
+  CHECK(albedo(m, 0) == Vec{1.0f / 255.0f, 0.5f, 1.0f});
+  CHECK(albedo(m, 1) == Vec{0.25f, 0.25f, 0.25f});
+  CHECK(albedo(m, 2) == Vec{1.0f, 0.0f, 0.0f});
+  CHECK(m.warnings.empty());
+  // With a material: the product; a `v` line without a colour counts as 1 (a warning).
+  write_file(dir.file("m.mtl"), "newmtl half\nKd 0.5 0.5 0.5\n");
+  write_file(dir.file("k.obj"), "mtllib m.mtl\nv 0 0 0 1 0.5 0.25\nv 1 0 0\nv 0 1 0 1 1 1\nusemtl half\nf 1 2 3\n");
+  const MeshData k = prt::load_mesh(dir.file("k.obj"));
+  CHECK(albedo(k, 0) == Vec{0.5f, 0.25f, 0.125f});
+  CHECK(albedo(k, 1) == Vec{0.5f, 0.5f, 0.5f});
+  REQUIRE(k.warnings.size() == 1);
+  CHECK(k.warnings[0].find("1 of 3 `v` lines have no colour: albedo 1 for them (times their face's Kd)") != std::string::npos);
+  // A colour that is not a number is an error naming the file and line.
+  write_file(dir.file("bad.obj"), "v 0 0 0\nv 1 0 0 1 nan? 1\nv 0 1 0\nf 1 2 3\n");
+  CHECK_THROWS_WITH(prt::load_mesh(dir.file("bad.obj")), Catch::Contains("bad.obj: line 2: vertex 2: colour 'nan?' is not a number"));
+}
+
 TEST_CASE("a cube with per-face vn keeps its hard edges: 24 vertices", "[mesh]") {
   TempDir dir("mesh-cube");
   write_file(dir.file("cube.obj"), cube_obj(true));
