@@ -84,11 +84,17 @@ def test_other_io_failures_are_os_errors_not_file_not_found(ctx, tmp_path):
     lambda ctx: prt.Scene(ctx).add_mesh(np.eye(3), [[0, 1, 2]], uv=np.zeros((3, 2), complex)),
     lambda ctx: prt.sh_eval(2, np.array([0, 0, 1j])),
     lambda ctx: prt.light_format(np.zeros((9, 3), complex)),
-], ids=["positions", "normals", "albedo", "uv", "direction", "light"])
+    lambda ctx: prt.Transport.from_array(np.zeros((2, 1, 9), complex)),
+], ids=["positions", "normals", "albedo", "uv", "direction", "light", "from_array"])
 def test_complex_arrays_are_type_errors_naming_the_argument(ctx, call):
     # Before: numpy's ComplexWarning and the real part, silently baked.
     with pytest.raises(TypeError, match=r"must hold real numbers, not complex"):
         call(ctx)
+
+
+def test_a_complex_bake_albedo_is_a_type_error(bunny):
+    with pytest.raises(TypeError, match="albedo must hold real numbers, not complex"):
+        bunny.bake(albedo=0.5 + 0.1j, samples=4)
 
 
 def test_a_light_of_another_order_names_both_orders(bunny, ctx):

@@ -5,7 +5,7 @@ prt_homework_bake_desc.bake is given, and back (`bake_desc_of_fields`, with a ve
 """
 import numpy as np
 
-from ._ffi import _desc, _enum, _enum_name, _index, _order, lib
+from ._ffi import _desc, _enum, _enum_name, _index, _order, _real, lib
 
 
 def _bounces(bounces):
@@ -56,7 +56,7 @@ def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=No
     if albedo is None:
         rho = (0.0, 0.0, 0.0)
     else:
-        rho = np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist()
+        rho = np.broadcast_to(_real(albedo, "albedo", np.float32), (3,)).tolist()
     desc = _desc("prt_bake_desc", order=_order(order), type=kind,
                  bounces=_bounces(bounces)
                  if kind == lib.PRT_TRANSPORT_INTERREFLECTED else 0,

@@ -229,7 +229,7 @@ class Transport:
         >>> t.order, t.units, t.std_error is None
         (2, 'geometric', True)
         """
-        a = np.ascontiguousarray(data, np.float32)
+        a = np.ascontiguousarray(_real(data, "data"), np.float32)
         if a.ndim != 3 or a.shape[1] not in (1, 3):
             raise ValueError("data must be (vertex_count, 1 or 3, (order+1)^2), not %s" % (a.shape,))
         order = int(round(a.shape[2] ** 0.5)) - 1
@@ -303,7 +303,7 @@ class Transport:
         ('radiance', 3, True)
         """
         rho = ffi.NULL if albedo is None else ffi.new(
-            "float[3]", np.broadcast_to(np.asarray(albedo, np.float32), (3,)).tolist())
+            "float[3]", np.broadcast_to(_real(albedo, "albedo", np.float32), (3,)).tolist())
         out = ffi.new("prt_transport **")
         ctx = scene.context
         with ctx._lock:
