@@ -229,8 +229,10 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
 def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounces=None, chunk_vertices=None,
          progress=True, device=None, **options):
     """Bakes `meshes` (a path, or paths every worker can read, in the order prt_scene_load_mesh
-    would add them) on the Dask cluster of `client`; returns a prt.Transport equal byte for byte
-    to Scene.bake of the same scene and settings (options: Scene.bake's sampler, estimator,
+    would add them) on the Dask cluster of `client`; returns a prt.Transport whose data,
+    std_error and .prtt file are Scene.bake's bytes for the same scene and settings, and whose
+    stats are equal too but for the timings and bounce_tail, direct_error and bounce_error
+    (None: sums over every vertex inside one bake; docs/distributed.md, "What is equal") (options: Scene.bake's sampler, estimator,
     seed, albedo, units, precision, ray_offset, target_error, min_samples). target_error is met
     per chunk (prt.h, "Sharded bakes"): the rows then depend on chunk_vertices. bounces "auto" is
     refused. chunk_vertices: vertices per task (default DEFAULT_CHUNK_VERTICES). progress: True
