@@ -1,7 +1,7 @@
 // OBJ files: a light scan of the file (names bad vertices, checks the face indices, keeps the
 // faces OpenMesh drops, takes usemtl/mtllib and `v x y z r g b` vertex colours), the MTL Kd at
-// full precision, and OpenMesh's
-// reading checked against the scan (see the quirks in openmesh_import.hpp).
+// full precision, and OpenMesh's reading checked against the scan (see the quirks in
+// openmesh_import.hpp).
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -21,7 +21,7 @@ struct ObjScan {
   std::vector<float> vn;
   std::vector<float> vt;  // 2 per `vt` (u, v; a third coordinate is ignored)
   // Vertex colours (`v x y z r g b`, as trimesh and MeshLab write them): 3 per `v`, 1 where a
-  // line has none; v_coloured says which lines had one.
+  // line has none; v_coloured says which lines had one. Both empty until a line has a colour.
   std::vector<float> v_colour;
   std::vector<uint8_t> v_coloured;
   size_t coloured = 0;                       // `v` lines with a colour
@@ -123,12 +123,17 @@ ObjScan scan_obj(const std::string& path) {
             const double code = std::nearbyint(double(rgb[k]) * 255.0);
             if (std::fabs(double(rgb[k]) - code / 255.0) <= 5.5e-7) rgb[k] = float(code) / 255.0f;
           }
-          ++s.coloured;
+          if (!s.coloured++) {  // the first colour: the lines before it had none
+            s.v_colour.assign(3 * s.v_count, 1.0f);
+            s.v_coloured.assign(s.v_count, 0);
+          }
         } else if (numbers != 3 && numbers != 4 && !s.odd_count++) {
           s.odd_line = line_no, s.odd_numbers = numbers;
         }
-        s.v_colour.insert(s.v_colour.end(), rgb, rgb + 3);
-        s.v_coloured.push_back(numbers == 6);
+        if (s.coloured) {
+          s.v_colour.insert(s.v_colour.end(), rgb, rgb + 3);
+          s.v_coloured.push_back(numbers == 6);
+        }
       }
       std::vector<float>& dst = is_v ? s.v : s.vn;
       dst.insert(dst.end(), x, x + 3);
