@@ -68,6 +68,17 @@ def test_a_missing_file_is_a_file_not_found_error(ctx, call):
     assert type(copy) is prt.FileNotFoundError and copy.message == err.message
 
 
+def test_errors_pickle_as_their_class(bunny):
+    # Dask sends a worker's exception to the client pickled.
+    with pytest.raises(prt.InvalidArgumentError) as e:
+        bunny.bake(target_error=2)
+    copy = pickle.loads(pickle.dumps(e.value))
+    assert type(copy) is prt.InvalidArgumentError and str(copy) == str(e.value) and copy.c_message == e.value.c_message
+    err = prt._homework_api.HomeworkBakeError(prt.ERROR_BAD_INPUT, "m", "load", None)
+    copy = pickle.loads(pickle.dumps(err))
+    assert (type(copy), copy.stage, copy.message) == (prt._homework_api.HomeworkBakeError, "load", "m")
+
+
 def test_other_io_failures_are_os_errors_not_file_not_found(ctx, tmp_path):
     folder = tmp_path / "folder.obj"
     folder.mkdir()

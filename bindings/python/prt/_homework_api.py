@@ -42,6 +42,9 @@ class HomeworkBakeError(Error):
         self.stage = stage
         self.rejected = rejected
 
+    def __reduce__(self):  # Error's keeps only the status and message
+        return (type(self), (self.status, self.message, self.stage, self.rejected))
+
 
 _STAGES = ("settings", "output_dir", "project", "load", "bake", "write", "done")
 
