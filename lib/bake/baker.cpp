@@ -186,7 +186,7 @@ void Baker::begin_bounces() {
   if (!split_) dvar_ = var_;
   for (size_t i = 0; i < count_; ++i)
     if (samples_[i] > 0)
-      levels_[{split_ ? bounce_n_ : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
+      levels_[{split_ ? bounce_ns_[i] : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
   // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
   uint64_t hits_total = 0;
   for (uint32_t h : hit_count_) hits_total += h;
@@ -383,7 +383,7 @@ void Baker::bounces() {
     begin_bounces();
   } else {
     // The first bounce-hit pass, at the N_b the pilot chose, from another stream.
-    if (bounce_final_n_ != bounce_n_) trace_bounce_hits(bounce_final_n_, kBouncePass + 1), bounce_passes_ = 1;
+    if (bounce_final_ns_ != bounce_ns_) trace_bounce_hits(bounce_final_ns_, kBouncePass + 1), bounce_passes_ = 1;
     dvar_ = var_;
   }
   if (!gathering_) {
@@ -395,24 +395,44 @@ void Baker::bounces() {
     return;
   }
   // Separate budgets: the series, and while the bounces' variance is above its share (and the
-  // target not met), a pass of more directions (from the next stream; the rate fitted to the
-  // last two passes), the series redone from the direct term.
+  // target not met), a pass of more directions where their variance is (from the next stream;
+  // the rate fitted to the last two passes as run() fits the direct one), the series redone
+  // from the direct term.
   const std::vector<float> direct = data_, direct_src = src_;
-  double last_v = 0;
-  uint32_t last_n = 0;
+  std::vector<double> last_v;
+  std::vector<uint32_t> last_n;
   for (;;) {
     series(false);
-    const double vb = bounce_variance();
-    double total = 0, vd = 0;
+    const std::vector<double> vbi = vertex_bounce_variances();
+    double vb = 0, total = 0, vd = 0;
+    for (double x : vbi) vb += x;
     for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], vd += double(var_[j]);
     const double error = total > 0 ? std::sqrt((vd + vb) / total) : 0.0;
     if (error + bounce_tail_ <= o_.target_error || vb <= bounce_share_ || bounce_passes_ >= kMaxBouncePasses) break;
     double alpha = kBounceAlpha;
-    if (last_n > 0 && last_n < bounce_n_ && last_v > vb && vb > 0)
-      alpha = std::clamp(std::log(last_v / vb) / std::log(double(bounce_n_) / last_n), 0.5, 2.5);
-    const uint32_t n = next_bounce_n(bounce_n_, vb, alpha);
-    if (n <= bounce_n_) break;  // at the cap (samples, or the kept hits' budget)
-    last_v = vb, last_n = bounce_n_;
+    if (!last_n.empty()) {
+      // sum v_after = sum v_before (n_before / n_after)^alpha over the vertices whose N_b grew.
+      auto predicted = [&](double a) {
+        double p = 0;
+        for (size_t i = 0; i < count_; ++i)
+          if (bounce_ns_[i] > last_n[i]) p += last_v[i] * std::pow(double(last_n[i]) / bounce_ns_[i], a);
+        return p;
+      };
+      double after = 0;
+      for (size_t i = 0; i < count_; ++i)
+        if (bounce_ns_[i] > last_n[i]) after += vbi[i];
+      double lo = 0.5, hi = 2.5;
+      if (after > 0 && predicted(lo) > after && predicted(hi) < after) {
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (predicted(mid) > after ? lo : hi) = mid;
+        }
+        alpha = 0.5 * (lo + hi);
+      }
+    }
+    const std::vector<uint32_t> n = allocate_bounces(vbi, bounce_ns_, alpha);
+    if (n == bounce_ns_) break;  // every vertex at the cap (samples, or the kept hits' budget)
+    last_v = vbi, last_n = bounce_ns_;
     data_ = direct, src_ = direct_src;
     bounces_done_ = 0, bounce_tail_ = -1;
     trace_bounce_hits(n, kBouncePass + 1 + uint32_t(bounce_passes_));

@@ -158,9 +158,10 @@ class Baker {
   }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;
-  // Separate budgets: the bounce hits of the sampled vertices, n cosine directions each from
-  // stream `pass` (kept as the direct pass keeps its own otherwise), then begin_bounces().
-  void trace_bounce_hits(uint32_t n, uint32_t pass);
+  // Separate budgets: the bounce hits of the sampled vertices, n[i] cosine directions for vertex
+  // base + i from stream `pass` (kept as the direct pass keeps its own otherwise), then
+  // begin_bounces().
+  void trace_bounce_hits(const std::vector<uint32_t>& n, uint32_t pass);
   // The pilot of the bounces (min_samples directions) from the pilot's direct term: their
   // variance and sum choose N_b and the direct term's share of the target (direct_target_).
   void bounce_pilot();
@@ -171,11 +172,12 @@ class Baker {
   // each vertex's replicate sums over the bounces (bacc_): their covariance included.
   double bounce_variance() const;
   std::vector<uint32_t> allocate(double alpha) const;
-  // Separate budgets: N_b for the bounces' variance share from variance v at n directions and
-  // the rate alpha (at least n, at most the cap and bounce_hit_cap()).
-  uint32_t next_bounce_n(uint32_t n, double v, double alpha) const;
-  // The most directions per vertex whose hits fit the kept hits' budget.
-  uint32_t bounce_hit_cap() const;
+  // Separate budgets: each vertex's N_b for the bounces' variance share, from their variances v
+  // at n directions and the rate alpha (at least n, at most the cap, within the kept hits' budget).
+  std::vector<uint32_t> allocate_bounces(const std::vector<double>& v, const std::vector<uint32_t>& n,
+                                         double alpha) const;
+  // Separate budgets: each vertex's variance of the bounces' sum so far (bacc_).
+  std::vector<double> vertex_bounce_variances() const;
 
   prt_scene& s_;
   const BakeOptions& o_;
@@ -233,10 +235,11 @@ class Baker {
   BakeOptions direct_o_, bounce_o_;  // separate budgets: the direct rays' and the bounce rays' options
   bool direct_target_set_ = false;
   double direct_target_ = 0;
-  uint32_t bounce_n_ = 0, bounce_pass_ = 0;  // separate budgets: the kept hits' directions and stream
-  uint32_t bounce_final_n_ = 0;              // separate budgets: N_b, the pilot's choice
-  double bounce_share_ = 0;                  // separate budgets: the bounces' share of the variance budget
-  double bounce_hits_per_sample_ = 0;        // separate budgets: the pilot's hits per direction and vertex
+  // Separate budgets: the kept hits' directions per vertex and stream; N_b, the pilot's choice;
+  // the bounces' share of the variance budget.
+  std::vector<uint32_t> bounce_ns_, bounce_final_ns_;
+  uint32_t bounce_pass_ = 0;
+  double bounce_share_ = 0;
   int bounce_passes_ = 0;                    // separate budgets: bounce-hit passes after the pilot
   std::vector<double> bacc_;  // separate budgets: [vertex - base][replicate][row] sums over the bounces
   std::vector<float> dvar_;   // var_ of the direct term alone

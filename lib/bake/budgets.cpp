@@ -1,8 +1,9 @@
 // Separate budgets (baker.hpp, set_split): the bounce hits of their own rays, the pilot of the
-// bounces that chooses N_b and the direct term's share of the target, and the bounces' variance
-// from their replicate sums.
+// bounces that chooses each vertex's N_b and the direct term's share of the target, and the
+// bounces' variance from their replicate sums.
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "bake/baker.hpp"
 
@@ -10,7 +11,7 @@
 
 namespace prt::bake_detail {
 
-void Baker::trace_bounce_hits(uint32_t n, uint32_t pass) {
+void Baker::trace_bounce_hits(const std::vector<uint32_t>& n, uint32_t pass) {
   const auto t0 = Clock::now();
   hits_res_.reset();
   drop_hits();
@@ -18,37 +19,45 @@ void Baker::trace_bounce_hits(uint32_t n, uint32_t pass) {
   spans_.resize(count_);
   hit_bytes_ = count_ * sizeof(HitSpan);
   hit_count_.assign(count_, 0);
-  bounce_n_ = n, bounce_pass_ = pass;
-  std::vector<uint32_t> vertices;
+  bounce_ns_ = n, bounce_pass_ = pass;
+  std::map<uint32_t, std::vector<uint32_t>> groups;  // N_b -> vertices, in vertex order
   for (size_t i = 0; i < count_; ++i)
-    if (samples_[i] > 0) vertices.push_back(uint32_t(base_ + i));
-  const size_t cap = chunk_capacity(bounce_o_, n);
+    if (samples_[i] > 0) groups[n[i]].push_back(uint32_t(base_ + i));
   Chunk c;
-  for (size_t first = 0; first < vertices.size(); first += cap) {
-    c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
-    c.samples = n;
-    c.pass = pass;
-    trace_chunk(s_, bounce_o_, c, threads_);
-    for (size_t i = 0; i < c.vertex.size(); ++i) {
-      const size_t li = c.vertex[i] - base_;
-      hit_count_[li] = uint32_t(c.hits[i].hits.size());
-      bounce_rays_ += c.rays[i];
-      if (keep_hits_) keep(spans_[li], c.hits[i]);
-    }
-    if (keep_hits_ && hit_bytes_ > hit_budget()) {
-      keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
-      drop_hits();
+  for (const auto& [samples, vertices] : groups) {
+    const size_t cap = chunk_capacity(bounce_o_, samples);
+    for (size_t first = 0; first < vertices.size(); first += cap) {
+      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
+      c.samples = samples;
+      c.pass = pass;
+      trace_chunk(s_, bounce_o_, c, threads_);
+      for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const size_t li = c.vertex[i] - base_;
+        hit_count_[li] = uint32_t(c.hits[i].hits.size());
+        bounce_rays_ += c.rays[i];
+        if (keep_hits_) keep(spans_[li], c.hits[i]);
+      }
+      if (keep_hits_ && hit_bytes_ > hit_budget()) {
+        keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
+        drop_hits();
+      }
     }
   }
   bounce_seconds_ += seconds_since(t0);
   begin_bounces();
 }
 
-double Baker::bounce_variance() const {
+std::vector<double> Baker::vertex_bounce_variances() const {
   const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
-  double v = 0;
+  std::vector<double> v(count_, 0.0);
   for (size_t i = 0; i < count_; ++i)
-    for (size_t j = 0; j < row; ++j) v += variance_of_mean(&bacc_[i * rows * row + j], row, rows);
+    for (size_t j = 0; j < row; ++j) v[i] += variance_of_mean(&bacc_[i * rows * row + j], row, rows);
+  return v;
+}
+
+double Baker::bounce_variance() const {
+  double v = 0;
+  for (double x : vertex_bounce_variances()) v += x;
   return v;
 }
 
@@ -61,12 +70,17 @@ void Baker::bounce_pilot() {
   const std::vector<float> data = data_, var = var_, src = src_;
   const uint32_t n0 = effective_samples(bounce_o_.sampler, o_.min_samples);
   const uint64_t rays0 = bounce_rays_;
-  trace_bounce_hits(n0, kBouncePass);
+  std::vector<uint32_t> pilot_n(count_, 0);
+  for (size_t i = 0; i < count_; ++i)
+    if (samples_[i] > 0) pilot_n[i] = n0;
+  trace_bounce_hits(pilot_n, kBouncePass);
   const uint64_t rb = bounce_rays_ - rays0;
   double vb = 0, t2 = t2d;
+  std::vector<double> vbi(count_, 0.0);
   if (gathering_) {
     series(true);
-    vb = bounce_variance();
+    vbi = vertex_bounce_variances();
+    for (double x : vbi) vb += x;
     t2 = 0;
     for (float d : data_) t2 += double(d) * d;
   }
@@ -81,44 +95,66 @@ void Baker::bounce_pilot() {
   const double vb_share = v - vd_share;
   direct_target_ = t2d > 0 ? std::sqrt(vd_share / t2d) : 0.0;
   direct_target_set_ = true;
-  // N_b from the pilot's variance at n0, var ~ N^-alpha with the direct passes' first rate
+  // Each vertex's N_b from the pilot's variances at n0: the allocation of the direct passes
+  // (allocate()), over the bounces' share, with var ~ N^-alpha at the direct passes' first rate
   // (1.6: the bounce integrand, T_(b-1) at the hits and 0 through the openings, has the
-  // visibility's edges; bounces() fits the rate if a second pass is needed), aimed 10% below
-  // the share as allocate() aims.
+  // visibility's edges; bounces() fits the rate if another pass is needed).
   bounce_share_ = vb_share;
-  bounce_hits_per_sample_ = 0;
-  size_t drawn = 0;
-  uint64_t hits = 0;
+  bounce_final_ns_ = allocate_bounces(vbi, pilot_n, kBounceAlpha);
+}
+
+std::vector<uint32_t> Baker::allocate_bounces(const std::vector<double>& v, const std::vector<uint32_t>& n,
+                                              double alpha) const {
+  // Minimise sum N_i subject to sum a_i N_i^-alpha <= 0.81 share (10% below, as allocate()
+  // aims), a_i = v_i n_i^alpha: N_i ~ a_i^(1 / (1 + alpha)), each at least its n_i, at most
+  // the cap (samples). A vertex without bounce variance (no hit, or no albedo) keeps n_i.
+  std::vector<double> a(count_, 0.0);
   for (size_t i = 0; i < count_; ++i)
-    if (samples_[i] > 0) ++drawn, hits += hit_count_[i];
-  if (drawn > 0) bounce_hits_per_sample_ = double(hits) / (double(drawn) * double(n0));
-  bounce_final_n_ = next_bounce_n(n0, vb, kBounceAlpha);
-}
-
-uint32_t Baker::next_bounce_n(uint32_t n, double v, double alpha) const {
-  if (!(v > 0)) return n;
-  double want = bounce_share_ > 0 ? double(n) * std::pow(v / (0.81 * bounce_share_), 1.0 / alpha) : double(o_.samples);
-  want = std::min(want, double(o_.samples));
-  // The kept hits must fit their budget (bake.hpp): past it every bounce would trace its rays
-  // again. N_b stops where the pilot's hits per direction say they would not fit.
-  const uint32_t cap = bounce_hit_cap();
-  want = std::min(want, double(cap));
+    if (n[i] > 0 && v[i] > 0) a[i] = v[i] * std::pow(double(n[i]), alpha);
+  const double hi_n = double(o_.samples);
+  auto n_of = [&](size_t i, double log_mu) {
+    if (a[i] == 0) return double(n[i]);
+    return std::clamp(std::exp(log_mu + std::log(a[i]) / (1 + alpha)), double(n[i]), hi_n);
+  };
+  auto variance = [&](double log_mu) {
+    double s = 0;
+    for (size_t i = 0; i < count_; ++i)
+      if (a[i] > 0) s += a[i] * std::pow(n_of(i, log_mu), -alpha);
+    return s;
+  };
+  // The kept hits must fit their budget (kMaxStoredHitBytes, not the test hook: the same N_b
+  // with kept or re-traced hits), else every bounce would trace its rays again: each vertex's
+  // hits per direction from its last pass, 90% of the budget (row ends, rounding).
+  auto bytes = [&](double log_mu) {
+    double s = 0;
+    for (size_t i = 0; i < count_; ++i)
+      if (n[i] > 0) s += n_of(i, log_mu) * double(hit_count_[i]) / double(n[i]) * double(sizeof(FirstHit));
+    return s;
+  };
+  const double budget = 0.81 * bounce_share_, room = 0.9 * double(kMaxStoredHitBytes);
+  double lo = -60, hi = 60;  // log mu, to 120 / 2^50
+  for (int it = 0; it < 50; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (variance(mid) > budget ? lo : hi) = mid;
+  }
+  if (bytes(hi) > room) {
+    double blo = -60, bhi = hi;
+    for (int it = 0; it < 50; ++it) {
+      const double mid = 0.5 * (blo + bhi);
+      (bytes(mid) > room ? bhi : blo) = mid;
+    }
+    hi = blo;
+  }
+  std::vector<uint32_t> out(count_, 0);
   const uint64_t granule = 8 * kReplicates;
-  uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
-  q = std::min<uint64_t>(q, std::min<uint64_t>(o_.samples, cap));
-  return std::max(n, effective_samples(bounce_o_.sampler, uint32_t(q)));
-}
-
-uint32_t Baker::bounce_hit_cap() const {
-  size_t drawn = 0;
-  for (size_t i = 0; i < count_; ++i) drawn += samples_[i] > 0;
-  if (drawn == 0 || !(bounce_hits_per_sample_ > 0)) return o_.samples;
-  // 90% of the budget, for the row ends and a vertex's share above the mean.
-  const double per_direction = double(drawn) * bounce_hits_per_sample_ * double(sizeof(FirstHit));
-  const double n = 0.9 * double(kMaxStoredHitBytes) / per_direction;  // not the test hook: the same N_b with kept or re-traced hits
-  const uint64_t granule = 8 * kReplicates;
-  const uint64_t q = std::max<uint64_t>(granule, uint64_t(n) / granule * granule);
-  return uint32_t(std::min<uint64_t>(q, o_.samples));
+  for (size_t i = 0; i < count_; ++i) {
+    if (n[i] == 0) continue;
+    uint64_t q = (uint64_t(std::ceil(n_of(i, hi) - 1e-9)) + granule - 1) / granule * granule;
+    q = std::min<uint64_t>(q, o_.samples);
+    out[i] = std::max(n[i], effective_samples(bounce_o_.sampler, uint32_t(q)));
+    if (out[i] > o_.samples) out[i] = n[i];
+  }
+  return out;
 }
 
 }  // namespace prt::bake_detail
