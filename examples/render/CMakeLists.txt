@@ -21,8 +21,18 @@ if(NOT GLCOREARB_INCLUDE_DIR)
   return()
 endif()
 
-add_library(prt_render_common STATIC bake.cpp gl.cpp options.cpp renderer.cpp)
-target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GLCOREARB_INCLUDE_DIR})
+# The WebGL page of prt-render --html: web/viewer.html and web/viewer.js, kept as files of their
+# own (reviewable, lintable), embedded into a generated header at build time.
+set(PRT_WEB_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/generated/web_assets.hpp)
+add_custom_command(OUTPUT ${PRT_WEB_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DHTML=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.html -DJS=${CMAKE_CURRENT_SOURCE_DIR}/web/viewer.js
+          -DOUT=${PRT_WEB_ASSETS} -P ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+  DEPENDS web/viewer.html web/viewer.js web/embed.cmake
+  COMMENT "Embedding the WebGL viewer (examples/render/web)")
+
+add_library(prt_render_common STATIC bake.cpp gl.cpp html.cpp options.cpp renderer.cpp ${PRT_WEB_ASSETS})
+target_include_directories(prt_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GLCOREARB_INCLUDE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # apps/common: option values and the one-line error contract shared with prt. A texel bake's
 # transport_texels.exr (--texels) is read by the library (prt_transport_read_exr).
 target_link_libraries(prt_render_common PUBLIC prt prt_render_image prt_apps_common)

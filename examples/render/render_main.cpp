@@ -14,6 +14,7 @@
 #include "cli_main.hpp"  // apps/common
 #include "false_colour.hpp"
 #include "gl.hpp"
+#include "html.hpp"
 #include "image_io.hpp"
 #include "options.hpp"
 #include "prt.h"
@@ -32,7 +33,23 @@ struct Args {
   int msaa = 4;
   std::string show = "shading";
   bool exposure_given = false;
+  std::string html;
+  std::vector<std::string> modes;  // --mode NAME=FILE
 };
+
+// --mode NAME=FILE: the name (not empty) and the file.
+std::pair<std::string, std::string> split_mode(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw std::runtime_error("--mode " + text + ": expected NAME=FILE (e.g. shadowed=out/shadowed/transport.txt)");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+// The page's file name without its folder, for the page's title.
+std::string base_name(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
 
 // --show error: each corner's colour from its vertex's error (vertex_error), viridis over
 // [lo, hi], the range over the vertices drawn; as linear RGB, so that the sRGB output gives the
@@ -87,11 +104,24 @@ std::string frame_name(const std::string& path, int i, int frames) {
 }
 
 int run(Args& a) {
-  if (a.output.empty() && a.gif.empty()) throw std::runtime_error("nothing to write: give -o FILE.png and/or --gif FILE.gif");
+  if (a.output.empty() && a.gif.empty() && a.html.empty())
+    throw std::runtime_error("nothing to write: give -o FILE.png, --gif FILE.gif and/or --html FILE.html");
+  std::vector<std::pair<std::string, std::string>> modes;
+  for (const std::string& m : a.modes) modes.push_back(split_mode(m));
+  if (!modes.empty()) {
+    if (a.html.empty()) throw std::runtime_error("--mode is for the page: give --html FILE.html too");
+    if (!a.common.inputs.transport.empty() || !a.common.inputs.texels.empty())
+      throw std::runtime_error("--mode replaces --transport and --texels: give the first transport as a --mode too");
+    for (size_t i = 0; i < modes.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (modes[i].first == modes[j].first) throw std::runtime_error("--mode " + modes[i].first + " is given twice");
+    a.common.inputs.transport = modes.front().second;  // what -o and --gif draw
+  }
   finish_inputs(a.common);
   default_size(a.common);
   const int w = a.common.width, h = a.common.height;
   const bool show_error = a.show == "error";
+  if (show_error && !a.html.empty()) throw std::runtime_error("--show error does not apply to --html");
   if (show_error && a.common.background) throw std::runtime_error("--background does not apply to --show error");
   if (show_error && a.exposure_given) throw std::runtime_error("--exposure does not apply to --show error");
   const Bake bake = load_bake(a.common.inputs);
@@ -100,6 +130,36 @@ int run(Args& a) {
                              ": has no error map: bake with --error-map" +
                              (bake.texels ? " (a per-vertex .prtt; texel bakes have none)" : ""));
   const Camera camera = make_camera(a.common, bake, w, h);
+
+  PendingFiles files;
+  if (!a.html.empty()) {
+    // The page: every mode's bake (the first is `bake`), the same camera, size and light.
+    std::vector<Bake> more;
+    more.reserve(modes.size());
+    for (size_t i = 1; i < modes.size(); ++i) {
+      BakeInputs in = a.common.inputs;
+      in.transport = modes[i].second;
+      more.push_back(load_bake(in));
+    }
+    std::vector<HtmlMode> page_modes;
+    const std::string& first_file = bake.texels ? a.common.inputs.texels : a.common.inputs.transport;
+    page_modes.push_back({modes.empty() ? base_name(first_file) : modes.front().first, &bake});
+    for (size_t i = 1; i < modes.size(); ++i) page_modes.push_back({modes[i].first, &more[i - 1]});
+    HtmlOptions ho;
+    ho.title = "prt: " + base_name(a.common.inputs.mesh);
+    ho.width = w, ho.height = h;
+    ho.exposure = a.common.exposure;
+    ho.rotate = a.common.rotate;
+    ho.background = a.common.background;
+    ho.antialias = a.msaa > 1;
+    const HtmlPage page = make_html(page_modes, camera, ho);
+    files.add(a.html, page.bytes);
+    if (a.output.empty() && a.gif.empty()) {
+      files.commit();
+      for (const std::string& m : bake.warnings) std::fprintf(stderr, "prt-render: warning: %s\n", m.c_str());
+      return 0;
+    }
+  }
 
   OSMesa osmesa;
   Renderer renderer(bake, a.common.force_buffer);
@@ -111,7 +171,6 @@ int run(Args& a) {
 
   const int frames = std::max(a.frames, 1);
   const double exposure = std::pow(2.0, a.common.exposure);
-  PendingFiles files;
   std::vector<std::vector<uint8_t>> gif_frames;
   for (int i = 0; i < frames; ++i) {
     const double angle = a.common.rotate + (a.frames > 0 ? 360.0 * i / frames : 0.0);
@@ -153,6 +212,14 @@ int main(int argc, char** argv) {
                  "error map (prt bake --error-map), sqrt of the sum over channels and coefficients of se^2, as "
                  "viridis false colour over the range of the vertices drawn, with a legend")
       ->check(CLI::IsMember({"shading", "error"}));
+  app.add_option("--html", a.html,
+                 "Also (or only) write one self-contained HTML page drawing the bake with WebGL2 (no server, no "
+                 "network): drag to orbit, wheel to zoom, keys or a slider to turn the environment (docs/webgl.md)");
+  app.add_option("--mode", a.modes,
+                 "With --html, instead of --transport: NAME=FILE, once per transport of the same mesh (e.g. "
+                 "unshadowed, shadowed, interreflection); the page toggles between them, the first opens and is "
+                 "what -o and --gif draw")
+      ->allow_extra_args(false);
   if (const int status = prt_apps::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
   a.exposure_given = app.count("--exposure") > 0;
   return prt_apps::run_reporting_errors("prt-render", [&] { return run(a); });
