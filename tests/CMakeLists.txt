@@ -68,6 +68,13 @@ foreach(isa sse4.2 avx2 avx512)
   set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${env}")
 endforeach()
 
+# The WebGL page of prt-render --html drawn by a real browser (issue 26): headless chromium
+# (WebGL2 through ANGLE on SwiftShader) against prt-render's PNGs, the test cases tagged [.webgl]
+# in tests/test_render.cpp (hidden: the entries above do not list them). Without chromium they
+# exit 77: skipped (scripts/install-deps.sh test installs it).
+add_test(NAME webgl_page COMMAND prt_tests "[webgl]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(webgl_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
+
 # A C99 compile test of the public header, as a C program linked against the shared library.
 add_executable(header_c99 header_c99.c)
 target_link_libraries(header_c99 PRIVATE prt)

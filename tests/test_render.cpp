@@ -1453,3 +1453,264 @@ TEST_CASE("prt-render --texels: triangles without the UV set are drawn black wit
   const unsigned char* corner = im.at(im.w / 10, im.h / 10);  // the quad only
   CHECK(int(corner[0]) > 40);
 }
+
+// --- the WebGL page (prt-render --html) -----------------------------------------------------------
+//
+// The page is drawn by a real browser: Debian's chromium, headless, WebGL2 through ANGLE on
+// SwiftShader (a CPU rasteriser), screenshots compared with prt-render's PNG of the same bake and
+// camera. The browser cases carry the hidden tag [.webgl]: CTest runs them as one entry of their
+// own, webgl_page (tests/CMakeLists.txt), which exits 77 (skipped) where chromium is missing.
+
+namespace {
+
+// chromium on PATH (or $PRT_CHROMIUM), else "".
+std::string chromium_exe() {
+  if (const char* e = std::getenv("PRT_CHROMIUM"); e && *e) return e;
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome"}) {
+    const std::string cmd = std::string("command -v ") + name + " >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) return name;
+  }
+  return "";
+}
+
+struct PageShot {
+  RunResult run;
+  std::vector<std::string> console;  // the page's console messages, as chromium logs them
+  bool drawn = false;                // "prt-webgl: first frame drawn" was logged
+  std::vector<std::string> errors;   // console lines that say error or Uncaught
+};
+
+// Opens the page at `fragment` (#...) in a w x h window and writes its screenshot to png.
+PageShot screenshot(const std::string& page, const std::string& fragment, int w, int h, const std::string& png) {
+  TempDir profile("chromium-profile");
+  PageShot s;
+  // --no-sandbox: chromium refuses to run as root without it (CI containers); the page is ours.
+  // A profile of its own, so that parallel runs do not meet in one.
+  s.run = run_program(chromium_exe(),
+                      {"--headless=new", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                       "--disable-dev-shm-usage", "--hide-scrollbars", "--user-data-dir=" + profile.path,
+                       "--enable-logging=stderr", "--v=0", "--window-size=" + std::to_string(w) + "," + std::to_string(h),
+                       "--screenshot=" + png, "file://" + fs::absolute(page).string() + "#" + fragment},
+                      "timeout 90");
+  std::istringstream lines(s.run.err);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(":CONSOLE") == std::string::npos) continue;
+    s.console.push_back(line);
+    if (line.find("prt-webgl: first frame drawn") != std::string::npos) s.drawn = true;
+    std::string lower = line;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (lower.find("error") != std::string::npos || lower.find("uncaught") != std::string::npos) s.errors.push_back(line);
+  }
+  return s;
+}
+
+// The page must draw without a console error.
+void require_clean(const PageShot& s) {
+  INFO("chromium exit " << s.run.exit_code << "; console:\n" << [&] {
+    std::string all;
+    for (const auto& l : s.console) all += l + "\n";
+    return all;
+  }());
+  REQUIRE(s.run.exit_code == 0);
+  CHECK(s.errors.empty());
+  REQUIRE(s.drawn);
+}
+
+struct PixelDiff {
+  int covered_a = 0, covered_b = 0, both = 0;
+  double mad = 0;       // mean absolute difference in 8-bit codes, over the channels of pixels covered in both
+  double over2 = 0;     // fraction of those pixels with a channel more than 2 codes off
+};
+
+// Covered: a pixel that is not black (the clear colour) in the image.
+PixelDiff diff_images(const Image& a, const Image& b) {
+  PixelDiff d;
+  REQUIRE(a.w == b.w);
+  REQUIRE(a.h == b.h);
+  long sum = 0, over = 0;
+  for (int y = 0; y < a.h; ++y)
+    for (int x = 0; x < a.w; ++x) {
+      const unsigned char *p = a.at(x, y), *q = b.at(x, y);
+      const bool ca = p[0] || p[1] || p[2], cb = q[0] || q[1] || q[2];
+      d.covered_a += ca, d.covered_b += cb;
+      if (!ca || !cb) continue;
+      ++d.both;
+      int worst = 0;
+      for (int c = 0; c < 3; ++c) {
+        const int e = std::abs(int(p[c]) - int(q[c]));
+        sum += e, worst = std::max(worst, e);
+      }
+      over += worst > 2;
+    }
+  d.mad = d.both ? double(sum) / (3.0 * d.both) : 0;
+  d.over2 = d.both ? double(over) / d.both : 0;
+  return d;
+}
+
+// The bound: the two draw the same float sum, so where both rasterisers cover a pixel with the
+// same triangle they agree within a code (the sum's float order and the int16 transport, a few
+// hundredths of a code: HtmlQuantisation, docs/webgl.md, move a value across a rounding
+// boundary at most); where they pick different triangles (a depth tie or an edge's pixel-centre
+// rule at a silhouette over the mesh itself) they can differ by 100 codes, on well under 1% of
+// the pixels. Measured on Mary at 256 x 256 (msaa off on both sides): MAD 0.13 codes (0.45% of
+// the pixels more than 2 codes off), 0.03 with the background turned 70 degrees. 1 code of MAD and
+// 2% of pixels leave room for another SwiftShader's rounding and still fail a wrong sign, a
+// band swapped or a camera a pixel off (each gives MAD of several codes).
+void check_close(const PixelDiff& d, const char* what) {
+  INFO(what << ": covered " << d.covered_a << " (prt-render) and " << d.covered_b << " (page), both " << d.both
+            << "; MAD " << d.mad << " codes, " << 100 * d.over2 << "% of pixels > 2 codes off");
+  std::printf("webgl %s: MAD %.3f codes over %d pixels, %.2f%% > 2 codes off\n", what, d.mad, d.both, 100 * d.over2);
+  CHECK(d.both > std::max(d.covered_a, d.covered_b) * 98 / 100);
+  CHECK(d.mad < 1.0);
+  CHECK(d.over2 < 0.02);
+}
+
+}  // namespace
+
+TEST_CASE("prt-render --html: Mary in headless chromium matches prt-render, the three modes and a turned light", "[.webgl]") {
+  if (chromium_exe().empty()) {
+    std::printf("SKIPPED: no chromium on PATH (apt-get install chromium; make test installs it)\n");
+    std::exit(77);
+  }
+  TempDir dir("webgl");
+  const std::string mary = std::string(PRT_TEST_DATA) + "/games202/mary.obj";
+  const std::string xml = std::string(PRT_TEST_DATA) + "/games202/prt.xml";
+  for (const char* type : {"unshadowed", "shadowed", "interreflection"}) {
+    // Few samples (noisy transport is as good a test as any); unshadowed is a closed form.
+    std::vector<std::string> args = {"bake", xml, "--type", type, "-o", dir.file(type)};
+    if (std::string(type) != "unshadowed") args.insert(args.end(), {"--samples", "64"});
+    if (std::string(type) == "interreflection") args.insert(args.end(), {"--bounces", "1"});
+    RunResult r = run_cli(args);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+  }
+  const std::string light = dir.file("shadowed/light.txt");
+  const std::vector<std::string> view = {"--mesh", mary, "--light", light, "--width", "256", "--height", "256",
+                                         "--msaa", "1", "--exposure", "1.65"};
+  RunResult page = render(concat(view, {"--mode", "unshadowed=" + dir.file("unshadowed/transport.txt"),
+                                        "--mode", "shadowed=" + dir.file("shadowed/transport.txt"),
+                                        "--mode", "interreflection=" + dir.file("interreflection/transport.prtt"),
+                                        "--html", dir.file("mary.html")}));
+  INFO(page.err);
+  REQUIRE(page.exit_code == 0);
+  const std::string html = read_file(dir.file("mary.html"));
+  // Self-contained: nothing fetched from anywhere.
+  CHECK(html.find("http://") == std::string::npos);
+  CHECK(html.find("https://") == std::string::npos);
+  CHECK(html.find(" src=") == std::string::npos);
+
+  // Each mode against prt-render of its transport.
+  for (const char* type : {"unshadowed", "shadowed", "interreflection"}) {
+    const std::string t = dir.file(std::string(type) + (std::string(type) == "interreflection" ? "/transport.prtt" : "/transport.txt"));
+    REQUIRE(render(concat(view, {"--transport", t, "-o", dir.file(std::string(type) + ".png")})).exit_code == 0);
+    const std::string shot = dir.file(std::string(type) + "_page.png");
+    const PageShot s = screenshot(dir.file("mary.html"), std::string("aa=0&ui=0&mode=") + type, 256, 256, shot);
+    require_clean(s);
+    check_close(diff_images(read_png(dir.file(std::string(type) + ".png")), read_png(shot)), type);
+  }
+
+  // The light turned 70 degrees in the page (its own SH rotation) against prt rotate + prt-render,
+  // with the background (the light's SH behind Mary), and the rotation's self-test.
+  REQUIRE(run_cli({"rotate", light, "--axis", "0,1,0", "--angle", "70", "-o", dir.file("turned.txt")}).exit_code == 0);
+  std::vector<std::string> turned = view;
+  turned[3] = dir.file("turned.txt");
+  REQUIRE(render(concat(turned, {"--transport", dir.file("shadowed/transport.txt"), "--background", "-o",
+                                 dir.file("turned.png")}))
+              .exit_code == 0);
+  REQUIRE(render(concat(view, {"--transport", dir.file("shadowed/transport.txt"), "--background", "--html",
+                               dir.file("bg.html")}))
+              .exit_code == 0);
+  const PageShot s = screenshot(dir.file("bg.html"), "aa=0&ui=0&rotate=70&selftest=1", 256, 256, dir.file("turned_page.png"));
+  require_clean(s);
+  const Image turned_page = read_png(dir.file("turned_page.png"));
+  check_close(diff_images(read_png(dir.file("turned.png")), turned_page), "turned 70 degrees, background");
+  // The turn is visible: against the unturned light the page is several codes off.
+  REQUIRE(render(concat(view, {"--transport", dir.file("shadowed/transport.txt"), "--background", "-o",
+                               dir.file("unturned.png")}))
+              .exit_code == 0);
+  CHECK(diff_images(read_png(dir.file("unturned.png")), turned_page).mad > 3);
+  // The page's rotation against the SH basis, M(R) Y(w) = Y(R w), at orders 1 to 16.
+  int selftests = 0;
+  for (const std::string& line : s.console) {
+    const size_t at = line.find("Y(R w)| = ");
+    if (at == std::string::npos) continue;
+    ++selftests;
+    INFO(line);
+    CHECK(std::stod(line.substr(at + 10)) < 1e-12);
+  }
+  CHECK(selftests == 5);
+}
+
+TEST_CASE("prt-render --html: three channels at order 3 under an order-4 light in headless chromium", "[.webgl]") {
+  if (chromium_exe().empty()) {
+    std::printf("SKIPPED: no chromium on PATH (apt-get install chromium; make test installs it)\n");
+    std::exit(77);
+  }
+  // The buffer path of three channels (CHANNELS 3), radiance units, the test scene and its camera.
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(4));
+  write_prtt(s, 3, 3, 0, s.dir.file("t.prtt"));
+  const std::vector<std::string> args = concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                                                s.dir.file("t.prtt"), "--msaa", "1", "--rotate", "30"},
+                                               kView.args());
+  RunResult r = render(concat(args, {"-o", s.dir.file("ref.png"), "--html", s.dir.file("page.html")}));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const PageShot shot = screenshot(s.dir.file("page.html"), "aa=0&ui=0", kView.w, kView.h, s.dir.file("page.png"));
+  require_clean(shot);
+  const Image page = read_png(s.dir.file("page.png"));
+  check_close(diff_images(read_png(s.dir.file("ref.png")), page), "3 channels, order 3, light order 4, turned 30");
+  // And against the CPU reference directly (the clear pixels of test_render's other cases).
+  double rot[9];
+  REQUIRE(prt_rotation_axis_angle(0, 1, 0, 30, rot) == PRT_OK);
+  const std::vector<double> light = make_light(4);
+  std::vector<double> turned(light.size());
+  REQUIRE(prt_sh_rotate(4, 3, rot, light.data(), turned.data()) == PRT_OK);
+  const Compared c = compare(page, kView, reference(s, turned, 4, 3, 3, 1), kMargin);
+  INFO(c.pixels << " pixels, max diff " << c.max_diff << ", mean " << c.mean());
+  CHECK(c.pixels > kView.w * kView.h / 2);
+  CHECK(c.max_diff <= 1);
+  CHECK(c.mean() < 0.2);
+}
+
+TEST_CASE("prt-render --html: the page's data, sizes and errors (no browser)", "[render]") {
+  SceneFiles s;
+  load_scene(s);
+  write_light(s.dir.file("light.txt"), make_light(2));
+  write_transport_txt(s, 2, s.dir.file("t.txt"));
+  write_prtt(s, 2, 3, 0, s.dir.file("t.prtt"));
+  const std::vector<std::string> base = {"--mesh", s.mesh, "--light", s.dir.file("light.txt")};
+  // Only the page: no OpenGL context is needed, nothing else is written.
+  RunResult r = render(concat(base, {"--mode", "geometric=" + s.dir.file("t.txt"), "--mode", "rgb=" + s.dir.file("t.prtt"),
+                                     "--html", s.dir.file("page.html")}));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.empty());
+  const std::string html = read_file(s.dir.file("page.html"));
+  CHECK(html.rfind("<!doctype html>", 0) == 0);
+  CHECK(html.find("{{PRT_") == std::string::npos);
+  CHECK(html.find("\"name\":\"geometric\"") != std::string::npos);
+  CHECK(html.find("\"name\":\"rgb\"") != std::string::npos);
+  CHECK(html.find("\"indexType\":\"uint16\"") != std::string::npos);
+  CHECK(html.find("\"lightOrder\":2") != std::string::npos);
+  CHECK(dir_entries(s.dir.path) == std::vector<std::string>{"light.txt", "page.html", "scene.obj", "t.prtt", "t.txt"});
+
+  auto fails = [&](const std::vector<std::string>& args, const std::string& says) {
+    RunResult e = render(concat(base, args));
+    INFO(e.err);
+    CHECK(e.exit_code == 1);
+    CHECK(one_error_line(e, "prt-render"));
+    CHECK(e.err.find(says) != std::string::npos);
+    CHECK_FALSE(file_exists(s.dir.file("bad.html")));
+  };
+  fails({"--mode", "a=" + s.dir.file("t.txt"), "-o", s.dir.file("bad.png")}, "--mode is for the page");
+  fails({"--mode", "noequals", "--html", s.dir.file("bad.html")}, "expected NAME=FILE");
+  fails({"--mode", "a=" + s.dir.file("t.txt"), "--mode", "a=" + s.dir.file("t.prtt"), "--html", s.dir.file("bad.html")},
+        "--mode a is given twice");
+  fails({"--transport", s.dir.file("t.txt"), "--mode", "a=" + s.dir.file("t.txt"), "--html", s.dir.file("bad.html")},
+        "--mode replaces --transport");
+  fails({"--mode", "a=" + s.dir.file("t.txt"), "--mode", "b=" + s.dir.file("missing.txt"), "--html", s.dir.file("bad.html")},
+        s.dir.file("missing.txt"));
+  fails({"--transport", s.dir.file("t.txt"), "--html", s.dir.file("no/such/dir/bad.html")}, "no/such/dir");
+}
