@@ -4,7 +4,8 @@
 #     prints the coefficients and the time taken;
 #  2. bakes the homework's scene (tests/data/games202/prt.xml: Mary in the Indoor cube map) as
 #     the homework does, unshadowed, shadowed and interreflected, and renders a PNG of each
-#     plus a turning-environment animation (prt-render, headless OSMesa);
+#     plus a turning-environment animation (prt-render, headless OSMesa), and one WebGL page of
+#     the three (out/demo/mary.html, prt-render --html);
 #  3. bakes and renders the Cornell box (data/scenes/cornell/prt.xml: two bounces, colour
 #     bleeding; the light windowed against ringing, --window nonneg);
 #  4. bakes the texel scene (data/scenes/texels: a floor quad with a box and a sphere on it, one
@@ -38,6 +39,11 @@ for type in unshadowed shadowed interreflection; do
   "$RENDER" --mesh "$MARY" --light "$OUT/mary_$type/light.txt" --transport "$OUT/mary_$type/transport.txt" \
     --background --exposure 1.65 -o "$OUT/mary_$type.png"
 done
+# The homework's other half: one WebGL page with the three modes (a toggle), the environment
+# turned in the page by SH rotation; opens from disk in a browser, no server (docs/webgl.md).
+"$RENDER" --mesh "$MARY" --light "$OUT/mary_shadowed/light.txt" \
+  --mode unshadowed="$OUT/mary_unshadowed/transport.txt" --mode shadowed="$OUT/mary_shadowed/transport.txt" \
+  --mode interreflection="$OUT/mary_interreflection/transport.txt" --background --exposure 1.65 --html "$OUT/mary.html"
 # The homework's own camera (prt.xml's), to compare with the course's WebGL page.
 "$RENDER" --mesh "$MARY" --light "$OUT/mary_shadowed/light.txt" --transport "$OUT/mary_shadowed/transport.txt" \
   --homework-camera --exposure 1.65 -o "$OUT/mary_shadowed_homework_camera.png"
@@ -73,6 +79,7 @@ echo "  light_order2.txt, light_order8.txt      SH of $ENV (GAMES202 light.txt f
 echo "  mary_{unshadowed,shadowed,interreflection}/light.txt, transport.txt, transport.prtt"
 echo "                                          drop-in files for the homework's WebGL page + binary"
 echo "  mary_unshadowed.png, mary_shadowed.png, mary_interreflection.png   rendered by prt-render"
+echo "  mary.html                               the three modes in one WebGL page (open it in a browser: drag, wheel, keys)"
 echo "  mary_shadowed_homework_camera.png       the same through the homework's camera (its WebGL view)"
 echo "  mary_turn.gif                           the environment turning around Mary (36 frames)"
 echo "  cornell/transport.prtt, cornell.png     the Cornell box with colour bleeding"

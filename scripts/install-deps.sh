@@ -21,8 +21,11 @@ DEMO_PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev o
 # both after make test. gltfpack remakes the glTF test files (tests/data/gltf/README.md); clinfo
 # and opencl-clhpp-headers are for working on the OpenCL side (prt's code includes neither).
 # python3 and python3-pip for the Python bindings' tests below (CTest's python_* entries).
+# chromium draws prt-render --html's WebGL page headless (WebGL2 on SwiftShader, no GPU, no
+# display) for CTest's webgl_page, which is skipped without it; `make demo` writes the page
+# without a browser.
 TEST_PKGS="catch2 libglfw3-dev xvfb xauth clang libclang-rt-14-dev valgrind gltfpack clinfo
-      opencl-clhpp-headers python3 python3-pip"
+      opencl-clhpp-headers python3 python3-pip chromium"
 case "$WHAT" in
   demo) PKGS=$DEMO_PKGS ;;
   test) PKGS="$DEMO_PKGS $TEST_PKGS" ;;

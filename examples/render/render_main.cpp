@@ -132,6 +132,7 @@ int run(Args& a) {
   const Camera camera = make_camera(a.common, bake, w, h);
 
   PendingFiles files;
+  std::string html_summary;
   if (!a.html.empty()) {
     // The page: every mode's bake (the first is `bake`), the same camera, size and light.
     std::vector<Bake> more;
@@ -154,8 +155,23 @@ int run(Args& a) {
     ho.antialias = a.msaa > 1;
     const HtmlPage page = make_html(page_modes, camera, ho);
     files.add(a.html, page.bytes);
+    // Said once the files are in place (below): the page's size and what the int16 costs.
+    size_t data = page.mesh_bytes;
+    for (size_t b : page.transport_bytes) data += b;
+    char line[256];
+    std::snprintf(line, sizeof line, "prt-render: %s: %zu vertices, %zu triangles, %zu mode%s, %.2f MB (%.1f bytes per vertex before base64)\n",
+                  a.html.c_str(), page.vertices, page.triangles, page_modes.size(), page_modes.size() > 1 ? "s" : "",
+                  double(page.bytes.size()) / 1e6, double(data) / double(std::max<size_t>(page.vertices, 1)));
+    html_summary = line;
+    for (size_t i = 0; i < page_modes.size(); ++i) {
+      const HtmlQuantisation& q = page.quantisation[i];
+      std::snprintf(line, sizeof line, "prt-render:   %s: int16 transport off the float sum by at most %.3g codes (mean %.3g)\n",
+                    page_modes[i].name.c_str(), q.max_codes, q.mean_codes);
+      html_summary += line;
+    }
     if (a.output.empty() && a.gif.empty()) {
       files.commit();
+      std::fputs(html_summary.c_str(), stdout);
       for (const std::string& m : bake.warnings) std::fprintf(stderr, "prt-render: warning: %s\n", m.c_str());
       return 0;
     }
@@ -188,6 +204,7 @@ int run(Args& a) {
     files.add(a.gif, encode_gif(gif_frames, w, h, delay));
   }
   files.commit();
+  std::fputs(html_summary.c_str(), stdout);
   for (const std::string& w : bake.warnings) std::fprintf(stderr, "prt-render: warning: %s\n", w.c_str());
   return 0;
 }
