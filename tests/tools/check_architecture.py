@@ -47,9 +47,10 @@ LIB_FLOORS = {
 }
 
 # The files of include/ (the public, installed headers); prt_version.h is generated from
-# include/prt_version.h.in into the build tree.
+# include/prt_version.h.in into the build tree, and prt-render's web_assets.hpp (the WebGL page's
+# viewer.html and viewer.js as strings) by examples/render/web/embed.cmake.
 PUBLIC = "include"
-GENERATED = {"prt_version.h": "include/prt_version.h.in"}
+GENERATED = {"prt_version.h": "include/prt_version.h.in", "web_assets.hpp": "examples/render/web/embed.cmake"}
 
 # Outside lib/: area -> what its files may include besides include/ and their own area.
 OTHER_AREAS = {
