@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -1499,12 +1500,15 @@ PageShot screenshot(const std::string& page, const std::string& fragment, int w,
     if (line.find("prt-webgl: first frame drawn") != std::string::npos) s.drawn = true;
     std::string lower = line;
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (lower.find("error") != std::string::npos || lower.find("uncaught") != std::string::npos) s.errors.push_back(line);
+    if (lower.find("error") != std::string::npos || lower.find("uncaught") != std::string::npos ||
+        lower.find("gl_invalid") != std::string::npos || lower.find("\"webgl:") != std::string::npos)
+      s.errors.push_back(line);
   }
   return s;
 }
 
-// The page must draw without a console error.
+// The page must draw without a console error: the page's own ("prt-webgl: error: ..."), an
+// uncaught exception, or WebGL's ("WebGL: INVALID_OPERATION ...", "GL_INVALID_...").
 void require_clean(const PageShot& s) {
   INFO("chromium exit " << s.run.exit_code << "; console:\n" << [&] {
     std::string all;
@@ -1672,6 +1676,47 @@ TEST_CASE("prt-render --html: three channels at order 3 under an order-4 light i
   CHECK(c.pixels > kView.w * kView.h / 2);
   CHECK(c.max_diff <= 1);
   CHECK(c.mean() < 0.2);
+
+  // A page error reaches the console, and the page says it did not draw: what require_clean
+  // fails on.
+  const PageShot bad = screenshot(s.dir.file("page.html"), "ui=0&mode=nosuch", kView.w, kView.h, s.dir.file("bad.png"));
+  CHECK_FALSE(bad.drawn);
+  REQUIRE(bad.errors.size() == 1);
+  CHECK(bad.errors[0].find("prt-webgl: error: no mode nosuch (the page has t.prtt)") != std::string::npos);
+}
+
+TEST_CASE("prt-render --html: a texel bake drawn per fragment in headless chromium matches prt-render --texels", "[.webgl]") {
+  if (chromium_exe().empty()) {
+    std::printf("SKIPPED: no chromium on PATH (apt-get install chromium; make test installs it)\n");
+    std::exit(77);
+  }
+  // The demo's texel scene (a floor of two triangles with a box and a sphere, one UV atlas),
+  // shadowed and unshadowed per texel: two modes of one page, each against prt-render.
+  TempDir dir("webgl-texels");
+  const std::string mesh = std::string(PRT_SOURCE_DIR) + "/data/scenes/texels/texels.obj";
+  const std::string env = std::string(PRT_SOURCE_DIR) + "/data/env/studio.exr";
+  for (const char* type : {"unshadowed", "shadowed"}) {
+    std::vector<std::string> args = {"bake", "--mesh", mesh, "--env", env, "--type", type, "--texels", "96x96", "-o", dir.file(type)};
+    if (std::string(type) == "shadowed") args.insert(args.end(), {"--samples", "64"});
+    RunResult r = run_cli(args);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+  }
+  const std::vector<std::string> view = {"--mesh", mesh, "--light", dir.file("shadowed/light.txt"), "--eye", "1.9,2.6,5.0",
+                                         "--target", "0,0.3,0", "--fov", "40", "--exposure", "0.6", "--width", "256",
+                                         "--height", "256", "--msaa", "1"};
+  RunResult page = render(concat(view, {"--mode", "shadowed=" + dir.file("shadowed/transport_texels.exr"), "--mode",
+                                        "unshadowed=" + dir.file("unshadowed/transport_texels.exr"), "--html",
+                                        dir.file("texels.html")}));
+  INFO(page.err);
+  REQUIRE(page.exit_code == 0);
+  for (const char* type : {"shadowed", "unshadowed"}) {
+    const std::string ref = dir.file(std::string(type) + ".png"), shot = dir.file(std::string(type) + "_page.png");
+    REQUIRE(render(concat(view, {"--texels", dir.file(std::string(type) + "/transport_texels.exr"), "-o", ref})).exit_code == 0);
+    const PageShot s = screenshot(dir.file("texels.html"), std::string("aa=0&ui=0&mode=") + type, 256, 256, shot);
+    require_clean(s);
+    check_close(diff_images(read_png(ref), read_png(shot)), (std::string("texels, ") + type).c_str());
+  }
 }
 
 TEST_CASE("prt-render --html: the page's data, sizes and errors (no browser)", "[render]") {
@@ -1713,4 +1758,8 @@ TEST_CASE("prt-render --html: the page's data, sizes and errors (no browser)", "
   fails({"--mode", "a=" + s.dir.file("t.txt"), "--mode", "b=" + s.dir.file("missing.txt"), "--html", s.dir.file("bad.html")},
         s.dir.file("missing.txt"));
   fails({"--transport", s.dir.file("t.txt"), "--html", s.dir.file("no/such/dir/bad.html")}, "no/such/dir");
+  // A texel mode and a vertex mode in one page.
+  write_file(s.dir.file("t.exr"), "not an exr");
+  fails({"--mode", "a=" + s.dir.file("t.txt"), "--mode", "b=" + s.dir.file("t.exr"), "--html", s.dir.file("bad.html")},
+        s.dir.file("t.exr"));
 }

@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
+#include <cctype>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +44,14 @@ std::pair<std::string, std::string> split_mode(const std::string& text) {
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
     throw std::runtime_error("--mode " + text + ": expected NAME=FILE (e.g. shadowed=out/shadowed/transport.txt)");
   return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+// A --mode FILE that is a texel bake's transport_texels.exr (else transport.txt or .prtt).
+bool is_exr(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string ext = path.substr(path.size() - 4);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
 }
 
 // The page's file name without its folder, for the page's title.
@@ -115,7 +124,8 @@ int run(Args& a) {
     for (size_t i = 0; i < modes.size(); ++i)
       for (size_t j = 0; j < i; ++j)
         if (modes[i].first == modes[j].first) throw std::runtime_error("--mode " + modes[i].first + " is given twice");
-    a.common.inputs.transport = modes.front().second;  // what -o and --gif draw
+    // What -o and --gif draw.
+    (is_exr(modes.front().second) ? a.common.inputs.texels : a.common.inputs.transport) = modes.front().second;
   }
   finish_inputs(a.common);
   default_size(a.common);
@@ -139,7 +149,8 @@ int run(Args& a) {
     more.reserve(modes.size());
     for (size_t i = 1; i < modes.size(); ++i) {
       BakeInputs in = a.common.inputs;
-      in.transport = modes[i].second;
+      in.transport = in.texels = "";
+      (is_exr(modes[i].second) ? in.texels : in.transport) = modes[i].second;
       more.push_back(load_bake(in));
     }
     std::vector<HtmlMode> page_modes;
@@ -159,9 +170,12 @@ int run(Args& a) {
     size_t data = page.mesh_bytes;
     for (size_t b : page.transport_bytes) data += b;
     char line[256];
-    std::snprintf(line, sizeof line, "prt-render: %s: %zu vertices, %zu triangles, %zu mode%s, %.2f MB (%.1f bytes per vertex before base64)\n",
-                  a.html.c_str(), page.vertices, page.triangles, page_modes.size(), page_modes.size() > 1 ? "s" : "",
-                  double(page.bytes.size()) / 1e6, double(data) / double(std::max<size_t>(page.vertices, 1)));
+    const std::string per = bake.texels ? "texel" : "vertex";
+    const size_t points = bake.texels ? size_t(bake.texel_width) * size_t(bake.texel_height) : page.vertices;
+    std::snprintf(line, sizeof line, "prt-render: %s: %zu %s, %zu triangles, %zu mode%s, %.2f MB (%.1f bytes per %s before base64)\n",
+                  a.html.c_str(), points, bake.texels ? "texels" : "vertices", page.triangles, page_modes.size(),
+                  page_modes.size() > 1 ? "s" : "", double(page.bytes.size()) / 1e6,
+                  double(data) / double(std::max<size_t>(points, 1)), per.c_str());
     html_summary = line;
     for (size_t i = 0; i < page_modes.size(); ++i) {
       const HtmlQuantisation& q = page.quantisation[i];
@@ -233,9 +247,9 @@ int main(int argc, char** argv) {
                  "Also (or only) write one self-contained HTML page drawing the bake with WebGL2 (no server, no "
                  "network): drag to orbit, wheel to zoom, keys or a slider to turn the environment (docs/webgl.md)");
   app.add_option("--mode", a.modes,
-                 "With --html, instead of --transport: NAME=FILE, once per transport of the same mesh (e.g. "
-                 "unshadowed, shadowed, interreflection); the page toggles between them, the first opens and is "
-                 "what -o and --gif draw")
+                 "With --html, instead of --transport or --texels: NAME=FILE, once per transport of the same mesh "
+                 "(e.g. unshadowed, shadowed, interreflection; FILE a transport.txt, .prtt or, all of them, texel "
+                 ".exr files); the page toggles between them, the first opens and is what -o and --gif draw")
       ->allow_extra_args(false);
   if (const int status = prt_apps::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
   a.exposure_given = app.count("--exposure") > 0;

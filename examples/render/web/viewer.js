@@ -7,12 +7,17 @@
 // The data come in the page's <script id="prt-data" type="application/json"> (written by
 // examples/render/html.cpp): numbers, and base64 of little-endian typed arrays:
 //   positions  float32, vertices x 3          indices  uint16 or uint32 (indexType), triangles x 3
+//              (indexType "none" for texel bakes: one vertex per corner, drawn unindexed, and
+//              uv float32, vertices x 2: each corner's UV of the bake's set)
 //   light      the light's rgb[3k + c], (lightOrder+1)^2 x 3 doubles (the file's, unrotated)
 //   camera     eye, target, up, fov (degrees), fovHorizontal: prt-render's camera for these flags
 //   modes[i]   name, order (drawn: min(transport, light)), channels (1 or 3), scale (albedo/pi
 //              or 1: [r, g, b] for every vertex, or scaleArray float32 vertices x 3), steps
 //              (channels x (order+1)^2 floats) and transport: int16, [vertex][channel][k];
-//              T = step[c][k] * q (per-coefficient scale: the step is max |T| / 32767).
+//              T = step[c][k] * q (per-coefficient scale: the step is max |T| / 32767). A texel
+//              bake's mode has texels {width, height, layers} and its transport is the texture:
+//              int16 [channel][layer][row from the bottom][x][4], coefficients 4j..4j+3 in layer
+//              j, drawn per fragment (bilinear) as prt-render --texels does.
 // URL parameters (hash or query, for tests and links): mode=NAME|INDEX, rotate=DEG,
 // exposure=EV, background=0|1, aa=0|1 (multisampling), ui=0 (no panel), selftest=1 (checks
 // the rotation against the SH basis and logs the worst error).
@@ -321,6 +326,52 @@ in vec3 vColor;
 void main() { fragColor = encode(vColor); }
 `;
 
+  // A texel bake: the transport sampled per fragment at the interpolated UV (bilinear, clamped
+  // to the edge) from a 2D array texture of the int16 values, summed against the light there.
+  const kTexelVertex = `
+in vec3 aPosition;
+in vec3 aScale;
+in vec2 aUV;
+uniform mat4 uViewProj;
+out vec3 vScale;
+out vec2 vUV;
+void main() {
+  vScale = aScale;
+  vUV = aUV;
+  gl_Position = uViewProj * vec4(aPosition, 1.0);
+}
+`;
+
+  const kTexelFragment = `
+in vec3 vScale;
+in vec2 vUV;
+uniform highp sampler2DArray uTexels;  // channel c's coefficients 4j..4j+3 in layer c uLayers + j
+uniform highp sampler2D uLight;
+uniform int uCount;
+uniform int uLayers;
+void main() {
+  vec3 c = vec3(0.0);
+  for (int j = 0; j < uLayers; ++j) {
+    vec4 r = texture(uTexels, vec3(vUV, float(j)));
+#if CHANNELS == 3
+    vec4 g = texture(uTexels, vec3(vUV, float(uLayers + j)));
+    vec4 b = texture(uTexels, vec3(vUV, float(2 * uLayers + j)));
+#endif
+    for (int q = 0; q < 4; ++q) {
+      int k = 4 * j + q;
+      if (k >= uCount) break;
+      vec3 l = texelFetch(uLight, ivec2(k % 64, k / 64), 0).rgb;
+#if CHANNELS == 3
+      c += l * vec3(r[q], g[q], b[q]);
+#else
+      c += l * r[q];
+#endif
+    }
+  }
+  fragColor = encode(vScale * c);
+}
+`;
+
   const kBackgroundVertex = `
 out vec2 vNdc;
 void main() {
@@ -426,9 +477,12 @@ void main() {
     if (!gl) throw new Error('this browser gives no WebGL2 context');
 
     const positions = new Float32Array(bytes(data.positions));
-    const indices = data.indexType === 'uint16' ? new Uint16Array(bytes(data.indices)) : new Uint32Array(bytes(data.indices));
-    if (positions.length !== 3 * data.vertices || indices.length !== 3 * data.triangles)
-      throw new Error('the embedded mesh is truncated');
+    const indexed = data.indexType !== 'none';
+    const indices = !indexed ? null : data.indexType === 'uint16' ? new Uint16Array(bytes(data.indices)) : new Uint32Array(bytes(data.indices));
+    const uv = indexed ? null : new Float32Array(bytes(data.uv));
+    const whole = positions.length === 3 * data.vertices &&
+      (indexed ? indices.length === 3 * data.triangles : uv.length === 2 * data.vertices && data.vertices === 3 * data.triangles);
+    if (!whole) throw new Error('the embedded mesh is truncated');
     const centre = mul(add(data.lo, data.hi), 0.5);
     const radius = Math.max(0.5 * len3(sub(data.hi, data.lo)), 1e-6);
 
@@ -439,16 +493,49 @@ void main() {
     gl.bufferData(gl.ARRAY_BUFFER, positions, gl.STATIC_DRAW);
     gl.enableVertexAttribArray(0);
     gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
-    const idxBuf = gl.createBuffer();
-    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, idxBuf);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+    if (indexed) {
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+    } else {
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, uv, gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(2);
+      gl.vertexAttribPointer(2, 2, gl.FLOAT, false, 0, 0);
+    }
     const scaleBuf = gl.createBuffer();
     gl.bindVertexArray(null);
 
     const maxSize = gl.getParameter(gl.MAX_TEXTURE_SIZE);
+    // Bilinear filtering of 32-bit floats needs OES_texture_float_linear; without it the texel
+    // values go into half floats (11 bits: the int16's lower bits are lost).
+    const floatLinear = !!gl.getExtension('OES_texture_float_linear');
+    const header = (channels) => '#version 300 es\nprecision highp float;\nprecision highp int;\n#define CHANNELS ' + channels + '\n';
     const modes = data.modes.map((m) => {
       const n = (m.order + 1) * (m.order + 1);
       const q = new Int16Array(bytes(m.transport));
+      const common = {
+        name: m.name, order: m.order, channels: m.channels, count: n, steps: m.steps, scale: m.scale,
+        scaleArray: m.scaleArray ? new Float32Array(bytes(m.scaleArray)) : null, light: nearestTexture(gl),
+        quantisation: m.quantisation,
+      };
+      if (m.texels) {
+        const { width, height, layers } = m.texels;
+        const depth = m.channels * layers;
+        if (q.length !== width * height * 4 * depth) throw new Error('mode ' + m.name + ': the embedded texel transport is truncated');
+        if (width > maxSize || height > maxSize || depth > gl.getParameter(gl.MAX_ARRAY_TEXTURE_LAYERS))
+          throw new Error('mode ' + m.name + ': the texel transport (' + width + ' x ' + height + ', ' + depth + ' layers) exceeds this WebGL\'s textures');
+        const tex = gl.createTexture();
+        gl.bindTexture(gl.TEXTURE_2D_ARRAY, tex);
+        gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+        gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, floatLinear ? gl.RGBA32F : gl.RGBA16F, width, height, depth, 0, gl.RGBA, gl.FLOAT, Float32Array.from(q));
+        // No mipmaps; bilinear, clamped so that charts at the atlas border take no other side.
+        gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+        gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+        gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+        gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+        gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAX_LEVEL, 0);
+        return Object.assign(common, { texels: true, layers, tex, program: program(gl, header(m.channels), kTexelVertex, kTexelFragment, 'texel') });
+      }
       if (q.length !== data.vertices * m.channels * n) throw new Error('mode ' + m.name + ': the embedded transport is truncated');
       const width = Math.min(q.length, maxSize);
       const height = Math.ceil(q.length / width);
@@ -458,13 +545,7 @@ void main() {
       const tex = nearestTexture(gl);
       gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
       gl.texImage2D(gl.TEXTURE_2D, 0, gl.R16I, width, height, 0, gl.RED_INTEGER, gl.SHORT, padded);
-      const header = '#version 300 es\nprecision highp float;\nprecision highp int;\n#define CHANNELS ' + m.channels + '\n';
-      return {
-        name: m.name, order: m.order, channels: m.channels, count: n, width, tex,
-        steps: m.steps, scale: m.scale, scaleArray: m.scaleArray ? new Float32Array(bytes(m.scaleArray)) : null,
-        program: program(gl, header, kMeshVertex, kMeshFragment, 'mesh'),
-        light: nearestTexture(gl), quantisation: m.quantisation,
-      };
+      return Object.assign(common, { texels: false, width, tex, program: program(gl, header(m.channels), kMeshVertex, kMeshFragment, 'mesh') });
     });
     const bgProgram = program(gl, '#version 300 es\nprecision highp float;\nprecision highp int;\n', kBackgroundVertex, kBackgroundFragment, 'background');
     const bgLight = nearestTexture(gl);
@@ -548,17 +629,24 @@ void main() {
       gl.uniformMatrix4fv(gl.getUniformLocation(m.program, 'uViewProj'), false, vp);
       gl.uniform1f(gl.getUniformLocation(m.program, 'uExposure'), exposure);
       gl.uniform1i(gl.getUniformLocation(m.program, 'uCount'), m.count);
-      gl.uniform1i(gl.getUniformLocation(m.program, 'uWidth'), m.width);
       gl.activeTexture(gl.TEXTURE0);
-      gl.bindTexture(gl.TEXTURE_2D, m.tex);
-      gl.uniform1i(gl.getUniformLocation(m.program, 'uTransport'), 0);
+      if (m.texels) {
+        gl.bindTexture(gl.TEXTURE_2D_ARRAY, m.tex);
+        gl.uniform1i(gl.getUniformLocation(m.program, 'uTexels'), 0);
+        gl.uniform1i(gl.getUniformLocation(m.program, 'uLayers'), m.layers);
+      } else {
+        gl.bindTexture(gl.TEXTURE_2D, m.tex);
+        gl.uniform1i(gl.getUniformLocation(m.program, 'uTransport'), 0);
+        gl.uniform1i(gl.getUniformLocation(m.program, 'uWidth'), m.width);
+      }
       gl.activeTexture(gl.TEXTURE1);
       gl.bindTexture(gl.TEXTURE_2D, m.light);
       gl.uniform1i(gl.getUniformLocation(m.program, 'uLight'), 1);
       gl.enable(gl.DEPTH_TEST);
       gl.depthFunc(gl.LESS);
       gl.bindVertexArray(vao);
-      gl.drawElements(gl.TRIANGLES, indices.length, data.indexType === 'uint16' ? gl.UNSIGNED_SHORT : gl.UNSIGNED_INT, 0);
+      if (indexed) gl.drawElements(gl.TRIANGLES, indices.length, data.indexType === 'uint16' ? gl.UNSIGNED_SHORT : gl.UNSIGNED_INT, 0);
+      else gl.drawArrays(gl.TRIANGLES, 0, data.vertices);
       gl.bindVertexArray(null);
       const err = gl.getError();
       if (err !== gl.NO_ERROR) throw new Error('WebGL error 0x' + err.toString(16) + ' while drawing');
@@ -585,7 +673,7 @@ void main() {
       $('prt-angle-value').textContent = state.angle.toFixed(0) + '\u00b0';
       $('prt-exposure-value').textContent = (state.exposure >= 0 ? '+' : '') + state.exposure.toFixed(2) + ' EV';
       $('prt-info').textContent = data.vertices + ' vertices, ' + data.triangles + ' triangles; ' + m.name + ': order ' + m.order +
-        ', ' + m.channels + ' channel' + (m.channels > 1 ? 's' : '') + ', int16 transport (max ' + m.quantisation.maxCodes.toFixed(3) +
+        ', ' + m.channels + ' channel' + (m.channels > 1 ? 's' : '') + (m.texels ? ' per texel' : '') + ', int16 transport (max ' + m.quantisation.maxCodes.toFixed(3) +
         ' codes off the float sum at the file\'s light and exposure)';
     }
     let pending = false;
