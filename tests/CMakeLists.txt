@@ -114,6 +114,12 @@ if(Python3_FOUND)
   # among the folders of lib/. No build needed: it reads the sources.
   add_test(NAME architecture
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_architecture.py ${CMAKE_SOURCE_DIR})
+  # The WebGL page's input in headless chromium over the DevTools pipe: drags, wheel and keys do
+  # what prt-view's do, and land bit for bit on the frames the page's URL opens (skipped, 77,
+  # without chromium).
+  add_test(NAME webgl_interaction
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/webgl/interaction.py $<TARGET_FILE_DIR:prt_cli> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(webgl_interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings PROPERTIES
