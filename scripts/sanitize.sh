@@ -75,7 +75,7 @@ export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export PRT_SANITIZE=1  # tests/python/test_distributed.py skips itself
 
-SEPARATE='^(python_bindings|python_bindings_host|python_distributed|install_consumer|prt-render.*|prt-view.*|render .*)$'
+SEPARATE='^(python_bindings|python_bindings_host|python_distributed|install_consumer|prt-render.*|prt-view.*|render .*|webgl_.*)$'
 NOT_AGAIN='^(The error estimate is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum|extremes: 10\^7 samples.*|host_engine_suite|golden_isa_.*)$'
 status=0
 # The leak checker is on and sees prt's leaks under these options: the canary test leaks a
@@ -93,10 +93,10 @@ else
 fi
 (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$NOT_AGAIN") || status=1
 
-# The renderers' tests, leak checking off (Mesa).
-if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*)$' | grep -q 'Total Tests: [1-9]'); then
+# The renderers' tests, leak checking off (Mesa); the WebGL page's with them (prt-render -o).
+if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*|webgl_.*)$' | grep -q 'Total Tests: [1-9]'); then
   (cd "$BUILD" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-     ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*)$') || status=1
+     ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*|webgl_.*)$') || status=1
 fi
 
 exit $status

@@ -47,8 +47,10 @@ catch_discover_tests(prt_tests
 # exactly what the default run does (no engine in them, or one the default run already checks
 # on the same data): [sh] and [rotate] (SH math on the host, no engine), [render] (the
 # renderers: their bakes are the [bake] tests'), the [oracle]s and the 10^7-sample extreme
-# (the estimators' statistics, engine-independent; 17 s and 13 s here). 230 of 273 cases.
-add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[oracle]~[render]~\"extremes: 10^7*\""
+# (the estimators' statistics, engine-independent; 17 s and 13 s here), and the browser's
+# [.webgl] cases (webgl_page below: a filter of exclusions alone selects hidden cases too).
+# 230 of 273 cases.
+add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[oracle]~[render]~[webgl]~\"extremes: 10^7*\""
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
 
