@@ -705,7 +705,8 @@ void main() {
       redraw();
     }
     window.addEventListener('keydown', (e) => {
-      if (e.target && e.target.tagName === 'SELECT') return;
+      // The panel's own controls keep their keys (a focused slider's arrows move the slider).
+      if (e.target && (e.target.tagName === 'SELECT' || e.target.tagName === 'INPUT' || e.target.tagName === 'BUTTON')) return;
       switch (e.key) {
         case 'ArrowLeft': turn(-5); break;
         case 'ArrowRight': turn(5); break;
@@ -731,6 +732,7 @@ void main() {
       canvas.setPointerCapture(e.pointerId);
     });
     canvas.addEventListener('pointerup', () => { drag = null; });
+    canvas.addEventListener('pointercancel', () => { drag = null; });
     canvas.addEventListener('pointermove', (e) => {
       if (!drag) return;
       const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
