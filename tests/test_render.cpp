@@ -1612,6 +1612,17 @@ TEST_CASE("prt-render --html: Mary in headless chromium matches prt-render, the 
     require_clean(s);
     check_close(diff_images(read_png(dir.file(std::string(type) + ".png")), read_png(shot)), type);
   }
+  // Order 2 is drawn as the homework's mat3 attributes; path=buffer draws it through the
+  // transport texture instead (prt-render --buffer): the same picture.
+  {
+    const PageShot s = screenshot(dir.file("mary.html"), "aa=0&ui=0&mode=shadowed&path=buffer", 256, 256,
+                                  dir.file("shadowed_buffer.png"));
+    require_clean(s);
+    const Image buffer = read_png(dir.file("shadowed_buffer.png"));
+    check_close(diff_images(read_png(dir.file("shadowed.png")), buffer), "shadowed, path=buffer");
+    const PixelDiff d = diff_images(read_png(dir.file("shadowed_page.png")), buffer);
+    CHECK(d.mad < 0.01);
+  }
 
   // The light turned 70 degrees in the page (its own SH rotation) against prt rotate + prt-render,
   // with the background (the light's SH behind Mary), and the rotation's self-test.
@@ -1645,12 +1656,13 @@ TEST_CASE("prt-render --html: Mary in headless chromium matches prt-render, the 
   CHECK(selftests == 5);
 }
 
-TEST_CASE("prt-render --html: three channels at order 3 under an order-4 light in headless chromium", "[.webgl]") {
+TEST_CASE("prt-render --html: three channels at orders 3 and 2 under an order-4 light in headless chromium", "[.webgl]") {
   if (chromium_exe().empty()) {
     std::printf("SKIPPED: no chromium on PATH (apt-get install chromium; make test installs it)\n");
     std::exit(77);
   }
-  // The buffer path of three channels (CHANNELS 3), radiance units, the test scene and its camera.
+  // The texture path of three channels (CHANNELS 3) at order 3, then order 2's mat3 attributes,
+  // radiance units, the test scene and its camera.
   SceneFiles s;
   load_scene(s);
   write_light(s.dir.file("light.txt"), make_light(4));
@@ -1683,6 +1695,24 @@ TEST_CASE("prt-render --html: three channels at order 3 under an order-4 light i
   CHECK_FALSE(bad.drawn);
   REQUIRE(bad.errors.size() == 1);
   CHECK(bad.errors[0].find("prt-webgl: error: no mode nosuch (the page has t.prtt)") != std::string::npos);
+
+  // Order 2 of three channels: three mat3 attributes (Mary's case below has path=buffer against
+  // mat3; the texture path of three channels is the order-3 page above).
+  write_prtt(s, 2, 3, 0, s.dir.file("t2.prtt"));
+  const std::vector<std::string> args2 = concat({"--mesh", s.mesh, "--light", s.dir.file("light.txt"), "--transport",
+                                                 s.dir.file("t2.prtt"), "--msaa", "1", "--rotate", "30"},
+                                                kView.args());
+  r = render(concat(args2, {"--html", s.dir.file("page2.html")}));
+  REQUIRE(r.exit_code == 0);
+  const Compared ref2 = [&] {
+    const PageShot m = screenshot(s.dir.file("page2.html"), "aa=0&ui=0", kView.w, kView.h, s.dir.file("mat3.png"));
+    require_clean(m);
+    return compare(read_png(s.dir.file("mat3.png")), kView, reference(s, turned, 4, 2, 3, 1), kMargin);
+  }();
+  INFO("mat3, 3 channels: " << ref2.pixels << " pixels, max diff " << ref2.max_diff << ", mean " << ref2.mean());
+  CHECK(ref2.pixels > kView.w * kView.h / 2);
+  CHECK(ref2.max_diff <= 1);
+  CHECK(ref2.mean() < 0.2);
 }
 
 TEST_CASE("prt-render --html: a texel bake drawn per fragment in headless chromium matches prt-render --texels", "[.webgl]") {
@@ -1691,7 +1721,9 @@ TEST_CASE("prt-render --html: a texel bake drawn per fragment in headless chromi
     std::exit(77);
   }
   // The demo's texel scene (a floor of two triangles with a box and a sphere, one UV atlas),
-  // shadowed and unshadowed per texel: two modes of one page, each against prt-render.
+  // unshadowed and shadowed per texel: two modes of one page, the second (the toggle through
+  // #mode=) against prt-render --texels (the modes are Mary's case's subject, this one's is the
+  // fragment sum).
   TempDir dir("webgl-texels");
   const std::string mesh = std::string(PRT_SOURCE_DIR) + "/data/scenes/texels/texels.obj";
   const std::string env = std::string(PRT_SOURCE_DIR) + "/data/env/studio.exr";
@@ -1705,12 +1737,12 @@ TEST_CASE("prt-render --html: a texel bake drawn per fragment in headless chromi
   const std::vector<std::string> view = {"--mesh", mesh, "--light", dir.file("shadowed/light.txt"), "--eye", "1.9,2.6,5.0",
                                          "--target", "0,0.3,0", "--fov", "40", "--exposure", "0.6", "--width", "256",
                                          "--height", "256", "--msaa", "1"};
-  RunResult page = render(concat(view, {"--mode", "shadowed=" + dir.file("shadowed/transport_texels.exr"), "--mode",
-                                        "unshadowed=" + dir.file("unshadowed/transport_texels.exr"), "--html",
+  RunResult page = render(concat(view, {"--mode", "unshadowed=" + dir.file("unshadowed/transport_texels.exr"), "--mode",
+                                        "shadowed=" + dir.file("shadowed/transport_texels.exr"), "--html",
                                         dir.file("texels.html")}));
   INFO(page.err);
   REQUIRE(page.exit_code == 0);
-  for (const char* type : {"shadowed", "unshadowed"}) {
+  for (const char* type : {"shadowed"}) {
     const std::string ref = dir.file(std::string(type) + ".png"), shot = dir.file(std::string(type) + "_page.png");
     REQUIRE(render(concat(view, {"--texels", dir.file(std::string(type) + "/transport_texels.exr"), "-o", ref})).exit_code == 0);
     const PageShot s = screenshot(dir.file("texels.html"), std::string("aa=0&ui=0&mode=") + type, 256, 256, shot);

@@ -19,8 +19,9 @@
 //              int16 [channel][layer][row from the bottom][x][4], coefficients 4j..4j+3 in layer
 //              j, drawn per fragment (bilinear) as prt-render --texels does.
 // URL parameters (hash or query, for tests and links): mode=NAME|INDEX, rotate=DEG,
-// exposure=EV, background=0|1, aa=0|1 (multisampling), ui=0 (no panel), selftest=1 (checks
-// the rotation against the SH basis and logs the worst error).
+// exposure=EV, background=0|1, aa=0|1 (multisampling), ui=0 (no panel), path=buffer (order 2
+// through the texture too, not the homework's mat3 attributes: prt-render --buffer), selftest=1
+// (checks the rotation against the SH basis and logs the worst error).
 // Once the first frame is drawn: document.title ends in " [drawn]", <html data-prt-state="drawn">
 // and the console gets "prt-webgl: first frame drawn". Any error: data-prt-state="error", the
 // panel shows it and the console gets "prt-webgl: error: ...".
@@ -293,20 +294,44 @@ vec4 encode(vec3 c) {
 }
 `;
 
-  // The transport of vertex gl_VertexID: an R16I texture, [vertex][channel][k] in rows of
-  // uWidth; the light an RGBA32F texture of rows of 64 coefficients, already times the steps.
+  // Per vertex, two ways, as prt-render's two:
+  //  - order 2 as the homework does (USE_MAT3): the int16 transport as `in mat3 aPrecomputeLT`
+  //    (columns T0-2, T3-5, T6-8; one mat3 per channel for 3-channel transport), the light as
+  //    `uniform mat3 uPrecomputeL[3]`, one per channel, already times the steps;
+  //  - any order: the transport of vertex gl_VertexID from an R16I texture, [vertex][channel][k]
+  //    in rows of uWidth; the light an RGBA32F texture of rows of 64 coefficients, times the steps.
   const kMeshVertex = `
-in vec3 aPosition;
-in vec3 aScale;
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aScale;
+#if USE_MAT3
+layout(location = 2) in mat3 aPrecomputeLT;
+#if CHANNELS == 3
+layout(location = 5) in mat3 aPrecomputeLTG;
+layout(location = 8) in mat3 aPrecomputeLTB;
+#endif
+uniform mat3 uPrecomputeL[3];
+float dotm(mat3 a, mat3 b) { return dot(a[0], b[0]) + dot(a[1], b[1]) + dot(a[2], b[2]); }
+#else
 uniform highp isampler2D uTransport;
 uniform highp sampler2D uLight;
 uniform int uCount;  // (order+1)^2
 uniform int uWidth;
+float t(int i) { return float(texelFetch(uTransport, ivec2(i % uWidth, i / uWidth), 0).r); }
+#endif
 uniform mat4 uViewProj;
 out vec3 vColor;
-float t(int i) { return float(texelFetch(uTransport, ivec2(i % uWidth, i / uWidth), 0).r); }
 void main() {
-  vec3 c = vec3(0.0);
+  vec3 c;
+#if USE_MAT3
+#if CHANNELS == 3
+  c = vec3(dotm(uPrecomputeL[0], aPrecomputeLT), dotm(uPrecomputeL[1], aPrecomputeLTG),
+           dotm(uPrecomputeL[2], aPrecomputeLTB));
+#else
+  c = vec3(dotm(uPrecomputeL[0], aPrecomputeLT), dotm(uPrecomputeL[1], aPrecomputeLT),
+           dotm(uPrecomputeL[2], aPrecomputeLT));
+#endif
+#else
+  c = vec3(0.0);
   int base = gl_VertexID * CHANNELS * uCount;
   for (int k = 0; k < uCount; ++k) {
     vec3 l = texelFetch(uLight, ivec2(k % 64, k / 64), 0).rgb;
@@ -316,6 +341,7 @@ void main() {
     c += l * t(base + k);
 #endif
   }
+#endif
   vColor = aScale * c;
   gl_Position = uViewProj * vec4(aPosition, 1.0);
 }
@@ -329,9 +355,9 @@ void main() { fragColor = encode(vColor); }
   // A texel bake: the transport sampled per fragment at the interpolated UV (bilinear, clamped
   // to the edge) from a 2D array texture of the int16 values, summed against the light there.
   const kTexelVertex = `
-in vec3 aPosition;
-in vec3 aScale;
-in vec2 aUV;
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aScale;
+layout(location = 2) in vec2 aUV;
 uniform mat4 uViewProj;
 out vec3 vScale;
 out vec2 vUV;
@@ -509,7 +535,9 @@ void main() {
     // Bilinear filtering of 32-bit floats needs OES_texture_float_linear; without it the texel
     // values go into half floats (11 bits: the int16's lower bits are lost).
     const floatLinear = !!gl.getExtension('OES_texture_float_linear');
-    const header = (channels) => '#version 300 es\nprecision highp float;\nprecision highp int;\n#define CHANNELS ' + channels + '\n';
+    const header = (channels, mat3) => '#version 300 es\nprecision highp float;\nprecision highp int;\n#define CHANNELS ' +
+      channels + '\n#define USE_MAT3 ' + (mat3 ? 1 : 0) + '\n';
+    const forceBuffer = P.get('path') === 'buffer';  // as prt-render --buffer
     const modes = data.modes.map((m) => {
       const n = (m.order + 1) * (m.order + 1);
       const q = new Int16Array(bytes(m.transport));
@@ -534,7 +562,13 @@ void main() {
         gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
         gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
         gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAX_LEVEL, 0);
-        return Object.assign(common, { texels: true, layers, tex, program: program(gl, header(m.channels), kTexelVertex, kTexelFragment, 'texel') });
+        return Object.assign(common, { texels: true, layers, tex, program: program(gl, header(m.channels, false), kTexelVertex, kTexelFragment, 'texel') });
+      }
+      if (m.order === 2 && !forceBuffer) {
+        const buffer = gl.createBuffer();
+        gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+        gl.bufferData(gl.ARRAY_BUFFER, q, gl.STATIC_DRAW);
+        return Object.assign(common, { texels: false, mat3: true, buffer, program: program(gl, header(m.channels, true), kMeshVertex, kMeshFragment, 'mesh') });
       }
       if (q.length !== data.vertices * m.channels * n) throw new Error('mode ' + m.name + ': the embedded transport is truncated');
       const width = Math.min(q.length, maxSize);
@@ -545,7 +579,7 @@ void main() {
       const tex = nearestTexture(gl);
       gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
       gl.texImage2D(gl.TEXTURE_2D, 0, gl.R16I, width, height, 0, gl.RED_INTEGER, gl.SHORT, padded);
-      return Object.assign(common, { texels: false, width, tex, program: program(gl, header(m.channels), kMeshVertex, kMeshFragment, 'mesh') });
+      return Object.assign(common, { texels: false, mat3: false, width, tex, program: program(gl, header(m.channels, false), kMeshVertex, kMeshFragment, 'mesh') });
     });
     const bgProgram = program(gl, '#version 300 es\nprecision highp float;\nprecision highp int;\n', kBackgroundVertex, kBackgroundFragment, 'background');
     const bgLight = nearestTexture(gl);
@@ -577,13 +611,32 @@ void main() {
       const light = state.angle === 0 ? data.light : shRotate(data.lightOrder, 3, r, data.light);
       const m = modes[state.mode];
       const step = (c, k) => m.steps[(m.channels === 3 ? c : 0) * m.count + k];
-      lightTexture(gl, m.light, light, m.count, step);
+      if (m.mat3) {
+        const u = new Float32Array(27);  // uPrecomputeL[c], column-major: column j holds L_{3j..3j+2}
+        for (let c = 0; c < 3; ++c)
+          for (let k = 0; k < 9; ++k) u[9 * c + k] = light[3 * k + c] * step(c, k);
+        gl.useProgram(m.program);
+        gl.uniformMatrix3fv(gl.getUniformLocation(m.program, 'uPrecomputeL'), false, u);
+      } else lightTexture(gl, m.light, light, m.count, step);
       lightTexture(gl, bgLight, light, lightCount, null);
       state.lightDirty = false;
     }
 
-    function uploadScale(m) {
+    // The mode's attributes: its scale, and on the mat3 path its transport (9 int16 a channel
+    // per vertex, each mat3 three locations, one per column).
+    function bindMode(m) {
       gl.bindVertexArray(vao);
+      if (!m.texels)
+        for (let loc = 2; loc < 11; ++loc) gl.disableVertexAttribArray(loc);
+      if (m.mat3) {
+        gl.bindBuffer(gl.ARRAY_BUFFER, m.buffer);
+        for (let c = 0; c < m.channels; ++c)
+          for (let col = 0; col < 3; ++col) {
+            const loc = 2 + 3 * c + col;
+            gl.enableVertexAttribArray(loc);
+            gl.vertexAttribPointer(loc, 3, gl.SHORT, false, 18 * m.channels, 2 * (9 * c + 3 * col));
+          }
+      }
       if (m.scaleArray) {
         gl.bindBuffer(gl.ARRAY_BUFFER, scaleBuf);
         gl.bufferData(gl.ARRAY_BUFFER, m.scaleArray, gl.STATIC_DRAW);
@@ -598,7 +651,7 @@ void main() {
 
     function draw() {
       const m = modes[state.mode];
-      if (uploadedMode !== state.mode) { uploadScale(m); uploadedMode = state.mode; state.lightDirty = true; }
+      if (uploadedMode !== state.mode) { bindMode(m); uploadedMode = state.mode; state.lightDirty = true; }
       if (state.lightDirty) uploadLight();
       const camera = state.exact ? data.camera : orbitCamera(data.camera, state.orbit);
       const w = canvas.width, h = canvas.height, aspect = w / h;
@@ -628,20 +681,22 @@ void main() {
       gl.useProgram(m.program);
       gl.uniformMatrix4fv(gl.getUniformLocation(m.program, 'uViewProj'), false, vp);
       gl.uniform1f(gl.getUniformLocation(m.program, 'uExposure'), exposure);
-      gl.uniform1i(gl.getUniformLocation(m.program, 'uCount'), m.count);
-      gl.activeTexture(gl.TEXTURE0);
-      if (m.texels) {
-        gl.bindTexture(gl.TEXTURE_2D_ARRAY, m.tex);
-        gl.uniform1i(gl.getUniformLocation(m.program, 'uTexels'), 0);
-        gl.uniform1i(gl.getUniformLocation(m.program, 'uLayers'), m.layers);
-      } else {
-        gl.bindTexture(gl.TEXTURE_2D, m.tex);
-        gl.uniform1i(gl.getUniformLocation(m.program, 'uTransport'), 0);
-        gl.uniform1i(gl.getUniformLocation(m.program, 'uWidth'), m.width);
+      if (!m.mat3) {  // (the mat3 path has its transport in attributes, its light in uPrecomputeL)
+        gl.uniform1i(gl.getUniformLocation(m.program, 'uCount'), m.count);
+        gl.activeTexture(gl.TEXTURE0);
+        if (m.texels) {
+          gl.bindTexture(gl.TEXTURE_2D_ARRAY, m.tex);
+          gl.uniform1i(gl.getUniformLocation(m.program, 'uTexels'), 0);
+          gl.uniform1i(gl.getUniformLocation(m.program, 'uLayers'), m.layers);
+        } else {
+          gl.bindTexture(gl.TEXTURE_2D, m.tex);
+          gl.uniform1i(gl.getUniformLocation(m.program, 'uTransport'), 0);
+          gl.uniform1i(gl.getUniformLocation(m.program, 'uWidth'), m.width);
+        }
+        gl.activeTexture(gl.TEXTURE1);
+        gl.bindTexture(gl.TEXTURE_2D, m.light);
+        gl.uniform1i(gl.getUniformLocation(m.program, 'uLight'), 1);
       }
-      gl.activeTexture(gl.TEXTURE1);
-      gl.bindTexture(gl.TEXTURE_2D, m.light);
-      gl.uniform1i(gl.getUniformLocation(m.program, 'uLight'), 1);
       gl.enable(gl.DEPTH_TEST);
       gl.depthFunc(gl.LESS);
       gl.bindVertexArray(vao);
@@ -673,7 +728,7 @@ void main() {
       $('prt-angle-value').textContent = state.angle.toFixed(0) + '\u00b0';
       $('prt-exposure-value').textContent = (state.exposure >= 0 ? '+' : '') + state.exposure.toFixed(2) + ' EV';
       $('prt-info').textContent = data.vertices + ' vertices, ' + data.triangles + ' triangles; ' + m.name + ': order ' + m.order +
-        ', ' + m.channels + ' channel' + (m.channels > 1 ? 's' : '') + (m.texels ? ' per texel' : '') + ', int16 transport (max ' + m.quantisation.maxCodes.toFixed(3) +
+        ', ' + m.channels + ' channel' + (m.channels > 1 ? 's' : '') + (m.texels ? ' per texel' : m.mat3 ? ' as mat3 attributes' : '') + ', int16 transport (max ' + m.quantisation.maxCodes.toFixed(3) +
         ' codes off the float sum at the file\'s light and exposure)';
     }
     let pending = false;
