@@ -245,12 +245,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"shading", "error"}));
   app.add_option("--html", a.html,
                  "Also (or only) write one self-contained HTML page drawing the bake with WebGL2 (no server, no "
-                 "network): drag to orbit, wheel to zoom, keys or a slider to turn the environment (docs/webgl.md)");
+                 "network): drag to orbit, wheel to zoom, keys or a slider to turn the environment (docs/webgl.md)")
+      ->type_name("FILE.html");
   app.add_option("--mode", a.modes,
                  "With --html, instead of --transport or --texels: NAME=FILE, once per transport of the same mesh "
                  "(e.g. unshadowed, shadowed, interreflection; FILE a transport.txt, .prtt or, all of them, texel "
                  ".exr files); the page toggles between them, the first opens and is what -o and --gif draw")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->type_name("NAME=FILE");
   if (const int status = prt_apps::parse_args(app, argc, argv, "prt-render"); status >= 0) return status;
   a.exposure_given = app.count("--exposure") > 0;
   return prt_apps::run_reporting_errors("prt-render", [&] { return run(a); });
