@@ -17,9 +17,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A closed sphere with inward normals and an opening of half-angle 40 degrees about +y: 13 x 24
 // vertices, bright enough (albedo 0.8) that the bounces are a large part of the transport.
-prt_test::Builder enclosure() {
+prt_test::Builder enclosure(double cap_degrees = 40) {
   const int rings = 12, segs = 24;
-  const double cap = 40.0 * kPi / 180;
+  const double cap = cap_degrees * kPi / 180;
   prt_test::Builder b;
   for (int i = 0; i <= rings; ++i)
     for (int j = 0; j < segs; ++j) {
@@ -115,4 +115,33 @@ TEST_CASE("separate budgets cost less than one set of closest-hit samples at the
   // the split costs less.
   CHECK(double(split.st.direct_rays) + 2.0 * double(split.st.bounce_rays) < 2.0 * double(single.st.rays));
   prt_scene_destroy(s);
+}
+
+TEST_CASE("separate budgets: a series that converges too slowly for the target stops at 64 bounces with a warning", "[interreflect][budgets]") {
+  // Albedo 1 inside a sphere whose opening (15 degrees) is 1.7% of its area: the series' ratio is
+  // 1 - 0.017 = 0.983 (the sphere's form factors: tests/test_interreflect.cpp), so after 64
+  // bounces the tail is still about c_64 0.983 / 0.017, far above 1e-2.
+  prt_test::Builder b = enclosure(15);
+  prt_context* ctx = nullptr;
+  REQUIRE(prt_context_create(nullptr, &ctx) == PRT_OK);
+  prt_scene* s = prt_test::scene_of(ctx, {&b});
+  prt_bake_desc d = desc(1e-2, 0);
+  d.bounces = PRT_BOUNCES_AUTO;
+  d.albedo[0] = d.albedo[1] = d.albedo[2] = 1.0f;
+  const Baked got = bake(s, d);
+  CHECK(got.st.bounces == 64);
+  CHECK(got.st.bounce_tail > 1e-2);
+  CHECK(std::isfinite(got.st.bounce_tail));  // a converging series: the ratio is below 1
+  bool warned = false;
+  size_t n = 0;
+  REQUIRE(prt_context_warning_count(ctx, &n) == PRT_OK);
+  for (size_t i = 0; i < n; ++i) {
+    prt_warning_kind kind = PRT_WARNING_OTHER;
+    REQUIRE(prt_context_warning_kind(ctx, i, &kind) == PRT_OK);
+    warned = warned || kind == PRT_WARNING_TARGET_ERROR;
+  }
+  CHECK(warned);
+  for (float v : got.data) REQUIRE(std::isfinite(v));
+  prt_scene_destroy(s);
+  prt_context_destroy(ctx);
 }

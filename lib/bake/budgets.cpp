@@ -1,6 +1,7 @@
-// Separate budgets (baker.hpp, set_split): the bounce hits of their own rays, the pilot of the
-// bounces that chooses each vertex's N_b and the direct term's share of the target, and the
-// bounces' variance from their replicate sums.
+// The bounces' series over the kept hits (Baker::bounces) and separate budgets (baker.hpp,
+// set_split): the bounce hits of their own rays, the pilot of the bounces that chooses each
+// vertex's N_b and the direct term's share of the target, the bounces' variance from their
+// replicate sums, and the passes of more bounce hits while that variance is above its share.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -155,6 +156,74 @@ std::vector<uint32_t> Baker::allocate_bounces(const std::vector<double>& v, cons
     if (out[i] > o_.samples) out[i] = n[i];
   }
   return out;
+}
+
+void Baker::bounces() {
+  if (!split_) {
+    begin_bounces();
+  } else {
+    // The first bounce-hit pass, at the N_b the pilot chose, from another stream.
+    if (bounce_final_ns_ != bounce_ns_) trace_bounce_hits(bounce_final_ns_, kBouncePass + 1), bounce_passes_ = 1;
+    dvar_ = var_;
+  }
+  if (!gathering_) {
+    bounce_tail_ = 0;
+    return;
+  }
+  if (!split_) {
+    series(false);
+    return;
+  }
+  // Separate budgets: the series, and while the bounces' variance is above its share (and the
+  // target not met), a pass of more directions where their variance is (from the next stream;
+  // the rate fitted to the last two passes as run() fits the direct one), the series redone
+  // from the direct term.
+  const std::vector<float> direct = data_, direct_src = src_;
+  std::vector<double> last_v;
+  std::vector<uint32_t> last_n;
+  for (;;) {
+    series(false);
+    const std::vector<double> vbi = vertex_bounce_variances();
+    double vb = 0, total = 0, vd = 0;
+    for (double x : vbi) vb += x;
+    for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], vd += double(var_[j]);
+    const double error = total > 0 ? std::sqrt((vd + vb) / total) : 0.0;
+    if (error + bounce_tail_ <= o_.target_error || vb <= bounce_share_ || bounce_passes_ >= kMaxBouncePasses) break;
+    double alpha = kBounceAlpha;
+    if (!last_n.empty()) {
+      // sum v_after = sum v_before (n_before / n_after)^alpha over the vertices whose N_b grew.
+      auto predicted = [&](double a) {
+        double p = 0;
+        for (size_t i = 0; i < count_; ++i)
+          if (bounce_ns_[i] > last_n[i]) p += last_v[i] * std::pow(double(last_n[i]) / bounce_ns_[i], a);
+        return p;
+      };
+      double after = 0;
+      for (size_t i = 0; i < count_; ++i)
+        if (bounce_ns_[i] > last_n[i]) after += vbi[i];
+      double lo = 0.5, hi = 2.5;
+      if (after > 0 && predicted(lo) > after && predicted(hi) < after) {
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (predicted(mid) > after ? lo : hi) = mid;
+        }
+        alpha = 0.5 * (lo + hi);
+      }
+    }
+    const std::vector<uint32_t> n = allocate_bounces(vbi, bounce_ns_, alpha);
+    if (n == bounce_ns_) break;  // every vertex at the cap (samples, or the kept hits' budget)
+    last_v = vbi, last_n = bounce_ns_;
+    data_ = direct, src_ = direct_src;
+    bounces_done_ = 0, bounce_tail_ = -1;
+    trace_bounce_hits(n, kBouncePass + 1 + uint32_t(bounce_passes_));
+    ++bounce_passes_;
+  }
+  // The bounces' variance, independent of the direct term's (their rays are others).
+  const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
+  for (size_t i = 0; i < count_; ++i)
+    for (size_t j = 0; j < row; ++j)
+      var_[i * row + j] += float(variance_of_mean(&bacc_[i * rows * row + j], row, rows));
+  std::vector<double>().swap(bacc_);
 }
 
 }  // namespace prt::bake_detail
