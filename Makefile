@@ -51,7 +51,8 @@ bench: deps
 	$(BUILD)/bin/bench_rotate | tee bench/results/rotate.md
 	$(BUILD)/bin/bench_exact | tee bench/results/exact.md
 	$(BUILD)/bin/bench_interreflect | tee bench/results/interreflect.md
-	$(BUILD)/bin/bench_enclosure | tee bench/results/enclosure.md
+	$(BUILD)/bin/bench_enclosure | tee bench/results/enclosure_latest.md
+	-PYTHONPATH=bindings/python PRT_BUILD_DIR=$(CURDIR)/$(BUILD) python3 bench/enclosure_reference.py | tee bench/results/enclosure_reference.md
 	cd $(BUILD) && bin/bench_adaptive | tee $(CURDIR)/bench/results/adaptive.md
 	-python3 bench/plot_adaptive.py bench/results/adaptive.csv bench/results/adaptive.png
 	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png

@@ -2,7 +2,7 @@
 // inward) with a port of 10% of its area, under a constant environment, order 2. Each bake runs
 // in a child process (its own time and peak RSS). Only prt.h's public calls, so the same file
 // builds against an older libprt for a before/after table in one run.
-// Usage: bench_enclosure [samples] [rings]   (default 2048 directions, 68 rings: 9,281 vertices)
+// Usage: bench_enclosure [samples] [rings]   (default 2048 directions, 68 rings: 9,453 vertices)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -135,7 +135,11 @@ int main(int argc, char** argv) {
     const Result r = run_child(m, b);
     results.push_back(r);
     if (!r.ok) {
-      std::printf("| %s | failed |\n", b.label);
+      const char* cap = std::getenv("PRT_BENCH_CHILD_SECONDS");
+      if (cap)
+        std::printf("| %s | not done in %s s (PRT_BENCH_CHILD_SECONDS) |\n", b.label, cap);
+      else
+        std::printf("| %s | failed |\n", b.label);
       continue;
     }
     std::printf("| %s | %s | %.1f M | %d | %.2e | %s | %.2f | %ld |\n", b.label,

@@ -1,8 +1,11 @@
 // Each bake of a benchmark in a child process of its own, so that its time and ru_maxrss are its
 // own: the child runs `body` (which returns R, or _exit(1)s naming its failure) and sends R back
 // through a pipe with its peak RSS. prt.h's calls only (bench_enclosure builds against an older
-// libprt too).
+// libprt too). PRT_BENCH_CHILD_SECONDS=N ends a child still running after N seconds (SIGALRM):
+// its row reads as not done (an older library's bake that would run for many minutes).
 #pragma once
+
+#include <cstdlib>
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -23,6 +26,7 @@ bool in_child(F&& body, R* out, long* peak_kb) {
   if (pid < 0) return false;
   if (pid == 0) {
     close(fd[0]);
+    if (const char* cap = std::getenv("PRT_BENCH_CHILD_SECONDS")) alarm(unsigned(std::atoi(cap)));
     Message m{body(), 0};
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
