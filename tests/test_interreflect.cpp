@@ -278,6 +278,64 @@ TEST_CASE("Cornell box: MTL colours give three channels and the walls bleed onto
   prt_scene_destroy(scene);
 }
 
+// The Cornell box is open at z = 0 (its front wall is commented out): every bounce loses the
+// light that leaves through the front. For a white enclosure of uniform radiosity the fraction
+// that reaches the opening per bounce is A_open / A_inner = 3.03e5 / 1.93e6 = 0.157 (the front
+// 556 x 548.8 against the walls, ceiling, floor and blocks), so the series decays by about
+// 0.84 per bounce (measured 0.86, and the spectral radius of the sampled operator 0.866).
+// The walls are separate quads that meet at right angles, so a corner vertex's ray origin (p +
+// offset n) lies on the adjacent walls' planes, on their edges: Embree hit every one of its rays
+// at t = 0, on the adjacent face's front or back, and the vertex gathered all of its bounce from
+// the co-located corner of that face, which gathered all of its own from the first (rows of
+// weight 1 between vertices 22 and 18, 21 and 2, 20 and 3: a closed loop at albedo 1, the
+// ratio 0.9992 per bounce; 0.974 from bounce 8 to 32 at these settings). lib/trace now decides
+// the faces the origin lies on itself (docs/conventions.md, "Faces at the origin").
+TEST_CASE("An open box's bounce series decays geometrically: (c_32 / c_8)^(1/24) < 0.9", "[interreflect][cornell]") {
+  prt_test::Context ctx;
+  prt_scene* scene = nullptr;
+  REQUIRE(prt_scene_create(ctx, &scene) == PRT_OK);
+  INFO(prt_last_error(ctx));
+  REQUIRE(prt_scene_load_mesh(scene, prt_test::data_path("meshes/cornell_box.obj").c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(scene) == PRT_OK);
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.samples = 1024;
+  d.seed = 1;
+  // One seed, so every bake has the same hits and T_B - T_(B-1) is bounce B's term; c_B its
+  // relative RMS, as Baker::series measures it.
+  auto c = [&](int B) {
+    d.bounces = B - 1;
+    const std::vector<float> a = prt_test::bake_floats(ctx, scene, d);
+    d.bounces = B;
+    const std::vector<float> b = prt_test::bake_floats(ctx, scene, d);
+    REQUIRE(a.size() == b.size());
+    double diff = 0, total = 0;
+    for (size_t i = 0; i < a.size(); ++i) diff += (double(b[i]) - a[i]) * (double(b[i]) - a[i]), total += double(b[i]) * b[i];
+    return std::sqrt(diff / total);
+  };
+  const double c8 = c(8), c32 = c(32);
+  const double r = std::pow(c32 / c8, 1.0 / 24);
+  INFO("c_8 " << c8 << ", c_32 " << c32 << ", ratio per bounce " << r);
+  CHECK(c8 > 0);
+  CHECK(r < 0.9);   // 0.86 (about 1 - 0.157 at albedo 1); the corner loops gave 0.974 here
+  CHECK(r > 0.75);  // and still an enclosure: most of the light stays for the next bounce
+  // The back wall's corner vertex at (0, 548.8, 559.2) (22, normal -z) sees the room through
+  // the quadrant of its hemisphere below the ceiling and right of the green wall, a quarter of
+  // it cosine-weighted, of which the room blocks some (measured: 13% of its rays escape). Before,
+  // every one of its rays was blocked at t = 0 and its shadowed T00 was 0.
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.bounces = 0;
+  d.order = 0;
+  int channels = 0;
+  const std::vector<float> sh = prt_test::bake_floats(ctx, scene, d, &channels);
+  const float t00 = sh[22 * size_t(channels)];  // order 0: [v][c][0]; white, rho = 1
+  INFO("vertex 22's shadowed T00 " << t00 << " against " << kY00 << " unoccluded");
+  CHECK(t00 > 0.05 * kY00);
+  CHECK(t00 < 0.25 * kY00);  // at most the open quadrant
+  prt_scene_destroy(scene);
+}
+
 // PRT_BOUNCES_AUTO against an enclosure whose infinite-bounce answer is known (issue: what the
 // light requires, 3). Inside a sphere of radius R every point sees every area element dA of the
 // sphere with the same form factor dA / (4 pi R^2). Cut a polar cap of half-angle c away (the

@@ -84,9 +84,28 @@ void Device::check(const char* call) {
 
 RTCDevice embree_device(const Device& device) { return device.impl().device; }
 
+namespace {
+
+// The faces a call's ray origin lies on (faces_at, blocked_at_origin): the traced triangles
+// within `tol` (half the ray offset) of it, ascending, with their planes.
+struct OnFaces {
+  struct Face {
+    double p0[3], e1[3], e2[3];  // p1 - p0, p2 - p0
+    double n[3];                 // unit, (p1 - p0) x (p2 - p0)
+    double d00, d01, d11, det;   // for barycentrics in its plane
+  };
+  double origin[3];
+  double tol;
+  std::vector<uint32_t> triangles;  // ascending
+  std::vector<Face> faces;          // per triangle
+};
+
+}  // namespace
+
 struct Stream::Impl {
   std::vector<RTCRay> rays;
   std::vector<RTCRayHit> hits;
+  OnFaces on;  // faces_at's
 };
 
 Stream::Stream() : impl_(std::make_unique<Impl>()) {}
@@ -151,7 +170,8 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
   impl_->snap = 1e-5 * extent;
   impl_->scene = rtcNewScene(dev);
   device.check("rtcNewScene");
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  // The context filter (reject_on_faces) of the calls whose origin lies on faces.
+  rtcSetSceneFlags(impl_->scene, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   for (size_t m = 0; m < mesh_first_vertex.size(); ++m) {
     const size_t t0 = mesh_first_triangle[m], t1 = mesh_first_triangle[m + 1];
@@ -307,23 +327,12 @@ double edge_parameter(const RTCRay& r, const float* a, const float* b) {
   return s < 1.0 ? s : 1.0;
 }
 
-}  // namespace
-
-// Embree's closest hit on `triangle`, as prt's hit. Inside the triangle, prt's barycentrics of
-// the point. Within `snap` of one of its vertices or edges, the hit goes to the canonical
-// triangle of that vertex or edge (the lowest-numbered traced triangle touching its
-// position(s): the two sides of a seam or a mirror plane, the faces of a crease, a fan), with
-// weights that depend on the ray and the edge alone: so when Embree's ISAs break the tie
-// differently (docs/reliability.md: 8.6% of the Cornell box's hits from its corner vertices,
-// 40 of Mary's 256,529), the bytes do not follow.
-void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
-  const RTCRay& r = *static_cast<const RTCRay*>(ray);
-  Impl& im = *impl_;
-  uint32_t gv[3];
-  const float* p[3];
-  im.corners(triangle, gv, p);
-  double u, v;
-  plane_barycentrics(r, p, u, v);
+// The hit at barycentrics (u, v) of `triangle` (corners gv, positions p) as prt's Hit: snapped to
+// the canonical triangle of a vertex or an edge it is within `snap` of (Scene::resolve), the
+// edge's weights from edge_parameter(a, b), else (u, v) clamped into the triangle.
+template <typename EdgeParameter>
+void snap_hit(Scene::Impl& im, uint32_t triangle, const uint32_t gv[3], const float* const p[3], double u, double v,
+              EdgeParameter&& edge_parameter, Hit& out) {
   if (im.snap > 0) {
     std::call_once(im.adjacency_once, [&im] { im.build_adjacency(); });
     double x[3];
@@ -372,7 +381,7 @@ void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
         }
         if (*i < *j) ++i; else ++j;
       }
-      const double s = edge_parameter(r, p[ka], p[kb]);
+      const double s = edge_parameter(p[ka], p[kb]);
       uint32_t cv[3];
       const float* cp[3];
       im.corners(c, cv, cp);
@@ -401,13 +410,241 @@ void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
   out.v = float(v);
 }
 
+}  // namespace
+
+// Embree's closest hit on `triangle`, as prt's hit. Inside the triangle, prt's barycentrics of
+// the point. Within `snap` of one of its vertices or edges, the hit goes to the canonical
+// triangle of that vertex or edge (the lowest-numbered traced triangle touching its
+// position(s): the two sides of a seam or a mirror plane, the faces of a crease, a fan), with
+// weights that depend on the ray and the edge alone: so when Embree's ISAs break the tie
+// differently (docs/reliability.md: 8.6% of the Cornell box's hits from its corner vertices,
+// 40 of Mary's 256,529), the bytes do not follow.
+void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
+  const RTCRay& r = *static_cast<const RTCRay*>(ray);
+  uint32_t gv[3];
+  const float* p[3];
+  impl_->corners(triangle, gv, p);
+  double u, v;
+  plane_barycentrics(r, p, u, v);
+  snap_hit(*impl_, triangle, gv, p, u, v, [&r](const float* a, const float* b) { return edge_parameter(r, a, b); }, out);
+}
+
 namespace {
 
-RTCIntersectContext incoherent() {
+// Faces the origin lies on (docs/conventions.md, "Faces at the origin"). A vertex's rays start
+// at p + offset n, moved along its own normal only; where faces meet at a concave crease or
+// corner without sharing vertices (the Cornell box's walls, floor and blocks: separate quads at
+// right angles), the origin stays on the adjacent faces, on their planes and edges. Embree then
+// reported every ray from it, whichever way it went, as a hit at t = 0 on one of them (on its
+// back for the rays into the room): the vertex was fully shadowed and gathered all of each
+// bounce from the co-located vertex of the adjacent face, which gathered all of its own from the
+// first, a closed loop of weight 1 that an albedo of 1 never let decay. So the faces within half
+// the ray offset of the origin (the exact vertices' tolerance, open_hemisphere.cpp; it also
+// takes an origin that rounding, a slightly acute corner or a vertex normal tilted over 60
+// degrees from a face of its own puts just behind a face) are decided here, in double from the
+// float ray and vertices, not by Embree's hits at t = 0, which at an edge follow its ISA
+// (Cornell: 33 of test_isa's rays hit under SSE4.2 and missed under AVX2 when only the back-face
+// hits were dropped): blocked_at_origin, and Embree's hits on those faces rejected by the filter.
+
+// The point of triangle p nearest o, as barycentrics (u, v) (Ericson, Real-Time Collision
+// Detection 5.1.5), in double.
+void nearest_on_triangle(const double o[3], const float* const p[3], double& u, double& v) {
+  double ab[3], ac[3], ap[3], bp[3], cp[3];
+  for (int k = 0; k < 3; ++k) {
+    ab[k] = double(p[1][k]) - p[0][k], ac[k] = double(p[2][k]) - p[0][k];
+    ap[k] = o[k] - p[0][k], bp[k] = o[k] - p[1][k], cp[k] = o[k] - p[2][k];
+  }
+  auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) { u = 0, v = 0; return; }
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) { u = 1, v = 0; return; }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) { u = d1 / (d1 - d3), v = 0; return; }
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) { u = 0, v = 1; return; }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) { u = 0, v = d2 / (d2 - d6); return; }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    u = 1 - w, v = w;
+    return;
+  }
+  const double denom = va + vb + vc;
+  u = vb / denom, v = vc / denom;
+}
+
+struct OnQuery {
+  const Scene::Impl* im;
+  double o[3];
+  double tol;
+  std::vector<uint32_t>* out;
+};
+
+// rtcPointQuery's callback: every triangle whose bounds meet the query's sphere (twice the
+// tolerance, so Embree's float box test loses none), kept when prt's distance is within it.
+bool on_query(RTCPointQueryFunctionArguments* args) {
+  const OnQuery& q = *static_cast<const OnQuery*>(args->userPtr);
+  const uint32_t t = uint32_t(q.im->mesh_first_triangle[args->geomID] + args->primID);
+  uint32_t gv[3];
+  const float* p[3];
+  q.im->corners(t, gv, p);
+  double u, v;
+  nearest_on_triangle(q.o, p, u, v);
+  double x[3];
+  for (int a = 0; a < 3; ++a) x[a] = (1.0 - u - v) * p[0][a] + u * p[1][a] + v * p[2][a];
+  const double d2 = (x[0] - q.o[0]) * (x[0] - q.o[0]) + (x[1] - q.o[1]) * (x[1] - q.o[1]) + (x[2] - q.o[2]) * (x[2] - q.o[2]);
+  if (d2 <= q.tol * q.tol) q.out->push_back(t);
+  return false;
+}
+
+// The intersect context of one call's rays, with the faces the filter rejects. Embree passes
+// the address of `ictx` to the filter, which is that of the whole struct.
+struct FilterContext {
   RTCIntersectContext ictx;
-  rtcInitIntersectContext(&ictx);
-  ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  return ictx;
+  const Scene::Impl* im;
+  const OnFaces* on;
+};
+
+void reject_on_faces(const RTCFilterFunctionNArguments* args) {
+  const auto* fc = reinterpret_cast<const FilterContext*>(args->context);
+  const std::vector<uint32_t>& on = fc->on->triangles;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const uint32_t t = uint32_t(fc->im->mesh_first_triangle[RTCHitN_geomID(args->hit, args->N, i)] +
+                                RTCHitN_primID(args->hit, args->N, i));
+    if (std::binary_search(on.begin(), on.end(), t)) args->valid[i] = 0;
+  }
+}
+
+FilterContext incoherent(const Scene::Impl& im, const OnFaces& on) {
+  FilterContext fc;
+  rtcInitIntersectContext(&fc.ictx);
+  fc.ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  fc.ictx.filter = on.triangles.empty() ? nullptr : reject_on_faces;  // nothing to do, no calls
+  fc.im = &im;
+  fc.on = &on;
+  return fc;
+}
+
+// Barycentrics (u, v) of point y in face f's plane.
+void face_barycentrics(const OnFaces::Face& f, const double y[3], double& u, double& v) {
+  const double w[3] = {y[0] - f.p0[0], y[1] - f.p0[1], y[2] - f.p0[2]};
+  const double d20 = w[0] * f.e1[0] + w[1] * f.e1[1] + w[2] * f.e1[2];
+  const double d21 = w[0] * f.e2[0] + w[1] * f.e2[1] + w[2] * f.e2[2];
+  u = (f.d11 * d20 - f.d01 * d21) / f.det;
+  v = (f.d00 * d21 - f.d01 * d20) / f.det;
+}
+
+// Whether direction d is blocked at the origin by the faces it lies on, and where. The ray is
+// blocked by a face it goes behind (d . n < 0) where its line crosses the face's plane inside
+// the face; that point is first moved the tolerance further along d's part in the plane, so that
+// a ray from an edge or a corner that goes behind the plane but away from the face (over a
+// ridge, past an open boundary) is not. One that goes behind two faces of different planes
+// leaves through the edge they share, behind both (out of a concave corner, into a convex
+// ridge): blocked too. The hit: at the crossing on the first face it goes behind (ascending).
+bool blocked_at_origin(Scene::Impl& im, const OnFaces& on, float dx, float dy, float dz, Hit* hit) {
+  const double d[3] = {dx, dy, dz};
+  int first = -1;  // the first face the ray goes behind
+  double first_y[3] = {0, 0, 0};
+  bool blocked = false;
+  for (size_t k = 0; k < on.triangles.size() && !blocked; ++k) {
+    const OnFaces::Face& f = on.faces[k];
+    const double dn = d[0] * f.n[0] + d[1] * f.n[1] + d[2] * f.n[2];
+    if (!(dn < 0)) continue;
+    const double h = (on.origin[0] - f.p0[0]) * f.n[0] + (on.origin[1] - f.p0[1]) * f.n[1] + (on.origin[2] - f.p0[2]) * f.n[2];
+    const double t = h / -dn;  // where the line crosses the plane (behind the origin when h < 0)
+    double y[3], dp[3];
+    for (int a = 0; a < 3; ++a) y[a] = on.origin[a] + t * d[a], dp[a] = d[a] - dn * f.n[a];
+    if (first >= 0) {
+      const double* n0 = on.faces[size_t(first)].n;
+      const double c[3] = {n0[1] * f.n[2] - n0[2] * f.n[1], n0[2] * f.n[0] - n0[0] * f.n[2], n0[0] * f.n[1] - n0[1] * f.n[0]};
+      if (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 1e-12) blocked = true;  // behind two planes
+      continue;
+    }
+    const double lp = std::sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]);
+    double ye[3];
+    for (int a = 0; a < 3; ++a) ye[a] = lp > 0 ? y[a] + on.tol * dp[a] / lp : y[a];
+    double u, v;
+    face_barycentrics(f, ye, u, v);
+    first = int(k);
+    for (int a = 0; a < 3; ++a) first_y[a] = y[a];
+    if (u >= 0 && v >= 0 && u + v <= 1) blocked = true;
+  }
+  // A face after the first one the ray goes behind may hold the crossing: look at them too.
+  if (!blocked && first >= 0) {
+    for (size_t k = size_t(first) + 1; k < on.triangles.size(); ++k) {
+      const OnFaces::Face& f = on.faces[k];
+      const double dn = d[0] * f.n[0] + d[1] * f.n[1] + d[2] * f.n[2];
+      if (!(dn < 0)) continue;
+      const double h = (on.origin[0] - f.p0[0]) * f.n[0] + (on.origin[1] - f.p0[1]) * f.n[1] + (on.origin[2] - f.p0[2]) * f.n[2];
+      const double t = h / -dn;
+      double ye[3], dp[3];
+      for (int a = 0; a < 3; ++a) dp[a] = d[a] - dn * f.n[a];
+      const double lp = std::sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]);
+      for (int a = 0; a < 3; ++a) ye[a] = on.origin[a] + t * d[a] + (lp > 0 ? on.tol * dp[a] / lp : 0.0);
+      double u, v;
+      face_barycentrics(f, ye, u, v);
+      if (u >= 0 && v >= 0 && u + v <= 1) {
+        first = int(k), blocked = true;
+        for (int a = 0; a < 3; ++a) first_y[a] = on.origin[a] + t * d[a];
+        break;
+      }
+    }
+  }
+  if (!blocked) return false;
+  if (hit) {
+    const size_t k = size_t(first);
+    uint32_t gv[3];
+    const float* p[3];
+    im.corners(on.triangles[k], gv, p);
+    double u, v;
+    face_barycentrics(on.faces[k], first_y, u, v);
+    // On an edge, the weights of the crossing's projection on it.
+    auto along = [&first_y](const float* a, const float* b) {
+      const double e[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+      const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+      double s = ee > 0 ? ((first_y[0] - a[0]) * e[0] + (first_y[1] - a[1]) * e[1] + (first_y[2] - a[2]) * e[2]) / ee : 0.0;
+      if (!(s > 0.0)) s = 0.0;
+      return s < 1.0 ? s : 1.0;
+    };
+    snap_hit(im, on.triangles[k], gv, p, u, v, along, *hit);
+  }
+  return true;
+}
+
+// The faces within half the offset of the ray origin (the float one the rays start from).
+void faces_at(Scene::Impl& im, const float origin[3], double offset, OnFaces& on) {
+  on.triangles.clear(), on.faces.clear();
+  on.tol = 0.5 * offset;
+  for (int k = 0; k < 3; ++k) on.origin[k] = origin[k];
+  if (!(on.tol > 0)) return;
+  OnQuery q{&im, {origin[0], origin[1], origin[2]}, on.tol, &on.triangles};
+  RTCPointQuery pq;
+  pq.x = origin[0], pq.y = origin[1], pq.z = origin[2], pq.time = 0.0f;
+  pq.radius = float(2 * on.tol);
+  RTCPointQueryContext pc;
+  rtcInitPointQueryContext(&pc);
+  rtcPointQuery(im.scene, &pq, &pc, on_query, &q);
+  std::sort(on.triangles.begin(), on.triangles.end());  // the BVH may report a triangle twice
+  on.triangles.erase(std::unique(on.triangles.begin(), on.triangles.end()), on.triangles.end());
+  for (uint32_t t : on.triangles) {
+    uint32_t gv[3];
+    const float* p[3];
+    im.corners(t, gv, p);
+    OnFaces::Face f;
+    for (int k = 0; k < 3; ++k) f.p0[k] = p[0][k], f.e1[k] = double(p[1][k]) - p[0][k], f.e2[k] = double(p[2][k]) - p[0][k];
+    const double n[3] = {f.e1[1] * f.e2[2] - f.e1[2] * f.e2[1], f.e1[2] * f.e2[0] - f.e1[0] * f.e2[2],
+                         f.e1[0] * f.e2[1] - f.e1[1] * f.e2[0]};
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; ++k) f.n[k] = n[k] / len;
+    f.d00 = f.e1[0] * f.e1[0] + f.e1[1] * f.e1[1] + f.e1[2] * f.e1[2];
+    f.d01 = f.e1[0] * f.e2[0] + f.e1[1] * f.e2[1] + f.e1[2] * f.e2[2];
+    f.d11 = f.e2[0] * f.e2[0] + f.e2[1] * f.e2[1] + f.e2[2] * f.e2[2];
+    f.det = f.d00 * f.d11 - f.d01 * f.d01;
+    on.faces.push_back(f);
+  }
 }
 
 }  // namespace
@@ -418,9 +655,16 @@ void Scene::occluded(const Origin& o, const float* x, const float* y, const floa
   std::vector<RTCRay>& rays = stream.impl().rays;
   rays.resize(count);
   make_rays(o, x, y, z, which, count, [&](size_t i) -> RTCRay& { return rays[i]; });
-  RTCIntersectContext ictx = incoherent();
-  rtcOccluded1M(impl_->scene, &ictx, rays.data(), unsigned(count), sizeof(RTCRay));
-  for (size_t i = 0; i < count; ++i) blocked[i] = rays[i].tfar < 0.0f ? 1 : 0;  // tfar = -inf on a hit
+  const float org[3] = {rays[0].org_x, rays[0].org_y, rays[0].org_z};
+  const OnFaces& on = stream.impl().on;
+  faces_at(*impl_, org, o.offset, stream.impl().on);
+  FilterContext fc = incoherent(*impl_, on);
+  rtcOccluded1M(impl_->scene, &fc.ictx, rays.data(), unsigned(count), sizeof(RTCRay));
+  for (size_t i = 0; i < count; ++i) {
+    blocked[i] = rays[i].tfar < 0.0f ? 1 : 0;  // tfar = -inf on a hit
+    if (!on.triangles.empty() && blocked_at_origin(*impl_, on, rays[i].dir_x, rays[i].dir_y, rays[i].dir_z, nullptr))
+      blocked[i] = 1;
+  }
 }
 
 void Scene::closest(const Origin& o, const float* x, const float* y, const float* z, const uint32_t* which,
@@ -429,12 +673,15 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
   std::vector<RTCRayHit>& rh = stream.impl().hits;
   rh.resize(count);
   make_rays(o, x, y, z, which, count, [&](size_t i) -> RTCRay& { return rh[i].ray; });
+  const float org[3] = {rh[0].ray.org_x, rh[0].ray.org_y, rh[0].ray.org_z};
+  const OnFaces& on = stream.impl().on;
+  faces_at(*impl_, org, o.offset, stream.impl().on);
   for (size_t i = 0; i < count; ++i) {
     rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   }
-  RTCIntersectContext ictx = incoherent();
-  rtcIntersect1M(impl_->scene, &ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
+  FilterContext fc = incoherent(*impl_, on);
+  rtcIntersect1M(impl_->scene, &fc.ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
   // resolve() waits on memory, not arithmetic: the hit triangle's corner indices and then their
   // positions are random in the mesh (Embree's leaves hold their own copy). So they are fetched
   // ahead: the indices kAhead hits on, the positions kAhead / 2 on (their indices by then in
@@ -454,6 +701,8 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
       const uint32_t* tri = im.indices[g] + 3 * size_t(rh[i + kAhead / 2].hit.primID);
       for (int k = 0; k < 3; ++k) __builtin_prefetch(im.vertices[g] + 3 * size_t(tri[k]));
     }
+    if (!on.triangles.empty() && blocked_at_origin(*impl_, on, rh[i].ray.dir_x, rh[i].ray.dir_y, rh[i].ray.dir_z, &hits[i]))
+      continue;
     if (!hit(i)) {
       hits[i] = Hit{kMissed, 0.0f, 0.0f};
       continue;
