@@ -1,4 +1,4 @@
-foreach(b bench_project bench_bake bench_interreflect bench_memory bench_adaptive bench_exact)
+foreach(b bench_project bench_bake bench_interreflect bench_memory bench_adaptive bench_exact bench_passes)
   add_executable(${b} ${b}.cpp $<TARGET_OBJECTS:prt_api>)
   target_link_libraries(${b} PRIVATE prt_core)
   target_compile_definitions(${b} PRIVATE PRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -55,5 +55,12 @@ void set_hit_budget_for_tests(size_t bytes);
 // separate budgets (the default, true); false: the single set of closest-hit samples of 0.3.0
 // (a test hook, for the comparison of the two).
 void set_split_budgets_for_tests(bool on);
+// A target-error bake's passes add samples to each vertex's earlier ones (docs/accuracy.md),
+// keeping 8 bytes per replicate and coefficient, and one, per vertex, while these fit this
+// budget; a larger bake (millions of texels at a high order) redraws each pass, as before.
+constexpr size_t kMaxPassSumBytes = size_t(1) << 30;
+// A test and bench hook: true makes a target-error bake's passes redraw (the bake before passes
+// added samples); false restores the default.
+void set_passes_redraw_for_tests(bool on);
 
 }  // namespace prt

@@ -29,11 +29,14 @@ namespace {
 
 // A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
 std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
+std::atomic<bool> g_redraw{false};  // set_passes_redraw_for_tests
 
 
 
 
 }  // namespace
+
+void set_passes_redraw_for_tests(bool on) { g_redraw.store(on, std::memory_order_relaxed); }
 
 void set_hit_budget_for_tests(size_t bytes) {
   g_hit_budget.store(bytes ? bytes : kMaxStoredHitBytes, std::memory_order_relaxed);
@@ -55,8 +58,10 @@ void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y
 
 void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
   const compute::Engine& engine = s_.ctx->engine();
-  std::map<uint32_t, std::vector<uint32_t>> levels;  // samples -> vertices, in vertex order
-  for (const auto& [v, n] : plan) levels[n].push_back(v);
+  // samples to draw -> vertices, in vertex order: when passes add samples, a vertex sampled
+  // before draws only the difference between its new count and the count it has.
+  std::map<uint32_t, std::vector<uint32_t>> levels;
+  for (const auto& [v, n] : plan) levels[n - (adding_ ? samples_[v - base_] : 0)].push_back(v);
   size_t done = 0;
   std::vector<double> y(coeffs_), closed(coeffs_), g(coeffs_), var(coeffs_), est(kReplicates * coeffs_);
   const bool cv = o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
@@ -76,6 +81,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
       std::vector<double> bsums;
       if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
       const double w = row_scale(o_, n);
+      const double b = adding_ ? std::pow(double(n / kReplicates), kBlockWeightAlpha) : 0.0;
       for (size_t i = 0; i < c.vertex.size(); ++i) {
         const size_t v = c.vertex[i];
         if (cv) closed_form(s_, v, o_.order, y, closed);
@@ -83,10 +89,20 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
           // Each replicate's estimate of the summed part, their mean, and its variance.
           for (size_t r = 0; r < rows; ++r)
             for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
+          // Passes that add samples: each replicate's estimate is the weighted mean of its
+          // blocks' (this pass's lattice and the earlier passes').
+          const bool combined = adding_ && wsum_[v - base_] > 0;
+          if (adding_) {
+            double* a = &acc_[(v - base_) * rows * coeffs_];
+            for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += b * est[j];
+            wsum_[v - base_] += b;
+            if (combined)
+              for (size_t j = 0; j < rows * coeffs_; ++j) est[j] = a[j] / wsum_[v - base_];
+          }
           for (size_t k = 0; k < coeffs_; ++k) {
             double sum = 0;
-            for (size_t r = 0; r < rows; ++r) sum += sums[(i * rows + r) * coeffs_ + k];
-            const double part = w / double(rows) * sum;
+            for (size_t r = 0; r < rows; ++r) sum += combined ? est[r * coeffs_ + k] : sums[(i * rows + r) * coeffs_ + k];
+            const double part = (combined ? 1.0 : w) / double(rows) * sum;
             g[k] = cv ? closed[k] - part : part;
             var[k] = variance_of_mean(&est[k], coeffs_, rows);
           }
@@ -101,7 +117,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
           for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
         }
         store(v, g.data(), var.data());
-        samples_[v - base_] = n;
+        samples_[v - base_] = (adding_ ? samples_[v - base_] : 0) + n;
         pass_[v - base_] = pass;
         rays_[v - base_] += c.rays[i];
         if (o_.bounces > 0 && !split_) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
@@ -147,12 +163,12 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
       for (size_t c = 0; c < channels_; ++c) sc2 += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
       v = sc2 * double(coeffs_) * one * one / 4;
     }
-    a[i] = v * std::pow(double(samples_[i]), alpha);
+    a[i] = v * std::pow(effective_count(i), alpha);
   }
   const double lo_n = double(o_.min_samples), hi_n = double(o_.samples);
   auto n_of = [&](size_t i, double log_mu) {
     const double n = a[i] > 0 ? std::exp(log_mu + std::log(a[i]) / (1 + alpha)) : lo_n;
-    return std::clamp(n, std::max(lo_n, double(samples_[i])), hi_n);
+    return std::clamp(n, std::max(lo_n, effective_count(i)), hi_n);
   };
   auto variance = [&](double log_mu) {
     double v = 0;
@@ -168,7 +184,15 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   std::vector<uint32_t> n(count_, 0);
   for (size_t i = 0; i < count_; ++i) {
     if (samples_[i] == 0) continue;
-    const double want = n_of(i, hi);
+    double want = n_of(i, hi);
+    // Passes that add samples: the new block that brings the effective count to `want`.
+    if (adding_) {
+      const double have = effective_count(i);
+      want = want <= have * (1 + 1e-9)
+                 ? double(samples_[i])
+                 : samples_[i] + std::pow(std::pow(want, kBlockWeightAlpha) - std::pow(have, kBlockWeightAlpha),
+                                          1 / kBlockWeightAlpha);
+    }
     const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
     uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
     q = std::min<uint64_t>(q, o_.samples);
@@ -400,6 +424,13 @@ void Baker::run() {
     }
   }
   keep_hits_ = o_.bounces > 0 && !split_;
+  // Passes that add samples: a target-error bake of a hemisphere sampler whose direct term is
+  // occlusion rays (shadowed, or separate budgets; the single set keeps each pass's first hits
+  // for the bounces and redraws), while the replicates' sums fit their budget.
+  adding_ = adaptive && hemisphere_sampler(o_.sampler) && (o_.bounces == 0 || split_) &&
+            !g_redraw.load(std::memory_order_relaxed) &&
+            count_ * (kReplicates * coeffs_ + 1) * sizeof(double) <= kMaxPassSumBytes;
+  if (adding_) acc_.assign(count_ * kReplicates * coeffs_, 0.0), wsum_.assign(count_, 0.0);
   if (o_.bounces > 0) hit_count_.assign(count_, 0);
   if (keep_hits_) spans_.resize(count_), hit_bytes_ = count_ * sizeof(HitSpan);
   const double direct_share = 1.0 / (1.0 + o_.bounces);
@@ -421,11 +452,13 @@ void Baker::run() {
       std::vector<std::pair<uint32_t, uint32_t>> more;
       std::vector<double> before;
       std::vector<uint32_t> n_before;
+      std::vector<double> eff_before;  // the effective counts (effective_count())
       for (size_t i = 0; i < count_; ++i)
-        if (samples_[i] > 0 && (passes_ == 1 || n[i] > samples_[i])) {
+        if (samples_[i] > 0 && ((passes_ == 1 && !adding_) || n[i] > samples_[i])) {
           more.emplace_back(uint32_t(base_ + i), n[i]);
           before.push_back(vertex_variance(i));
           n_before.push_back(samples_[i]);
+          eff_before.push_back(effective_count(i));
         }
       if (more.empty()) break;  // every vertex at the cap
       const double f0 = 1.0 - std::pow(0.5, passes_), f1 = 1.0 - std::pow(0.5, passes_ + 1);
@@ -439,7 +472,7 @@ void Baker::run() {
         if (more[j].second > n_before[j]) grew.push_back(j), after += vertex_variance(more[j].first - base_);
       auto predicted = [&](double a) {
         double p = 0;
-        for (size_t j : grew) p += before[j] * std::pow(double(n_before[j]) / more[j].second, a);
+        for (size_t j : grew) p += before[j] * std::pow(eff_before[j] / effective_count(more[j].first - base_), a);
         return p;
       };
       double lo = 0.5, hi = 2.5;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include "bake/bake.hpp"
 #include "bake/options.hpp"
+#include "bake/sampler.hpp"
 #include "bake/samples.hpp"
 #include "compute/engine.hpp"
 #include "context/context.hpp"
@@ -42,6 +44,9 @@ constexpr double kBounceSampleCost = 2.0;
 // after the pilot.
 constexpr double kBounceAlpha = 1.6;
 constexpr int kMaxBouncePasses = 3;
+// Passes that add samples: a block of m lattice points per replicate weighs m^1.5, the inverse of
+// its variance (the lattices' var ~ m^-1.5, docs/accuracy.md), a constant so the bytes are fixed.
+constexpr double kBlockWeightAlpha = 1.5;
 
 // The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
 inline double variance_of_mean(const double* x, size_t stride, size_t r) {
@@ -156,6 +161,11 @@ class Baker {
     for (size_t j = 0; j < channels_ * coeffs_; ++j) v += double(var_[i * channels_ * coeffs_ + j]);
     return v;
   }
+  // The samples of one lattice with vertex i's variance: its count, or when passes add samples
+  // the count whose lattice weighs as much as its blocks (kReplicates (sum m_j^1.5)^(1/1.5)).
+  double effective_count(size_t i) const {
+    return adding_ && wsum_[i] > 0 ? kReplicates * std::pow(wsum_[i], 1 / kBlockWeightAlpha) : double(samples_[i]);
+  }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;
   // Separate budgets: the bounce hits of the sampled vertices, n[i] cosine directions for vertex
@@ -242,6 +252,13 @@ class Baker {
   double bounce_share_ = 0;
   int bounce_passes_ = 0;                    // separate budgets: bounce-hit passes after the pilot
   std::vector<double> bacc_;  // separate budgets: [vertex - base][replicate][row] sums over the bounces
+  // Passes that add samples (run(): a target-error bake of a hemisphere sampler whose direct
+  // term is occlusion rays): a pass draws, per replicate, a lattice of the vertex's new samples
+  // from its own stream, and each replicate's estimate is the mean of its blocks' weighted by
+  // (points per replicate)^kBlockWeightAlpha. acc_: the weighted sums [vertex - base][replicate][k]
+  // of the blocks' estimates; wsum_: the weights' sum per vertex.
+  bool adding_ = false;
+  std::vector<double> acc_, wsum_;
   std::vector<float> dvar_;   // var_ of the direct term alone
   double direct_seconds_ = 0, bounce_seconds_ = 0;
 };
