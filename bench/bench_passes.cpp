@@ -14,7 +14,7 @@
 // relative RMS of the mean's error against what S unbiased bakes would leave, and the signed
 // relative bias of sum_v T_v,00 with its standard error over the seeds.
 //
-// Usage: bench_passes [mesh ...] [--bias S]
+// Usage: bench_passes [mesh ...] [--bias S] [--repeat R]
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -34,11 +34,15 @@ namespace {
 
 using bench::Result;
 
+int g_repeat = 1;  // --repeat R: each bake's time is the least of R runs
+
 Result bake(prt_context* ctx, prt_scene* scene, uint32_t n, double target, uint64_t seed = 1,
             prt_sampler sampler = PRT_SAMPLER_DEFAULT, prt_precision precision = PRT_PRECISION_FLOAT) {
   bench::Options o;
   o.sampler = sampler, o.samples = n, o.target_error = target, o.seed = seed, o.precision = precision;
-  return bench::bake_shadowed(ctx, scene, o);
+  Result r = bench::bake_shadowed(ctx, scene, o);
+  for (int i = 1; i < g_repeat; ++i) r.seconds = std::min(r.seconds, bench::bake_shadowed(ctx, scene, o).seconds);
+  return r;
 }
 
 std::string base_name(const std::string& p) {
@@ -60,6 +64,13 @@ double at(const std::vector<Point>& pts, double e, bool seconds) {
       return std::exp(std::log(ca) + f * std::log(cb / ca));
     }
   }
+  // Below the curve's last point: extrapolated from its last two (marked in the table).
+  if (pts.size() >= 2 && e < pts.back().error) {
+    const Point &a = pts[pts.size() - 2], &b = pts.back();
+    const double f = std::log(a.error / e) / std::log(a.error / b.error);
+    const double ca = seconds ? a.seconds : a.cost, cb = seconds ? b.seconds : b.cost;
+    return -std::exp(std::log(ca) + f * std::log(cb / ca));  // negative: extrapolated
+  }
   return NAN;
 }
 
@@ -70,6 +81,7 @@ int main(int argc, char** argv) try {
   int bias_seeds = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--bias") && i + 1 < argc) bias_seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) g_repeat = std::max(1, std::atoi(argv[++i]));
     else meshes.push_back(argv[i]);
   }
   if (meshes.empty())
@@ -136,11 +148,17 @@ int main(int argc, char** argv) try {
     }
     std::printf("| bake | N or E | time (s) | rays | mean N | passes | true error | estimated | est/true | rays / fixed's | time / fixed's |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    // A ratio over the fixed curve's cost; an extrapolated one (negative cost) marked "~".
+    auto ratio = [](double r) {
+      if (std::isnan(r)) return std::string();
+      char b[32];
+      std::snprintf(b, sizeof b, "%s%.2fx", r < 0 ? "~" : "", std::abs(r));
+      return std::string(b);
+    };
     auto line = [&](const char* what, const std::string& arg, const Result& r, double e, double rr, double tr) {
       std::printf("| %s | %s | %.3f | %.2f M | %.0f | %d | %.2e | %.2e | %.2f | %s | %s |\n", what, arg.c_str(), r.seconds,
                   r.stats.rays / 1e6, r.stats.samples_mean, r.stats.passes, e, r.stats.estimated_error,
-                  r.stats.estimated_error / e, std::isnan(rr) ? "" : (std::to_string(rr).substr(0, 4) + "x").c_str(),
-                  std::isnan(tr) ? "" : (std::to_string(tr).substr(0, 4) + "x").c_str());
+                  r.stats.estimated_error / e, ratio(rr).c_str(), ratio(tr).c_str());
       std::fflush(stdout);
     };
     std::vector<Point> fixed;

@@ -68,22 +68,36 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
   const bool hemi = hemisphere_sampler(o_.sampler);
   const size_t rows = size_t(rows_per_vertex(o_));
   const BakeOptions& to = split_ ? direct_o_ : o_;  // separate budgets: occlusion rays
+  // The chunks: the levels' vertices in order, as many as kMaxChunkSamples holds (at most
+  // 65536), so a level of many vertices has chunk_capacity's chunks and the small levels of a
+  // target-error pass share theirs (a chunk's fixed costs, its threads and engine calls, once
+  // for many counts). A vertex's values do not depend on its chunk.
+  std::vector<std::pair<uint32_t, uint32_t>> order;  // (vertex, samples to draw)
+  for (const auto& [n, vertices] : levels)
+    for (uint32_t v : vertices) order.emplace_back(v, n);
   Chunk c;
-  for (const auto& [n, vertices] : levels) {
-    const size_t cap = chunk_capacity(o_, n);
-    for (size_t first = 0; first < vertices.size(); first += cap) {
-      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
-      c.samples = n;
+  for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
+    size_t slots = 0;
+    for (end = begin; end < order.size() && end - begin < 65536; ++end) {
+      const size_t add = chunk_slots(o_, order[end].second);
+      if (end > begin && slots + add > kMaxChunkSamples) break;
+      slots += add;
+    }
+    {
+      c.vertex.clear(), c.counts.clear();
+      for (size_t j = begin; j < end; ++j) c.vertex.push_back(order[j].first), c.counts.push_back(order[j].second);
+      c.samples = *std::max_element(c.counts.begin(), c.counts.end());
       c.pass = pass;
       trace_chunk(s_, to, c, threads_);
       // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
       const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
       std::vector<double> bsums;
       if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
-      const double w = row_scale(o_, n);
-      const double b = adding_ ? std::pow(double(n / kReplicates), kBlockWeightAlpha) : 0.0;
       for (size_t i = 0; i < c.vertex.size(); ++i) {
         const size_t v = c.vertex[i];
+        const uint32_t n = c.counts[i];
+        const double w = row_scale(o_, n);
+        const double bw = adding_ ? std::pow(double(n / kReplicates), kBlockWeightAlpha) : 0.0;  // the block's weight
         if (cv) closed_form(s_, v, o_.order, y, closed);
         if (hemi) {
           // Each replicate's estimate of the summed part, their mean, and its variance.
@@ -94,8 +108,8 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
           const bool combined = adding_ && wsum_[v - base_] > 0;
           if (adding_) {
             double* a = &acc_[(v - base_) * rows * coeffs_];
-            for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += b * est[j];
-            wsum_[v - base_] += b;
+            for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += bw * est[j];
+            wsum_[v - base_] += bw;
             if (combined)
               for (size_t j = 0; j < rows * coeffs_; ++j) est[j] = a[j] / wsum_[v - base_];
           }

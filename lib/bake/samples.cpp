@@ -48,10 +48,10 @@ void cast(const prt_scene& s, const BakeOptions& o, size_t v, Scratch& w, const 
 // `batches` (this thread's part of the chunk's).
 void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t begin, size_t end, Packed& main,
                      Packed& batches) {
-  const uint32_t n = c.samples;
   Scratch w;
-  w.sx.resize(n), w.sy.resize(n), w.sz.resize(n), w.cosine.resize(n);
-  w.ray_sample.reserve(n);
+  const uint32_t most = c.samples;
+  w.sx.resize(most), w.sy.resize(most), w.sz.resize(most), w.cosine.resize(most);
+  w.ray_sample.reserve(most);
   const bool trace = o.type != PRT_TRANSPORT_UNSHADOWED;
   const bool occluded_part = trace && o.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
   const bool closest = trace && o.bounces > 0;
@@ -59,6 +59,7 @@ void sample_vertices(const prt_scene& s, const BakeOptions& o, Chunk& c, size_t 
   const int rows = rows_per_vertex(o);
   for (size_t i = begin; i < end; ++i) {
     const size_t v = c.vertex[i];
+    const uint32_t n = c.counts.empty() ? c.samples : c.counts[i];
     const float* nn = &s.normals[3 * v];
     w.ray_sample.clear();
     // The samples that count (weight > 0), and which of them are rays: over the hemisphere,
@@ -169,11 +170,14 @@ ChunkHits flatten(const std::vector<const VertexHits*>& vertices) {
   return h;
 }
 
-size_t chunk_capacity(const BakeOptions& o, uint32_t n) {
+size_t chunk_slots(const BakeOptions& o, uint32_t n) {
   const size_t rows = size_t(rows_per_vertex(o));
-  const size_t per_vertex = hemisphere_sampler(o.sampler) ? rows * size_t(round8(n / kReplicates))
-                                                           : size_t(round8(n)) + kReplicates * size_t(round8((n + kReplicates - 1) / kReplicates));
-  return std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / per_vertex));
+  return hemisphere_sampler(o.sampler) ? rows * size_t(round8(n / kReplicates))
+                                       : size_t(round8(n)) + kReplicates * size_t(round8((n + kReplicates - 1) / kReplicates));
+}
+
+size_t chunk_capacity(const BakeOptions& o, uint32_t n) {
+  return std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / chunk_slots(o, n)));
 }
 
 void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned threads) {

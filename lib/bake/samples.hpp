@@ -48,6 +48,7 @@ struct Packed {
 struct Chunk {
   std::vector<uint32_t> vertex;  // global vertex indices
   uint32_t samples = 0;          // directions per vertex (effective)
+  std::vector<uint32_t> counts;  // per vertex when they differ (then samples is their largest)
   uint32_t pass = 0;             // the sampler's stream (a target-error bake's pass)
   Packed main;                   // rows_per_vertex(o) rows per vertex
   Packed batches;                // sphere samplers: kReplicates batch rows per vertex
@@ -76,6 +77,8 @@ ChunkHits flatten(const std::vector<const VertexHits*>& vertices);
 
 // The largest chunk (vertices) for n directions per vertex, within kMaxChunkSamples.
 size_t chunk_capacity(const BakeOptions& o, uint32_t n);
+// The slots of `main` and `batches` a vertex of n directions takes (chunk_capacity's measure).
+size_t chunk_slots(const BakeOptions& o, uint32_t n);
 
 // Samples the chunk's vertices (c.vertex, c.samples set) on `threads` threads: the ranges are
 // fixed, each thread writes only its own vertices' slots, so the result does not depend on the
