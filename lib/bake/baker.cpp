@@ -460,9 +460,10 @@ void Baker::run() {
     constexpr int kMaxPasses = 6;
     while (passes_ < kMaxPasses && estimated_error() > direct_target()) {
       const std::vector<uint32_t> n = allocate(alpha);
-      // The pass after the pilot samples every vertex again, from an independent stream: the
-      // pilot only chooses the counts, so the estimates (and their error) do not depend on the
-      // choice they made. Later passes sample again the vertices whose count grew.
+      // The vertices whose count grew draw their new samples, a block from this pass's stream
+      // added to their earlier ones (adding_, docs/accuracy.md: the pilot's block stays). When
+      // the passes redraw, the pass after the pilot samples every vertex again from an
+      // independent stream and later passes the vertices whose count grew.
       std::vector<std::pair<uint32_t, uint32_t>> more;
       std::vector<double> before;
       std::vector<uint32_t> n_before;
@@ -479,7 +480,7 @@ void Baker::run() {
       sample(more, uint32_t(passes_), f0 * direct_share, f1 * direct_share);
       ++passes_;
       // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices
-      // sampled again (with more samples).
+      // sampled again (with more samples), n the effective counts.
       double after = 0;
       std::vector<size_t> grew;
       for (size_t j = 0; j < more.size(); ++j)
