@@ -79,63 +79,65 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
       if (end > begin && slots > kMaxChunkSamples) break;
       c.vertex.push_back(order[end].first), c.counts.push_back(order[end].second);
     }
-    c.samples = *std::max_element(c.counts.begin(), c.counts.end());
-    c.pass = pass;
-    trace_chunk(s_, to, c, threads_);
-    // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
-    const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
-    std::vector<double> bsums;
-    if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
-    for (size_t i = 0; i < c.vertex.size(); ++i) {
-      const size_t v = c.vertex[i];
-      const uint32_t n = c.counts[i];
-      const double w = row_scale(o_, n);
-      if (cv) closed_form(s_, v, o_.order, y, closed);
-      if (hemi) {
-        // Each replicate's estimate of the summed part, their mean, and its variance.
-        for (size_t r = 0; r < rows; ++r)
-          for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
-        // Passes that add samples: each replicate's estimate is the weighted mean of its
-        // blocks' (this pass's lattice and the earlier passes').
-        const bool combined = adding_ && wsum_[v - base_] > 0;
-        if (adding_) {
-          const double bw = std::pow(double(n / kReplicates), kBlockWeightAlpha);  // the block's weight
-          double* a = &acc_[(v - base_) * rows * coeffs_];
-          for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += bw * est[j];
-          wsum_[v - base_] += bw;
-          if (combined)
-            for (size_t j = 0; j < rows * coeffs_; ++j) est[j] = a[j] / wsum_[v - base_];
+    {  // the chunk: vertices [begin, end) of the order
+      c.samples = *std::max_element(c.counts.begin(), c.counts.end());
+      c.pass = pass;
+      trace_chunk(s_, to, c, threads_);
+      // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
+      const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
+      std::vector<double> bsums;
+      if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
+      for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const size_t v = c.vertex[i];
+        const uint32_t n = c.counts[i];
+        const double w = row_scale(o_, n);
+        if (cv) closed_form(s_, v, o_.order, y, closed);
+        if (hemi) {
+          // Each replicate's estimate of the summed part, their mean, and its variance.
+          for (size_t r = 0; r < rows; ++r)
+            for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
+          // Passes that add samples: each replicate's estimate is the weighted mean of its
+          // blocks' (this pass's lattice and the earlier passes').
+          const bool combined = adding_ && wsum_[v - base_] > 0;
+          if (adding_) {
+            const double bw = std::pow(double(n / kReplicates), kBlockWeightAlpha);  // the block's weight
+            double* a = &acc_[(v - base_) * rows * coeffs_];
+            for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += bw * est[j];
+            wsum_[v - base_] += bw;
+            if (combined)
+              for (size_t j = 0; j < rows * coeffs_; ++j) est[j] = a[j] / wsum_[v - base_];
+          }
+          for (size_t k = 0; k < coeffs_; ++k) {
+            double sum = 0;
+            for (size_t r = 0; r < rows; ++r) sum += combined ? est[r * coeffs_ + k] : sums[(i * rows + r) * coeffs_ + k];
+            const double part = (combined ? 1.0 : w) / double(rows) * sum;
+            g[k] = cv ? closed[k] - part : part;
+            var[k] = variance_of_mean(&est[k], coeffs_, rows);
+          }
+        } else {
+          // As prt 0.2 summed it; the batches (sample k in batch k mod R) give the variance.
+          for (size_t k = 0; k < coeffs_; ++k) g[k] = cv ? closed[k] - w * sums[i * coeffs_ + k] : w * sums[i * coeffs_ + k];
+          for (uint32_t b = 0; b < kReplicates; ++b) {
+            const uint32_t mb = n / kReplicates + (b < n % kReplicates ? 1 : 0);
+            const double wb = mb ? w * double(n) / double(mb) : 0.0;
+            for (size_t k = 0; k < coeffs_; ++k) est[b * coeffs_ + k] = wb * bsums[(i * kReplicates + b) * coeffs_ + k];
+          }
+          for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
         }
-        for (size_t k = 0; k < coeffs_; ++k) {
-          double sum = 0;
-          for (size_t r = 0; r < rows; ++r) sum += combined ? est[r * coeffs_ + k] : sums[(i * rows + r) * coeffs_ + k];
-          const double part = (combined ? 1.0 : w) / double(rows) * sum;
-          g[k] = cv ? closed[k] - part : part;
-          var[k] = variance_of_mean(&est[k], coeffs_, rows);
-        }
-      } else {
-        // As prt 0.2 summed it; the batches (sample k in batch k mod R) give the variance.
-        for (size_t k = 0; k < coeffs_; ++k) g[k] = cv ? closed[k] - w * sums[i * coeffs_ + k] : w * sums[i * coeffs_ + k];
-        for (uint32_t b = 0; b < kReplicates; ++b) {
-          const uint32_t mb = n / kReplicates + (b < n % kReplicates ? 1 : 0);
-          const double wb = mb ? w * double(n) / double(mb) : 0.0;
-          for (size_t k = 0; k < coeffs_; ++k) est[b * coeffs_ + k] = wb * bsums[(i * kReplicates + b) * coeffs_ + k];
-        }
-        for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
+        store(v, g.data(), var.data());
+        samples_[v - base_] = (adding_ ? samples_[v - base_] : 0) + n;
+        pass_[v - base_] = pass;
+        rays_[v - base_] += c.rays[i];
+        if (o_.bounces > 0 && !split_) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
+        if (keep_hits_ && !split_) keep(spans_[v - base_], c.hits[i]);
       }
-      store(v, g.data(), var.data());
-      samples_[v - base_] = (adding_ ? samples_[v - base_] : 0) + n;
-      pass_[v - base_] = pass;
-      rays_[v - base_] += c.rays[i];
-      if (o_.bounces > 0 && !split_) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
-      if (keep_hits_ && !split_) keep(spans_[v - base_], c.hits[i]);
+      if (keep_hits_ && !split_ && hit_bytes_ > hit_budget()) {
+        keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
+        drop_hits();
+      }
+      done += c.vertex.size();
+      report(p0 + (p1 - p0) * double(done) / double(plan.size()));
     }
-    if (keep_hits_ && !split_ && hit_bytes_ > hit_budget()) {
-      keep_hits_ = false;  // the bounces trace each chunk again, with the same seeds
-      drop_hits();
-    }
-    done += c.vertex.size();
-    report(p0 + (p1 - p0) * double(done) / double(plan.size()));
   }
 }
 
