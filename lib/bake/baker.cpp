@@ -88,9 +88,9 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
       std::vector<double> bsums;
       if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
       for (size_t i = 0; i < c.vertex.size(); ++i) {
-        const size_t v = c.vertex[i];
         const uint32_t n = c.counts[i];
         const double w = row_scale(o_, n);
+        const size_t v = c.vertex[i];
         if (cv) closed_form(s_, v, o_.order, y, closed);
         if (hemi) {
           // Each replicate's estimate of the summed part, their mean, and its variance.
