@@ -69,8 +69,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
   // level gets chunk_capacity's, a pass's small levels share theirs (a chunk's threads and engine
   // calls once for many counts). A vertex's values do not depend on its chunk.
   std::vector<std::pair<uint32_t, uint32_t>> order;  // (vertex, samples to draw)
-  for (const auto& [n, vertices] : levels)
-    for (uint32_t v : vertices) order.emplace_back(v, n);
+  for (const auto& [n, vertices] : levels) for (uint32_t v : vertices) order.emplace_back(v, n);
   Chunk c;
   for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
     c.vertex.clear(), c.counts.clear();
@@ -196,10 +195,8 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
     // Passes that add samples: the new block that brings the effective count to `want`.
     if (adding_) {
       const double have = effective_count(i);
-      want = want <= have * (1 + 1e-9)
-                 ? double(samples_[i])
-                 : samples_[i] + std::pow(std::pow(want, kBlockWeightAlpha) - std::pow(have, kBlockWeightAlpha),
-                                          1 / kBlockWeightAlpha);
+      const double more = std::pow(want, kBlockWeightAlpha) - std::pow(have, kBlockWeightAlpha);
+      want = want <= have * (1 + 1e-9) ? double(samples_[i]) : samples_[i] + std::pow(more, 1 / kBlockWeightAlpha);
     }
     const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
     uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
@@ -432,9 +429,8 @@ void Baker::run() {
     }
   }
   keep_hits_ = o_.bounces > 0 && !split_;
-  // Passes that add samples: a target-error bake of a hemisphere sampler whose direct term is
-  // occlusion rays (shadowed, or separate budgets; the single set keeps each pass's first hits
-  // for the bounces and redraws), while the replicates' sums fit their budget.
+  // Passes add samples in a target-error bake of a hemisphere sampler whose direct term is occlusion
+  // rays (not the single set: it keeps a pass's first hits and redraws), while the sums fit.
   adding_ = adaptive && hemisphere_sampler(o_.sampler) && (o_.bounces == 0 || split_) &&
             !g_redraw.load(std::memory_order_relaxed) &&
             count_ * (kReplicates * coeffs_ + 1) * sizeof(double) <= kMaxPassSumBytes;
