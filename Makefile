@@ -53,6 +53,8 @@ bench: deps
 	$(BUILD)/bin/bench_interreflect | tee bench/results/interreflect.md
 	$(BUILD)/bin/bench_enclosure | tee bench/results/enclosure.md
 	cd $(BUILD) && bin/bench_adaptive | tee $(CURDIR)/bench/results/adaptive.md
+	cd $(BUILD) && bin/bench_passes $(CURDIR)/tests/data/meshes/teapot_1k.obj $(CURDIR)/tests/data/meshes/bunny_5k.obj $(CURDIR)/tests/data/games202/mary.obj --repeat 3 | tee -a $(CURDIR)/bench/results/adaptive.md
+	cd $(BUILD) && bin/bench_passes $(CURDIR)/tests/data/meshes/teapot_1k.obj $(CURDIR)/tests/data/meshes/bunny_5k.obj --bias 40 | tee -a $(CURDIR)/bench/results/adaptive.md
 	-python3 bench/plot_adaptive.py bench/results/adaptive.csv bench/results/adaptive.png
 	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png
 	-python3 bench/window_cost.py | tee bench/results/window_cost.md

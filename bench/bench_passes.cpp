@@ -86,6 +86,22 @@ int main(int argc, char** argv) try {
   }
   if (meshes.empty())
     meshes = {PRT_SOURCE_DIR "/tests/data/meshes/teapot_1k.obj", PRT_SOURCE_DIR "/tests/data/meshes/bunny_5k.obj"};
+  if (bias_seeds > 0)
+    std::printf("\nBias of the reused pilot (bench_passes --bias %d): the mean of %d target bakes at 1e-2 (seeds\n"
+                "1000 ..) against the reference; \"expected without bias\" is one bake's mean squared true error\n"
+                "over %d.\n",
+                bias_seeds, bias_seeds, bias_seeds);
+  else
+    std::printf("\n# bench_passes: passes that add samples (issue 25 section 2)\n\n"
+                "Written by `make bench` (bench/bench_passes.cpp, run from the build folder). Shadowed, order 2,\n"
+                "geometric units, the default sampler (cosine) and estimator. True error: relative RMS against a\n"
+                "2^16-sample reference (cosine, control variate, double, seed 99), its own estimated variance\n"
+                "subtracted. A target bake's ratio is its rays (time) over the fixed lattice bake's at the target\n"
+                "bake's true error, log-log interpolated on the fixed curve (N = 256 .. 16384 in steps of sqrt 2;\n"
+                "`~`: extrapolated from its last two points). before: the passes redraw\n"
+                "(set_passes_redraw_for_tests(true), the bake before they added samples, the same bytes); after:\n"
+                "the passes add samples (the default). Times: the least of %d run(s).\n",
+                g_repeat);
   prt_context* ctx = nullptr;
   prt::check(prt_context_create(nullptr, &ctx), nullptr);
   mkdir("bench-cache", 0755);
@@ -138,9 +154,9 @@ int main(int argc, char** argv) try {
       for (double s : s00) m00 += s / bias_seeds;
       for (double s : s00) v00 += (s - m00) * (s - m00) / (bias_seeds - 1);
       const double mean_err = std::sqrt(std::max(0.0, e - ref_v) / ref_t2);
-      std::printf("bias, target 1e-2, %d seeds: one bake's true error %.3e (estimated %.3e); the mean's %.3e against "
-                  "%.3e expected without bias (ratio %.2f); sum_v T_00: relative bias %+.2e, standard error %.2e\n",
-                  bias_seeds, std::sqrt(e2), std::sqrt(est2), mean_err, std::sqrt(e2 / bias_seeds),
+      std::printf("one bake's true error %.3e (estimated %.3e); the mean's %.3e against %.3e expected without bias "
+                  "(ratio %.2f); sum_v T_00: relative bias %+.2e, standard error %.2e\n",
+                  std::sqrt(e2), std::sqrt(est2), mean_err, std::sqrt(e2 / bias_seeds),
                   mean_err / std::sqrt(e2 / bias_seeds), (m00 - ref00) / ref00,
                   std::sqrt(v00 / bias_seeds) / std::abs(ref00));
       prt_scene_destroy(scene);
