@@ -1,14 +1,13 @@
 // Issue 25 section 2: what a target-error bake costs against the fixed bake that reaches the same
-// true error, with passes that redraw (before: set_extensible_for_tests(-1)) and passes that add
-// points of each replicate's extensible set (after, the default), in one run per mesh.
+// true error, with passes that redraw (before: set_passes_redraw_for_tests(true)) and passes that
+// add samples (after, the default: docs/accuracy.md section 3), in one run per mesh.
 //
 // Shadowed transport, order 2, geometric units, the default sampler (cosine) and estimator. True
 // error: relative RMS against a 2^16-sample reference (cosine, control variate, double, seed 99,
 // cached in bench-cache/), its own estimated variance subtracted. The fixed bakes (the lattice,
 // N = 256 .. 16384 in steps of sqrt 2) give cost against true error; a target bake's ratio is its
-// rays (and time) over the fixed curve's, log-log interpolated at the target bake's true error.
-// The fixed extensible set (set_extensible_for_tests(1)) is measured too: its error at N against
-// the lattice's.
+// rays (and time) over the fixed curve's, log-log interpolated at the target bake's true error
+// (extrapolated from the last two points below the curve, marked "~").
 //
 // --bias S: the mean over S seeds of the target bake at 1e-2 (after) against the reference: the
 // relative RMS of the mean's error against what S unbiased bakes would leave, and the signed
