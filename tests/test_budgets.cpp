@@ -110,9 +110,9 @@ TEST_CASE("separate budgets cost less than one set of closest-hit samples at the
                  << single.st.rays << " rays, error " << single.st.estimated_error << ", " << single.st.bake_seconds << " s");
   CHECK(split.st.estimated_error <= target);
   CHECK(single.st.estimated_error <= target);
-  // Not fewer rays (2.50 M against 2.35 M here: the single set overshoots to 0.0024), but fewer
-  // closest-hit ones: in occlusion-ray units (a closest hit costs about 2, kBounceSampleCost)
-  // the split costs less.
+  // In occlusion-ray units (a closest hit costs about 2, kBounceSampleCost) the split costs less:
+  // 1.22 M direct and 0.28 M bounce rays (1.77 M weighted) against 2.35 M closest-hit rays
+  // (4.70 M weighted; the single set overshoots to 0.0024) when this was written.
   CHECK(double(split.st.direct_rays) + 2.0 * double(split.st.bounce_rays) < 2.0 * double(single.st.rays));
   prt_scene_destroy(s);
 }
