@@ -243,7 +243,7 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
     chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds.
 
     >>> from dask.distributed import Client, LocalCluster
-    >>> client = Client(LocalCluster(n_workers=1, threads_per_worker=1, processes=False))
+    >>> client = Client(LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0"))
     >>> t = prt.distributed.bake(client, "tests/data/meshes/teapot_1k.obj", samples=16, progress=False)
     >>> s = prt.Scene(ctx); _ = s.load_mesh("tests/data/meshes/teapot_1k.obj")
     >>> t.data.tobytes() == s.commit().bake(samples=16).data.tobytes()     # the local bake's rows

@@ -46,7 +46,7 @@ def _client(args, stack):
     if args.scheduler:
         return stack.enter_context(Client(args.scheduler))
     cluster = stack.enter_context(LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1,
-                                               processes=True, dashboard_address=None))
+                                               processes=True, dashboard_address=":0"))
     return stack.enter_context(Client(cluster))
 
 
