@@ -387,3 +387,38 @@ TEST_CASE("exact vertices: a 1M-vertex sphere, all exact", "[exact]") {
   std::printf("exact vertices, 1M-vertex sphere: %zu of %zu (%.1f ms)\n", ones(f), c.size(), ms);
   CHECK(ones(f) == c.size());
 }
+
+TEST_CASE("exact vertices: points past the geometry are queries only, as the brute force over the geometry",
+          "[exact]") {
+  // The geometry: a sphere under a box. The queries: points on the box's top face and on the
+  // sphere (as a texel bake's points lie on the scene's triangles), and a few above the box.
+  Cloud c;
+  add_sphere(c, 0, 0, 0, 1, 16, 24);
+  const double lo[3] = {-0.5, -0.5, 1.5}, hi[3] = {0.5, 0.5, 2.0};
+  add_box(c, lo, hi, 4);
+  const size_t geometry = c.size();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.45, 0.45), a(0, 2 * kPi), z(-1, 1);
+  for (int i = 0; i < 400; ++i) c.add(u(rng), u(rng), 2.0, 0, 0, 1);  // on the top face: exact
+  for (int i = 0; i < 400; ++i) {
+    const double zz = z(rng), ph = a(rng), r = std::sqrt(1 - zz * zz);
+    c.add(0.999 * r * std::cos(ph), 0.999 * r * std::sin(ph), 0.999 * zz, r * std::cos(ph), r * std::sin(ph), zz);
+  }
+  for (int i = 0; i < 50; ++i) c.add(u(rng), u(rng), 2.5, 0, 0, -1);  // above the box, looking down: refuted
+  const double eps = default_eps(c.p);
+  // The brute force over the geometry's points only.
+  std::vector<uint8_t> want(c.size(), 1);
+  for (size_t i = 0; i < c.size(); ++i)
+    for (size_t j = 0; j < geometry && want[i]; ++j)
+      if (!(prt::exact_height(&c.p[3 * j], &c.p[3 * i], &c.n[3 * i]) <= eps)) want[i] = 0;
+  const auto flags = prt::open_hemisphere_vertices(c.p, c.n, 0, c.size(), eps, 2, geometry);
+  CHECK(flags == want);
+  // Each kind of query as its closed form says: the top face exact, the points above refuted.
+  for (size_t i = geometry; i < geometry + 400; ++i) CHECK(flags[i] == 1);
+  for (size_t i = geometry + 800; i < c.size(); ++i) CHECK(flags[i] == 0);
+  // A range of the queries alone, and any thread count: the same flags.
+  CHECK(prt::open_hemisphere_vertices(c.p, c.n, geometry, c.size() - geometry, eps, 1, geometry) ==
+        std::vector<uint8_t>(want.begin() + long(geometry), want.end()));
+  CHECK(prt::open_hemisphere_vertices(c.p, c.n, 10, c.size() - 10, eps, 3, geometry) ==
+        std::vector<uint8_t>(want.begin() + 10, want.end()));
+}

@@ -12,8 +12,12 @@
 #include <functional>
 #include <cstring>
 #include <memory>
+#include <thread>
+#include <unistd.h>
 
 #include "bake/texels.hpp"
+#include "io/texel_exr.hpp"
+#include "transport/transport.hpp"
 #include "context/context.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
@@ -381,6 +385,43 @@ TEST_CASE("Texel bakes are deterministic over thread counts and write an EXR tha
     prt_scene_destroy(s);
     prt_context_destroy(ctx);
   }
+}
+
+TEST_CASE("The texel EXR goes out chunk by chunk: the same bytes to a file, a pipe and memory", "[texels]") {
+  // A transport of 150 x 131 texels (three blocks of writePixels, ten ZIP chunks of the last
+  // one partial), its values and coverage a fixed pattern.
+  TempDir dir("texels_stream");
+  prt_transport t;
+  t.order = 1, t.channels = 3, t.units = PRT_UNITS_RADIANCE, t.type = PRT_TRANSPORT_SHADOWED;
+  t.texel_width = 150, t.texel_height = 131, t.vertex_count = 150 * 131, t.uv_set = 0, t.gutter = 4;
+  t.data.resize(t.vertex_count * 12);
+  t.coverage.resize(t.vertex_count);
+  for (size_t i = 0; i < t.data.size(); ++i) t.data[i] = float(std::sin(0.37 * double(i)) * 3);
+  for (size_t i = 0; i < t.coverage.size(); ++i) t.coverage[i] = i % 7 == 0 ? 0.0f : i % 5 == 0 ? 0.5f : 1.0f;
+  const std::string memory = prt::texel_exr_bytes(t);
+  // A file (through its temporary, whose table of offsets is patched in at the end).
+  prt::write_texel_exr(dir.file("t.exr"), t);
+  CHECK(read_file(dir.file("t.exr")) == memory);
+  prt::write_texel_exr(dir.file("t2.exr"), t, 2);  // on OpenEXR's pool: the same bytes
+  CHECK(read_file(dir.file("t2.exr")) == memory);
+  // A pipe, which cannot seek back: made in memory, then written.
+  int fd[2];
+  REQUIRE(pipe(fd) == 0);
+  std::string piped;
+  std::thread reader([&] {
+    char buf[65536];
+    for (ssize_t n; (n = read(fd[0], buf, sizeof buf)) > 0;) piped.append(buf, size_t(n));
+  });
+  prt::write_texel_exr("/dev/fd/" + std::to_string(fd[1]), t);
+  close(fd[1]);
+  reader.join();
+  close(fd[0]);
+  CHECK(piped == memory);
+  // And it reads back bit for bit.
+  const auto back = prt::read_texel_exr(dir.file("t.exr"));
+  REQUIRE(back->data.size() == t.data.size());
+  CHECK(std::memcmp(back->data.data(), t.data.data(), t.data.size() * 4) == 0);
+  CHECK(back->coverage == t.coverage);
 }
 
 TEST_CASE("Texel bake errors name the field", "[texels]") {

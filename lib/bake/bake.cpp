@@ -29,8 +29,10 @@ using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_split{true};  // set_split_budgets_for_tests
 
 // The transport of a bake's output rows, before the Baker fills it; the stats known up front.
-std::unique_ptr<prt_transport> start_transport(const BakeOptions& o, bool grey) {
-  auto t = new_transport(o.vertex_count, o.order, o.units, grey, o.type);
+// rows = false: data and std_error left empty, for finish to move the Baker's in.
+std::unique_ptr<prt_transport> start_transport(const BakeOptions& o, bool grey, bool rows = true) {
+  auto t = new_transport(rows ? o.vertex_count : 0, o.order, o.units, grey, o.type);
+  t->vertex_count = o.vertex_count;
   for (int c = 0; c < 3; ++c) t->albedo[c] = o.albedo[c];
   t->std_error.assign(t->data.size(), 0.0f);
   prt_bake_stats& st = t->stats;
@@ -60,17 +62,38 @@ void closed_form_rows(prt_scene& s, const BakeOptions& o, const std::vector<floa
 
 // Copies the output rows, [first_vertex, first_vertex + vertex_count) of the scene, out of a
 // Baker over [base, base + count), with their standard errors and the stats.
-void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, size_t count, prt_transport& t) {
+// When the Baker's range is the output's, its arrays become the output's (moved, not copied: a
+// texel bake's millions of rows would otherwise be held twice over).
+void finish(prt_scene& s, const BakeOptions& o, Baker& b, size_t base, size_t count, prt_transport& t) {
   const size_t row = size_t(t.channels) * size_t(sh_count(o.order));
   prt_bake_stats& st = t.stats;
   const size_t off = (o.first_vertex - base) * row;
-  std::copy(b.data().begin() + long(off), b.data().begin() + long(off + t.data.size()), t.data.begin());
+  const size_t n_out = o.vertex_count * row;
+  const bool whole = off == 0 && b.data().size() == n_out;
+  double dvar = 0;
+  if (o.bounces > 0)
+    for (size_t j = 0; j < n_out; ++j) dvar += b.direct_var()[off + j];
+  if (whole) {
+    t.data = b.take_data();
+  } else {
+    std::copy(b.data().begin() + long(off), b.data().begin() + long(off + n_out), t.data.begin());
+  }
   double var = 0, sq = 0;
-  for (size_t j = 0; j < t.data.size(); ++j) {
-    const double v = b.var()[off + j];
-    var += v;
-    sq += double(t.data[j]) * t.data[j];
-    t.std_error[j] = float(std::sqrt(v));
+  if (whole) {
+    t.std_error = b.take_var();  // variances, then their square roots in place
+    for (size_t j = 0; j < n_out; ++j) {
+      const double v = t.std_error[j];
+      var += v;
+      sq += double(t.data[j]) * t.data[j];
+      t.std_error[j] = float(std::sqrt(v));
+    }
+  } else {
+    for (size_t j = 0; j < n_out; ++j) {
+      const double v = b.var()[off + j];
+      var += v;
+      sq += double(t.data[j]) * t.data[j];
+      t.std_error[j] = float(std::sqrt(v));
+    }
   }
   st.estimated_error = sq > 0 ? std::sqrt(var / sq) : 0.0;
   uint64_t rays = b.bounce_rays(), total = 0;
@@ -89,8 +112,6 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
   st.direct_rays = rays - b.bounce_rays();
   st.bounce_rays = b.bounce_rays();
   if (o.bounces > 0) {
-    double dvar = 0;
-    for (size_t j = 0; j < t.data.size(); ++j) dvar += b.direct_var()[off + j];
     st.direct_error = sq > 0 ? std::sqrt(dvar / sq) : 0.0;
     st.bounce_error = sq > 0 ? std::sqrt(std::max(0.0, var - dvar) / sq) : 0.0;
   } else {
@@ -140,16 +161,17 @@ namespace {
 std::unique_ptr<prt_transport> bake_validated(prt_scene& s, const BakeOptions& o, Clock::time_point t0) {
   bool grey = true;
   const std::vector<float> albedo = vertex_albedo(s, o.albedo, &grey);
-  auto t = start_transport(o, grey);
+  // The vertices sampled are all of them for interreflection (the bounces gather from every
+  // vertex), else the output's.
+  const bool all = o.bounces > 0;
+  const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
+  const bool moved = !o.closed_form_only() && base == o.first_vertex && count == o.vertex_count;
+  auto t = start_transport(o, grey, !moved);
   if (o.closed_form_only()) {
     closed_form_rows(s, o, albedo, *t);  // no rays where a closed form exists
     t->stats.bake_seconds = seconds_since(t0);
     return t;
   }
-  // The vertices sampled are all of them for interreflection (the bounces gather from every
-  // vertex), else the output's.
-  const bool all = o.bounces > 0;
-  const size_t base = all ? 0 : o.first_vertex, count = all ? s.vertex_count() : o.vertex_count;
   Baker b(s, o, albedo, grey, base, count, *t);
   b.set_split(g_split.load(std::memory_order_relaxed));
   b.run();

@@ -43,6 +43,11 @@ std::unique_ptr<prt_transport> apply_albedo(const prt_transport& geometric, cons
 // Peak host bytes of the per-chunk sample buffers (for docs and tests): chunks hold at most
 // this many samples.
 constexpr size_t kMaxChunkSamples = size_t(1) << 22;
+// And at most this many vertices: at a few samples per vertex (a texel bake's atlas) a chunk of
+// 64 k vertices made its buffers (the rows' sums: 4 rows x (order+1)^2 doubles a vertex) fresh
+// pages every time, costing more than its rays (bench/results/texels.md); the rows do not
+// depend on the chunks.
+constexpr size_t kMaxChunkVertices = 4096;
 
 // Interreflection keeps every first hit (16 bytes) across bounces while they fit in this
 // budget, and re-traces each chunk per bounce (deterministically: the same seeds give the same

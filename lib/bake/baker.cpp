@@ -403,7 +403,8 @@ void Baker::run() {
   // Exact vertices: the closed form, no rays (the control variate's occluded part is empty).
   std::vector<uint8_t> exact;
   if (o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE)
-    exact = open_hemisphere_vertices(s_.positions, s_.normals, base_, count_, 0.5 * o_.offset, threads_);
+    exact = open_hemisphere_vertices(s_.positions, s_.normals, base_, count_, 0.5 * o_.offset, threads_,
+                                     s_.geometry_vertices);
   std::vector<std::pair<uint32_t, uint32_t>> plan;
   const bool adaptive = o_.target_error > 0;
   const uint32_t first_n = adaptive ? o_.min_samples : o_.samples;

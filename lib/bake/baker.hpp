@@ -105,6 +105,9 @@ class Baker {
   // What the bake's rows and stats are made of (bake.cpp, finish).
   const std::vector<float>& data() const { return data_; }  // [vertex - base][channel][k]
   const std::vector<float>& var() const { return var_; }    // the same layout, output units squared
+  // The rows and their variances, moved out (finish: the Baker is done with them).
+  std::vector<float> take_data() { return std::move(data_); }
+  std::vector<float> take_var() { return std::move(var_); }
   const std::vector<uint32_t>& samples() const { return samples_; }  // per vertex; 0 = exact
   const std::vector<uint64_t>& rays() const { return rays_; }        // per vertex, all passes
   uint64_t bounce_rays() const { return bounce_rays_; }

@@ -219,6 +219,13 @@ void parallel_for(size_t n, unsigned threads, size_t chunk, const F& f) {
   for (auto& th : pool) th.join();
 }
 
+// Runs f(begin, end) over the chunks of [0, n) on `threads` threads (as parallel_for).
+template <class F>
+void parallel_for_chunks(size_t n, unsigned threads, size_t chunk, const F& f) {
+  const size_t chunks = (n + chunk - 1) / chunk;
+  parallel_for(chunks, threads, 1, [&](size_t c) { f(c * chunk, std::min(n, (c + 1) * chunk)); });
+}
+
 Bvh build(const std::vector<float>& positions, const std::vector<float>& normals, unsigned threads) {
   const size_t n = positions.size() / 3;
   Bvh b;
@@ -349,9 +356,13 @@ inline double bound(const Node& node, const double p[3], const double n[3]) {
   return dc + C * double(node.b) + g(-C * std::max(-k1, 0.0), sg1, node.rho[0]) + g(-C * std::max(-k2, 0.0), sg2, node.rho[1]);
 }
 
-// Whether some point has height > eps (or a NaN height) above the plane of (p, n).
-bool refuted(const Bvh& b, const double p[3], const double n[3], double eps) {
+// Whether some point has height > eps (or a NaN height) above the plane of (p, n). *hint: a
+// point (its BVH position) tried first, and on return the point that refuted it: the queries of
+// a texel bake come in texel order, and the point above one texel's plane is usually above its
+// neighbour's too. Which point refutes does not change the answer.
+bool refuted(const Bvh& b, const double p[3], const double n[3], double eps, uint32_t* hint = nullptr) {
   if (b.nodes.empty()) return false;
+  if (hint && *hint < b.x.size() && !(height(b.x[*hint], b.y[*hint], b.z[*hint], p, n) <= eps)) return true;
   double scale = 0;
   for (int a = 0; a < 3; ++a) scale += std::abs(b.c0[a] - p[a]) + b.e0[a];
   // A node is skipped when bound + margin <= eps.
@@ -366,7 +377,10 @@ bool refuted(const Bvh& b, const double p[3], const double n[3], double eps) {
     const Node& node = b.nodes[stack[--sp]];
     if (node.children == 0) {
       for (uint32_t k = node.begin; k < node.begin + node.count; ++k)
-        if (!(height(b.x[k], b.y[k], b.z[k], p, n) <= eps)) return true;
+        if (!(height(b.x[k], b.y[k], b.z[k], p, n) <= eps)) {
+          if (hint) *hint = k;
+          return true;
+        }
       continue;
     }
     // The open children, pushed by increasing bound: the largest (the likeliest to hold a
@@ -396,7 +410,8 @@ double exact_height(const float* q, const float* p, const float* n) {
 }
 
 std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& positions, const std::vector<float>& normals,
-                                              size_t first, size_t count, double eps, unsigned threads) {
+                                              size_t first, size_t count, double eps, unsigned threads,
+                                              size_t geometry) {
   if (positions.size() % 3 != 0 || normals.size() != positions.size())
     fail(PRT_ERROR_INVALID_ARGUMENT, "open_hemisphere_vertices: " + std::to_string(positions.size()) +
                                          " position floats and " + std::to_string(normals.size()) +
@@ -408,23 +423,43 @@ std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& position
                                          std::to_string(vertices));
   if (vertices > size_t(UINT32_MAX))
     fail(PRT_ERROR_INVALID_ARGUMENT, "open_hemisphere_vertices: more than 2^32 - 1 vertices");
+  geometry = std::min(geometry, vertices);
   std::vector<uint8_t> flags(count, 0);
   if (count == 0 || std::isnan(eps)) return flags;
   for (float v : positions)
     if (!std::isfinite(v)) return flags;
 
   const unsigned t = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-  const Bvh bvh = build(positions, normals, t);
-  // Queries in BVH order (neighbours after one another, so their searches share cached nodes),
-  // each flag written once at its own index: the same flags for any thread count.
-  parallel_for(vertices, t, kChunk, [&](size_t k) {
-    const size_t v = bvh.id[k];
-    if (v < first || v - first >= count) return;
+  // The tree over the geometry's points only: the positions past it are queries.
+  const Bvh bvh = geometry == vertices ? build(positions, normals, t)
+                                       : build(std::vector<float>(positions.begin(), positions.begin() + long(3 * geometry)),
+                                               std::vector<float>(normals.begin(), normals.begin() + long(3 * geometry)), t);
+  auto query = [&](size_t v, const double p[3], uint32_t* hint) {
     const float* nf = &normals[3 * v];
     if (!finite3(nf) || (nf[0] == 0 && nf[1] == 0 && nf[2] == 0)) return;
-    const double p[3] = {bvh.x[k], bvh.y[k], bvh.z[k]}, n[3] = {nf[0], nf[1], nf[2]};
-    flags[v - first] = refuted(bvh, p, n, eps) ? 0 : 1;
-  });
+    const double n[3] = {nf[0], nf[1], nf[2]};
+    flags[v - first] = refuted(bvh, p, n, eps, hint) ? 0 : 1;
+  };
+  // Queries of the tree's own points in BVH order (neighbours after one another, so their
+  // searches share cached nodes), the others in index order; each flag written once at its own
+  // index: the same flags for any thread count.
+  if (first < geometry)
+    parallel_for(geometry, t, kChunk, [&](size_t k) {
+      const size_t v = bvh.id[k];
+      if (v < first || v - first >= count) return;
+      const double p[3] = {bvh.x[k], bvh.y[k], bvh.z[k]};
+      query(v, p, nullptr);
+    });
+  const size_t from = std::max(first, geometry);
+  if (first + count > from)
+    parallel_for_chunks(first + count - from, t, kChunk, [&](size_t begin, size_t end) {
+      uint32_t hint = UINT32_MAX;  // per run of queries: the flags do not depend on it
+      for (size_t k = begin; k < end; ++k) {
+        const float* q = &positions[3 * (from + k)];
+        const double p[3] = {q[0], q[1], q[2]};
+        query(from + k, p, &hint);
+      }
+    });
   return flags;
 }
 

@@ -25,14 +25,20 @@ namespace prt {
 // Conservative where it cannot certify: a vertex whose normal is not finite or is zero gets 0; a
 // non-finite position anywhere makes every flag 0; so does a NaN eps (eps < 0: none is exact,
 // the vertex itself is at height 0).
-// The vertices need not lie on a traced triangle: every position counts as scene geometry.
+// The vertices need not lie on a traced triangle: every position counts as scene geometry, or
+// with `geometry` below the vertex count only the first `geometry` positions do (the tree is
+// built over them alone; the rest are queries only). A texel bake passes the scene's own
+// vertices there: its points lie on the scene's triangles, where the height above a plane is
+// linear, so at most its triangle's corners' (to float rounding, far below eps): counting them
+// as geometry would only cost a tree over millions of points, each one also a query.
 // Cost: a BVH over all the positions (O(V log V), built on every call: call it once for the
 // whole range rather than per chunk), then a branch-and-bound query per vertex of the range (a
 // vertex is usually refuted at once; an exact one descends only near itself): ~1 s of one core
 // at 1M vertices, half of it the BVH; ~65 bytes per vertex while it runs.
 // Throws prt::Error (PRT_ERROR_INVALID_ARGUMENT) on mismatched sizes or a range past the end.
 std::vector<uint8_t> open_hemisphere_vertices(const std::vector<float>& positions, const std::vector<float>& normals,
-                                              size_t first, size_t count, double eps, unsigned threads);
+                                              size_t first, size_t count, double eps, unsigned threads,
+                                              size_t geometry = SIZE_MAX);
 
 // The height of q above the tangent plane of (p, n): (q - p).n in double, evaluated exactly as
 // open_hemisphere_vertices does: ((q0-p0) n0 + (q1-p1) n1) + (q2-p2) n2, no fused multiply-add.

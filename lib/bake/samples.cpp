@@ -173,7 +173,7 @@ size_t chunk_capacity(const BakeOptions& o, uint32_t n) {
   const size_t rows = size_t(rows_per_vertex(o));
   const size_t per_vertex = hemisphere_sampler(o.sampler) ? rows * size_t(round8(n / kReplicates))
                                                            : size_t(round8(n)) + kReplicates * size_t(round8((n + kReplicates - 1) / kReplicates));
-  return std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / per_vertex));
+  return std::max<size_t>(1, std::min<size_t>(kMaxChunkVertices, kMaxChunkSamples / per_vertex));
 }
 
 void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned threads) {
@@ -184,7 +184,10 @@ void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned th
   c.rays.assign(count, 0);
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> errors(threads);
-  std::vector<Packed> main(threads), batches(threads);
+  std::vector<Packed>& main = c.part_main;
+  std::vector<Packed>& batches = c.part_batches;
+  main.resize(threads), batches.resize(threads);
+  for (unsigned i = 0; i < threads; ++i) main[i].clear(), batches[i].clear();
   const size_t step = (count + threads - 1) / threads;
   for (unsigned i = 0; i < threads && i * step < count; ++i)
     pool.emplace_back([&, i] {

@@ -53,6 +53,9 @@ struct Chunk {
   Packed batches;                // sphere samplers: kReplicates batch rows per vertex
   std::vector<VertexHits> hits;  // per vertex, interreflection only
   std::vector<uint32_t> rays;    // per vertex: rays cast
+  // Each thread's part of main and batches, kept from chunk to chunk for their capacity (at a
+  // few samples per vertex, growing them afresh for every chunk cost more than the rays).
+  std::vector<Packed> part_main, part_batches;
 };
 
 // The rows of `main` per vertex.

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "bake/options.hpp"
 #include "context/context.hpp"
@@ -256,7 +257,7 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     s.ctx->warnings.resize(before);
   }
 
-  const TexelPoints tp = rasterize_texels(s, td.uv_set, td.width, td.height);
+  TexelPoints tp = rasterize_texels(s, td.uv_set, td.width, td.height);
   if (tp.triangles == 0)
     fail(PRT_ERROR_BAD_INPUT, "no traced triangle has UVs of set " + std::to_string(td.uv_set) + " with an area (" +
                                   std::to_string(tp.without_uv) + " with a corner without, " +
@@ -278,12 +279,20 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
   std::unique_ptr<prt_transport> baked;
   if (points > 0) {
     // The scene with the points appended as vertices on no triangle.
+    // The points' arrays are freed as they are copied: they are not needed again.
     prt_scene aug(s.ctx);
-    aug.positions = s.positions, aug.normals = s.normals, aug.albedo = s.albedo, aug.has_albedo = s.has_albedo;
-    aug.positions.insert(aug.positions.end(), tp.positions.begin(), tp.positions.end());
-    aug.normals.insert(aug.normals.end(), tp.normals.begin(), tp.normals.end());
-    aug.albedo.insert(aug.albedo.end(), tp.albedo.begin(), tp.albedo.end());
-    aug.has_albedo.insert(aug.has_albedo.end(), tp.has_albedo.begin(), tp.has_albedo.end());
+    auto join = [](const auto& head, auto& tail) {
+      std::decay_t<decltype(tail)> out;
+      out.reserve(head.size() + tail.size());
+      out.insert(out.end(), head.begin(), head.end());
+      out.insert(out.end(), tail.begin(), tail.end());
+      std::decay_t<decltype(tail)>().swap(tail);
+      return out;
+    };
+    aug.positions = join(s.positions, tp.positions);
+    aug.normals = join(s.normals, tp.normals);
+    aug.albedo = join(s.albedo, tp.albedo);
+    aug.has_albedo = join(s.has_albedo, tp.has_albedo);
     if (aug.positions.size() / 3 > std::numeric_limits<uint32_t>::max())
       fail(PRT_ERROR_OVERFLOW, "the scene's vertices and " + std::to_string(points) + " texels exceed 2^32 - 1");
     aug.triangles = s.triangles;
@@ -295,6 +304,7 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     std::copy(s.bbox_min, s.bbox_min + 3, aug.bbox_min);
     std::copy(s.bbox_max, s.bbox_max + 3, aug.bbox_max);
     aug.bvh = std::move(s.bvh);
+    aug.geometry_vertices = s.vertex_count();  // the points lie on its triangles
     aug.committed = true;
     struct GiveBack {
       prt_scene &from, &to;
@@ -316,16 +326,20 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     t->order = order, t->units = d.units, t->type = d.type;
   }
   t->vertex_count = texels;
-  t->data.assign(checked_mul(texels, row, "texel transport"), 0.0f);
-  t->std_error.assign(t->data.size(), 0.0f);
+  // The points' rows into the image, each array of the points freed once copied: at most the
+  // image's and one of the points' held at once.
+  const size_t floats = checked_mul(texels, row, "texel transport");
   t->coverage.assign(texels, 0.0f);
-  for (size_t i = 0; i < points; ++i) {
-    const size_t at = size_t(tp.texel[i]);
-    t->coverage[at] = 1.0f;
-    std::copy(&baked->data[i * row], &baked->data[i * row] + row, &t->data[at * row]);
-    if (!baked->std_error.empty())
-      std::copy(&baked->std_error[i * row], &baked->std_error[i * row] + row, &t->std_error[at * row]);
-  }
+  for (size_t i = 0; i < points; ++i) t->coverage[size_t(tp.texel[i])] = 1.0f;
+  auto scatter = [&](std::vector<float>& from, std::vector<float>& to) {
+    to.assign(floats, 0.0f);
+    if (!from.empty())
+      for (size_t i = 0; i < points; ++i) std::copy(&from[i * row], &from[i * row] + row, &to[size_t(tp.texel[i]) * row]);
+    std::vector<float>().swap(from);
+  };
+  std::vector<float> none;
+  scatter(baked ? baked->data : none, t->data);
+  scatter(baked ? baked->std_error : none, t->std_error);
   dilate_texels(td.width, td.height, row, gutter, t->coverage, t->data, &t->std_error);
   t->texel_width = td.width, t->texel_height = td.height;
   t->uv_set = td.uv_set, t->gutter = gutter;

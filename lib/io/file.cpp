@@ -87,7 +87,10 @@ int raise_during_write() {
 
 class FdSink final : public Sink {
  public:
-  FdSink(int fd, std::string name, bool hook) : fd_(fd), name_(std::move(name)), hook_(hook) {}
+  // seekable: fd is a regular file this sink has written from its start (a temporary).
+  FdSink(int fd, std::string name, bool hook, bool seekable = false)
+      : fd_(fd), name_(std::move(name)), hook_(hook), seekable_(seekable) {}
+  bool seekable() const override { return seekable_; }
 
  protected:
   void emit(const char* data, size_t n) override {
@@ -106,11 +109,24 @@ class FdSink final : public Sink {
       std::raise(raise_during_write());
     }
   }
+  void overwrite(uint64_t offset, const char* data, size_t n) override {
+    if (!seekable_) Sink::overwrite(offset, data, n);
+    while (n > 0) {
+      const ssize_t w = ::pwrite(fd_, data, n, off_t(offset));
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        fail(PRT_ERROR_IO, name_ + ": cannot write: " + errno_text(errno));
+      }
+      if (w == 0) fail(PRT_ERROR_IO, name_ + ": cannot write: no bytes accepted");
+      data += w, offset += uint64_t(w), n -= size_t(w);
+    }
+  }
 
  private:
   int fd_;
   std::string name_;
   bool hook_;
+  bool seekable_;
 };
 
 bool is_own_descriptor_path(const std::string& p, int* fd) {
@@ -146,6 +162,7 @@ void close_checked(int fd, const std::string& name) {
 void Sink::write(const char* data, size_t n) {
   if (n >= buffer_.size()) {
     flush();
+    emitted_ += n;
     emit(data, n);
     return;
   }
@@ -164,7 +181,20 @@ void Sink::flush() {
   if (used_ == 0) return;
   const size_t n = used_;
   used_ = 0;
+  emitted_ += n;
   emit(buffer_.data(), n);
+}
+
+void Sink::patch(uint64_t offset, const char* data, size_t n) {
+  if (offset > written() || n > written() - offset)
+    fail(PRT_ERROR_INTERNAL, "a patch of " + std::to_string(n) + " bytes at " + std::to_string(offset) +
+                                 " past the " + std::to_string(written()) + " bytes written");
+  flush();
+  overwrite(offset, data, n);
+}
+
+void Sink::overwrite(uint64_t, const char*, size_t) {
+  fail(PRT_ERROR_INTERNAL, "a patch of an output that cannot be rewritten (a pipe, a device)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -241,7 +271,7 @@ void write_file(const std::string& path, const Producer& produce) {
   bool open_fd = true;
   try {
     if (existed) (void)::fchmod(fd, old.st_mode & 07777);  // the replaced file keeps its mode
-    FdSink sink(fd, path, true);
+    FdSink sink(fd, path, true, true);
     produce(sink);
     sink.flush();
     if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS)

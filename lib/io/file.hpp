@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -38,11 +39,22 @@ class Sink {
   char* reserve(size_t n);
   void commit(size_t k) { used_ += k; }
   void flush();
+  // The bytes written so far (emitted and buffered).
+  uint64_t written() const { return emitted_ + used_; }
+  // Whether patch() can overwrite bytes already written (a regular file, memory), not a pipe.
+  virtual bool seekable() const { return false; }
+  // Overwrites n bytes at `offset`, all within the bytes written so far (a file format's table
+  // of offsets, known only once what follows it is written: OpenEXR's). A sink that is not
+  // seekable throws PRT_ERROR_INTERNAL.
+  void patch(uint64_t offset, const char* data, size_t n);
 
  protected:
   virtual void emit(const char* data, size_t n) = 0;
+  // Overwrites emitted bytes (flush() has run; offset + n <= the bytes emitted).
+  virtual void overwrite(uint64_t offset, const char* data, size_t n);
   std::vector<char> buffer_ = std::vector<char>(size_t(1) << 20);
   size_t used_ = 0;
+  uint64_t emitted_ = 0;
 };
 
 // A sink that keeps everything in memory (for tests and small texts).
@@ -53,9 +65,11 @@ class StringSink final : public Sink {
     flush();
     return text;
   }
+  bool seekable() const override { return true; }
 
  protected:
   void emit(const char* data, size_t n) override { text.append(data, n); }
+  void overwrite(uint64_t offset, const char* data, size_t n) override { text.replace(size_t(offset), n, data, n); }
 };
 
 using Producer = std::function<void(Sink&)>;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 #include <vector>
 
 #include "common/read_file.hpp"
@@ -37,7 +38,64 @@ std::string channel_name(int channels, int c, size_t k) {
 
 }  // namespace
 
-std::string texel_exr_bytes(const prt_transport& t) {
+namespace {
+
+// OpenEXR's output stream over a Sink: the chunks go out as OpenEXR finishes them; its one seek
+// back, to fill in the table of chunk offsets after the header once the chunks are written,
+// becomes a patch of those bytes (a seekable sink: a file's temporary, memory).
+class SinkStream final : public Imf::OStream {
+ public:
+  explicit SinkStream(Sink& s) : Imf::OStream("texel transport"), sink_(s), base_(s.written()) {}
+  void write(const char c[], int n) override {
+    try {
+      put(c, n);
+    } catch (...) {
+      // OpenEXR replaces the exception with its own (or drops it, in the destructor that writes
+      // the table): kept here, so that the sink's own error (a full disk) is what is thrown.
+      if (!error) error = std::current_exception();
+      throw;
+    }
+  }
+  uint64_t tellp() override { return pos_; }
+  void seekp(uint64_t pos) override {
+    if (pos > sink_.written() - base_) throw std::runtime_error("seek past the end of the texel transport");
+    pos_ = pos;
+  }
+  std::exception_ptr error;
+
+ private:
+  void put(const char c[], int n) {
+    if (pos_ == sink_.written() - base_) {
+      sink_.write(c, size_t(n));
+    } else {
+      // Within what is written (a patch), or running on past its end.
+      const uint64_t end = sink_.written() - base_;
+      const size_t in = size_t(std::min<uint64_t>(uint64_t(n), end - pos_));
+      sink_.patch(base_ + pos_, c, in);
+      if (in < size_t(n)) sink_.write(c + in, size_t(n) - in);
+    }
+    pos_ += uint64_t(n);
+  }
+
+  Sink& sink_;
+  uint64_t base_;
+  uint64_t pos_ = 0;
+};
+
+// Rows per writePixels call: the image goes out in blocks of whole ZIP chunks (16 rows).
+constexpr int kBlockRows = 64;
+
+}  // namespace
+
+void write_texel_exr(Sink& sink, const prt_transport& t, int threads) {
+  if (!sink.seekable()) {
+    // A pipe or a device: the table of offsets precedes the chunks, so the image is made in
+    // memory first.
+    StringSink mem;
+    write_texel_exr(mem, t, threads);
+    sink.write(mem.str());
+    return;
+  }
   const int w = int(t.texel_width), h = int(t.texel_height);
   const size_t k = size_t(sh_count(t.order)), row = size_t(t.channels) * k;
   Imf::Header header(w, h);
@@ -61,20 +119,32 @@ std::string texel_exr_bytes(const prt_transport& t) {
     fb.insert(names[j], Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(t.data.data() + j)), xs, ys));
   fb.insert("coverage", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(t.coverage.data())),
                                    sizeof(float), sizeof(float) * size_t(w)));
+  SinkStream os(sink);
   try {
-    Imf::StdOSStream os;
+    // The chunks are compressed on OpenEXR's global thread pool when it has threads (the
+    // caller's to set: Imf::setGlobalThreadCount); the bytes do not depend on it (each chunk is
+    // compressed alone, and they are written in row order).
     {
-      Imf::OutputFile file(os, header);
+      Imf::OutputFile file(os, header, std::max(0, threads));
       file.setFrameBuffer(fb);
-      file.writePixels(h);
-    }
-    return os.str();
+      for (int y = 0; y < h; y += kBlockRows) file.writePixels(std::min(kBlockRows, h - y));
+    }  // the destructor writes the table of offsets
   } catch (const std::exception& e) {
+    if (os.error) std::rethrow_exception(os.error);
     fail(PRT_ERROR_INTERNAL, std::string("OpenEXR could not encode the texel transport: ") + e.what());
   }
+  if (os.error) std::rethrow_exception(os.error);
 }
 
-void write_texel_exr(const std::string& path, const prt_transport& t) { write_file(path, texel_exr_bytes(t)); }
+std::string texel_exr_bytes(const prt_transport& t) {
+  StringSink mem;
+  write_texel_exr(mem, t, 0);
+  return std::move(mem.text);
+}
+
+void write_texel_exr(const std::string& path, const prt_transport& t, int threads) {
+  write_file(path, [&](Sink& sink) { write_texel_exr(sink, t, threads); });
+}
 
 namespace {
 

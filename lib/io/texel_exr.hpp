@@ -9,12 +9,20 @@
 
 namespace prt {
 
+class Sink;
+
 // The image's bytes: scanline, ZIP-compressed, FLOAT channels T0..T{k-1} (one transport channel)
 // or R.T0.., G.T0.., B.T0.. (three) and coverage, and the bake's header attributes.
 std::string texel_exr_bytes(const prt_transport& t);
 
-// Writes texel_exr_bytes to path by the output rule (io/file.hpp).
-void write_texel_exr(const std::string& path, const prt_transport& t);
+// Writes the same bytes to path by the output rule (io/file.hpp), chunk by chunk as OpenEXR
+// compresses them (the image is not held in memory a second time, encoded), the table of
+// offsets after the header patched in at the end; through memory only for a target that
+// cannot be rewritten (a pipe). threads: the line buffers OpenEXR compresses at once on its
+// global thread pool (0: in the calling thread); the bytes do not depend on it.
+void write_texel_exr(const std::string& path, const prt_transport& t, int threads = 0);
+// The same into a sink.
+void write_texel_exr(Sink& sink, const prt_transport& t, int threads);
 
 // Reads a texel EXR back into a texel transport (texel_width x texel_height rows, coverage,
 // uv_set, gutter; no std_error; the albedo the file does not record is 1), validating every

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,11 @@ struct prt_scene {
   // empty when no mesh has that set. What a texel bake rasterises (lib/bake/texels.cpp).
   std::vector<float> corner_uv[2];
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
+  // The vertices [0, geometry_vertices) are the points of the scene's geometry for the
+  // open-hemisphere test (lib/bake/open_hemisphere.hpp): all of them, but in a texel bake's copy
+  // of the scene (lib/bake/texels.cpp) the scene's own, its texel points after them lying on
+  // its triangles.
+  size_t geometry_vertices = SIZE_MAX;
   // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
   std::vector<std::string> warnings;
 
