@@ -6,6 +6,7 @@
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 
+#include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -292,6 +293,152 @@ TEST_CASE("No seam across a UV chart border beyond the Monte Carlo error", "[tex
   // Between the charts, nothing: texels of neither chart are empty without a gutter.
   for (int y = 0; y < n; ++y) CHECK(t.info.coverage[size_t(y) * W + size_t(seam + 2)] == 0.0f);
   prt_scene_destroy(s);
+}
+
+namespace {
+
+// A plane of texels: texel coordinates (X, Y) of a 32 x 32 atlas (centres at i + 0.5) to the
+// world, and the plane's normal.
+struct TexelPlane {
+  double o[3], dx[3], dy[3], n[3];
+  std::array<double, 3> at(double X, double Y) const {
+    return {o[0] + X * dx[0] + Y * dy[0], o[1] + X * dx[1] + Y * dy[1], o[2] + X * dx[2] + Y * dy[2]};
+  }
+};
+
+// Texels beside contact lines against the surface there: at each texel point (X, Y) (just
+// outside an occluder's side), the bilinear sample of T0 over the atlas (as an engine filters
+// it: plain bilinear, the gutter's texels included) is no darker than a per-vertex bake of the
+// same point, beyond 4 standard errors of their difference (each value's own replicate error;
+// the filtered one's error from its four texels' with the bilinear weights). The surface gets
+// darker towards the contact, and the texels are beside it, so the filtered value is, if
+// anything, brighter; a fully occluded texel under the occluder (the defect) halves it.
+void check_contact(prt_context* ctx, const prt_bake_desc& d, const Texels& t, const TexelPlane& pl,
+                   const std::vector<prt_mesh_desc>& occluders, const std::vector<std::array<double, 2>>& points) {
+  const int W = 32;
+  // The reference: a tiny triangle at each point (its first vertex there), with the occluders.
+  Builder ref;
+  for (const auto& q : points) {
+    const auto p = pl.at(q[0], q[1]);
+    const uint32_t a = ref.vertex(p[0], p[1], p[2], pl.n[0], pl.n[1], pl.n[2]);
+    const uint32_t b = ref.vertex(p[0] + 1e-5 * pl.dx[0] / std::abs(pl.dx[0] + pl.dx[1] + pl.dx[2]), p[1] + 1e-5 * pl.dx[1] / std::abs(pl.dx[0] + pl.dx[1] + pl.dx[2]),
+                                  p[2] + 1e-5 * pl.dx[2] / std::abs(pl.dx[0] + pl.dx[1] + pl.dx[2]), pl.n[0], pl.n[1], pl.n[2]);
+    const uint32_t c = ref.vertex(p[0] + 1e-5 * pl.dy[0] / std::abs(pl.dy[0] + pl.dy[1] + pl.dy[2]), p[1] + 1e-5 * pl.dy[1] / std::abs(pl.dy[0] + pl.dy[1] + pl.dy[2]),
+                                  p[2] + 1e-5 * pl.dy[2] / std::abs(pl.dy[0] + pl.dy[1] + pl.dy[2]), pl.n[0], pl.n[1], pl.n[2]);
+    ref.tri(a, b, c);
+  }
+  std::vector<prt_mesh_desc> meshes = occluders;
+  meshes.push_back(ref.desc());
+  prt_scene* rs = scene_with(ctx, meshes);
+  prt_transport* v = nullptr;
+  REQUIRE(prt_bake(rs, &d, &v) == PRT_OK);
+  prt_transport_info vi = {sizeof vi};
+  REQUIRE(prt_transport_get(v, &vi) == PRT_OK);
+  REQUIRE(vi.channels == 1);
+  REQUIRE(t.info.channels == 1);
+  size_t first = 0;  // the reference vertices come after the occluders'
+  for (size_t m = 0; m + 1 < meshes.size(); ++m) first += meshes[m].vertex_count;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const double X = points[k][0] - 0.5, Y = points[k][1] - 0.5;
+    const int i0 = int(std::floor(X)), j0 = int(std::floor(Y));
+    const double fx = X - i0, fy = Y - j0;
+    double f = 0, fvar = 0;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        const int i = std::clamp(i0 + di, 0, W - 1), j = std::clamp(j0 + dj, 0, W - 1);
+        const double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy);
+        const size_t at = size_t(j) * W + size_t(i);
+        f += w * t.info.data[at * 9];
+        fvar += w * w * double(t.info.std_error[at * 9]) * t.info.std_error[at * 9];
+      }
+    const size_t r = (first + 3 * k) * 9;
+    const double ref_v = vi.data[r], se = std::sqrt(fvar + double(vi.std_error[r]) * vi.std_error[r]);
+    CAPTURE(points[k][0], points[k][1], f, ref_v, se);
+    REQUIRE(ref_v > 0.05);  // a lit point: the check has something to lose
+    CHECK(f > ref_v - 4 * se);
+  }
+  prt_transport_destroy(v);
+  prt_scene_destroy(rs);
+}
+
+}  // namespace
+
+TEST_CASE("Texels inside or behind geometry move out or go to the gutter: no dark line at contacts", "[texels]") {
+  Context ctx;
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 256, d.sampler = PRT_SAMPLER_HEMISPHERE;
+  const int W = 32;
+  const double T = 1.0 / W;  // a texel
+  // The floor [0, 1]^2 at z = 0, UV = (x, y): texel X = 32 x, Y = 32 (1 - y).
+  UvMesh floor = floor_quad(1, 1, [](float x, float y) { return std::array<float, 2>{x, y}; });
+  const TexelPlane floor_plane{{0, 1, 0}, {T, 0, 0}, {0, -T, 0}, {0, 0, 1}};
+  auto stats_of = [](const Texels& t) {
+    prt_bake_stats st = {sizeof st};
+    REQUIRE(prt_transport_stats(t.t.get(), &st) == PRT_OK);
+    return st;
+  };
+  SECTION("a box standing on a floor") {
+    // Its sides at X = 8.3 and 15.6, Y = 16.4 and 23.7: centres 8.5 .. 15.5 each way are
+    // under it (8 x 8); the ring of them within half a texel of a side (0.2 or 0.1) moves out,
+    // the 6 x 6 inside are dropped.
+    const double lo[3] = {8.3 * T, 1 - 23.7 * T, 0}, hi[3] = {15.6 * T, 1 - 16.4 * T, 0.25};
+    Builder b = box(lo, hi);
+    prt_scene* s = scene_with(ctx, {floor.desc(), b.desc()});
+    Texels bare = bake_texels(ctx, s, d, W, W, PRT_GUTTER_NONE);
+    const prt_bake_stats st = stats_of(bare);
+    CHECK(st.texels_moved == 28);
+    CHECK(st.texels_invalid == 36);
+    CHECK(st.vertices == size_t(W * W - 36));
+    for (int j = 16; j < 24; ++j)
+      for (int i = 8; i < 16; ++i) {
+        const bool ring = i == 8 || i == 15 || j == 16 || j == 23;
+        CHECK(bare.info.coverage[size_t(j) * W + size_t(i)] == (ring ? 1.0f : 0.0f));
+      }
+    Texels t = bake_texels(ctx, s, d, W, W, 4);
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 0; k < 8; ++k) {
+      edge.push_back({8.3 - 0.02, 16.5 + k}), edge.push_back({15.6 + 0.02, 16.5 + k});
+      edge.push_back({8.5 + k, 16.4 - 0.02}), edge.push_back({8.5 + k, 23.7 + 0.02});
+    }
+    check_contact(ctx, d, t, floor_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
+  SECTION("a wall through a plane") {
+    // A closed wall from below the plane to above it, X 12.2 .. 14.7, past the plane in y:
+    // columns 12 and 14 of every row move out (0.3 and 0.2 from a side), column 13 is dropped.
+    const double lo[3] = {12.2 * T, -0.1, -0.2}, hi[3] = {14.7 * T, 1.1, 0.5};
+    Builder b = box(lo, hi);
+    prt_scene* s = scene_with(ctx, {floor.desc(), b.desc()});
+    Texels t = bake_texels(ctx, s, d, W, W, 4);
+    const prt_bake_stats st = stats_of(t);
+    CHECK(st.texels_moved == 64);
+    CHECK(st.texels_invalid == 32);
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 4; k < 28; k += 3) edge.push_back({12.2 - 0.02, 0.5 + k}), edge.push_back({14.7 + 0.02, 0.5 + k});
+    check_contact(ctx, d, t, floor_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
+  SECTION("a thin shelf against a wall") {
+    // The wall: x in [0, 1], z in [0, 1] at y = 0, facing -y, UV = (x, z). The shelf, a third
+    // of a texel thick (rows Y 15.35 .. 15.7), X 6.4 .. 25.6, into the wall by 0.02: the 20
+    // texels of row 15 it covers move out (above or below it, or past its ends), none dropped.
+    UvMesh wall;
+    const double o[3] = {0, 0, 0}, u[3] = {1, 0, 0}, v[3] = {0, 0, 1}, n[3] = {0, -1, 0};
+    wall.b.quad(o, u, v, n);
+    for (size_t i = 0; i < wall.b.p.size() / 3; ++i) wall.uv.insert(wall.uv.end(), {wall.b.p[3 * i], wall.b.p[3 * i + 2]});
+    const double lo[3] = {6.4 * T, -0.3, 1 - 15.7 * T}, hi[3] = {25.6 * T, 0.02, 1 - 15.35 * T};
+    Builder b = box(lo, hi);
+    prt_scene* s = scene_with(ctx, {wall.desc(), b.desc()});
+    Texels t = bake_texels(ctx, s, d, W, W, 4);
+    const prt_bake_stats st = stats_of(t);
+    CHECK(st.texels_moved == 20);
+    CHECK(st.texels_invalid == 0);
+    const TexelPlane wall_plane{{0, 0, 1}, {T, 0, 0}, {0, 0, -T}, {0, -1, 0}};
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 7; k < 25; k += 2) edge.push_back({0.5 + k, 15.35 - 0.02}), edge.push_back({0.5 + k, 15.7 + 0.02});
+    check_contact(ctx, d, t, wall_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
 }
 
 TEST_CASE("Gutters fill the rings around the charts and nothing else", "[texels]") {

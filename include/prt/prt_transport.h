@@ -109,6 +109,11 @@ typedef struct prt_bake_stats {
   double bounce_error;
   double direct_seconds;
   double bounce_seconds;
+  /* Appended after 0.3.0 (issue 28): a texel bake's texels whose point was inside or behind
+   * geometry (docs/conventions.md section 6): moved out within the texel, or dropped (coverage 0,
+   * left to the gutter). 0 for a per-vertex bake and when read from a file. */
+  size_t texels_moved;
+  size_t texels_invalid;
 } prt_bake_stats;
 
 PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);

@@ -24,6 +24,7 @@ struct TexelPoints {
   std::vector<float> normals;      // 3 per point: the corners' normals interpolated, unit
   std::vector<float> albedo;       // 3 per point, where has_albedo
   std::vector<uint8_t> has_albedo; // 1 when all three corners' vertices have an albedo
+  std::vector<uint32_t> triangle;  // per point: its triangle (of prt_scene::file_corners)
   size_t triangles = 0;            // rasterised: traced, with finite UVs of non-zero area
   size_t without_uv = 0;           // traced triangles of a mesh with the set but a corner without
   size_t zero_uv_area = 0;         // traced triangles whose UV triangle has no area
@@ -37,6 +38,23 @@ struct TexelPoints {
 // partly cover takes the nearest surface point to its centre over them (ties: the first
 // triangle). Deterministic; sizes are the caller's to check.
 TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uint32_t height);
+
+// Texels inside or behind geometry (docs/conventions.md section 6), found with 5 closest-hit
+// rays per point from p + offset n, Embree on the scene's BVH: along n, and along +-X and +-Y,
+// the directions of the texel's own axes on its triangle (dP/dx, dP/dy). A ray "leaves through a
+// back face" when it hits a triangle whose interpolated normal faces along it.
+//  - moved: a texel-axis ray leaves through a back face within half a texel (the point is behind
+//    a surface that its footprint crosses: under a box's side, behind a shelf): the point moves
+//    along the nearest such ray to `offset` past the hit, still within its texel.
+//  - invalid: otherwise, when all five rays leave through back faces (the point is enclosed:
+//    under a box standing on it, inside a wall through it): the point is dropped; its texel gets
+//    coverage 0, for the gutter to fill from its neighbours.
+// Deterministic and independent of `threads` (each point alone). Returns the counts; `tp`
+// keeps the valid points (moved ones at their new positions), in texel order.
+struct Unoccluded {
+  size_t moved = 0, invalid = 0;
+};
+Unoccluded unocclude_texels(const prt_scene& s, int uv_set, double offset, unsigned threads, TexelPoints& tp);
 
 // Fills `rings` rings of empty texels (coverage 0) around the others: each takes the mean of its
 // 8-neighbours that had a value before its ring, and coverage 0.5. values: `row` floats per

@@ -128,6 +128,9 @@ std::string summary_text(const Job& job) {
   line += ", " + count_text(s.rays, "rays");
   line += ", " + std::to_string(s.exact_vertices) + " of " + std::to_string(vertices) + " " +
           (texels(st) ? "texels" : "vertices") + " exact";
+  if (texels(st) && stats_known(r))
+    line += ", " + std::to_string(s.texels_moved) + " moved out of geometry, " + std::to_string(s.texels_invalid) +
+            " inside it";
   if (s.samples_max == 0)
     line += ", no samples";
   else if (s.samples_min == s.samples_max)
@@ -187,6 +190,8 @@ std::string report_json(const Job& job) {
   if (texels(st)) {
     j.raw("texels", "[" + std::to_string(st.texel_width) + ", " + std::to_string(st.texel_height) + "]");
     j.integer("texels_baked", uint64_t(s.vertices));
+    j.integer("texels_moved", uint64_t(s.texels_moved));
+    j.integer("texels_invalid", uint64_t(s.texels_invalid));
     j.integer("uv_set", uint64_t(st.uv_set));
     j.integer("gutter", uint64_t(st.gutter == PRT_GUTTER_NONE ? 0 : st.gutter == 0 ? 4 : st.gutter));
   } else {

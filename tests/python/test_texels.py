@@ -114,3 +114,44 @@ def test_a_gltf_texcoord_is_the_uv_set(tmp_path):
     _, coverage = s.bake_texels(8, 8, type="unshadowed", gutter=0)
     assert (coverage[:4, :4] == 1).all()  # the image's top-left quarter: rows 0..3
     assert coverage.sum() == 16
+
+
+def test_texels_under_a_box_are_counted_and_dropped():
+    """A closed box standing on the floor (sides at 8.3 and 15.6 texels of a 32 x 32 atlas each
+    way): its ring of 28 texels moves out, the 6 x 6 inside it are dropped (coverage 0 without a
+    gutter), as stats say (docs/conventions.md section 6)."""
+    ctx = prt.Context()
+    s = prt.Scene(ctx)
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float32)
+    s.add_mesh(p, [[0, 1, 2], [0, 2, 3]], normals=np.tile([0, 0, 1], (4, 1)), uv=p[:, :2])
+    x0, x1, y0, y1 = 8.3 / 32, 15.6 / 32, 8.3 / 32, 15.6 / 32
+    corners, faces, normals = [], [], []
+    for axis in range(3):
+        for side in (0, 1):
+            lo3, hi3 = np.array([x0, y0, 0.0]), np.array([x1, y1, 0.25])
+            u, v = (axis + 1) % 3, (axis + 2) % 3
+            c = np.where(side, hi3, lo3)
+            quad = []
+            for a, b in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                q = c.copy()
+                q[u], q[v] = (lo3[u], hi3[u])[a], (lo3[v], hi3[v])[b]
+                quad.append(q)
+            nrm = np.zeros(3)
+            nrm[axis] = 1 if side else -1
+            base = len(corners)
+            corners += quad
+            normals += [nrm] * 4
+            tri = [[0, 1, 2], [0, 2, 3]]
+            if np.dot(np.cross(quad[1] - quad[0], quad[2] - quad[0]), nrm) < 0:
+                tri = [[0, 2, 1], [0, 3, 2]]
+            faces += [[base + i for i in t] for t in tri]
+    s.add_mesh(np.array(corners, np.float32), np.array(faces, np.uint32), normals=np.array(normals, np.float32))
+    s.commit()
+    t = s.bake_texels(32, 32, order=2, type="shadowed", samples=64, gutter=0)
+    assert t.stats["texels_moved"] == 28
+    assert t.stats["texels_invalid"] == 36
+    _, coverage = t
+    # Rows 16..23 (y = 8.3/32 .. 15.6/32, v up) and columns 8..15 are under the box: the 6 x 6
+    # inside the ring are empty.
+    assert (coverage[17:23, 9:15] == 0).all()
+    assert (coverage[16:24, 8:16] == 1).sum() == 28

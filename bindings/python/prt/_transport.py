@@ -18,7 +18,8 @@ def _is_scene(obj):
 
 _STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
                  "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail",
-                 "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds")
+                 "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds",
+                 "texels_moved", "texels_invalid")
 
 
 class Transport:
@@ -58,7 +59,9 @@ class Transport:
         read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
         when not known), and per term (the direct light, the bounces) direct_rays, bounce_rays,
         direct_error, bounce_error (relative to the whole transport, their squares adding up to
-        estimated_error's; None for joined parts), direct_seconds and bounce_seconds."""
+        estimated_error's; None for joined parts), direct_seconds and bounce_seconds; and for a
+        texel bake texels_moved and texels_invalid (points moved out from behind geometry, texels
+        dropped as enclosed by it: docs/conventions.md section 6; 0 otherwise)."""
         st = _desc("prt_bake_stats")
         _check(lib.prt_transport_stats(self._ptr, st))
         out = {"type": _enum_name("type", st.type)}
