@@ -85,7 +85,12 @@ TEST_CASE("prt_transport_write_gltf: geometry and transport attributes read back
     REQUIRE(pos.size() == 3 * data.vertex_count);
     REQUIRE(nrm.size() == 3 * data.vertex_count);
     for (size_t i = 0; i < pos.size(); ++i) CHECK((same_bits(pos[i], data.positions[i]) && same_bits(nrm[i], data.normals[i])));
-    CHECK(p.attributes.count("COLOR_0") == 0);  // bunny_5k has no albedo of its own: grey
+    CHECK(p.attributes.count("COLOR_0") == 0);  // bunny_5k has no albedo of its own: one colour
+    // A diffuse material (glTF's default is metallic): the one albedo as baseColorFactor.
+    REQUIRE(m.materials.size() == 1);
+    REQUIRE(p.material == 0);
+    CHECK(m.materials[0].pbrMetallicRoughness.metallicFactor == 0.0);
+    CHECK(m.materials[0].pbrMetallicRoughness.baseColorFactor == std::vector<double>{1, 1, 1, 1});
     // POSITION's min and max bound it (required by the spec).
     const tinygltf::Accessor& pa = m.accessors[size_t(p.attributes.at("POSITION"))];
     REQUIRE(pa.minValues.size() == 3);
@@ -164,6 +169,10 @@ TEST_CASE("prt_transport_write_gltf: a coloured bake has three channels and COLO
   }
   const prt_scene_data data = scene.data();
   REQUIRE(p.attributes.count("COLOR_0") == 1);
+  // The albedo varies: COLOR_0 under a white, non-metallic material.
+  REQUIRE(p.material == 0);
+  CHECK(m.materials[0].pbrMetallicRoughness.metallicFactor == 0.0);
+  CHECK(m.materials[0].pbrMetallicRoughness.baseColorFactor == std::vector<double>{1, 1, 1, 1});
   const auto colour = elements<float>(m, p.attributes.at("COLOR_0"));
   for (size_t v = 0; v < data.vertex_count; ++v)
     for (int c = 0; c < 3; ++c)
@@ -172,6 +181,28 @@ TEST_CASE("prt_transport_write_gltf: a coloured bake has three channels and COLO
   CHECK(prt.Get("channels").GetNumberAsInt() == 3);
   CHECK(prt.Get("type").Get<std::string>() == "interreflected");
   CHECK(!prt.Has("light"));
+}
+
+TEST_CASE("prt_transport_write_gltf: a uniform albedo is the material's baseColorFactor, no COLOR_0", "[gltf]") {
+  prt::Context ctx;
+  prt_test::TempDir dir("gltf-uniform");
+  prt::Scene scene(ctx);
+  scene.load_mesh(kBunny);
+  scene.commit();
+  prt_bake_desc d = {sizeof d};
+  d.order = 1, d.type = PRT_TRANSPORT_UNSHADOWED;
+  d.albedo[0] = 0.5f, d.albedo[1] = 0.25f, d.albedo[2] = 1.0f;  // every vertex's (none has its own)
+  prt_transport* raw = nullptr;
+  prt::check(prt_bake(scene.get(), &d, &raw), ctx.get());
+  prt::Transport t(raw);
+  const std::string path = dir.file("b.glb");
+  prt::check(prt_transport_write_gltf(ctx.get(), t.get(), scene.get(), nullptr, 0, path.c_str()), ctx.get());
+  const tinygltf::Model m = load(path);
+  const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+  CHECK(p.attributes.count("COLOR_0") == 0);
+  REQUIRE(p.material == 0);
+  CHECK(m.materials[0].pbrMetallicRoughness.metallicFactor == 0.0);
+  CHECK(m.materials[0].pbrMetallicRoughness.baseColorFactor == std::vector<double>{0.5, 0.25, 1, 1});
 }
 
 TEST_CASE("prt_transport_write_gltf refuses a transport of another scene and bad arguments", "[gltf][errors]") {

@@ -262,18 +262,32 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
     const int v = add_view(m, s.normals.data(), s.normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["NORMAL"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
   }
-  // COLOR_0 (linear, as the glTF spec has it) when some vertex's own albedo is not grey; white
-  // where a vertex has none (the bake gave those prt_bake_desc.albedo, which is not recorded).
-  bool grey = true;
-  for (size_t i = 0; i < n && grey; ++i)
-    if (s.has_albedo[i]) grey = s.albedo[3 * i] == s.albedo[3 * i + 1] && s.albedo[3 * i + 1] == s.albedo[3 * i + 2];
-  if (!grey) {
-    std::vector<float> colour(3 * n, 1.0f);
-    for (size_t i = 0; i < n; ++i)
-      if (s.has_albedo[i]) std::memcpy(&colour[3 * i], &s.albedo[3 * i], 3 * sizeof(float));
+  // The albedo as a diffuse material (glTF's default one is metallic): each vertex's own, the
+  // bake's default (prt_transport's albedo, 1 when unset) where it has none. One colour for all:
+  // baseColorFactor; else COLOR_0 (linear, as the glTF spec has it), which multiplies a white
+  // baseColorFactor.
+  float fallback[3];
+  const bool unset = t.albedo[0] == 0 && t.albedo[1] == 0 && t.albedo[2] == 0;
+  for (int c = 0; c < 3; ++c) fallback[c] = unset ? 1.0f : std::clamp(t.albedo[c], 0.0f, 1.0f);
+  auto albedo_of = [&](size_t i) { return s.has_albedo[i] ? &s.albedo[3 * i] : fallback; };
+  bool uniform = true;
+  for (size_t i = 1; i < n && uniform; ++i) uniform = std::memcmp(albedo_of(i), albedo_of(0), 3 * sizeof(float)) == 0;
+  tinygltf::Material material;
+  material.name = "prt diffuse";
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 1.0;
+  if (uniform) {
+    const float* a = albedo_of(0);
+    material.pbrMetallicRoughness.baseColorFactor = {double(a[0]), double(a[1]), double(a[2]), 1.0};
+  } else {
+    material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+    std::vector<float> colour(3 * n);
+    for (size_t i = 0; i < n; ++i) std::memcpy(&colour[3 * i], albedo_of(i), 3 * sizeof(float));
     const int v = add_view(m, colour.data(), colour.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["COLOR_0"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
   }
+  m.materials.push_back(material);
+  p.material = 0;
   add_transport(m, p, t, 0, n);
   {
     const std::vector<uint32_t>& idx = s.file_corners;
