@@ -84,6 +84,7 @@ add_library(prt_core STATIC
   lib/mesh/from_desc.cpp
   lib/mesh/gltf.cpp
   lib/mesh/gltf_access.cpp
+  lib/mesh/texture.cpp
   lib/mesh/gltf_files.cpp
   lib/mesh/tinygltf_impl.cpp
   lib/transport/transport.cpp
@@ -105,6 +106,7 @@ add_library(prt_core STATIC
   lib/bake/baker.cpp
   lib/bake/budgets.cpp
   lib/bake/texels.cpp
+  lib/bake/unocclude.cpp
   lib/bake/open_hemisphere.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

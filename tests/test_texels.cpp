@@ -16,6 +16,9 @@
 #include <thread>
 #include <unistd.h>
 
+#include <stb_image_write.h>
+#include <fstream>
+
 #include "bake/texels.hpp"
 #include "io/texel_exr.hpp"
 #include "transport/transport.hpp"
@@ -437,6 +440,89 @@ TEST_CASE("Texels inside or behind geometry move out or go to the gutter: no dar
     std::vector<std::array<double, 2>> edge;
     for (int k = 7; k < 25; k += 2) edge.push_back({0.5 + k, 15.35 - 0.02}), edge.push_back({0.5 + k, 15.7 + 0.02});
     check_contact(ctx, d, t, wall_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
+}
+
+TEST_CASE("A glTF baseColorTexture is sampled at each texel's point: a checker on a plane in closed form",
+          "[texels][gltf]") {
+  // The unit plane z = 0 (normal +z), TEXCOORD_0 = (x, y), baseColorFactor (0.5, 1, 1), and a
+  // 4 x 4 checker texture of two sRGB colours. An 8 x 8 atlas puts each texel's point at glTF UV
+  // ((i + 0.5) / 8, (j + 0.5) / 8) (texel row j is glTF's v, as the atlas is (u, 1 - v) of
+  // OBJ's v up): a quarter texel of the texture off its texels' centres. Unshadowed in radiance
+  // units, each texel is rho / pi x A_0 Y_00 = rho Y_00 in T0, rho the factor times the texture
+  // there: under NEAREST the checker cell (i / 2, j / 2); under LINEAR the bilinear mix of the
+  // decoded texels, weights 3/4 and 1/4 each way (clamped at the border).
+  prt_test::TempDir dir("texels_checker");
+  const unsigned char c0[3] = {200, 60, 30}, c1[3] = {40, 160, 220};
+  unsigned char px[4 * 4 * 3];
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a) std::memcpy(&px[3 * (4 * b + a)], (a + b) % 2 ? c1 : c0, 3);
+  REQUIRE(stbi_write_png(dir.file("checker.png").c_str(), 4, 4, 3, px, 12) != 0);
+  const float buf[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,   // POSITION
+                       0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1,   // NORMAL
+                       0, 0, 1, 0, 1, 1, 0, 1};              // TEXCOORD_0
+  const uint32_t idx[] = {0, 1, 2, 0, 2, 3};
+  {
+    std::ofstream bin(dir.file("plane.bin"), std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(buf), sizeof buf);
+    bin.write(reinterpret_cast<const char*>(idx), sizeof idx);
+  }
+  auto decode = [](double c) { c /= 255.0; return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  const double factor[3] = {0.5, 1, 1};
+  for (const char* filter : {"9728", "9729"}) {  // NEAREST, LINEAR
+    INFO("magFilter " << filter);
+    const bool nearest = std::string(filter) == "9728";
+    {
+      std::ofstream g(dir.file("plane.gltf"));
+      g << R"({"asset":{"version":"2.0"},"buffers":[{"uri":"plane.bin","byteLength":152}],)"
+        << R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":48},)"
+        << R"({"buffer":0,"byteOffset":96,"byteLength":32},{"buffer":0,"byteOffset":128,"byteLength":24}],)"
+        << R"("accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)"
+        << R"({"bufferView":1,"componentType":5126,"count":4,"type":"VEC3"},{"bufferView":2,"componentType":5126,"count":4,"type":"VEC2"},)"
+        << R"({"bufferView":3,"componentType":5125,"count":6,"type":"SCALAR"}],)"
+        << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3,"material":0}]}],)"
+        << R"("materials":[{"pbrMetallicRoughness":{"baseColorFactor":[0.5,1,1,1],"baseColorTexture":{"index":0}}}],)"
+        << R"("textures":[{"source":0,"sampler":0}],"images":[{"uri":"checker.png"}],)"
+        << R"("samplers":[{"magFilter":)" << filter << R"(,"wrapS":33071,"wrapT":33071}],)"
+        << R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})";
+    }
+    Context ctx;
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    INFO(prt_last_error(ctx));
+    REQUIRE(prt_scene_load_mesh(s, dir.file("plane.gltf").c_str(), nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(s) == PRT_OK);
+    prt_bake_desc d = {sizeof d};
+    d.order = 1, d.type = PRT_TRANSPORT_UNSHADOWED, d.units = PRT_UNITS_RADIANCE;
+    Texels t = bake_texels(ctx, s, d, 8, 8, PRT_GUTTER_NONE);
+    REQUIRE(t.info.channels == 3);
+    // The decoded texel (a, b) of the texture, channel k (clamped to the border).
+    auto tex = [&](int a, int b, int k) {
+      a = std::clamp(a, 0, 3), b = std::clamp(b, 0, 3);
+      return decode(((a + b) % 2 ? c1 : c0)[k]);
+    };
+    const double y00 = 0.28209479177387814;
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        REQUIRE(t.info.coverage[size_t(j) * 8 + size_t(i)] == 1.0f);
+        for (int k = 0; k < 3; ++k) {
+          double rho;
+          if (nearest) {
+            rho = tex(i / 2, j / 2, k);
+          } else {
+            const double x = (i + 0.5) / 2 - 0.5, y = (j + 0.5) / 2 - 0.5;
+            const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+            const double ax = x - x0, ay = y - y0;
+            rho = (1 - ay) * ((1 - ax) * tex(x0, y0, k) + ax * tex(x0 + 1, y0, k)) +
+                  ay * ((1 - ax) * tex(x0, y0 + 1, k) + ax * tex(x0 + 1, y0 + 1, k));
+          }
+          const double want = factor[k] * rho * y00;
+          // float32 storage: within a few ulps of the closed form.
+          CAPTURE(i, j, k);
+          CHECK(t.info.data[(size_t(j) * 8 + size_t(i)) * 12 + size_t(k) * 4] == Approx(want).epsilon(1e-5));
+        }
+      }
     prt_scene_destroy(s);
   }
 }

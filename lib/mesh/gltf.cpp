@@ -41,6 +41,7 @@
 // cannot decode); no scene, or no triangle primitive in it.
 #include <algorithm>
 #include <array>
+#include <map>
 #include <cmath>
 #include <cstring>
 
@@ -276,6 +277,9 @@ struct Loader : Access {
     const int mat = prim.material;
     if (mat >= 0 && size_t(mat) >= model.materials.size())
       bad(where + ": material " + std::to_string(mat) + " does not exist");
+    int32_t tex_id = -1;  // the scene's texture of this primitive's baseColorTexture; per vertex
+    std::vector<float> tex_uv;  // its UV (glTF's),
+    std::vector<double> plain;  // and the albedo without it
     if (mat >= 0 || c_acc >= 0) {
       alb.assign(3 * nv, 1.0f);
       std::vector<double> rgb(3 * nv, 1.0);
@@ -300,11 +304,17 @@ struct Loader : Access {
             if (n != nv)
               bad(where + ": accessor " + std::to_string(uv_acc) + " (" + name + ") has " +
                   std::to_string(n) + " elements, POSITION " + std::to_string(nv));
+            plain = rgb;  // the factor: COLOR_0 below multiplies both
+            tex_uv.resize(2 * nv);
             for (size_t i = 0; i < nv; ++i) {
               double t[3];
               sample(tex, uv[2 * i], uv[2 * i + 1], t);
               for (int k = 0; k < 3; ++k) rgb[3 * i + size_t(k)] *= t[k];
+              tex_uv[2 * i] = float(uv[2 * i]), tex_uv[2 * i + 1] = float(uv[2 * i + 1]);
             }
+            const auto known = texture_of_material.emplace(mat, int32_t(m.textures.size()));
+            if (known.second) m.textures.push_back(decode(tex));
+            tex_id = known.first->second;
           }
         }
       }
@@ -319,12 +329,18 @@ struct Loader : Access {
           bad(where + ": accessor " + std::to_string(c_acc) + " (COLOR_0) has " +
               std::to_string(n) + " elements, POSITION " + std::to_string(nv));
         for (size_t i = 0; i < nv; ++i)
-          for (size_t k = 0; k < 3; ++k) rgb[3 * i + k] *= c[nc * i + k];
+          for (size_t k = 0; k < 3; ++k) {
+            rgb[3 * i + k] *= c[nc * i + k];
+            if (!plain.empty()) plain[3 * i + k] *= c[nc * i + k];
+          }
       }
       for (size_t i = 0; i < 3 * nv; ++i)
         alb[i] = std::isfinite(rgb[i]) ? float(std::min(1.0, std::max(0.0, rgb[i]))) : 1.0f;
       any_albedo = true;
     }
+    std::vector<float> plain_albedo(plain.size());
+    for (size_t i = 0; i < plain.size(); ++i)
+      plain_albedo[i] = std::isfinite(plain[i]) ? float(std::min(1.0, std::max(0.0, plain[i]))) : 1.0f;
 
     // Faces, one per triangle; a mirror reverses the winding.
     for (size_t t = 0; t < n_tri; ++t) {
@@ -335,6 +351,9 @@ struct Loader : Access {
         corner_nrm.push_back(nrm.empty() ? nullptr : &nrm[3 * size_t(v)]);
         corner_alb.push_back(alb.empty() ? nullptr : &alb[3 * size_t(v)]);
         for (int set = 0; set < 2; ++set) corner_uv[set].push_back(uvs[set].empty() ? nullptr : &uvs[set][2 * size_t(v)]);
+        corner_tex.push_back(tex_id);
+        corner_tex_uv.push_back(tex_id >= 0 ? &tex_uv[2 * size_t(v)] : nullptr);
+        corner_base.push_back(tex_id >= 0 ? &plain_albedo[3 * size_t(v)] : nullptr);
       }
       m.face_start.push_back(uint32_t(m.corner_vertex.size()));
     }
@@ -347,6 +366,8 @@ struct Loader : Access {
     kept_normals.push_back(std::move(nrm));
     kept_albedo.push_back(std::move(alb));
     for (auto& uv : uvs) kept_uv.push_back(std::move(uv));
+    kept_uv.push_back(std::move(tex_uv));
+    kept_albedo.push_back(std::move(plain_albedo));
   }
 
   // Per corner and per vertex, pointers into the primitives' arrays until the FileMesh is
@@ -356,6 +377,10 @@ struct Loader : Access {
   std::vector<std::vector<float>> kept_normals, kept_albedo, kept_uv;
   std::vector<const float*> corner_uv[2];
   bool any_uv[2] = {false, false};
+  // The baseColorTextures, per corner (-1 and null: none), decoded once per material.
+  std::vector<int32_t> corner_tex;
+  std::vector<const float*> corner_tex_uv, corner_base;
+  std::map<int, int32_t> texture_of_material;
   size_t triangle_primitives = 0;
 
   void node(int index, const Mat4& parent, std::vector<uint8_t>& visited, size_t depth) {
@@ -414,6 +439,14 @@ struct Loader : Access {
       m.corner_uv[set].assign(2 * nc, std::numeric_limits<float>::quiet_NaN());
       for (size_t c = 0; c < nc; ++c)
         if (corner_uv[set][c]) std::copy(corner_uv[set][c], corner_uv[set][c] + 2, &m.corner_uv[set][2 * c]);
+    }
+    if (!m.textures.empty()) {
+      m.corner_texture = corner_tex;
+      m.corner_texture_uv.assign(2 * nc, 0.0f), m.corner_base_albedo.assign(3 * nc, 1.0f);
+      for (size_t c = 0; c < nc; ++c)
+        if (corner_tex[c] >= 0)
+          std::copy(corner_tex_uv[c], corner_tex_uv[c] + 2, &m.corner_texture_uv[2 * c]),
+              std::copy(corner_base[c], corner_base[c] + 3, &m.corner_base_albedo[3 * c]);
     }
     if (any_albedo) {
       // Primitives without material or COLOR_0 have the default material's albedo, 1.

@@ -263,6 +263,21 @@ void Access::sample(const Texture& t, double u, double v, double* rgb) {
              ay * ((1 - ax) * c[2][k] + ax * c[3][k]);
 }
 
+std::shared_ptr<AlbedoTexture> Access::decode(const Texture& t) {
+  auto out = std::make_shared<AlbedoTexture>();
+  const tinygltf::Image& im = *t.image;
+  out->width = im.width, out->height = im.height;
+  out->wrap_s = t.wrap_s, out->wrap_t = t.wrap_t, out->nearest = t.nearest;
+  out->rgb.resize(3 * size_t(im.width) * size_t(im.height));
+  double c[3];
+  for (long long y = 0; y < im.height; ++y)
+    for (long long x = 0; x < im.width; ++x) {
+      texel(im, x, y, c);
+      for (int k = 0; k < 3; ++k) out->rgb[3 * (size_t(y) * size_t(im.width) + size_t(x)) + size_t(k)] = float(c[k]);
+    }
+  return out;
+}
+
 // The material's baseColorTexture, checked; false when it has none.
 bool Access::base_color_texture(const std::string& where, int material, Texture& t) const {
   const tinygltf::Material& mat = model.materials[size_t(material)];

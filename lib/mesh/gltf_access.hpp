@@ -5,10 +5,13 @@
 // checks made before tinygltf reads the buffers. Internal to lib/mesh.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <tiny_gltf.h>
+
+#include "mesh/texture.hpp"
 
 namespace prt::mesh_detail {
 
@@ -41,6 +44,8 @@ struct Access {
   };
   // Linear RGB of the texture at (u, v) (glTF's: v = 0 the image's top row).
   static void sample(const Texture& t, double u, double v, double* rgb);
+  // The texture decoded to linear RGB for the scene to keep (sample() of it gives the same bits).
+  static std::shared_ptr<AlbedoTexture> decode(const Texture& t);
   // The material's baseColorTexture, checked; false when it has none (a warning when it has one
   // prt cannot read).
   bool base_color_texture(const std::string& where, int material, Texture& t) const;

@@ -228,6 +228,13 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
         if (!m.corner_uv[set].empty())
           out.corner_uv[set].insert(out.corner_uv[set].end(), &m.corner_uv[set][2 * size_t(c)],
                                     &m.corner_uv[set][2 * size_t(c)] + 2);
+      if (!m.corner_texture.empty()) {
+        out.corner_texture.push_back(m.corner_texture[c]);
+        out.corner_texture_uv.insert(out.corner_texture_uv.end(), &m.corner_texture_uv[2 * size_t(c)],
+                                     &m.corner_texture_uv[2 * size_t(c)] + 2);
+        out.corner_base_albedo.insert(out.corner_base_albedo.end(), &m.corner_base_albedo[3 * size_t(c)],
+                                      &m.corner_base_albedo[3 * size_t(c)] + 3);
+      }
     }
     if (tri_ok[t])
       out.triangles.insert(out.triangles.end(), out.file_corners.end() - 3, out.file_corners.end());
@@ -235,6 +242,7 @@ MeshData build(const std::string& path, FileMesh& m, std::vector<std::string> wa
   size_t n_used = 0;
   for (uint8_t u : used) n_used += u;
   out.unused_vertices = nv - n_used;
+  out.textures = m.textures;
   out.warnings = std::move(warnings);
   return out;
 }

@@ -38,6 +38,11 @@ struct FileMesh {
   // Texture coordinates of UV sets 0 and 1: 2 per corner, (u, v) with v up (OBJ's; glTF's v is
   // flipped on reading), NaN for a corner without; empty when the file has none of that set.
   std::vector<float> corner_uv[2];
+  // A baseColorTexture per corner, as MeshData's (empty when none).
+  std::vector<std::shared_ptr<const AlbedoTexture>> textures;
+  std::vector<int32_t> corner_texture;
+  std::vector<float> corner_texture_uv;   // 2 per corner
+  std::vector<float> corner_base_albedo;  // 3 per corner
   // Per file vertex, for the vertices on no face (which have no corner): the file's own vertex
   // normal and colour (PLY, OFF), or empty.
   std::vector<float> vertex_normal;     // 3 per file vertex

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "mesh/texture.hpp"
 #include "prt.h"
 
 namespace prt {
@@ -29,6 +31,14 @@ struct MeshData {
   // has none of that set. Texel bakes rasterise these (lib/bake/texels.cpp); they never split
   // a vertex.
   std::vector<float> corner_uv[2];
+  // A glTF baseColorTexture, per corner of file_corners (all empty when no triangle has one):
+  // the texture (an index into textures; -1: none), its UV there (glTF's: v down, of the
+  // texture's texCoord) and the albedo without it (baseColorFactor x COLOR_0). The vertex albedo
+  // above has the texture sampled at the vertex; a texel bake samples it at each texel's point.
+  std::vector<std::shared_ptr<const AlbedoTexture>> textures;
+  std::vector<int32_t> corner_texture;
+  std::vector<float> corner_texture_uv;   // 2 per corner
+  std::vector<float> corner_base_albedo;  // 3 per corner
   // What the loader dropped or repaired, for a warning: degenerate triangles, vertices on no
   // face (kept in place), normals computed because the file had none.
   size_t degenerate_triangles = 0;

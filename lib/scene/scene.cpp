@@ -58,6 +58,23 @@ uint32_t scene_add(prt_scene& s, const MeshData& m, const std::string& name) {
     if (m.corner_uv[set].empty()) uv.resize(2 * s.file_corners.size(), nan);
     else uv.insert(uv.end(), m.corner_uv[set].begin(), m.corner_uv[set].end());
   }
+  // Textures: -1 for the corners of meshes without one.
+  if (!m.corner_texture.empty() || !s.corner_texture.empty()) {
+    const int32_t offset = int32_t(s.textures.size());
+    s.corner_texture.resize(corners_before, -1);
+    s.corner_texture_uv.resize(2 * corners_before, 0.0f);
+    s.corner_base_albedo.resize(3 * corners_before, 1.0f);
+    if (m.corner_texture.empty()) {
+      s.corner_texture.resize(s.file_corners.size(), -1);
+      s.corner_texture_uv.resize(2 * s.file_corners.size(), 0.0f);
+      s.corner_base_albedo.resize(3 * s.file_corners.size(), 1.0f);
+    } else {
+      for (int32_t t : m.corner_texture) s.corner_texture.push_back(t < 0 ? -1 : t + offset);
+      s.corner_texture_uv.insert(s.corner_texture_uv.end(), m.corner_texture_uv.begin(), m.corner_texture_uv.end());
+      s.corner_base_albedo.insert(s.corner_base_albedo.end(), m.corner_base_albedo.begin(), m.corner_base_albedo.end());
+      s.textures.insert(s.textures.end(), m.textures.begin(), m.textures.end());
+    }
+  }
   s.mesh_first_triangle.push_back(s.triangles.size() / 3);
   s.mesh_first_vertex.push_back(uint32_t(first));
   for (const std::string& w : m.warnings) s.warnings.push_back(name + ": " + w);

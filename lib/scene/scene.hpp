@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mesh/texture.hpp"
 #include "prt.h"
 #include "trace/trace.hpp"
 
@@ -42,6 +43,13 @@ struct prt_scene {
   // UV sets 0 and 1 per corner of file_corners (2 floats, v up), NaN for a corner without one;
   // empty when no mesh has that set. What a texel bake rasterises (lib/bake/texels.cpp).
   std::vector<float> corner_uv[2];
+  // glTF baseColorTextures per corner of file_corners, as MeshData has them (all empty when no
+  // mesh has one): the texture (into textures; -1: none), its UV (glTF's, v down) and the albedo
+  // without it. A texel bake samples them at its points (lib/bake/texels.cpp).
+  std::vector<std::shared_ptr<const prt::AlbedoTexture>> textures;
+  std::vector<int32_t> corner_texture;
+  std::vector<float> corner_texture_uv;
+  std::vector<float> corner_base_albedo;
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
   // The vertices [0, geometry_vertices) are the points of the scene's geometry for the
   // open-hemisphere test (lib/bake/open_hemisphere.hpp): all of them, but in a texel bake's copy
