@@ -451,18 +451,57 @@ TEST_CASE("gltf: albedo is baseColorFactor x baseColorTexture x COLOR_0", "[gltf
           "\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}]"));
       INFO("magFilter " << filter);
       REQUIRE(m.albedo.size() == 9);
-      // Texel centres: the texel itself under either filter; 1e-6: float rounding.
-      CHECK(m.albedo[0] == Approx(0.5 * decode(0)).margin(1e-6));
-      CHECK(m.albedo[1] == Approx(decode(128)).margin(1e-6));
-      CHECK(m.albedo[3] == Approx(0.5 * decode(188)).margin(1e-6));
-      CHECK(m.albedo[5] == Approx(decode(188)).margin(1e-6));
-      if (std::string(filter) == "9729") {
-        // The middle: the mean of the four decoded texels (decoding before filtering: the mean of
-        // the 8-bit values would give another number).
-        CHECK(m.albedo[6] == Approx(0.5 * (decode(255) + decode(0) + decode(0) + decode(188)) / 4).margin(1e-6));
-        CHECK(m.albedo[7] == Approx((decode(0) + decode(128) + decode(0) + decode(188)) / 4).margin(1e-6));
+      // Per vertex, the texture averaged over the vertex's area (its barycentric cell). Under
+      // NEAREST vertex 0's cell lies in texel (1, 0) and vertex 1's in texel (1, 1) (their
+      // border is v = 0.5): each is that texel, decoded (1e-6: float rounding). Vertex 2's cell
+      // straddles the two evenly: their mean, to the cell's sampling (about 1/8 of the difference).
+      if (std::string(filter) == "9728") {
+        CHECK(m.albedo[0] == Approx(0.5 * decode(0)).margin(1e-6));
+        CHECK(m.albedo[1] == Approx(decode(128)).margin(1e-6));
+        CHECK(m.albedo[3] == Approx(0.5 * decode(188)).margin(1e-6));
+        CHECK(m.albedo[5] == Approx(decode(188)).margin(1e-6));
+        CHECK(m.albedo[6] == Approx(0.5 * (decode(0) + decode(188)) / 2).margin(0.125 * 0.5 * decode(188)));
+        CHECK(m.albedo[7] == Approx((decode(128) + decode(188)) / 2).margin(0.125 * (decode(188) - decode(128))));
+      } else {
+        // Under LINEAR, decoded before filtering: within the range of the four decoded texels'
+        // values the triangle's bilinear field spans (the texel-level sampling of LINEAR is the
+        // texel bake's checker test's, tests/test_texels.cpp).
+        CHECK(m.albedo[1] > decode(0));
+        CHECK(m.albedo[1] < decode(188));
       }
     }
+  }
+  SECTION("baseColorTexture per vertex: a fine checker averages to its mean, not a point's colour") {
+    // A 64 x 64 checker of sRGB codes 40 and 220 over a quad of UV [0, 1]^2, NEAREST: every
+    // vertex's cell (a third of each of its triangles) covers hundreds of the checker's squares,
+    // so its average is the checker's mean to a few % of the contrast; a point sample would be
+    // one of the two colours (half the contrast off).
+    std::vector<unsigned char> px(64 * 64 * 3);
+    for (int b = 0; b < 64; ++b)
+      for (int a = 0; a < 64; ++a) std::memset(&px[3 * size_t(64 * b + a)], (a + b) % 2 ? 220 : 40, 3);
+    REQUIRE(stbi_write_png(dir.file("checker.png").c_str(), 64, 64, 3, px.data(), 64 * 3) != 0);
+    Gltf g;
+    const int p = g.floats({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0}, "VEC3", 3);
+    const int n = g.floats({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);
+    const int uv = g.floats({0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1}, "VEC2", 2);
+    const prt::MeshData m = load_text(dir, g.text(
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(p) + ",\"NORMAL\":" +
+        std::to_string(n) + ",\"TEXCOORD_0\":" + std::to_string(uv) + "},\"material\":0}]}],"
+        "\"materials\":[{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}}],"
+        "\"textures\":[{\"source\":0,\"sampler\":0}],\"images\":[{\"uri\":\"checker.png\"}],"
+        "\"samplers\":[{\"magFilter\":9728,\"wrapS\":33071,\"wrapT\":33071}],"
+        "\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}]"));
+    auto decode = [](double c) { c /= 255.0; return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+    const double lo = decode(40), hi = decode(220), mean = 0.5 * (lo + hi);
+    REQUIRE(m.albedo.size() >= 3 * 4);
+    for (size_t i = 0; i < m.albedo.size(); ++i) {
+      CAPTURE(i);
+      CHECK(std::abs(m.albedo[i] - mean) < 0.05 * (hi - lo));
+    }
+    // And the texture is kept in the mesh for the texel bake, with each corner's UV.
+    REQUIRE(m.textures.size() == 1);
+    CHECK(m.corner_texture == std::vector<int32_t>(6, 0));
+    CHECK(m.corner_texture_uv.size() == 12);
   }
   SECTION("a primitive without material next to one with a factor gets albedo 1") {
     Gltf g;

@@ -278,6 +278,48 @@ std::shared_ptr<AlbedoTexture> Access::decode(const Texture& t) {
   return out;
 }
 
+std::vector<double> Access::area_average(const Texture& t, const std::vector<double>& uv, const float* world,
+                                         size_t nv, const std::vector<uint32_t>& list) {
+  std::vector<double> sum(3 * nv, 0.0), weight(nv, 0.0);
+  const double texels = double(t.image->width) * double(t.image->height);
+  for (size_t f = 0; 3 * f + 2 < list.size(); ++f) {
+    const uint32_t* c = &list[3 * f];
+    double e1[3], e2[3];
+    for (int a = 0; a < 3; ++a)
+      e1[a] = double(world[3 * size_t(c[1]) + size_t(a)]) - world[3 * size_t(c[0]) + size_t(a)],
+      e2[a] = double(world[3 * size_t(c[2]) + size_t(a)]) - world[3 * size_t(c[0]) + size_t(a)];
+    const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2], cz = e1[0] * e2[1] - e1[1] * e2[0];
+    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    if (!(area > 0) || !std::isfinite(area)) continue;
+    const double* q[3] = {&uv[2 * size_t(c[0])], &uv[2 * size_t(c[1])], &uv[2 * size_t(c[2])]};
+    const double uv_area = 0.5 * std::abs((q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[2][0] - q[0][0]) * (q[1][1] - q[0][1]));
+    const double covered = std::isfinite(uv_area) ? std::min(uv_area * texels, 1e6) : 0.0;
+    const int m = int(std::clamp(std::ceil(4 * std::sqrt(covered)), 8.0, 64.0));
+    const double w = area / (double(m) * m);
+    auto at = [&](double b1, double b2) {
+      const double b0 = 1 - b1 - b2;
+      const int k = b0 >= b1 && b0 >= b2 ? 0 : b1 >= b2 ? 1 : 2;
+      double rgb[3];
+      sample(t, b0 * q[0][0] + b1 * q[1][0] + b2 * q[2][0], b0 * q[0][1] + b1 * q[1][1] + b2 * q[2][1], rgb);
+      for (int a = 0; a < 3; ++a) sum[3 * size_t(c[k]) + size_t(a)] += w * rgb[a];
+      weight[c[k]] += w;
+    };
+    // One point in each sub-triangle, offsets chosen so that no point has two equal weights
+    // (2i + j, i + 2j and i - j are integers; the offsets' combinations are not): none lies on
+    // a cell's border, where a texel border often runs.
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; i + j < m; ++j) {
+        at((i + 0.3) / m, (j + 0.45) / m);                     // the upright sub-triangles
+        if (i + j < m - 1) at((i + 0.7) / m, (j + 0.55) / m);  // the inverted ones
+      }
+  }
+  std::vector<double> out(3 * nv, std::nan(""));
+  for (size_t v = 0; v < nv; ++v)
+    if (weight[v] > 0)
+      for (int a = 0; a < 3; ++a) out[3 * v + size_t(a)] = sum[3 * v + size_t(a)] / weight[v];
+  return out;
+}
+
 // The material's baseColorTexture, checked; false when it has none.
 bool Access::base_color_texture(const std::string& where, int material, Texture& t) const {
   const tinygltf::Material& mat = model.materials[size_t(material)];

@@ -46,6 +46,14 @@ struct Access {
   static void sample(const Texture& t, double u, double v, double* rgb);
   // The texture decoded to linear RGB for the scene to keep (sample() of it gives the same bits).
   static std::shared_ptr<AlbedoTexture> decode(const Texture& t);
+  // The texture averaged over each vertex's area (docs/conventions.md section 5): over each of
+  // its triangles' corner cells (the points whose barycentric weight of that corner is the
+  // largest, a third of the triangle), weighted by world area, sampled at a point in each
+  // sub-triangle of a regular m x m subdivision of the triangle (m = 4 sqrt(the texels it
+  // covers), 8..64). uv: 2 per vertex (glTF's), world: 3 floats per vertex, list: 3 vertices per
+  // triangle. 3 per vertex; a vertex on no triangle of area gets NaN.
+  static std::vector<double> area_average(const Texture& t, const std::vector<double>& uv, const float* world,
+                                          size_t nv, const std::vector<uint32_t>& list);
   // The material's baseColorTexture, checked; false when it has none (a warning when it has one
   // prt cannot read).
   bool base_color_texture(const std::string& where, int material, Texture& t) const;
