@@ -107,6 +107,7 @@ add_library(prt_core STATIC
   lib/bake/budgets.cpp
   lib/bake/texels.cpp
   lib/bake/unocclude.cpp
+  lib/bake/seams.cpp
   lib/bake/open_hemisphere.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

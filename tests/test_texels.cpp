@@ -287,12 +287,12 @@ TEST_CASE("No seam across a UV chart border beyond the Monte Carlo error", "[tex
                     double(t.info.std_error[b * 9 + k]) * t.info.std_error[b * 9 + k]);
     }
   }
-  // The two sides differ by their sampling error only (ratio ~1; 16 x 9 values, 4 replicates:
-  // within 0.4..2.2 without a seam; a seam of one texel's gradient would be many times that).
+  // Baked at the same points, the two sides' texels are independent estimates of the same
+  // values (their squared differences would average their summed variances: ratio ~1); the
+  // seam's stitch (stitch_seams) then makes them agree, far inside their sampling error.
   const double r = error_ratio(d2, var);
   CAPTURE(r);
-  CHECK(r > 0.3);
-  CHECK(r < 2.2);
+  CHECK(r < 0.05);
   // Between the charts, nothing: texels of neither chart are empty without a gutter.
   for (int y = 0; y < n; ++y) CHECK(t.info.coverage[size_t(y) * W + size_t(seam + 2)] == 0.0f);
   prt_scene_destroy(s);
@@ -525,6 +525,52 @@ TEST_CASE("A glTF baseColorTexture is sampled at each texel's point: a checker o
       }
     prt_scene_destroy(s);
   }
+}
+
+TEST_CASE("UV seams are stitched: the two sides' bilinear samples agree along them", "[texels]") {
+  Context ctx;
+  // The floor in two charts (floor_grid's), the second's UVs moved right by 1 + 0.37 texel and
+  // u halved (a 2n-wide atlas): along the seam column the two sides' texels are baked at points
+  // 0.37 texel apart, so under a box's shadow their bilinear samples along the seam differ.
+  const int n = 16;
+  UvMesh floor = floor_grid(n, 1.0 + 0.37 / (2.0 * n) * 2.0);
+  for (size_t i = 0; i < floor.uv.size(); i += 2) floor.uv[i] *= 0.5f;
+  const double lo[3] = {0.3, 0.2, 0.05}, hi[3] = {0.6, 0.8, 0.3};
+  Builder occluder = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 256, d.sampler = PRT_SAMPLER_HEMISPHERE;
+  Texels t = bake_texels(ctx, s, d, 2 * n, n, 4);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(t.t.get(), &st) == PRT_OK);
+  CHECK(st.seams == size_t(n - 1));  // the seam column's edges between its n vertices
+  // The largest jump of T0 along the seam, measured here from the image (3 samples a texel, as
+  // the stitch does): what the stats say after, and far below what they say before (0.37
+  // texel of the shadow's gradient plus both sides' Monte Carlo error).
+  const size_t W = 2 * n;
+  auto bilinear = [&](double x, double y) {
+    const double X = x - 0.5, Y = y - 0.5;
+    const int i0 = int(std::floor(X)), j0 = int(std::floor(Y));
+    double v = 0;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        const int i = std::clamp(i0 + di, 0, int(W) - 1), j = std::clamp(j0 + dj, 0, n - 1);
+        v += (di ? X - i0 : 1 - (X - i0)) * (dj ? Y - j0 : 1 - (Y - j0)) * t.info.data[(size_t(j) * W + size_t(i)) * 9];
+      }
+    return v;
+  };
+  const int seam = n / 2 - 1;
+  const double xa = (seam + 0.5) * 0.5 * 2 * n / n, shift = (1.0 + 0.37 / n) * 0.5 * 2 * n;  // texel x of the seam, chart 2's offset
+  double worst = 0;
+  for (int k = 0; k < 3 * (n - 1); ++k) {
+    const double y = 0.5 + (k + 0.5) / 3.0;  // texel y along the seam (v = (j + 0.5) / n at the vertices)
+    worst = std::max(worst, std::abs(bilinear(xa, y) - bilinear(xa + shift, y)));
+  }
+  CAPTURE(st.seam_jump_before, st.seam_jump_after, worst);
+  CHECK(st.seam_jump_before > 0);
+  CHECK(st.seam_jump_after < 0.02 * st.seam_jump_before);
+  CHECK(worst < 0.05 * st.seam_jump_before);
+  prt_scene_destroy(s);
 }
 
 TEST_CASE("Gutters fill the rings around the charts and nothing else", "[texels]") {

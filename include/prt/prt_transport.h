@@ -114,6 +114,12 @@ typedef struct prt_bake_stats {
    * left to the gutter). 0 for a per-vertex bake and when read from a file. */
   size_t texels_moved;
   size_t texels_invalid;
+  /* A texel bake's UV seams (docs/conventions.md section 6): the edges two charts share, and the
+   * largest difference of a DC coefficient (T0 of a channel, the transport's units) between the
+   * two sides' bilinear samples along them, before and after they are stitched. 0 otherwise. */
+  size_t seams;
+  double seam_jump_before;
+  double seam_jump_after;
 } prt_bake_stats;
 
 PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);

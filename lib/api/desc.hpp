@@ -74,7 +74,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(order), F_(vertices), F_(exact_vertic
                 F_(samples_max), F_(samples_mean), F_(estimated_error), F_(target_error), F_(bounces), F_(passes),
                 F_(bake_seconds), F_(bounce_tail), F_(direct_rays), F_(bounce_rays), F_(direct_error),
                 F_(bounce_error), F_(direct_seconds), F_(bounce_seconds), F_(texels_moved),
-                F_(texels_invalid));
+                F_(texels_invalid), F_(seams), F_(seam_jump_before), F_(seam_jump_after));
 #undef S_
 #undef F_
 

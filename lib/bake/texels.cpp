@@ -364,11 +364,18 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
   scatter(baked ? baked->data : none, t->data);
   scatter(baked ? baked->std_error : none, t->std_error);
   dilate_texels(td.width, td.height, row, gutter, t->coverage, t->data, &t->std_error);
+  // The seams' two sides made to agree (after the gutter: bilinear filtering reads it there).
+  std::vector<size_t> dc;
+  for (int c = 0; c < t->channels; ++c) dc.push_back(size_t(c) * size_t(sh_count(order)));
+  const SeamStitch seams = stitch_seams(s, td.uv_set, td.width, td.height, row, t->coverage, t->data, dc);
   t->texel_width = td.width, t->texel_height = td.height;
   t->uv_set = td.uv_set, t->gutter = gutter;
   t->stats.vertices = points;
   t->stats.texels_moved = unoccluded.moved;
   t->stats.texels_invalid = unoccluded.invalid;
+  t->stats.seams = seams.seams;
+  t->stats.seam_jump_before = seams.jump_before;
+  t->stats.seam_jump_after = seams.jump_after;
   for (std::string& n : notes) s.ctx->warnings.push_back({std::move(n), PRT_WARNING_TEXELS});
   return t;
 }

@@ -56,6 +56,21 @@ struct Unoccluded {
 };
 Unoccluded unocclude_texels(const prt_scene& s, int uv_set, double offset, unsigned threads, TexelPoints& tp);
 
+// UV seams (docs/conventions.md section 6): an edge two rasterised triangles share (its ends at
+// the same positions, with the same normals: one smooth surface, not a crease) whose ends sit
+// at different texels on the two sides. Along each seam, at
+// 3 points a texel, the bilinear sample of the atlas on one side should equal the other side's;
+// the texels those samples read (with coverage) are moved to minimise the squared differences
+// plus 1e-3 x their squared change (least squares, as Stilb stitches), every coefficient of
+// `values` (row floats a texel). jump_before/after: the largest difference of a DC coefficient
+// (the columns `dc`) over the samples, before and after. Deterministic (one thread, fixed order).
+struct SeamStitch {
+  size_t seams = 0, texels = 0;
+  double jump_before = 0, jump_after = 0;
+};
+SeamStitch stitch_seams(const prt_scene& s, int uv_set, uint32_t width, uint32_t height, size_t row,
+                        const std::vector<float>& coverage, std::vector<float>& values, const std::vector<size_t>& dc);
+
 // Fills `rings` rings of empty texels (coverage 0) around the others: each takes the mean of its
 // 8-neighbours that had a value before its ring, and coverage 0.5. values: `row` floats per
 // texel; extra (may be null): a second array of the same layout filled the same way.

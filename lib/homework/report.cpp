@@ -192,6 +192,9 @@ std::string report_json(const Job& job) {
     j.integer("texels_baked", uint64_t(s.vertices));
     j.integer("texels_moved", uint64_t(s.texels_moved));
     j.integer("texels_invalid", uint64_t(s.texels_invalid));
+    j.integer("seams", uint64_t(s.seams));
+    j.number("seam_jump_before", s.seam_jump_before);
+    j.number("seam_jump_after", s.seam_jump_after);
     j.integer("uv_set", uint64_t(st.uv_set));
     j.integer("gutter", uint64_t(st.gutter == PRT_GUTTER_NONE ? 0 : st.gutter == 0 ? 4 : st.gutter));
   } else {

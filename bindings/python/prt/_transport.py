@@ -19,7 +19,7 @@ def _is_scene(obj):
 _STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
                  "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail",
                  "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds",
-                 "texels_moved", "texels_invalid")
+                 "texels_moved", "texels_invalid", "seams", "seam_jump_before", "seam_jump_after")
 
 
 class Transport:
