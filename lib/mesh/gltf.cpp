@@ -306,8 +306,7 @@ struct Loader : Access {
                   std::to_string(n) + " elements, POSITION " + std::to_string(nv));
             plain = rgb;  // the factor: COLOR_0 below multiplies both
             tex_uv.resize(2 * nv);
-            const std::vector<double> mean = area_average(  // over each vertex's area (on no triangle: at it)
-                tex, uv, &m.points[3 * base], nv, list);
+            const std::vector<double> mean = area_average(tex, uv, &m.points[3 * base], nv, list);  // NaN: on no triangle
             for (size_t i = 0; i < nv; ++i) {
               double t[3] = {mean[3 * i], mean[3 * i + 1], mean[3 * i + 2]};
               if (std::isnan(t[0])) sample(tex, uv[2 * i], uv[2 * i + 1], t);

@@ -45,7 +45,9 @@ def test_std_error_and_stats_of_a_file_with_an_error_map(tmp_path):
     assert set(s) == {"type", "order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max",
                       "samples_mean", "estimated_error", "target_error", "bounces", "passes", "bake_seconds",
                       "bounce_tail", "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds",
-                      "bounce_seconds"}
+                      "bounce_seconds", "texels_moved", "texels_invalid", "seams", "seam_jump_before",
+                      "seam_jump_after"}
+    assert (s["texels_moved"], s["texels_invalid"], s["seams"]) == (0, 0, 0)  # a per-vertex transport
 
     # Written back with the map: the same bytes; without: no map, and the estimate unknown.
     t.write(tmp_path / "again.prtt", error_map=True)

@@ -150,6 +150,7 @@ def test_texels_under_a_box_are_counted_and_dropped():
     t = s.bake_texels(32, 32, order=2, type="shadowed", samples=64, gutter=0)
     assert t.stats["texels_moved"] == 28
     assert t.stats["texels_invalid"] == 36
+    assert t.stats["seams"] == 0  # one chart: no seam to stitch
     _, coverage = t
     # Rows 16..23 (y = 8.3/32 .. 15.6/32, v up) and columns 8..15 are under the box: the 6 x 6
     # inside the ring are empty.
