@@ -171,11 +171,21 @@ TEST_CASE("prt bake --texels writes transport_texels.exr and light.txt", "[cli][
   prt_transport_destroy(t);
   prt_scene_destroy(s);
 
+  // --gltf with --texels: the geometry with TEXCOORD_0, a diffuse material, and extras.prt
+  // naming the light map relative to the asset (here in a folder of its own beside out/).
+  const auto g = run_cli({"bake", "--mesh", dir.file("floor.obj"), "--env", env, "--texels", "16x8", "--samples", "16",
+                          "-o", dir.file("out"), "--gltf", dir.file("assets/floor.gltf")});
+  INFO(g.err);
+  REQUIRE(g.exit_code == 0);
+  const std::string asset = prt_test::read_file(dir.file("assets/floor.gltf"));
+  CHECK_THAT(asset, Catch::Contains("\"TEXCOORD_0\"") && Catch::Contains("\"image\": \"../out/transport_texels.exr\"") &&
+                        Catch::Contains("\"width\": 16") && Catch::Contains("\"metallicFactor\": 0") &&
+                        !Catch::Contains("_PRT_T0"));
+
   // Errors: one line naming the option, and nothing written.
   const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
       {{"--texels", "16"}, "'16' is not WxH with each side 1..16384"},
       {{"--texels", "0x8"}, "'0x8' is not WxH"},
-      {{"--texels", "16x8", "--gltf", dir.file("x.glb")}, "--gltf holds per-vertex transport: not with --texels"},
       {{"--texels", "16x8", "--error-map"}, "--error-map: transport_texels.exr holds no error map"},
       {{"--uv", "1"}, "--uv applies with --texels only"},
       {{"--texels", "16x8", "--uv", "1"}, "no mesh of the scene has UV set 1"},

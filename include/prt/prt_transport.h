@@ -158,6 +158,16 @@ PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_tra
 PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
                                            const double* light, int light_order, const char* path);
 
+/* A texel bake (prt_bake_texels) inside a glTF 2.0 asset (docs/formats.md, "glTF output"), as
+ * prt_transport_write_gltf writes a per-vertex one: the scene's geometry with its UV set as
+ * TEXCOORD_<uv_set> (a vertex split where its corners' UVs differ) and the diffuse material,
+ * or a glTF input's own asset kept; no _PRT_T attributes: extras.prt names the light map,
+ * `image` (its URI relative to the asset, e.g. "transport_texels.exr"), with its size, UV set,
+ * gutter, what its channels hold and the light. */
+PRT_API prt_status prt_transport_write_gltf_texels(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
+                                                  const double* light, int light_order, const char* image,
+                                                  const char* path);
+
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);
 

@@ -275,6 +275,21 @@ PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transpor
   });
 }
 
+PRT_API prt_status prt_transport_write_gltf_texels(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
+                                                  const double* light, int light_order, const char* image,
+                                                  const char* path) {
+  return guard(ctx, [&] {
+    require(t != nullptr, "transport is NULL");
+    require(scene != nullptr, "scene is NULL");
+    require(path != nullptr, "path is NULL");
+    require(image != nullptr && *image, "image is NULL or empty");
+    require(t->texel_width > 0, "the transport is per vertex, not a texel bake (prt_bake_texels)");
+    require(!light || prt_sh_count(light_order) > 0,
+            "light_order " + std::to_string(light_order) + " is outside 0.." + std::to_string(PRT_MAX_ORDER));
+    prt::write_gltf_file(path, *t, *scene, light, light_order, image);
+  });
+}
+
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out) {
   return guard(ctx, [&] {
     require(path != nullptr, "path is NULL");

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -351,8 +352,17 @@ class Stages {
         write_text(path, report_json(job_), e->path);
         continue;
       }
-      const prt_status st =
-          prt_transport_write_gltf(ctx_, h_.radiance, h_.scene, job_.light.data(), p_.bake.order, path.c_str());
+      // A texel bake's asset names its light map, transport_texels.exr, relative to the asset.
+      const std::string image =
+          p_.texels ? std::filesystem::absolute(p_.out_dir + "/transport_texels.exr")
+                          .lexically_normal()
+                          .lexically_relative(std::filesystem::absolute(e->folder.empty() ? "." : e->folder).lexically_normal())
+                          .generic_string()
+                    : std::string();
+      const prt_status st = p_.texels ? prt_transport_write_gltf_texels(ctx_, h_.radiance, h_.scene, job_.light.data(),
+                                                                        p_.bake.order, image.c_str(), path.c_str())
+                                      : prt_transport_write_gltf(ctx_, h_.radiance, h_.scene, job_.light.data(),
+                                                                 p_.bake.order, path.c_str());
       if (st != PRT_OK) {  // named by the path the caller gave, not the temporary's
         std::string m = prt_last_error(ctx_);
         const size_t at = m.find(path);

@@ -101,9 +101,6 @@ Plan resolve(Job& job) {
     if (job.hooks.bake)
       fail(PRT_ERROR_INVALID_ARGUMENT,
            "prt_homework_bake_desc.bake replaces prt_bake, not prt_bake_texels: not with texel_width");
-    if (s.has(kGltf))
-      refuse(kGltf, name(kGltf) + " holds per-vertex transport: not with " + name(kTexels) +
-                        " (the texels are in transport_texels.exr)");
     if (s.error_map)
       refuse(kErrorMap, pick(sp,
                              "prt_homework_bake_desc.error_map: a texel bake writes transport_texels.exr, which "

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <tuple>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -73,6 +75,37 @@ void add_transport(tinygltf::Model& m, tinygltf::Primitive& p, const prt_transpo
   }
 }
 
+// The albedo as a diffuse material (glTF's default one is metallic) of primitive p, whose
+// vertices are the scene's `of`: each one's own albedo, the bake's default (prt_transport's
+// albedo, 1 when unset) where it has none. One colour for all: baseColorFactor; else COLOR_0
+// (linear, as the glTF spec has it), which multiplies a white baseColorFactor.
+void add_material(tinygltf::Model& m, tinygltf::Primitive& p, const prt_transport& t, const prt_scene& s,
+                  const std::vector<uint32_t>& of) {
+  const size_t n = of.size();
+  float fallback[3];
+  const bool unset = t.albedo[0] == 0 && t.albedo[1] == 0 && t.albedo[2] == 0;
+  for (int c = 0; c < 3; ++c) fallback[c] = unset ? 1.0f : std::clamp(t.albedo[c], 0.0f, 1.0f);
+  auto albedo_of = [&](size_t i) { return s.has_albedo[of[i]] ? &s.albedo[3 * size_t(of[i])] : fallback; };
+  bool uniform = true;
+  for (size_t i = 1; i < n && uniform; ++i) uniform = std::memcmp(albedo_of(i), albedo_of(0), 3 * sizeof(float)) == 0;
+  tinygltf::Material material;
+  material.name = "prt diffuse";
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 1.0;
+  if (uniform) {
+    const float* a = albedo_of(0);
+    material.pbrMetallicRoughness.baseColorFactor = {double(a[0]), double(a[1]), double(a[2]), 1.0};
+  } else {
+    material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+    std::vector<float> colour(3 * n);
+    for (size_t i = 0; i < n; ++i) std::memcpy(&colour[3 * i], albedo_of(i), 3 * sizeof(float));
+    const int v = add_view(m, colour.data(), colour.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["COLOR_0"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+  }
+  m.materials.push_back(material);
+  p.material = int(m.materials.size() - 1);
+}
+
 // extras.prt: what the attributes hold, which rows of the bake they are, and the light.
 tinygltf::Value prt_extras(const prt_transport& t, const double* light, int light_order, size_t first, size_t count) {
   const size_t coeffs = size_t(prt_sh_count(t.order)), row = coeffs * size_t(t.channels);
@@ -109,6 +142,21 @@ tinygltf::Value prt_extras(const prt_transport& t, const double* light, int ligh
   return tinygltf::Value(std::move(prt));
 }
 
+// A texel bake's extras.prt: the light map image beside the asset, what its channels hold, the light.
+tinygltf::Value texel_extras(const prt_transport& t, const double* light, int light_order, const std::string& image) {
+  tinygltf::Value::Object prt = prt_extras(t, light, light_order, 0, 0).Get<tinygltf::Value::Object>();
+  for (const char* k : {"attribute_prefix", "attributes", "first_vertex", "vertex_count"}) prt.erase(k);
+  tinygltf::Value::Object tx;
+  tx["image"] = tinygltf::Value(image);
+  tx["width"] = tinygltf::Value(int(t.texel_width));
+  tx["height"] = tinygltf::Value(int(t.texel_height));
+  tx["uv_set"] = tinygltf::Value(t.uv_set);
+  tx["texcoord"] = tinygltf::Value(std::string("TEXCOORD_") + std::to_string(t.uv_set));
+  tx["gutter"] = tinygltf::Value(t.gutter);
+  prt["texels"] = tinygltf::Value(std::move(tx));
+  return tinygltf::Value(std::move(prt));
+}
+
 bool ends_with(const std::string& s, const char* tail) {
   const size_t n = std::strlen(tail);
   if (s.size() < n) return false;
@@ -136,7 +184,8 @@ std::string serialise(tinygltf::Model& m, bool binary) {
 // after the first to use a mesh gets a copy of it). Buffers and image files are embedded: only
 // those inside the asset root it was loaded with (common/asset_path.hpp), as the load read them.
 std::string round_trip(const prt_transport& t, const prt_scene& s, const std::string& source,
-                       const std::string& asset_root, const double* light, int light_order, bool binary) {
+                       const std::string& asset_root, const double* light, int light_order, bool binary,
+                       const std::string& image = std::string()) {
   tinygltf::Model m;
   tinygltf::TinyGLTF reader;
   const std::string bytes = read_whole_file(source);
@@ -204,10 +253,10 @@ std::string round_trip(const prt_transport& t, const prt_scene& s, const std::st
           row += count;
           break;
         }
-        add_transport(m, p, t, row, count);
+        if (image.empty()) add_transport(m, p, t, row, count);
         tinygltf::Value::Object extras;
         if (p.extras.IsObject()) extras = p.extras.Get<tinygltf::Value::Object>();
-        extras["prt"] = prt_extras(t, light, light_order, row, count);
+        extras["prt"] = image.empty() ? prt_extras(t, light, light_order, row, count) : texel_extras(t, light, light_order, image);
         p.extras = tinygltf::Value(std::move(extras));
         row += count;
       }
@@ -222,9 +271,83 @@ std::string round_trip(const prt_transport& t, const prt_scene& s, const std::st
   return serialise(m, binary);
 }
 
+// A texel bake: the geometry with its UV set (a vertex split where its corners' UVs differ), the
+// diffuse material, and extras.prt naming the light map image; no _PRT_T attributes.
+std::string texel_gltf(const prt_transport& t, const prt_scene& s, const double* light, int light_order, bool binary,
+                       const std::string& image) {
+  const std::vector<float>& uv = s.corner_uv[t.uv_set];
+  if (uv.empty()) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene has no UV set " + std::to_string(t.uv_set));
+  // One glTF vertex per (vertex, UV) pair of the corners, in order of first use.
+  std::map<std::tuple<uint32_t, uint32_t, uint32_t>, uint32_t> index;
+  std::vector<uint32_t> of, idx;
+  std::vector<float> tex;
+  for (size_t c = 0; c < s.file_corners.size(); ++c) {
+    float u = uv[2 * c], v = uv[2 * c + 1];
+    if (!std::isfinite(u) || !std::isfinite(v)) u = v = 0.0f;  // a mesh without the set: (0, 0)
+    uint32_t bu, bv;
+    std::memcpy(&bu, &u, 4), std::memcpy(&bv, &v, 4);
+    const auto ins = index.emplace(std::make_tuple(s.file_corners[c], bu, bv), uint32_t(of.size()));
+    if (ins.second) of.push_back(s.file_corners[c]), tex.push_back(u), tex.push_back(1.0f - v);  // glTF's v is down
+    idx.push_back(ins.first->second);
+  }
+  const size_t n = of.size();
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = std::string("prt ") + prt_version();
+  m.buffers.resize(1);
+  tinygltf::Primitive p;
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  std::vector<float> pos(3 * n), nrm(3 * n);
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) pos[3 * i + size_t(a)] = s.positions[3 * size_t(of[i]) + size_t(a)],
+                                nrm[3 * i + size_t(a)] = s.normals[3 * size_t(of[i]) + size_t(a)];
+  {
+    const int a = add_accessor(m, add_view(m, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                               TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+    std::vector<double> lo(3, INFINITY), hi(3, -INFINITY);
+    for (size_t i = 0; i < n; ++i)
+      for (size_t c = 0; c < 3; ++c) lo[c] = std::min(lo[c], double(pos[3 * i + c])), hi[c] = std::max(hi[c], double(pos[3 * i + c]));
+    m.accessors[size_t(a)].minValues = lo, m.accessors[size_t(a)].maxValues = hi;
+    p.attributes["POSITION"] = a;
+  }
+  p.attributes["NORMAL"] = add_accessor(m, add_view(m, nrm.data(), nrm.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                        TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+  p.attributes["TEXCOORD_" + std::to_string(t.uv_set)] =
+      add_accessor(m, add_view(m, tex.data(), tex.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, n,
+                   TINYGLTF_TYPE_VEC2);
+  add_material(m, p, t, s, of);
+  p.indices = add_accessor(m, add_view(m, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, idx.size(), TINYGLTF_TYPE_SCALAR);
+  tinygltf::Value::Object extras;
+  extras["prt"] = texel_extras(t, light, light_order, image);
+  p.extras = tinygltf::Value(std::move(extras));
+  tinygltf::Mesh mesh;
+  mesh.name = "prt";
+  mesh.primitives.push_back(p);
+  m.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0, node.name = "prt";
+  m.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  return serialise(m, binary);
+}
+
 }  // namespace
 
-std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double* light, int light_order, bool binary) {
+std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double* light, int light_order, bool binary,
+                       const std::string& image) {
+  const bool texels = t.texel_width > 0;
+  if (texels && image.empty())
+    fail(PRT_ERROR_INVALID_ARGUMENT, "a texel bake's glTF names its light map image (prt_transport_write_gltf_texels)");
+  if (!texels && !image.empty())
+    fail(PRT_ERROR_INVALID_ARGUMENT, "the transport is per vertex, not a texel bake: it has no light map image");
+  if (texels && s.mesh_sources.size() == 1 && (ends_with(s.mesh_sources[0], ".gltf") || ends_with(s.mesh_sources[0], ".glb")))
+    return round_trip(t, s, s.mesh_sources[0], s.mesh_asset_roots.empty() ? std::string() : s.mesh_asset_roots[0], light,
+                      light_order, binary, image);
+  if (texels) return texel_gltf(t, s, light, light_order, binary, image);
   const size_t n = s.vertex_count();
   if (t.vertex_count != n)
     fail(PRT_ERROR_INVALID_ARGUMENT, "the transport has " + std::to_string(t.vertex_count) +
@@ -262,32 +385,9 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
     const int v = add_view(m, s.normals.data(), s.normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["NORMAL"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
   }
-  // The albedo as a diffuse material (glTF's default one is metallic): each vertex's own, the
-  // bake's default (prt_transport's albedo, 1 when unset) where it has none. One colour for all:
-  // baseColorFactor; else COLOR_0 (linear, as the glTF spec has it), which multiplies a white
-  // baseColorFactor.
-  float fallback[3];
-  const bool unset = t.albedo[0] == 0 && t.albedo[1] == 0 && t.albedo[2] == 0;
-  for (int c = 0; c < 3; ++c) fallback[c] = unset ? 1.0f : std::clamp(t.albedo[c], 0.0f, 1.0f);
-  auto albedo_of = [&](size_t i) { return s.has_albedo[i] ? &s.albedo[3 * i] : fallback; };
-  bool uniform = true;
-  for (size_t i = 1; i < n && uniform; ++i) uniform = std::memcmp(albedo_of(i), albedo_of(0), 3 * sizeof(float)) == 0;
-  tinygltf::Material material;
-  material.name = "prt diffuse";
-  material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = 1.0;
-  if (uniform) {
-    const float* a = albedo_of(0);
-    material.pbrMetallicRoughness.baseColorFactor = {double(a[0]), double(a[1]), double(a[2]), 1.0};
-  } else {
-    material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
-    std::vector<float> colour(3 * n);
-    for (size_t i = 0; i < n; ++i) std::memcpy(&colour[3 * i], albedo_of(i), 3 * sizeof(float));
-    const int v = add_view(m, colour.data(), colour.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-    p.attributes["COLOR_0"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
-  }
-  m.materials.push_back(material);
-  p.material = 0;
+  std::vector<uint32_t> all(n);
+  for (size_t i = 0; i < n; ++i) all[i] = uint32_t(i);
+  add_material(m, p, t, s, all);
   add_transport(m, p, t, 0, n);
   {
     const std::vector<uint32_t>& idx = s.file_corners;
@@ -317,7 +417,7 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
 }
 
 void write_gltf_file(const std::string& path, const prt_transport& t, const prt_scene& s, const double* light,
-                     int light_order) {
+                     int light_order, const std::string& image) {
   // The target's extension decides: for a temporary of an output set (TARGET.prt-tmp.PID.SEQ,
   // what prt_output_set_stage gives), its target's.
   std::string name = path;
@@ -326,7 +426,7 @@ void write_gltf_file(const std::string& path, const prt_transport& t, const prt_
     name = name.substr(0, name.rfind(".prt-tmp."));
   const bool binary = name.size() >= 4 && (name.compare(name.size() - 4, 4, ".glb") == 0 ||
                                            name.compare(name.size() - 4, 4, ".GLB") == 0);
-  write_file(path, gltf_bytes(t, s, light, light_order, binary));
+  write_file(path, gltf_bytes(t, s, light, light_order, binary, image));
 }
 
 }  // namespace prt
