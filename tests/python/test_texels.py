@@ -156,3 +156,18 @@ def test_texels_under_a_box_are_counted_and_dropped():
     # inside the ring are empty.
     assert (coverage[17:23, 9:15] == 0).all()
     assert (coverage[16:24, 8:16] == 1).sum() == 28
+
+
+def test_a_texel_bake_in_a_gltf_names_its_light_map(tmp_path):
+    """TexelTransport.write_gltf_texels: TEXCOORD_0, a diffuse material, extras.prt.texels."""
+    import json
+    ctx = prt.Context()
+    s = floor(ctx)
+    t = s.bake_texels(8, 8, order=1, type="unshadowed")
+    t.write_gltf_texels(tmp_path / "f.gltf", s, "transport_texels.exr")
+    j = json.loads((tmp_path / "f.gltf").read_text())
+    p = j["meshes"][0]["primitives"][0]
+    assert "TEXCOORD_0" in p["attributes"] and not any(a.startswith("_PRT_T") for a in p["attributes"])
+    assert j["materials"][p["material"]]["pbrMetallicRoughness"]["metallicFactor"] == 0
+    tx = p["extras"]["prt"]["texels"]
+    assert (tx["image"], tx["width"], tx["height"], tx["uv_set"]) == ("transport_texels.exr", 8, 8, 0)

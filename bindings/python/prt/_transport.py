@@ -145,6 +145,22 @@ class Transport:
         with ctx._lock:
             _check(lib.prt_transport_write_gltf(ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)), ctx)
 
+    def write_gltf_texels(self, path, scene, image, light=None):
+        """prt_transport_write_gltf_texels: a texel bake inside a glTF 2.0 asset (docs/formats.md,
+        "glTF output"): the geometry with its UV set, a diffuse material, and extras.prt naming
+        the light map `image` (its URI relative to the asset, e.g. "transport_texels.exr")."""
+        if not _is_scene(scene):
+            raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
+        if light is None:
+            ptr, order, keep = ffi.NULL, 0, None
+        else:
+            keep, order = _light_array(light)
+            ptr = ffi.from_buffer("double[]", keep)
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_write_gltf_texels(ctx._ptr, self._ptr, scene._ptr, ptr, order,
+                                                       str(image).encode(), _path(path)), ctx)
+
     def write_exr(self, path, ctx=None):
         """prt_transport_write_exr: a texel bake as transport_texels.exr (docs/formats.md,
         "Texel transport"), atomically; a per-vertex transport is an Error
