@@ -171,3 +171,23 @@ def test_a_texel_bake_in_a_gltf_names_its_light_map(tmp_path):
     assert j["materials"][p["material"]]["pbrMetallicRoughness"]["metallicFactor"] == 0
     tx = p["extras"]["prt"]["texels"]
     assert (tx["image"], tx["width"], tx["height"], tx["uv_set"]) == ("transport_texels.exr", 8, 8, 0)
+
+
+def test_the_demo_scene_bakes_the_same_bytes_on_one_thread_or_two():
+    """The demo's texel scene (a box standing on the floor: texels moved and dropped; a UV
+    sphere: its seams stitched) at 96 x 96: the same texels, coverage and counts on 1 or 2
+    threads."""
+    mesh = os.path.join(os.path.dirname(__file__), "..", "..", "data", "scenes", "texels", "texels.obj")
+    out = []
+    for threads in (1, 2):
+        ctx = prt.Context(threads=threads)
+        s = prt.Scene(ctx)
+        s.load_mesh(mesh)
+        s.commit()
+        t = s.bake_texels(96, 96, order=2, type="shadowed", samples=32)
+        texels, coverage = t
+        st = t.stats
+        assert st["texels_moved"] > 0 and st["texels_invalid"] > 0 and st["seams"] > 0
+        out.append((np.array(texels).tobytes(), np.array(coverage).tobytes(), st["texels_moved"],
+                    st["texels_invalid"], st["seams"], st["seam_jump_after"]))
+    assert out[0] == out[1]
