@@ -156,7 +156,8 @@ SeamStitch stitch_seams(const prt_scene& s, int uv_set, uint32_t w, uint32_t h, 
   std::vector<double> rr(row, 0.0);
   for (size_t i = 0; i < n; ++i)
     for (size_t q = 0; q < row; ++q) rr[q] += r[i * row + q] * r[i * row + q];
-  for (int it = 0; it < 500; ++it) {
+  const std::vector<double> rr0 = rr;  // until every column's residual is 1e-8 of its first
+  for (int it = 0; it < 200; ++it) {
     apply(p, ap);
     std::vector<double> pap(row, 0.0), alpha(row, 0.0), rr2(row, 0.0);
     for (size_t i = 0; i < n; ++i)
@@ -169,7 +170,7 @@ SeamStitch stitch_seams(const prt_scene& s, int uv_set, uint32_t w, uint32_t h, 
         r[i * row + q] -= alpha[q] * ap[i * row + q];
         rr2[q] += r[i * row + q] * r[i * row + q];
       }
-    for (size_t q = 0; q < row; ++q) done = done && !(rr2[q] > 1e-28 * (1 + rr[q]));
+    for (size_t q = 0; q < row; ++q) done = done && !(rr2[q] > 1e-16 * rr0[q]);
     for (size_t i = 0; i < n; ++i)
       for (size_t q = 0; q < row; ++q) p[i * row + q] = r[i * row + q] + (rr[q] > 0 ? rr2[q] / rr[q] : 0.0) * p[i * row + q];
     rr = rr2;
