@@ -47,8 +47,10 @@ catch_discover_tests(prt_tests
 # exactly what the default run does (no engine in them, or one the default run already checks
 # on the same data): [sh] and [rotate] (SH math on the host, no engine), [render] (the
 # renderers: their bakes are the [bake] tests'), the [oracle]s and the 10^7-sample extreme
-# (the estimators' statistics, engine-independent; 17 s and 13 s here). 230 of 273 cases.
-add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[oracle]~[render]~\"extremes: 10^7*\""
+# (the estimators' statistics, engine-independent; 17 s and 13 s here), and the browser's
+# [.webgl] cases (webgl_page below: a filter of exclusions alone selects hidden cases too).
+# 230 of 273 cases.
+add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[oracle]~[render]~[webgl]~\"extremes: 10^7*\""
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
 
@@ -67,6 +69,13 @@ foreach(isa sse4.2 avx2 avx512)
   add_test(NAME golden_isa_${isa} COMMAND prt_tests "[golden]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${env}")
 endforeach()
+
+# The WebGL page of prt-render --html drawn by a real browser (issue 26): headless chromium
+# (WebGL2 through ANGLE on SwiftShader) against prt-render's PNGs, the test cases tagged [.webgl]
+# in tests/test_render.cpp (hidden: the entries above do not list them). Without chromium they
+# exit 77: skipped (scripts/install-deps.sh test installs it).
+add_test(NAME webgl_page COMMAND prt_tests "[webgl]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(webgl_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
 
 # A C99 compile test of the public header, as a C program linked against the shared library.
 add_executable(header_c99 header_c99.c)
@@ -107,6 +116,12 @@ if(Python3_FOUND)
   # among the folders of lib/. No build needed: it reads the sources.
   add_test(NAME architecture
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_architecture.py ${CMAKE_SOURCE_DIR})
+  # The WebGL page's input in headless chromium over the DevTools pipe: drags, wheel and keys do
+  # what prt-view's do, and land bit for bit on the frames the page's URL opens (skipped, 77,
+  # without chromium).
+  add_test(NAME webgl_interaction
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/webgl/interaction.py $<TARGET_FILE_DIR:prt_cli> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(webgl_interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not dask" ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_bindings PROPERTIES

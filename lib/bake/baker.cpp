@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <thread>
 
@@ -27,11 +29,11 @@ namespace {
 
 // A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
 std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
-
-
-
+std::atomic<bool> g_redraw{false};  // set_passes_redraw_for_tests
 
 }  // namespace
+
+void set_passes_redraw_for_tests(bool on) { g_redraw.store(on, std::memory_order_relaxed); }
 
 void set_hit_budget_for_tests(size_t bytes) {
   g_hit_budget.store(bytes ? bytes : kMaxStoredHitBytes, std::memory_order_relaxed);
@@ -53,38 +55,61 @@ void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y
 
 void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
   const compute::Engine& engine = s_.ctx->engine();
-  std::map<uint32_t, std::vector<uint32_t>> levels;  // samples -> vertices, in vertex order
-  for (const auto& [v, n] : plan) levels[n].push_back(v);
+  // samples to draw -> vertices, in vertex order: when passes add samples, a vertex sampled
+  // before draws only the difference between its new count and the count it has.
+  std::map<uint32_t, std::vector<uint32_t>> levels;
+  for (const auto& [v, n] : plan) levels[n - (adding_ ? samples_[v - base_] : 0)].push_back(v);
   size_t done = 0;
   std::vector<double> y(coeffs_), closed(coeffs_), g(coeffs_), var(coeffs_), est(kReplicates * coeffs_);
   const bool cv = o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
   const bool hemi = hemisphere_sampler(o_.sampler);
   const size_t rows = size_t(rows_per_vertex(o_));
   const BakeOptions& to = split_ ? direct_o_ : o_;  // separate budgets: occlusion rays
+  // Chunks of the levels' vertices in order, as many as kMaxChunkSamples holds (<= 65536): a large
+  // level gets chunk_capacity's, a pass's small levels share theirs (a chunk's threads and engine
+  // calls once for many counts). A vertex's values do not depend on its chunk.
+  std::vector<std::pair<uint32_t, uint32_t>> order;  // (vertex, samples to draw)
+  for (const auto& [n, vertices] : levels) for (uint32_t v : vertices) order.emplace_back(v, n);
   Chunk c;
-  for (const auto& [n, vertices] : levels) {
-    const size_t cap = chunk_capacity(o_, n);
-    for (size_t first = 0; first < vertices.size(); first += cap) {
-      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
-      c.samples = n;
+  for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
+    c.vertex.clear(), c.counts.clear();
+    for (size_t slots = 0; end < order.size() && end - begin < 65536; ++end) {
+      slots += chunk_slots(o_, order[end].second);
+      if (end > begin && slots > kMaxChunkSamples) break;
+      c.vertex.push_back(order[end].first), c.counts.push_back(order[end].second);
+    }
+    {  // the chunk: vertices [begin, end) of the order
+      c.samples = *std::max_element(c.counts.begin(), c.counts.end());
       c.pass = pass;
       trace_chunk(s_, to, c, threads_);
       // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
       const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
       std::vector<double> bsums;
       if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
-      const double w = row_scale(o_, n);
       for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const uint32_t n = c.counts[i];
+        const double w = row_scale(o_, n);
         const size_t v = c.vertex[i];
         if (cv) closed_form(s_, v, o_.order, y, closed);
         if (hemi) {
           // Each replicate's estimate of the summed part, their mean, and its variance.
           for (size_t r = 0; r < rows; ++r)
             for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
+          // Passes that add samples: each replicate's estimate is the weighted mean of its
+          // blocks' (this pass's lattice and the earlier passes').
+          const bool combined = adding_ && wsum_[v - base_] > 0;
+          if (adding_) {
+            const double bw = std::pow(double(n / kReplicates), kBlockWeightAlpha);  // the block's weight
+            double* a = &acc_[(v - base_) * rows * coeffs_];
+            for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += bw * est[j];
+            wsum_[v - base_] += bw;
+            if (combined)
+              for (size_t j = 0; j < rows * coeffs_; ++j) est[j] = a[j] / wsum_[v - base_];
+          }
           for (size_t k = 0; k < coeffs_; ++k) {
             double sum = 0;
-            for (size_t r = 0; r < rows; ++r) sum += sums[(i * rows + r) * coeffs_ + k];
-            const double part = w / double(rows) * sum;
+            for (size_t r = 0; r < rows; ++r) sum += combined ? est[r * coeffs_ + k] : sums[(i * rows + r) * coeffs_ + k];
+            const double part = (combined ? 1.0 : w) / double(rows) * sum;
             g[k] = cv ? closed[k] - part : part;
             var[k] = variance_of_mean(&est[k], coeffs_, rows);
           }
@@ -99,7 +124,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
           for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
         }
         store(v, g.data(), var.data());
-        samples_[v - base_] = n;
+        samples_[v - base_] = (adding_ ? samples_[v - base_] : 0) + n;
         pass_[v - base_] = pass;
         rays_[v - base_] += c.rays[i];
         if (o_.bounces > 0 && !split_) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
@@ -145,12 +170,12 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
       for (size_t c = 0; c < channels_; ++c) sc2 += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
       v = sc2 * double(coeffs_) * one * one / 4;
     }
-    a[i] = v * std::pow(double(samples_[i]), alpha);
+    a[i] = v * std::pow(effective_count(i), alpha);
   }
   const double lo_n = double(o_.min_samples), hi_n = double(o_.samples);
   auto n_of = [&](size_t i, double log_mu) {
     const double n = a[i] > 0 ? std::exp(log_mu + std::log(a[i]) / (1 + alpha)) : lo_n;
-    return std::clamp(n, std::max(lo_n, double(samples_[i])), hi_n);
+    return std::clamp(n, std::max(lo_n, effective_count(i)), hi_n);
   };
   auto variance = [&](double log_mu) {
     double v = 0;
@@ -166,7 +191,13 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   std::vector<uint32_t> n(count_, 0);
   for (size_t i = 0; i < count_; ++i) {
     if (samples_[i] == 0) continue;
-    const double want = n_of(i, hi);
+    double want = n_of(i, hi);
+    // Passes that add samples: the new block that brings the effective count to `want`.
+    if (adding_) {
+      const double have = effective_count(i);
+      const double more = std::pow(want, kBlockWeightAlpha) - std::pow(have, kBlockWeightAlpha);
+      want = want <= have * (1 + 1e-9) ? double(samples_[i]) : samples_[i] + std::pow(more, 1 / kBlockWeightAlpha);
+    }
     const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
     uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
     q = std::min<uint64_t>(q, o_.samples);
@@ -184,7 +215,7 @@ void Baker::begin_bounces() {
   if (!split_) dvar_ = var_;
   for (size_t i = 0; i < count_; ++i)
     if (samples_[i] > 0)
-      levels_[{split_ ? bounce_n_ : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
+      levels_[{split_ ? bounce_ns_[i] : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
   // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
   uint64_t hits_total = 0;
   for (uint32_t h : hit_count_) hits_total += h;
@@ -233,20 +264,24 @@ void Baker::begin_bounces() {
 void Baker::series(bool pilot) {
   const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
   if (split_) bacc_.assign(count_ * rows * row, 0.0);
-  double last_change = 0;  // the relative RMS of the previous bounce's contribution
+  // The relative RMS of the previous two bounces' contributions.
+  double last_change = 0, change_before = 0;
   for (int b = 1; b <= o_.bounces; ++b) {
     const double change = bounce(src_.data(), b);  // src_ is every vertex's: the Baker covers the scene
     bounces_done_ = b;
-    // The series' tail, extrapolated geometrically from the last two bounces: with r =
-    // c_b / c_(b-1) < 1, the bounces after b add about c_b r / (1 - r) (relative RMS).
+    // The series' tail, extrapolated geometrically: with the ratio r < 1 per bounce, the bounces
+    // after b add about c_b r / (1 - r) (relative RMS). r is taken over the last two bounces,
+    // r = sqrt(c_b / c_(b-2)), from the third on: two surfaces that light each other alternately
+    // (a part seen only from another) make c_b / c_(b-1) swing about r, and one step's ratio
+    // above 1 would call a converging series divergent.
     double total = 0, var = 0;
     for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], var += double(var_[j]);
     const double c_b = total > 0 ? std::sqrt(change / total) : 0.0;
     if (b >= 2 && last_change > 0) {
-      const double r = c_b / last_change;
+      const double r = b >= 3 && change_before > 0 ? std::sqrt(c_b / change_before) : c_b / last_change;
       bounce_tail_ = r < 1 ? c_b * r / (1 - r) : INFINITY;
     }
-    last_change = c_b;
+    change_before = last_change, last_change = c_b;
     if (c_b == 0) {
       bounce_tail_ = 0;  // nothing more to carry
       if (o_.auto_bounces) break;
@@ -372,29 +407,6 @@ double Baker::bounce(const float* prev, int b) {
   return change;
 }
 
-void Baker::bounces() {
-  if (!split_) {
-    begin_bounces();
-  } else {
-    // At most one more bounce-hit pass, at the N_b the pilot chose, from another stream.
-    if (bounce_final_n_ != bounce_n_) trace_bounce_hits(bounce_final_n_, kBouncePass + 1);
-    dvar_ = var_;
-  }
-  if (!gathering_) {
-    bounce_tail_ = 0;
-    return;
-  }
-  series(false);
-  if (split_) {
-    // The bounces' variance, independent of the direct term's (their rays are others).
-    const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
-    for (size_t i = 0; i < count_; ++i)
-      for (size_t j = 0; j < row; ++j)
-        var_[i * row + j] += float(variance_of_mean(&bacc_[i * rows * row + j], row, rows));
-    std::vector<double>().swap(bacc_);
-  }
-}
-
 void Baker::run() {
   const auto t0 = Clock::now();
   const double bounce_before = bounce_seconds_;
@@ -418,6 +430,12 @@ void Baker::run() {
     }
   }
   keep_hits_ = o_.bounces > 0 && !split_;
+  // Passes add samples in a target-error bake of a hemisphere sampler whose direct term is occlusion
+  // rays (not the single set: it keeps a pass's first hits and redraws), while the sums fit.
+  adding_ = adaptive && hemisphere_sampler(o_.sampler) && (o_.bounces == 0 || split_) &&
+            !g_redraw.load(std::memory_order_relaxed) &&
+            count_ * (kReplicates * coeffs_ + 1) * sizeof(double) <= kMaxPassSumBytes;
+  if (adding_) acc_.assign(count_ * kReplicates * coeffs_, 0.0), wsum_.assign(count_, 0.0);
   if (o_.bounces > 0) hit_count_.assign(count_, 0);
   if (keep_hits_) spans_.resize(count_), hit_bytes_ = count_ * sizeof(HitSpan);
   const double direct_share = 1.0 / (1.0 + o_.bounces);
@@ -433,31 +451,34 @@ void Baker::run() {
     constexpr int kMaxPasses = 6;
     while (passes_ < kMaxPasses && estimated_error() > direct_target()) {
       const std::vector<uint32_t> n = allocate(alpha);
-      // The pass after the pilot samples every vertex again, from an independent stream: the
-      // pilot only chooses the counts, so the estimates (and their error) do not depend on the
-      // choice they made. Later passes sample again the vertices whose count grew.
+      // The vertices whose count grew draw their new samples, a block from this pass's stream
+      // added to their earlier ones (adding_, docs/accuracy.md: the pilot's block stays). When
+      // the passes redraw, the pass after the pilot samples every vertex again from an
+      // independent stream and later passes the vertices whose count grew.
       std::vector<std::pair<uint32_t, uint32_t>> more;
       std::vector<double> before;
       std::vector<uint32_t> n_before;
+      std::vector<double> eff_before;  // the effective counts (effective_count())
       for (size_t i = 0; i < count_; ++i)
-        if (samples_[i] > 0 && (passes_ == 1 || n[i] > samples_[i])) {
+        if (samples_[i] > 0 && ((passes_ == 1 && !adding_) || n[i] > samples_[i])) {
           more.emplace_back(uint32_t(base_ + i), n[i]);
           before.push_back(vertex_variance(i));
           n_before.push_back(samples_[i]);
+          eff_before.push_back(effective_count(i));
         }
       if (more.empty()) break;  // every vertex at the cap
       const double f0 = 1.0 - std::pow(0.5, passes_), f1 = 1.0 - std::pow(0.5, passes_ + 1);
       sample(more, uint32_t(passes_), f0 * direct_share, f1 * direct_share);
       ++passes_;
       // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices
-      // sampled again (with more samples).
+      // sampled again (with more samples), n the effective counts.
       double after = 0;
       std::vector<size_t> grew;
       for (size_t j = 0; j < more.size(); ++j)
         if (more[j].second > n_before[j]) grew.push_back(j), after += vertex_variance(more[j].first - base_);
       auto predicted = [&](double a) {
         double p = 0;
-        for (size_t j : grew) p += before[j] * std::pow(double(n_before[j]) / more[j].second, a);
+        for (size_t j : grew) p += before[j] * std::pow(eff_before[j] / effective_count(more[j].first - base_), a);
         return p;
       };
       double lo = 0.5, hi = 2.5;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include "bake/bake.hpp"
 #include "bake/options.hpp"
+#include "bake/sampler.hpp"
 #include "bake/samples.hpp"
 #include "compute/engine.hpp"
 #include "context/context.hpp"
@@ -37,6 +39,14 @@ size_t hit_budget();
 // the split, so the bytes, must not depend on the machine.
 constexpr uint32_t kBouncePass = 64;
 constexpr double kBounceSampleCost = 2.0;
+// The bounces' variance against N_b, var ~ N_b^-alpha, from the pilot to the first pass (the
+// direct passes' first rate); later passes fit it. At most kMaxBouncePasses bounce-hit passes
+// after the pilot.
+constexpr double kBounceAlpha = 1.6;
+constexpr int kMaxBouncePasses = 3;
+// Passes that add samples: a block of m lattice points per replicate weighs m^1.5, the inverse of
+// its variance (the lattices' var ~ m^-1.5, docs/accuracy.md), a constant so the bytes are fixed.
+constexpr double kBlockWeightAlpha = 1.5;
 
 // The unbiased variance of the mean of R values x[0], x[stride], ...: sum (x - mean)^2 / (R ).
 inline double variance_of_mean(const double* x, size_t stride, size_t r) {
@@ -154,11 +164,17 @@ class Baker {
     for (size_t j = 0; j < channels_ * coeffs_; ++j) v += double(var_[i * channels_ * coeffs_ + j]);
     return v;
   }
+  // The samples of one lattice with vertex i's variance: its count, or when passes add samples
+  // the count whose lattice weighs as much as its blocks (kReplicates (sum m_j^1.5)^(1/1.5)).
+  double effective_count(size_t i) const {
+    return adding_ && wsum_[i] > 0 ? kReplicates * std::pow(wsum_[i], 1 / kBlockWeightAlpha) : double(samples_[i]);
+  }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;
-  // Separate budgets: the bounce hits of the sampled vertices, n cosine directions each from
-  // stream `pass` (kept as the direct pass keeps its own otherwise), then begin_bounces().
-  void trace_bounce_hits(uint32_t n, uint32_t pass);
+  // Separate budgets: the bounce hits of the sampled vertices, n[i] cosine directions for vertex
+  // base + i from stream `pass` (kept as the direct pass keeps its own otherwise), then
+  // begin_bounces().
+  void trace_bounce_hits(const std::vector<uint32_t>& n, uint32_t pass);
   // The pilot of the bounces (min_samples directions) from the pilot's direct term: their
   // variance and sum choose N_b and the direct term's share of the target (direct_target_).
   void bounce_pilot();
@@ -169,6 +185,12 @@ class Baker {
   // each vertex's replicate sums over the bounces (bacc_): their covariance included.
   double bounce_variance() const;
   std::vector<uint32_t> allocate(double alpha) const;
+  // Separate budgets: each vertex's N_b for the bounces' variance share, from their variances v
+  // at n directions and the rate alpha (at least n, at most the cap, within the kept hits' budget).
+  std::vector<uint32_t> allocate_bounces(const std::vector<double>& v, const std::vector<uint32_t>& n,
+                                         double alpha) const;
+  // Separate budgets: each vertex's variance of the bounces' sum so far (bacc_).
+  std::vector<double> vertex_bounce_variances() const;
 
   prt_scene& s_;
   const BakeOptions& o_;
@@ -226,9 +248,20 @@ class Baker {
   BakeOptions direct_o_, bounce_o_;  // separate budgets: the direct rays' and the bounce rays' options
   bool direct_target_set_ = false;
   double direct_target_ = 0;
-  uint32_t bounce_n_ = 0, bounce_pass_ = 0;  // separate budgets: the kept hits' directions and stream
-  uint32_t bounce_final_n_ = 0;              // separate budgets: N_b, the pilot's choice
+  // Separate budgets: the kept hits' directions per vertex and stream; N_b, the pilot's choice;
+  // the bounces' share of the variance budget.
+  std::vector<uint32_t> bounce_ns_, bounce_final_ns_;
+  uint32_t bounce_pass_ = 0;
+  double bounce_share_ = 0;
+  int bounce_passes_ = 0;                    // separate budgets: bounce-hit passes after the pilot
   std::vector<double> bacc_;  // separate budgets: [vertex - base][replicate][row] sums over the bounces
+  // Passes that add samples (run(): a target-error bake of a hemisphere sampler whose direct
+  // term is occlusion rays): a pass draws, per replicate, a lattice of the vertex's new samples
+  // from its own stream, and each replicate's estimate is the mean of its blocks' weighted by
+  // (points per replicate)^kBlockWeightAlpha. acc_: the weighted sums [vertex - base][replicate][k]
+  // of the blocks' estimates; wsum_: the weights' sum per vertex.
+  bool adding_ = false;
+  std::vector<double> acc_, wsum_;
   std::vector<float> dvar_;   // var_ of the direct term alone
   double direct_seconds_ = 0, bounce_seconds_ = 0;
 };

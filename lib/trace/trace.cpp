@@ -11,6 +11,8 @@
 
 #include "core/error.hpp"
 #include "trace/embree.hpp"
+#include "trace/origin.hpp"
+#include "trace/scene_impl.hpp"
 
 namespace prt::trace {
 
@@ -84,9 +86,11 @@ void Device::check(const char* call) {
 
 RTCDevice embree_device(const Device& device) { return device.impl().device; }
 
+
 struct Stream::Impl {
   std::vector<RTCRay> rays;
   std::vector<RTCRayHit> hits;
+  OnFaces on;  // faces_at's
 };
 
 Stream::Stream() : impl_(std::make_unique<Impl>()) {}
@@ -98,42 +102,6 @@ std::atomic<bool> g_fail_next_build{false};
 
 void fail_next_build_for_tests(bool fail) { g_fail_next_build.store(fail); }
 
-struct Scene::Impl {
-  RTCScene scene = nullptr;
-  std::vector<size_t> mesh_first_triangle;
-  // Per geometry, its vertex and index buffers (owned by the geometry, which the scene keeps):
-  // closest() recomputes every hit's barycentrics from them.
-  std::vector<const float*> vertices;
-  std::vector<const uint32_t*> indices;
-  std::vector<uint32_t> mesh_first_vertex;  // global index of each geometry's vertex 0
-  size_t vertex_end = 0;                     // one past the last geometry's last vertex
-  // Where a hit lies on an edge or a vertex, which triangle Embree reports is a tie its
-  // traversal breaks, differently per ISA; closest() gives such a hit to one canonical
-  // triangle instead (edge_snap). What it needs, made on the first closest():
-  //   position[v]: an id per distinct position (vertices at the same point, such as the two
-  //     sides of a UV seam or of a mirrored mesh, share it);
-  //   incident[incident_first[p] ..]: the traced triangles touching position p, ascending.
-  std::once_flag adjacency_once;
-  std::vector<uint32_t> position, incident_first, incident;
-  double snap = 0;  // the distance within which a hit point is on an edge or a vertex
-  void build_adjacency();
-  size_t geometry_of(uint32_t triangle) const {
-    return size_t(std::upper_bound(mesh_first_triangle.begin(), mesh_first_triangle.end(), size_t(triangle)) -
-                  mesh_first_triangle.begin()) - 1;
-  }
-  // The global vertex indices of a global triangle, and the vertex buffer they index locally.
-  void corners(uint32_t triangle, uint32_t global[3], const float* p[3]) const {
-    const size_t g = geometry_of(triangle);
-    const uint32_t* tri = indices[g] + 3 * (size_t(triangle) - mesh_first_triangle[g]);
-    for (int k = 0; k < 3; ++k) {
-      global[k] = mesh_first_vertex[g] + tri[k];
-      p[k] = vertices[g] + 3 * size_t(tri[k]);
-    }
-  }
-  ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-  }
-};
 
 Scene::Scene(Device& device, const std::vector<float>& positions, const std::vector<uint32_t>& triangles,
              const std::vector<size_t>& mesh_first_triangle, const std::vector<uint32_t>& mesh_first_vertex)
@@ -151,7 +119,8 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
   impl_->snap = 1e-5 * extent;
   impl_->scene = rtcNewScene(dev);
   device.check("rtcNewScene");
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  // The context filter (reject_on_faces) of the calls whose origin lies on faces.
+  rtcSetSceneFlags(impl_->scene, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   for (size_t m = 0; m < mesh_first_vertex.size(); ++m) {
     const size_t t0 = mesh_first_triangle[m], t1 = mesh_first_triangle[m + 1];
@@ -307,23 +276,12 @@ double edge_parameter(const RTCRay& r, const float* a, const float* b) {
   return s < 1.0 ? s : 1.0;
 }
 
-}  // namespace
-
-// Embree's closest hit on `triangle`, as prt's hit. Inside the triangle, prt's barycentrics of
-// the point. Within `snap` of one of its vertices or edges, the hit goes to the canonical
-// triangle of that vertex or edge (the lowest-numbered traced triangle touching its
-// position(s): the two sides of a seam or a mirror plane, the faces of a crease, a fan), with
-// weights that depend on the ray and the edge alone: so when Embree's ISAs break the tie
-// differently (docs/reliability.md: 8.6% of the Cornell box's hits from its corner vertices,
-// 40 of Mary's 256,529), the bytes do not follow.
-void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
-  const RTCRay& r = *static_cast<const RTCRay*>(ray);
-  Impl& im = *impl_;
-  uint32_t gv[3];
-  const float* p[3];
-  im.corners(triangle, gv, p);
-  double u, v;
-  plane_barycentrics(r, p, u, v);
+// The hit at barycentrics (u, v) of `triangle` (corners gv, positions p) as prt's Hit: snapped to
+// the canonical triangle of a vertex or an edge it is within `snap` of (Scene::resolve), the
+// edge's weights from edge_parameter(a, b), else (u, v) clamped into the triangle.
+template <typename EdgeParameter>
+void snap_hit(Scene::Impl& im, uint32_t triangle, const uint32_t gv[3], const float* const p[3], double u, double v,
+              EdgeParameter&& edge_parameter, Hit& out) {
   if (im.snap > 0) {
     std::call_once(im.adjacency_once, [&im] { im.build_adjacency(); });
     double x[3];
@@ -372,7 +330,7 @@ void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
         }
         if (*i < *j) ++i; else ++j;
       }
-      const double s = edge_parameter(r, p[ka], p[kb]);
+      const double s = edge_parameter(p[ka], p[kb]);
       uint32_t cv[3];
       const float* cp[3];
       im.corners(c, cv, cp);
@@ -401,13 +359,45 @@ void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
   out.v = float(v);
 }
 
+}  // namespace
+
+// Embree's closest hit on `triangle`, as prt's hit. Inside the triangle, prt's barycentrics of
+// the point. Within `snap` of one of its vertices or edges, the hit goes to the canonical
+// triangle of that vertex or edge (the lowest-numbered traced triangle touching its
+// position(s): the two sides of a seam or a mirror plane, the faces of a crease, a fan), with
+// weights that depend on the ray and the edge alone: so when Embree's ISAs break the tie
+// differently (docs/reliability.md: 8.6% of the Cornell box's hits from its corner vertices,
+// 40 of Mary's 256,529), the bytes do not follow.
+void Scene::resolve(const void* ray, uint32_t triangle, Hit& out) const {
+  const RTCRay& r = *static_cast<const RTCRay*>(ray);
+  uint32_t gv[3];
+  const float* p[3];
+  impl_->corners(triangle, gv, p);
+  double u, v;
+  plane_barycentrics(r, p, u, v);
+  snap_hit(*impl_, triangle, gv, p, u, v, [&r](const float* a, const float* b) { return edge_parameter(r, a, b); }, out);
+}
+
 namespace {
 
-RTCIntersectContext incoherent() {
-  RTCIntersectContext ictx;
-  rtcInitIntersectContext(&ictx);
-  ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  return ictx;
+// A ray blocked at its origin (origin.hpp): its hit at the crossing on face `face` of `on`,
+// snapped as resolve() snaps (on an edge, the weights of the crossing's projection on it).
+void origin_hit(Scene::Impl& im, const OnFaces& on, size_t face, const double y[3], Hit& out) {
+  const size_t k = face;
+  uint32_t gv[3];
+  const float* p[3];
+  im.corners(on.triangles[k], gv, p);
+  double u, v;
+  face_barycentrics(on.faces[k], y, u, v);
+  // On an edge, the weights of the crossing's projection on it.
+  auto along = [&y](const float* a, const float* b) {
+    const double e[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    const double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    double s = ee > 0 ? ((y[0] - a[0]) * e[0] + (y[1] - a[1]) * e[1] + (y[2] - a[2]) * e[2]) / ee : 0.0;
+    if (!(s > 0.0)) s = 0.0;
+    return s < 1.0 ? s : 1.0;
+  };
+  snap_hit(im, on.triangles[k], gv, p, u, v, along, out);
 }
 
 }  // namespace
@@ -418,9 +408,18 @@ void Scene::occluded(const Origin& o, const float* x, const float* y, const floa
   std::vector<RTCRay>& rays = stream.impl().rays;
   rays.resize(count);
   make_rays(o, x, y, z, which, count, [&](size_t i) -> RTCRay& { return rays[i]; });
-  RTCIntersectContext ictx = incoherent();
-  rtcOccluded1M(impl_->scene, &ictx, rays.data(), unsigned(count), sizeof(RTCRay));
-  for (size_t i = 0; i < count; ++i) blocked[i] = rays[i].tfar < 0.0f ? 1 : 0;  // tfar = -inf on a hit
+  const float org[3] = {rays[0].org_x, rays[0].org_y, rays[0].org_z};
+  const OnFaces& on = stream.impl().on;
+  faces_at(*impl_, org, o.offset, stream.impl().on);
+  FilterContext fc = incoherent(*impl_, on);
+  rtcOccluded1M(impl_->scene, &fc.ictx, rays.data(), unsigned(count), sizeof(RTCRay));
+  for (size_t i = 0; i < count; ++i) {
+    blocked[i] = rays[i].tfar < 0.0f ? 1 : 0;  // tfar = -inf on a hit
+    size_t face = 0;
+    double crossing[3];
+    if (!on.triangles.empty() && blocked_at_origin(on, rays[i].dir_x, rays[i].dir_y, rays[i].dir_z, &face, crossing))
+      blocked[i] = 1;
+  }
 }
 
 void Scene::closest(const Origin& o, const float* x, const float* y, const float* z, const uint32_t* which,
@@ -429,12 +428,15 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
   std::vector<RTCRayHit>& rh = stream.impl().hits;
   rh.resize(count);
   make_rays(o, x, y, z, which, count, [&](size_t i) -> RTCRay& { return rh[i].ray; });
+  const float org[3] = {rh[0].ray.org_x, rh[0].ray.org_y, rh[0].ray.org_z};
+  const OnFaces& on = stream.impl().on;
+  faces_at(*impl_, org, o.offset, stream.impl().on);
   for (size_t i = 0; i < count; ++i) {
     rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   }
-  RTCIntersectContext ictx = incoherent();
-  rtcIntersect1M(impl_->scene, &ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
+  FilterContext fc = incoherent(*impl_, on);
+  rtcIntersect1M(impl_->scene, &fc.ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
   // resolve() waits on memory, not arithmetic: the hit triangle's corner indices and then their
   // positions are random in the mesh (Embree's leaves hold their own copy). So they are fetched
   // ahead: the indices kAhead hits on, the positions kAhead / 2 on (their indices by then in
@@ -453,6 +455,12 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
       const size_t g = rh[i + kAhead / 2].hit.geomID;
       const uint32_t* tri = im.indices[g] + 3 * size_t(rh[i + kAhead / 2].hit.primID);
       for (int k = 0; k < 3; ++k) __builtin_prefetch(im.vertices[g] + 3 * size_t(tri[k]));
+    }
+    size_t face = 0;
+    double crossing[3];
+    if (!on.triangles.empty() && blocked_at_origin(on, rh[i].ray.dir_x, rh[i].ray.dir_y, rh[i].ray.dir_z, &face, crossing)) {
+      origin_hit(*impl_, on, face, crossing, hits[i]);
+      continue;
     }
     if (!hit(i)) {
       hits[i] = Hit{kMissed, 0.0f, 0.0f};

@@ -229,8 +229,10 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
 def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounces=None, chunk_vertices=None,
          progress=True, device=None, **options):
     """Bakes `meshes` (a path, or paths every worker can read, in the order prt_scene_load_mesh
-    would add them) on the Dask cluster of `client`; returns a prt.Transport equal byte for byte
-    to Scene.bake of the same scene and settings (options: Scene.bake's sampler, estimator,
+    would add them) on the Dask cluster of `client`; returns a prt.Transport whose data,
+    std_error and .prtt file are Scene.bake's bytes for the same scene and settings, and whose
+    stats are equal too but for the timings and bounce_tail, direct_error and bounce_error
+    (None: sums over every vertex inside one bake; docs/distributed.md, "What is equal") (options: Scene.bake's sampler, estimator,
     seed, albedo, units, precision, ray_offset, target_error, min_samples). target_error is met
     per chunk (prt.h, "Sharded bakes"): the rows then depend on chunk_vertices. bounces "auto" is
     refused. chunk_vertices: vertices per task (default DEFAULT_CHUNK_VERTICES). progress: True
@@ -238,7 +240,16 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
     device: the workers' prt device (None: their PRT_DEVICE, else the first CPU device). env
     (optional): an environment projected on the client at `order` into result.light.
     result.distributed says what the bake did: chunks, rounds (seconds, the worker of each
-    chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds."""
+    chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds.
+
+    >>> from dask.distributed import Client, LocalCluster
+    >>> client = Client(LocalCluster(n_workers=1, threads_per_worker=1, processes=False))
+    >>> t = prt.distributed.bake(client, "tests/data/meshes/teapot_1k.obj", samples=16, progress=False)
+    >>> s = prt.Scene(ctx); _ = s.load_mesh("tests/data/meshes/teapot_1k.obj")
+    >>> t.data.tobytes() == s.commit().bake(samples=16).data.tobytes()     # the local bake's rows
+    True
+    >>> client.close()
+    """
     if bounces is not None and isinstance(bounces, str) and bounces == "auto":
         raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
                          "every vertex after each bounce; give a number of bounces")
