@@ -196,7 +196,14 @@ class Transport:
     def write_gltf_texels(self, path, scene, image, light=None):
         """prt_transport_write_gltf_texels: a texel bake inside a glTF 2.0 asset (docs/formats.md,
         "glTF output"): the geometry with its UV set, a diffuse material, and extras.prt naming
-        the light map `image` (its URI relative to the asset, e.g. "transport_texels.exr")."""
+        the light map `image` (its URI relative to the asset, e.g. "transport_texels.exr").
+
+        >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj")
+        >>> t = s.commit().bake_texels(16, 16, samples=8)
+        >>> t.write_gltf_texels(os.path.join(tmp, "texels.gltf"), s, "transport_texels.exr")
+        >>> import json; json.load(open(os.path.join(tmp, "texels.gltf")))["meshes"][0]["primitives"][0]["extras"]["prt"]["texels"]["image"]
+        'transport_texels.exr'
+        """
         if not _is_scene(scene):
             raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
         if light is None:
