@@ -6,14 +6,22 @@
 #include <ImfIntAttribute.h>
 #include <ImfStringAttribute.h>
 
+#include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
 #include <cstring>
 #include <memory>
+#include <thread>
+#include <unistd.h>
+
+#include <stb_image_write.h>
+#include <fstream>
 
 #include "bake/texels.hpp"
+#include "io/texel_exr.hpp"
+#include "transport/transport.hpp"
 #include "context/context.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
@@ -279,14 +287,289 @@ TEST_CASE("No seam across a UV chart border beyond the Monte Carlo error", "[tex
                     double(t.info.std_error[b * 9 + k]) * t.info.std_error[b * 9 + k]);
     }
   }
-  // The two sides differ by their sampling error only (ratio ~1; 16 x 9 values, 4 replicates:
-  // within 0.4..2.2 without a seam; a seam of one texel's gradient would be many times that).
+  // Baked at the same points, the two sides' texels are independent estimates of the same
+  // values (their squared differences would average their summed variances: ratio ~1); the
+  // seam's stitch (stitch_seams) then makes them agree, far inside their sampling error.
   const double r = error_ratio(d2, var);
   CAPTURE(r);
-  CHECK(r > 0.3);
-  CHECK(r < 2.2);
+  CHECK(r < 0.05);
   // Between the charts, nothing: texels of neither chart are empty without a gutter.
   for (int y = 0; y < n; ++y) CHECK(t.info.coverage[size_t(y) * W + size_t(seam + 2)] == 0.0f);
+  prt_scene_destroy(s);
+}
+
+namespace {
+
+// A plane of texels: texel coordinates (X, Y) of a 32 x 32 atlas (centres at i + 0.5) to the
+// world, and the plane's normal.
+struct TexelPlane {
+  double o[3], dx[3], dy[3], n[3];
+  std::array<double, 3> at(double X, double Y) const {
+    return {o[0] + X * dx[0] + Y * dy[0], o[1] + X * dx[1] + Y * dy[1], o[2] + X * dx[2] + Y * dy[2]};
+  }
+};
+
+// Texels beside contact lines against the surface there: at each texel point (X, Y) (just
+// outside an occluder's side), the bilinear sample of T0 over the atlas (as an engine filters
+// it: plain bilinear, the gutter's texels included) is no darker than a per-vertex bake of the
+// same point, beyond 4 standard errors of their difference (each value's own replicate error;
+// the filtered one's error from its four texels' with the bilinear weights). The surface gets
+// darker towards the contact, and the texels are beside it, so the filtered value is, if
+// anything, brighter; a fully occluded texel under the occluder (the defect) halves it.
+void check_contact(prt_context* ctx, const prt_bake_desc& d, const Texels& t, const TexelPlane& pl,
+                   const std::vector<prt_mesh_desc>& occluders, const std::vector<std::array<double, 2>>& points) {
+  const int W = 32;
+  // The reference: a tiny triangle at each point (its first vertex there), with the occluders.
+  Builder ref;
+  for (const auto& q : points) {
+    const auto p = pl.at(q[0], q[1]);
+    const uint32_t a = ref.vertex(p[0], p[1], p[2], pl.n[0], pl.n[1], pl.n[2]);
+    const uint32_t b = ref.vertex(p[0] + 1e-5 * pl.dx[0] / std::abs(pl.dx[0] + pl.dx[1] + pl.dx[2]), p[1] + 1e-5 * pl.dx[1] / std::abs(pl.dx[0] + pl.dx[1] + pl.dx[2]),
+                                  p[2] + 1e-5 * pl.dx[2] / std::abs(pl.dx[0] + pl.dx[1] + pl.dx[2]), pl.n[0], pl.n[1], pl.n[2]);
+    const uint32_t c = ref.vertex(p[0] + 1e-5 * pl.dy[0] / std::abs(pl.dy[0] + pl.dy[1] + pl.dy[2]), p[1] + 1e-5 * pl.dy[1] / std::abs(pl.dy[0] + pl.dy[1] + pl.dy[2]),
+                                  p[2] + 1e-5 * pl.dy[2] / std::abs(pl.dy[0] + pl.dy[1] + pl.dy[2]), pl.n[0], pl.n[1], pl.n[2]);
+    ref.tri(a, b, c);
+  }
+  std::vector<prt_mesh_desc> meshes = occluders;
+  meshes.push_back(ref.desc());
+  prt_scene* rs = scene_with(ctx, meshes);
+  prt_transport* v = nullptr;
+  REQUIRE(prt_bake(rs, &d, &v) == PRT_OK);
+  prt_transport_info vi = {sizeof vi};
+  REQUIRE(prt_transport_get(v, &vi) == PRT_OK);
+  REQUIRE(vi.channels == 1);
+  REQUIRE(t.info.channels == 1);
+  size_t first = 0;  // the reference vertices come after the occluders'
+  for (size_t m = 0; m + 1 < meshes.size(); ++m) first += meshes[m].vertex_count;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const double X = points[k][0] - 0.5, Y = points[k][1] - 0.5;
+    const int i0 = int(std::floor(X)), j0 = int(std::floor(Y));
+    const double fx = X - i0, fy = Y - j0;
+    double f = 0, fvar = 0;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        const int i = std::clamp(i0 + di, 0, W - 1), j = std::clamp(j0 + dj, 0, W - 1);
+        const double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy);
+        const size_t at = size_t(j) * W + size_t(i);
+        f += w * t.info.data[at * 9];
+        fvar += w * w * double(t.info.std_error[at * 9]) * t.info.std_error[at * 9];
+      }
+    const size_t r = (first + 3 * k) * 9;
+    const double ref_v = vi.data[r], se = std::sqrt(fvar + double(vi.std_error[r]) * vi.std_error[r]);
+    CAPTURE(points[k][0], points[k][1], f, ref_v, se);
+    REQUIRE(ref_v > 0.05);  // a lit point: the check has something to lose
+    CHECK(f > ref_v - 4 * se);
+  }
+  prt_transport_destroy(v);
+  prt_scene_destroy(rs);
+}
+
+}  // namespace
+
+TEST_CASE("Texels inside or behind geometry move out or go to the gutter: no dark line at contacts", "[texels]") {
+  Context ctx;
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 256, d.sampler = PRT_SAMPLER_HEMISPHERE;
+  const int W = 32;
+  const double T = 1.0 / W;  // a texel
+  // The floor [0, 1]^2 at z = 0, UV = (x, y): texel X = 32 x, Y = 32 (1 - y).
+  UvMesh floor = floor_quad(1, 1, [](float x, float y) { return std::array<float, 2>{x, y}; });
+  const TexelPlane floor_plane{{0, 1, 0}, {T, 0, 0}, {0, -T, 0}, {0, 0, 1}};
+  auto stats_of = [](const Texels& t) {
+    prt_bake_stats st = {sizeof st};
+    REQUIRE(prt_transport_stats(t.t.get(), &st) == PRT_OK);
+    return st;
+  };
+  SECTION("a box standing on a floor") {
+    // Its sides at X = 8.3 and 15.6, Y = 16.4 and 23.7: centres 8.5 .. 15.5 each way are
+    // under it (8 x 8); the ring of them within half a texel of a side (0.2 or 0.1) moves out,
+    // the 6 x 6 inside are dropped.
+    const double lo[3] = {8.3 * T, 1 - 23.7 * T, 0}, hi[3] = {15.6 * T, 1 - 16.4 * T, 0.25};
+    Builder b = box(lo, hi);
+    prt_scene* s = scene_with(ctx, {floor.desc(), b.desc()});
+    Texels bare = bake_texels(ctx, s, d, W, W, PRT_GUTTER_NONE);
+    const prt_bake_stats st = stats_of(bare);
+    CHECK(st.texels_moved == 28);
+    CHECK(st.texels_invalid == 36);
+    CHECK(st.vertices == size_t(W * W - 36));
+    for (int j = 16; j < 24; ++j)
+      for (int i = 8; i < 16; ++i) {
+        const bool ring = i == 8 || i == 15 || j == 16 || j == 23;
+        CHECK(bare.info.coverage[size_t(j) * W + size_t(i)] == (ring ? 1.0f : 0.0f));
+      }
+    Texels t = bake_texels(ctx, s, d, W, W, 4);
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 0; k < 8; ++k) {
+      edge.push_back({8.3 - 0.02, 16.5 + k}), edge.push_back({15.6 + 0.02, 16.5 + k});
+      edge.push_back({8.5 + k, 16.4 - 0.02}), edge.push_back({8.5 + k, 23.7 + 0.02});
+    }
+    check_contact(ctx, d, t, floor_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
+  SECTION("a wall through a plane") {
+    // A closed wall from below the plane to above it, X 12.2 .. 14.7, past the plane in y:
+    // columns 12 and 14 of every row move out (0.3 and 0.2 from a side), column 13 is dropped.
+    const double lo[3] = {12.2 * T, -0.1, -0.2}, hi[3] = {14.7 * T, 1.1, 0.5};
+    Builder b = box(lo, hi);
+    prt_scene* s = scene_with(ctx, {floor.desc(), b.desc()});
+    Texels t = bake_texels(ctx, s, d, W, W, 4);
+    const prt_bake_stats st = stats_of(t);
+    CHECK(st.texels_moved == 64);
+    CHECK(st.texels_invalid == 32);
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 4; k < 28; k += 3) edge.push_back({12.2 - 0.02, 0.5 + k}), edge.push_back({14.7 + 0.02, 0.5 + k});
+    check_contact(ctx, d, t, floor_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
+  SECTION("a thin shelf against a wall") {
+    // The wall: x in [0, 1], z in [0, 1] at y = 0, facing -y, UV = (x, z). The shelf, a third
+    // of a texel thick (rows Y 15.35 .. 15.7), X 6.4 .. 25.6, into the wall by 0.02: the 20
+    // texels of row 15 it covers move out (above or below it, or past its ends), none dropped.
+    UvMesh wall;
+    const double o[3] = {0, 0, 0}, u[3] = {1, 0, 0}, v[3] = {0, 0, 1}, n[3] = {0, -1, 0};
+    wall.b.quad(o, u, v, n);
+    for (size_t i = 0; i < wall.b.p.size() / 3; ++i) wall.uv.insert(wall.uv.end(), {wall.b.p[3 * i], wall.b.p[3 * i + 2]});
+    const double lo[3] = {6.4 * T, -0.3, 1 - 15.7 * T}, hi[3] = {25.6 * T, 0.02, 1 - 15.35 * T};
+    Builder b = box(lo, hi);
+    prt_scene* s = scene_with(ctx, {wall.desc(), b.desc()});
+    Texels t = bake_texels(ctx, s, d, W, W, 4);
+    const prt_bake_stats st = stats_of(t);
+    CHECK(st.texels_moved == 20);
+    CHECK(st.texels_invalid == 0);
+    const TexelPlane wall_plane{{0, 0, 1}, {T, 0, 0}, {0, 0, -T}, {0, -1, 0}};
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 7; k < 25; k += 2) edge.push_back({0.5 + k, 15.35 - 0.02}), edge.push_back({0.5 + k, 15.7 + 0.02});
+    check_contact(ctx, d, t, wall_plane, {b.desc()}, edge);
+    prt_scene_destroy(s);
+  }
+}
+
+TEST_CASE("A glTF baseColorTexture is sampled at each texel's point: a checker on a plane in closed form",
+          "[texels][gltf]") {
+  // The unit plane z = 0 (normal +z), TEXCOORD_0 = (x, y), baseColorFactor (0.5, 1, 1), and a
+  // 4 x 4 checker texture of two sRGB colours. An 8 x 8 atlas puts each texel's point at glTF UV
+  // ((i + 0.5) / 8, (j + 0.5) / 8) (texel row j is glTF's v, as the atlas is (u, 1 - v) of
+  // OBJ's v up): a quarter texel of the texture off its texels' centres. Unshadowed in radiance
+  // units, each texel is rho / pi x A_0 Y_00 = rho Y_00 in T0, rho the factor times the texture
+  // there: under NEAREST the checker cell (i / 2, j / 2); under LINEAR the bilinear mix of the
+  // decoded texels, weights 3/4 and 1/4 each way (clamped at the border).
+  prt_test::TempDir dir("texels_checker");
+  const unsigned char c0[3] = {200, 60, 30}, c1[3] = {40, 160, 220};
+  unsigned char px[4 * 4 * 3];
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a) std::memcpy(&px[3 * (4 * b + a)], (a + b) % 2 ? c1 : c0, 3);
+  REQUIRE(stbi_write_png(dir.file("checker.png").c_str(), 4, 4, 3, px, 12) != 0);
+  const float buf[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,   // POSITION
+                       0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1,   // NORMAL
+                       0, 0, 1, 0, 1, 1, 0, 1};              // TEXCOORD_0
+  const uint32_t idx[] = {0, 1, 2, 0, 2, 3};
+  {
+    std::ofstream bin(dir.file("plane.bin"), std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(buf), sizeof buf);
+    bin.write(reinterpret_cast<const char*>(idx), sizeof idx);
+  }
+  auto decode = [](double c) { c /= 255.0; return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  const double factor[3] = {0.5, 1, 1};
+  for (const char* filter : {"9728", "9729"}) {  // NEAREST, LINEAR
+    INFO("magFilter " << filter);
+    const bool nearest = std::string(filter) == "9728";
+    {
+      std::ofstream g(dir.file("plane.gltf"));
+      g << R"({"asset":{"version":"2.0"},"buffers":[{"uri":"plane.bin","byteLength":152}],)"
+        << R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":48},)"
+        << R"({"buffer":0,"byteOffset":96,"byteLength":32},{"buffer":0,"byteOffset":128,"byteLength":24}],)"
+        << R"("accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)"
+        << R"({"bufferView":1,"componentType":5126,"count":4,"type":"VEC3"},{"bufferView":2,"componentType":5126,"count":4,"type":"VEC2"},)"
+        << R"({"bufferView":3,"componentType":5125,"count":6,"type":"SCALAR"}],)"
+        << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3,"material":0}]}],)"
+        << R"("materials":[{"pbrMetallicRoughness":{"baseColorFactor":[0.5,1,1,1],"baseColorTexture":{"index":0}}}],)"
+        << R"("textures":[{"source":0,"sampler":0}],"images":[{"uri":"checker.png"}],)"
+        << R"("samplers":[{"magFilter":)" << filter << R"(,"wrapS":33071,"wrapT":33071}],)"
+        << R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})";
+    }
+    Context ctx;
+    prt_scene* s = nullptr;
+    REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+    INFO(prt_last_error(ctx));
+    REQUIRE(prt_scene_load_mesh(s, dir.file("plane.gltf").c_str(), nullptr) == PRT_OK);
+    REQUIRE(prt_scene_commit(s) == PRT_OK);
+    prt_bake_desc d = {sizeof d};
+    d.order = 1, d.type = PRT_TRANSPORT_UNSHADOWED, d.units = PRT_UNITS_RADIANCE;
+    Texels t = bake_texels(ctx, s, d, 8, 8, PRT_GUTTER_NONE);
+    REQUIRE(t.info.channels == 3);
+    // The decoded texel (a, b) of the texture, channel k (clamped to the border).
+    auto tex = [&](int a, int b, int k) {
+      a = std::clamp(a, 0, 3), b = std::clamp(b, 0, 3);
+      return decode(((a + b) % 2 ? c1 : c0)[k]);
+    };
+    const double y00 = 0.28209479177387814;
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        REQUIRE(t.info.coverage[size_t(j) * 8 + size_t(i)] == 1.0f);
+        for (int k = 0; k < 3; ++k) {
+          double rho;
+          if (nearest) {
+            rho = tex(i / 2, j / 2, k);
+          } else {
+            const double x = (i + 0.5) / 2 - 0.5, y = (j + 0.5) / 2 - 0.5;
+            const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+            const double ax = x - x0, ay = y - y0;
+            rho = (1 - ay) * ((1 - ax) * tex(x0, y0, k) + ax * tex(x0 + 1, y0, k)) +
+                  ay * ((1 - ax) * tex(x0, y0 + 1, k) + ax * tex(x0 + 1, y0 + 1, k));
+          }
+          const double want = factor[k] * rho * y00;
+          // float32 storage: within a few ulps of the closed form.
+          CAPTURE(i, j, k);
+          CHECK(t.info.data[(size_t(j) * 8 + size_t(i)) * 12 + size_t(k) * 4] == Approx(want).epsilon(1e-5));
+        }
+      }
+    prt_scene_destroy(s);
+  }
+}
+
+TEST_CASE("UV seams are stitched: the two sides' bilinear samples agree along them", "[texels]") {
+  Context ctx;
+  // The floor in two charts (floor_grid's), the second's UVs moved right by 1 + 0.37 texel and
+  // u halved (a 2n-wide atlas): along the seam column the two sides' texels are baked at points
+  // 0.37 texel apart, so under a box's shadow their bilinear samples along the seam differ.
+  const int n = 16;
+  UvMesh floor = floor_grid(n, 1.0 + 0.37 / (2.0 * n) * 2.0);
+  for (size_t i = 0; i < floor.uv.size(); i += 2) floor.uv[i] *= 0.5f;
+  const double lo[3] = {0.3, 0.2, 0.05}, hi[3] = {0.6, 0.8, 0.3};
+  Builder occluder = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), occluder.desc()});
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 256, d.sampler = PRT_SAMPLER_HEMISPHERE;
+  Texels t = bake_texels(ctx, s, d, 2 * n, n, 4);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(t.t.get(), &st) == PRT_OK);
+  CHECK(st.seams == size_t(n - 1));  // the seam column's edges between its n vertices
+  // The largest jump of T0 along the seam, measured here from the image (3 samples a texel, as
+  // the stitch does): what the stats say after, and far below what they say before (0.37
+  // texel of the shadow's gradient plus both sides' Monte Carlo error).
+  const size_t W = 2 * n;
+  auto bilinear = [&](double x, double y) {
+    const double X = x - 0.5, Y = y - 0.5;
+    const int i0 = int(std::floor(X)), j0 = int(std::floor(Y));
+    double v = 0;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        const int i = std::clamp(i0 + di, 0, int(W) - 1), j = std::clamp(j0 + dj, 0, n - 1);
+        v += (di ? X - i0 : 1 - (X - i0)) * (dj ? Y - j0 : 1 - (Y - j0)) * t.info.data[(size_t(j) * W + size_t(i)) * 9];
+      }
+    return v;
+  };
+  const int seam = n / 2 - 1;
+  const double xa = (seam + 0.5) * 0.5 * 2 * n / n, shift = (1.0 + 0.37 / n) * 0.5 * 2 * n;  // texel x of the seam, chart 2's offset
+  double worst = 0;
+  for (int k = 0; k < 3 * (n - 1); ++k) {
+    const double y = 0.5 + (k + 0.5) / 3.0;  // texel y along the seam (v = (j + 0.5) / n at the vertices)
+    worst = std::max(worst, std::abs(bilinear(xa, y) - bilinear(xa + shift, y)));
+  }
+  CAPTURE(st.seam_jump_before, st.seam_jump_after, worst);
+  CHECK(st.seam_jump_before > 0);
+  CHECK(st.seam_jump_after < 0.02 * st.seam_jump_before);
+  CHECK(worst < 0.05 * st.seam_jump_before);
   prt_scene_destroy(s);
 }
 
@@ -381,6 +664,43 @@ TEST_CASE("Texel bakes are deterministic over thread counts and write an EXR tha
     prt_scene_destroy(s);
     prt_context_destroy(ctx);
   }
+}
+
+TEST_CASE("The texel EXR goes out chunk by chunk: the same bytes to a file, a pipe and memory", "[texels]") {
+  // A transport of 150 x 131 texels (three blocks of writePixels, ten ZIP chunks of the last
+  // one partial), its values and coverage a fixed pattern.
+  TempDir dir("texels_stream");
+  prt_transport t;
+  t.order = 1, t.channels = 3, t.units = PRT_UNITS_RADIANCE, t.type = PRT_TRANSPORT_SHADOWED;
+  t.texel_width = 150, t.texel_height = 131, t.vertex_count = 150 * 131, t.uv_set = 0, t.gutter = 4;
+  t.data.resize(t.vertex_count * 12);
+  t.coverage.resize(t.vertex_count);
+  for (size_t i = 0; i < t.data.size(); ++i) t.data[i] = float(std::sin(0.37 * double(i)) * 3);
+  for (size_t i = 0; i < t.coverage.size(); ++i) t.coverage[i] = i % 7 == 0 ? 0.0f : i % 5 == 0 ? 0.5f : 1.0f;
+  const std::string memory = prt::texel_exr_bytes(t);
+  // A file (through its temporary, whose table of offsets is patched in at the end).
+  prt::write_texel_exr(dir.file("t.exr"), t);
+  CHECK(read_file(dir.file("t.exr")) == memory);
+  prt::write_texel_exr(dir.file("t2.exr"), t, 2);  // on OpenEXR's pool: the same bytes
+  CHECK(read_file(dir.file("t2.exr")) == memory);
+  // A pipe, which cannot seek back: made in memory, then written.
+  int fd[2];
+  REQUIRE(pipe(fd) == 0);
+  std::string piped;
+  std::thread reader([&] {
+    char buf[65536];
+    for (ssize_t n; (n = read(fd[0], buf, sizeof buf)) > 0;) piped.append(buf, size_t(n));
+  });
+  prt::write_texel_exr("/dev/fd/" + std::to_string(fd[1]), t);
+  close(fd[1]);
+  reader.join();
+  close(fd[0]);
+  CHECK(piped == memory);
+  // And it reads back bit for bit.
+  const auto back = prt::read_texel_exr(dir.file("t.exr"));
+  REQUIRE(back->data.size() == t.data.size());
+  CHECK(std::memcmp(back->data.data(), t.data.data(), t.data.size() * 4) == 0);
+  CHECK(back->coverage == t.coverage);
 }
 
 TEST_CASE("Texel bake errors name the field", "[texels]") {

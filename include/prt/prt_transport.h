@@ -111,6 +111,17 @@ typedef struct prt_bake_stats {
   double bounce_error;
   double direct_seconds;
   double bounce_seconds;
+  /* Appended after 0.3.0 (issue 28): a texel bake's texels whose point was inside or behind
+   * geometry (docs/conventions.md section 6): moved out within the texel, or dropped (coverage 0,
+   * left to the gutter). 0 for a per-vertex bake and when read from a file. */
+  size_t texels_moved;
+  size_t texels_invalid;
+  /* A texel bake's UV seams (docs/conventions.md section 6): the edges two charts share, and the
+   * largest difference of a DC coefficient (T0 of a channel, the transport's units) between the
+   * two sides' bilinear samples along them, before and after they are stitched. 0 otherwise. */
+  size_t seams;
+  double seam_jump_before;
+  double seam_jump_after;
 } prt_bake_stats;
 
 PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);
@@ -148,6 +159,16 @@ PRT_API prt_status prt_transport_write_error_map(prt_context* ctx, const prt_tra
  * light's coefficients. t must be a whole bake of scene (its vertex count). */
 PRT_API prt_status prt_transport_write_gltf(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
                                            const double* light, int light_order, const char* path);
+
+/* A texel bake (prt_bake_texels) inside a glTF 2.0 asset (docs/formats.md, "glTF output"), as
+ * prt_transport_write_gltf writes a per-vertex one: the scene's geometry with its UV set as
+ * TEXCOORD_<uv_set> (a vertex split where its corners' UVs differ) and the diffuse material,
+ * or a glTF input's own asset kept; no _PRT_T attributes: extras.prt names the light map,
+ * `image` (its URI relative to the asset, e.g. "transport_texels.exr"), with its size, UV set,
+ * gutter, what its channels hold and the light. */
+PRT_API prt_status prt_transport_write_gltf_texels(prt_context* ctx, const prt_transport* t, const prt_scene* scene,
+                                                  const double* light, int light_order, const char* image,
+                                                  const char* path);
 
 /* Reads a binary transport file; every field is validated. */
 PRT_API prt_status prt_transport_read(prt_context* ctx, const char* path, prt_transport** out);

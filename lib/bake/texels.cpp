@@ -8,9 +8,13 @@
 #include "bake/texels.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "bake/options.hpp"
 #include "context/context.hpp"
@@ -18,6 +22,7 @@
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "trace/trace.hpp"
 
 namespace prt {
 
@@ -161,6 +166,21 @@ TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uin
       }
       has_albedo = has_albedo && s.has_albedo[v[j]];
     }
+    // A baseColorTexture: sampled at the point (its UV interpolated as its position), times the
+    // albedo without it there.
+    const size_t c0 = 3 * size_t(ts.triangle);
+    if (!s.corner_texture.empty() && s.corner_texture[c0] >= 0) {
+      double uv[2] = {0, 0}, base[3] = {0, 0, 0};
+      for (int j = 0; j < 3; ++j) {
+        const double w = ts.w[j];
+        for (int a = 0; a < 2; ++a) uv[a] += w * s.corner_texture_uv[2 * (c0 + size_t(j)) + size_t(a)];
+        for (int a = 0; a < 3; ++a) base[a] += w * s.corner_base_albedo[3 * (c0 + size_t(j)) + size_t(a)];
+      }
+      double tex[3];
+      s.textures[size_t(s.corner_texture[c0])]->sample(uv[0], uv[1], tex);
+      for (int a = 0; a < 3; ++a) alb[a] = base[a] * tex[a];
+      has_albedo = true;
+    }
     double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     if (!(len > 1e-12)) {
       // Opposed corner normals: the triangle's own (in its winding).
@@ -178,6 +198,7 @@ TexelPoints rasterize_texels(const prt_scene& s, int uv_set, uint32_t width, uin
       out.albedo.push_back(has_albedo ? std::clamp(float(alb[a]), 0.0f, 1.0f) : 0.0f);
     }
     out.has_albedo.push_back(has_albedo);
+    out.triangle.push_back(ts.triangle);
   }
   return out;
 }
@@ -250,18 +271,21 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     fail(PRT_ERROR_BAD_INPUT, "no mesh of the scene has UV set " + std::to_string(td.uv_set) +
                                   (td.uv_set == 0 ? " (OBJ vt, glTF TEXCOORD_0, prt_mesh_desc.uv)"
                                                   : " (glTF TEXCOORD_1; OBJ files and prt_mesh_desc.uv have set 0 only)"));
+  double offset = 0;
   {
     // The bake's own errors first, as prt_bake gives them; its warnings come from the bake below.
     const size_t before = s.ctx->warnings.size();
-    validate_bake(s, d);
+    offset = validate_bake(s, d).offset;
     s.ctx->warnings.resize(before);
   }
 
-  const TexelPoints tp = rasterize_texels(s, td.uv_set, td.width, td.height);
+  TexelPoints tp = rasterize_texels(s, td.uv_set, td.width, td.height);
   if (tp.triangles == 0)
     fail(PRT_ERROR_BAD_INPUT, "no traced triangle has UVs of set " + std::to_string(td.uv_set) + " with an area (" +
                                   std::to_string(tp.without_uv) + " with a corner without, " +
                                   std::to_string(tp.zero_uv_area) + " of zero UV area)");
+  // Texels inside or behind geometry: moved out within their footprint, or left to the gutter.
+  const Unoccluded unoccluded = unocclude_texels(s, td.uv_set, offset, unsigned(std::max(0, s.ctx->threads)), tp);
   std::vector<std::string> notes;
   if (tp.overlapped)
     notes.push_back("prt_bake_texels: " + std::to_string(tp.overlapped) +
@@ -279,12 +303,20 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
   std::unique_ptr<prt_transport> baked;
   if (points > 0) {
     // The scene with the points appended as vertices on no triangle.
+    // The points' arrays are freed as they are copied: they are not needed again.
     prt_scene aug(s.ctx);
-    aug.positions = s.positions, aug.normals = s.normals, aug.albedo = s.albedo, aug.has_albedo = s.has_albedo;
-    aug.positions.insert(aug.positions.end(), tp.positions.begin(), tp.positions.end());
-    aug.normals.insert(aug.normals.end(), tp.normals.begin(), tp.normals.end());
-    aug.albedo.insert(aug.albedo.end(), tp.albedo.begin(), tp.albedo.end());
-    aug.has_albedo.insert(aug.has_albedo.end(), tp.has_albedo.begin(), tp.has_albedo.end());
+    auto join = [](const auto& head, auto& tail) {
+      std::decay_t<decltype(tail)> out;
+      out.reserve(head.size() + tail.size());
+      out.insert(out.end(), head.begin(), head.end());
+      out.insert(out.end(), tail.begin(), tail.end());
+      std::decay_t<decltype(tail)>().swap(tail);
+      return out;
+    };
+    aug.positions = join(s.positions, tp.positions);
+    aug.normals = join(s.normals, tp.normals);
+    aug.albedo = join(s.albedo, tp.albedo);
+    aug.has_albedo = join(s.has_albedo, tp.has_albedo);
     if (aug.positions.size() / 3 > std::numeric_limits<uint32_t>::max())
       fail(PRT_ERROR_OVERFLOW, "the scene's vertices and " + std::to_string(points) + " texels exceed 2^32 - 1");
     aug.triangles = s.triangles;
@@ -296,6 +328,7 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     std::copy(s.bbox_min, s.bbox_min + 3, aug.bbox_min);
     std::copy(s.bbox_max, s.bbox_max + 3, aug.bbox_max);
     aug.bvh = std::move(s.bvh);
+    aug.geometry_vertices = s.vertex_count();  // the points lie on its triangles
     aug.committed = true;
     struct GiveBack {
       prt_scene &from, &to;
@@ -317,20 +350,33 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     t->order = order, t->units = d.units, t->type = d.type;
   }
   t->vertex_count = texels;
-  t->data.assign(checked_mul(texels, row, "texel transport"), 0.0f);
-  t->std_error.assign(t->data.size(), 0.0f);
+  // The points' rows into the image, each array of the points freed once copied: at most the
+  // image's and one of the points' held at once.
+  const size_t floats = checked_mul(texels, row, "texel transport");
   t->coverage.assign(texels, 0.0f);
-  for (size_t i = 0; i < points; ++i) {
-    const size_t at = size_t(tp.texel[i]);
-    t->coverage[at] = 1.0f;
-    std::copy(&baked->data[i * row], &baked->data[i * row] + row, &t->data[at * row]);
-    if (!baked->std_error.empty())
-      std::copy(&baked->std_error[i * row], &baked->std_error[i * row] + row, &t->std_error[at * row]);
-  }
+  for (size_t i = 0; i < points; ++i) t->coverage[size_t(tp.texel[i])] = 1.0f;
+  auto scatter = [&](std::vector<float>& from, std::vector<float>& to) {
+    to.assign(floats, 0.0f);
+    if (!from.empty())
+      for (size_t i = 0; i < points; ++i) std::copy(&from[i * row], &from[i * row] + row, &to[size_t(tp.texel[i]) * row]);
+    std::vector<float>().swap(from);
+  };
+  std::vector<float> none;
+  scatter(baked ? baked->data : none, t->data);
+  scatter(baked ? baked->std_error : none, t->std_error);
   dilate_texels(td.width, td.height, row, gutter, t->coverage, t->data, &t->std_error);
+  // The seams' two sides made to agree (after the gutter: bilinear filtering reads it there).
+  std::vector<size_t> dc;
+  for (int c = 0; c < t->channels; ++c) dc.push_back(size_t(c) * size_t(sh_count(order)));
+  const SeamStitch seams = stitch_seams(s, td.uv_set, td.width, td.height, row, t->coverage, t->data, dc);
   t->texel_width = td.width, t->texel_height = td.height;
   t->uv_set = td.uv_set, t->gutter = gutter;
   t->stats.vertices = points;
+  t->stats.texels_moved = unoccluded.moved;
+  t->stats.texels_invalid = unoccluded.invalid;
+  t->stats.seams = seams.seams;
+  t->stats.seam_jump_before = seams.jump_before;
+  t->stats.seam_jump_after = seams.jump_after;
   for (std::string& n : notes) s.ctx->warnings.push_back({std::move(n), PRT_WARNING_TEXELS});
   return t;
 }

@@ -116,6 +116,83 @@ def test_a_gltf_texcoord_is_the_uv_set(tmp_path):
     assert coverage.sum() == 16
 
 
+def test_texels_under_a_box_are_counted_and_dropped():
+    """A closed box standing on the floor (sides at 8.3 and 15.6 texels of a 32 x 32 atlas each
+    way): its ring of 28 texels moves out, the 6 x 6 inside it are dropped (coverage 0 without a
+    gutter), as stats say (docs/conventions.md section 6)."""
+    ctx = prt.Context()
+    s = prt.Scene(ctx)
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float32)
+    s.add_mesh(p, [[0, 1, 2], [0, 2, 3]], normals=np.tile([0, 0, 1], (4, 1)), uv=p[:, :2])
+    x0, x1, y0, y1 = 8.3 / 32, 15.6 / 32, 8.3 / 32, 15.6 / 32
+    corners, faces, normals = [], [], []
+    for axis in range(3):
+        for side in (0, 1):
+            lo3, hi3 = np.array([x0, y0, 0.0]), np.array([x1, y1, 0.25])
+            u, v = (axis + 1) % 3, (axis + 2) % 3
+            c = np.where(side, hi3, lo3)
+            quad = []
+            for a, b in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                q = c.copy()
+                q[u], q[v] = (lo3[u], hi3[u])[a], (lo3[v], hi3[v])[b]
+                quad.append(q)
+            nrm = np.zeros(3)
+            nrm[axis] = 1 if side else -1
+            base = len(corners)
+            corners += quad
+            normals += [nrm] * 4
+            tri = [[0, 1, 2], [0, 2, 3]]
+            if np.dot(np.cross(quad[1] - quad[0], quad[2] - quad[0]), nrm) < 0:
+                tri = [[0, 2, 1], [0, 3, 2]]
+            faces += [[base + i for i in t] for t in tri]
+    s.add_mesh(np.array(corners, np.float32), np.array(faces, np.uint32), normals=np.array(normals, np.float32))
+    s.commit()
+    t = s.bake_texels(32, 32, order=2, type="shadowed", samples=64, gutter=0)
+    assert t.stats["texels_moved"] == 28
+    assert t.stats["texels_invalid"] == 36
+    assert t.stats["seams"] == 0  # one chart: no seam to stitch
+    _, coverage = t
+    # Rows 16..23 (y = 8.3/32 .. 15.6/32, v up) and columns 8..15 are under the box: the 6 x 6
+    # inside the ring are empty.
+    assert (coverage[17:23, 9:15] == 0).all()
+    assert (coverage[16:24, 8:16] == 1).sum() == 28
+
+
+def test_a_texel_bake_in_a_gltf_names_its_light_map(tmp_path):
+    """TexelTransport.write_gltf_texels: TEXCOORD_0, a diffuse material, extras.prt.texels."""
+    import json
+    ctx = prt.Context()
+    s = floor(ctx)
+    t = s.bake_texels(8, 8, order=1, type="unshadowed")
+    t.write_gltf_texels(tmp_path / "f.gltf", s, "transport_texels.exr")
+    j = json.loads((tmp_path / "f.gltf").read_text())
+    p = j["meshes"][0]["primitives"][0]
+    assert "TEXCOORD_0" in p["attributes"] and not any(a.startswith("_PRT_T") for a in p["attributes"])
+    assert j["materials"][p["material"]]["pbrMetallicRoughness"]["metallicFactor"] == 0
+    tx = p["extras"]["prt"]["texels"]
+    assert (tx["image"], tx["width"], tx["height"], tx["uv_set"]) == ("transport_texels.exr", 8, 8, 0)
+
+
+def test_the_demo_scene_bakes_the_same_bytes_on_one_thread_or_two():
+    """The demo's texel scene (a box standing on the floor: texels moved and dropped; a UV
+    sphere: its seams stitched) at 96 x 96: the same texels, coverage and counts on 1 or 2
+    threads."""
+    mesh = os.path.join(os.path.dirname(__file__), "..", "..", "data", "scenes", "texels", "texels.obj")
+    out = []
+    for threads in (1, 2):
+        ctx = prt.Context(threads=threads)
+        s = prt.Scene(ctx)
+        s.load_mesh(mesh)
+        s.commit()
+        t = s.bake_texels(96, 96, order=2, type="shadowed", samples=32)
+        texels, coverage = t
+        st = t.stats
+        assert st["texels_moved"] > 0 and st["texels_invalid"] > 0 and st["seams"] > 0
+        out.append((np.array(texels).tobytes(), np.array(coverage).tobytes(), st["texels_moved"],
+                    st["texels_invalid"], st["seams"], st["seam_jump_after"]))
+    assert out[0] == out[1]
+
+
 def _textured_floor_trimesh(trimesh):
     """The floor of floor() as a trimesh.Trimesh with TextureVisuals (uv = (x, y)), no material."""
     p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], np.float64)
