@@ -59,7 +59,8 @@ bench: deps
 	-python3 bench/plot_adaptive.py bench/results/adaptive.csv bench/results/adaptive.png
 	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png
 	-python3 bench/window_cost.py | tee bench/results/window_cost.md
-	-python3 bench/texels.py | tee bench/results/texels.md
+	-python3 bench/texels.py | tee bench/results/texels_vs_vertex.md
+	-PYTHONPATH=bindings/python PRT_BUILD_DIR=$(CURDIR)/$(BUILD) python3 bench/seams.py 512 1024 | tee bench/results/seams.md
 
 clean:
 	rm -rf $(BUILD)
