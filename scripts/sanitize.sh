@@ -76,7 +76,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export PRT_SANITIZE=1  # tests/python/test_distributed.py skips itself
 
 SEPARATE='^(python_bindings|python_bindings_host|python_distributed|install_consumer|prt-render.*|prt-view.*|render .*|webgl_.*)$'
-NOT_AGAIN='^(The error estimate is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum|extremes: 10\^7 samples.*|host_engine_suite|golden_isa_.*)$'
+NOT_AGAIN='^(The error estimate is honest.*|separate budgets: the estimated error is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum|extremes: 10\^7 samples.*|host_engine_suite|golden_isa_.*)$'
 status=0
 # The leak checker is on and sees prt's leaks under these options: the canary test leaks a
 # scene on purpose, and its run must fail with LeakSanitizer's report naming prt_scene_create.
@@ -93,10 +93,12 @@ else
 fi
 (cd "$BUILD" && ctest --output-on-failure -j "$JOBS" -E "$SEPARATE|$NOT_AGAIN") || status=1
 
-# The renderers' tests, leak checking off (Mesa); the WebGL page's with them (prt-render -o).
-if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*|webgl_.*)$' | grep -q 'Total Tests: [1-9]'); then
+# The renderers' tests, leak checking off (Mesa); the WebGL page's interaction test with them
+# (prt-render --html and -o under the sanitizers; webgl_page, the pixel comparison of the same
+# code in a browser, 31 s under ASan, only in the Release run).
+if (cd "$BUILD" && ctest -N -R '^(prt-render.*|prt-view.*|render .*|webgl_interaction)$' | grep -q 'Total Tests: [1-9]'); then
   (cd "$BUILD" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
-     ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*|webgl_.*)$') || status=1
+     ctest --output-on-failure -j "$JOBS" -R '^(prt-render.*|prt-view.*|render .*|webgl_interaction)$') || status=1
 fi
 
 exit $status
