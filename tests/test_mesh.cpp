@@ -189,7 +189,7 @@ TEST_CASE("OBJ materials: Kd at full precision - undefined materials and a missi
   CHECK(n.warnings[0] == "mtllib gone.mtl not found: no albedo");
 }
 
-TEST_CASE("OBJ vertex colours (v x y z r g b) are the albedo, times Kd; 8-bit codes read as code / 255", "[mesh]") {
+TEST_CASE("OBJ vertex colours (v x y z r g b) are the albedo, times Kd, 8-bit codes read as code / 255", "[mesh]") {
   // Issue 27: trimesh and MeshLab write vertex colours on the `v` lines; they were dropped.
   TempDir dir("mesh-vcolour");
   // 0.00392157 is 1/255 printed with 8 decimals: read as 1.0f / 255.0f, as a PLY's 8-bit colour.
