@@ -103,6 +103,7 @@ add_library(prt_core STATIC
   lib/bake/albedo.cpp
   lib/bake/bake.cpp
   lib/bake/baker.cpp
+  lib/bake/denoise.cpp
   lib/bake/budgets.cpp
   lib/bake/texels.cpp
   lib/bake/open_hemisphere.cpp

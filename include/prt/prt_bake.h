@@ -50,6 +50,12 @@ typedef enum prt_units {
  * PRT_ERROR_CANCELLED and no result). It must not call into the same context. */
 typedef int (*prt_progress_fn)(void* user, double fraction);
 
+/* prt_bake_desc.denoise. */
+typedef enum prt_denoise {
+  PRT_DENOISE_OFF = 0,  /* the Monte Carlo estimate as sampled */
+  PRT_DENOISE_AUTO = 1  /* filtered, with a cross-validated error (docs/accuracy.md section 7) */
+} prt_denoise;
+
 /* prt_bake_desc.bounces: add bounces until the estimated tail of the series plus the sampling
  * error is within target_error (docs/accuracy.md). */
 #define PRT_BOUNCES_AUTO (-1)
@@ -85,6 +91,14 @@ typedef struct prt_bake_desc {
   uint32_t min_samples;      /* the pilot's samples per vertex with target_error; 0 = 64 */
   size_t first_vertex;       /* bake only vertices [first_vertex, first_vertex + vertex_count): */
   size_t vertex_count;       /* the rows equal those of the whole bake; 0 = to the last vertex */
+  /* Appended after 0.3.1 (docs/accuracy.md section 7): */
+  prt_denoise denoise;       /* PRT_DENOISE_AUTO: the transport filtered over each vertex's mesh
+                                neighbourhood, the strength chosen per vertex from the data, and
+                                estimated_error the filtered result's (estimated_error_raw the
+                                unfiltered one's); with target_error the passes stop on the
+                                filtered estimate. Per-vertex shadowed bakes (and unshadowed with
+                                monte_carlo_unshadowed), samplers with independent replicates
+                                (hemisphere, cosine, random). Default PRT_DENOISE_OFF */
 } prt_bake_desc;
 
 typedef struct prt_transport prt_transport;

@@ -111,6 +111,10 @@ typedef struct prt_bake_stats {
   double bounce_error;
   double direct_seconds;
   double bounce_seconds;
+  /* Appended after 0.3.1: the unfiltered estimate's estimated relative RMS error. With
+   * prt_bake_desc.denoise PRT_DENOISE_AUTO estimated_error is the filtered transport's; without,
+   * the two are equal. 0 when not known (read from a file), -1 for joined parts. */
+  double estimated_error_raw;
 } prt_bake_stats;
 
 PRT_API prt_status prt_transport_stats(const prt_transport* t, prt_bake_stats* stats);

@@ -57,7 +57,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(vertex_count), F_(positions), F_(normals), F_(a
 #define S_ prt_bake_desc
 PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(type), F_(bounces), F_(samples), F_(sampler), F_(estimator), F_(seed),
                 F_(monte_carlo_unshadowed), F_(albedo), F_(units), F_(ray_offset), F_(precision), F_(progress),
-                F_(progress_user), F_(target_error), F_(min_samples), F_(first_vertex), F_(vertex_count));
+                F_(progress_user), F_(target_error), F_(min_samples), F_(first_vertex), F_(vertex_count), F_(denoise));
 #undef S_
 #define S_ prt_transport_info
 PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_count), F_(data), F_(std_error),
@@ -73,7 +73,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(order), F_(channels), F_(units), F_(vertex_coun
 PRT_DESC_LAYOUT(S_, F_(size), F_(type), F_(order), F_(vertices), F_(exact_vertices), F_(rays), F_(samples_min),
                 F_(samples_max), F_(samples_mean), F_(estimated_error), F_(target_error), F_(bounces), F_(passes),
                 F_(bake_seconds), F_(bounce_tail), F_(direct_rays), F_(bounce_rays), F_(direct_error),
-                F_(bounce_error), F_(direct_seconds), F_(bounce_seconds));
+                F_(bounce_error), F_(direct_seconds), F_(bounce_seconds), F_(estimated_error_raw));
 #undef S_
 #undef F_
 

@@ -64,10 +64,18 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
   const size_t row = size_t(t.channels) * size_t(sh_count(o.order));
   prt_bake_stats& st = t.stats;
   const size_t off = (o.first_vertex - base) * row;
-  std::copy(b.data().begin() + long(off), b.data().begin() + long(off + t.data.size()), t.data.begin());
+  // Denoise: the filtered rows and their error (the raw estimate's error kept apart).
+  const std::vector<float>& data = b.denoised() ? b.filtered_data() : b.data();
+  const std::vector<float>& variance = b.denoised() ? b.filtered_var() : b.var();
+  std::copy(data.begin() + long(off), data.begin() + long(off + t.data.size()), t.data.begin());
+  {
+    double rv = 0, rs = 0;
+    for (size_t j = 0; j < t.data.size(); ++j) rv += double(b.var()[off + j]), rs += double(b.data()[off + j]) * b.data()[off + j];
+    st.estimated_error_raw = rs > 0 ? std::sqrt(rv / rs) : 0.0;
+  }
   double var = 0, sq = 0;
   for (size_t j = 0; j < t.data.size(); ++j) {
-    const double v = b.var()[off + j];
+    const double v = variance[off + j];
     var += v;
     sq += double(t.data[j]) * t.data[j];
     t.std_error[j] = float(std::sqrt(v));
@@ -76,6 +84,7 @@ void finish(prt_scene& s, const BakeOptions& o, const Baker& b, size_t base, siz
   // its error map and prt_transport_decode compute it: a sharded bake's joined parts, on one
   // machine or a cluster, then give the whole bake's estimated_error to the last bit.
   st.estimated_error = std::max(0.0, estimated_error_of(t.data, t.std_error));
+  if (!b.denoised()) st.estimated_error_raw = st.estimated_error;
   uint64_t rays = b.bounce_rays(), total = 0;
   uint32_t lo = 0, hi = 0;
   size_t drawn = 0;

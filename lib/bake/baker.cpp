@@ -54,6 +54,7 @@ void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y
 }
 
 void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
+  dn_stale_ = true;
   const compute::Engine& engine = s_.ctx->engine();
   std::map<uint32_t, std::vector<uint32_t>> levels;  // samples -> vertices, in vertex order
   for (const auto& [v, n] : plan) levels[n].push_back(v);
@@ -78,7 +79,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
       const double w = row_scale(o_, n);
       for (size_t i = 0; i < c.vertex.size(); ++i) {
         const size_t v = c.vertex[i];
-        if (cv) closed_form(s_, v, o_.order, y, closed);
+        if (cv || o_.denoise) closed_form(s_, v, o_.order, y, closed);
         if (hemi) {
           // Each replicate's estimate of the summed part, their mean, and its variance.
           for (size_t r = 0; r < rows; ++r)
@@ -90,6 +91,11 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
             g[k] = cv ? closed[k] - part : part;
             var[k] = variance_of_mean(&est[k], coeffs_, rows);
           }
+          if (o_.denoise) {
+            for (size_t r = 0; r < rows; ++r)
+              for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = cv ? closed[k] - est[r * coeffs_ + k] : est[r * coeffs_ + k];
+            store_replicates(v, est.data(), closed.data());
+          }
         } else {
           // As prt 0.2 summed it; the batches (sample k in batch k mod R) give the variance.
           for (size_t k = 0; k < coeffs_; ++k) g[k] = cv ? closed[k] - w * sums[i * coeffs_ + k] : w * sums[i * coeffs_ + k];
@@ -99,6 +105,11 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
             for (size_t k = 0; k < coeffs_; ++k) est[b * coeffs_ + k] = wb * bsums[(i * kReplicates + b) * coeffs_ + k];
           }
           for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
+          if (o_.denoise) {
+            for (size_t r = 0; r < kReplicates; ++r)
+              for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = cv ? closed[k] - est[r * coeffs_ + k] : est[r * coeffs_ + k];
+            store_replicates(v, est.data(), closed.data());
+          }
         }
         store(v, g.data(), var.data());
         samples_[v - base_] = n;
@@ -117,6 +128,48 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
   }
 }
 
+void Baker::store_replicates(size_t v, const double* est_g, const double* closed) {
+  float* out = &rep_[(v - base_) * kReplicates * coeffs_];
+  for (size_t r = 0; r < kReplicates; ++r)
+    for (size_t k = 0; k < coeffs_; ++k) out[r * coeffs_ + k] = float(est_g[r * coeffs_ + k] - closed[k]);
+}
+
+double Baker::denoise_now() {
+  dn_stale_ = false;
+  if (!denoiser_) denoiser_ = std::make_unique<Denoiser>(s_, base_, count_, threads_);
+  std::vector<uint8_t> exact(count_);
+  std::vector<double> weight(count_);
+  for (size_t i = 0; i < count_; ++i) {
+    exact[i] = samples_[i] == 0;
+    double w = 0;
+    for (size_t c = 0; c < channels_; ++c) w += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
+    weight[i] = w;
+  }
+  DenoiseInput in;
+  in.count = count_, in.coeffs = coeffs_, in.replicates = kReplicates;
+  in.rep = rep_.data(), in.exact = exact.data(), in.weight = weight.data();
+  dn_ = denoiser_->apply(in);
+  // The rows: sc (U + F(R)), their variances sc^2 error2 (an exact vertex keeps its own row).
+  fdata_ = data_, fvar_ = var_;
+  std::vector<double> y(coeffs_), closed(coeffs_);
+  double sq = 0, err = 0;
+  for (size_t i = 0; i < count_; ++i) {
+    if (!exact[i]) {
+      closed_form(s_, base_ + i, o_.order, y, closed);
+      for (size_t c = 0; c < channels_; ++c) {
+        const double sc = scale(base_ + i, int(c));
+        for (size_t k = 0; k < coeffs_; ++k) {
+          fdata_[(i * channels_ + c) * coeffs_ + k] = float(sc * (closed[k] + dn_.residual[i * coeffs_ + k]));
+          fvar_[(i * channels_ + c) * coeffs_ + k] = float(sc * sc * dn_.error2[i * coeffs_ + k]);
+        }
+      }
+    }
+    for (size_t j = i * channels_ * coeffs_; j < (i + 1) * channels_ * coeffs_; ++j)
+      sq += double(fdata_[j]) * fdata_[j], err += double(fvar_[j]);
+  }
+  return sq > 0 ? std::sqrt(err / sq) : (err > 0 ? INFINITY : 0.0);
+}
+
 double Baker::estimated_error() const {
   double v = 0, t = 0;
   for (size_t i = 0; i < data_.size(); ++i) v += double(var_[i]), t += double(data_[i]) * data_[i];
@@ -131,7 +184,8 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   double total = 0;
   for (float d : data_) total += double(d) * d;
   // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
-  const double budget = 0.81 * direct_target() * direct_target() * total;
+  const double aim = direct_target() * alloc_gain_;
+  const double budget = 0.81 * aim * aim * total;
   std::vector<double> a(count_, 0.0);
   const bool hemi = hemisphere_sampler(o_.sampler);
   for (size_t i = 0; i < count_; ++i) {
@@ -461,7 +515,17 @@ void Baker::run() {
     // 64: bench/results/adaptive.md), then fitted to the passes.
     double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
     constexpr int kMaxPasses = 6;
-    while (passes_ < kMaxPasses && estimated_error() > direct_target()) {
+    // Denoise: the passes stop on the filtered estimate's error, and aim the raw error at the
+    // target times the filter's last gain (raw / filtered estimated error, at most 8): the gain
+    // falls as the samples grow (the bias stays), so a pass may fall short and the next aims
+    // again with the new gain.
+    auto error = [&] {
+      if (!o_.denoise) return estimated_error();
+      const double f = denoise_now(), raw = estimated_error();
+      alloc_gain_ = f > 0 && raw > f ? std::min(8.0, raw / f) : 1.0;
+      return f;
+    };
+    while (passes_ < kMaxPasses && error() > direct_target()) {
       const std::vector<uint32_t> n = allocate(alpha);
       // The pass after the pilot samples every vertex again, from an independent stream: the
       // pilot only chooses the counts, so the estimates (and their error) do not depend on the
@@ -500,6 +564,9 @@ void Baker::run() {
       }
     }
   }
+  // The filtered rows of the final samples (the loop's last filter saw them unless it ended on
+  // the pass count or the cap).
+  if (o_.denoise && dn_stale_) denoise_now();
   direct_seconds_ += seconds_since(t0) - (bounce_seconds_ - bounce_before);
 }
 

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "bake/bake.hpp"
+#include "bake/denoise.hpp"
+#include "bake/sampler.hpp"
 #include "bake/options.hpp"
 #include "bake/samples.hpp"
 #include "compute/engine.hpp"
@@ -79,6 +81,7 @@ class Baker {
     const unsigned hw = std::thread::hardware_concurrency();
     threads_ = std::max(1u, s.ctx->threads ? unsigned(s.ctx->threads) : hw);
     if (o.bounces > 0) src_.assign(checked_mul(count, channels_ * coeffs_, "interreflection"), 0.0f);
+    if (o.denoise) rep_.assign(checked_mul(count, kReplicates * coeffs_, "denoise"), 0.0f);
     direct_o_ = o, direct_o_.bounces = 0;  // occlusion rays, as a shadowed bake's
     bounce_o_ = o, bounce_o_.sampler = PRT_SAMPLER_COSINE;
   }
@@ -120,6 +123,12 @@ class Baker {
   int passes() const { return passes_; }
   int bounces_done() const { return bounces_done_; }
   double bounce_tail() const { return bounce_tail_; }
+  // Denoise (docs/accuracy.md section 7): the filtered rows and their variances (the layout of
+  // data() and var()), the raw estimate staying in data() and var(); after run().
+  bool denoised() const { return !fdata_.empty(); }
+  const std::vector<float>& filtered_data() const { return fdata_; }
+  const std::vector<float>& filtered_var() const { return fvar_; }
+  const DenoiseResult& denoise_result() const { return dn_; }
   // Interreflection: T_(b-1) of the range, rho/pi applied (a shard's prt_bake_shard_source).
   const std::vector<float>& source() const { return src_; }
 
@@ -158,6 +167,12 @@ class Baker {
   }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;
+  // Denoise: the filter of the current samples into fdata_ and fvar_, and their estimated
+  // relative RMS error.
+  double denoise_now();
+  // The replicates' residual (geometric, the closed form subtracted) of vertex v: est[r K + k]
+  // are replicate r's g_k.
+  void store_replicates(size_t v, const double* est_g, const double* closed);
   // Separate budgets: the bounce hits of the sampled vertices, n cosine directions each from
   // stream `pass` (kept as the direct pass keeps its own otherwise), then begin_bounces().
   void trace_bounce_hits(uint32_t n, uint32_t pass);
@@ -222,6 +237,14 @@ class Baker {
   std::unique_ptr<compute::Resident> hits_res_;
   bool gathering_ = false;
   std::vector<float> next_;
+  // Denoise: [vertex - base][replicate][k], the geometric residual of each replicate; the filter
+  // (made at the first use) and its last result in output units.
+  std::vector<float> rep_;
+  std::unique_ptr<Denoiser> denoiser_;
+  DenoiseResult dn_;
+  std::vector<float> fdata_, fvar_;
+  bool dn_stale_ = true;  // samples drawn since the last filter
+  double alloc_gain_ = 1;  // the allocation's aim: target x raw / filtered error (denoise)
 
   // The aim of the whole bake's sampling error: the target, less room for the bounces' tail
   // when they are chosen.

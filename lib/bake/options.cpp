@@ -137,6 +137,17 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   o.dbl = d.precision == PRT_PRECISION_DOUBLE;
   if (o.dbl && !o.closed_form_only() && !s.ctx->engine().has_fp64())
     fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.precision: double needs a device with cl_khr_fp64");
+  if (d.denoise != PRT_DENOISE_OFF && d.denoise != PRT_DENOISE_AUTO)
+    bad("denoise " + std::to_string(int(d.denoise)) + " is not a prt_denoise");
+  o.denoise = d.denoise == PRT_DENOISE_AUTO && !o.closed_form_only();  // the closed form has no noise
+  if (o.denoise && o.type == PRT_TRANSPORT_INTERREFLECTED)
+    fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.denoise: PRT_DENOISE_AUTO filters shadowed bakes (and unshadowed "
+                                "with monte_carlo_unshadowed); interreflection is not done yet (its bounces gather "
+                                "the other vertices' noise, so halves of the replicates are not independent)");
+  if (o.denoise && (o.sampler == PRT_SAMPLER_STRATIFIED || o.sampler == PRT_SAMPLER_FIBONACCI))
+    bad("denoise: PRT_DENOISE_AUTO needs a sampler with independent replicates (hemisphere, cosine or random): "
+        "the batches of the " + std::string(o.sampler == PRT_SAMPLER_STRATIFIED ? "stratified" : "fibonacci") +
+        " sampler are not independent, so their halves cannot cross-validate the filter");
   o.progress = d.progress;
   o.progress_user = d.progress_user;
   // A pilot of a few directions can miss every occluder of a vertex: its variance, and so the

@@ -27,6 +27,7 @@ struct BakeOptions {
   double target_error;  // 0 = none; else samples is the cap
   bool auto_bounces;    // PRT_BOUNCES_AUTO: bounces is the most that may be done
   uint32_t min_samples; // the pilot (effective), with target_error
+  bool denoise;         // PRT_DENOISE_AUTO (docs/accuracy.md section 7)
   size_t first_vertex, vertex_count;  // the output rows (resolved: vertex_count > 0 unless the scene is empty)
 
   // Whether the transport is the closed form alone (no rays, no device).

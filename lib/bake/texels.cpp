@@ -246,6 +246,9 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
   if (d.first_vertex != 0 || d.vertex_count != 0)
     fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc.first_vertex and vertex_count must be 0 for a texel bake (" +
                                          std::to_string(d.first_vertex) + " and " + std::to_string(d.vertex_count) + ")");
+  if (d.denoise != PRT_DENOISE_OFF)
+    fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.denoise: per-vertex bakes only so far (a texel bake's filter over "
+                                "the atlas is issue 25 section 2)");
   if (s.corner_uv[td.uv_set].empty())
     fail(PRT_ERROR_BAD_INPUT, "no mesh of the scene has UV set " + std::to_string(td.uv_set) +
                                   (td.uv_set == 0 ? " (OBJ vt, glTF TEXCOORD_0, prt_mesh_desc.uv)"

@@ -69,6 +69,7 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
   st.estimated_error = errors ? estimated_error_of(t->data, t->std_error) : -1.0;
   if (count > 1) st.bounce_tail = -1;  // extrapolated from sums over every vertex: the parts do not have them
   if (count > 1) st.direct_error = st.bounce_error = -1;  // relative to each part's own sum
+  if (count > 1) st.estimated_error_raw = -1;  // the same
   return t;
 }
 

@@ -1,0 +1,316 @@
+// The filter and its cross-validated error (denoise.hpp; docs/accuracy.md section 7).
+//
+// Per vertex i and bandwidth h (kDenoiseBandwidth x the vertex's mean edge length), the filter
+// is the normalised weights w_ij = a_ij exp(-d_ij^2 / (2 h^2)) over i's neighbourhood (a_ij the
+// normal weight), applied to the residual (the Monte Carlo part of the transport). With the
+// bake's 4 independent replicates per vertex split into halves X and Y (3 splits, each both
+// ways), F(X) independent of Y and Y unbiased give
+//
+//   E |F(X)_i - Y_i|^2 = E |F(X)_i - T_i|^2 + var(Y_i) = bias_i^2 + V_i(X) + var(Y_i),
+//
+// V_i(X) = sum_j w_ij^2 var(X_j). A half has twice the full estimate's variance var_j, so the
+// filter applied to the full estimate, F(T^)_i, has the same bias and half that variance:
+//
+//   E |F(T^)_i - T_i|^2 = E |F(X)_i - Y_i|^2 - 2 var_i - sum_j w_ij^2 var_j  (risk_i(h)),
+//
+// with var_j the replicates' unbiased variance of the mean. risk_i is unbiased for every h,
+// and at h = 0 it is var_i, the raw estimate's own.
+#include "bake/denoise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+#include <tuple>
+
+namespace prt::bake_detail {
+
+const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.75, 1.0, 1.5, 2.0};
+
+namespace {
+
+// The normal weight: 1 for equal normals, exp(-(1 - cos) / 0.02) (0.47 at 10 degrees, 0.05 at
+// 20), 0 past 25 degrees: a crease's other side is another surface.
+constexpr double kNormalCos = 0.906;  // cos 25 degrees
+constexpr double kNormalScale = 0.02;
+
+template <typename F>
+void parallel_for(size_t n, unsigned threads, F f) {
+  const size_t t = std::max<size_t>(1, std::min<size_t>(threads, n / 256 + 1));
+  if (t == 1) {
+    f(size_t(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (size_t k = 0; k < t; ++k) pool.emplace_back([&, k] { f(n * k / t, n * (k + 1) / t); });
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace
+
+Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threads) : count_(count), threads_(threads) {
+  const float* p = s.positions.data() + 3 * base;
+  const float* n = s.normals.data() + 3 * base;
+  // Co-located vertices (the same position to the bit: a mesh's vertices split at UV seams or
+  // normal creases) are one point of the surface: groups of them, each vertex in one.
+  std::vector<uint32_t> order(count), group(count);
+  for (size_t i = 0; i < count; ++i) order[i] = uint32_t(i);
+  auto key = [&](uint32_t i) { return std::make_tuple(p[3 * i], p[3 * i + 1], p[3 * i + 2]); };
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b) || (key(a) == key(b) && a < b); });
+  std::vector<size_t> gfirst;
+  std::vector<uint32_t> members;
+  for (size_t q = 0; q < count; ++q) {
+    if (q == 0 || key(order[q]) != key(order[q - 1])) gfirst.push_back(members.size());
+    group[order[q]] = uint32_t(gfirst.size() - 1);
+    members.push_back(order[q]);
+  }
+  const size_t groups = gfirst.size();
+  gfirst.push_back(members.size());
+  // The edges between groups within the range, both ways (sorted and unique).
+  std::vector<std::vector<uint32_t>> adj(groups);
+  const auto& tri = s.triangles;
+  for (size_t t = 0; t + 2 < tri.size(); t += 3)
+    for (int e = 0; e < 3; ++e) {
+      const size_t a = tri[t + size_t(e)], b = tri[t + size_t((e + 1) % 3)];
+      if (a < base || b < base || a >= base + count || b >= base + count) continue;
+      const uint32_t ga = group[a - base], gb = group[b - base];
+      if (ga == gb) continue;
+      adj[ga].push_back(gb);
+      adj[gb].push_back(ga);
+    }
+  for (auto& l : adj) std::sort(l.begin(), l.end()), l.erase(std::unique(l.begin(), l.end()), l.end());
+  auto d2 = [&](size_t i, size_t j) {
+    double d = 0;
+    for (int c = 0; c < 3; ++c) d += (double(p[3 * i + c]) - p[3 * j + c]) * (double(p[3 * i + c]) - p[3 * j + c]);
+    return d;
+  };
+  scale_.assign(count, 0.0f);
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t g = group[i];
+    double sum = 0;
+    for (uint32_t h : adj[g]) sum += std::sqrt(d2(i, members[gfirst[h]]));
+    scale_[i] = adj[g].empty() ? 0.0f : float(sum / double(adj[g].size()));
+  }
+  // Each vertex's rings over the groups, through the members on its side of any crease (normal
+  // weight > 0), the nearest kept.
+  std::vector<std::vector<Neighbour>> lists(count);
+  parallel_for(count, threads_, [&](size_t lo, size_t hi) {
+    std::vector<uint32_t> frontier, next, seen;
+    for (size_t i = lo; i < hi; ++i) {
+      std::vector<Neighbour>& l = lists[i];
+      l.push_back({uint32_t(i), 0.0f, 1.0f});
+      auto visit = [&](uint32_t g) {  // adds g's members on i's side; whether any was
+        bool any = false;
+        for (size_t q = gfirst[g]; q < gfirst[g + 1]; ++q) {
+          const uint32_t j = members[q];
+          if (j == i) {
+            any = true;
+            continue;
+          }
+          const double c = double(n[3 * i]) * n[3 * j] + double(n[3 * i + 1]) * n[3 * j + 1] +
+                           double(n[3 * i + 2]) * n[3 * j + 2];
+          if (c < kNormalCos) continue;  // not crossed
+          l.push_back({j, float(d2(i, j)), float(std::exp(-(1 - c) / kNormalScale))});
+          any = true;
+        }
+        return any;
+      };
+      seen.assign(1, group[i]);
+      frontier.assign(1, group[i]);
+      visit(group[i]);
+      for (int ring = 0; ring < kRings && !frontier.empty(); ++ring) {
+        next.clear();
+        for (uint32_t f : frontier)
+          for (uint32_t g : adj[f]) {
+            if (std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
+            seen.push_back(g);
+            if (visit(g)) next.push_back(g);
+          }
+        frontier.swap(next);
+      }
+      if (l.size() > kMaxNeighbours)
+        std::nth_element(l.begin() + 1, l.begin() + long(kMaxNeighbours), l.end(),
+                         [](const Neighbour& a, const Neighbour& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.j < b.j); }),
+            l.resize(kMaxNeighbours);
+      std::sort(l.begin() + 1, l.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
+    }
+  });
+  first_.assign(count + 1, 0);
+  for (size_t i = 0; i < count; ++i) first_[i + 1] = first_[i] + lists[i].size();
+  nb_.reserve(first_[count]);
+  for (auto& l : lists) nb_.insert(nb_.end(), l.begin(), l.end());
+}
+
+DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
+  const size_t K = in.coeffs, R = in.replicates, C = kDenoiseCandidates;
+  DenoiseResult out;
+  out.residual.assign(count_ * K, 0.0);
+  out.error2.assign(count_ * K, 0.0);
+  out.choice.assign(count_, 0);
+  // The full estimate (the replicates' mean) and its variance, per value.
+  std::vector<double> mean(count_ * K), var(count_ * K);
+  for (size_t i = 0; i < count_; ++i)
+    for (size_t k = 0; k < K; ++k) {
+      double m = 0;
+      for (size_t r = 0; r < R; ++r) m += in.rep[(i * R + r) * K + k];
+      m /= double(R);
+      double s = 0;
+      for (size_t r = 0; r < R; ++r) s += (in.rep[(i * R + r) * K + k] - m) * (in.rep[(i * R + r) * K + k] - m);
+      mean[i * K + k] = m;
+      var[i * K + k] = in.exact[i] ? 0.0 : s / double(R * (R - 1));
+    }
+  // The weights of vertex i's filter at candidate c (normalised), into w.
+  auto weights = [&](size_t i, size_t c, std::vector<double>& w) {
+    const size_t b = first_[i], e = first_[i + 1];
+    w.assign(e - b, 0.0);
+    const double h = kDenoiseBandwidth[c] * scale_[i];
+    if (c == 0 || h <= 0 || in.exact[i]) {
+      w[0] = 1;
+      return;
+    }
+    double sum = 0;
+    for (size_t q = b; q < e; ++q) sum += w[q - b] = nb_[q].a * std::exp(-double(nb_[q].d2) / (2 * h * h));
+    for (double& x : w) x /= sum;
+  };
+  // The halves: replicates {0,1 | 2,3}, {0,2 | 1,3}, {0,3 | 1,2}, each both ways (4 replicates;
+  // with another count the first half against the second).
+  std::vector<std::pair<std::vector<size_t>, std::vector<size_t>>> splits;
+  if (R == 4) {
+    splits = {{{0, 1}, {2, 3}}, {{0, 2}, {1, 3}}, {{0, 3}, {1, 2}}};
+  } else {
+    std::vector<size_t> a, b;
+    for (size_t r = 0; r < R; ++r) (r < R / 2 ? a : b).push_back(r);
+    splits = {{a, b}};
+  }
+  // risk[i C + c] (output units: times weight_i) and the filtered variance's sum vf[i C + c].
+  std::vector<double> risk(count_ * C, 0.0), vf(count_ * C, 0.0);
+  parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
+    std::vector<double> w, fr(R * K), vk(K);
+    for (size_t i = lo; i < hi; ++i) {
+      if (in.exact[i]) continue;
+      const size_t b = first_[i], e = first_[i + 1];
+      for (size_t c = 0; c < C; ++c) {
+        weights(i, c, w);
+        std::fill(fr.begin(), fr.end(), 0.0);
+        std::fill(vk.begin(), vk.end(), 0.0);
+        for (size_t q = b; q < e; ++q) {
+          const size_t j = nb_[q].j;
+          const double wq = w[q - b];
+          if (wq == 0) continue;
+          for (size_t r = 0; r < R; ++r)
+            for (size_t k = 0; k < K; ++k) fr[r * K + k] += wq * in.rep[(j * R + r) * K + k];
+          for (size_t k = 0; k < K; ++k) vk[k] += wq * wq * var[j * K + k];
+        }
+        double cv = 0;
+        int ways = 0;
+        for (const auto& [x, y] : splits)
+          for (int way = 0; way < 2; ++way, ++ways) {
+            const auto& hx = way ? y : x;
+            const auto& hy = way ? x : y;
+            for (size_t k = 0; k < K; ++k) {
+              double fx = 0, yy = 0;
+              for (size_t r : hx) fx += fr[r * K + k];
+              for (size_t r : hy) yy += in.rep[(i * R + r) * K + k];
+              const double d = fx / double(hx.size()) - yy / double(hy.size());
+              cv += d * d;
+            }
+          }
+        cv /= double(ways);
+        // var(Y) + V(X) - V(full) for halves of R/2: (R/|Y|) var_i + (R/|X| - 1) sum w^2 var_j.
+        const double hx = double(splits[0].first.size()), hy = double(splits[0].second.size());
+        double vsum = 0, vi = 0;
+        for (size_t k = 0; k < K; ++k) vsum += vk[k], vi += var[i * K + k];
+        const double rr = double(R);
+        risk[i * C + c] = in.weight[i] * (cv - 0.5 * (rr / hy + rr / hx) * vi - (0.5 * (rr / hx + rr / hy) - 1) * vsum);
+        vf[i * C + c] = in.weight[i] * vsum;
+      }
+    }
+  });
+  // The choice: the candidate of least risk summed over the neighbourhood (its own side of any
+  // crease); then the filtered full estimate.
+  std::vector<double> bias(count_, 0.0);
+  parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
+    std::vector<double> w, sum(C);
+    for (size_t i = lo; i < hi; ++i) {
+      if (in.exact[i]) {
+        for (size_t k = 0; k < K; ++k) out.residual[i * K + k] = mean[i * K + k];
+        continue;
+      }
+      const size_t b = first_[i], e = first_[i + 1];
+      std::fill(sum.begin(), sum.end(), 0.0);
+      for (size_t q = b; q < e; ++q)
+        for (size_t c = 0; c < C; ++c) sum[c] += risk[nb_[q].j * C + c];
+      size_t best = 0;
+      for (size_t c = 1; c < C; ++c)
+        if (sum[c] < sum[best]) best = c;
+      out.choice[i] = uint8_t(best);
+      weights(i, best, w);
+      for (size_t q = b; q < e; ++q) {
+        const size_t j = nb_[q].j;
+        const double wq = w[q - b];
+        for (size_t k = 0; k < K; ++k) {
+          out.residual[i * K + k] += wq * mean[j * K + k];
+          out.error2[i * K + k] += wq * wq * var[j * K + k];  // the variance part
+        }
+      }
+      bias[i] = risk[i * C + best] - vf[i * C + best];
+    }
+  });
+  // The error: the cross-validated sum (unbiased), floored at the variance part alone; its bias
+  // part spread over the vertices by their neighbourhood's mean bias estimate (where positive).
+  double total_bias = 0, total_var = 0, total_risk = 0, raw = 0;
+  for (size_t i = 0; i < count_; ++i) {
+    if (in.exact[i]) continue;
+    total_bias += bias[i];
+    total_var += vf[i * C + out.choice[i]];
+    total_risk += risk[i * C + out.choice[i]];
+    for (size_t k = 0; k < K; ++k) raw += in.weight[i] * var[i * K + k];
+  }
+  std::vector<double> local(count_, 0.0);
+  double local_sum = 0;
+  for (size_t i = 0; i < count_; ++i) {
+    if (in.exact[i]) continue;
+    double s = 0;
+    size_t m = 0;
+    for (size_t q = first_[i]; q < first_[i + 1]; ++q)
+      if (!in.exact[nb_[q].j]) s += bias[nb_[q].j], ++m;
+    local[i] = std::max(0.0, s / double(m));
+    local_sum += local[i];
+  }
+  const double spread = std::max(0.0, total_bias);
+  for (size_t i = 0; i < count_ && spread > 0; ++i) {
+    if (in.exact[i]) continue;
+    // weight_i error2 gets spread * local_i / local_sum in output units (else in proportion to
+    // the variance part).
+    double vi = 0;
+    for (size_t k = 0; k < K; ++k) vi += out.error2[i * K + k];
+    for (size_t k = 0; k < K; ++k) {
+      if (local_sum > 0) {
+        if (in.weight[i] > 0) out.error2[i * K + k] += spread * local[i] / local_sum / in.weight[i] / double(K);
+      } else if (total_var > 0) {
+        out.error2[i * K + k] *= 1 + spread / total_var;
+      }
+    }
+    (void)vi;
+  }
+  if (std::getenv("PRT_DENOISE_DEBUG")) {
+    size_t hist[kDenoiseCandidates] = {}, nbs = 0;
+    for (size_t i = 0; i < count_; ++i) hist[out.choice[i]]++, nbs += first_[i + 1] - first_[i];
+    std::fprintf(stderr, "denoise: mean nbhd %.1f; choice", double(nbs) / double(count_));
+    for (size_t c = 0; c < C; ++c) std::fprintf(stderr, " %zu", hist[c]);
+    double rc[kDenoiseCandidates] = {}, vc[kDenoiseCandidates] = {};
+    for (size_t i = 0; i < count_; ++i)
+      for (size_t c = 0; c < C; ++c) rc[c] += risk[i * C + c], vc[c] += vf[i * C + c];
+    std::fprintf(stderr, "\n  raw %.4g risk/var per candidate:", raw);
+    for (size_t c = 0; c < C; ++c) std::fprintf(stderr, " %.4g/%.4g", rc[c], vc[c]);
+    std::fprintf(stderr, "\n  chosen risk %.4g var %.4g bias %.4g\n", total_risk, total_var, total_bias);
+  }
+  out.raw_error2 = raw;
+  out.cv_error2 = total_risk;
+  out.variance2 = total_var;
+  out.error2_sum = total_var + spread;
+  return out;
+}
+
+}  // namespace prt::bake_detail
