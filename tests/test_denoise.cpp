@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -82,7 +84,205 @@ Error error_of(const Baked& b, const Baked& ref, const std::vector<size_t>& vert
   return e;
 }
 
+
+// A grid of (cells + 1)^2 vertices o + s u + t v, s, t in [0, 1], normal nrm, into b.
+void grid(prt_test::Builder& b, const double o[3], const double u[3], const double v[3], const double nrm[3],
+          int cells) {
+  const uint32_t first = uint32_t(b.p.size() / 3);
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      const double s = double(i) / cells, t = double(j) / cells;
+      b.vertex(o[0] + s * u[0] + t * v[0], o[1] + s * u[1] + t * v[1], o[2] + s * u[2] + t * v[2], nrm[0], nrm[1],
+               nrm[2]);
+    }
+  auto at = [&](int i, int j) { return first + uint32_t(j * (cells + 1) + i); };
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
+      b.tri(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      b.tri(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+}
+
+// A floor [-1, 1]^2 (z = 0, 48 x 48 cells) with a box [-0.25, 0.25]^2 x [0, 0.5] standing on it
+// (its 4 walls and top, 12 x 12 cells each, normals per face): a contact shadow on the floor
+// around the box's foot, and a crease where each wall meets the floor, whose bottom-row vertices
+// are co-located with floor vertices of another normal.
+struct BoxScene {
+  prt_test::Builder floor, box;
+  prt_scene* scene = nullptr;
+  std::vector<size_t> crease;  // the floor vertices within 2 cells of the foot, the walls' bottom 2 rows
+  explicit BoxScene(prt_context* ctx) {
+    const double fo[3] = {-1, -1, 0}, fu[3] = {2, 0, 0}, fv[3] = {0, 2, 0}, up[3] = {0, 0, 1};
+    grid(floor, fo, fu, fv, up, 48);
+    const double h = 0.25, z = 0.5;
+    struct Face {
+      double o[3], u[3], v[3], n[3];
+    };
+    const Face faces[5] = {{{h, -h, 0}, {0, 2 * h, 0}, {0, 0, z}, {1, 0, 0}},
+                           {{-h, h, 0}, {0, -2 * h, 0}, {0, 0, z}, {-1, 0, 0}},
+                           {{h, h, 0}, {-2 * h, 0, 0}, {0, 0, z}, {0, 1, 0}},
+                           {{-h, -h, 0}, {2 * h, 0, 0}, {0, 0, z}, {0, -1, 0}},
+                           {{-h, -h, z}, {2 * h, 0, 0}, {0, 2 * h, 0}, {0, 0, 1}}};
+    for (const Face& f : faces) grid(box, f.o, f.u, f.v, f.n, 12);
+    scene = prt_test::scene_of(ctx, {&floor, &box});
+    const size_t nf = floor.p.size() / 3;
+    const double cell = 2.0 / 48;
+    for (size_t i = 0; i < nf; ++i) {
+      const double x = std::abs(floor.p[3 * i]), y = std::abs(floor.p[3 * i + 1]);
+      const double out = std::max(x, y) - h;  // the distance outside the foot (max norm)
+      if (out >= -1e-6 && out <= 2 * cell + 1e-6) crease.push_back(i);
+    }
+    for (size_t i = 0; i < box.p.size() / 3; ++i)
+      if (box.p[3 * i + 2] <= 2 * z / 12 + 1e-6 && box.n[3 * i + 2] == 0) crease.push_back(nf + i);
+  }
+  ~BoxScene() { prt_scene_destroy(scene); }
+};
+
+// The honesty check of one scene at n samples: the filtered bake's true error (against ref) is
+// within 1.5x of its estimate both ways (the bar docs/accuracy.md sets for the raw estimate), and
+// below the raw bake's true error at the same rays.
+void check_honest(prt_scene* s, const Baked& ref, uint32_t n, const char* name) {
+  prt_bake_desc d = shadowed(n, PRT_DENOISE_OFF);
+  const Baked raw = bake(s, d);
+  d.denoise = PRT_DENOISE_AUTO;
+  const Baked f = bake(s, d);
+  const Error er = error_of(raw, ref, {}, 9), ef = error_of(f, ref, {}, 9);
+  INFO(name << " at " << n << " samples: raw true " << er.rel() << " est " << raw.stats.estimated_error
+            << "; filtered true " << ef.rel() << " est " << f.stats.estimated_error << " (raw est "
+            << f.stats.estimated_error_raw << ")");
+  CHECK(f.stats.rays == raw.stats.rays);  // the same samples
+  CHECK(f.stats.estimated_error_raw == Approx(raw.stats.estimated_error).epsilon(1e-6));
+  CHECK(ef.rel() < 1.5 * f.stats.estimated_error);
+  CHECK(f.stats.estimated_error < 1.5 * ef.rel());
+  CHECK(ef.rel() < er.rel());
+  CHECK(f.stats.estimated_error < f.stats.estimated_error_raw);
+}
+
 }  // namespace
+
+TEST_CASE("denoise: the filtered error estimate is honest on bunny_5k", "[denoise][opencl]") {
+  prt_test::Context ctx;
+  prt_scene* s = load(ctx, "meshes/bunny_5k.obj");
+  prt_bake_desc rd = shadowed(1u << 14, PRT_DENOISE_OFF);
+  rd.seed = 99;  // independent of the bakes checked
+  const Baked ref = bake(s, rd);
+  check_honest(s, ref, 64, "bunny_5k");
+  check_honest(s, ref, 256, "bunny_5k");
+  prt_scene_destroy(s);
+}
+
+TEST_CASE("denoise: honest on a floor with a box, and no blur across its contact shadow and crease",
+          "[denoise][opencl]") {
+  prt_test::Context ctx;
+  BoxScene b(ctx);
+  prt_bake_desc rd = shadowed(1u << 14, PRT_DENOISE_OFF);
+  rd.seed = 99;
+  const Baked ref = bake(b.scene, rd);
+  check_honest(b.scene, ref, 64, "floor and box");
+  check_honest(b.scene, ref, 256, "floor and box");
+  // The crease's vertices: the filtered error there is not worse than the raw error by more than
+  // 2 standard errors of the raw squared error (a sum of squared normal errors: variance
+  // 2 sum var^2 over its values, from the raw bake's own variances).
+  for (uint32_t n : {64u, 256u}) {
+    prt_bake_desc d = shadowed(n, PRT_DENOISE_OFF);
+    const Baked raw = bake(b.scene, d);
+    d.denoise = PRT_DENOISE_AUTO;
+    const Baked f = bake(b.scene, d);
+    const Error er = error_of(raw, ref, b.crease, 9), ef = error_of(f, ref, b.crease, 9);
+    double v4 = 0;
+    for (size_t v : b.crease)
+      for (size_t k = 0; k < 9; ++k) v4 += std::pow(double(raw.se[v * 9 + k]), 4);
+    const double se = std::sqrt(2 * v4);
+    INFO(n << " samples, " << b.crease.size() << " crease vertices: raw err^2 " << er.err2 << " +- " << se
+           << ", filtered " << ef.err2 << " (filtered est " << ef.est2 << ")");
+    CHECK(ef.err2 <= er.err2 + 2 * se);
+  }
+}
+
+TEST_CASE("denoise: a target-error bake stops on the filtered estimate", "[denoise][opencl]") {
+  prt_test::Context ctx;
+  BoxScene b(ctx);
+  prt_bake_desc rd = shadowed(1u << 14, PRT_DENOISE_OFF);
+  rd.seed = 99;
+  const Baked ref = bake(b.scene, rd);
+  for (double target : {2e-2, 5e-3}) {
+    prt_bake_desc d = shadowed(0, PRT_DENOISE_OFF);
+    d.target_error = target;
+    const Baked raw = bake(b.scene, d);
+    d.denoise = PRT_DENOISE_AUTO;
+    const Baked f = bake(b.scene, d);
+    const Error er = error_of(raw, ref, {}, 9), ef = error_of(f, ref, {}, 9);
+    INFO("target " << target << ": raw true " << er.rel() << " est " << raw.stats.estimated_error << " in "
+                   << raw.stats.rays << " rays; filtered true " << ef.rel() << " est " << f.stats.estimated_error
+                   << " (raw est " << f.stats.estimated_error_raw << ") in " << f.stats.rays << " rays, "
+                   << f.stats.passes << " passes");
+    CHECK(f.stats.estimated_error <= target);
+    CHECK(ef.rel() <= 1.25 * target);  // docs/accuracy.md's bar for the raw target bake
+    CHECK(f.stats.estimated_error_raw >= f.stats.estimated_error);
+    CHECK(f.stats.rays < raw.stats.rays);
+  }
+}
+
+TEST_CASE("denoise: off by default, and refused where it does not apply", "[denoise]") {
+  prt_test::Context ctx;
+  prt_scene* s = prt_test::triangle_scene(ctx);
+  prt_bake_desc d = shadowed(64, PRT_DENOISE_OFF);
+  prt_bake_desc old = d;
+  old.size = offsetof(prt_bake_desc, denoise);  // an older caller: denoise reads as off
+  old.denoise = PRT_DENOISE_AUTO;
+  CHECK(prt_test::bake_floats(ctx, s, d) == prt_test::bake_floats(ctx, s, old));
+  prt_transport* t = nullptr;
+  d.denoise = prt_denoise(7);
+  CHECK(prt_bake(s, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(prt_last_error(ctx), Catch::Contains("denoise"));
+  d.denoise = PRT_DENOISE_AUTO;
+  d.sampler = PRT_SAMPLER_STRATIFIED;
+  CHECK(prt_bake(s, &d, &t) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(prt_last_error(ctx), Catch::Contains("independent replicates"));
+  d.sampler = PRT_SAMPLER_DEFAULT;
+  d.type = PRT_TRANSPORT_INTERREFLECTED;
+  d.bounces = 1;
+  CHECK(prt_bake(s, &d, &t) == PRT_ERROR_UNSUPPORTED);
+  // The closed form has nothing to filter: the same bytes.
+  d.type = PRT_TRANSPORT_UNSHADOWED;
+  d.bounces = 0;
+  prt_bake_desc off = d;
+  off.denoise = PRT_DENOISE_OFF;
+  CHECK(prt_test::bake_floats(ctx, s, d) == prt_test::bake_floats(ctx, s, off));
+  prt_scene_destroy(s);
+}
+
+// Unshadowed by sampling has a closed form to compare with: its Monte Carlo residual is noise
+// alone, which the filter takes out at every bandwidth without bias.
+TEST_CASE("denoise: monte_carlo_unshadowed against the closed form", "[denoise][opencl]") {
+  prt_test::Context ctx;
+  prt_scene* s = load(ctx, "meshes/bunny_5k.obj");
+  prt_bake_desc cd = shadowed(0, PRT_DENOISE_OFF);
+  cd.type = PRT_TRANSPORT_UNSHADOWED;
+  Baked exact;
+  {
+    prt_transport* t = nullptr;
+    REQUIRE(prt_bake(s, &cd, &t) == PRT_OK);
+    prt_transport_info info = {sizeof info};
+    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+    exact.data.assign(info.data, info.data + info.vertex_count * 9);
+    exact.se.assign(exact.data.size(), 0.0f);
+    prt_transport_destroy(t);
+  }
+  prt_bake_desc d = cd;
+  d.monte_carlo_unshadowed = 1;
+  d.samples = 64;
+  const Baked raw = bake(s, d);
+  d.denoise = PRT_DENOISE_AUTO;
+  const Baked f = bake(s, d);
+  const Error er = error_of(raw, exact, {}, 9), ef = error_of(f, exact, {}, 9);
+  INFO("raw true " << er.rel() << " est " << raw.stats.estimated_error << "; filtered true " << ef.rel() << " est "
+                   << f.stats.estimated_error);
+  CHECK(ef.rel() < 1.5 * f.stats.estimated_error);
+  CHECK(f.stats.estimated_error < 1.5 * ef.rel());
+  CHECK(ef.rel() < 0.5 * er.rel());
+  prt_scene_destroy(s);
+}
 
 TEST_CASE("denoise: explore", "[.denoise-explore]") {
   prt_test::Context ctx;
