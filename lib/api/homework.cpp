@@ -22,7 +22,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), 
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
                 F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
                 F_(outputs_user), F_(window), F_(window_width), F_(max_order), F_(texel_width), F_(texel_height),
-                F_(uv_set), F_(gutter), F_(bake), F_(bake_user), F_(asset_root));
+                F_(uv_set), F_(gutter), F_(bake), F_(bake_user), F_(asset_root), F_(denoise));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),

@@ -161,6 +161,7 @@ Plan resolve(Job& job) {
     if (!s.has(kSamples)) d.samples = 0;  // the cap: prt_bake's, not PRTSampleCount
   }
   if (s.has(kMinSamples)) d.min_samples = s.min_samples;
+  if (s.has(kDenoise)) d.denoise = s.denoise;
   if (s.has(kAlbedo)) rho[0] = s.albedo[0], rho[1] = s.albedo[1], rho[2] = s.albedo[2];
   if (s.has(kLayout)) p.project.layout = s.layout;
   if (s.has(kLdr)) p.project.ldr = s.ldr;
@@ -184,6 +185,20 @@ Plan resolve(Job& job) {
                             "target) unless " + name(kOrder) + " is auto");
       refuse(o, name(o) + " does not apply to unshadowed transport (its closed form casts no rays)");
     }
+  }
+  if (d.denoise == PRT_DENOISE_AUTO) {
+    // What prt_bake's filter applies to (docs/accuracy.md section 7), named as this front end
+    // names its options.
+    if (d.type != PRT_TRANSPORT_SHADOWED)
+      refuse(kDenoise, name(kDenoise) + " auto filters shadowed transport only (this bake is " + type_name(d.type) +
+                           (d.type == PRT_TRANSPORT_UNSHADOWED ? ": its closed form has no noise)"
+                                                                : ": interreflection is not done yet)"));
+    if (p.texels) refuse(kDenoise, name(kDenoise) + " auto filters per-vertex bakes only: not with " + name(kTexels));
+    if (d.sampler == PRT_SAMPLER_STRATIFIED || d.sampler == PRT_SAMPLER_FIBONACCI)
+      refuse(kDenoise, name(kDenoise) + " auto needs a sampler with independent replicates (" + name(kSampler) +
+                           " cosine, hemisphere or random): " +
+                           (s.has(kSampler) ? std::string("the one given") : std::string("prt.xml's default, stratified,")) +
+                           " has none");
   }
   if (s.has(kMinSamples) && !s.has(kTargetError))
     refuse(kMinSamples, name(kMinSamples) + " applies with " +

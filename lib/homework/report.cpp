@@ -124,6 +124,8 @@ std::string summary_text(const Job& job) {
                      ": estimated error ";
   line += s.estimated_error >= 0 && std::isfinite(s.estimated_error) ? printf_string("%.1e", s.estimated_error)
                                                                       : std::string("unknown");
+  if (st.has(kDenoise) && st.denoise == PRT_DENOISE_AUTO && s.estimated_error >= 0 && s.estimated_error_raw >= 0)
+    line += printf_string(" filtered (%.1e raw)", s.estimated_error_raw);
   if (s.target_error > 0) line += printf_string(" (target %.3g)", s.target_error);
   line += ", " + count_text(s.rays, "rays");
   line += ", " + std::to_string(s.exact_vertices) + " of " + std::to_string(vertices) + " " +
@@ -201,6 +203,12 @@ std::string report_json(const Job& job) {
     j.number("estimated_error", s.estimated_error);
   else
     j.null("estimated_error");
+  // Denoise: estimated_error above is the filtered transport's; the raw estimate's apart.
+  j.string("denoise", st.has(kDenoise) && st.denoise == PRT_DENOISE_AUTO ? "auto" : "off");
+  if (known && s.estimated_error_raw >= 0 && s.estimated_error >= 0)
+    j.number("estimated_error_raw", s.estimated_error_raw);
+  else
+    j.null("estimated_error_raw");
   if (st.has(kTargetError))
     j.number("target_error", st.target_error);
   else

@@ -33,6 +33,10 @@ const OptionSpec kOptions[kOptCount] = {
      "pilot of --min-samples per vertex, then more where the error is"},
     {kMinSamples, "min_samples", "min_samples", 0, false, "N",
      "With --target-error: the pilot's directions per vertex (default 64)"},
+    {kDenoise, "denoise", "denoise", 0, false, "auto|off",
+     "auto: filter the transport over each vertex's mesh neighbourhood, the strength chosen from the bake's own "
+     "replicates, and report the filtered result's cross-validated error (with --target-error the passes stop on "
+     "it); per-vertex shadowed bakes, samplers cosine, hemisphere or random (docs/accuracy.md). Default off"},
     {kReport, "report", "(prt_homework_job_text)", 0, false, "FILE",
      "Also write a JSON report of the bake (type, rays, samples, estimated error, times; docs/formats.md) to FILE, "
      "with the other outputs (into the output folder together when FILE is in it)"},
@@ -212,6 +216,9 @@ void set_option(Settings& s, const std::string& name, const char* value, int* re
     case kSamples: s.samples = uint32_t(integer(opt, v, 1, uint64_t(1) << 26)); break;
     case kMinSamples: s.min_samples = uint32_t(integer(opt, v, 1, uint64_t(1) << 26)); break;
     case kTargetError: s.target_error = number(opt, v, false); break;
+    case kDenoise:
+      s.denoise = prt_denoise(choose(opt, v, {{"auto", PRT_DENOISE_AUTO}, {"off", PRT_DENOISE_OFF}}, "auto or off"));
+      break;
     case kTexels: {
       unsigned w = 0, h = 0;
       char x = 0, rest = 0;

@@ -19,7 +19,7 @@ enum class Spelling { kFields = PRT_HOMEWORK_SPELLING_FIELDS, kFlags = PRT_HOMEW
 
 // The options, in the table's order (the CLI's --help order).
 enum Opt : int {
-  kScene, kMesh, kEnv, kAssetRoot, kType, kBounces, kSamples, kTargetError, kMinSamples, kReport, kGltf, kTexels,
+  kScene, kMesh, kEnv, kAssetRoot, kType, kBounces, kSamples, kTargetError, kMinSamples, kDenoise, kReport, kGltf, kTexels,
   kUv, kGutter, kErrorMap, kOrder, kMaxOrder, kWindow, kWindowWidth, kAlbedo, kSampler, kEstimator, kSeed, kLayout,
   kLdr, kPrecision, kTransportPrecision, kOutput, kOptCount
 };
@@ -56,6 +56,7 @@ struct Settings {
   int bounces = 1;
   uint32_t samples = 0, min_samples = 0;
   double target_error = 0;
+  prt_denoise denoise = PRT_DENOISE_OFF;
   uint32_t texel_width = 0, texel_height = 0;
   int uv_set = 0;
   int gutter = 0;  // prt_texel_desc's: 0 = 4, PRT_GUTTER_NONE = none
