@@ -19,7 +19,7 @@ def _bounces(bounces):
 
 def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=None, seed=None, albedo=None,
               units="radiance", precision=None, bounces=None, monte_carlo_unshadowed=None, ray_offset=None,
-              target_error=None, min_samples=None):
+              target_error=None, min_samples=None, denoise=None):
     """The prt_bake_desc (cdata) of Scene.bake's settings, checked as Scene.bake checks them
     (prt.distributed ships it to its workers as bake_fields)."""
     kind = _enum("type", type)
@@ -27,7 +27,7 @@ def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=No
                                ("seed", seed), ("precision", precision), ("bounces", bounces),
                                ("monte_carlo_unshadowed", monte_carlo_unshadowed),
                                ("ray_offset", ray_offset), ("target_error", target_error),
-                               ("min_samples", min_samples)) if v is not None}
+                               ("min_samples", min_samples), ("denoise", denoise)) if v is not None}
     name = _enum_name("type", kind)
     unused = {}  # option -> why the library would not read it for this type
     if kind != lib.PRT_TRANSPORT_INTERREFLECTED:
@@ -44,6 +44,10 @@ def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=No
             for k in ("samples", "sampler", "seed", "precision"):
                 unused[k] = ("does not apply to type 'unshadowed' without monte_carlo_unshadowed=True "
                              "(the closed form samples nothing)")
+    if kind == lib.PRT_TRANSPORT_INTERREFLECTED:
+        unused["denoise"] = "applies to type 'shadowed' (and 'unshadowed' with monte_carlo_unshadowed=True) only"
+    elif kind == lib.PRT_TRANSPORT_UNSHADOWED and not given.get("monte_carlo_unshadowed"):
+        unused["denoise"] = "does not apply to the unshadowed closed form (it has no noise)"
     if "min_samples" in given and "target_error" not in given:
         unused.setdefault("min_samples", "applies with target_error only (the pilot's samples per vertex)")
     for k in given:
@@ -68,6 +72,7 @@ def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=No
                  albedo=rho, units=_enum("units", units), ray_offset=float(ray_offset or 0.0),
                  precision=_enum("precision", precision or "float"),
                  target_error=0.0 if target_error is None else target_error,
+                 denoise=_enum("denoise", denoise or "off"),
                  min_samples=0 if min_samples is None else _index("min_samples", min_samples, 1, 2 ** 26,
                                                                   "uint32"))
     return desc
@@ -76,7 +81,7 @@ def bake_desc(order=2, type="shadowed", samples=None, sampler=None, estimator=No
 # The prt_bake_desc fields a bake's settings are (no range, no callback): what prt.distributed
 # ships to its workers, and what prt_homework_bake_desc.bake is given.
 BAKE_FIELDS = ("order", "type", "bounces", "samples", "sampler", "estimator", "seed", "monte_carlo_unshadowed",
-               "albedo", "units", "ray_offset", "precision", "target_error", "min_samples")
+               "albedo", "units", "ray_offset", "precision", "target_error", "min_samples", "denoise")
 
 
 def bake_fields(desc):

@@ -167,6 +167,7 @@ _ENUMS = {
     "estimator": _enum_table(default="PRT_ESTIMATOR_DEFAULT", plain="PRT_ESTIMATOR_PLAIN",
                              control_variate="PRT_ESTIMATOR_CONTROL_VARIATE",
                              cv="PRT_ESTIMATOR_CONTROL_VARIATE"),
+    "denoise": _enum_table(off="PRT_DENOISE_OFF", auto="PRT_DENOISE_AUTO"),
     "units": _enum_table(radiance="PRT_UNITS_RADIANCE", geometric="PRT_UNITS_GEOMETRIC"),
     "precision": _enum_table(float="PRT_PRECISION_FLOAT", double="PRT_PRECISION_DOUBLE"),
     "layout": _enum_table(gl="PRT_LAYOUT_GL", games202="PRT_LAYOUT_GAMES202"),

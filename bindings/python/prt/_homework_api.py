@@ -54,7 +54,7 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                   precision="float", transport_precision="float", progress=None, messages=None,
                   target_error=None, min_samples=None, error_map=False, window="none", window_width=0.0,
                   max_order=None, bake=None, asset_root=None, report=None, gltf=None, texels=None, uv=None,
-                  gutter=None):
+                  gutter=None, denoise=None):
     """The homework's bake (prt_homework_job_*, prt_homework.h), as `prt bake` runs it: each
     keyword is the option of the same name (prt._job.options()), checked by the library, whose
     messages name the keywords. Settings left None take the xml's value or the library's
@@ -82,7 +82,8 @@ def homework_bake(ctx, order=2, scene_xml=None, mesh=None, env=None, output_dir=
                         ("ldr", ldr), ("precision", precision), ("transport_precision", transport_precision),
                         ("target_error", target_error), ("min_samples", min_samples), ("window", window),
                         ("window_width", window_width), ("max_order", max_order), ("order", order),
-                        ("report", report), ("gltf", gltf), ("texels", texels), ("uv", uv), ("gutter", gutter)):
+                        ("report", report), ("gltf", gltf), ("texels", texels), ("uv", uv), ("gutter", gutter),
+                        ("denoise", denoise)):
         if value is None:
             continue
         if isinstance(value, (bool, np.bool_)) or (name in ("bounces", "samples", "seed", "min_samples", "max_order",

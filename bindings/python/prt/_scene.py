@@ -261,7 +261,7 @@ class Scene:
     def bake(self, order=2, type="shadowed", samples=None, sampler=None, estimator=None,
              seed=None, albedo=None, units="radiance", precision=None, bounces=None,
              monte_carlo_unshadowed=None, ray_offset=None, progress=None, target_error=None,
-             min_samples=None, _texels=None):
+             min_samples=None, denoise=None, _texels=None):
         """prt_bake on the committed scene; returns a Transport.
 
         type: unshadowed, shadowed, interreflected ("interreflection" is accepted too);
@@ -276,6 +276,11 @@ class Scene:
         target needs; not given: 1, as `prt bake`);
         ray_offset: >= 0, a fraction of the scene's diagonal (not given or 0: the library's
         1e-5); albedo: None (1, 1, 1), a grey value or (r, g, b), for vertices without their own.
+        denoise: "off" (not given) or "auto": the transport filtered over the mesh, its strength
+        chosen from the bake's own replicates; stats["estimated_error"] is then the filtered
+        transport's cross-validated error and stats["estimated_error_raw"] the unfiltered one's
+        (shadowed, or unshadowed with monte_carlo_unshadowed; samplers cosine, hemisphere,
+        random; docs/accuracy.md section 7).
 
         An option the chosen type does not use is a ValueError rather than silently ignored
         (lib/bake/bake.cpp): bounces except for interreflected; monte_carlo_unshadowed except
@@ -300,7 +305,7 @@ class Scene:
         desc = bake_desc(order=order, type=type, samples=samples, sampler=sampler, estimator=estimator, seed=seed,
                          albedo=albedo, units=units, precision=precision, bounces=bounces,
                          monte_carlo_unshadowed=monte_carlo_unshadowed, ray_offset=ray_offset,
-                         target_error=target_error, min_samples=min_samples)
+                         target_error=target_error, min_samples=min_samples, denoise=denoise)
         return self._bake(desc, progress, _texels)
 
     def _bake(self, desc, progress=None, _texels=None):

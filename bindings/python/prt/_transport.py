@@ -18,7 +18,8 @@ def _is_scene(obj):
 
 _STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
                  "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail",
-                 "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds")
+                 "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds",
+                 "estimated_error_raw")
 
 
 class Transport:
@@ -65,7 +66,9 @@ class Transport:
         read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
         when not known), and per term (the direct light, the bounces) direct_rays, bounce_rays,
         direct_error, bounce_error (relative to the whole transport, their squares adding up to
-        estimated_error's; None for joined parts), direct_seconds and bounce_seconds.
+        estimated_error's; None for joined parts), direct_seconds and bounce_seconds, and
+        estimated_error_raw (the unfiltered estimate's error: estimated_error's unless the bake
+        had denoise="auto"; None when not known).
 
         >>> st = scene.bake(samples=16).stats
         >>> st["type"], st["vertices"], st["samples_max"], st["bounce_tail"]
@@ -85,6 +88,8 @@ class Transport:
         for name in ("direct_error", "bounce_error"):
             if out[name] < 0:
                 out[name] = None
+        if out["estimated_error_raw"] < 0 or out["estimated_error"] is None:
+            out["estimated_error_raw"] = None
         return out
 
     @classmethod
