@@ -302,3 +302,31 @@ TEST_CASE("denoise: explore", "[.denoise-explore]") {
   }
   prt_scene_destroy(s);
 }
+
+TEST_CASE("denoise: prt bake --denoise auto reports both estimates; its refusals name the option", "[denoise][cli]") {
+  prt_test::TempDir dir("dn");
+  const std::string bunny = prt_test::data_path("meshes/bunny_5k.obj"), studio = prt_test::source_path("data/env/studio.exr");
+  auto args = [&](std::vector<std::string> more) {
+    std::vector<std::string> a = {"bake", "--mesh", bunny, "--env", studio, "-o", dir.path};
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  auto r = prt_test::run_cli(args({"--samples", "64", "--denoise", "auto", "--report", dir.file("r.json")}));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains(" filtered (") && Catch::Contains(" raw)"));
+  const std::string json = prt_test::read_file(dir.file("r.json"));
+  CHECK_THAT(json, Catch::Contains("\"denoise\": \"auto\"") && Catch::Contains("\"estimated_error_raw\": "));
+  r = prt_test::run_cli(args({"--samples", "64", "--report", dir.file("off.json")}));
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(prt_test::read_file(dir.file("off.json")), Catch::Contains("\"denoise\": \"off\""));
+  r = prt_test::run_cli(args({"--type", "unshadowed", "--denoise", "auto"}));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("--denoise auto filters shadowed transport only"));
+  r = prt_test::run_cli(args({"--denoise", "on"}));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("--denoise: 'on' is not auto or off"));
+  r = prt_test::run_cli(args({"--sampler", "stratified", "--denoise", "auto"}));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("independent replicates"));
+}

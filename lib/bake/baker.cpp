@@ -515,14 +515,19 @@ void Baker::run() {
     // 64: bench/results/adaptive.md), then fitted to the passes.
     double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
     constexpr int kMaxPasses = 6;
-    // Denoise: the passes stop on the filtered estimate's error, and aim the raw error at the
-    // target times the filter's last gain (raw / filtered estimated error, at most 8): the gain
-    // falls as the samples grow (the bias stays), so a pass may fall short and the next aims
-    // again with the new gain.
+    // Denoise: the passes stop on the filtered estimate's error. The allocation aims the raw
+    // error at the target times a gain from the filter's last split of its error into bias^2
+    // B and variance V_f (of the raw V): with more samples V_f falls with V and B stays, so
+    // the filtered error meets the aim when the raw variance is (aim^2 - B) V / V_f. A gain
+    // of at most 8; 1 (the raw aim) when B alone is over the aim (the bandwidths shrink then).
     auto error = [&] {
       if (!o_.denoise) return estimated_error();
-      const double f = denoise_now(), raw = estimated_error();
-      alloc_gain_ = f > 0 && raw > f ? std::min(8.0, raw / f) : 1.0;
+      const double f = denoise_now();
+      double sq = 0;
+      for (float x : fdata_) sq += double(x) * x;
+      const double aim2 = 0.81 * direct_target() * direct_target() * sq;
+      const double vf = dn_.variance2, b2 = std::max(0.0, dn_.error2_sum - dn_.variance2), raw = dn_.raw_error2;
+      alloc_gain_ = vf > 0 && raw > vf && b2 < aim2 ? std::clamp(std::sqrt((1 - b2 / aim2) * raw / vf), 1.0, 8.0) : 1.0;
       return f;
     };
     while (passes_ < kMaxPasses && error() > direct_target()) {

@@ -19,8 +19,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <thread>
 #include <tuple>
 
@@ -283,8 +281,6 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     if (in.exact[i]) continue;
     // weight_i error2 gets spread * local_i / local_sum in output units (else in proportion to
     // the variance part).
-    double vi = 0;
-    for (size_t k = 0; k < K; ++k) vi += out.error2[i * K + k];
     for (size_t k = 0; k < K; ++k) {
       if (local_sum > 0) {
         if (in.weight[i] > 0) out.error2[i * K + k] += spread * local[i] / local_sum / in.weight[i] / double(K);
@@ -292,19 +288,6 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
         out.error2[i * K + k] *= 1 + spread / total_var;
       }
     }
-    (void)vi;
-  }
-  if (std::getenv("PRT_DENOISE_DEBUG")) {
-    size_t hist[kDenoiseCandidates] = {}, nbs = 0;
-    for (size_t i = 0; i < count_; ++i) hist[out.choice[i]]++, nbs += first_[i + 1] - first_[i];
-    std::fprintf(stderr, "denoise: mean nbhd %.1f; choice", double(nbs) / double(count_));
-    for (size_t c = 0; c < C; ++c) std::fprintf(stderr, " %zu", hist[c]);
-    double rc[kDenoiseCandidates] = {}, vc[kDenoiseCandidates] = {};
-    for (size_t i = 0; i < count_; ++i)
-      for (size_t c = 0; c < C; ++c) rc[c] += risk[i * C + c], vc[c] += vf[i * C + c];
-    std::fprintf(stderr, "\n  raw %.4g risk/var per candidate:", raw);
-    for (size_t c = 0; c < C; ++c) std::fprintf(stderr, " %.4g/%.4g", rc[c], vc[c]);
-    std::fprintf(stderr, "\n  chosen risk %.4g var %.4g bias %.4g\n", total_risk, total_var, total_bias);
   }
   out.raw_error2 = raw;
   out.cv_error2 = total_risk;
