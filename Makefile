@@ -57,6 +57,7 @@ bench: deps
 	-python3 bench/plot_trade.py bench/results/bake_trade.csv bench/results/bake_trade.png
 	-python3 bench/window_cost.py | tee bench/results/window_cost.md
 	-python3 bench/texels.py | tee bench/results/texels.md
+	-PYTHONPATH=bindings/python python3 bench/denoise.py | tee bench/results/denoise.md
 
 clean:
 	rm -rf $(BUILD)

@@ -66,3 +66,9 @@ def test_homework_bake_denoise_and_its_report(tmp_path):
     off = json.load(open(tmp_path / "off.json"))
     assert off["denoise"] == "off"
     assert off["estimated_error"] == off["estimated_error_raw"]
+
+
+def test_distributed_refuses_denoise():
+    from prt import distributed
+    with pytest.raises(ValueError, match="denoise 'auto' is not supported by prt.distributed"):
+        distributed.bake_on(None, [BUNNY], distributed.bake_fields(samples=16, denoise="auto"), vertex_count=10)

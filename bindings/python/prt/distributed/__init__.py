@@ -186,6 +186,9 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
     if bounces < 0:
         raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
                          "every vertex after each bounce; give a number of bounces")
+    if fields.get("denoise", lib.PRT_DENOISE_OFF) != lib.PRT_DENOISE_OFF:
+        raise ValueError("denoise 'auto' is not supported by prt.distributed: the filter's neighbourhoods cross the "
+                         "chunks' vertex ranges, so the chunks' rows would not be the single-machine bake's")
     bake_id = uuid.uuid4().hex[:12]
     rounds = _Rounds(client, progress, len(ranges) * (1 + bounces))
     started = time.perf_counter()
