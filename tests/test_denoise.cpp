@@ -243,6 +243,12 @@ TEST_CASE("denoise: off by default, and refused where it does not apply", "[deno
   d.type = PRT_TRANSPORT_INTERREFLECTED;
   d.bounces = 1;
   CHECK(prt_bake(s, &d, &t) == PRT_ERROR_UNSUPPORTED);
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.bounces = 0;
+  prt_texel_desc td = {sizeof td};
+  td.width = td.height = 8;
+  CHECK(prt_bake_texels(s, &d, &td, &t) == PRT_ERROR_UNSUPPORTED);  // per vertex only (issue 25 section 2)
+  CHECK_THAT(prt_last_error(ctx), Catch::Contains("per-vertex bakes only"));
   // The closed form has nothing to filter: the same bytes.
   d.type = PRT_TRANSPORT_UNSHADOWED;
   d.bounces = 0;
@@ -329,4 +335,24 @@ TEST_CASE("denoise: prt bake --denoise auto reports both estimates; its refusals
   r = prt_test::run_cli(args({"--sampler", "stratified", "--denoise", "auto"}));
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("independent replicates"));
+}
+
+TEST_CASE("denoise: the same bytes on one thread and on three", "[denoise]") {
+  std::vector<float> data[2], se[2];
+  for (int i = 0; i < 2; ++i) {
+    prt_context_desc cd = {sizeof cd};
+    cd.threads = i == 0 ? 1 : 3;
+    cd.device = std::getenv("PRT_DEVICE");
+    prt_context* ctx = nullptr;
+    REQUIRE(prt_context_create(&cd, &ctx) == PRT_OK);
+    prt_scene* s = load(ctx, "meshes/teapot_1k.obj");
+    prt_bake_desc d = shadowed(0, PRT_DENOISE_AUTO);
+    d.target_error = 1e-2;
+    const Baked b = bake(s, d);
+    data[i] = b.data, se[i] = b.se;
+    prt_scene_destroy(s);
+    prt_context_destroy(ctx);
+  }
+  CHECK(data[0] == data[1]);
+  CHECK(se[0] == se[1]);
 }

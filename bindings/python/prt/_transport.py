@@ -88,7 +88,8 @@ class Transport:
         for name in ("direct_error", "bounce_error"):
             if out[name] < 0:
                 out[name] = None
-        if out["estimated_error_raw"] < 0 or out["estimated_error"] is None:
+        if out["estimated_error_raw"] < 0 or out["estimated_error"] is None or (
+                out["estimated_error_raw"] == 0 and out["estimated_error"] > 0):  # read from a file
             out["estimated_error_raw"] = None
         return out
 
