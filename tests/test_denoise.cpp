@@ -245,10 +245,6 @@ TEST_CASE("denoise: off by default, and refused where it does not apply", "[deno
   CHECK(prt_bake(s, &d, &t) == PRT_ERROR_UNSUPPORTED);
   d.type = PRT_TRANSPORT_SHADOWED;
   d.bounces = 0;
-  prt_texel_desc td = {sizeof td};
-  td.width = td.height = 8;
-  CHECK(prt_bake_texels(s, &d, &td, &t) == PRT_ERROR_UNSUPPORTED);  // per vertex only (issue 25 section 2)
-  CHECK_THAT(prt_last_error(ctx), Catch::Contains("per-vertex bakes only"));
   // The closed form has nothing to filter: the same bytes.
   d.type = PRT_TRANSPORT_UNSHADOWED;
   d.bounces = 0;
@@ -355,4 +351,58 @@ TEST_CASE("denoise: the same bytes on one thread and on three", "[denoise]") {
   }
   CHECK(data[0] == data[1]);
   CHECK(se[0] == se[1]);
+}
+
+// Texel bakes (issue 25 section 2): the texels' neighbours are their atlas neighbours (but across
+// a chart's seam). A floor of 8 x 8 cells with UVs over the unit square, the box on it as an
+// occluder without UVs, a 48 x 48 atlas: the same honesty check as the vertices'.
+TEST_CASE("denoise: a texel bake of the floor, honest and below the raw error", "[denoise][texels][opencl]") {
+  prt_test::Context ctx;
+  BoxScene b(ctx);  // for its box
+  prt_test::Builder floor;
+  const double fo[3] = {-1, -1, 0}, fu[3] = {2, 0, 0}, fv[3] = {0, 2, 0}, up[3] = {0, 0, 1};
+  grid(floor, fo, fu, fv, up, 8);
+  std::vector<float> uv;
+  for (size_t i = 0; i < floor.p.size() / 3; ++i) uv.push_back((floor.p[3 * i] + 1) / 2), uv.push_back((floor.p[3 * i + 1] + 1) / 2);
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  prt_mesh_desc fd = floor.desc();
+  fd.uv = uv.data();
+  REQUIRE(prt_scene_add_mesh(s, &fd, nullptr) == PRT_OK);
+  const prt_mesh_desc bd = b.box.desc();
+  REQUIRE(prt_scene_add_mesh(s, &bd, nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  prt_texel_desc td = {sizeof td};
+  td.width = td.height = 48;
+  td.gutter = PRT_GUTTER_NONE;
+  auto texels = [&](prt_bake_desc d) {
+    prt_transport* t = nullptr;
+    INFO(prt_last_error(ctx));
+    REQUIRE(prt_bake_texels(s, &d, &td, &t) == PRT_OK);
+    prt_transport_info info = {sizeof info};
+    REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+    Baked out;
+    const size_t n = info.vertex_count * 9;
+    out.data.assign(info.data, info.data + n);
+    out.se.assign(info.std_error, info.std_error + n);
+    REQUIRE(prt_transport_stats(t, &out.stats) == PRT_OK);
+    prt_transport_destroy(t);
+    return out;
+  };
+  prt_bake_desc rd = shadowed(1u << 14, PRT_DENOISE_OFF);
+  rd.seed = 99;
+  const Baked ref = texels(rd);
+  for (uint32_t n : {64u, 256u}) {
+    prt_bake_desc d = shadowed(n, PRT_DENOISE_OFF);
+    const Baked raw = texels(d);
+    d.denoise = PRT_DENOISE_AUTO;
+    const Baked f = texels(d);
+    const Error er = error_of(raw, ref, {}, 9), ef = error_of(f, ref, {}, 9);
+    INFO("texels at " << n << " samples: raw true " << er.rel() << " est " << raw.stats.estimated_error
+                      << "; filtered true " << ef.rel() << " est " << f.stats.estimated_error);
+    CHECK(ef.rel() < 1.5 * f.stats.estimated_error);
+    CHECK(f.stats.estimated_error < 1.5 * ef.rel());
+    CHECK(ef.rel() < er.rel());
+  }
+  prt_scene_destroy(s);
 }

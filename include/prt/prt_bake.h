@@ -96,9 +96,11 @@ typedef struct prt_bake_desc {
                                 neighbourhood, the strength chosen per vertex from the data, and
                                 estimated_error the filtered result's (estimated_error_raw the
                                 unfiltered one's); with target_error the passes stop on the
-                                filtered estimate. Per-vertex shadowed bakes (and unshadowed with
-                                monte_carlo_unshadowed), samplers with independent replicates
-                                (hemisphere, cosine, random). Default PRT_DENOISE_OFF */
+                                filtered estimate. Shadowed bakes (and unshadowed with
+                                monte_carlo_unshadowed), per vertex (over the mesh) or per texel
+                                (prt_bake_texels: over the atlas, not across a chart's seam);
+                                samplers with independent replicates (hemisphere, cosine,
+                                random). Default PRT_DENOISE_OFF */
 } prt_bake_desc;
 
 typedef struct prt_transport prt_transport;

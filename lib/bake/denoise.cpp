@@ -77,6 +77,14 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
       adj[ga].push_back(gb);
       adj[gb].push_back(ga);
     }
+  for (size_t e = 0; e + 1 < s.neighbour_edges.size(); e += 2) {
+    const size_t a = s.neighbour_edges[e], b = s.neighbour_edges[e + 1];
+    if (a < base || b < base || a >= base + count || b >= base + count) continue;
+    const uint32_t ga = group[a - base], gb = group[b - base];
+    if (ga == gb) continue;
+    adj[ga].push_back(gb);
+    adj[gb].push_back(ga);
+  }
   for (auto& l : adj) std::sort(l.begin(), l.end()), l.erase(std::unique(l.begin(), l.end()), l.end());
   auto d2 = [&](size_t i, size_t j) {
     double d = 0;

@@ -238,6 +238,44 @@ int check_texel_desc(const prt_texel_desc& td, const char* const names[4]) {
   return td.gutter == PRT_GUTTER_NONE ? 0 : td.gutter == 0 ? 4 : td.gutter;
 }
 
+namespace {
+
+// Denoise's neighbours of a texel bake (docs/accuracy.md section 7): the baked texels right and
+// below each other in the atlas (global vertex indices, the points from `first`), but for a pair
+// farther apart on the surface than twice the nearer of the two points' nearest atlas neighbour:
+// the two sides of a chart's seam are far apart on the surface, or on another surface.
+std::vector<uint32_t> texel_edges(const TexelPoints& tp, size_t first) {
+  const size_t points = tp.texel.size(), w = tp.width;
+  std::vector<int64_t> at(size_t(tp.width) * tp.height, -1);
+  for (size_t i = 0; i < points; ++i) at[tp.texel[i]] = int64_t(i);
+  auto d2 = [&](size_t a, size_t b) {
+    double d = 0;
+    for (int c = 0; c < 3; ++c) d += (double(tp.positions[3 * a + c]) - tp.positions[3 * b + c]) *
+                                     (double(tp.positions[3 * a + c]) - tp.positions[3 * b + c]);
+    return d;
+  };
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  std::vector<double> nearest(points, INFINITY);
+  for (size_t i = 0; i < points; ++i) {
+    const size_t x = tp.texel[i] % w, y = tp.texel[i] / w;
+    for (const auto& [dx, dy] : {std::pair<size_t, size_t>{1, 0}, {0, 1}}) {
+      if (x + dx >= w || y + dy >= tp.height) continue;
+      const int64_t j = at[(y + dy) * w + x + dx];
+      if (j < 0) continue;
+      const double d = d2(i, size_t(j));
+      nearest[i] = std::min(nearest[i], d), nearest[size_t(j)] = std::min(nearest[size_t(j)], d);
+      pairs.emplace_back(uint32_t(i), uint32_t(j));
+    }
+  }
+  std::vector<uint32_t> edges;
+  for (const auto& [a, b] : pairs)
+    if (d2(a, b) <= 4 * std::min(nearest[a], nearest[b]))
+      edges.insert(edges.end(), {uint32_t(first + a), uint32_t(first + b)});
+  return edges;
+}
+
+}  // namespace
+
 std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& td) {
   if (!s.committed) fail(PRT_ERROR_INVALID_ARGUMENT, "the scene is not committed (prt_scene_commit)");
   static const char* const kNames[4] = {"prt_texel_desc.width", "prt_texel_desc.height", "prt_texel_desc.uv_set",
@@ -246,9 +284,6 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
   if (d.first_vertex != 0 || d.vertex_count != 0)
     fail(PRT_ERROR_INVALID_ARGUMENT, "prt_bake_desc.first_vertex and vertex_count must be 0 for a texel bake (" +
                                          std::to_string(d.first_vertex) + " and " + std::to_string(d.vertex_count) + ")");
-  if (d.denoise != PRT_DENOISE_OFF)
-    fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.denoise: per-vertex bakes only so far (a texel bake's filter over "
-                                "the atlas is issue 25 section 2)");
   if (s.corner_uv[td.uv_set].empty())
     fail(PRT_ERROR_BAD_INPUT, "no mesh of the scene has UV set " + std::to_string(td.uv_set) +
                                   (td.uv_set == 0 ? " (OBJ vt, glTF TEXCOORD_0, prt_mesh_desc.uv)"
@@ -300,6 +335,7 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     std::copy(s.bbox_max, s.bbox_max + 3, aug.bbox_max);
     aug.bvh = std::move(s.bvh);
     aug.committed = true;
+    if (d.denoise == PRT_DENOISE_AUTO) aug.neighbour_edges = texel_edges(tp, s.vertex_count());
     struct GiveBack {
       prt_scene &from, &to;
       ~GiveBack() { to.bvh = std::move(from.bvh); }

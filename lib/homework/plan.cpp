@@ -193,7 +193,6 @@ Plan resolve(Job& job) {
       refuse(kDenoise, name(kDenoise) + " auto filters shadowed transport only (this bake is " + type_name(d.type) +
                            (d.type == PRT_TRANSPORT_UNSHADOWED ? ": its closed form has no noise)"
                                                                 : ": interreflection is not done yet)"));
-    if (p.texels) refuse(kDenoise, name(kDenoise) + " auto filters per-vertex bakes only: not with " + name(kTexels));
     if (d.sampler == PRT_SAMPLER_STRATIFIED || d.sampler == PRT_SAMPLER_FIBONACCI)
       refuse(kDenoise, name(kDenoise) + " auto needs a sampler with independent replicates (" + name(kSampler) +
                            " cosine, hemisphere or random): " +

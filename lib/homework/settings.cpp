@@ -36,7 +36,8 @@ const OptionSpec kOptions[kOptCount] = {
     {kDenoise, "denoise", "denoise", 0, false, "auto|off",
      "auto: filter the transport over each vertex's mesh neighbourhood, the strength chosen from the bake's own "
      "replicates, and report the filtered result's cross-validated error (with --target-error the passes stop on "
-     "it); per-vertex shadowed bakes, samplers cosine, hemisphere or random (docs/accuracy.md). Default off"},
+     "it); shadowed bakes (per vertex, or per texel with --texels), samplers cosine, hemisphere or random "
+     "(docs/accuracy.md). Default off"},
     {kReport, "report", "(prt_homework_job_text)", 0, false, "FILE",
      "Also write a JSON report of the bake (type, rays, samples, estimated error, times; docs/formats.md) to FILE, "
      "with the other outputs (into the output folder together when FILE is in it)"},

@@ -42,6 +42,9 @@ struct prt_scene {
   // empty when no mesh has that set. What a texel bake rasterises (lib/bake/texels.cpp).
   std::vector<float> corner_uv[2];
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
+  // Denoise's neighbours beside the triangles' edges (pairs of global vertex indices): a texel
+  // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/texels.cpp).
+  std::vector<uint32_t> neighbour_edges;
   // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
   std::vector<std::string> warnings;
 
