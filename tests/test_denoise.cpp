@@ -11,10 +11,13 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "bake/denoise.hpp"
 #include "prt.h"
+#include "scene/scene.hpp"
 #include "support.hpp"
 
 namespace {
@@ -405,4 +408,72 @@ TEST_CASE("denoise: a texel bake of the floor, honest and below the raw error", 
     CHECK(ef.rel() < er.rel());
   }
   prt_scene_destroy(s);
+}
+
+// The translation from the half to the full estimate (docs/accuracy.md section 7), on synthetic
+// replicates with a known truth: a 41 x 41 grid whose residual is a ramp with a step (a
+// shadow's edge) down its middle, plus independent normal noise per replicate, 40 draws. At
+// every fixed bandwidth the mean cross-validated estimate of |F(T^) - T|^2 equals the mean true
+// value within 4 standard errors of the difference (its own spread over the draws), while the
+// half's error (the same sum untranslated: bias^2 + the variance of F(X), twice F(T^)'s) is
+// above it by more than that. With the bandwidths chosen per vertex (from the neighbours' risks,
+// not the vertex's own: with its own in the sum the choice followed its noise and the estimate
+// came out at 0.72 of the truth here, where the filter cuts the error 6x) the reported estimate
+// is within 10% of the truth (measured 0.99; the difference -0.17 +- 0.23, 10% is ~2.7 standard
+// errors).
+TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic replicates", "[denoise]") {
+  prt_scene s(nullptr);
+  const int m = 41;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i)
+      s.positions.insert(s.positions.end(), {float(i), float(j), 0.0f}),
+          s.normals.insert(s.normals.end(), {0.0f, 0.0f, 1.0f});
+  for (int j = 0; j + 1 < m; ++j)
+    for (int i = 0; i + 1 < m; ++i) {
+      const uint32_t a = uint32_t(j * m + i), b = a + 1, c = a + uint32_t(m), d = c + 1;
+      s.triangles.insert(s.triangles.end(), {a, b, d, a, d, c});
+    }
+  const size_t n = size_t(m) * m, R = 4;
+  prt::bake_detail::Denoiser dn(s, 0, n, 2);
+  std::vector<double> truth(n);
+  for (size_t v = 0; v < n; ++v) truth[v] = 0.02 * double(v % m) + (v % m < m / 2 ? 0.0 : 1.0);
+  std::vector<uint8_t> exact(n, 0);
+  std::vector<double> weight(n, 1.0);
+  for (int force = -1; force < prt::bake_detail::kDenoiseCandidates; ++force) {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    const int draws = 40;
+    double est = 0, half = 0, truth2 = 0, reported = 0;
+    std::vector<double> diff, hdiff;
+    for (int t = 0; t < draws; ++t) {
+      std::vector<float> rep(n * R);
+      for (size_t v = 0; v < n; ++v)
+        for (size_t r = 0; r < R; ++r) rep[v * R + r] = float(truth[v] + noise(rng));
+      prt::bake_detail::DenoiseInput in;
+      in.count = n, in.coeffs = 1, in.replicates = R, in.rep = rep.data(), in.exact = exact.data();
+      in.weight = weight.data(), in.force = force;
+      const prt::bake_detail::DenoiseResult res = dn.apply(in);
+      double e = 0;
+      for (size_t v = 0; v < n; ++v) e += (res.residual[v] - truth[v]) * (res.residual[v] - truth[v]);
+      est += res.cv_error2, half += res.cv_error2 + res.variance2, truth2 += e, reported += res.error2_sum;
+      diff.push_back(res.cv_error2 - e), hdiff.push_back(res.cv_error2 + res.variance2 - e);
+    }
+    auto se = [&](const std::vector<double>& x) {
+      double mean = 0, v = 0;
+      for (double y : x) mean += y / draws;
+      for (double y : x) v += (y - mean) * (y - mean) / (draws - 1);
+      return std::make_pair(mean, std::sqrt(v / draws));
+    };
+    const auto [d, dse] = se(diff);
+    const auto [h, hse] = se(hdiff);
+    INFO("bandwidth " << force << ": mean true " << truth2 / draws << ", estimated " << est / draws << " (difference "
+                      << d << " +- " << dse << "), reported " << reported / draws << ", the half's " << half / draws
+                      << " (+" << h << " +- " << hse << ")");
+    if (force >= 0) {
+      CHECK(std::abs(d) <= 4 * dse);
+      if (force > 0) CHECK(h > 4 * hse);
+    } else {
+      CHECK(reported / truth2 == Approx(1.0).margin(0.1));
+    }
+  }
 }

@@ -210,31 +210,38 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
         }
         double cv = 0;
         int ways = 0;
-        for (const auto& [x, y] : splits)
+        for (size_t sp = 0; sp < splits.size(); ++sp) {
+          const auto& [x, y] = splits[sp];
           for (int way = 0; way < 2; ++way, ++ways) {
             const auto& hx = way ? y : x;
             const auto& hy = way ? x : y;
+            double c2 = 0;
             for (size_t k = 0; k < K; ++k) {
               double fx = 0, yy = 0;
               for (size_t r : hx) fx += fr[r * K + k];
               for (size_t r : hy) yy += in.rep[(i * R + r) * K + k];
               const double d = fx / double(hx.size()) - yy / double(hy.size());
-              cv += d * d;
+              c2 += d * d;
             }
+            cv += c2;
           }
+        }
         cv /= double(ways);
         // var(Y) + V(X) - V(full) for halves of R/2: (R/|Y|) var_i + (R/|X| - 1) sum w^2 var_j.
         const double hx = double(splits[0].first.size()), hy = double(splits[0].second.size());
         double vsum = 0, vi = 0;
         for (size_t k = 0; k < K; ++k) vsum += vk[k], vi += var[i * K + k];
         const double rr = double(R);
-        risk[i * C + c] = in.weight[i] * (cv - 0.5 * (rr / hy + rr / hx) * vi - (0.5 * (rr / hx + rr / hy) - 1) * vsum);
+        const double vterm = 0.5 * (rr / hy + rr / hx) * vi + (0.5 * (rr / hx + rr / hy) - 1) * vsum;
+        risk[i * C + c] = in.weight[i] * (cv - vterm);
         vf[i * C + c] = in.weight[i] * vsum;
       }
     }
   });
-  // The choice: the candidate of least risk summed over the neighbourhood (its own side of any
-  // crease); then the filtered full estimate.
+  // The choice: the candidate of least risk summed over the neighbours (its own side of any
+  // crease), the vertex's own risk left out: with it the choice follows the noise of the very
+  // term it is then judged by, and the sum of the chosen risks came out 28% low on a synthetic
+  // grid (tests/test_denoise.cpp); without, within 3%. Then the filtered full estimate.
   std::vector<double> bias(count_, 0.0);
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     std::vector<double> w, sum(C);
@@ -245,11 +252,12 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       }
       const size_t b = first_[i], e = first_[i + 1];
       std::fill(sum.begin(), sum.end(), 0.0);
-      for (size_t q = b; q < e; ++q)
+      for (size_t q = b + (e - b > 1 ? 1 : 0); q < e; ++q)
         for (size_t c = 0; c < C; ++c) sum[c] += risk[nb_[q].j * C + c];
       size_t best = 0;
       for (size_t c = 1; c < C; ++c)
         if (sum[c] < sum[best]) best = c;
+      if (in.force >= 0) best = size_t(std::min<int>(in.force, int(C) - 1));
       out.choice[i] = uint8_t(best);
       weights(i, best, w);
       for (size_t q = b; q < e; ++q) {

@@ -26,6 +26,7 @@ struct DenoiseInput {
   const float* rep = nullptr;
   const uint8_t* exact = nullptr;
   const double* weight = nullptr;
+  int force = -1;  // tests: this bandwidth index for every vertex instead of the chosen ones
 };
 
 struct DenoiseResult {
