@@ -308,7 +308,7 @@ TEST_CASE("denoise: explore", "[.denoise-explore]") {
   prt_scene_destroy(s);
 }
 
-TEST_CASE("denoise: prt bake --denoise auto reports both estimates; its refusals name the option", "[denoise][cli]") {
+TEST_CASE("denoise: prt bake --denoise auto reports both estimates, its refusals name the option", "[denoise][cli]") {
   prt_test::TempDir dir("dn");
   const std::string bunny = prt_test::data_path("meshes/bunny_5k.obj"), studio = prt_test::source_path("data/env/studio.exr");
   auto args = [&](std::vector<std::string> more) {

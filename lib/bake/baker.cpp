@@ -240,7 +240,7 @@ void Baker::begin_bounces() {
   if (!split_) dvar_ = var_;
   for (size_t i = 0; i < count_; ++i)
     if (samples_[i] > 0)
-      levels_[{split_ ? bounce_n_ : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
+      levels_[{split_ ? bounce_ns_[i] : samples_[i], split_ ? bounce_pass_ : pass_[i]}].push_back(uint32_t(base_ + i));
   // Nothing to gather: no albedo anywhere, or no sample hit anything (a convex scene).
   uint64_t hits_total = 0;
   for (uint32_t h : hit_count_) hits_total += h;
@@ -430,54 +430,6 @@ double Baker::bounce(const float* prev, int b) {
   src_.swap(next_);  // after the gathers: prev may be src_ itself
   bounce_seconds_ += seconds_since(t0);
   return change;
-}
-
-void Baker::bounces() {
-  if (!split_) {
-    begin_bounces();
-  } else {
-    // The first bounce-hit pass, at the N_b the pilot chose, from another stream.
-    if (bounce_final_n_ != bounce_n_) trace_bounce_hits(bounce_final_n_, kBouncePass + 1), bounce_passes_ = 1;
-    dvar_ = var_;
-  }
-  if (!gathering_) {
-    bounce_tail_ = 0;
-    return;
-  }
-  if (!split_) {
-    series(false);
-    return;
-  }
-  // Separate budgets: the series, and while the bounces' variance is above its share (and the
-  // target not met), a pass of more directions (from the next stream; the rate fitted to the
-  // last two passes), the series redone from the direct term.
-  const std::vector<float> direct = data_, direct_src = src_;
-  double last_v = 0;
-  uint32_t last_n = 0;
-  for (;;) {
-    series(false);
-    const double vb = bounce_variance();
-    double total = 0, vd = 0;
-    for (size_t j = 0; j < data_.size(); ++j) total += double(data_[j]) * data_[j], vd += double(var_[j]);
-    const double error = total > 0 ? std::sqrt((vd + vb) / total) : 0.0;
-    if (error + bounce_tail_ <= o_.target_error || vb <= bounce_share_ || bounce_passes_ >= kMaxBouncePasses) break;
-    double alpha = kBounceAlpha;
-    if (last_n > 0 && last_n < bounce_n_ && last_v > vb && vb > 0)
-      alpha = std::clamp(std::log(last_v / vb) / std::log(double(bounce_n_) / last_n), 0.5, 2.5);
-    const uint32_t n = next_bounce_n(bounce_n_, vb, alpha);
-    if (n <= bounce_n_) break;  // at the cap (samples, or the kept hits' budget)
-    last_v = vb, last_n = bounce_n_;
-    data_ = direct, src_ = direct_src;
-    bounces_done_ = 0, bounce_tail_ = -1;
-    trace_bounce_hits(n, kBouncePass + 1 + uint32_t(bounce_passes_));
-    ++bounce_passes_;
-  }
-  // The bounces' variance, independent of the direct term's (their rays are others).
-  const size_t row = channels_ * coeffs_, rows = size_t(rows_per_vertex(bounce_o_));
-  for (size_t i = 0; i < count_; ++i)
-    for (size_t j = 0; j < row; ++j)
-      var_[i * row + j] += float(variance_of_mean(&bacc_[i * rows * row + j], row, rows));
-  std::vector<double>().swap(bacc_);
 }
 
 void Baker::run() {
