@@ -1,4 +1,5 @@
-// The filter and its cross-validated error (denoise.hpp; docs/accuracy.md section 7).
+// The filter and its cross-validated error (denoise.hpp; docs/accuracy.md section 7), and the
+// Baker's side of it (Baker::store_replicates, Baker::denoise_now).
 //
 // Per vertex i and bandwidth h (kDenoiseBandwidth x the vertex's mean edge length), the filter
 // is the normalised weights w_ij = a_ij exp(-d_ij^2 / (2 h^2)) over i's neighbourhood (a_ij the
@@ -16,6 +17,8 @@
 // with var_j the replicates' unbiased variance of the mean. risk_i is unbiased for every h,
 // and at h = 0 it is var_i, the raw estimate's own.
 #include "bake/denoise.hpp"
+
+#include "bake/baker.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -310,6 +313,50 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   out.variance2 = total_var;
   out.error2_sum = total_var + spread;
   return out;
+}
+
+// The Baker's side (baker.hpp): its replicates in, the filtered rows out.
+
+void Baker::store_replicates(size_t v, const double* est_g, const double* closed) {
+  float* out = &rep_[(v - base_) * kReplicates * coeffs_];
+  for (size_t r = 0; r < kReplicates; ++r)
+    for (size_t k = 0; k < coeffs_; ++k) out[r * coeffs_ + k] = float(est_g[r * coeffs_ + k] - closed[k]);
+}
+
+double Baker::denoise_now() {
+  dn_stale_ = false;
+  if (!denoiser_) denoiser_ = std::make_unique<Denoiser>(s_, base_, count_, threads_);
+  std::vector<uint8_t> exact(count_);
+  std::vector<double> weight(count_);
+  for (size_t i = 0; i < count_; ++i) {
+    exact[i] = samples_[i] == 0;
+    double w = 0;
+    for (size_t c = 0; c < channels_; ++c) w += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
+    weight[i] = w;
+  }
+  DenoiseInput in;
+  in.count = count_, in.coeffs = coeffs_, in.replicates = kReplicates;
+  in.rep = rep_.data(), in.exact = exact.data(), in.weight = weight.data();
+  dn_ = denoiser_->apply(in);
+  // The rows: sc (U + F(R)), their variances sc^2 error2 (an exact vertex keeps its own row).
+  fdata_ = data_, fvar_ = var_;
+  std::vector<double> y(coeffs_), closed(coeffs_);
+  double sq = 0, err = 0;
+  for (size_t i = 0; i < count_; ++i) {
+    if (!exact[i]) {
+      closed_form(s_, base_ + i, o_.order, y, closed);
+      for (size_t c = 0; c < channels_; ++c) {
+        const double sc = scale(base_ + i, int(c));
+        for (size_t k = 0; k < coeffs_; ++k) {
+          fdata_[(i * channels_ + c) * coeffs_ + k] = float(sc * (closed[k] + dn_.residual[i * coeffs_ + k]));
+          fvar_[(i * channels_ + c) * coeffs_ + k] = float(sc * sc * dn_.error2[i * coeffs_ + k]);
+        }
+      }
+    }
+    for (size_t j = i * channels_ * coeffs_; j < (i + 1) * channels_ * coeffs_; ++j)
+      sq += double(fdata_[j]) * fdata_[j], err += double(fvar_[j]);
+  }
+  return sq > 0 ? std::sqrt(err / sq) : (err > 0 ? INFINITY : 0.0);
 }
 
 }  // namespace prt::bake_detail
