@@ -477,3 +477,76 @@ TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic
     }
   }
 }
+
+// Never across a normal discontinuity: a floor (normal +z) and a wall (normal +x) meeting at a
+// crease whose vertices are split, co-located pairs of the two normals. Even at the widest
+// bandwidth no floor vertex takes anything from the wall (their residuals 0 and 1, noiseless):
+// the co-located vertices are one point of the surface only for neighbours of the same normal.
+TEST_CASE("denoise: the filter never crosses a crease of co-located vertices", "[denoise]") {
+  prt_scene s(nullptr);
+  const int m = 9;
+  auto add = [&](float x, float y, float z, float nx, float nz) {
+    s.positions.insert(s.positions.end(), {x, y, z});
+    s.normals.insert(s.normals.end(), {nx, 0.0f, nz});
+  };
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) add(float(i), float(j), 0.0f, 0.0f, 1.0f);  // the floor, x in [0, 8]
+  for (int j = 0; j < m; ++j)
+    for (int k = 0; k < m; ++k) add(8.0f, float(j), float(k), -1.0f, 0.0f);  // the wall at x = 8, facing -x
+  auto quads = [&](uint32_t first) {
+    for (int j = 0; j + 1 < m; ++j)
+      for (int i = 0; i + 1 < m; ++i) {
+        const uint32_t a = first + uint32_t(j * m + i), b = a + 1, c = a + uint32_t(m), d = c + 1;
+        s.triangles.insert(s.triangles.end(), {a, b, d, a, d, c});
+      }
+  };
+  quads(0), quads(uint32_t(m * m));
+  const size_t n = 2 * size_t(m) * m, R = 4;
+  prt::bake_detail::Denoiser dn(s, 0, n, 1);
+  std::vector<float> rep(n * R);
+  for (size_t v = 0; v < n; ++v)
+    for (size_t r = 0; r < R; ++r) rep[v * R + r] = v < size_t(m) * m ? 0.0f : 1.0f;
+  std::vector<uint8_t> exact(n, 0);
+  std::vector<double> weight(n, 1.0);
+  prt::bake_detail::DenoiseInput in;
+  in.count = n, in.coeffs = 1, in.replicates = R, in.rep = rep.data(), in.exact = exact.data(), in.weight = weight.data();
+  in.force = prt::bake_detail::kDenoiseCandidates - 1;
+  const prt::bake_detail::DenoiseResult res = dn.apply(in);
+  for (size_t v = 0; v < n; ++v) {
+    INFO("vertex " << v);
+    CHECK(res.residual[v] == Approx(v < size_t(m) * m ? 0.0 : 1.0).margin(1e-12));
+  }
+}
+
+// ... while a seam of co-located vertices of the same normal (an OBJ's vertices split at a UV
+// seam) is crossed: two 9 x 9 grids side by side, their shared column duplicated, residuals 0 and
+// 1: at the widest bandwidth the first grid's vertices next to the seam take some of the second's.
+TEST_CASE("denoise: the filter crosses a seam of co-located vertices of the same normal", "[denoise]") {
+  prt_scene s(nullptr);
+  const int m = 9;
+  for (int g = 0; g < 2; ++g)
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i)
+        s.positions.insert(s.positions.end(), {float(8 * g + i), float(j), 0.0f}),
+            s.normals.insert(s.normals.end(), {0.0f, 0.0f, 1.0f});
+  for (int g = 0; g < 2; ++g)
+    for (int j = 0; j + 1 < m; ++j)
+      for (int i = 0; i + 1 < m; ++i) {
+        const uint32_t a = uint32_t(g * m * m + j * m + i), b = a + 1, c = a + uint32_t(m), d = c + 1;
+        s.triangles.insert(s.triangles.end(), {a, b, d, a, d, c});
+      }
+  const size_t n = 2 * size_t(m) * m, R = 4;
+  prt::bake_detail::Denoiser dn(s, 0, n, 1);
+  std::vector<float> rep(n * R);
+  for (size_t v = 0; v < n; ++v)
+    for (size_t r = 0; r < R; ++r) rep[v * R + r] = v < size_t(m) * m ? 0.0f : 1.0f;
+  std::vector<uint8_t> exact(n, 0);
+  std::vector<double> weight(n, 1.0);
+  prt::bake_detail::DenoiseInput in;
+  in.count = n, in.coeffs = 1, in.replicates = R, in.rep = rep.data(), in.exact = exact.data(), in.weight = weight.data();
+  in.force = prt::bake_detail::kDenoiseCandidates - 1;
+  const prt::bake_detail::DenoiseResult res = dn.apply(in);
+  const size_t beside = size_t(4 * m + 7);  // the first grid's (7, 4), one column from the seam
+  CHECK(res.residual[beside] > 0.05);
+  CHECK(res.residual[size_t(4 * m)] == 0.0);  // (0, 4): 8 columns away, past 3 rings
+}
