@@ -72,3 +72,24 @@ def test_distributed_refuses_denoise():
     from prt import distributed
     with pytest.raises(ValueError, match="denoise 'auto' is not supported by prt.distributed"):
         distributed.bake_on(None, [BUNNY], distributed.bake_fields(samples=16, denoise="auto"), vertex_count=10)
+
+
+def test_bake_texels_passes_denoise_through():
+    ctx = prt.Context()
+    s = prt.Scene(ctx)
+    n = 17
+    u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    p = np.stack([u.ravel() * 2 - 1, v.ravel() * 2 - 1, np.zeros(n * n)], 1).astype(np.float32)
+    at = lambda i, j: j * n + i  # noqa: E731
+    tris = np.array([t for j in range(n - 1) for i in range(n - 1)
+                     for t in ((at(i, j), at(i + 1, j), at(i + 1, j + 1)), (at(i, j), at(i + 1, j + 1), at(i, j + 1)))],
+                    np.uint32)
+    s.add_mesh(p, tris, normals=np.tile(np.float32([0, 0, 1]), (n * n, 1)),
+               uv=np.stack([u.ravel(), v.ravel()], 1).astype(np.float32))
+    # an occluder: a small tilted triangle above the floor
+    s.add_mesh(np.float32([[-0.2, -0.2, 0.3], [0.2, -0.2, 0.3], [0.0, 0.2, 0.1]]), np.uint32([[0, 1, 2]]))
+    s.commit()
+    raw = s.bake_texels(24, 24, samples=64, seed=2)
+    f = s.bake_texels(24, 24, samples=64, seed=2, denoise="auto")
+    assert f.stats["estimated_error"] < f.stats["estimated_error_raw"]
+    assert f.stats["estimated_error_raw"] == pytest.approx(raw.stats["estimated_error"], rel=1e-6)
