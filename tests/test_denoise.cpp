@@ -159,6 +159,21 @@ void check_honest(prt_scene* s, const Baked& ref, uint32_t n, const char* name) 
   CHECK(f.stats.estimated_error < 1.5 * ef.rel());
   CHECK(ef.rel() < er.rel());
   CHECK(f.stats.estimated_error < f.stats.estimated_error_raw);
+  // Per vertex, its std_error (the filtered variance and a share of its region's bias): as
+  // tests/test_accuracy.cpp asks of the raw estimate, at least 90% of the vertices with an
+  // estimate have a true error under 3x it (measured 98-99.7%).
+  size_t ok = 0, with = 0;
+  for (size_t v = 0; v < f.data.size() / 9; ++v) {
+    double e = 0, se = 0;
+    for (size_t k = 0; k < 9; ++k)
+      e += (double(f.data[v * 9 + k]) - ref.data[v * 9 + k]) * (double(f.data[v * 9 + k]) - ref.data[v * 9 + k]),
+          se += double(f.se[v * 9 + k]) * f.se[v * 9 + k];
+    if (se == 0) continue;
+    ++with;
+    ok += std::sqrt(e) <= 3 * std::sqrt(se) ? 1 : 0;
+  }
+  INFO(ok << " of " << with << " vertices within 3x their own estimate");
+  CHECK(double(ok) >= 0.9 * double(with));
 }
 
 }  // namespace
