@@ -29,11 +29,11 @@ namespace {
 
 // A test hook (set_hit_budget_for_tests); atomic, so a test may set it while other contexts bake.
 std::atomic<size_t> g_hit_budget{kMaxStoredHitBytes};
-
-
-
+std::atomic<bool> g_redraw{false};  // set_passes_redraw_for_tests
 
 }  // namespace
+
+void set_passes_redraw_for_tests(bool on) { g_redraw.store(on, std::memory_order_relaxed); }
 
 void set_hit_budget_for_tests(size_t bytes) {
   g_hit_budget.store(bytes ? bytes : kMaxStoredHitBytes, std::memory_order_relaxed);
@@ -54,47 +54,64 @@ void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y
 }
 
 void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint32_t pass, double p0, double p1) {
-  dn_stale_ = true;
   const compute::Engine& engine = s_.ctx->engine();
-  std::map<uint32_t, std::vector<uint32_t>> levels;  // samples -> vertices, in vertex order
-  for (const auto& [v, n] : plan) levels[n].push_back(v);
+  // samples to draw -> vertices, in vertex order: when passes add samples, a vertex sampled
+  // before draws only the difference between its new count and the count it has.
+  std::map<uint32_t, std::vector<uint32_t>> levels;
+  for (const auto& [v, n] : plan) levels[n - (adding_ ? samples_[v - base_] : 0)].push_back(v);
   size_t done = 0;
   std::vector<double> y(coeffs_), closed(coeffs_), g(coeffs_), var(coeffs_), est(kReplicates * coeffs_);
   const bool cv = o_.type != PRT_TRANSPORT_UNSHADOWED && o_.estimator == PRT_ESTIMATOR_CONTROL_VARIATE;
   const bool hemi = hemisphere_sampler(o_.sampler);
   const size_t rows = size_t(rows_per_vertex(o_));
   const BakeOptions& to = split_ ? direct_o_ : o_;  // separate budgets: occlusion rays
+  // Chunks of the levels' vertices in order, as many as kMaxChunkSamples holds (<= 65536): a large
+  // level gets chunk_capacity's, a pass's small levels share theirs (a chunk's threads and engine
+  // calls once for many counts). A vertex's values do not depend on its chunk.
+  std::vector<std::pair<uint32_t, uint32_t>> order;  // (vertex, samples to draw)
+  for (const auto& [n, vertices] : levels) for (uint32_t v : vertices) order.emplace_back(v, n);
   Chunk c;
-  for (const auto& [n, vertices] : levels) {
-    const size_t cap = chunk_capacity(o_, n);
-    for (size_t first = 0; first < vertices.size(); first += cap) {
-      c.vertex.assign(vertices.begin() + long(first), vertices.begin() + long(std::min(vertices.size(), first + cap)));
-      c.samples = n;
+  for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
+    c.vertex.clear(), c.counts.clear();
+    for (size_t slots = 0; end < order.size() && end - begin < 65536; ++end) {
+      slots += chunk_slots(o_, order[end].second);
+      if (end > begin && slots > kMaxChunkSamples) break;
+      c.vertex.push_back(order[end].first), c.counts.push_back(order[end].second);
+    }
+    {  // the chunk: vertices [begin, end) of the order
+      c.samples = *std::max_element(c.counts.begin(), c.counts.end());
       c.pass = pass;
       trace_chunk(s_, to, c, threads_);
       // S_k(row) = sum over the row's packed samples of w Y_k(d), in double.
       const std::vector<double> sums = engine.transport_sums(c.main.input(), o_.order, o_.dbl);
       std::vector<double> bsums;
       if (!hemi) bsums = engine.transport_sums(c.batches.input(), o_.order, o_.dbl);
-      const double w = row_scale(o_, n);
       for (size_t i = 0; i < c.vertex.size(); ++i) {
+        const uint32_t n = c.counts[i];
+        const double w = row_scale(o_, n);
         const size_t v = c.vertex[i];
         if (cv || o_.denoise) closed_form(s_, v, o_.order, y, closed);
         if (hemi) {
           // Each replicate's estimate of the summed part, their mean, and its variance.
           for (size_t r = 0; r < rows; ++r)
             for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = w * sums[(i * rows + r) * coeffs_ + k];
+          // Passes that add samples: each replicate's estimate is the weighted mean of its
+          // blocks' (this pass's lattice and the earlier passes').
+          const bool combined = adding_ && wsum_[v - base_] > 0;
+          if (adding_) {
+            const double bw = std::pow(double(n / kReplicates), kBlockWeightAlpha);  // the block's weight
+            double* a = &acc_[(v - base_) * rows * coeffs_];
+            for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += bw * est[j];
+            wsum_[v - base_] += bw;
+            if (combined)
+              for (size_t j = 0; j < rows * coeffs_; ++j) est[j] = a[j] / wsum_[v - base_];
+          }
           for (size_t k = 0; k < coeffs_; ++k) {
             double sum = 0;
-            for (size_t r = 0; r < rows; ++r) sum += sums[(i * rows + r) * coeffs_ + k];
-            const double part = w / double(rows) * sum;
+            for (size_t r = 0; r < rows; ++r) sum += combined ? est[r * coeffs_ + k] : sums[(i * rows + r) * coeffs_ + k];
+            const double part = (combined ? 1.0 : w) / double(rows) * sum;
             g[k] = cv ? closed[k] - part : part;
             var[k] = variance_of_mean(&est[k], coeffs_, rows);
-          }
-          if (o_.denoise) {
-            for (size_t r = 0; r < rows; ++r)
-              for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = cv ? closed[k] - est[r * coeffs_ + k] : est[r * coeffs_ + k];
-            store_replicates(v, est.data(), closed.data());
           }
         } else {
           // As prt 0.2 summed it; the batches (sample k in batch k mod R) give the variance.
@@ -105,14 +122,10 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
             for (size_t k = 0; k < coeffs_; ++k) est[b * coeffs_ + k] = wb * bsums[(i * kReplicates + b) * coeffs_ + k];
           }
           for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
-          if (o_.denoise) {
-            for (size_t r = 0; r < kReplicates; ++r)
-              for (size_t k = 0; k < coeffs_; ++k) est[r * coeffs_ + k] = cv ? closed[k] - est[r * coeffs_ + k] : est[r * coeffs_ + k];
-            store_replicates(v, est.data(), closed.data());
-          }
         }
+        if (o_.denoise) store_replicates(v, est.data(), closed.data(), cv);  // denoise.cpp
         store(v, g.data(), var.data());
-        samples_[v - base_] = n;
+        samples_[v - base_] = (adding_ ? samples_[v - base_] : 0) + n;
         pass_[v - base_] = pass;
         rays_[v - base_] += c.rays[i];
         if (o_.bounces > 0 && !split_) hit_count_[v - base_] = uint32_t(c.hits[i].hits.size());
@@ -142,8 +155,7 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   double total = 0;
   for (float d : data_) total += double(d) * d;
   // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
-  const double aim = direct_target() * alloc_gain_;
-  const double budget = 0.81 * aim * aim * total;
+  const double budget = 0.81 * std::pow(direct_target() * alloc_gain_, 2) * total;  // alloc_gain_: denoise
   std::vector<double> a(count_, 0.0);
   const bool hemi = hemisphere_sampler(o_.sampler);
   for (size_t i = 0; i < count_; ++i) {
@@ -159,12 +171,12 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
       for (size_t c = 0; c < channels_; ++c) sc2 += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
       v = sc2 * double(coeffs_) * one * one / 4;
     }
-    a[i] = v * std::pow(double(samples_[i]), alpha);
+    a[i] = v * std::pow(effective_count(i), alpha);
   }
   const double lo_n = double(o_.min_samples), hi_n = double(o_.samples);
   auto n_of = [&](size_t i, double log_mu) {
     const double n = a[i] > 0 ? std::exp(log_mu + std::log(a[i]) / (1 + alpha)) : lo_n;
-    return std::clamp(n, std::max(lo_n, double(samples_[i])), hi_n);
+    return std::clamp(n, std::max(lo_n, effective_count(i)), hi_n);
   };
   auto variance = [&](double log_mu) {
     double v = 0;
@@ -180,7 +192,13 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   std::vector<uint32_t> n(count_, 0);
   for (size_t i = 0; i < count_; ++i) {
     if (samples_[i] == 0) continue;
-    const double want = n_of(i, hi);
+    double want = n_of(i, hi);
+    // Passes that add samples: the new block that brings the effective count to `want`.
+    if (adding_) {
+      const double have = effective_count(i);
+      const double more = std::pow(want, kBlockWeightAlpha) - std::pow(have, kBlockWeightAlpha);
+      want = want <= have * (1 + 1e-9) ? double(samples_[i]) : samples_[i] + std::pow(more, 1 / kBlockWeightAlpha);
+    }
     const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
     uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
     q = std::min<uint64_t>(q, o_.samples);
@@ -412,6 +430,12 @@ void Baker::run() {
     }
   }
   keep_hits_ = o_.bounces > 0 && !split_;
+  // Passes add samples in a target-error bake of a hemisphere sampler whose direct term is occlusion
+  // rays (not the single set: it keeps a pass's first hits and redraws), while the sums fit.
+  adding_ = adaptive && hemisphere_sampler(o_.sampler) && (o_.bounces == 0 || split_) &&
+            !g_redraw.load(std::memory_order_relaxed) &&
+            count_ * (kReplicates * coeffs_ + 1) * sizeof(double) <= kMaxPassSumBytes;
+  if (adding_) acc_.assign(count_ * kReplicates * coeffs_, 0.0), wsum_.assign(count_, 0.0);
   if (o_.bounces > 0) hit_count_.assign(count_, 0);
   if (keep_hits_) spans_.resize(count_), hit_bytes_ = count_ * sizeof(HitSpan);
   const double direct_share = 1.0 / (1.0 + o_.bounces);
@@ -425,48 +449,36 @@ void Baker::run() {
     // 64: bench/results/adaptive.md), then fitted to the passes.
     double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
     constexpr int kMaxPasses = 6;
-    // Denoise: the passes stop on the filtered estimate's error. The allocation aims the raw
-    // error at the target times a gain from the filter's last split of its error into bias^2
-    // B and variance V_f (of the raw V): with more samples V_f falls with V and B stays, so
-    // the filtered error meets the aim when the raw variance is (aim^2 - B) V / V_f. A gain
-    // of at most 8; 1 (the raw aim) when B alone is over the aim (the bandwidths shrink then).
-    auto error = [&] {
-      if (!o_.denoise) return estimated_error();
-      const double f = denoise_now();
-      double sq = 0;
-      for (float x : fdata_) sq += double(x) * x;
-      const double aim2 = 0.81 * direct_target() * direct_target() * sq;
-      const double vf = dn_.variance2, b2 = std::max(0.0, dn_.error2_sum - dn_.variance2), raw = dn_.raw_error2;
-      alloc_gain_ = vf > 0 && raw > vf && b2 < aim2 ? std::clamp(std::sqrt((1 - b2 / aim2) * raw / vf), 1.0, 8.0) : 1.0;
-      return f;
-    };
-    while (passes_ < kMaxPasses && error() > direct_target()) {
+    while (passes_ < kMaxPasses && pass_error() > direct_target()) {
       const std::vector<uint32_t> n = allocate(alpha);
-      // The pass after the pilot samples every vertex again, from an independent stream: the
-      // pilot only chooses the counts, so the estimates (and their error) do not depend on the
-      // choice they made. Later passes sample again the vertices whose count grew.
+      // The vertices whose count grew draw their new samples, a block from this pass's stream
+      // added to their earlier ones (adding_, docs/accuracy.md: the pilot's block stays). When
+      // the passes redraw, the pass after the pilot samples every vertex again from an
+      // independent stream and later passes the vertices whose count grew.
       std::vector<std::pair<uint32_t, uint32_t>> more;
       std::vector<double> before;
       std::vector<uint32_t> n_before;
+      std::vector<double> eff_before;  // the effective counts (effective_count())
       for (size_t i = 0; i < count_; ++i)
-        if (samples_[i] > 0 && (passes_ == 1 || n[i] > samples_[i])) {
+        if (samples_[i] > 0 && ((passes_ == 1 && !adding_) || n[i] > samples_[i])) {
           more.emplace_back(uint32_t(base_ + i), n[i]);
           before.push_back(vertex_variance(i));
           n_before.push_back(samples_[i]);
+          eff_before.push_back(effective_count(i));
         }
       if (more.empty()) break;  // every vertex at the cap
       const double f0 = 1.0 - std::pow(0.5, passes_), f1 = 1.0 - std::pow(0.5, passes_ + 1);
       sample(more, uint32_t(passes_), f0 * direct_share, f1 * direct_share);
       ++passes_;
       // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices
-      // sampled again (with more samples).
+      // sampled again (with more samples), n the effective counts.
       double after = 0;
       std::vector<size_t> grew;
       for (size_t j = 0; j < more.size(); ++j)
         if (more[j].second > n_before[j]) grew.push_back(j), after += vertex_variance(more[j].first - base_);
       auto predicted = [&](double a) {
         double p = 0;
-        for (size_t j : grew) p += before[j] * std::pow(double(n_before[j]) / more[j].second, a);
+        for (size_t j : grew) p += before[j] * std::pow(eff_before[j] / effective_count(more[j].first - base_), a);
         return p;
       };
       double lo = 0.5, hi = 2.5;
@@ -479,9 +491,7 @@ void Baker::run() {
       }
     }
   }
-  // The filtered rows of the final samples (the loop's last filter saw them unless it ended on
-  // the pass count or the cap).
-  if (o_.denoise && dn_stale_) denoise_now();
+  if (o_.denoise && dn_stale_) denoise_now();  // the final samples' filtered rows
   direct_seconds_ += seconds_since(t0) - (bounce_seconds_ - bounce_before);
 }
 

@@ -317,10 +317,30 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
 
 // The Baker's side (baker.hpp): its replicates in, the filtered rows out.
 
-void Baker::store_replicates(size_t v, const double* est_g, const double* closed) {
+void Baker::store_replicates(size_t v, const double* est, const double* closed, bool cv) {
+  dn_stale_ = true;
   float* out = &rep_[(v - base_) * kReplicates * coeffs_];
   for (size_t r = 0; r < kReplicates; ++r)
-    for (size_t k = 0; k < coeffs_; ++k) out[r * coeffs_ + k] = float(est_g[r * coeffs_ + k] - closed[k]);
+    for (size_t k = 0; k < coeffs_; ++k) {
+      const double g = cv ? closed[k] - est[r * coeffs_ + k] : est[r * coeffs_ + k];  // replicate r's g_k
+      out[r * coeffs_ + k] = float(g - closed[k]);
+    }
+}
+
+// Denoise: the passes stop on the filtered estimate's error. The allocation aims the raw error
+// at the target times a gain from the filter's last split of its error into bias^2 B and
+// variance V_f (of the raw V): with more samples V_f falls with V and B stays, so the filtered
+// error meets the aim when the raw variance is (aim^2 - B) V / V_f. A gain of at most 8; 1 (the
+// raw aim) when B alone is over the aim (the bandwidths shrink then).
+double Baker::pass_error() {
+  if (!o_.denoise) return estimated_error();
+  const double f = denoise_now();
+  double sq = 0;
+  for (float x : fdata_) sq += double(x) * x;
+  const double aim2 = 0.81 * direct_target() * direct_target() * sq;
+  const double vf = dn_.variance2, b2 = std::max(0.0, dn_.error2_sum - dn_.variance2), raw = dn_.raw_error2;
+  alloc_gain_ = vf > 0 && raw > vf && b2 < aim2 ? std::clamp(std::sqrt((1 - b2 / aim2) * raw / vf), 1.0, 8.0) : 1.0;
+  return f;
 }
 
 double Baker::denoise_now() {
