@@ -66,6 +66,15 @@ def true_error(data, ref, ref_var, rows=slice(None)):
     return np.sqrt(max(0.0, float((d * d).sum() - ref_var[rows].sum())) / float((ref[rows] ** 2).sum()))
 
 
+def rays_for(fixed, error):
+    """The rays a fixed-N raw bake needs for `error`: a power law between the two fixed-N rows
+    (rays, true error) that bracket it; None outside them."""
+    for (r0, e0), (r1, e1) in zip(fixed, fixed[1:]):
+        if e1 <= error <= e0:
+            return r0 * (r1 / r0) ** (np.log(e0 / error) / np.log(e0 / e1))
+    return None
+
+
 def oidn_floor(raw, floor_cells=48):
     """OIDN (RTLightmap, HDR) on the floor's (cells+1)^2 grid, the 9 coefficients as 3 RGB
     images, each offset to be non-negative (OIDN takes HDR colours >= 0) and back."""
@@ -105,10 +114,12 @@ def main():
             head += " OIDN floor true | raw floor true | filtered floor true |"
         print(head)
         print("|" + "---|" * (head.count("|") - 1))
-        for n in (64, 256, 1024):
+        fixed = []  # (rays, raw true error) of the fixed-N raw bakes
+        for n in (64, 256, 1024, 4096):
             raw, st, _ = bake(scene, samples=n, seed=7)
             fil, sf, _ = bake(scene, samples=n, seed=7, denoise="auto")
             er, ef = true_error(raw, ref, ref_var), true_error(fil, ref, ref_var)
+            fixed.append((st["rays"], er))
             line = "| %d | %d | %.3e | %.3e | %.3e | %.3e | %.2f | %.2f |" % (
                 n, st["rays"], er, st["estimated_error"], ef, sf["estimated_error"], sf["estimated_error"] / ef, ef / er)
             if floor:
@@ -121,14 +132,18 @@ def main():
                     line += " skipped | %.3e | %.3e |" % (true_error(raw, ref, ref_var, rows), true_error(fil, ref, ref_var, rows))
             print(line)
         print("\n### Equal error (`target_error`)\n")
-        print("| target | raw rays | raw true | filtered rays | filtered true | filtered est | raw est of the filtered bake | rays saved |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("| target | raw rays | raw true | filtered rays | filtered true | filtered est | raw est of the filtered bake "
+              "| rays saved at the target | raw fixed-N rays at the filtered true error | rays saved at equal true error |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
         for e in (2e-2, 1e-2, 5e-3):
             raw, st, _ = bake(scene, target_error=e, seed=7)
             fil, sf, _ = bake(scene, target_error=e, seed=7, denoise="auto")
-            print("| %.0e | %d | %.3e | %d | %.3e | %.3e | %.3e | %.2fx |" % (
-                e, st["rays"], true_error(raw, ref, ref_var), sf["rays"], true_error(fil, ref, ref_var),
-                sf["estimated_error"], sf["estimated_error_raw"], st["rays"] / sf["rays"]))
+            ef = true_error(fil, ref, ref_var)
+            need = rays_for(fixed, ef)
+            print("| %.0e | %d | %.3e | %d | %.3e | %.3e | %.3e | %.2fx | %s | %s |" % (
+                e, st["rays"], true_error(raw, ref, ref_var), sf["rays"], ef, sf["estimated_error"],
+                sf["estimated_error_raw"], st["rays"] / sf["rays"], "%d" % need if need else "-",
+                "%.2fx" % (need / sf["rays"]) if need else "-"))
         print()
     print("OIDN: %s." % (oidn or "pyoidn %s, RTLightmap filter on the floor's 49 x 49 vertex grid (the only part of "
                                   "either scene that is an image), the 9 SH coefficients as 3 offset HDR images; "

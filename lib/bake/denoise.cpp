@@ -327,19 +327,17 @@ void Baker::store_replicates(size_t v, const double* est, const double* closed, 
     }
 }
 
-// Denoise: the passes stop on the filtered estimate's error. The allocation aims the raw error
-// at the target times a gain from the filter's last split of its error into bias^2 B and
-// variance V_f (of the raw V): with more samples V_f falls with V and B stays, so the filtered
-// error meets the aim when the raw variance is (aim^2 - B) V / V_f. A gain of at most 8; 1 (the
-// raw aim) when B alone is over the aim (the bandwidths shrink then).
+// Denoise: the passes stop on the filtered estimate's error, and the allocation aims the raw error
+// at the target times the filter's gain (raw / filtered estimated error, at most 8). The gain falls
+// as the samples grow (the variance falls, the bias stays), so a pass may fall short of the
+// target: the next pass then adds the samples that are missing (passes add samples, section 3).
+// Measured against a model that keeps the bias fixed (aim^2 - B over V_f): that one overshot
+// (5e-3 on the floor and box landed at 3.2e-3 in 2.24 M rays, against 4.5e-3 in 1.92 M here) and
+// gained nothing on bunny_5k (1.00x the raw target bake's rays, against 1.08-1.33x here).
 double Baker::pass_error() {
   if (!o_.denoise) return estimated_error();
-  const double f = denoise_now();
-  double sq = 0;
-  for (float x : fdata_) sq += double(x) * x;
-  const double aim2 = 0.81 * direct_target() * direct_target() * sq;
-  const double vf = dn_.variance2, b2 = std::max(0.0, dn_.error2_sum - dn_.variance2), raw = dn_.raw_error2;
-  alloc_gain_ = vf > 0 && raw > vf && b2 < aim2 ? std::clamp(std::sqrt((1 - b2 / aim2) * raw / vf), 1.0, 8.0) : 1.0;
+  const double f = denoise_now(), raw = estimated_error();
+  alloc_gain_ = f > 0 && raw > f ? std::min(8.0, raw / f) : 1.0;
   return f;
 }
 
