@@ -113,7 +113,8 @@ typedef struct prt_bake_stats {
   double bounce_seconds;
   /* Appended after 0.3.1: the unfiltered estimate's estimated relative RMS error. With
    * prt_bake_desc.denoise PRT_DENOISE_AUTO estimated_error is the filtered transport's; without,
-   * the two are equal. 0 when not known (read from a file), -1 for joined parts. */
+   * the two are equal. 0 when not known (read from a file); joined parts: estimated_error when
+   * no part was filtered, else -1. */
   double estimated_error_raw;
 } prt_bake_stats;
 

@@ -28,8 +28,10 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
   st.direct_seconds = st.bounce_seconds = 0;
   uint64_t total = 0;  // samples over the vertices that drew any
   size_t drawn = 0;
+  bool unfiltered = true;  // every part's raw estimate is its estimate (no denoise)
   for (size_t i = 0; i < count; ++i) {
     const prt_transport& p = *parts[i];
+    unfiltered = unfiltered && p.stats.estimated_error_raw == p.stats.estimated_error;
     auto differs = [&](const char* what, const std::string& mine, const std::string& first) {
       fail(PRT_ERROR_INVALID_ARGUMENT, "parts[" + std::to_string(i) + "] has " + what + " " + mine + ", parts[0] " + first +
                                            ": the parts of one bake are joined");
@@ -69,7 +71,8 @@ std::unique_ptr<prt_transport> join(const prt_transport* const* parts, size_t co
   st.estimated_error = errors ? estimated_error_of(t->data, t->std_error) : -1.0;
   if (count > 1) st.bounce_tail = -1;  // extrapolated from sums over every vertex: the parts do not have them
   if (count > 1) st.direct_error = st.bounce_error = -1;  // relative to each part's own sum
-  if (count > 1) st.estimated_error_raw = -1;  // the same
+  // Unfiltered parts: the joined estimate is the raw one; filtered parts' raw sums are not kept.
+  if (count > 1) st.estimated_error_raw = unfiltered ? st.estimated_error : -1;
   return t;
 }
 
