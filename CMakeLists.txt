@@ -85,6 +85,7 @@ add_library(prt_core STATIC
   lib/mesh/from_desc.cpp
   lib/mesh/gltf.cpp
   lib/mesh/gltf_access.cpp
+  lib/mesh/texture.cpp
   lib/mesh/gltf_files.cpp
   lib/mesh/tinygltf_impl.cpp
   lib/transport/transport.cpp
@@ -107,6 +108,8 @@ add_library(prt_core STATIC
   lib/bake/denoise.cpp
   lib/bake/budgets.cpp
   lib/bake/texels.cpp
+  lib/bake/unocclude.cpp
+  lib/bake/seams.cpp
   lib/bake/open_hemisphere.cpp
   ${PRT_KERNELS_CPP})
 target_include_directories(prt_core PUBLIC include ${CMAKE_BINARY_DIR}/generated lib PRIVATE ${STB_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

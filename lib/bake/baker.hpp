@@ -118,6 +118,9 @@ class Baker {
   // What the bake's rows and stats are made of (bake.cpp, finish).
   const std::vector<float>& data() const { return data_; }  // [vertex - base][channel][k]
   const std::vector<float>& var() const { return var_; }    // the same layout, output units squared
+  // The rows and their variances, moved out (finish: the Baker is done with them).
+  std::vector<float> take_data() { return std::move(data_); }
+  std::vector<float> take_var() { return std::move(var_); }
   const std::vector<uint32_t>& samples() const { return samples_; }  // per vertex; 0 = exact
   const std::vector<uint64_t>& rays() const { return rays_; }        // per vertex, all passes
   uint64_t bounce_rays() const { return bounce_rays_; }
@@ -131,6 +134,14 @@ class Baker {
   // Denoise (docs/accuracy.md section 7): the filtered rows and their variances (the layout of
   // data() and var()), the raw estimate staying in data() and var(); after run().
   bool denoised() const { return !fdata_.empty(); }
+  // Denoise: the final samples' filtered rows (the passes' last filter saw them unless they ended
+  // on the pass count or the cap); whether there are any.
+  bool denoise_final() {
+    if (o_.denoise && dn_stale_) denoise_now();
+    return denoised();
+  }
+  // The filtered rows and variances as data() and var() (bake.cpp, finish; the raw ones kept).
+  void use_filtered() { data_.swap(fdata_), var_.swap(fvar_); }
   const std::vector<float>& filtered_data() const { return fdata_; }
   const std::vector<float>& filtered_var() const { return fvar_; }
   const DenoiseResult& denoise_result() const { return dn_; }

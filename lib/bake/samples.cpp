@@ -177,7 +177,7 @@ size_t chunk_slots(const BakeOptions& o, uint32_t n) {
 }
 
 size_t chunk_capacity(const BakeOptions& o, uint32_t n) {
-  return std::max<size_t>(1, std::min<size_t>(65536, kMaxChunkSamples / chunk_slots(o, n)));
+  return std::max<size_t>(1, std::min<size_t>(kMaxChunkVertices, kMaxChunkSamples / chunk_slots(o, n)));
 }
 
 void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned threads) {
@@ -188,7 +188,10 @@ void trace_chunk(const prt_scene& s, const BakeOptions& o, Chunk& c, unsigned th
   c.rays.assign(count, 0);
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> errors(threads);
-  std::vector<Packed> main(threads), batches(threads);
+  std::vector<Packed>& main = c.part_main;
+  std::vector<Packed>& batches = c.part_batches;
+  main.resize(threads), batches.resize(threads);
+  for (unsigned i = 0; i < threads; ++i) main[i].clear(), batches[i].clear();
   const size_t step = (count + threads - 1) / threads;
   for (unsigned i = 0; i < threads && i * step < count; ++i)
     pool.emplace_back([&, i] {

@@ -19,6 +19,7 @@ def _is_scene(obj):
 _STATS_FIELDS = ("order", "vertices", "exact_vertices", "rays", "samples_min", "samples_max", "samples_mean",
                  "estimated_error", "target_error", "bounces", "passes", "bake_seconds", "bounce_tail",
                  "direct_rays", "bounce_rays", "direct_error", "bounce_error", "direct_seconds", "bounce_seconds",
+                 "texels_moved", "texels_invalid", "seams", "seam_jump_before", "seam_jump_after",
                  "estimated_error_raw")
 
 
@@ -66,9 +67,12 @@ class Transport:
         read from a file), bounce_tail (the estimated relative RMS of the bounces not done; None
         when not known), and per term (the direct light, the bounces) direct_rays, bounce_rays,
         direct_error, bounce_error (relative to the whole transport, their squares adding up to
-        estimated_error's; None for joined parts), direct_seconds and bounce_seconds, and
-        estimated_error_raw (the unfiltered estimate's error: estimated_error's unless the bake
-        had denoise="auto"; None when not known).
+        estimated_error's; None for joined parts), direct_seconds and bounce_seconds; for a
+        texel bake texels_moved and texels_invalid (points moved out from behind geometry, texels
+        dropped as enclosed by it), seams, seam_jump_before and seam_jump_after (its UV seams and
+        the largest T0 jump across them before and after their stitch: docs/conventions.md
+        section 6; 0 otherwise); and estimated_error_raw (the unfiltered estimate's error:
+        estimated_error's unless the bake had denoise="auto"; None when not known).
 
         >>> st = scene.bake(samples=16).stats
         >>> st["type"], st["vertices"], st["samples_max"], st["bounce_tail"]
@@ -193,6 +197,29 @@ class Transport:
         ctx = scene.context
         with ctx._lock:
             _check(lib.prt_transport_write_gltf(ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)), ctx)
+
+    def write_gltf_texels(self, path, scene, image, light=None):
+        """prt_transport_write_gltf_texels: a texel bake inside a glTF 2.0 asset (docs/formats.md,
+        "glTF output"): the geometry with its UV set, a diffuse material, and extras.prt naming
+        the light map `image` (its URI relative to the asset, e.g. "transport_texels.exr").
+
+        >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj")
+        >>> t = s.commit().bake_texels(16, 16, samples=8)
+        >>> t.write_gltf_texels(os.path.join(tmp, "texels.gltf"), s, "transport_texels.exr")
+        >>> import json; json.load(open(os.path.join(tmp, "texels.gltf")))["meshes"][0]["primitives"][0]["extras"]["prt"]["texels"]["image"]
+        'transport_texels.exr'
+        """
+        if not _is_scene(scene):
+            raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
+        if light is None:
+            ptr, order, keep = ffi.NULL, 0, None
+        else:
+            keep, order = _light_array(light)
+            ptr = ffi.from_buffer("double[]", keep)
+        ctx = scene.context
+        with ctx._lock:
+            _check(lib.prt_transport_write_gltf_texels(ctx._ptr, self._ptr, scene._ptr, ptr, order,
+                                                       str(image).encode(), _path(path)), ctx)
 
     def write_exr(self, path, ctx=None):
         """prt_transport_write_exr: a texel bake as transport_texels.exr (docs/formats.md,
