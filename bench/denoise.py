@@ -3,7 +3,7 @@ denoise="auto" per-vertex bakes against a high-sample reference, at equal rays a
 (target) error, and Intel Open Image Denoise as an optional comparator on the floor grid of the
 floor-and-box scene (skipped, with the reason, when pyoidn cannot be imported).
 
-    PYTHONPATH=bindings/python python3 bench/denoise.py > bench/results/denoise.md
+    PYTHONPATH=bindings/python python3 bench/denoise.py > bench/results/denoise.md   (make bench)
 
 Scenes: bunny_5k (tests/data/meshes) and the floor with a box of tests/test_denoise.cpp (a
 48 x 48-cell floor, a box on it). References: 2^14 samples per vertex, seed 99; their own
