@@ -73,6 +73,13 @@ void finish(prt_scene& s, const BakeOptions& o, Baker& b, size_t base, size_t co
   double dvar = 0;
   if (o.bounces > 0)
     for (size_t j = 0; j < n_out; ++j) dvar += b.direct_var()[off + j];
+  // Denoise: the raw estimate's error, then the filtered rows and variances in the raw ones' place.
+  if (b.denoise_final()) {
+    double rv = 0, rs = 0;
+    for (size_t j = 0; j < n_out; ++j) rv += double(b.var()[off + j]), rs += double(b.data()[off + j]) * b.data()[off + j];
+    st.estimated_error_raw = rs > 0 ? std::sqrt(rv / rs) : 0.0;
+    b.use_filtered();
+  }
   if (whole) {
     t.data = b.take_data();
   } else {
@@ -99,6 +106,7 @@ void finish(prt_scene& s, const BakeOptions& o, Baker& b, size_t base, size_t co
   // its error map and prt_transport_decode compute it: a sharded bake's joined parts, on one
   // machine or a cluster, then give the whole bake's estimated_error to the last bit.
   st.estimated_error = std::max(0.0, estimated_error_of(t.data, t.std_error));
+  if (!b.denoised()) st.estimated_error_raw = st.estimated_error;
   uint64_t rays = b.bounce_rays(), total = 0;
   uint32_t lo = 0, hi = 0;
   size_t drawn = 0;

@@ -90,7 +90,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
         const uint32_t n = c.counts[i];
         const double w = row_scale(o_, n);
         const size_t v = c.vertex[i];
-        if (cv) closed_form(s_, v, o_.order, y, closed);
+        if (cv || o_.denoise) closed_form(s_, v, o_.order, y, closed);
         if (hemi) {
           // Each replicate's estimate of the summed part, their mean, and its variance.
           for (size_t r = 0; r < rows; ++r)
@@ -123,6 +123,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
           }
           for (size_t k = 0; k < coeffs_; ++k) var[k] = variance_of_mean(&est[k], coeffs_, kReplicates);
         }
+        if (o_.denoise) store_replicates(v, est.data(), closed.data(), cv);  // denoise.cpp
         store(v, g.data(), var.data());
         samples_[v - base_] = (adding_ ? samples_[v - base_] : 0) + n;
         pass_[v - base_] = pass;
@@ -154,7 +155,7 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   double total = 0;
   for (float d : data_) total += double(d) * d;
   // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
-  const double budget = 0.81 * direct_target() * direct_target() * total;
+  const double budget = 0.81 * std::pow(direct_target() * alloc_gain_, 2) * total;  // alloc_gain_: denoise
   std::vector<double> a(count_, 0.0);
   const bool hemi = hemisphere_sampler(o_.sampler);
   for (size_t i = 0; i < count_; ++i) {
@@ -449,7 +450,7 @@ void Baker::run() {
     // 64: bench/results/adaptive.md), then fitted to the passes.
     double alpha = o_.sampler == PRT_SAMPLER_RANDOM ? 1.0 : 1.6;
     constexpr int kMaxPasses = 6;
-    while (passes_ < kMaxPasses && estimated_error() > direct_target()) {
+    while (passes_ < kMaxPasses && pass_error() > direct_target()) {
       const std::vector<uint32_t> n = allocate(alpha);
       // The vertices whose count grew draw their new samples, a block from this pass's stream
       // added to their earlier ones (adding_, docs/accuracy.md: the pilot's block stays). When

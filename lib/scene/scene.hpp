@@ -56,6 +56,9 @@ struct prt_scene {
   // of the scene (lib/bake/texels.cpp) the scene's own, its texel points after them lying on
   // its triangles.
   size_t geometry_vertices = SIZE_MAX;
+  // Denoise's neighbours beside the triangles' edges (pairs of global vertex indices): a texel
+  // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/texels.cpp).
+  std::vector<uint32_t> neighbour_edges;
   // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
   std::vector<std::string> warnings;
 
