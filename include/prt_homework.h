@@ -217,7 +217,7 @@ typedef struct prt_homework_bake_desc {
   void* bake_user;
   /* The mesh's asset root, as prt_mesh_load_desc.asset_root (NULL: the mesh file's folder). */
   const char* asset_root;
-  /* Appended after 0.3.1: prt_bake_desc.denoise (always read; PRT_DENOISE_OFF, 0, the default).
+  /* Appended after 0.3.0 (issue 25): prt_bake_desc.denoise (always read; PRT_DENOISE_OFF, 0, the default).
    * PRT_DENOISE_AUTO needs a shadowed bake with a sampler of independent replicates:
    * for scene_xml, whose default sampler is stratified, give sampler too. */
   prt_denoise denoise;

@@ -91,7 +91,7 @@ typedef struct prt_bake_desc {
   uint32_t min_samples;      /* the pilot's samples per vertex with target_error; 0 = 64 */
   size_t first_vertex;       /* bake only vertices [first_vertex, first_vertex + vertex_count): */
   size_t vertex_count;       /* the rows equal those of the whole bake; 0 = to the last vertex */
-  /* Appended after 0.3.1 (docs/accuracy.md section 7): */
+  /* Appended after 0.3.0 (issue 25) (docs/accuracy.md section 7): */
   prt_denoise denoise;       /* PRT_DENOISE_AUTO: the transport filtered over each vertex's mesh
                                 neighbourhood, the strength chosen per vertex from the data, and
                                 estimated_error the filtered result's (estimated_error_raw the

@@ -122,7 +122,7 @@ typedef struct prt_bake_stats {
   size_t seams;
   double seam_jump_before;
   double seam_jump_after;
-  /* Appended after 0.3.1: the unfiltered estimate's estimated relative RMS error. With
+  /* Appended after 0.3.0 (issue 25): the unfiltered estimate's estimated relative RMS error. With
    * prt_bake_desc.denoise PRT_DENOISE_AUTO estimated_error is the filtered transport's; without,
    * the two are equal. 0 when not known (read from a file); joined parts: estimated_error when
    * no part was filtered, else -1. */
