@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "bake/sampler.hpp"
@@ -137,9 +138,13 @@ BakeOptions validate_bake(prt_scene& s, const prt_bake_desc& d) {
   o.dbl = d.precision == PRT_PRECISION_DOUBLE;
   if (o.dbl && !o.closed_form_only() && !s.ctx->engine().has_fp64())
     fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.precision: double needs a device with cl_khr_fp64");
-  if (d.denoise != PRT_DENOISE_OFF && d.denoise != PRT_DENOISE_AUTO)
-    bad("denoise " + std::to_string(int(d.denoise)) + " is not a prt_denoise");
-  o.denoise = d.denoise == PRT_DENOISE_AUTO && !o.closed_form_only();  // the closed form has no noise
+  // Any int may come from C, and prt_denoise's range is 0 .. 1: read as an int, never loaded as
+  // the enum before it is checked (UBSan's -fsanitize=enum).
+  int denoise = 0;
+  std::memcpy(&denoise, &d.denoise, sizeof denoise);
+  if (denoise != PRT_DENOISE_OFF && denoise != PRT_DENOISE_AUTO)
+    bad("denoise " + std::to_string(denoise) + " is not a prt_denoise");
+  o.denoise = denoise == PRT_DENOISE_AUTO && !o.closed_form_only();  // the closed form has no noise
   if (o.denoise && o.type == PRT_TRANSPORT_INTERREFLECTED)
     fail(PRT_ERROR_UNSUPPORTED, "prt_bake_desc.denoise: PRT_DENOISE_AUTO filters shadowed bakes (and unshadowed "
                                 "with monte_carlo_unshadowed); interreflection is not done yet (its bounces gather "

@@ -8,6 +8,7 @@
 #include "bake/texels.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <atomic>
 #include <exception>
 #include <thread>
@@ -352,7 +353,9 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
       return out;
     };
     // Denoise's neighbours from the points' positions, before join frees them.
-    if (d.denoise == PRT_DENOISE_AUTO) aug.neighbour_edges = texel_edges(tp, s.vertex_count());
+    int denoise = 0;  // as an int: not yet checked (options.cpp)
+    std::memcpy(&denoise, &d.denoise, sizeof denoise);
+    if (denoise == PRT_DENOISE_AUTO) aug.neighbour_edges = texel_edges(tp, s.vertex_count());
     aug.positions = join(s.positions, tp.positions);
     aug.normals = join(s.normals, tp.normals);
     aug.albedo = join(s.albedo, tp.albedo);

@@ -74,9 +74,9 @@ void settings_of_desc(const prt_homework_bake_desc& in, Settings& s, Hooks& h) {
     require(in.min_samples >= 1, "prt_homework_bake_desc.min_samples is 0, not >= 1");
     s.min_samples = in.min_samples, given(kMinSamples);
   }
-  if (in.denoise != PRT_DENOISE_OFF) {
-    require(in.denoise == PRT_DENOISE_AUTO,
-            "prt_homework_bake_desc.denoise " + std::to_string(int(in.denoise)) + " is not a prt_denoise");
+  if (as_int(in.denoise) != PRT_DENOISE_OFF) {
+    require(as_int(in.denoise) == PRT_DENOISE_AUTO,
+            "prt_homework_bake_desc.denoise " + std::to_string(as_int(in.denoise)) + " is not a prt_denoise");
     s.denoise = in.denoise, given(kDenoise);
   }
   require(in.error_map == 0 || in.error_map == 1,
