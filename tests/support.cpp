@@ -210,6 +210,33 @@ std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bak
   return out;
 }
 
+Baked bake_with_errors(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc) {
+  prt_transport* t = nullptr;
+  const prt_status s = prt_bake(scene, &desc, &t);
+  INFO(prt_last_error(ctx));
+  REQUIRE(s == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  Baked b;
+  const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
+  b.data.assign(info.data, info.data + n);
+  REQUIRE(info.std_error != nullptr);
+  b.se.assign(info.std_error, info.std_error + n);
+  REQUIRE(prt_transport_stats(t, &b.stats) == PRT_OK);
+  b.rows = info.vertex_count;
+  prt_transport_destroy(t);
+  return b;
+}
+
+prt_scene* mesh_scene(prt_context* ctx, const std::string& rel) {
+  prt_scene* s = nullptr;
+  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
+  INFO(prt_last_error(ctx));
+  REQUIRE(prt_scene_load_mesh(s, data_path(rel).c_str(), nullptr) == PRT_OK);
+  REQUIRE(prt_scene_commit(s) == PRT_OK);
+  return s;
+}
+
 std::vector<std::vector<double>> parse_light(const std::string& text) {
   std::vector<std::vector<double>> rows;
   std::istringstream in(text);

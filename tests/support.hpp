@@ -57,6 +57,18 @@ void write_hdr(const std::string& path, int w, int h, const std::vector<float>& 
 std::vector<float> bake_floats(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc,
                                int* channels = nullptr);
 
+// A bake's values, their standard errors and its stats (rows: the transport's vertex count).
+struct Baked {
+  std::vector<float> data, se;
+  prt_bake_stats stats = {sizeof(prt_bake_stats)};
+  size_t rows = 0;
+};
+// Bakes scene with desc into a Baked; fails the test with the library's message.
+Baked bake_with_errors(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc);
+
+// A committed scene of ctx holding tests/data/<rel> (prt_scene_destroy it).
+prt_scene* mesh_scene(prt_context* ctx, const std::string& rel);
+
 // One triangle (0,0,0) (1,0,0) (0,1,0), normal +z, nothing above it: a prt_mesh_desc over static
 // arrays, and a committed scene of ctx holding it (prt_scene_destroy it).
 prt_mesh_desc triangle_desc();

@@ -16,37 +16,11 @@
 
 namespace {
 
-struct Baked {
-  std::vector<float> data, se;
-  prt_bake_stats stats = {sizeof(prt_bake_stats)};
-  size_t rows = 0;
-};
+using prt_test::Baked;
 
-Baked bake(prt_context* ctx, prt_scene* scene, prt_bake_desc d) {
-  prt_transport* t = nullptr;
-  REQUIRE(prt_bake(scene, &d, &t) == PRT_OK);
-  prt_transport_info info = {sizeof info};
-  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
-  Baked b;
-  const size_t n = info.vertex_count * size_t(info.channels) * size_t((info.order + 1) * (info.order + 1));
-  b.data.assign(info.data, info.data + n);
-  REQUIRE(info.std_error != nullptr);
-  b.se.assign(info.std_error, info.std_error + n);
-  REQUIRE(prt_transport_stats(t, &b.stats) == PRT_OK);
-  b.rows = info.vertex_count;
-  prt_transport_destroy(t);
-  (void)ctx;
-  return b;
-}
+Baked bake(prt_context* ctx, prt_scene* scene, const prt_bake_desc& d) { return prt_test::bake_with_errors(ctx, scene, d); }
 
-prt_scene* load(prt_context* ctx, const std::string& rel) {
-  prt_scene* s = nullptr;
-  REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);
-  INFO(prt_last_error(ctx));
-  REQUIRE(prt_scene_load_mesh(s, prt_test::data_path(rel).c_str(), nullptr) == PRT_OK);
-  REQUIRE(prt_scene_commit(s) == PRT_OK);
-  return s;
-}
+prt_scene* load(prt_context* ctx, const std::string& rel) { return prt_test::mesh_scene(ctx, rel); }
 
 size_t vertex_count(prt_scene* s) {
   size_t n = 0;
