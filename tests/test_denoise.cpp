@@ -471,6 +471,26 @@ TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic
   }
 }
 
+namespace {
+
+// Two m x m grids of s (vertices [0, m^2) and [m^2, 2 m^2)) with noiseless residuals 0 and 1,
+// filtered at the widest bandwidth.
+prt::bake_detail::DenoiseResult two_grids_filtered(const prt_scene& s, int m) {
+  const size_t n = 2 * size_t(m) * m, R = 4;
+  prt::bake_detail::Denoiser dn(s, 0, n, 1);
+  std::vector<float> rep(n * R);
+  for (size_t v = 0; v < n; ++v)
+    for (size_t r = 0; r < R; ++r) rep[v * R + r] = v < size_t(m) * m ? 0.0f : 1.0f;
+  std::vector<uint8_t> exact(n, 0);
+  std::vector<double> weight(n, 1.0);
+  prt::bake_detail::DenoiseInput in;
+  in.count = n, in.coeffs = 1, in.replicates = R, in.rep = rep.data(), in.exact = exact.data(), in.weight = weight.data();
+  in.force = prt::bake_detail::kDenoiseCandidates - 1;
+  return dn.apply(in);
+}
+
+}  // namespace
+
 // Never across a normal discontinuity: a floor (normal +z) and a wall (normal +x) meeting at a
 // crease whose vertices are split, co-located pairs of the two normals. Even at the widest
 // bandwidth no floor vertex takes anything from the wall (their residuals 0 and 1, noiseless):
@@ -494,17 +514,8 @@ TEST_CASE("denoise: the filter never crosses a crease of co-located vertices", "
       }
   };
   quads(0), quads(uint32_t(m * m));
-  const size_t n = 2 * size_t(m) * m, R = 4;
-  prt::bake_detail::Denoiser dn(s, 0, n, 1);
-  std::vector<float> rep(n * R);
-  for (size_t v = 0; v < n; ++v)
-    for (size_t r = 0; r < R; ++r) rep[v * R + r] = v < size_t(m) * m ? 0.0f : 1.0f;
-  std::vector<uint8_t> exact(n, 0);
-  std::vector<double> weight(n, 1.0);
-  prt::bake_detail::DenoiseInput in;
-  in.count = n, in.coeffs = 1, in.replicates = R, in.rep = rep.data(), in.exact = exact.data(), in.weight = weight.data();
-  in.force = prt::bake_detail::kDenoiseCandidates - 1;
-  const prt::bake_detail::DenoiseResult res = dn.apply(in);
+  const size_t n = 2 * size_t(m) * m;
+  const prt::bake_detail::DenoiseResult res = two_grids_filtered(s, m);
   for (size_t v = 0; v < n; ++v) {
     INFO("vertex " << v);
     CHECK(res.residual[v] == Approx(v < size_t(m) * m ? 0.0 : 1.0).margin(1e-12));
@@ -528,17 +539,7 @@ TEST_CASE("denoise: the filter crosses a seam of co-located vertices of the same
         const uint32_t a = uint32_t(g * m * m + j * m + i), b = a + 1, c = a + uint32_t(m), d = c + 1;
         s.triangles.insert(s.triangles.end(), {a, b, d, a, d, c});
       }
-  const size_t n = 2 * size_t(m) * m, R = 4;
-  prt::bake_detail::Denoiser dn(s, 0, n, 1);
-  std::vector<float> rep(n * R);
-  for (size_t v = 0; v < n; ++v)
-    for (size_t r = 0; r < R; ++r) rep[v * R + r] = v < size_t(m) * m ? 0.0f : 1.0f;
-  std::vector<uint8_t> exact(n, 0);
-  std::vector<double> weight(n, 1.0);
-  prt::bake_detail::DenoiseInput in;
-  in.count = n, in.coeffs = 1, in.replicates = R, in.rep = rep.data(), in.exact = exact.data(), in.weight = weight.data();
-  in.force = prt::bake_detail::kDenoiseCandidates - 1;
-  const prt::bake_detail::DenoiseResult res = dn.apply(in);
+  const prt::bake_detail::DenoiseResult res = two_grids_filtered(s, m);
   const size_t beside = size_t(4 * m + 7);  // the first grid's (7, 4), one column from the seam
   CHECK(res.residual[beside] > 0.05);
   CHECK(res.residual[size_t(4 * m)] == 0.0);  // (0, 4): 8 columns away, past 3 rings
