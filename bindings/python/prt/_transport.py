@@ -187,16 +187,8 @@ class Transport:
         >>> open(os.path.join(tmp, "bunny.glb"), "rb").read(4)
         b'glTF'
         """
-        if not _is_scene(scene):
-            raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
-        if light is None:
-            ptr, order, keep = ffi.NULL, 0, None
-        else:
-            keep, order = _light_array(light)
-            ptr = ffi.from_buffer("double[]", keep)
-        ctx = scene.context
-        with ctx._lock:
-            _check(lib.prt_transport_write_gltf(ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)), ctx)
+        self._write_with_light(scene, light, lambda ctx, ptr, order: lib.prt_transport_write_gltf(
+            ctx._ptr, self._ptr, scene._ptr, ptr, order, _path(path)))
 
     def write_gltf_texels(self, path, scene, image, light=None):
         """prt_transport_write_gltf_texels: a texel bake inside a glTF 2.0 asset (docs/formats.md,
@@ -209,6 +201,13 @@ class Transport:
         >>> import json; json.load(open(os.path.join(tmp, "texels.gltf")))["meshes"][0]["primitives"][0]["extras"]["prt"]["texels"]["image"]
         'transport_texels.exr'
         """
+        self._write_with_light(scene, light, lambda ctx, ptr, order: lib.prt_transport_write_gltf_texels(
+            ctx._ptr, self._ptr, scene._ptr, ptr, order, str(image).encode(), _path(path)))
+
+    @staticmethod
+    def _write_with_light(scene, light, call):
+        """The glTF writers' common part: scene checked, light (None or ((L+1)^2, 3)) as a C
+        array and its order, the call under the scene's context lock."""
         if not _is_scene(scene):
             raise TypeError("scene must be a prt.Scene, not %r" % (scene,))
         if light is None:
@@ -218,8 +217,8 @@ class Transport:
             ptr = ffi.from_buffer("double[]", keep)
         ctx = scene.context
         with ctx._lock:
-            _check(lib.prt_transport_write_gltf_texels(ctx._ptr, self._ptr, scene._ptr, ptr, order,
-                                                       str(image).encode(), _path(path)), ctx)
+            _check(call(ctx, ptr, order), ctx)
+        del keep  # the light's array lives until the call returned
 
     def write_exr(self, path, ctx=None):
         """prt_transport_write_exr: a texel bake as transport_texels.exr (docs/formats.md,
