@@ -474,22 +474,13 @@ void Baker::run() {
       // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices
       // sampled again (with more samples), n the effective counts.
       double after = 0;
-      std::vector<size_t> grew;
+      std::vector<double> was, ratio;
       for (size_t j = 0; j < more.size(); ++j)
-        if (more[j].second > n_before[j]) grew.push_back(j), after += vertex_variance(more[j].first - base_);
-      auto predicted = [&](double a) {
-        double p = 0;
-        for (size_t j : grew) p += before[j] * std::pow(eff_before[j] / effective_count(more[j].first - base_), a);
-        return p;
-      };
-      double lo = 0.5, hi = 2.5;
-      if (after > 0 && predicted(lo) > after && predicted(hi) < after) {
-        for (int it = 0; it < 60; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (predicted(mid) > after ? lo : hi) = mid;
+        if (more[j].second > n_before[j]) {
+          after += vertex_variance(more[j].first - base_);
+          was.push_back(before[j]), ratio.push_back(eff_before[j] / effective_count(more[j].first - base_));
         }
-        alpha = 0.5 * (lo + hi);
-      }
+      alpha = fit_rate(was, ratio, after, alpha);
     }
   }
   direct_seconds_ += seconds_since(t0) - (bounce_seconds_ - bounce_before);

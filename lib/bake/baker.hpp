@@ -61,6 +61,25 @@ inline double variance_of_mean(const double* x, size_t stride, size_t r) {
 }
 
 
+// The rate alpha of var ~ n^-alpha between two passes: the root in [0.5, 2.5] of
+// sum_j before_j ratio_j^alpha = after (before_j a variance at the earlier count, ratio_j that
+// count over the later one, after the later variances' sum), or `fallback` where it has none.
+inline double fit_rate(const std::vector<double>& before, const std::vector<double>& ratio, double after,
+                       double fallback) {
+  auto predicted = [&](double a) {
+    double p = 0;
+    for (size_t j = 0; j < before.size(); ++j) p += before[j] * std::pow(ratio[j], a);
+    return p;
+  };
+  double lo = 0.5, hi = 2.5;
+  if (!(after > 0 && predicted(lo) > after && predicted(hi) < after)) return fallback;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (predicted(mid) > after ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // The closed form of the geometric unshadowed transport of vertex v, A_l Y_k(n), in double
 // (y: scratch of (order+1)^2).
 void closed_form(const prt_scene& s, size_t v, int order, std::vector<double>& y, std::vector<double>& out);

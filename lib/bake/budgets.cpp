@@ -190,25 +190,13 @@ void Baker::bounces() {
     const double error = total > 0 ? std::sqrt((vd + vb) / total) : 0.0;
     if (error + bounce_tail_ <= o_.target_error || vb <= bounce_share_ || bounce_passes_ >= kMaxBouncePasses) break;
     double alpha = kBounceAlpha;
-    if (!last_n.empty()) {
-      // sum v_after = sum v_before (n_before / n_after)^alpha over the vertices whose N_b grew.
-      auto predicted = [&](double a) {
-        double p = 0;
-        for (size_t i = 0; i < count_; ++i)
-          if (bounce_ns_[i] > last_n[i]) p += last_v[i] * std::pow(double(last_n[i]) / bounce_ns_[i], a);
-        return p;
-      };
+    if (!last_n.empty()) {  // fitted over the vertices whose N_b grew
+      std::vector<double> before, ratio;
       double after = 0;
       for (size_t i = 0; i < count_; ++i)
-        if (bounce_ns_[i] > last_n[i]) after += vbi[i];
-      double lo = 0.5, hi = 2.5;
-      if (after > 0 && predicted(lo) > after && predicted(hi) < after) {
-        for (int it = 0; it < 60; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (predicted(mid) > after ? lo : hi) = mid;
-        }
-        alpha = 0.5 * (lo + hi);
-      }
+        if (bounce_ns_[i] > last_n[i])
+          before.push_back(last_v[i]), ratio.push_back(double(last_n[i]) / bounce_ns_[i]), after += vbi[i];
+      alpha = fit_rate(before, ratio, after, alpha);
     }
     const std::vector<uint32_t> n = allocate_bounces(vbi, bounce_ns_, alpha);
     if (n == bounce_ns_) break;  // every vertex at the cap (samples, or the kept hits' budget)
