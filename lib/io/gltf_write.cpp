@@ -60,6 +60,38 @@ int add_accessor(tinygltf::Model& m, int view, int component, size_t count, int 
 }
 
 // The transport's rows [first, first + count) as VEC4 attributes _PRT_T0.. of p.
+// n float3 positions as a POSITION accessor, with the bounds glTF 2.0 requires (3.7.2.1).
+int add_positions(tinygltf::Model& m, const float* pos, size_t n) {
+  const int a = add_accessor(m, add_view(m, pos, 3 * n * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER),
+                             TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
+  std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < n; ++i)
+    for (size_t c = 0; c < 3; ++c) lo[c] = std::min(lo[c], double(pos[3 * i + c])), hi[c] = std::max(hi[c], double(pos[3 * i + c]));
+  m.accessors[size_t(a)].minValues = lo;
+  m.accessors[size_t(a)].maxValues = hi;
+  return a;
+}
+
+std::string serialise(tinygltf::Model& m, bool binary);
+
+// The asset of one primitive: mesh "prt" in node "prt" of the default scene, serialised (a
+// .gltf's buffer a data URI: tinygltf embeds a buffer without a uri).
+std::string one_primitive(tinygltf::Model& m, tinygltf::Primitive p, bool binary) {
+  tinygltf::Mesh mesh;
+  mesh.name = "prt";
+  mesh.primitives.push_back(std::move(p));
+  m.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = "prt";
+  m.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  return serialise(m, binary);
+}
+
 void add_transport(tinygltf::Model& m, tinygltf::Primitive& p, const prt_transport& t, size_t first, size_t count) {
   const size_t row = size_t(prt_sh_count(t.order)) * size_t(t.channels), attributes = (row + 3) / 4;
   std::vector<float> column(4 * count);
@@ -301,15 +333,7 @@ std::string texel_gltf(const prt_transport& t, const prt_scene& s, const double*
   for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) pos[3 * i + size_t(a)] = s.positions[3 * size_t(of[i]) + size_t(a)],
                                 nrm[3 * i + size_t(a)] = s.normals[3 * size_t(of[i]) + size_t(a)];
-  {
-    const int a = add_accessor(m, add_view(m, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                               TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
-    std::vector<double> lo(3, INFINITY), hi(3, -INFINITY);
-    for (size_t i = 0; i < n; ++i)
-      for (size_t c = 0; c < 3; ++c) lo[c] = std::min(lo[c], double(pos[3 * i + c])), hi[c] = std::max(hi[c], double(pos[3 * i + c]));
-    m.accessors[size_t(a)].minValues = lo, m.accessors[size_t(a)].maxValues = hi;
-    p.attributes["POSITION"] = a;
-  }
+  p.attributes["POSITION"] = add_positions(m, pos.data(), n);
   p.attributes["NORMAL"] = add_accessor(m, add_view(m, nrm.data(), nrm.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
                                         TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
   p.attributes["TEXCOORD_" + std::to_string(t.uv_set)] =
@@ -321,18 +345,7 @@ std::string texel_gltf(const prt_transport& t, const prt_scene& s, const double*
   tinygltf::Value::Object extras;
   extras["prt"] = texel_extras(t, light, light_order, image);
   p.extras = tinygltf::Value(std::move(extras));
-  tinygltf::Mesh mesh;
-  mesh.name = "prt";
-  mesh.primitives.push_back(p);
-  m.meshes.push_back(mesh);
-  tinygltf::Node node;
-  node.mesh = 0, node.name = "prt";
-  m.nodes.push_back(node);
-  tinygltf::Scene scene;
-  scene.nodes.push_back(0);
-  m.scenes.push_back(scene);
-  m.defaultScene = 0;
-  return serialise(m, binary);
+  return one_primitive(m, std::move(p), binary);
 }
 
 }  // namespace
@@ -367,20 +380,7 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
 
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
-  {
-    const int v = add_view(m, s.positions.data(), s.positions.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-    const int a = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
-    // POSITION's bounds are required (glTF 2.0, 3.7.2.1).
-    std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) {
-        lo[size_t(c)] = std::min(lo[size_t(c)], double(s.positions[3 * i + size_t(c)]));
-        hi[size_t(c)] = std::max(hi[size_t(c)], double(s.positions[3 * i + size_t(c)]));
-      }
-    m.accessors[size_t(a)].minValues = lo;
-    m.accessors[size_t(a)].maxValues = hi;
-    p.attributes["POSITION"] = a;
-  }
+  p.attributes["POSITION"] = add_positions(m, s.positions.data(), n);
   {
     const int v = add_view(m, s.normals.data(), s.normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["NORMAL"] = add_accessor(m, v, TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
@@ -400,20 +400,7 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
   extras["prt"] = prt_extras(t, light, light_order, 0, n);
   p.extras = tinygltf::Value(std::move(extras));
 
-  tinygltf::Mesh mesh;
-  mesh.name = "prt";
-  mesh.primitives.push_back(p);
-  m.meshes.push_back(mesh);
-  tinygltf::Node node;
-  node.mesh = 0;
-  node.name = "prt";
-  m.nodes.push_back(node);
-  tinygltf::Scene scene;
-  scene.nodes.push_back(0);
-  m.scenes.push_back(scene);
-  m.defaultScene = 0;
-  // A .gltf is one file: its buffer a data URI (tinygltf embeds a buffer without a uri).
-  return serialise(m, binary);
+  return one_primitive(m, std::move(p), binary);
 }
 
 void write_gltf_file(const std::string& path, const prt_transport& t, const prt_scene& s, const double* light,
