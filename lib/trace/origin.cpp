@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace prt::trace {
@@ -21,7 +22,9 @@ namespace prt::trace {
 // degrees from a face of its own puts just behind a face) are decided here, in double from the
 // float ray and vertices, not by Embree's hits at t = 0, which at an edge follow its ISA
 // (Cornell: 33 of test_isa's rays hit under SSE4.2 and missed under AVX2 when only the back-face
-// hits were dropped): blocked_at_origin, and Embree's hits on those faces rejected by the filter.
+// hits were dropped): blocked_at_origin, and Embree's hits on those faces passed over
+// (closest_past_faces; a context filter would do the same, but the scene flag it needs slows
+// every ray of every scene by 10-15%, while these origins are a few vertices of a few scenes).
 
 namespace {
 
@@ -78,27 +81,21 @@ bool on_query(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
-void reject_on_faces(const RTCFilterFunctionNArguments* args) {
-  const auto* fc = reinterpret_cast<const FilterContext*>(args->context);
-  const std::vector<uint32_t>& on = fc->on->triangles;
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const uint32_t t = uint32_t(fc->im->mesh_first_triangle[RTCHitN_geomID(args->hit, args->N, i)] +
-                                RTCHitN_primID(args->hit, args->N, i));
-    if (std::binary_search(on.begin(), on.end(), t)) args->valid[i] = 0;
-  }
-}
-
 }  // namespace
 
-FilterContext incoherent(const Scene::Impl& im, const OnFaces& on) {
-  FilterContext fc;
-  rtcInitIntersectContext(&fc.ictx);
-  fc.ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  fc.ictx.filter = on.triangles.empty() ? nullptr : reject_on_faces;  // nothing to do, no calls
-  fc.im = &im;
-  fc.on = &on;
-  return fc;
+bool on_face(const Scene::Impl& im, const OnFaces& on, const RTCHit& hit) {
+  const uint32_t t = uint32_t(im.mesh_first_triangle[hit.geomID] + hit.primID);
+  return std::binary_search(on.triangles.begin(), on.triangles.end(), t);
+}
+
+void closest_past_faces(const Scene::Impl& im, const OnFaces& on, RTCIntersectContext* ctx, RTCRayHit& rh) {
+  while (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID && on_face(im, on, rh.hit)) {
+    rh.ray.tnear = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity());
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(im.scene, ctx, &rh);
+  }
 }
 
 // Barycentrics (u, v) of point y in face f's plane.

@@ -1,6 +1,6 @@
 // The faces a ray origin lies on (docs/conventions.md, "Faces at the origin"): found by a point
 // query within half the ray offset, decided in double here rather than by Embree's hits at
-// t = 0 (which at an edge follow its ISA), and the filter that rejects Embree's hits on them.
+// t = 0 (which at an edge follow its ISA), and Embree's hits on them passed over.
 // Private to lib/trace.
 #pragma once
 
@@ -12,16 +12,13 @@
 
 namespace prt::trace {
 
-// The intersect context of one call's rays, with the faces the filter rejects. Embree passes
-// the address of `ictx` to the filter, which is that of the whole struct.
-struct FilterContext {
-  RTCIntersectContext ictx;
-  const Scene::Impl* im;
-  const OnFaces* on;
-};
+// Whether Embree's hit is on one of the faces at the origin.
+bool on_face(const Scene::Impl& im, const OnFaces& on, const RTCHit& hit);
 
-// The intersect context of one call's rays: incoherent, with the filter when `on` holds faces.
-FilterContext incoherent(const Scene::Impl& im, const OnFaces& on);
+// The ray's closest hit past the faces at the origin: while Embree's hit is on one of them, the
+// ray is traced again from just beyond it (a ray crosses the plane of such a face once, at the
+// origin: what lies behind it is blocked_at_origin's to decide).
+void closest_past_faces(const Scene::Impl& im, const OnFaces& on, RTCIntersectContext* ctx, RTCRayHit& rh);
 
 // Barycentrics (u, v) of point y in face f's plane.
 void face_barycentrics(const OnFaces::Face& f, const double y[3], double& u, double& v);

@@ -119,8 +119,7 @@ Scene::Scene(Device& device, const std::vector<float>& positions, const std::vec
   impl_->snap = 1e-5 * extent;
   impl_->scene = rtcNewScene(dev);
   device.check("rtcNewScene");
-  // The context filter (reject_on_faces) of the calls whose origin lies on faces.
-  rtcSetSceneFlags(impl_->scene, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   for (size_t m = 0; m < mesh_first_vertex.size(); ++m) {
     const size_t t0 = mesh_first_triangle[m], t1 = mesh_first_triangle[m + 1];
@@ -411,14 +410,30 @@ void Scene::occluded(const Origin& o, const float* x, const float* y, const floa
   const float org[3] = {rays[0].org_x, rays[0].org_y, rays[0].org_z};
   const OnFaces& on = stream.impl().on;
   faces_at(*impl_, org, o.offset, stream.impl().on);
-  FilterContext fc = incoherent(*impl_, on);
-  rtcOccluded1M(impl_->scene, &fc.ictx, rays.data(), unsigned(count), sizeof(RTCRay));
+  RTCIntersectContext ictx;
+  rtcInitIntersectContext(&ictx);
+  ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  if (on.triangles.empty()) {
+    rtcOccluded1M(impl_->scene, &ictx, rays.data(), unsigned(count), sizeof(RTCRay));
+    for (size_t i = 0; i < count; ++i) blocked[i] = rays[i].tfar < 0.0f ? 1 : 0;  // tfar = -inf on a hit
+    return;
+  }
+  // The origin lies on faces (origin.hpp): blocked by them as blocked_at_origin decides, else by
+  // the closest hit past them.
   for (size_t i = 0; i < count; ++i) {
-    blocked[i] = rays[i].tfar < 0.0f ? 1 : 0;  // tfar = -inf on a hit
     size_t face = 0;
     double crossing[3];
-    if (!on.triangles.empty() && blocked_at_origin(on, rays[i].dir_x, rays[i].dir_y, rays[i].dir_z, &face, crossing))
+    if (blocked_at_origin(on, rays[i].dir_x, rays[i].dir_y, rays[i].dir_z, &face, crossing)) {
       blocked[i] = 1;
+      continue;
+    }
+    RTCRayHit rh;
+    rh.ray = rays[i];
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(impl_->scene, &ictx, &rh);
+    closest_past_faces(*impl_, on, &ictx, rh);
+    blocked[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? 1 : 0;
   }
 }
 
@@ -435,8 +450,12 @@ void Scene::closest(const Origin& o, const float* x, const float* y, const float
     rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   }
-  FilterContext fc = incoherent(*impl_, on);
-  rtcIntersect1M(impl_->scene, &fc.ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
+  RTCIntersectContext ictx;
+  rtcInitIntersectContext(&ictx);
+  ictx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  rtcIntersect1M(impl_->scene, &ictx, rh.data(), unsigned(count), sizeof(RTCRayHit));
+  if (!on.triangles.empty())  // Embree's hits on the faces at the origin passed over (origin.hpp)
+    for (size_t i = 0; i < count; ++i) closest_past_faces(*impl_, on, &ictx, rh[i]);
   // resolve() waits on memory, not arithmetic: the hit triangle's corner indices and then their
   // positions are random in the mesh (Embree's leaves hold their own copy). So they are fetched
   // ahead: the indices kAhead hits on, the positions kAhead / 2 on (their indices by then in
