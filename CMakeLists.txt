@@ -96,6 +96,7 @@ add_library(prt_core STATIC
   lib/io/texel_exr.cpp
   lib/io/file.cpp
   lib/common/asset_path.cpp
+  lib/common/exr_header.cpp
   lib/common/read_file.cpp
   lib/common/text.cpp
   lib/scene/scene.cpp

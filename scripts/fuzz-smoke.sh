@@ -11,11 +11,20 @@
 # of their own here. Every input of every seed corpus runs first, whatever the time cap: the
 # regression inputs of the past findings (fuzz/RESULTS.md) stay in the smoke run.
 # The long runs whose figures are in fuzz/RESULTS.md used -max_total_time=600 per target.
+#
+# `fuzz-smoke.sh seeds` (CI): every input of every seed corpus once (-runs=0), no mutations:
+# the same inputs on every machine and every run, so that CI's verdict depends on the code
+# alone. A time (the default, or a number of seconds) explores with a random seed: new inputs
+# each run, which may find a bug at any time, so it runs outside CI (fuzz/RESULTS.md), and what
+# it finds joins the seeds. (libFuzzer with a fixed -seed and -runs is not repeatable for these
+# targets: the inputs go through temporary paths whose names feed its comparison tables.)
 set -eu
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 BUILD=${BUILD:-build-fuzz}
 SECS=${SECONDS_PER_TARGET:-${1:-10}}
+SEEDS=0
+[ "$SECS" = seeds ] && SEEDS=1
 JOBS=${JOBS:-$(nproc)}
 CC=${FUZZ_CC:-clang}
 CXX=${FUZZ_CXX:-clang++}
@@ -37,14 +46,22 @@ one() {
   work="$BUILD/fuzz-work/$t"
   rm -rf "$work"
   mkdir -p "$work"
-  if TMPDIR="$BUILD/fuzz-work" "$BUILD/bin/fuzz_$t" "$work" "$ROOT/fuzz/corpus/$t" -max_total_time="$SECS" \
+  if [ "$SEEDS" = 1 ]; then
+    limit="-runs=0"
+    what="every seed input"
+  else
+    limit="-max_total_time=$SECS"
+    what="${SECS}s"
+  fi
+  # shellcheck disable=SC2086
+  if TMPDIR="$BUILD/fuzz-work" "$BUILD/bin/fuzz_$t" "$work" "$ROOT/fuzz/corpus/$t" $limit \
        -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t-" \
        >"$BUILD/fuzz-work/$t.log" 2>&1; then
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$BUILD/fuzz-work/$t.log")
     cov=$(grep -o 'cov: [0-9]*' "$BUILD/fuzz-work/$t.log" | tail -1)
-    echo "fuzz_$t: ${SECS}s ... ok ($runs runs, $cov)" >"$BUILD/fuzz-work/$t.result"
+    echo "fuzz_$t: $what ... ok ($runs runs, $cov)" >"$BUILD/fuzz-work/$t.result"
   else
-    echo "fuzz_$t: ${SECS}s ... FAILED" >"$BUILD/fuzz-work/$t.result"
+    echo "fuzz_$t: $what ... FAILED" >"$BUILD/fuzz-work/$t.result"
   fi
 }
 TARGETS="mesh gltf exr hdr ldr xml light transport texel_exr"

@@ -317,6 +317,32 @@ TEST_CASE("prt_transport_read_exr: malformed files are PRT_ERROR_BAD_INPUT namin
     CHECK(msg.find(dir.file(f) + ": ") == 0);
   }
 
+  // A header attribute declaring more bytes than the file has (or fewer than none): refused
+  // before OpenEXR allocates it. The fuzz finding (fuzz/RESULTS.md): prt.type's string declared
+  // 2,003,788,810 bytes in a 615-byte file, a 2 GB allocation before OpenEXR found the end of it.
+  {
+    const std::string key = std::string("prt.type") + '\0' + "string" + '\0';
+    const size_t at = bytes.find(key);
+    REQUIRE(at != std::string::npos);
+    for (const int32_t declared : {1000000000, -5}) {
+      std::string patched = bytes;
+      std::memcpy(&patched[at + key.size()], &declared, 4);  // little-endian, as EXR's
+      write_file(dir.file("size.exr"), patched);
+      t = nullptr;
+      CHECK(prt_transport_read_exr(ctx, dir.file("size.exr").c_str(), &t) == PRT_ERROR_BAD_INPUT);
+      CHECK(t == nullptr);
+      const std::string msg = prt_last_error(ctx);
+      INFO(msg);
+      CHECK(msg.find(dir.file("size.exr") + ": header attribute prt.type (string) declares " +
+                     std::to_string(declared) + " bytes, but the file has ") == 0);
+    }
+    const std::string fuzz = prt_test::data_path("malformed/exr_fuzz_string_size.exr");
+    CHECK(prt_transport_read_exr(ctx, fuzz.c_str(), &t) == PRT_ERROR_BAD_INPUT);
+    CHECK(std::string(prt_last_error(ctx)) ==
+          fuzz + ": header attribute prt.type (string) declares 2003788810 bytes, but the file has 191 after it "
+                 "(corrupt header)");
+  }
+
   // What the call itself refuses, and a file that is not there.
   CHECK(prt_transport_read_exr(ctx, nullptr, &t) == PRT_ERROR_INVALID_ARGUMENT);
   CHECK(std::string(prt_last_error(ctx)) == "path is NULL");

@@ -1,5 +1,6 @@
 // OpenEXR through Imf::InputFile with FLOAT slices: every compression (DWAB included) decodes
 // and FLOAT data keeps full precision.
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -8,6 +9,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 
+#include "common/exr_header.hpp"
 #include "core/error.hpp"
 #include "image/internal.hpp"
 
@@ -39,6 +41,21 @@ void require_full_resolution(const std::string& path, const Imf::Channel& channe
 }  // namespace
 
 Image load_exr(const std::string& path) {
+  // The headers' attribute sizes against the file, before OpenEXR allocates them.
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::error_code ec;
+    const uint64_t size = std::filesystem::file_size(path, ec);
+    struct Close {
+      std::FILE* f;
+      ~Close() { std::fclose(f); }
+    } close{f};
+    if (!ec)
+      check_exr_attribute_sizes(
+          [f](uint64_t offset, char* out, size_t n) -> size_t {
+            return fseeko(f, off_t(offset), SEEK_SET) == 0 ? std::fread(out, 1, n, f) : 0;
+          },
+          size, path);
+  }
   Imf::InputFile file(path.c_str());
   const Imf::Header& header = file.header();
   const Imath::Box2i window = header.dataWindow();
