@@ -133,8 +133,8 @@ SeamStitch stitch_seams(const prt_scene& s, int uv_set, uint32_t w, uint32_t h, 
   for (size_t i = 0; i < n; ++i)
     for (size_t q = 0; q < row; ++q) x0[i * row + q] = values[size_t(texel[i]) * row + q];
   out.jump_before = jump(x0);
-  // min sum_s (d_s . x)^2 + lambda |x - x0|^2: (D'D + lambda) x = lambda x0, by conjugate
-  // gradients (every column at once, a fixed order of sums: the same bits on any machine).
+  // min sum_s (d_s . x)^2 + lambda |x - x0|^2: (D'D + lambda) x = lambda x0, by preconditioned
+  // conjugate gradients (every column at once, a fixed order of sums: the same bits on any machine).
   // lambda small: the seam's sides agree to about lambda / (lambda + 1) of their jump.
   constexpr double kLambda = 1e-3;
   auto apply = [&](const std::vector<double>& v, std::vector<double>& r) {
@@ -149,32 +149,52 @@ SeamStitch stitch_seams(const prt_scene& s, int uv_set, uint32_t w, uint32_t h, 
     }
     for (size_t k = 0; k < r.size(); ++k) r[k] += kLambda * v[k];
   };
-  std::vector<double> x = x0, r(n * row), p, ap(n * row);
+  // Preconditioned by the diagonal (Jacobi: sum_s w_is^2 + lambda, the same for every column):
+  // without it the 1/lambda spread of the spectrum left 200 iterations short of the tolerance
+  // at 2048^2 (12,900 texels), serial time the texel bake paid at every size.
+  std::vector<double> inv_diag(n, kLambda);
+  for (const Sample& sm : samples)
+    for (const auto& [i, wt] : sm.taps) inv_diag[i] += wt * wt;
+  for (double& d : inv_diag) d = 1.0 / d;
+  std::vector<double> x = x0, r(n * row), z(n * row), p, ap(n * row);
   apply(x, ap);
   for (size_t k = 0; k < r.size(); ++k) r[k] = kLambda * x0[k] - ap[k];
-  p = r;
-  std::vector<double> rr(row, 0.0);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t q = 0; q < row; ++q) rr[q] += r[i * row + q] * r[i * row + q];
-  const std::vector<double> rr0 = rr;  // until every column's residual is 1e-8 of its first
-  for (int it = 0; it < 200; ++it) {
-    apply(p, ap);
-    std::vector<double> pap(row, 0.0), alpha(row, 0.0), rr2(row, 0.0);
+  auto sums = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> out(row, 0.0);
     for (size_t i = 0; i < n; ++i)
-      for (size_t q = 0; q < row; ++q) pap[q] += p[i * row + q] * ap[i * row + q];
-    bool done = true;
-    for (size_t q = 0; q < row; ++q) alpha[q] = pap[q] > 0 ? rr[q] / pap[q] : 0.0;
+      for (size_t q = 0; q < row; ++q) out[q] += a[i * row + q] * b[i * row + q];
+    return out;
+  };
+  auto precondition = [&] {
+    for (size_t i = 0; i < n; ++i)
+      for (size_t q = 0; q < row; ++q) z[i * row + q] = inv_diag[i] * r[i * row + q];
+  };
+  precondition();
+  p = z;
+  std::vector<double> rz = sums(r, z);
+  // Until every column's residual is 1e-6 of its first, or 64 iterations: the largest jump
+  // after 50 is within 1% of its value after 200 (the demo's atlas at 256^2 and 2048^2), where
+  // the tolerance is seldom reached (what is left is far below the bake's Monte Carlo error).
+  const std::vector<double> rr0 = sums(r, r);
+  for (int it = 0; it < 64; ++it) {
+    apply(p, ap);
+    const std::vector<double> pap = sums(p, ap);
+    std::vector<double> alpha(row, 0.0);
+    for (size_t q = 0; q < row; ++q) alpha[q] = pap[q] > 0 ? rz[q] / pap[q] : 0.0;
     for (size_t i = 0; i < n; ++i)
       for (size_t q = 0; q < row; ++q) {
         x[i * row + q] += alpha[q] * p[i * row + q];
         r[i * row + q] -= alpha[q] * ap[i * row + q];
-        rr2[q] += r[i * row + q] * r[i * row + q];
       }
-    for (size_t q = 0; q < row; ++q) done = done && !(rr2[q] > 1e-16 * rr0[q]);
-    for (size_t i = 0; i < n; ++i)
-      for (size_t q = 0; q < row; ++q) p[i * row + q] = r[i * row + q] + (rr[q] > 0 ? rr2[q] / rr[q] : 0.0) * p[i * row + q];
-    rr = rr2;
+    const std::vector<double> rr = sums(r, r);
+    bool done = true;
+    for (size_t q = 0; q < row; ++q) done = done && !(rr[q] > 1e-12 * rr0[q]);
     if (done) break;
+    precondition();
+    const std::vector<double> rz2 = sums(r, z);
+    for (size_t i = 0; i < n; ++i)
+      for (size_t q = 0; q < row; ++q) p[i * row + q] = z[i * row + q] + (rz[q] > 0 ? rz2[q] / rz[q] : 0.0) * p[i * row + q];
+    rz = rz2;
   }
   out.jump_after = jump(x);
   out.texels = n;
