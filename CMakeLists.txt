@@ -107,6 +107,7 @@ add_library(prt_core STATIC
   lib/bake/baker.cpp
   lib/bake/denoise.cpp
   lib/bake/budgets.cpp
+  lib/bake/atlas.cpp
   lib/bake/texels.cpp
   lib/bake/unocclude.cpp
   lib/bake/seams.cpp

@@ -185,6 +185,52 @@ typedef struct prt_texel_desc {
 PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
                                    prt_transport** out);
 
+/* A texel bake in parts (docs/distributed.md, "Texel bakes"): prt_bake_texels is
+ * prt_texel_atlas_create, prt_bake of the atlas's points, prt_texel_atlas_finish, and any split
+ * of the middle step gives the same bytes.
+ *
+ * prt_texel_atlas_create validates desc and texels as prt_bake_texels does (the same errors),
+ * rasterises the atlas and moves its points out of geometry (deterministic: every process that
+ * creates the atlas of the same scene and settings has the same points). Its scene
+ * (prt_texel_atlas_scene) is the scene's vertices followed by the points, as vertices on no
+ * triangle, tracing with the scene's BVH (shared, not copied): the points are its vertices
+ * [first_point, first_point + points). prt_bake or prt_bake_shard_create on that scene, with
+ * desc's settings and first_vertex/vertex_count a range of the points, bake that range's rows
+ * as prt_bake_texels does, bit for bit (per-vertex seeding). An interreflected bake's bounces
+ * gather at the scene's vertices, so its shards cover all the atlas scene's vertices (scene
+ * vertices and points, chunk boundaries free) and exchange their sources as any sharded bake's
+ * do; the shards of the points' range are then the rows to finish. With target_error the rows
+ * equal prt_bake_texels's only as the shards' do (see above).
+ *
+ * prt_texel_atlas_finish takes the rows of all the points in order (the parts' transports
+ * joined, prt_transport_join: `points` rows of desc's order, type and units; NULL when points is
+ * 0) and gives prt_bake_texels's transport: the image, coverage, gutter and seams as
+ * prt_bake_texels makes them, its data and std_error bit for bit, its stats the rows' (as
+ * joined) with the atlas's vertices (points), texels_moved, texels_invalid and seams; the
+ * rasteriser's context warnings. It may be called again. Another number of rows, order, type or
+ * units, or a texel transport, is PRT_ERROR_INVALID_ARGUMENT naming it.
+ *
+ * The atlas needs nothing of the scene after create (the scene may be destroyed first; the
+ * context must outlive the atlas). The atlas's scene is owned by the atlas (never
+ * prt_scene_destroy it) and shares the scene's context: one thread at a time, as the context. */
+typedef struct prt_texel_atlas prt_texel_atlas;
+
+PRT_API prt_status prt_texel_atlas_create(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
+                                          prt_texel_atlas** out);
+
+/* The atlas's scene (committed; owned by the atlas, valid while it lives), and where its points
+ * are among its vertices: *first_point (the scene's vertex count) and *points (the baked
+ * texels). Each pointer may be NULL. */
+PRT_API prt_status prt_texel_atlas_scene(prt_texel_atlas* atlas, prt_scene** scene, size_t* first_point,
+                                         size_t* points);
+
+/* The texel transport from the points' rows (see above). *out: a new transport. */
+PRT_API prt_status prt_texel_atlas_finish(prt_texel_atlas* atlas, const prt_transport* point_rows,
+                                          prt_transport** out);
+
+/* Destroys an atlas and its scene. NULL is a no-op. */
+PRT_API void prt_texel_atlas_destroy(prt_texel_atlas* atlas);
+
 #ifdef __cplusplus
 }
 #endif

@@ -81,6 +81,41 @@ PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, 
   });
 }
 
+PRT_API prt_status prt_texel_atlas_create(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
+                                          prt_texel_atlas** out) {
+  if (!scene) return null_handle("scene");
+  return guard(scene->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    require(texels != nullptr, "texels is NULL");
+    *out = nullptr;
+    std::unique_ptr<prt_texel_atlas> a = prt::atlas_create(*scene, bake_desc_of(desc), read_desc(texels));
+    for (const std::string& n : a->notes) scene->ctx->warnings.push_back({n, PRT_WARNING_TEXELS});
+    *out = a.release();
+  });
+}
+
+PRT_API prt_status prt_texel_atlas_scene(prt_texel_atlas* atlas, prt_scene** scene, size_t* first_point,
+                                         size_t* points) {
+  if (!atlas) return null_handle("atlas");
+  return guard(atlas->ctx, [&] {
+    if (scene) *scene = atlas->aug.get();
+    if (first_point) *first_point = atlas->first_point;
+    if (points) *points = atlas->points;
+  });
+}
+
+PRT_API prt_status prt_texel_atlas_finish(prt_texel_atlas* atlas, const prt_transport* point_rows,
+                                          prt_transport** out) {
+  if (!atlas) return null_handle("atlas");
+  return guard(atlas->ctx, [&] {
+    require(out != nullptr, "out is NULL");
+    *out = nullptr;
+    *out = prt::atlas_finish(*atlas, const_cast<prt_transport*>(point_rows), false).release();
+  });
+}
+
+PRT_API void prt_texel_atlas_destroy(prt_texel_atlas* atlas) { delete atlas; }
+
 PRT_API prt_status prt_bake_shard_create(prt_scene* scene, const prt_bake_desc* desc, prt_bake_shard** out) {
   if (!scene) return null_handle("scene");
   return guard(scene->ctx, [&] {

@@ -8,6 +8,24 @@
 #include <vector>
 
 #include "bake/bake.hpp"
+#include "scene/scene.hpp"
+
+// prt_texel_atlas (prt_bake.h): a texel bake's points as vertices of a copy of the scene, baked
+// in ranges by prt_bake or prt_bake_shard_*, and what turns the points' rows into the image
+// (lib/bake/atlas.cpp).
+struct prt_texel_atlas {
+  prt_context* ctx = nullptr;
+  // The scene's vertices, then the points on no triangle, tracing with the scene's BVH (shared);
+  // with the scene's corners and UVs for the seams.
+  std::unique_ptr<prt_scene> aug;
+  size_t first_point = 0, points = 0;
+  prt_bake_desc desc = {sizeof(prt_bake_desc)};
+  prt_texel_desc texels = {sizeof(prt_texel_desc)};
+  int gutter = 0;                  // rings
+  std::vector<uint32_t> texel;     // per point: its texel
+  size_t moved = 0, invalid = 0;   // unocclude_texels's counts
+  std::vector<std::string> notes;  // the rasteriser's context warnings
+};
 
 namespace prt {
 
@@ -81,7 +99,15 @@ void dilate_texels(uint32_t width, uint32_t height, size_t row, int rings, std::
 // width, height, uv_set, gutter, each with its struct's prefix); returns the gutter in rings.
 int check_texel_desc(const prt_texel_desc& t, const char* const names[4]);
 
-// prt_bake_texels: validates texel desc (PRT_ERROR_INVALID_ARGUMENT naming the field), bakes.
+// prt_texel_atlas_create: validates desc as prt_bake does and t (PRT_ERROR_INVALID_ARGUMENT
+// naming the field), rasterises, moves the points out of geometry, builds the copy of the scene.
+std::unique_ptr<prt_texel_atlas> atlas_create(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& t);
+// prt_texel_atlas_finish: the points' rows (a.points of them, of the atlas's bake; NULL only
+// when there are none) into the image, the gutter and the seams; the context warnings of the
+// rasteriser. `take`: the rows' arrays may be freed as they are copied.
+std::unique_ptr<prt_transport> atlas_finish(const prt_texel_atlas& a, prt_transport* rows, bool take);
+
+// prt_bake_texels: atlas_create, prt_bake of the points, atlas_finish.
 std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d, const prt_texel_desc& t);
 
 }  // namespace prt

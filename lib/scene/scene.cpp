@@ -102,7 +102,7 @@ void scene_commit(prt_scene& s) {
     }
   // Built into a local and only kept on success: a failed commit leaves nothing behind, and a
   // later commit starts afresh.
-  s.bvh = std::make_unique<trace::Scene>(*ctx.tracer, s.positions, s.triangles, s.mesh_first_triangle,
+  s.bvh = std::make_shared<const trace::Scene>(*ctx.tracer, s.positions, s.triangles, s.mesh_first_triangle,
                                          s.mesh_first_vertex);
   s.committed = true;
 }

@@ -18,7 +18,9 @@ struct prt_scene {
   prt_scene& operator=(const prt_scene&) = delete;
 
   prt_context* ctx;
-  std::unique_ptr<prt::trace::Scene> bvh;  // made by scene_commit
+  // Made by scene_commit; shared with the copies a texel atlas traces with (lib/bake/atlas.cpp),
+  // which hold it while they live (the context must outlive them).
+  std::shared_ptr<const prt::trace::Scene> bvh;
   bool committed = false;
 
   // Per vertex over all meshes, in the order they were added.
