@@ -135,6 +135,14 @@ typedef prt_status (*prt_homework_outputs_fn)(void* user, prt_output_set* set,
 typedef prt_status (*prt_homework_bake_fn)(void* user, prt_scene* scene, const prt_bake_desc* desc,
                                            prt_transport** out);
 
+/* Bakes in place of prt_bake_texels (prt_homework_bake_desc.bake_texels): must leave in *out the
+ * texel transport prt_bake_texels(scene, desc, texels, out) would make (prt.distributed bakes
+ * the atlas's points on a cluster: prt_texel_atlas_*). It may call the calls that take no
+ * context and prt_bake_texels, prt_texel_atlas_* (and prt_bake, prt_bake_shard_* on the atlas's
+ * scene) on `scene`. Returns a prt_status as the outputs callback does. */
+typedef prt_status (*prt_homework_bake_texels_fn)(void* user, prt_scene* scene, const prt_bake_desc* desc,
+                                                  const prt_texel_desc* texels, prt_transport** out);
+
 typedef struct prt_homework_bake_desc {
   size_t size;
   /* The scene: the homework's prt.xml, or (scene_xml NULL) a mesh file and an environment (a
@@ -211,7 +219,8 @@ typedef struct prt_homework_bake_desc {
   uint32_t texel_width, texel_height;
   int uv_set;
   int gutter;
-  /* The bake stage's prt_bake, replaced (NULL: prt_bake itself; not with texel_width). The
+  /* The bake stage's prt_bake, replaced (NULL: prt_bake itself; not with texel_width unless
+   * bake_texels is given, which then replaces prt_bake_texels and bake is unused). The
    * truncation sample (max_order) is still baked by prt_bake. */
   prt_homework_bake_fn bake;
   void* bake_user;
@@ -221,6 +230,10 @@ typedef struct prt_homework_bake_desc {
    * PRT_DENOISE_AUTO needs a shadowed bake with a sampler of independent replicates:
    * for scene_xml, whose default sampler is stratified, give sampler too. */
   prt_denoise denoise;
+  /* Appended after 0.3.0 (issue 28): the bake stage's prt_bake_texels, replaced (NULL:
+   * prt_bake_texels itself), with texel_width only (else PRT_ERROR_INVALID_ARGUMENT). */
+  prt_homework_bake_texels_fn bake_texels;
+  void* bake_texels_user;
 } prt_homework_bake_desc;
 
 typedef struct prt_homework_bake_result {
@@ -308,8 +321,9 @@ PRT_API void prt_homework_job_destroy(prt_homework_job* job);
  * the default, as PRT_HOMEWORK_SET_ bits do. */
 PRT_API prt_status prt_homework_job_set(prt_homework_job* job, const char* name, const char* value);
 
-/* The caller's hooks into a job's run: as prt_homework_bake_desc's progress, message, bake and
- * keep fields (zero: none). */
+/* The caller's hooks into a job's run: as prt_homework_bake_desc's progress, message, bake, keep
+ * and bake_texels fields (zero: none). A job's bake hook is unused by a texel bake (option
+ * texels) when bake_texels is given. */
 typedef struct prt_homework_job_hooks {
   size_t size;
   prt_progress_fn progress;
@@ -319,6 +333,9 @@ typedef struct prt_homework_job_hooks {
   prt_homework_bake_fn bake;
   void* bake_user;
   int keep;
+  /* Appended after 0.3.0 (issue 28), as prt_homework_bake_desc.bake_texels: */
+  prt_homework_bake_texels_fn bake_texels;
+  void* bake_texels_user;
 } prt_homework_job_hooks;
 
 PRT_API prt_status prt_homework_job_set_hooks(prt_homework_job* job, const prt_homework_job_hooks* hooks);

@@ -22,7 +22,8 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(scene_xml), F_(mesh), F_(env), F_(output_dir), 
                 F_(precision), F_(transport_precision), F_(progress), F_(progress_user), F_(message),
                 F_(message_user), F_(light), F_(keep), F_(target_error), F_(min_samples), F_(error_map), F_(outputs),
                 F_(outputs_user), F_(window), F_(window_width), F_(max_order), F_(texel_width), F_(texel_height),
-                F_(uv_set), F_(gutter), F_(bake), F_(bake_user), F_(asset_root), F_(denoise));
+                F_(uv_set), F_(gutter), F_(bake), F_(bake_user), F_(asset_root), F_(denoise), F_(bake_texels),
+                F_(bake_texels_user));
 #undef S_
 #define S_ prt_homework_bake_result
 PRT_DESC_LAYOUT(S_, F_(size), F_(stage), F_(rejected), F_(type), F_(channels), F_(vertex_count), F_(bake_seconds),
@@ -38,7 +39,7 @@ PRT_DESC_LAYOUT(S_, F_(size), F_(name), F_(field), F_(short_name), F_(positional
 #undef S_
 #define S_ prt_homework_job_hooks
 PRT_DESC_LAYOUT(S_, F_(size), F_(progress), F_(progress_user), F_(message), F_(message_user), F_(bake), F_(bake_user),
-                F_(keep));
+                F_(keep), F_(bake_texels), F_(bake_texels_user));
 #undef S_
 #undef F_
 static_assert(desc_layout_complete<prt_homework_scene>() && desc_layout_complete<prt_homework_bake_desc>() && desc_layout_complete<prt_homework_bake_result>() &&
@@ -191,6 +192,7 @@ PRT_API prt_status prt_homework_job_set_hooks(prt_homework_job* job, const prt_h
     to.message = h.message, to.message_user = h.message_user;
     to.bake = h.bake, to.bake_user = h.bake_user;
     to.keep = h.keep != 0;
+    to.bake_texels = h.bake_texels, to.bake_texels_user = h.bake_texels_user;
   });
 }
 

@@ -225,6 +225,26 @@ class Stages {
     }
   }
 
+  // The caller's prt_bake_texels (prt.distributed's): its transport checked against the atlas.
+  void bake_texels_hooked(const prt_bake_desc& d) {
+    const prt_status s = job_.hooks.bake_texels(job_.hooks.bake_texels_user, h_.scene, &d, &p_.texel, &h_.radiance);
+    if (s != PRT_OK) {
+      prt_transport_destroy(h_.radiance);
+      h_.radiance = nullptr;
+    }
+    hook_status(ctx_, s, "bake_texels");
+    require(h_.radiance != nullptr, "prt_homework_bake_desc.bake_texels returned PRT_OK and no transport");
+    prt_transport_info g = {sizeof g};
+    check(prt_transport_get(h_.radiance, &g));
+    require(g.texel_width == p_.texel.width && g.texel_height == p_.texel.height && g.order == d.order &&
+                g.units == PRT_UNITS_RADIANCE,
+            "prt_homework_bake_desc.bake_texels returned a transport of " + std::to_string(g.texel_width) + " x " +
+                std::to_string(g.texel_height) + " texels, order " + std::to_string(g.order) +
+                (g.units == PRT_UNITS_RADIANCE ? "" : ", geometric units") + "; the bake is of " +
+                std::to_string(p_.texel.width) + " x " + std::to_string(p_.texel.height) + " texels, order " +
+                std::to_string(d.order) + ", radiance units");
+  }
+
   void bake() {
     r_.stage = PRT_HOMEWORK_STAGE_BAKE;
     say(PRT_HOMEWORK_MESSAGE_STAGE, "baking");
@@ -234,7 +254,10 @@ class Stages {
     const auto t0 = std::chrono::steady_clock::now();
     if (p_.texels) {
       d.units = PRT_UNITS_RADIANCE;  // the EXR's: albedo/pi applied per texel, interpolated
-      check(prt_bake_texels(h_.scene, &d, &p_.texel, &h_.radiance));
+      if (job_.hooks.bake_texels)
+        bake_texels_hooked(d);
+      else
+        check(prt_bake_texels(h_.scene, &d, &p_.texel, &h_.radiance));
     } else if (job_.hooks.bake) {
       const prt_status s = job_.hooks.bake(job_.hooks.bake_user, h_.scene, &d, &h_.geometric);
       if (s != PRT_OK) {

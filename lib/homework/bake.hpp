@@ -20,6 +20,8 @@ struct Hooks {
   void* message_user = nullptr;
   prt_homework_bake_fn bake = nullptr;  // in place of prt_bake
   void* bake_user = nullptr;
+  prt_homework_bake_texels_fn bake_texels = nullptr;  // in place of prt_bake_texels
+  void* bake_texels_user = nullptr;
   prt_homework_outputs_fn outputs = nullptr;  // the caller's own outputs in the set
   void* outputs_user = nullptr;
   double* light = nullptr;  // gets the light's coefficients (prt_homework_bake_desc.light)

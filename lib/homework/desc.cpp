@@ -94,6 +94,7 @@ void settings_of_desc(const prt_homework_bake_desc& in, Settings& s, Hooks& h) {
   h.progress = in.progress, h.progress_user = in.progress_user;
   h.message = in.message, h.message_user = in.message_user;
   h.bake = in.bake, h.bake_user = in.bake_user;
+  h.bake_texels = in.bake_texels, h.bake_texels_user = in.bake_texels_user;
   h.outputs = in.outputs, h.outputs_user = in.outputs_user;
   h.light = in.light;
   h.keep = in.keep != 0;

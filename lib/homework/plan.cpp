@@ -98,9 +98,9 @@ Plan resolve(Job& job) {
         refuse(kGutter, "prt_homework_bake_desc.gutter " + std::to_string(s.gutter) +
                             " is outside 1..64 (0 = 4, PRT_GUTTER_NONE = none)");
     }
-    if (job.hooks.bake)
-      fail(PRT_ERROR_INVALID_ARGUMENT,
-           "prt_homework_bake_desc.bake replaces prt_bake, not prt_bake_texels: not with texel_width");
+    if (job.hooks.bake && !job.hooks.bake_texels)
+      fail(PRT_ERROR_INVALID_ARGUMENT, "prt_homework_bake_desc.bake replaces prt_bake, not prt_bake_texels: not with "
+                                       "texel_width (bake_texels replaces prt_bake_texels)");
     if (s.error_map)
       refuse(kErrorMap, pick(sp,
                              "prt_homework_bake_desc.error_map: a texel bake writes transport_texels.exr, which "
@@ -108,6 +108,8 @@ Plan resolve(Job& job) {
                              "--error-map: transport_texels.exr holds no error map (not with --texels)",
                              "error_map: transport_texels.exr holds no error map (not with texels)"));
   }
+  if (!p.texels && job.hooks.bake_texels)
+    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_homework_bake_desc.bake_texels replaces prt_bake_texels: with texel_width only");
   for (Opt o : {kReport, kGltf}) {
     if (!s.has(o)) continue;
     const std::string file = split_path(o == kReport ? s.report : s.gltf).second;

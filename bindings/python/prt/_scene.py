@@ -364,6 +364,25 @@ class Scene:
         """
         return self.bake(_texels=texel_desc(width, height, uv, gutter), **bake_options)
 
+    def texel_atlas(self, fields, width, height, uv=0, gutter=4, _texels=None, _held=False):
+        """prt_texel_atlas_create: the atlas of bake_texels(width, height, uv, gutter) for a bake
+        whose settings are `fields` (bake_fields' dict), rasterised and its points moved out of
+        geometry here; a TexelAtlas, whose `scene` bakes any range of its points (prt.distributed).
+
+        >>> from prt._bake_settings import bake_desc, bake_fields
+        >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj"); _ = s.commit()
+        >>> fields = bake_fields(bake_desc(type="shadowed", samples=8))
+        >>> atlas = s.texel_atlas(fields, 16, 16)
+        >>> f, n = atlas.first_point, atlas.points
+        >>> parts = [atlas.scene._bake(bake_desc_of_fields(fields, f, 10)),
+        ...          atlas.scene._bake(bake_desc_of_fields(fields, f + 10, n - 10))]
+        >>> t = atlas.finish(prt.Transport.join(parts))
+        >>> t.data.tobytes() == s.bake_texels(16, 16, type="shadowed", samples=8).data.tobytes()
+        True
+        """
+        return TexelAtlas(self, bake_desc_of_fields(fields, 0, 0),
+                          texel_desc(width, height, uv, gutter) if _texels is None else _texels, _held)
+
     def shard(self, fields, first_vertex, vertex_count):
         """prt_bake_shard_create: a BakeShard of vertices [first_vertex, first_vertex +
         vertex_count) for a bake whose settings are `fields` (bake_fields' dict). Its direct part
@@ -381,6 +400,51 @@ class Scene:
         with self.context._lock:
             _check(lib.prt_bake_shard_create(self._ptr, desc, out), self.context)
         return BakeShard(self, out[0])
+
+
+class TexelAtlas:
+    """prt_texel_atlas (prt_bake.h): a texel bake's points as vertices [first_point, first_point
+    + points) of `scene`, a committed Scene (the scene's vertices, then the points, sharing its
+    BVH) on which Scene._bake and Scene.shard bake any range of them as bake_texels does;
+    finish(rows) makes the rows of all the points (joined in order) the TexelTransport
+    bake_texels returns, byte for byte (docs/distributed.md, "Texel bakes")."""
+
+    def __init__(self, scene, desc, texels, held=False):
+        self.context = ctx = scene.context
+        # held: called from inside a call on the context (a homework job's hook), whose lock this
+        # thread holds already.
+        self._held = held
+        out = ffi.new("prt_texel_atlas **")
+        with self._locked():
+            _check(lib.prt_texel_atlas_create(scene._ptr, desc, texels, out), ctx)
+            found = ctx._warnings()
+        for w in found:
+            if w.category is TexelsWarning:
+                warnings.warn(w, w.category, stacklevel=3)
+        self._ptr = ffi.gc(out[0], lib.prt_texel_atlas_destroy)
+        raw, first, points = ffi.new("prt_scene **"), ffi.new("size_t *"), ffi.new("size_t *")
+        with self._locked():
+            _check(lib.prt_texel_atlas_scene(self._ptr, raw, first, points), ctx)
+        self.first_point, self.points = first[0], points[0]
+        # Borrowed from the atlas (never destroyed on its own), which it keeps alive.
+        self.scene = Scene.__new__(Scene)
+        self.scene._ptr, self.scene._atlas = raw[0], self._ptr
+        self.scene.context, self.scene._committed = ctx, True
+
+    def _locked(self):
+        import contextlib
+        return contextlib.nullcontext() if self._held else self.context._lock
+
+    def finish(self, rows):
+        """prt_texel_atlas_finish: the TexelTransport of `rows`, a Transport of every point's rows
+        in order (None when points is 0)."""
+        out = ffi.new("prt_transport **")
+        with self._locked():
+            _check(lib.prt_texel_atlas_finish(self._ptr, ffi.NULL if rows is None else rows._ptr, out), self.context)
+        return TexelTransport._adopt(out[0])
+
+    def __repr__(self):
+        return "<prt.TexelAtlas %d points after %d vertices>" % (self.points, self.first_point)
 
 
 class BakeShard:
