@@ -209,3 +209,67 @@ def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bou
             p.wait(10)
     cluster.add_worker()
     cluster.client.wait_for_workers(2, timeout=60)
+
+
+# Texel bakes (docs/distributed.md, "Texel bakes"): the client's atlas finishes the rows the
+# workers bake on atlases of their own (chunks of points; interreflected, chunks of every vertex
+# of the atlas's scene exchanging their bounce sources).
+TEXELS_OBJ = os.path.join(REPO, "data", "scenes", "texels", "texels.obj")
+
+
+@pytest.mark.parametrize("settings", [dict(type="shadowed", samples=32, seed=3),
+                                      dict(type="interreflected", bounces=2, samples=16, albedo=(0.8, 0.6, 0.4))],
+                         ids=["shadowed", "interreflected"])
+def test_texel_bake_equals_scene_bake_texels(cluster, ctx, settings):
+    scene = prt.Scene(ctx)
+    scene.load_mesh(TEXELS_OBJ)
+    scene.commit()
+    whole = scene.bake_texels(48, 40, gutter=2, **settings)
+    t = prt.distributed.bake(cluster.client, TEXELS_OBJ, texels=(48, 40), gutter=2, chunk_vertices=250,
+                             progress=False, **settings)
+    assert isinstance(t, prt.TexelTransport)
+    assert (t.width, t.height, t.channels, t.order) == (whole.width, whole.height, whole.channels, whole.order)
+    assert t.data.tobytes() == whole.data.tobytes()
+    assert t.std_error.tobytes() == whole.std_error.tobytes()
+    assert t.coverage.tobytes() == whole.coverage.tobytes()
+    # Every stat but NOT_EQUAL's, and, interreflected, the rays: the points' chunks' own (the
+    # scene's vertices' chunks baked rays too, for the bounces).
+    rays = {"rays", "direct_rays", "bounce_rays"} if settings["type"] == "interreflected" else set()
+    differ = {k for k in whole.stats if t.stats[k] != whole.stats[k]}
+    assert differ <= set(NOT_EQUAL) | rays, differ
+    assert {"texels_moved", "seams", "estimated_error", "samples_mean", "exact_vertices"} <= set(whole.stats) - differ
+    d = t.distributed
+    points = d["points"]
+    assert points == whole.stats["vertices"]
+    rounds = d["rounds"]
+    if settings["type"] == "interreflected":
+        # Every vertex of the atlas's scene: the scene's 1251 in chunks, then the points' from the first point.
+        assert d["chunks"] == -(-1251 // 250) + -(-points // 250)
+        assert len(rounds) == 3
+        assert d["bytes_per_bounce"] == (1251 + points) * 3 * 9 * 4
+    else:
+        assert d["chunks"] == -(-points // 250) and len(rounds) == 1
+    assert len(set(rounds[0]["workers"])) == 2
+
+
+def test_texel_bake_refuses_denoise(cluster):
+    with pytest.raises(ValueError, match="denoise 'auto' is not supported"):
+        prt.distributed.bake(cluster.client, TEXELS_OBJ, texels=(16, 16), type="shadowed", sampler="hemisphere",
+                             denoise="auto", progress=False)
+
+
+def test_cli_texels_writes_prt_bakes_files(cluster, cli, tmp_path):
+    args = ["--mesh", TEXELS_OBJ, "--env", STUDIO, "--seed", "5", "--type", "shadowed", "--samples", "16",
+            "--texels", "40x32", "--gutter", "3"]
+    a, b = str(tmp_path / "prt"), str(tmp_path / "dask")
+    os.makedirs(a), os.makedirs(b)
+    cli("bake", *args, "-o", a, "--gltf", os.path.join(a, "scene.gltf"))
+    run = subprocess.run([sys.executable, "-m", "prt.distributed", "bake", *args, "-o", b, "--gltf",
+                          os.path.join(b, "scene.gltf"), "--scheduler", cluster.address, "--chunk-vertices", "200"],
+                         env=_env(), capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert sorted(os.listdir(a)) == sorted(os.listdir(b))
+    assert {"light.txt", "transport_texels.exr", "scene.gltf"} <= set(os.listdir(b))
+    for name in os.listdir(a):
+        assert read_bytes(os.path.join(a, name)) == read_bytes(os.path.join(b, name)), name
+    assert "prt: shadowed" in run.stderr

@@ -11,6 +11,7 @@ from . import _homework_api
 from ._bake_settings import bake_fields
 from ._ffi import _check, _enum_name, ffi, lib
 from ._scene import Scene
+from ._texels import TexelTransport
 from ._transport import Transport
 
 __all__ = ["options", "run", "JobError"]
@@ -54,11 +55,14 @@ def _job_text(job, which):
     return ffi.string(buf).decode("utf-8", "replace")
 
 
-def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None):
+def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None, bake_texels=None):
     """Runs one bake of options `opts` ({name: text, or None for a flag given}), its messages
     naming the options as `spelling` does ("flags": --target-error, "keywords": target_error).
     progress(fraction) -> true cancels; messages(kind, text), kind "stage", "warning" or "note";
-    bake(fields, vertex_count) -> Transport in place of prt_bake (prt.distributed's). Returns a
+    bake(fields, vertex_count) -> Transport in place of prt_bake (prt.distributed's);
+    bake_texels(scene, fields, texels) -> TexelTransport in place of prt_bake_texels (scene: the
+    job's committed Scene, borrowed, whose context's calls the hook makes without its lock, as
+    Scene.texel_atlas(..., _held=True) does; texels: prt_texel_desc's fields). Returns a
     dict: light ((order+1)^2, 3) float64, order, truncation_error, truncation_vertices,
     window_parameter, scene, transport (geometric; None for a texel bake), radiance, files (the
     bake's names), error_map, output_dir, vertex_count, bake_seconds, channels, type, stats,
@@ -110,6 +114,19 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
         _check(lib.prt_transport_join(arr, 1, out))
         return lib.PRT_OK
 
+    def on_bake_texels(_user, scene, bake_desc, texel_desc, out):
+        borrowed = Scene.__new__(Scene)  # the job's, never destroyed here
+        borrowed._ptr, borrowed.context, borrowed._committed = scene, ctx, True
+        texels = {k: getattr(texel_desc, k) for k in ("width", "height", "uv_set", "gutter")}
+        t = bake_texels(borrowed, bake_fields(bake_desc), texels)
+        if not isinstance(t, TexelTransport):
+            raise TypeError("the bake_texels hook returned %r, not a prt.TexelTransport" % (t,))
+        # Handed to the library (which destroys it): the Python object lets go of it.
+        raw = t._ptr
+        ffi.gc(raw, None)
+        out[0] = raw
+        return lib.PRT_OK
+
     def on_bake_error(_type, value, _traceback):
         raised.append(value)
         return lib.PRT_ERROR_CANCELLED
@@ -121,6 +138,9 @@ def run(ctx, opts, spelling="keywords", progress=None, messages=None, bake=None)
     if bake is not None:
         callbacks.append(ffi.callback("prt_homework_bake_fn", on_bake, onerror=on_bake_error))
         hooks.bake = callbacks[-1]
+    if bake_texels is not None:
+        callbacks.append(ffi.callback("prt_homework_bake_texels_fn", on_bake_texels, onerror=on_bake_error))
+        hooks.bake_texels = callbacks[-1]
     hooks.keep = 1
     result = ffi.new("prt_homework_bake_result *", {"size": ffi.sizeof("prt_homework_bake_result")})
     with ctx._lock:

@@ -418,7 +418,7 @@ class TexelAtlas:
         with self._locked():
             _check(lib.prt_texel_atlas_create(scene._ptr, desc, texels, out), ctx)
             found = ctx._warnings()
-        for w in found:
+        for w in [] if held else found:  # held: the job reports the context's warnings itself
             if w.category is TexelsWarning:
                 warnings.warn(w, w.category, stacklevel=3)
         self._ptr = ffi.gc(out[0], lib.prt_texel_atlas_destroy)

@@ -25,11 +25,12 @@ import numpy as np
 
 from .. import _bake_settings
 from .._context import Context
-from .._ffi import _index, lib
+from .._ffi import _desc, _index, lib
 from .._scene import Scene
+from .._texels import texel_desc
 from .._transport import Transport
 
-__all__ = ["bake", "bake_fields", "DEFAULT_CHUNK_VERTICES"]
+__all__ = ["bake", "bake_fields", "texel_fields", "DEFAULT_CHUNK_VERTICES"]
 
 # Vertices per task: ~100k vertices x 1024 samples is seconds of work on one core, against a few
 # milliseconds of scheduler overhead per task (bench/results/distributed.md).
@@ -39,6 +40,7 @@ DEFAULT_CHUNK_VERTICES = 65536
 # On the workers: module state, one per worker process.
 
 _SCENES = {}   # (meshes, device) -> committed prt.Scene (its own Context)
+_ATLASES = {}  # (meshes, device, texel fields, ray offset) -> prt TexelAtlas of that scene
 _SHARDS = {}   # (bake id, first vertex) -> [BakeShard, bounces done]
 _LOCK = threading.Lock()
 
@@ -57,6 +59,32 @@ def _scene(meshes, device):
     return scene
 
 
+def _texel_desc(texels):
+    """The prt_texel_desc of a texel bake's fields (prt_texel_desc's own: width, height, uv_set,
+    gutter)."""
+    return _desc("prt_texel_desc", **texels)
+
+
+def _atlas(meshes, device, fields, texels):
+    """The texel atlas of `meshes` for `texels` (a dict of prt_texel_desc's fields), made once per
+    worker process and kept: its points depend on the scene, the atlas and the ray offset only
+    (rasterisation, and unocclude's rays from the offset)."""
+    key = (tuple(meshes), device, tuple(sorted(texels.items())), fields.get("ray_offset", 0.0))
+    with _LOCK:
+        atlas = _ATLASES.get(key)
+    if atlas is None:
+        atlas = _scene(meshes, device).texel_atlas(fields, 0, 0, _texels=_texel_desc(texels))
+        with _LOCK:
+            atlas = _ATLASES.setdefault(key, atlas)
+    return atlas
+
+
+def _baking_scene(meshes, device, fields, texels):
+    """What a chunk bakes: the scene, or for a texel bake its atlas's scene (the scene's vertices,
+    then the points)."""
+    return _scene(meshes, device) if texels is None else _atlas(meshes, device, fields, texels).scene
+
+
 def _address():
     try:
         from distributed import get_worker
@@ -69,21 +97,21 @@ def _vertex_count(meshes, device):
     return _scene(meshes, device).vertex_count
 
 
-def _direct(meshes, device, fields, first, count):
+def _direct(meshes, device, fields, first, count, texels=None):
     """A chunk with nothing to exchange (no bounces): prt_bake of its range."""
-    scene = _scene(meshes, device)
+    scene = _baking_scene(meshes, device, fields, texels)
     return _address(), scene._bake(_bake_settings.bake_desc_of_fields(fields, first, count))
 
 
-def _start(bake_id, meshes, device, fields, first, count):
+def _start(bake_id, meshes, device, fields, first, count, texels=None):
     """Round 0 of an interreflection: the chunk's direct part; its shard stays here."""
-    shard = _scene(meshes, device).shard(fields, first, count)
+    shard = _baking_scene(meshes, device, fields, texels).shard(fields, first, count)
     with _LOCK:
         _SHARDS[(bake_id, first)] = [shard, 0]
     return _address(), shard.source(), False
 
 
-def _bounce(bake_id, meshes, device, fields, first, count, history, last):
+def _bounce(bake_id, meshes, device, fields, first, count, history, last, texels=None):
     """Round b = len(history): bounce b of the chunk from history[b-1] (every vertex's T_(b-1));
     the chunk's shard is this worker's when it ran round b-1 here, else it is rebuilt from the
     direct part and history. The last round returns the chunk's Transport."""
@@ -92,7 +120,7 @@ def _bounce(bake_id, meshes, device, fields, first, count, history, last):
         entry = _SHARDS.get((bake_id, first))
     rebuilt = entry is None or entry[1] != b - 1
     if rebuilt:
-        shard = _scene(meshes, device).shard(fields, first, count)
+        shard = _baking_scene(meshes, device, fields, texels).shard(fields, first, count)
         for prev in history[:-1]:
             shard.bounce(prev)
         entry = [shard, b - 1]
@@ -173,15 +201,9 @@ class _Rounds:
         return results
 
 
-def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, progress=True, device=None):
-    """bake() for settings already made (bake_fields' dict, as prt_homework_bake_desc.bake is
-    given them); vertex_count None asks a worker."""
-    meshes = _meshes(meshes)
-    fields = dict(fields)
-    if vertex_count is None:
-        vertex_count = client.submit(_vertex_count, meshes, device, pure=False).result()
-    chunk = DEFAULT_CHUNK_VERTICES if chunk_vertices is None else _index("chunk_vertices", chunk_vertices, 1)
-    ranges = [(f, min(chunk, vertex_count - f)) for f in range(0, vertex_count, chunk)] or [(0, 0)]
+def _refused(fields):
+    """The settings no sharded bake has the single-process bake's bytes for; bounces (0 for a
+    type without them)."""
     bounces = fields["bounces"] if fields["type"] == lib.PRT_TRANSPORT_INTERREFLECTED else 0
     if bounces < 0:
         raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
@@ -189,18 +211,30 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
     if fields.get("denoise", lib.PRT_DENOISE_OFF) != lib.PRT_DENOISE_OFF:
         raise ValueError("denoise 'auto' is not supported by prt.distributed: the filter's neighbourhoods cross the "
                          "chunks' vertex ranges, so the chunks' rows would not be the single-machine bake's")
+    return bounces
+
+
+def _ranges(first, count, chunk):
+    return [(f, min(chunk, first + count - f)) for f in range(first, first + count, chunk)]
+
+
+def _bake_ranges(client, meshes, device, fields, ranges, bounces, progress, texels=None):
+    """Bakes `ranges` ((first, count) of consecutive vertices) on the cluster: chunks of prt_bake,
+    or for interreflection the rounds of shards exchanging every vertex's bounce source (the
+    ranges then cover every vertex). Returns each range's Transport, the rounds and the bytes
+    broadcast per bounce."""
     bake_id = uuid.uuid4().hex[:12]
     rounds = _Rounds(client, progress, len(ranges) * (1 + bounces))
-    started = time.perf_counter()
     history, sent = [], 0
     try:
         if bounces == 0:
             parts = [r[1] for r in rounds.wait(lambda a: [
-                client.submit(_direct, meshes, device, fields, f, n, key="prt-%s-direct-%d-%d" % (bake_id, f, a))
+                client.submit(_direct, meshes, device, fields, f, n, texels, key="prt-%s-direct-%d-%d" % (bake_id, f, a))
                 for f, n in ranges])]
         else:
             results = rounds.wait(lambda a: [
-                client.submit(_start, bake_id, meshes, device, fields, f, n, key="prt-%s-b0-%d-%d" % (bake_id, f, a))
+                client.submit(_start, bake_id, meshes, device, fields, f, n, texels,
+                              key="prt-%s-b0-%d-%d" % (bake_id, f, a))
                 for f, n in ranges])
             for b in range(1, bounces + 1):
                 prev = np.concatenate([r[1] for r in results])
@@ -210,7 +244,7 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
                 sent += prev.nbytes
                 last = b == bounces
                 results = rounds.wait(lambda a, b=b, last=last, results=results: [
-                    client.submit(_bounce, bake_id, meshes, device, fields, f, n, list(history), last,
+                    client.submit(_bounce, bake_id, meshes, device, fields, f, n, list(history), last, texels,
                                   key="prt-%s-b%d-%d-%d" % (bake_id, b, f, a),
                                   workers=[r[0]] if r[0] else None, allow_other_workers=True)
                     for (f, n), r in zip(ranges, results)])
@@ -222,15 +256,71 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
             except Exception:  # a worker gone: its shards went with it
                 pass
         del history
+    return parts, rounds.rounds, sent // bounces if bounces else 0
+
+
+def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, progress=True, device=None):
+    """bake() for settings already made (bake_fields' dict, as prt_homework_bake_desc.bake is
+    given them); vertex_count None asks a worker."""
+    meshes = _meshes(meshes)
+    fields = dict(fields)
+    if vertex_count is None:
+        vertex_count = client.submit(_vertex_count, meshes, device, pure=False).result()
+    chunk = DEFAULT_CHUNK_VERTICES if chunk_vertices is None else _index("chunk_vertices", chunk_vertices, 1)
+    ranges = _ranges(0, vertex_count, chunk) or [(0, 0)]
+    bounces = _refused(fields)
+    started = time.perf_counter()
+    parts, rounds, per_bounce = _bake_ranges(client, meshes, device, fields, ranges, bounces, progress)
     out = Transport.join(parts)
-    out.distributed = {"chunks": len(ranges), "chunk_vertices": chunk, "rounds": rounds.rounds,
-                       "bytes_per_bounce": sent // bounces if bounces else 0,
+    out.distributed = {"chunks": len(ranges), "chunk_vertices": chunk, "rounds": rounds,
+                       "bytes_per_bounce": per_bounce, "seconds": time.perf_counter() - started}
+    return out
+
+
+def texel_fields(width, height, uv=0, gutter=4):
+    """The prt_texel_desc fields of bake_texels' atlas settings (checked as Scene.bake_texels
+    checks them) as the plain dict the workers are sent."""
+    td = texel_desc(width, height, uv, gutter)
+    return {"width": td.width, "height": td.height, "uv_set": td.uv_set, "gutter": td.gutter}
+
+
+def bake_texels_on(client, meshes, fields, texels, atlas=None, chunk_vertices=None, progress=True, device=None):
+    """A texel bake (texels: texel_fields' dict) for settings already made (bake_fields' dict):
+    the client's atlas (built here from `meshes` unless given, a prt TexelAtlas of the same scene
+    and settings) finishes the rows the workers bake with their own atlases of the same points.
+    Shadowed and unshadowed: chunks of the points. Interreflected: chunks over every vertex of the
+    atlas's scene (the scene's vertices, then the points, a chunk starting at the first point),
+    exchanging their bounce sources each round; finish takes the points' rows of them."""
+    meshes = _meshes(meshes)
+    fields, texels = dict(fields), dict(texels)
+    bounces = _refused(fields)
+    chunk = DEFAULT_CHUNK_VERTICES if chunk_vertices is None else _index("chunk_vertices", chunk_vertices, 1)
+    started = time.perf_counter()
+    if atlas is None:
+        scene = Scene(Context(device))
+        for m in meshes:
+            scene.load_mesh(m)
+        scene.commit()
+        atlas = scene.texel_atlas(fields, 0, 0, _texels=_texel_desc(texels))
+    atlas_seconds = time.perf_counter() - started
+    first, points = atlas.first_point, atlas.points
+    point_ranges = _ranges(first, points, chunk)
+    ranges = point_ranges if bounces == 0 else _ranges(0, first, chunk) + point_ranges
+    parts, rounds, per_bounce = [], [], 0
+    if points > 0:
+        parts, rounds, per_bounce = _bake_ranges(client, meshes, device, fields, ranges, bounces, progress, texels)
+        # The points' rows (interreflected: the chunks after the scene's vertices, whose rays the
+        # stats then leave out; docs/distributed.md, "What is equal").
+        parts = parts[len(ranges) - len(point_ranges):]
+    out = atlas.finish(Transport.join(parts) if parts else None)
+    out.distributed = {"chunks": len(ranges), "chunk_vertices": chunk, "rounds": rounds,
+                       "bytes_per_bounce": per_bounce, "points": points, "atlas_seconds": atlas_seconds,
                        "seconds": time.perf_counter() - started}
     return out
 
 
 def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounces=None, chunk_vertices=None,
-         progress=True, device=None, **options):
+         progress=True, device=None, texels=None, uv=0, gutter=4, **options):
     """Bakes `meshes` (a path, or paths every worker can read, in the order prt_scene_load_mesh
     would add them) on the Dask cluster of `client`; returns a prt.Transport whose data,
     std_error and .prtt file are Scene.bake's bytes for the same scene and settings, and whose
@@ -245,6 +335,13 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
     result.distributed says what the bake did: chunks, rounds (seconds, the worker of each
     chunk, chunks rebuilt after a lost worker), bytes_per_bounce, seconds.
 
+    texels=(width, height) (with uv and gutter as Scene.bake_texels takes them): a texel bake,
+    returning a prt.TexelTransport with Scene.bake_texels' bytes (data, std_error, coverage): the
+    client builds the atlas (loads the meshes, rasterises, moves the points out of geometry;
+    result.distributed's atlas_seconds), the workers bake chunks of its points (interreflected:
+    chunks of every vertex of the atlas's scene, exchanging bounce sources) on atlases of their
+    own, and the client finishes the image (gutter, seams) from the points' rows.
+
     >>> from dask.distributed import Client, LocalCluster
     >>> client = Client(LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0"))
     >>> t = prt.distributed.bake(client, "tests/data/meshes/teapot_1k.obj", samples=16, progress=False)
@@ -257,7 +354,12 @@ def bake(client, meshes, env=None, order=2, type="shadowed", samples=None, bounc
         raise ValueError("bounces 'auto' is not supported by prt.distributed: the stop is decided from sums over "
                          "every vertex after each bounce; give a number of bounces")
     fields = bake_fields(order=order, type=type, samples=samples, bounces=bounces, **options)
-    out = bake_on(client, meshes, fields, chunk_vertices=chunk_vertices, progress=progress, device=device)
+    if texels is not None:
+        width, height = texels
+        out = bake_texels_on(client, meshes, fields, texel_fields(width, height, uv, gutter),
+                             chunk_vertices=chunk_vertices, progress=progress, device=device)
+    else:
+        out = bake_on(client, meshes, fields, chunk_vertices=chunk_vertices, progress=progress, device=device)
     if env is not None:
         out.light = Context(device).project_file(env, order=order)
     return out

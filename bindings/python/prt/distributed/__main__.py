@@ -2,8 +2,9 @@
 
 The same options as `prt bake`, read from the library's own table (prt._job.options()), and the
 same bake: the library's homework job (prt_homework_job_*) checks them, writes the files byte for
-byte as `prt bake` does (light.txt, transport.txt, transport.prtt; --report, --gltf) and formats
-the summary line; only its bake stage is handed to the cluster. --scheduler tcp://HOST:PORT joins
+byte as `prt bake` does (light.txt, transport.txt, transport.prtt; with --texels
+transport_texels.exr; --report, --gltf) and formats the summary line; only its bake stage is
+handed to the cluster (a texel bake's atlas is made on the client, its points baked there). --scheduler tcp://HOST:PORT joins
 a running cluster (`dask scheduler`, `dask worker`); without it a LocalCluster of one
 single-threaded worker per core is started for the run. The mesh path must be one every worker
 can read.
@@ -16,13 +17,14 @@ from .. import _job
 from .._context import Context
 from .._ffi import Error
 from .._homework_api import read_homework_scene
-from . import DEFAULT_CHUNK_VERTICES, bake_on
+from . import DEFAULT_CHUNK_VERTICES, _texel_desc, bake_on, bake_texels_on
 
 
 def parser():
     p = argparse.ArgumentParser(prog="python -m prt.distributed", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
-    b = sub.add_parser("bake", help="Bake per-vertex transport on a Dask cluster, as `prt bake` does")
+    b = sub.add_parser("bake", help="Bake per-vertex (or, --texels, per-texel) transport on a Dask cluster, as "
+                                    "`prt bake` does")
     for o in _job.options():
         if o["positional"]:
             b.add_argument(o["name"], nargs="?", metavar=o["value"], help=o["help"])
@@ -37,7 +39,7 @@ def parser():
     b.add_argument("--scheduler", help="tcp://HOST:PORT of a running Dask scheduler (default: a LocalCluster "
                                        "of all cores)")
     b.add_argument("--chunk-vertices", type=int, default=DEFAULT_CHUNK_VERTICES,
-                   help="Vertices per task (default %(default)s)")
+                   help="Vertices (a texel bake's points) per task (default %(default)s)")
     return p
 
 
@@ -75,6 +77,12 @@ def bake(args):
             return bake_on(client, [mesh], fields, vertex_count, args.chunk_vertices, progress=args.progress,
                            device=args.device)
 
+        def texels_on_cluster(scene, fields, texels):
+            # The job's scene is the client's: its atlas (made inside the job's call) finishes.
+            atlas = scene.texel_atlas(fields, 0, 0, _texels=_texel_desc(texels), _held=True)
+            return bake_texels_on(client, [mesh], fields, texels, atlas=atlas, chunk_vertices=args.chunk_vertices,
+                                  progress=args.progress, device=args.device)
+
         def on_message(kind, text):
             if kind != "stage":
                 held.append("prt: %s: %s" % (kind, text))
@@ -82,7 +90,7 @@ def bake(args):
         if mesh:
             client = _client(args, stack)
         try:
-            r = _job.run(ctx, opts, "flags", messages=on_message, bake=on_cluster)
+            r = _job.run(ctx, opts, "flags", messages=on_message, bake=on_cluster, bake_texels=texels_on_cluster)
         except Error as e:
             raise SystemExit("prt.distributed: %s" % e.message)
     for line in held:
