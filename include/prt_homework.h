@@ -231,7 +231,8 @@ typedef struct prt_homework_bake_desc {
    * for scene_xml, whose default sampler is stratified, give sampler too. */
   prt_denoise denoise;
   /* Appended after 0.3.0 (issue 28): the bake stage's prt_bake_texels, replaced (NULL:
-   * prt_bake_texels itself), with texel_width only (else PRT_ERROR_INVALID_ARGUMENT). */
+   * prt_bake_texels itself); unused without texel_width (so that one caller may give both
+   * hooks). */
   prt_homework_bake_texels_fn bake_texels;
   void* bake_texels_user;
 } prt_homework_bake_desc;

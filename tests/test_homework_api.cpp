@@ -469,3 +469,83 @@ TEST_CASE("prt.hpp: Transport::std_error, stats and write_error_map", "[homework
   CHECK(p.stats().estimated_error == -1);
   CHECK_THROWS_AS(p.write_error_map(nullptr, dir.file("x.prtt")), prt::Error);
 }
+
+namespace {
+
+// prt_homework_bake_desc.bake_texels as prt.distributed's: the atlas's points baked in two parts
+// on the atlas's scene, joined and finished. `wrong`: a transport of another atlas.
+struct AtlasHook {
+  int calls = 0;
+  bool wrong = false;
+  static prt_status bake(void* user, prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
+                         prt_transport** out) {
+    auto& self = *static_cast<AtlasHook*>(user);
+    ++self.calls;
+    prt_texel_desc td = *texels;
+    if (self.wrong) td.width += 1;
+    prt_texel_atlas* atlas = nullptr;
+    prt_status s = prt_texel_atlas_create(scene, desc, &td, &atlas);
+    if (s != PRT_OK) return s;
+    prt_scene* aug = nullptr;
+    size_t first = 0, points = 0;
+    prt_texel_atlas_scene(atlas, &aug, &first, &points);
+    prt_transport* parts[2] = {nullptr, nullptr};
+    prt_transport* rows = nullptr;
+    for (int i = 0; i < 2 && s == PRT_OK; ++i) {
+      prt_bake_desc pd = *desc;
+      pd.first_vertex = first + (i ? points / 3 : 0), pd.vertex_count = i ? points - points / 3 : points / 3;
+      s = prt_bake(aug, &pd, &parts[i]);
+    }
+    if (s == PRT_OK) s = prt_transport_join(parts, 2, &rows);
+    if (s == PRT_OK) s = prt_texel_atlas_finish(atlas, rows, out);
+    for (prt_transport* t : parts) prt_transport_destroy(t);
+    prt_transport_destroy(rows);
+    prt_texel_atlas_destroy(atlas);
+    return s;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("prt_homework_bake: a bake_texels hook baking the atlas in parts writes prt_bake_texels's EXR",
+          "[homework][texels]") {
+  prt::Context ctx;
+  prt_test::TempDir plain("hw-texels-plain"), hooked("hw-texels-hook");
+  const std::string obj = prt_test::source_path("data/scenes/texels/texels.obj");
+  prt_homework_bake_desc d = {sizeof d};
+  d.mesh = obj.c_str();
+  d.env = kCube.c_str();
+  d.order = 2;
+  d.set = PRT_HOMEWORK_SET_TYPE | PRT_HOMEWORK_SET_SAMPLES;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.samples = 16;
+  d.texel_width = 40, d.texel_height = 24;
+  d.output_dir = plain.path.c_str();
+  prt_homework_bake_result res = {sizeof res};
+  REQUIRE(prt_homework_bake(ctx.get(), &d, &res) == PRT_OK);
+  AtlasHook hook;
+  prt_homework_bake_desc h = d;
+  h.output_dir = hooked.path.c_str();
+  h.bake_texels = AtlasHook::bake, h.bake_texels_user = &hook;
+  prt_homework_bake_result hres = {sizeof hres};
+  {
+    const prt_status s = prt_homework_bake(ctx.get(), &h, &hres);
+    INFO(prt_last_error(ctx.get()));
+    REQUIRE(s == PRT_OK);
+  }
+  CHECK(hook.calls == 1);
+  CHECK(hres.files == res.files);
+  for (const char* name : {"light.txt", "transport_texels.exr"})
+    CHECK(prt_test::read_file(plain.file(name)) == prt_test::read_file(hooked.file(name)));
+  CHECK(hres.stats.texels_moved == res.stats.texels_moved);
+  // A per-vertex bake leaves the hook unused.
+  prt_homework_bake_desc v = h;
+  v.texel_width = v.texel_height = 0;
+  REQUIRE(prt_homework_bake(ctx.get(), &v, &hres) == PRT_OK);
+  CHECK(hook.calls == 1);
+  // A hook's transport of another atlas is refused, naming the hook.
+  hook.wrong = true;
+  CHECK(prt_homework_bake(ctx.get(), &h, &hres) == PRT_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(std::string(prt_last_error(ctx.get())),
+             Catch::Contains("prt_homework_bake_desc.bake_texels returned a transport of 41 x 24 texels"));
+}

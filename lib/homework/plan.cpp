@@ -108,8 +108,6 @@ Plan resolve(Job& job) {
                              "--error-map: transport_texels.exr holds no error map (not with --texels)",
                              "error_map: transport_texels.exr holds no error map (not with texels)"));
   }
-  if (!p.texels && job.hooks.bake_texels)
-    fail(PRT_ERROR_INVALID_ARGUMENT, "prt_homework_bake_desc.bake_texels replaces prt_bake_texels: with texel_width only");
   for (Opt o : {kReport, kGltf}) {
     if (!s.has(o)) continue;
     const std::string file = split_path(o == kReport ? s.report : s.gltf).second;
