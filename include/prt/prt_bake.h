@@ -181,7 +181,9 @@ typedef struct prt_texel_desc {
  * (prt_transport_info.texel_width/height and coverage); empty texels are 0. Meshes without the
  * UV set are occluders only. Context warnings: texels whose centre two triangles cover
  * (overlapping charts, with the count), triangles with a corner without UVs or of zero UV area.
- * No traced triangle with UVs is PRT_ERROR_BAD_INPUT. */
+ * No traced triangle with UVs is PRT_ERROR_BAD_INPUT. It is prt_texel_atlas_create, prt_bake of
+ * the atlas's points and prt_texel_atlas_finish (below): those steps with the points baked in
+ * parts give its bytes. */
 PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, const prt_texel_desc* texels,
                                    prt_transport** out);
 

@@ -369,7 +369,7 @@ class Scene:
         whose settings are `fields` (bake_fields' dict), rasterised and its points moved out of
         geometry here; a TexelAtlas, whose `scene` bakes any range of its points (prt.distributed).
 
-        >>> from prt._bake_settings import bake_desc, bake_fields
+        >>> from prt._bake_settings import bake_desc, bake_desc_of_fields, bake_fields
         >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj"); _ = s.commit()
         >>> fields = bake_fields(bake_desc(type="shadowed", samples=8))
         >>> atlas = s.texel_atlas(fields, 16, 16)
@@ -437,7 +437,15 @@ class TexelAtlas:
 
     def finish(self, rows):
         """prt_texel_atlas_finish: the TexelTransport of `rows`, a Transport of every point's rows
-        in order (None when points is 0)."""
+        in order (None when points is 0).
+
+        >>> from prt._bake_settings import bake_desc, bake_desc_of_fields, bake_fields
+        >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj"); _ = s.commit()
+        >>> fields = bake_fields(bake_desc(type="unshadowed"))
+        >>> atlas = s.texel_atlas(fields, 8, 8)
+        >>> atlas.finish(atlas.scene._bake(bake_desc_of_fields(fields, atlas.first_point, atlas.points)))
+        <prt.TexelTransport order 2, 3 channel(s), radiance, 8 x 8 texels>
+        """
         out = ffi.new("prt_transport **")
         with self._locked():
             _check(lib.prt_texel_atlas_finish(self._ptr, ffi.NULL if rows is None else rows._ptr, out), self.context)

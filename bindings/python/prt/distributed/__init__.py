@@ -30,7 +30,7 @@ from .._scene import Scene
 from .._texels import texel_desc
 from .._transport import Transport
 
-__all__ = ["bake", "bake_fields", "texel_fields", "DEFAULT_CHUNK_VERTICES"]
+__all__ = ["bake", "bake_fields", "bake_texels_on", "texel_fields", "DEFAULT_CHUNK_VERTICES"]
 
 # Vertices per task: ~100k vertices x 1024 samples is seconds of work on one core, against a few
 # milliseconds of scheduler overhead per task (bench/results/distributed.md).
@@ -279,7 +279,11 @@ def bake_on(client, meshes, fields, vertex_count=None, chunk_vertices=None, prog
 
 def texel_fields(width, height, uv=0, gutter=4):
     """The prt_texel_desc fields of bake_texels' atlas settings (checked as Scene.bake_texels
-    checks them) as the plain dict the workers are sent."""
+    checks them) as the plain dict the workers are sent.
+
+    >>> prt.distributed.texel_fields(64, 32, gutter=0) == {"width": 64, "height": 32, "uv_set": 0, "gutter": -1}
+    True
+    """
     td = texel_desc(width, height, uv, gutter)
     return {"width": td.width, "height": td.height, "uv_set": td.uv_set, "gutter": td.gutter}
 
@@ -290,7 +294,18 @@ def bake_texels_on(client, meshes, fields, texels, atlas=None, chunk_vertices=No
     and settings) finishes the rows the workers bake with their own atlases of the same points.
     Shadowed and unshadowed: chunks of the points. Interreflected: chunks over every vertex of the
     atlas's scene (the scene's vertices, then the points, a chunk starting at the first point),
-    exchanging their bounce sources each round; finish takes the points' rows of them."""
+    exchanging their bounce sources each round; finish takes the points' rows of them.
+
+    >>> from dask.distributed import Client, LocalCluster
+    >>> client = Client(LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0"))
+    >>> fields = prt.distributed.bake_fields(type="shadowed", samples=8)
+    >>> t = prt.distributed.bake_texels_on(client, "data/scenes/texels/texels.obj", fields,
+    ...                                    prt.distributed.texel_fields(16, 16), progress=False)
+    >>> s = prt.Scene(ctx); _ = s.load_mesh("data/scenes/texels/texels.obj")
+    >>> t.data.tobytes() == s.commit().bake_texels(16, 16, type="shadowed", samples=8).data.tobytes()
+    True
+    >>> client.close()
+    """
     meshes = _meshes(meshes)
     fields, texels = dict(fields), dict(texels)
     bounces = _refused(fields)
