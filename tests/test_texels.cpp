@@ -777,7 +777,7 @@ namespace {
 int cancel_at_half(void*, double fraction) { return fraction >= 0.5 ? 1 : 0; }
 }  // namespace
 
-TEST_CASE("A texel bake lends the scene its BVH and gives it back when the bake fails", "[texels]") {
+TEST_CASE("A texel bake shares the scene's BVH: the scene traces the same after a failed bake", "[texels]") {
   Context ctx;
   UvMesh floor = floor_grid(8);
   const double lo[3] = {0.3, 0.3, 0.1}, hi[3] = {0.7, 0.7, 0.4};
@@ -787,7 +787,7 @@ TEST_CASE("A texel bake lends the scene its BVH and gives it back when the bake 
   d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 64;
   const Texels first = bake_texels(ctx, s, d, 8, 8);
   const std::vector<float> bytes(first.info.data, first.info.data + 64 * 9);
-  // Cancelled halfway: the error, and the scene still traces (its BVH back in place).
+  // Cancelled halfway: the error, and the scene still traces (its BVH shared, never moved).
   prt_bake_desc cancelled = d;
   cancelled.progress = cancel_at_half;
   prt_texel_desc td = {sizeof td};

@@ -421,7 +421,8 @@ class TexelAtlas:
         for w in [] if held else found:  # held: the job reports the context's warnings itself
             if w.category is TexelsWarning:
                 warnings.warn(w, w.category, stacklevel=3)
-        self._ptr = ffi.gc(out[0], lib.prt_texel_atlas_destroy)
+        # The atlas's BVH is the context's device's: the context outlives it (as a Scene's does).
+        self._ptr = ffi.gc(out[0], lambda p, _ctx=ctx._ptr, _destroy=lib.prt_texel_atlas_destroy: _destroy(p))
         raw, first, points = ffi.new("prt_scene **"), ffi.new("size_t *"), ffi.new("size_t *")
         with self._locked():
             _check(lib.prt_texel_atlas_scene(self._ptr, raw, first, points), ctx)
