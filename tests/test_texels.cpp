@@ -1,4 +1,4 @@
-// Transport per texel (prt_bake_texels, prt_transport_write_exr; lib/bake/texels.cpp).
+// Transport per texel (prt_bake_texels, prt_transport_write_exr; lib/bake/texels.cpp, atlas.cpp).
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>

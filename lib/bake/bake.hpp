@@ -3,7 +3,8 @@
 // (lib/compute). Files: options.cpp (validation), samples.cpp (samples and rays of a chunk),
 // albedo.cpp (each vertex's albedo, apply_albedo), baker.cpp (one bake's state),
 // open_hemisphere.cpp (the vertices that need no rays), bake.cpp (orchestration), texels.cpp
-// (per texel). The transport itself is lib/transport's.
+// and atlas.cpp (per texel: the atlas, its points baked as vertices, the image). The transport
+// itself is lib/transport's.
 #pragma once
 
 #include <memory>

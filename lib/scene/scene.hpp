@@ -55,11 +55,11 @@ struct prt_scene {
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
   // The vertices [0, geometry_vertices) are the points of the scene's geometry for the
   // open-hemisphere test (lib/bake/open_hemisphere.hpp): all of them, but in a texel bake's copy
-  // of the scene (lib/bake/texels.cpp) the scene's own, its texel points after them lying on
+  // of the scene (lib/bake/atlas.cpp) the scene's own, its texel points after them lying on
   // its triangles.
   size_t geometry_vertices = SIZE_MAX;
   // Denoise's neighbours beside the triangles' edges (pairs of global vertex indices): a texel
-  // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/texels.cpp).
+  // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/atlas.cpp).
   std::vector<uint32_t> neighbour_edges;
   // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
   std::vector<std::string> warnings;
