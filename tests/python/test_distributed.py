@@ -273,3 +273,29 @@ def test_cli_texels_writes_prt_bakes_files(cluster, cli, tmp_path):
     for name in os.listdir(a):
         assert read_bytes(os.path.join(a, name)) == read_bytes(os.path.join(b, name)), name
     assert "prt: shadowed" in run.stderr
+
+
+def test_texel_chunks_rebuilt_after_a_lost_worker_are_the_same(ctx):
+    """The rounds' tasks run here, in order, and every shard dropped before the last bounce (as
+    when its worker dies): each chunk is rebuilt on the atlas's scene from the kept sources."""
+    import numpy as np
+    from prt.distributed import _bounce, _forget, _ranges, _start, bake_fields, texel_fields
+    scene = prt.Scene(ctx)
+    scene.load_mesh(TEXELS_OBJ)
+    scene.commit()
+    settings = dict(type="interreflected", bounces=2, samples=8, seed=4)
+    whole = scene.bake_texels(24, 24, **settings)
+    fields, texels = bake_fields(**settings), texel_fields(24, 24)
+    atlas = scene.texel_atlas(fields, 24, 24)
+    ranges = _ranges(0, atlas.first_point, 500) + _ranges(atlas.first_point, atlas.points, 100)
+    results = [_start("rebuild", [TEXELS_OBJ], None, fields, f, n, texels) for f, n in ranges]
+    history = [np.concatenate([r[1] for r in results])]
+    results = [_bounce("rebuild", [TEXELS_OBJ], None, fields, f, n, history, False, texels) for f, n in ranges]
+    history.append(np.concatenate([r[1] for r in results]))
+    _forget("rebuild")
+    results = [_bounce("rebuild", [TEXELS_OBJ], None, fields, f, n, history, True, texels) for f, n in ranges]
+    assert all(r[2] for r in results)  # every chunk rebuilt
+    rows = prt.Transport.join([r[1] for (f, _), r in zip(ranges, results) if f >= atlas.first_point])
+    t = atlas.finish(rows)
+    assert t.data.tobytes() == whole.data.tobytes()
+    assert t.std_error.tobytes() == whole.std_error.tobytes()

@@ -15,6 +15,11 @@ floats), broadcasts it to the workers, and each chunk gathers the next bounce wh
 shard went with the worker is rebuilt from the bounces kept on the cluster (the same seeds, the
 same hits), so the result is still the whole bake's bytes. `python -m prt.distributed bake`
 is `prt bake` on a cluster.
+
+A texel bake (bake(..., texels=(w, h))) shards the points of its atlas (prt_texel_atlas_*: they
+are vertices of a copy of the scene, made once per worker process): chunks of points, or for
+interreflection chunks of every vertex of that copy in the same rounds; the client's own atlas
+makes the image from the points' rows (docs/distributed.md, "Texel bakes").
 """
 import os
 import threading
