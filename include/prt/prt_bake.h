@@ -200,9 +200,9 @@ PRT_API prt_status prt_bake_texels(prt_scene* scene, const prt_bake_desc* desc, 
  * desc's settings and first_vertex/vertex_count a range of the points, bake that range's rows
  * as prt_bake_texels does, bit for bit (per-vertex seeding). An interreflected bake's bounces
  * gather at the scene's vertices, so its shards cover all the atlas scene's vertices (scene
- * vertices and points, chunk boundaries free) and exchange their sources as any sharded bake's
- * do; the shards of the points' range are then the rows to finish. With target_error the rows
- * equal prt_bake_texels's only as the shards' do (see above).
+ * vertices and points; with a shard boundary at first_point) and exchange their sources as any
+ * sharded bake's do; the shards after first_point then give the rows to finish. With
+ * target_error the rows equal prt_bake_texels's only as the shards' do (see above).
  *
  * prt_texel_atlas_finish takes the rows of all the points in order (the parts' transports
  * joined, prt_transport_join: `points` rows of desc's order, type and units; NULL when points is
