@@ -18,7 +18,9 @@ struct prt_scene {
   prt_scene& operator=(const prt_scene&) = delete;
 
   prt_context* ctx;
-  std::unique_ptr<prt::trace::Scene> bvh;  // made by scene_commit
+  // Made by scene_commit; shared with the copies a texel atlas traces with (lib/bake/atlas.cpp),
+  // which hold it while they live (the context must outlive them).
+  std::shared_ptr<const prt::trace::Scene> bvh;
   bool committed = false;
 
   // Per vertex over all meshes, in the order they were added.
@@ -53,11 +55,11 @@ struct prt_scene {
   float bbox_min[3] = {0, 0, 0}, bbox_max[3] = {0, 0, 0};
   // The vertices [0, geometry_vertices) are the points of the scene's geometry for the
   // open-hemisphere test (lib/bake/open_hemisphere.hpp): all of them, but in a texel bake's copy
-  // of the scene (lib/bake/texels.cpp) the scene's own, its texel points after them lying on
+  // of the scene (lib/bake/atlas.cpp) the scene's own, its texel points after them lying on
   // its triangles.
   size_t geometry_vertices = SIZE_MAX;
   // Denoise's neighbours beside the triangles' edges (pairs of global vertex indices): a texel
-  // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/texels.cpp).
+  // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/atlas.cpp).
   std::vector<uint32_t> neighbour_edges;
   // The meshes' loader warnings, each prefixed with its mesh's name (prt_scene_warning).
   std::vector<std::string> warnings;
