@@ -123,7 +123,7 @@ target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initial
 set_source_files_properties(lib/bake/open_hemisphere.cpp lib/trace/trace.cpp lib/trace/origin.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # tinygltf's implementation is Debian's code, not prt's: its warnings are not ours to fix.
 set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
-target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads
+target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenEXR::OpenEXRCore OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json)
 
 # The C boundary, compiled once: the shared library, the tests and the benchmarks link these

@@ -317,9 +317,9 @@ TEST_CASE("prt_transport_read_exr: malformed files are PRT_ERROR_BAD_INPUT namin
     CHECK(msg.find(dir.file(f) + ": ") == 0);
   }
 
-  // A header attribute declaring more bytes than the file has (or fewer than none): refused
-  // before OpenEXR allocates it. The fuzz finding (fuzz/RESULTS.md): prt.type's string declared
-  // 2,003,788,810 bytes in a 615-byte file, a 2 GB allocation before OpenEXR found the end of it.
+  // A header attribute declaring more bytes than the file has (or fewer than none): refused by
+  // OpenEXRCore before Imf allocates it. The fuzz finding (fuzz/RESULTS.md, 11): prt.type's
+  // string declared 2,003,788,810 bytes in a 615-byte file, a 2 GB allocation in Imf 3.1.
   {
     const std::string key = std::string("prt.type") + '\0' + "string" + '\0';
     const size_t at = bytes.find(key);
@@ -333,14 +333,19 @@ TEST_CASE("prt_transport_read_exr: malformed files are PRT_ERROR_BAD_INPUT namin
       CHECK(t == nullptr);
       const std::string msg = prt_last_error(ctx);
       INFO(msg);
-      CHECK(msg.find(dir.file("size.exr") + ": header attribute prt.type (string) declares " +
-                     std::to_string(declared) + " bytes, but the file has ") == 0);
+      CHECK(msg == dir.file("size.exr") + ": corrupt OpenEXR header: Attribute 'prt.type', type 'string': Invalid " +
+                       (declared < 0 ? "negative " : "") + "size " + std::to_string(declared));
     }
-    const std::string fuzz = prt_test::data_path("malformed/exr_fuzz_string_size.exr");
-    CHECK(prt_transport_read_exr(ctx, fuzz.c_str(), &t) == PRT_ERROR_BAD_INPUT);
-    CHECK(std::string(prt_last_error(ctx)) ==
-          fuzz + ": header attribute prt.type (string) declares 2003788810 bytes, but the file has 191 after it "
-                 "(corrupt header)");
+    // The fuzz findings themselves (as texel transports; MANIFEST.tsv has them as environments).
+    const std::pair<const char*, const char*> found[] = {
+        {"exr_fuzz_string_size.exr", "Attribute 'prt.type', type 'string': Invalid size 2003788810"},
+        {"exr_fuzz_pixel_type.exr", "Invalid pixel type specified (-254) adding channel 'T3' to list"},
+        {"exr_fuzz_chlist_past_size.exr", "Out of data parsing 'channels', last channel 'coverage'"}};
+    for (const auto& [file, why] : found) {
+      const std::string fuzz = prt_test::data_path(std::string("malformed/") + file);
+      CHECK(prt_transport_read_exr(ctx, fuzz.c_str(), &t) == PRT_ERROR_BAD_INPUT);
+      CHECK(std::string(prt_last_error(ctx)) == fuzz + ": corrupt OpenEXR header: " + why);
+    }
   }
 
   // What the call itself refuses, and a file that is not there.

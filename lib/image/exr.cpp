@@ -41,7 +41,7 @@ void require_full_resolution(const std::string& path, const Imf::Channel& channe
 }  // namespace
 
 Image load_exr(const std::string& path) {
-  // The headers' attribute sizes against the file, before OpenEXR allocates them.
+  // The headers, validated by OpenEXRCore before Imf reads (and allocates for) them.
   if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
     std::error_code ec;
     const uint64_t size = std::filesystem::file_size(path, ec);
@@ -50,7 +50,7 @@ Image load_exr(const std::string& path) {
       ~Close() { std::fclose(f); }
     } close{f};
     if (!ec)
-      check_exr_attribute_sizes(
+      check_exr_header(
           [f](uint64_t offset, char* out, size_t n) -> size_t {
             return fseeko(f, off_t(offset), SEEK_SET) == 0 ? std::fread(out, 1, n, f) : 0;
           },

@@ -289,7 +289,7 @@ std::unique_ptr<prt_transport> read_texel_stream(Imf::IStream& is, size_t file_b
 
 std::unique_ptr<prt_transport> decode_texel_exr(const std::string& bytes, const std::string& what) {
   try {
-    check_exr_attribute_sizes(bytes.data(), bytes.size(), what);  // before OpenEXR allocates them
+    check_exr_header(bytes.data(), bytes.size(), what);  // OpenEXRCore first: Imf trusts the sizes
     Imf::StdISStream is;
     is.str(bytes);
     return read_texel_stream(is, bytes.size(), what);
