@@ -336,11 +336,27 @@ TEST_CASE("prt_transport_read_exr: malformed files are PRT_ERROR_BAD_INPUT namin
       CHECK(msg == dir.file("size.exr") + ": corrupt OpenEXR header: Attribute 'prt.type', type 'string': Invalid " +
                        (declared < 0 ? "negative " : "") + "size " + std::to_string(declared));
     }
+    // A value whose type's size is not the size declared: Imf would read the type's 12 bytes and
+    // lose step with every size after it (OpenEXRCore names this one; the chlist finding below
+    // is one that only prt's walk of the headers as Imf reads them catches).
+    {
+      const std::string v2f = std::string("screenWindowCenter") + '\0' + "v2f" + '\0';
+      const size_t swc = bytes.find(v2f);
+      REQUIRE(swc != std::string::npos);
+      std::string patched = bytes;
+      patched[swc + v2f.size() - 3] = '3';  // v3f, still declaring 8 bytes
+      write_file(dir.file("v3f.exr"), patched);
+      t = nullptr;
+      CHECK(prt_transport_read_exr(ctx, dir.file("v3f.exr").c_str(), &t) == PRT_ERROR_BAD_INPUT);
+      CHECK(std::string(prt_last_error(ctx)) ==
+            dir.file("v3f.exr") + ": corrupt OpenEXR header: Required attribute 'screenWindowCenter': Invalid type 'v3f'");
+    }
     // The fuzz findings themselves (as texel transports; MANIFEST.tsv has them as environments).
     const std::pair<const char*, const char*> found[] = {
         {"exr_fuzz_string_size.exr", "Attribute 'prt.type', type 'string': Invalid size 2003788810"},
         {"exr_fuzz_pixel_type.exr", "Invalid pixel type specified (-254) adding channel 'T3' to list"},
-        {"exr_fuzz_chlist_past_size.exr", "Out of data parsing 'channels', last channel 'coverage'"}};
+        {"exr_fuzz_chlist_past_size.exr", "Out of data parsing 'channels', last channel 'coverage'"},
+        {"exr_fuzz_chlist_unterminated.exr", "attribute 'channels' (chlist) runs past its 102 bytes"}};
     for (const auto& [file, why] : found) {
       const std::string fuzz = prt_test::data_path(std::string("malformed/") + file);
       CHECK(prt_transport_read_exr(ctx, fuzz.c_str(), &t) == PRT_ERROR_BAD_INPUT);

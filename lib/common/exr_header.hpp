@@ -20,7 +20,10 @@ using ExrBytes = std::function<size_t(uint64_t offset, char* out, size_t n)>;
 
 // Fails with PRT_ERROR_BAD_INPUT "<what>: corrupt OpenEXR header: <OpenEXRCore's first
 // complaint>" when OpenEXRCore rejects the headers or reports anything it would skip (an
-// attribute of an impossible size, a channel of no pixel type, a missing required attribute).
+// attribute of an impossible size, a channel of no pixel type, a missing required attribute),
+// and "<what>: corrupt OpenEXR header: attribute '<name>' (<type>) ..." where Imf, reading the
+// headers its own way (a fixed-size type at its size, a channel list to its empty name), would
+// read other bytes than the attribute declares, or past the file.
 void check_exr_header(const ExrBytes& read, uint64_t file_bytes, const std::string& what);
 
 // The same over a file held in memory.
