@@ -725,7 +725,9 @@ TEST_CASE("garbage, empty and truncated files are PRT_ERROR_BAD_INPUT naming the
     std::string path = dir.file(c.name);
     prt_test::write_file(path, bytes.substr(0, c.keep ? c.keep : bytes.size() / 2));
     Caught e = load_error(path);
-    require_error(e, PRT_ERROR_BAD_INPUT, path + ": cannot decode image (");
+    // A header cut short is OpenEXRCore's to name (lib/common/exr_header.cpp), before Imf reads it.
+    require_error(e, PRT_ERROR_BAD_INPUT,
+                  path + (c.name == std::string("studio_head.exr") ? ": corrupt OpenEXR header: " : ": cannot decode image ("));
   }
 }
 

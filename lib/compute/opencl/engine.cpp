@@ -1,6 +1,7 @@
 #include "compute/opencl/engine.hpp"
 
 #include <algorithm>
+#include <mutex>
 
 #include "compute/opencl/runtime.hpp"
 #include "core/checked.hpp"
@@ -100,14 +101,15 @@ class ClEngine final : public Engine {
   std::vector<double> transport_sums(const TransportInput& in, int order, bool dbl) const override {
     const size_t coeffs = size_t(sh_count(order));
     const size_t total = in.offsets[in.count];
-    cl::Mem bx = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.x);
-    cl::Mem by = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.y);
-    cl::Mem bz = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.z);
-    cl::Mem bw = rt_.buffer(CL_MEM_READ_ONLY, total * sizeof(float), in.w);
-    cl::Mem bu = rt_.buffer(CL_MEM_READ_ONLY, in.count * sizeof(int), in.used);
-    cl::Mem bo = rt_.buffer(CL_MEM_READ_ONLY, (in.count + 1) * sizeof(uint32_t), in.offsets);
+    std::lock_guard<std::mutex> lock(reused_mutex_);
+    const cl::Mem& bx = reuse(reused_[0], CL_MEM_READ_ONLY, total * sizeof(float), in.x);
+    const cl::Mem& by = reuse(reused_[1], CL_MEM_READ_ONLY, total * sizeof(float), in.y);
+    const cl::Mem& bz = reuse(reused_[2], CL_MEM_READ_ONLY, total * sizeof(float), in.z);
+    const cl::Mem& bw = reuse(reused_[3], CL_MEM_READ_ONLY, total * sizeof(float), in.w);
+    const cl::Mem& bu = reuse(reused_[4], CL_MEM_READ_ONLY, in.count * sizeof(int), in.used);
+    const cl::Mem& bo = reuse(reused_[5], CL_MEM_READ_ONLY, (in.count + 1) * sizeof(uint32_t), in.offsets);
     cl::Mem rec = recurrence_buffer(rt_, order, dbl);
-    cl::Mem sums = rt_.buffer(CL_MEM_WRITE_ONLY, sum_bytes(rt_, in.count, coeffs, "transport sums"));
+    const cl::Mem& sums = reuse(reused_[6], CL_MEM_WRITE_ONLY, sum_bytes(rt_, in.count, coeffs, "transport sums"), nullptr);
     cl::Kernel k = rt_.kernel(variant("transport_sum", dbl).c_str(), order);
     cl::set_arg(k, 0, bx);
     cl::set_arg(k, 1, by);
@@ -206,8 +208,26 @@ class ClEngine final : public Engine {
   }
 
  private:
+  // transport_sums' device buffers, kept from call to call and grown as needed: a bake calls it
+  // once per chunk (thousands of times for a large low-sample atlas), and fresh buffers cost
+  // their pages afresh each time (a third of a 16-sample texel bake's page faults).
+  struct Reused {
+    cl::Mem mem;
+    size_t bytes = 0;
+  };
+  const cl::Mem& reuse(Reused& r, cl_mem_flags flags, size_t bytes, const void* host) const {
+    if (!r.mem.get() || r.bytes < bytes) {
+      r.bytes = std::max<size_t>(bytes, r.bytes + r.bytes / 2);
+      r.mem = cl::Mem();  // the old one first: at most one of each held
+      r.mem = rt_.buffer(flags, r.bytes);
+    }
+    if (host && bytes) rt_.write(r.mem, bytes, host);
+    return r.mem;
+  }
   cl::Runtime rt_;
   prt_device_info info_;
+  mutable std::mutex reused_mutex_;  // after rt_: released before its context
+  mutable Reused reused_[7];
 
   // Runs a projection kernel whose arguments 0..3 are set, and adds the work-items' partial
   // sums in double, in item order.

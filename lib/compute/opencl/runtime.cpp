@@ -184,6 +184,11 @@ Mem Runtime::buffer(cl_mem_flags flags, size_t bytes, const void* host) const {
   return m;
 }
 
+void Runtime::write(const Mem& mem, size_t bytes, const void* src) const {
+  check(clEnqueueWriteBuffer(queue_.get(), mem.get(), CL_TRUE, 0, bytes, src, 0, nullptr, nullptr),
+        "clEnqueueWriteBuffer");
+}
+
 void Runtime::read(const Mem& mem, size_t bytes, void* dst) const {
   check(clEnqueueReadBuffer(queue_.get(), mem.get(), CL_TRUE, 0, bytes, dst, 0, nullptr, nullptr),
         "clEnqueueReadBuffer");

@@ -96,6 +96,7 @@ class Runtime {
 
   // Device buffers. `host` (may be NULL) is copied in at creation.
   Mem buffer(cl_mem_flags flags, size_t bytes, const void* host = nullptr) const;
+  void write(const Mem& mem, size_t bytes, const void* src) const;  // blocking
   void read(const Mem& mem, size_t bytes, void* dst) const;
   // The buffer's first `bytes` mapped for writing (blocking), and unmapped again (then finished).
   void* map_write(const Mem& mem, size_t bytes) const;
