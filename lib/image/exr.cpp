@@ -71,6 +71,17 @@ Image load_exr(const std::string& path) {
          path + ": no R, G, B or Y channels (the file has: " + channel_names(channels) + ")");
   }
 
+  // The channels read at full resolution, before anything is sized from them: subsampled ones
+  // counted for no bytes below, and a 176-byte file whose every channel was subsampled made the
+  // size check pass and prt allocate 2.4 GB for its data window (fuzz_exr, fuzz/RESULTS.md 12).
+  if (rgb) {
+    require_full_resolution(path, *r, "R");
+    require_full_resolution(path, *g, "G");
+    require_full_resolution(path, *b, "B");
+  } else {
+    require_full_resolution(path, *y, "Y");
+  }
+
   // A header can claim any size. Before allocating for it: every chunk must be in the file
   // (a truncated file's line offset table cannot be), and the pixels it claims must fit in the
   // file at a compression ratio its codec cannot reach: 1 without compression, 128 for RLE
@@ -107,15 +118,12 @@ Image load_exr(const std::string& path) {
   Imf::FrameBuffer fb;
   if (rgb) {
     const char* names[3] = {"R", "G", "B"};
-    const Imf::Channel* found[3] = {r, g, b};
     for (int c = 0; c < 3; ++c) {
-      require_full_resolution(path, *found[c], names[c]);
       fb.insert(names[c],
                 Imf::Slice::Make(Imf::FLOAT, base + c * sizeof(float), window, x_stride, y_stride));
     }
   } else {
     // Luminance only: read Y into the R slot and copy it to G and B below.
-    require_full_resolution(path, *y, "Y");
     fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, base, window, x_stride, y_stride));
   }
   file.setFrameBuffer(fb);

@@ -115,3 +115,21 @@ def test_a_light_of_another_order_names_both_orders(bunny, ctx):
                                          r"project the light at order=2"):
         t.radiance(light3)
     assert t.radiance(light3[:9]).shape == (bunny.vertex_count, 3)
+
+
+def test_an_exr_of_only_subsampled_channels_is_refused_before_its_window_is_allocated():
+    """fuzz/RESULTS.md 12: a 176-byte EXR whose every channel is subsampled claims a data window
+    of 2.4 GB of floats; its channels were checked only after the image was allocated (under a
+    1.5 GB address-space limit the load then failed as out of memory, not as the file's fault)."""
+    import resource
+    import subprocess
+    path = os.environ.get("PRT_CLI") or os.path.join(os.path.dirname(os.path.dirname(prt.library_path)), "bin", "prt")
+    bad = os.path.join(os.path.dirname(__file__), "..", "data", "malformed", "exr_fuzz_subsampled_window.exr")
+
+    def limit():  # in the child: 1.5 GB of address space, the host engine (no OpenCL runtime)
+        resource.setrlimit(resource.RLIMIT_AS, (1500 << 20, 1500 << 20))
+
+    r = subprocess.run([path, "light", bad, "-o", os.devnull], capture_output=True, text=True, preexec_fn=limit,
+                       env=dict(os.environ, PRT_DEVICE="host"))
+    assert r.returncode == 1
+    assert "channel R is subsampled (256x1), not supported" in r.stderr, r.stderr
