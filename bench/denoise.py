@@ -1,12 +1,14 @@
 """Filtered transport (issue 25; docs/accuracy.md section 7): the true error of raw and
-denoise="auto" per-vertex bakes against a high-sample reference, at equal rays and at equal
-(target) error, and Intel Open Image Denoise as an optional comparator on the floor grid of the
-floor-and-box scene (skipped, with the reason, when pyoidn cannot be imported).
+denoise="auto" per-vertex and per-texel bakes against a high-sample reference, at equal rays and
+at equal (target) error, and Intel Open Image Denoise as an optional comparator on the floor grid
+of the floor-and-box scene and on the texel atlas (skipped, with the reason, when pyoidn cannot
+be imported).
 
     PYTHONPATH=bindings/python python3 bench/denoise.py > bench/results/denoise.md   (make bench)
 
-Scenes: bunny_5k (tests/data/meshes) and the floor with a box of tests/test_denoise.cpp (a
-48 x 48-cell floor, a box on it). References: 2^14 samples per vertex, seed 99; their own
+Scenes: bunny_5k (tests/data/meshes), the floor with a box of tests/test_denoise.cpp (a
+48 x 48-cell floor, a box on it), and the texel demo scene (data/scenes/texels) at a 128 x 128
+atlas. References: 2^14 samples per vertex, seed 99; their own
 estimated variance is taken out of each squared error.
 """
 import os
@@ -90,9 +92,128 @@ def oidn_floor(raw, floor_cells=48):
     return out
 
 
+TEXELS = os.path.join(REPO, "data", "scenes", "texels", "texels.obj")
+ATLAS = 128
+
+
+def oidn_rtlightmap(img, directional):
+    """OIDN's RTLightmap filter on an (h, w, 3) float32 image: HDR (>= 0), or with directional
+    on (values in [-1, 1])."""
+    import pyoidn
+    dev = pyoidn.Device()
+    dev.commit()
+    f = pyoidn.Filter(dev, "RTLightmap")
+    src = np.ascontiguousarray(img, dtype=np.float32)
+    out = np.zeros_like(src)
+    f.set_image(pyoidn.OIDN_IMAGE_COLOR, src, pyoidn.OIDN_FORMAT_FLOAT3)
+    f.set_image(pyoidn.OIDN_IMAGE_OUTPUT, out, pyoidn.OIDN_FORMAT_FLOAT3)
+    f.set_bool("directional", bool(directional))
+    f.commit()
+    f.execute()
+    f.release()
+    dev.release()
+    return out
+
+
+def oidn_texels(texels, coverage):
+    """OIDN RTLightmap on a texel atlas (height, width, channels, 9) as issue 25 names it: L0 as
+    an HDR image, the bands >= 1 divided by L0 in directional mode and multiplied back. The
+    ratios reach 1.6 here (a shadowed transport's band 1 against its L0), past directional
+    mode's [-1, 1]: each triple is scaled by its largest ratio over the baked texels rather than
+    clipped (clipping biased band 1 by 0.12, 8x the raw error at 64 samples). One channel is
+    given as the three of a grey image."""
+    h, w, ch, k = texels.shape
+    out = texels.astype(np.float64).copy()
+    for c in range(ch):
+        l0 = np.maximum(texels[:, :, c, 0], 0.0)
+        out[:, :, c, 0] = oidn_rtlightmap(np.repeat(l0[:, :, None], 3, axis=2), False)[:, :, 0]
+        safe = np.where(l0 > 1e-6, l0, 1.0)
+        for b0 in range(1, k, 3):
+            part = texels[:, :, c, b0:b0 + 3] / safe[:, :, None]
+            scale = max(1.0, float(np.abs(part[coverage == 1.0]).max()))
+            den = oidn_rtlightmap(np.pad(part / scale, ((0, 0), (0, 0), (0, 3 - part.shape[2]))), True)
+            out[:, :, c, b0:b0 + 3] = den[:, :, :part.shape[2]] * scale * out[:, :, c, 0:1]
+    return out
+
+
+def oidn_texels_offset(texels, coverage):
+    """OIDN RTLightmap on every coefficient's image as HDR, each triple offset to be >= 0 and
+    back (as the floor grid's comparator above): no division by a noisy L0."""
+    h, w, ch, k = texels.shape
+    out = texels.astype(np.float64).copy()
+    for c in range(ch):
+        for b0 in range(0, k, 3):
+            part = texels[:, :, c, b0:b0 + 3].astype(np.float32)
+            lo = part[coverage == 1.0].min(axis=0)
+            den = oidn_rtlightmap(np.pad(part - lo, ((0, 0), (0, 0), (0, 3 - part.shape[2]))), False)
+            out[:, :, c, b0:b0 + 3] = den[:, :, :part.shape[2]] + lo
+    return out
+
+
+def texel_section(ctx, oidn):
+    """The demo's texel scene at ATLAS^2: raw, prt's filter and OIDN on the same raw bakes."""
+    s = prt.Scene(ctx)
+    s.load_mesh(TEXELS)
+    s.commit()
+
+    def bake_t(**kw):
+        t0 = time.perf_counter()
+        t = s.bake_texels(ATLAS, ATLAS, type="shadowed", order=2, units="geometric", **kw)
+        return t, time.perf_counter() - t0
+
+    ref, rsec = bake_t(samples=REF_SAMPLES, seed=99)
+    cov = np.asarray(ref.coverage).reshape(-1) == 1.0  # baked texels (not gutter, not empty)
+    R = np.asarray(ref.data, np.float64).reshape(cov.size, -1)[cov]
+    RV = (np.asarray(ref.std_error, np.float64).reshape(cov.size, -1)[cov]) ** 2
+
+    def err(data):
+        d = np.asarray(data, np.float64).reshape(cov.size, -1)[cov] - R
+        return np.sqrt(max(0.0, float((d * d).sum() - RV.sum())) / float((R ** 2).sum()))
+
+    print("## The texel demo scene (data/scenes/texels, %d x %d atlas, %d baked texels; reference %.1f s)\n"
+          % (ATLAS, ATLAS, int(cov.sum()), rsec))
+    print("The atlas is an image, so OIDN's RTLightmap runs on it as issue 25 names it: L0 as HDR, the bands "
+          ">= 1 divided by L0 in directional mode (each triple scaled into [-1, 1] by its largest ratio, which "
+          "reaches 1.6 here) and multiplied back by the denoised L0.\n")
+    print("### Equal rays\n")
+    print("| samples | rays | raw true | raw est | filtered true | filtered est | est/true | filtered/raw true "
+          "| OIDN directional true | OIDN HDR per coefficient true |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    fixed, filtered = [], []
+    for n in (16, 64, 256, 1024):
+        raw, _ = bake_t(samples=n, seed=7)
+        fil, _ = bake_t(samples=n, seed=7, denoise="auto")
+        er, ef = err(raw.data), err(fil.data)
+        eo = "skipped | skipped" if oidn else "%.3e | %.3e" % (
+            err(oidn_texels(np.asarray(raw.texels), raw.coverage)),
+            err(oidn_texels_offset(np.asarray(raw.texels), raw.coverage)))
+        fixed.append((raw.stats["rays"], er))
+        filtered.append((n, fil.stats["rays"], ef))
+        print("| %d | %d | %.3e | %.3e | %.3e | %.3e | %.2f | %.2f | %s |" % (
+            n, raw.stats["rays"], er, raw.stats["estimated_error"], ef, fil.stats["estimated_error"],
+            fil.stats["estimated_error"] / ef, ef / er, eo))
+    print("\n### Rays saved at equal true error\n")
+    print("| samples (filtered) | filtered rays | filtered true | raw fixed-N rays at that error | rays saved |")
+    print("|---|---|---|---|---|")
+    for n, rays, ef in filtered:
+        need = rays_for(fixed, ef)
+        print("| %d | %d | %.3e | %s | %s |" % (n, rays, ef, "%d" % need if need else "- (outside the raw rows)",
+                                              "%.2fx" % (need / rays) if need else "-"))
+    print("\n### Equal error (`target_error`)\n")
+    print("| target | raw rays | raw true | filtered rays | filtered true | filtered est | rays saved at the target |")
+    print("|---|---|---|---|---|---|---|")
+    for e in (2e-2, 1e-2, 5e-3):
+        raw, _ = bake_t(target_error=e, seed=7)
+        fil, _ = bake_t(target_error=e, seed=7, denoise="auto")
+        print("| %.0e | %d | %.3e | %d | %.3e | %.3e | %.2fx |" % (
+            e, raw.stats["rays"], err(raw.data), fil.stats["rays"], err(fil.data), fil.stats["estimated_error"],
+            raw.stats["rays"] / fil.stats["rays"]))
+    print()
+
+
 def main():
     ctx = prt.Context()
-    print("# Filtered transport (denoise=\"auto\"), per vertex\n")
+    print("# Filtered transport (denoise=\"auto\"), per vertex and per texel\n")
     print("One run, 2 shared cores, `PYTHONPATH=bindings/python python3 bench/denoise.py`. True error: relative RMS "
           "against a 2^14-sample reference (seed 99), its own estimated variance taken out. est: the bake's own "
           "estimate (`estimated_error`; for the filtered bake the cross-validated one). Order 2, geometric units, "
@@ -145,9 +266,13 @@ def main():
                 sf["estimated_error_raw"], st["rays"] / sf["rays"], "%d" % need if need else "-",
                 "%.2fx" % (need / sf["rays"]) if need else "-"))
         print()
+    texel_section(ctx, oidn)
     print("OIDN: %s." % (oidn or "pyoidn %s, RTLightmap filter on the floor's 49 x 49 vertex grid (the only part of "
-                                  "either scene that is an image), the 9 SH coefficients as 3 offset HDR images; "
-                                  "bunny_5k has no image to give it" % _version("pyoidn")))
+                                  "the per-vertex scenes that is an image), the 9 SH coefficients as 3 offset HDR "
+                                  "images, bunny_5k having no image to give it; and on the texel atlas, both as "
+                                  "issue 25 names it (directional) and as offset HDR images per coefficient. "
+                                  "Directional mode divides by a noisy L0: where the shadowed L0 is near 0 the "
+                                  "ratios are noise, and at 16 samples its result is unusable" % _version("pyoidn")))
 
 
 def _version(name):
