@@ -226,6 +226,19 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     pd.first_vertex = a->first_point;
     pd.vertex_count = a->points;
     baked = bake(*a->aug, pd);
+    // The points' own arrays are not needed again in this one-process bake (finish reads the
+    // scene's vertices and corners only): freed before the image is made, as they were before
+    // the atlas (at 2048^2, 84 MB; 1.55 GB peak RSS with them, 3.3x the float image).
+    prt_scene& aug = *a->aug;
+    auto keep = [&](auto& v, size_t n) {
+      std::decay_t<decltype(v)> head(v.begin(), v.begin() + long(n));
+      v.swap(head);
+    };
+    keep(aug.positions, 3 * a->first_point);
+    keep(aug.normals, 3 * a->first_point);
+    keep(aug.albedo, 3 * a->first_point);
+    keep(aug.has_albedo, a->first_point);
+    std::vector<uint32_t>().swap(aug.neighbour_edges);
   }
   return atlas_finish(*a, baked.get(), true);
 }
