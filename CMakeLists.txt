@@ -40,6 +40,10 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 # (lib/mesh/tinygltf_impl.cpp) with nlohmann-json3-dev's JSON and the stb_image above.
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# SLEEF's pure-C scalar functions (libsleef-dev): elementary functions with the same bits on every
+# x86-64 CPU, where glibc's libm picks an FMA or an SSE2 implementation at load time (lib/core/pmath.hpp).
+find_path(SLEEF_INCLUDE_DIR sleef.h REQUIRED)
+find_library(SLEEF_LIBRARY sleef REQUIRED)
 
 # The version macros of the public header, from project(): generated/prt_version.h, which prt.h
 # includes and which is installed beside it.
@@ -124,7 +128,7 @@ set_source_files_properties(lib/bake/open_hemisphere.cpp lib/trace/trace.cpp lib
 # tinygltf's implementation is Debian's code, not prt's: its warnings are not ours to fix.
 set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenEXR::OpenEXRCore OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads
-                      PRIVATE nlohmann_json::nlohmann_json)
+                      PRIVATE nlohmann_json::nlohmann_json ${SLEEF_LIBRARY})
 
 # The C boundary, compiled once: the shared library, the tests and the benchmarks link these
 # objects (each used to compile them again, 9 times a build).

@@ -14,7 +14,7 @@ WHAT=${1:-test}
 # (libgl-dev): no display, so no X server.
 DEMO_PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
       libembree-dev libopenmesh-dev libopenexr-dev libstb-dev libtinygltf-dev nlohmann-json3-dev
-      libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev"
+      libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev libsleef-dev"
 # catch2: the test binary (tests/CMakeLists.txt). libglfw3-dev builds prt-view, whose window
 # tests/test_render.cpp opens under xvfb-run (xvfb, xauth). clang and libclang-rt-14-dev build
 # the libFuzzer targets for scripts/fuzz-smoke.sh, valgrind runs scripts/valgrind.sh: CI runs

@@ -57,14 +57,16 @@ set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};P
 # The golden table under every ISA (issue 22 §1): Embree's intersectors forced to SSE4.2, AVX2 or
 # AVX-512 (PRT_EMBREE_ISA, read in lib/trace only). Under SSE4.2 PoCL's kernel compiler is forced
 # down too (its SSE4.1 kernel library and LLVM CPU nehalem: no FMA, which is what FP contraction
-# changed), with a kernel cache of its own; above it PoCL compiles for this CPU as in every other
+# changed), with a kernel cache of its own, and glibc's libm to its SSE2 functions; above it PoCL compiles for this CPU as in every other
 # test (the default run is PoCL's best ISA here). The table is one for all
 # (tests/test_golden.cpp); an ISA this CPU lacks makes prt_tests exit 77, which CTest reports as
 # skipped.
 foreach(isa sse4.2 avx2 avx512)
   set(env "${PRT_TEST_ENV};PRT_EMBREE_ISA=${isa}")
   if(isa STREQUAL "sse4.2")
-    set(env "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache-${isa};PRT_EMBREE_ISA=${isa};POCL_KERNELLIB_NAME=sse41;POCL_LLVM_CPU_NAME=nehalem")
+    # ... and glibc's libm too (its ifuncs pick __sin_sse2, __atan2_sse2, ... instead of the FMA
+    # variants, whose last bits differ): lib/core/pmath.hpp's SLEEF functions keep the table the same.
+    set(env "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache-${isa};PRT_EMBREE_ISA=${isa};POCL_KERNELLIB_NAME=sse41;POCL_LLVM_CPU_NAME=nehalem;GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F")
   endif()
   add_test(NAME golden_isa_${isa} COMMAND prt_tests "[golden]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${env}")

@@ -22,6 +22,7 @@
 #include "core/math.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "core/pmath.hpp"
 
 namespace prt {
 
@@ -99,7 +100,7 @@ void Baker::sample(const std::vector<std::pair<uint32_t, uint32_t>>& plan, uint3
           // blocks' (this pass's lattice and the earlier passes').
           const bool combined = adding_ && wsum_[v - base_] > 0;
           if (adding_) {
-            const double bw = std::pow(double(n / kReplicates), kBlockWeightAlpha);  // the block's weight
+            const double bw = pm::pow(double(n / kReplicates), kBlockWeightAlpha);  // the block's weight
             double* a = &acc_[(v - base_) * rows * coeffs_];
             for (size_t j = 0; j < rows * coeffs_; ++j) a[j] += bw * est[j];
             wsum_[v - base_] += bw;
@@ -155,7 +156,7 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
   double total = 0;
   for (float d : data_) total += double(d) * d;
   // Aimed 10% below the target, so that the variance model's error rarely costs a pass.
-  const double budget = 0.81 * std::pow(direct_target() * alloc_gain_, 2) * total;  // alloc_gain_: denoise
+  const double budget = 0.81 * pm::pow(direct_target() * alloc_gain_, 2) * total;  // alloc_gain_: denoise
   std::vector<double> a(count_, 0.0);
   const bool hemi = hemisphere_sampler(o_.sampler);
   for (size_t i = 0; i < count_; ++i) {
@@ -171,17 +172,17 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
       for (size_t c = 0; c < channels_; ++c) sc2 += scale(base_ + i, int(c)) * scale(base_ + i, int(c));
       v = sc2 * double(coeffs_) * one * one / 4;
     }
-    a[i] = v * std::pow(effective_count(i), alpha);
+    a[i] = v * pm::pow(effective_count(i), alpha);
   }
   const double lo_n = double(o_.min_samples), hi_n = double(o_.samples);
   auto n_of = [&](size_t i, double log_mu) {
-    const double n = a[i] > 0 ? std::exp(log_mu + std::log(a[i]) / (1 + alpha)) : lo_n;
+    const double n = a[i] > 0 ? pm::exp(log_mu + pm::log(a[i]) / (1 + alpha)) : lo_n;
     return std::clamp(n, std::max(lo_n, effective_count(i)), hi_n);
   };
   auto variance = [&](double log_mu) {
     double v = 0;
     for (size_t i = 0; i < count_; ++i)
-      if (a[i] > 0) v += a[i] * std::pow(n_of(i, log_mu), -alpha);
+      if (a[i] > 0) v += a[i] * pm::pow(n_of(i, log_mu), -alpha);
     return v;
   };
   double lo = -60, hi = 60;  // log mu, to 120 / 2^50 ~ 1e-13
@@ -196,8 +197,8 @@ std::vector<uint32_t> Baker::allocate(double alpha) const {
     // Passes that add samples: the new block that brings the effective count to `want`.
     if (adding_) {
       const double have = effective_count(i);
-      const double more = std::pow(want, kBlockWeightAlpha) - std::pow(have, kBlockWeightAlpha);
-      want = want <= have * (1 + 1e-9) ? double(samples_[i]) : samples_[i] + std::pow(more, 1 / kBlockWeightAlpha);
+      const double more = pm::pow(want, kBlockWeightAlpha) - pm::pow(have, kBlockWeightAlpha);
+      want = want <= have * (1 + 1e-9) ? double(samples_[i]) : samples_[i] + pm::pow(more, 1 / kBlockWeightAlpha);
     }
     const uint32_t granule = hemisphere_sampler(o_.sampler) ? 8 * kReplicates : 1;
     uint64_t q = (uint64_t(std::ceil(want - 1e-9)) + granule - 1) / granule * granule;
@@ -468,7 +469,7 @@ void Baker::run() {
           eff_before.push_back(effective_count(i));
         }
       if (more.empty()) break;  // every vertex at the cap
-      const double f0 = 1.0 - std::pow(0.5, passes_), f1 = 1.0 - std::pow(0.5, passes_ + 1);
+      const double f0 = 1.0 - pm::pow(0.5, passes_), f1 = 1.0 - pm::pow(0.5, passes_ + 1);
       sample(more, uint32_t(passes_), f0 * direct_share, f1 * direct_share);
       ++passes_;
       // Fit alpha: sum var_after = sum var_before (n_before / n_after)^alpha over the vertices

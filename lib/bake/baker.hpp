@@ -26,6 +26,7 @@
 #include "core/math.hpp"
 #include "scene/scene.hpp"
 #include "sh/sh.hpp"
+#include "core/pmath.hpp"
 
 namespace prt::bake_detail {
 
@@ -68,7 +69,7 @@ inline double fit_rate(const std::vector<double>& before, const std::vector<doub
                        double fallback) {
   auto predicted = [&](double a) {
     double p = 0;
-    for (size_t j = 0; j < before.size(); ++j) p += before[j] * std::pow(ratio[j], a);
+    for (size_t j = 0; j < before.size(); ++j) p += before[j] * pm::pow(ratio[j], a);
     return p;
   };
   double lo = 0.5, hi = 2.5;
@@ -203,7 +204,7 @@ class Baker {
   // The samples of one lattice with vertex i's variance: its count, or when passes add samples
   // the count whose lattice weighs as much as its blocks (kReplicates (sum m_j^1.5)^(1/1.5)).
   double effective_count(size_t i) const {
-    return adding_ && wsum_[i] > 0 ? kReplicates * std::pow(wsum_[i], 1 / kBlockWeightAlpha) : double(samples_[i]);
+    return adding_ && wsum_[i] > 0 ? kReplicates * pm::pow(wsum_[i], 1 / kBlockWeightAlpha) : double(samples_[i]);
   }
   // The estimated relative RMS error over the sampled vertices.
   double estimated_error() const;

@@ -9,6 +9,7 @@
 #include "bake/baker.hpp"
 
 #include "bake/sampler.hpp"
+#include "core/pmath.hpp"
 
 namespace prt::bake_detail {
 
@@ -111,16 +112,16 @@ std::vector<uint32_t> Baker::allocate_bounces(const std::vector<double>& v, cons
   // the cap (samples). A vertex without bounce variance (no hit, or no albedo) keeps n_i.
   std::vector<double> a(count_, 0.0);
   for (size_t i = 0; i < count_; ++i)
-    if (n[i] > 0 && v[i] > 0) a[i] = v[i] * std::pow(double(n[i]), alpha);
+    if (n[i] > 0 && v[i] > 0) a[i] = v[i] * pm::pow(double(n[i]), alpha);
   const double hi_n = double(o_.samples);
   auto n_of = [&](size_t i, double log_mu) {
     if (a[i] == 0) return double(n[i]);
-    return std::clamp(std::exp(log_mu + std::log(a[i]) / (1 + alpha)), double(n[i]), hi_n);
+    return std::clamp(pm::exp(log_mu + pm::log(a[i]) / (1 + alpha)), double(n[i]), hi_n);
   };
   auto variance = [&](double log_mu) {
     double s = 0;
     for (size_t i = 0; i < count_; ++i)
-      if (a[i] > 0) s += a[i] * std::pow(n_of(i, log_mu), -alpha);
+      if (a[i] > 0) s += a[i] * pm::pow(n_of(i, log_mu), -alpha);
     return s;
   };
   // The kept hits must fit their budget (kMaxStoredHitBytes, not the test hook: the same N_b

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <thread>
 #include <tuple>
+#include "core/pmath.hpp"
 
 namespace prt::bake_detail {
 
@@ -120,7 +121,7 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
           const double c = double(n[3 * i]) * n[3 * j] + double(n[3 * i + 1]) * n[3 * j + 1] +
                            double(n[3 * i + 2]) * n[3 * j + 2];
           if (c < kNormalCos) continue;  // not crossed
-          l.push_back({j, float(d2(i, j)), float(std::exp(-(1 - c) / kNormalScale))});
+          l.push_back({j, float(d2(i, j)), float(pm::exp(-(1 - c) / kNormalScale))});
           any = true;
         }
         return any;
@@ -179,7 +180,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       return;
     }
     double sum = 0;
-    for (size_t q = b; q < e; ++q) sum += w[q - b] = nb_[q].a * std::exp(-double(nb_[q].d2) / (2 * h * h));
+    for (size_t q = b; q < e; ++q) sum += w[q - b] = nb_[q].a * pm::exp(-double(nb_[q].d2) / (2 * h * h));
     for (double& x : w) x /= sum;
   };
   // The halves: replicates {0,1 | 2,3}, {0,2 | 1,3}, {0,3 | 1,2}, each both ways (4 replicates;

@@ -32,6 +32,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/pmath.hpp"
 
 namespace prt {
 
@@ -160,8 +161,8 @@ void fit_node(Node& node, const Bvh& b, const double normal_sum[3], const float 
     K[0] = sol[3] * inv_r, K[1] = 0.5 * sol[4] * inv_r, K[2] = sol[5] * inv_r;
   }
   // Principal directions: the eigenvectors of K; T1 = cos u1 + sin u2, T2 = -sin u1 + cos u2.
-  const double th = 0.5 * std::atan2(2 * K[1], K[0] - K[2]);
-  const double cs = std::cos(th), sn = std::sin(th);
+  const double th = 0.5 * pm::atan2(2 * K[1], K[0] - K[2]);
+  const double cs = pm::cos(th), sn = pm::sin(th);
   double eig[2] = {cs * cs * K[0] + 2 * cs * sn * K[1] + sn * sn * K[2], sn * sn * K[0] - 2 * cs * sn * K[1] + cs * cs * K[2]};
   const double beta[2] = {cs * beta_u[0] + sn * beta_u[1], -sn * beta_u[0] + cs * beta_u[1]};
   for (int i = 0; i < 3; ++i) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#include "core/pmath.hpp"
 
 namespace prt {
 
@@ -32,8 +33,8 @@ struct Stream {
 
 void store(double cz, double phi, uint32_t i, float* x, float* y, float* z) {
   const double s = std::sqrt(std::max(0.0, 1.0 - cz * cz));
-  x[i] = float(s * std::cos(phi));
-  y[i] = float(s * std::sin(phi));
+  x[i] = float(s * pm::cos(phi));
+  y[i] = float(s * pm::sin(phi));
   z[i] = float(cz);
 }
 
@@ -41,7 +42,7 @@ void store(double cz, double phi, uint32_t i, float* x, float* y, float* z) {
 void random_rotation(Stream& rng, double r[9]) {
   const double u1 = rng.next(), u2 = 2 * kPi * rng.next(), u3 = 2 * kPi * rng.next();
   const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-  const double qw = a * std::sin(u2), qx = a * std::cos(u2), qy = b * std::sin(u3), qz = b * std::cos(u3);
+  const double qw = a * pm::sin(u2), qx = a * pm::cos(u2), qy = b * pm::sin(u3), qz = b * pm::cos(u3);
   r[0] = 1 - 2 * (qy * qy + qz * qz), r[1] = 2 * (qx * qy - qw * qz), r[2] = 2 * (qx * qz + qw * qy);
   r[3] = 2 * (qx * qy + qw * qz), r[4] = 1 - 2 * (qx * qx + qz * qz), r[5] = 2 * (qy * qz - qw * qx);
   r[6] = 2 * (qx * qz - qw * qy), r[7] = 2 * (qy * qz + qw * qx), r[8] = 1 - 2 * (qx * qx + qy * qy);
@@ -93,7 +94,7 @@ void sample_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint64_t 
         const double f = double(i) * golden;
         const double phi = 2 * kPi * (f - std::floor(f));
         const double s = std::sqrt(std::max(0.0, 1 - cz * cz));
-        const double px = s * std::cos(phi), py = s * std::sin(phi);
+        const double px = s * pm::cos(phi), py = s * pm::sin(phi);
         x[i] = float(r[0] * px + r[1] * py + r[2] * cz);
         y[i] = float(r[3] * px + r[4] * py + r[5] * cz);
         z[i] = float(r[6] * px + r[7] * py + r[8] * cz);
@@ -121,13 +122,14 @@ void hemisphere_directions(prt_sampler sampler, uint32_t n, uint64_t seed, uint6
     tc.resize(m), ts.resize(m);
     for (uint32_t i = 0; i < m; ++i) {
       const double f = double(i) * golden;
-      tc[i] = std::cos(2 * kPi * (f - std::floor(f)));
-      ts[i] = std::sin(2 * kPi * (f - std::floor(f)));
+      tc[i] = pm::cos(2 * kPi * (f - std::floor(f)));
+      ts[i] = pm::sin(2 * kPi * (f - std::floor(f)));
     }
   }
   for (uint32_t r = 0; r < kReplicates; ++r) {
     const double u0 = rng.next(), u1 = rng.next();
-    const double cu = std::cos(2 * kPi * u1), su = std::sin(2 * kPi * u1);
+    double su, cu;
+    pm::sincos(2 * kPi * u1, &su, &cu);
     float* xr = x + size_t(r) * m;
     float* yr = y + size_t(r) * m;
     float* zr = z + size_t(r) * m;

@@ -2,6 +2,7 @@
 #include "env/cube.hpp"
 
 #include <cmath>
+#include "core/pmath.hpp"
 
 namespace prt {
 
@@ -32,7 +33,7 @@ constexpr double kGames202[6][9] = {
 };
 
 // F(a, b) = atan2(a b, sqrt(a^2 + b^2 + 1)): the solid angle of the face region [0,a] x [0,b].
-double corner(double a, double b) { return std::atan2(a * b, std::sqrt(a * a + b * b + 1.0)); }
+double corner(double a, double b) { return pm::atan2(a * b, std::sqrt(a * a + b * b + 1.0)); }
 
 }  // namespace
 
@@ -75,7 +76,7 @@ std::vector<double> latlong_row_solid_angles(int width, int height) {
   const double half = 0.5 * kPi / height;
   for (int row = 0; row < height; ++row) {
     const double mid = kPi * (0.5 - (row + 0.5) / height);
-    out[row] = (2.0 * kPi / width) * 2.0 * std::cos(mid) * std::sin(half);
+    out[row] = (2.0 * kPi / width) * 2.0 * pm::cos(mid) * pm::sin(half);
   }
   return out;
 }

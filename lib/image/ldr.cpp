@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "image/internal.hpp"
+#include "core/pmath.hpp"
 
 namespace prt::image_detail {
 namespace {
@@ -93,9 +94,9 @@ namespace {
 double decode_ldr(prt_ldr_decode ldr, double c) {
   switch (ldr) {
     case PRT_LDR_SRGB:
-      return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+      return c <= 0.04045 ? c / 12.92 : pm::pow((c + 0.055) / 1.055, 2.4);
     case PRT_LDR_GAMMA22:
-      return std::pow(c, 2.2);
+      return pm::pow(c, 2.2);
     case PRT_LDR_LINEAR:
       break;
   }

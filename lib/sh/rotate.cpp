@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/math.hpp"
 #include "sh/sh.hpp"
+#include "core/pmath.hpp"
 
 namespace prt {
 
@@ -36,7 +37,7 @@ void sincos_degrees(double degrees, double* s, double* c) {
   if (r >= 360.0) r = 0.0;
   const int q = int(std::floor(r / 90.0 + 0.5));  // 0..4
   const double t = (r - 90.0 * q) * (kPi / 180.0);
-  const double st = std::sin(t), ct = std::cos(t);
+  const double st = pm::sin(t), ct = pm::cos(t);
   switch (q % 4) {
     case 0: *s = st, *c = ct; break;
     case 1: *s = ct, *c = -st; break;
@@ -132,8 +133,8 @@ struct Directions {
     std::copy(axes, axes + 9, band1);
     const double c = std::sqrt((6.0 - std::sqrt(21.0)) / 15.0), s = std::sqrt((9.0 + std::sqrt(21.0)) / 15.0);
     for (int i = 0; i < 5; ++i) {
-      band2[3 * i] = s * std::cos(2.0 * kPi * i / 5.0);
-      band2[3 * i + 1] = s * std::sin(2.0 * kPi * i / 5.0);
+      band2[3 * i] = s * pm::cos(2.0 * kPi * i / 5.0);
+      band2[3 * i + 1] = s * pm::sin(2.0 * kPi * i / 5.0);
       band2[3 * i + 2] = c;
     }
   }

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "sh/sh.hpp"
+#include "core/pmath.hpp"
 
 namespace prt {
 
@@ -30,7 +31,7 @@ double worst_ratio(const LightRange& r, int* channel) {
 
 bool nonnegative(const double* light, int order, double t) {
   std::vector<double> w(order + 1);
-  for (int l = 0; l <= order; ++l) w[l] = std::exp(-t * l * (l + 1.0));
+  for (int l = 0; l <= order; ++l) w[l] = pm::exp(-t * l * (l + 1.0));
   const LightRange r = light_range(light, order, w.data());
   for (int c = 0; c < 3; ++c)
     if (r.min[c] < -kNonnegTolerance * std::max(r.max[c], 0.0)) return false;
@@ -48,8 +49,8 @@ LightRange light_range(const double* light, int order, const double* weights) {
   for (int j = 0; j < cols; ++j)
     for (int m = 0; m < n; ++m) {
       const double phi = 2.0 * kPi * j / cols;
-      cs[size_t(j) * n + m] = std::cos(m * phi);
-      sn[size_t(j) * n + m] = std::sin(m * phi);
+      cs[size_t(j) * n + m] = pm::cos(m * phi);
+      sn[size_t(j) * n + m] = pm::sin(m * phi);
     }
   LightRange r;
   for (int c = 0; c < 3; ++c) r.min[c] = INFINITY, r.max[c] = -INFINITY;
@@ -57,7 +58,7 @@ LightRange light_range(const double* light, int order, const double* weights) {
   for (int i = 0; i < rows; ++i) {
     const double theta = kPi * i / (rows - 1);
     // Y_lm at phi = 0 is A_lm (m >= 0): Y_l,m = A_lm cos(m phi), Y_l,-m = A_lm sin(m phi).
-    sh_eval_unit(order, std::sin(theta), 0.0, std::cos(theta), y.data());
+    sh_eval_unit(order, pm::sin(theta), 0.0, pm::cos(theta), y.data());
     std::fill(cm.begin(), cm.end(), 0.0);
     std::fill(sm.begin(), sm.end(), 0.0);
     for (int l = 0; l <= order; ++l) {
@@ -114,7 +115,7 @@ Window make_window(prt_window window, double width, int order, const double* lig
     out.parameter = W;
     for (int l = 1; l <= order; ++l) {
       const double x = kPi * l / (W + 1.0);
-      out.weights[l] = l > W ? 0.0 : window == PRT_WINDOW_HANN ? 0.5 * (1.0 + std::cos(x)) : std::sin(x) / x;
+      out.weights[l] = l > W ? 0.0 : window == PRT_WINDOW_HANN ? 0.5 * (1.0 + pm::cos(x)) : pm::sin(x) / x;
     }
   } else if (window == PRT_WINDOW_NONNEG) {
     if (!light) fail(PRT_ERROR_INVALID_ARGUMENT, "window nonneg needs the light's coefficients (light is NULL)");
@@ -134,7 +135,7 @@ Window make_window(prt_window window, double width, int order, const double* lig
       t = hi;
     }
     out.parameter = t;
-    for (int l = 0; l <= order; ++l) out.weights[l] = std::exp(-t * l * (l + 1.0));
+    for (int l = 0; l <= order; ++l) out.weights[l] = pm::exp(-t * l * (l + 1.0));
   }
   return out;
 }

@@ -12,6 +12,7 @@
 #include "core/math.hpp"
 #include "prt_version.h"
 #include "sh/sh.hpp"
+#include "core/pmath.hpp"
 
 namespace prt::compute {
 
@@ -61,7 +62,7 @@ inline double sum8(const double* a, size_t stride) {
 inline void sincospi(double x, double* s, double* c) {
   const double n = std::nearbyint(2 * x);
   const double r = x - 0.5 * n;  // |r| <= 1/4
-  const double sr = std::sin(kPi * r), cr = std::cos(kPi * r);
+  const double sr = pm::sin(kPi * r), cr = pm::cos(kPi * r);
   switch (static_cast<long long>(n) & 3) {
     case 0: *s = sr, *c = cr; break;
     case 1: *s = cr, *c = -sr; break;
