@@ -11,7 +11,8 @@ WHAT=${1:-test}
 # rays; OpenMesh, OpenEXR and stb for meshes and images; tinygltf with nlohmann-json3-dev for
 # glTF (lib/mesh/gltf.cpp); pugixml for the homework's prt.xml; CLI11 for the tools' options.
 # prt-render draws offscreen through OSMesa (libosmesa6-dev) with OpenGL 3.3's glcorearb.h
-# (libgl-dev): no display, so no X server.
+# (libgl-dev): no display, so no X server. libsleef-dev: elementary functions (sin, atan2, exp,
+# ...) with the same bits on every x86-64 CPU, where glibc picks one per CPU (lib/core/pmath.hpp).
 DEMO_PKGS="build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
       libembree-dev libopenmesh-dev libopenexr-dev libstb-dev libtinygltf-dev nlohmann-json3-dev
       libpugixml-dev libcli11-dev libosmesa6-dev libgl-dev libsleef-dev"
