@@ -225,15 +225,21 @@ class Stages {
     }
   }
 
+  // A bake hook's result: its transport destroyed when it failed, its status named, PRT_OK
+  // without a transport an error.
+  void taken(prt_status s, prt_transport*& out, const char* hook) {
+    if (s != PRT_OK) {
+      prt_transport_destroy(out);
+      out = nullptr;
+    }
+    hook_status(ctx_, s, hook);
+    require(out != nullptr, std::string("prt_homework_bake_desc.") + hook + " returned PRT_OK and no transport");
+  }
+
   // The caller's prt_bake_texels (prt.distributed's): its transport checked against the atlas.
   void bake_texels_hooked(const prt_bake_desc& d) {
-    const prt_status s = job_.hooks.bake_texels(job_.hooks.bake_texels_user, h_.scene, &d, &p_.texel, &h_.radiance);
-    if (s != PRT_OK) {
-      prt_transport_destroy(h_.radiance);
-      h_.radiance = nullptr;
-    }
-    hook_status(ctx_, s, "bake_texels");
-    require(h_.radiance != nullptr, "prt_homework_bake_desc.bake_texels returned PRT_OK and no transport");
+    taken(job_.hooks.bake_texels(job_.hooks.bake_texels_user, h_.scene, &d, &p_.texel, &h_.radiance), h_.radiance,
+          "bake_texels");
     prt_transport_info g = {sizeof g};
     check(prt_transport_get(h_.radiance, &g));
     require(g.texel_width == p_.texel.width && g.texel_height == p_.texel.height && g.order == d.order &&
@@ -259,13 +265,7 @@ class Stages {
       else
         check(prt_bake_texels(h_.scene, &d, &p_.texel, &h_.radiance));
     } else if (job_.hooks.bake) {
-      const prt_status s = job_.hooks.bake(job_.hooks.bake_user, h_.scene, &d, &h_.geometric);
-      if (s != PRT_OK) {
-        prt_transport_destroy(h_.geometric);
-        h_.geometric = nullptr;
-      }
-      hook_status(ctx_, s, "bake");
-      require(h_.geometric != nullptr, "prt_homework_bake_desc.bake returned PRT_OK and no transport");
+      taken(job_.hooks.bake(job_.hooks.bake_user, h_.scene, &d, &h_.geometric), h_.geometric, "bake");
       prt_transport_info g = {sizeof g};
       prt_bake_stats gs = {sizeof gs};
       check(prt_transport_get(h_.geometric, &g));
