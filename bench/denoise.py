@@ -136,6 +136,33 @@ def oidn_texels(texels, coverage):
     return out
 
 
+def write_png(path, grey):
+    """An 8-bit grey PNG of `grey` (values in [0, 1]), with the standard library alone."""
+    import struct
+    import zlib
+    img = (np.clip(grey, 0.0, 1.0) * 255 + 0.5).astype(np.uint8)
+    h, w = img.shape
+    rows = b"".join(b"\0" + img[y].tobytes() for y in range(h))
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) +
+                chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
+
+
+def picture(path, panels, coverage, scale):
+    """The panels' T0 (L0 of the geometric transport) side by side, each 2x, gamma 1/2.2 over a
+    common scale; texels that are not baked are mid grey."""
+    out = []
+    for p in panels:
+        g = np.where(coverage == 1.0, np.clip(p / scale, 0, 1) ** (1 / 2.2), 0.5)
+        g = np.repeat(np.repeat(g, 2, axis=0), 2, axis=1)
+        out += [g, np.ones((g.shape[0], 4))]
+    write_png(path, np.concatenate(out[:-1], axis=1))
+
+
 def oidn_texels_offset(texels, coverage):
     """OIDN RTLightmap on every coefficient's image as HDR, each triple offset to be >= 0 and
     back (as the floor grid's comparator above): no division by a noisy L0."""
@@ -179,10 +206,21 @@ def texel_section(ctx, oidn):
     print("| samples | rays | raw true | raw est | filtered true | filtered est | est/true | filtered/raw true "
           "| OIDN directional true | OIDN HDR per coefficient true |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    fixed, filtered = [], []
+    fixed, filtered, homework = [], [], []
     for n in (16, 64, 256, 1024):
         raw, _ = bake_t(samples=n, seed=7)
         fil, _ = bake_t(samples=n, seed=7, denoise="auto")
+        hw, _ = bake_t(samples=n, seed=7, sampler="stratified", estimator="plain")  # the homework's method
+        homework.append((hw.stats["rays"], err(hw.data)))
+        if n == 16:  # the pictures: reference, raw, filtered, OIDN (offset HDR), the filtered error x 10
+            t0 = lambda t: np.asarray(t, np.float64)[:, :, 0, 0]  # noqa: E731
+            cv = np.asarray(ref.coverage)
+            scale = float(np.percentile(t0(ref.texels)[cv == 1.0], 99))
+            panels = [t0(ref.texels), t0(raw.texels), t0(fil.texels)]
+            if not oidn:
+                panels.append(oidn_texels_offset(np.asarray(raw.texels), raw.coverage)[:, :, 0, 0])
+            panels.append(0.5 * scale + 10 * (t0(fil.texels) - t0(ref.texels)))
+            picture(os.path.join(REPO, "bench", "results", "denoise_texels.png"), panels, cv, scale)
         er, ef = err(raw.data), err(fil.data)
         eo = "skipped | skipped" if oidn else "%.3e | %.3e" % (
             err(oidn_texels(np.asarray(raw.texels), raw.coverage)),
@@ -192,13 +230,21 @@ def texel_section(ctx, oidn):
         print("| %d | %d | %.3e | %.3e | %.3e | %.3e | %.2f | %.2f | %s |" % (
             n, raw.stats["rays"], er, raw.stats["estimated_error"], ef, fil.stats["estimated_error"],
             fil.stats["estimated_error"] / ef, ef / er, eo))
-    print("\n### Rays saved at equal true error\n")
-    print("| samples (filtered) | filtered rays | filtered true | raw fixed-N rays at that error | rays saved |")
-    print("|---|---|---|---|---|")
+    hw, _ = bake_t(samples=4096, seed=7, sampler="stratified", estimator="plain")
+    homework.append((hw.stats["rays"], err(hw.data)))
+    print("\n![T0 at 16 samples: the 2^14-sample reference, raw, filtered, OIDN (offset HDR), and the "
+          "filtered error x 10 about mid grey](denoise_texels.png)\n")
+    print("The homework's method (stratified, plain) on the same atlas: " + ", ".join(
+        "%d rays %.3e" % (r, e) for r, e in homework) + ".\n")
+    print("### Rays saved at equal true error\n")
+    print("| samples (filtered) | filtered rays | filtered true | raw fixed-N rays at that error | rays saved "
+          "| the homework's method's rays at that error | rays saved against it |")
+    print("|---|---|---|---|---|---|---|")
     for n, rays, ef in filtered:
-        need = rays_for(fixed, ef)
-        print("| %d | %d | %.3e | %s | %s |" % (n, rays, ef, "%d" % need if need else "- (outside the raw rows)",
-                                              "%.2fx" % (need / rays) if need else "-"))
+        need, hneed = rays_for(fixed, ef), rays_for(homework, ef)
+        print("| %d | %d | %.3e | %s | %s | %s | %s |" % (
+            n, rays, ef, "%d" % need if need else "- (outside the raw rows)", "%.2fx" % (need / rays) if need else "-",
+            "%d" % hneed if hneed else "- (outside its rows)", "%.2fx" % (hneed / rays) if hneed else "-"))
     print("\n### Equal error (`target_error`)\n")
     print("| target | raw rays | raw true | filtered rays | filtered true | filtered est | rays saved at the target |")
     print("|---|---|---|---|---|---|---|")
