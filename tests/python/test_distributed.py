@@ -252,6 +252,40 @@ def test_texel_bake_equals_scene_bake_texels(cluster, ctx, settings):
     assert len(set(rounds[0]["workers"])) == 2
 
 
+def test_a_worker_killed_during_a_texel_bake_leaves_the_same_bytes(cluster, ctx):
+    """As the vertex test above, for the points' chunks of a texel bake: the lost chunks are
+    baked again on the survivor's own atlas (the same points: the atlas is deterministic)."""
+    scene = prt.Scene(ctx)
+    scene.load_mesh(TEXELS_OBJ)
+    scene.commit()
+    settings = dict(type="shadowed", samples=64, seed=11)
+    whole = scene.bake_texels(48, 40, **settings)
+    chunks = -(-whole.stats["vertices"] // 60)
+    killed = []
+
+    def kill_one(fraction):
+        if not killed and fraction * chunks >= 1:  # after the first chunk: the other worker holds some
+            held = cluster.client.run(lambda dask_worker: sum(
+                1 for ts in dask_worker.state.tasks.values() if ts.state == "memory"))
+            victim = max(sorted(held), key=lambda w: held[w])
+            pid = cluster.worker_pid(victim)
+            os.kill(pid, signal.SIGKILL)
+            killed.append((victim, pid))
+
+    t = prt.distributed.bake(cluster.client, TEXELS_OBJ, texels=(48, 40), chunk_vertices=60, progress=kill_one,
+                             **settings)
+    assert killed, "no worker was killed"
+    assert t.data.tobytes() == whole.data.tobytes()
+    assert t.std_error.tobytes() == whole.std_error.tobytes()
+    assert t.coverage.tobytes() == whole.coverage.tobytes()
+    assert killed[0][0] not in t.distributed["rounds"][-1]["workers"]  # the results came from the survivor
+    for p in cluster.workers:
+        if p.pid == killed[0][1]:
+            p.wait(10)
+    cluster.add_worker()
+    cluster.client.wait_for_workers(2, timeout=60)
+
+
 def test_texel_bake_refuses_denoise(cluster):
     with pytest.raises(ValueError, match="denoise 'auto' is not supported"):
         prt.distributed.bake(cluster.client, TEXELS_OBJ, texels=(16, 16), type="shadowed", sampler="hemisphere",
