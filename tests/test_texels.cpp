@@ -805,3 +805,44 @@ TEST_CASE("A texel bake shares the scene's BVH: the scene traces the same after 
   CHECK(std::memcmp(again.info.data, bytes.data(), bytes.size() * 4) == 0);  // the same bytes as before
   prt_scene_destroy(s);
 }
+
+TEST_CASE("An atlas whose every texel is enclosed has no points: prt_bake_texels and the atlas's finish agree",
+          "[texels]") {
+  // A floor of 8 x 8 texels inside a closed box (outward normals): every texel's 5 rays leave
+  // through the box's back faces, so every texel is dropped and the atlas has no points.
+  Context ctx;
+  prt_bake_desc d = {sizeof d};
+  d.order = 2, d.type = PRT_TRANSPORT_SHADOWED, d.samples = 16, d.sampler = PRT_SAMPLER_HEMISPHERE;
+  UvMesh floor = floor_quad(1, 1, [](float x, float y) { return std::array<float, 2>{x, y}; });
+  const double lo[3] = {-0.5, -0.5, -0.5}, hi[3] = {1.5, 1.5, 0.5};
+  Builder b = box(lo, hi);
+  prt_scene* s = scene_with(ctx, {floor.desc(), b.desc()});
+  Texels whole = bake_texels(ctx, s, d, 8, 8, 2);
+  prt_bake_stats st = {sizeof st};
+  REQUIRE(prt_transport_stats(whole.t.get(), &st) == PRT_OK);
+  CHECK(st.texels_invalid == 64);
+  CHECK(st.vertices == 0);
+  for (size_t i = 0; i < 64; ++i) CHECK(whole.info.coverage[i] == 0.0f);  // nothing to fill a gutter from
+
+  prt_texel_desc td = {sizeof td};
+  td.width = td.height = 8, td.gutter = 2;
+  prt_texel_atlas* a = nullptr;
+  REQUIRE(prt_texel_atlas_create(s, &d, &td, &a) == PRT_OK);
+  prt_scene* points_scene = nullptr;
+  size_t first = 0, points = 99;
+  REQUIRE(prt_texel_atlas_scene(a, &points_scene, &first, &points) == PRT_OK);
+  CHECK(points == 0);
+  prt_transport* t = nullptr;
+  INFO(prt_last_error(ctx));
+  REQUIRE(prt_texel_atlas_finish(a, nullptr, &t) == PRT_OK);
+  prt_transport_info info = {sizeof info};
+  REQUIRE(prt_transport_get(t, &info) == PRT_OK);
+  CHECK(info.vertex_count == whole.info.vertex_count);
+  const size_t n = info.vertex_count * size_t(info.channels) * size_t(prt_sh_count(info.order));
+  REQUIRE(size_t(whole.info.channels) == size_t(info.channels));
+  CHECK(std::memcmp(info.data, whole.info.data, n * sizeof(float)) == 0);
+  CHECK(std::memcmp(info.coverage, whole.info.coverage, info.vertex_count * sizeof(float)) == 0);
+  prt_transport_destroy(t);
+  prt_texel_atlas_destroy(a);
+  prt_scene_destroy(s);
+}
