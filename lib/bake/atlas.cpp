@@ -192,7 +192,23 @@ std::unique_ptr<prt_transport> atlas_finish(const prt_texel_atlas& a, prt_transp
   const size_t floats = checked_mul(texels, row, "texel transport");
   t->coverage.assign(texels, 0.0f);
   for (size_t i = 0; i < points; ++i) t->coverage[size_t(a.texel[i])] = 1.0f;
+  // In place where the rows' array has room for the image (a one-process bake reserves it,
+  // prt_scene::reserve_rows): the points are in texel order, so texel[i] >= i, and row i moved
+  // to texel[i]'s place, from the last point down, never lands on a row not yet moved. Else
+  // into a new array. The same values either way.
   auto scatter = [&](std::vector<float>& from, std::vector<float>& to) {
+    if (take && points > 0 && from.size() == points * row && from.capacity() >= floats) {
+      from.resize(floats, 0.0f);
+      for (size_t i = points; i-- > 0;) {
+        const size_t at = size_t(a.texel[i]);
+        if (at != i) std::copy(&from[i * row], &from[i * row] + row, &from[at * row]);
+      }
+      for (size_t x = 0; x < texels; ++x)
+        if (t->coverage[x] == 0.0f) std::fill(&from[x * row], &from[x * row] + row, 0.0f);
+      to.swap(from);
+      std::vector<float>().swap(from);
+      return;
+    }
     to.assign(floats, 0.0f);
     if (from.size() >= points * row && !from.empty())
       for (size_t i = 0; i < points; ++i) std::copy(&from[i * row], &from[i * row] + row, &to[size_t(a.texel[i]) * row]);
@@ -225,7 +241,12 @@ std::unique_ptr<prt_transport> bake_texels(prt_scene& s, const prt_bake_desc& d,
     prt_bake_desc pd = d;
     pd.first_vertex = a->first_point;
     pd.vertex_count = a->points;
+    // Shadowed and unshadowed bakes move the Baker's arrays into the transport whole: room for
+    // the image, so that finish spreads the rows in place (not an interreflection's, which bakes
+    // every vertex of the copy and copies the points' range out).
+    if (pd.type != PRT_TRANSPORT_INTERREFLECTED) a->aug->reserve_rows = size_t(td.width) * td.height;
     baked = bake(*a->aug, pd);
+    a->aug->reserve_rows = 0;
     // The points' own arrays are not needed again in this one-process bake (finish reads the
     // scene's vertices and corners only): freed before the image is made, as they were before
     // the atlas (at 2048^2, 84 MB; 1.55 GB peak RSS with them, 3.3x the float image).

@@ -98,6 +98,10 @@ class Baker {
     if (o.bounces > 0 && channels_ != (grey_ ? 1u : 3u))
       fail(PRT_ERROR_INTERNAL, "an interreflected transport of " + std::to_string(channels_) + " channels for " +
                                    (grey_ ? "a grey" : "a coloured") + " albedo");
+    if (s.reserve_rows > count) {  // a texel bake's rows, to be spread into its image in place
+      data_.reserve(s.reserve_rows * channels_ * coeffs_);
+      var_.reserve(s.reserve_rows * channels_ * coeffs_);
+    }
     data_.assign(count * channels_ * coeffs_, 0.0f);
     var_.assign(data_.size(), 0.0f);
     samples_.assign(count, 0);

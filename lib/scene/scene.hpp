@@ -58,6 +58,11 @@ struct prt_scene {
   // of the scene (lib/bake/atlas.cpp) the scene's own, its texel points after them lying on
   // its triangles.
   size_t geometry_vertices = SIZE_MAX;
+  // A one-process texel bake's copy of the scene (lib/bake/atlas.cpp): the rows its Baker's
+  // output arrays reserve room for (the atlas's texels), so that the finish spreads the points'
+  // rows into the image in place instead of into a second array (0: no reserve). Reserved pages
+  // are not resident until the image touches them.
+  size_t reserve_rows = 0;
   // Denoise's neighbours beside the triangles' edges (pairs of global vertex indices): a texel
   // bake's points are on no triangle, and are neighbours across the atlas (lib/bake/atlas.cpp).
   std::vector<uint32_t> neighbour_edges;
