@@ -27,8 +27,9 @@ namespace prt {
 
 namespace {
 
-// Denoise's neighbours of a texel bake (docs/accuracy.md section 7): the baked texels right and
-// below each other in the atlas (global vertex indices, the points from `first`), but for a pair
+// Denoise's neighbours of a texel bake (docs/accuracy.md section 7): the baked texels next to each
+// other in the atlas, across and diagonally (global vertex indices, the points from `first`;
+// with the diagonals 3 rings are 7 x 7 texels, not a diamond of 25), but for a pair
 // farther apart on the surface than twice the nearer of the two points' nearest atlas neighbour:
 // the two sides of a chart's seam are far apart on the surface, or on another surface.
 std::vector<uint32_t> texel_edges(const TexelPoints& tp, size_t first) {
@@ -45,9 +46,9 @@ std::vector<uint32_t> texel_edges(const TexelPoints& tp, size_t first) {
   std::vector<double> nearest(points, INFINITY);
   for (size_t i = 0; i < points; ++i) {
     const size_t x = tp.texel[i] % w, y = tp.texel[i] / w;
-    for (const auto& [dx, dy] : {std::pair<size_t, size_t>{1, 0}, {0, 1}}) {
-      if (x + dx >= w || y + dy >= tp.height) continue;
-      const int64_t j = at[(y + dy) * w + x + dx];
+    for (const auto& [dx, dy] : {std::pair<long, long>{1, 0}, {0, 1}, {1, 1}, {-1, 1}}) {
+      if (long(x) + dx < 0 || size_t(long(x) + dx) >= w || y + size_t(dy) >= tp.height) continue;
+      const int64_t j = at[(y + size_t(dy)) * w + size_t(long(x) + dx)];
       if (j < 0) continue;
       const double d = d2(i, size_t(j));
       nearest[i] = std::min(nearest[i], d), nearest[size_t(j)] = std::min(nearest[size_t(j)], d);
