@@ -228,6 +228,16 @@ Baked bake_with_errors(prt_context* ctx, prt_scene* scene, const prt_bake_desc& 
   return b;
 }
 
+prt_bake_desc shadowed_geometric(uint32_t samples) {
+  prt_bake_desc d = {sizeof d};
+  d.order = 2;
+  d.type = PRT_TRANSPORT_SHADOWED;
+  d.samples = samples;
+  d.units = PRT_UNITS_GEOMETRIC;
+  d.seed = 7;
+  return d;
+}
+
 prt_scene* mesh_scene(prt_context* ctx, const std::string& rel) {
   prt_scene* s = nullptr;
   REQUIRE(prt_scene_create(ctx, &s) == PRT_OK);

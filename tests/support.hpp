@@ -66,6 +66,10 @@ struct Baked {
 // Bakes scene with desc into a Baked; fails the test with the library's message.
 Baked bake_with_errors(prt_context* ctx, prt_scene* scene, const prt_bake_desc& desc);
 
+// A shadowed order-2 bake in geometric units, seed 7, of `samples` samples (the accuracy, passes
+// and denoise tests' common settings; each sets what it varies).
+prt_bake_desc shadowed_geometric(uint32_t samples);
+
 // A committed scene of ctx holding tests/data/<rel> (prt_scene_destroy it).
 prt_scene* mesh_scene(prt_context* ctx, const std::string& rel);
 

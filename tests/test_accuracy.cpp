@@ -28,15 +28,7 @@ size_t vertex_count(prt_scene* s) {
   return n;
 }
 
-prt_bake_desc shadowed(uint32_t samples) {
-  prt_bake_desc d = {sizeof d};
-  d.order = 2;
-  d.type = PRT_TRANSPORT_SHADOWED;
-  d.samples = samples;
-  d.units = PRT_UNITS_GEOMETRIC;
-  d.seed = 7;
-  return d;
-}
+prt_bake_desc shadowed(uint32_t samples) { return prt_test::shadowed_geometric(samples); }
 
 // `ranges` ranges of `per` vertices spread evenly over the mesh.
 std::vector<std::pair<size_t, size_t>> spread(size_t verts, size_t ranges, size_t per) {

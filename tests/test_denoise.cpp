@@ -30,12 +30,7 @@ Baked bake(prt_scene* scene, const prt_bake_desc& d) { return prt_test::bake_wit
 prt_scene* load(prt_context* ctx, const std::string& rel) { return prt_test::mesh_scene(ctx, rel); }
 
 prt_bake_desc shadowed(uint32_t samples, prt_denoise denoise) {
-  prt_bake_desc d = {sizeof d};
-  d.order = 2;
-  d.type = PRT_TRANSPORT_SHADOWED;
-  d.samples = samples;
-  d.units = PRT_UNITS_GEOMETRIC;
-  d.seed = 7;
+  prt_bake_desc d = prt_test::shadowed_geometric(samples);
   d.denoise = denoise;
   return d;
 }

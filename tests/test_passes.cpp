@@ -25,13 +25,8 @@ Baked bake(prt_scene* scene, const prt_bake_desc& d) { return prt_test::bake_wit
 prt_scene* load(prt_context* ctx, const std::string& rel) { return prt_test::mesh_scene(ctx, rel); }
 
 prt_bake_desc shadowed(uint32_t samples, double target) {
-  prt_bake_desc d = {sizeof d};
-  d.order = 2;
-  d.type = PRT_TRANSPORT_SHADOWED;
-  d.samples = samples;
+  prt_bake_desc d = prt_test::shadowed_geometric(samples);
   d.target_error = target;
-  d.units = PRT_UNITS_GEOMETRIC;
-  d.seed = 7;
   return d;
 }
 

@@ -61,6 +61,15 @@ int add_accessor(tinygltf::Model& m, int view, int component, size_t count, int 
 
 // The transport's rows [first, first + count) as VEC4 attributes _PRT_T0.. of p.
 // n float3 positions as a POSITION accessor, with the bounds glTF 2.0 requires (3.7.2.1).
+// A glTF 2.0 model written by prt, with its one buffer.
+tinygltf::Model new_model() {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = std::string("prt ") + prt_version();
+  m.buffers.resize(1);
+  return m;
+}
+
 int add_positions(tinygltf::Model& m, const float* pos, size_t n) {
   const int a = add_accessor(m, add_view(m, pos, 3 * n * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER),
                              TINYGLTF_COMPONENT_TYPE_FLOAT, n, TINYGLTF_TYPE_VEC3);
@@ -323,10 +332,7 @@ std::string texel_gltf(const prt_transport& t, const prt_scene& s, const double*
     idx.push_back(ins.first->second);
   }
   const size_t n = of.size();
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.asset.generator = std::string("prt ") + prt_version();
-  m.buffers.resize(1);
+  tinygltf::Model m = new_model();
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
   std::vector<float> pos(3 * n), nrm(3 * n);
@@ -373,10 +379,7 @@ std::string gltf_bytes(const prt_transport& t, const prt_scene& s, const double*
     return round_trip(t, s, s.mesh_sources[0], s.mesh_asset_roots.empty() ? std::string() : s.mesh_asset_roots[0],
                       light, light_order, binary);
 
-  tinygltf::Model m;
-  m.asset.version = "2.0";
-  m.asset.generator = std::string("prt ") + prt_version();
-  m.buffers.resize(1);
+  tinygltf::Model m = new_model();
 
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;

@@ -165,6 +165,26 @@ def test_api_bake_equals_scene_bake_and_uses_both_workers(cluster, ctx):
         prt.distributed.bake(cluster.client, TEAPOT, type="interreflected", bounces="auto", target_error=0.1)
 
 
+def _kill_busiest_worker(cluster, killed):
+    """SIGKILLs the worker holding the most finished tasks (one that has baked: a worker still
+    starting its first task would leave nothing to recompute); (address, pid) joins `killed`."""
+    held = cluster.client.run(lambda dask_worker: sum(
+        1 for ts in dask_worker.state.tasks.values() if ts.state == "memory"))
+    victim = max(sorted(held), key=lambda w: held[w])
+    pid = cluster.worker_pid(victim)
+    os.kill(pid, signal.SIGKILL)
+    killed.append((victim, pid))
+
+
+def _replace_killed_worker(cluster, killed):
+    """A worker again for the next test, started as the others were."""
+    for p in cluster.workers:
+        if p.pid == killed[0][1]:
+            p.wait(10)
+    cluster.add_worker()
+    cluster.client.wait_for_workers(2, timeout=60)
+
+
 @pytest.mark.parametrize("bounces", [0, 2], ids=["shadowed", "interreflected"])
 def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bounces):
     scene = prt.Scene(ctx)
@@ -179,14 +199,7 @@ def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bou
         # After the first task of the last round (of the only one, shadowed) finishes: the other
         # worker holds chunks of this round, and for interreflection the shards of earlier ones.
         if not killed and fraction * chunks * (1 + bounces) >= chunks * bounces + 1:
-            # The worker holding the most finished chunks (one that has baked: a worker still
-            # starting its first task would leave nothing to recompute).
-            held = cluster.client.run(lambda dask_worker: sum(
-                1 for ts in dask_worker.state.tasks.values() if ts.state == "memory"))
-            victim = max(sorted(held), key=lambda w: held[w])
-            pid = cluster.worker_pid(victim)
-            os.kill(pid, signal.SIGKILL)
-            killed.append((victim, pid))
+            _kill_busiest_worker(cluster, killed)
 
     with distributed.get_task_stream(cluster.client) as stream:
         t = prt.distributed.bake(cluster.client, TEAPOT, chunk_vertices=20, progress=kill_one, seed=9, **settings)
@@ -203,12 +216,7 @@ def test_a_worker_killed_during_the_bake_leaves_the_same_bytes(cluster, ctx, bou
         # asserted from the rounds' counts, which are those of the results first gathered; Dask
         # may instead recompute an earlier round's lost results (the rebuild then happens there,
         # uncounted). The bytes above are what must not change either way.
-    # A worker again for the next test, started as the others were.
-    for p in cluster.workers:
-        if p.pid == killed[0][1]:
-            p.wait(10)
-    cluster.add_worker()
-    cluster.client.wait_for_workers(2, timeout=60)
+    _replace_killed_worker(cluster, killed)
 
 
 # Texel bakes (docs/distributed.md, "Texel bakes"): the client's atlas finishes the rows the
@@ -265,12 +273,7 @@ def test_a_worker_killed_during_a_texel_bake_leaves_the_same_bytes(cluster, ctx)
 
     def kill_one(fraction):
         if not killed and fraction * chunks >= 1:  # after the first chunk: the other worker holds some
-            held = cluster.client.run(lambda dask_worker: sum(
-                1 for ts in dask_worker.state.tasks.values() if ts.state == "memory"))
-            victim = max(sorted(held), key=lambda w: held[w])
-            pid = cluster.worker_pid(victim)
-            os.kill(pid, signal.SIGKILL)
-            killed.append((victim, pid))
+            _kill_busiest_worker(cluster, killed)
 
     t = prt.distributed.bake(cluster.client, TEXELS_OBJ, texels=(48, 40), chunk_vertices=60, progress=kill_one,
                              **settings)
@@ -279,11 +282,7 @@ def test_a_worker_killed_during_a_texel_bake_leaves_the_same_bytes(cluster, ctx)
     assert t.std_error.tobytes() == whole.std_error.tobytes()
     assert t.coverage.tobytes() == whole.coverage.tobytes()
     assert killed[0][0] not in t.distributed["rounds"][-1]["workers"]  # the results came from the survivor
-    for p in cluster.workers:
-        if p.pid == killed[0][1]:
-            p.wait(10)
-    cluster.add_worker()
-    cluster.client.wait_for_workers(2, timeout=60)
+    _replace_killed_worker(cluster, killed)
 
 
 def test_texel_bake_refuses_denoise(cluster):
