@@ -21,6 +21,8 @@
 #include "bake/baker.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <thread>
 #include <tuple>
@@ -28,7 +30,8 @@
 
 namespace prt::bake_detail {
 
-const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.75, 1.0, 1.5, 2.0};
+const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.75, 1.0, 1.5, 2.0, 1.0, 2.0, 3.0, 4.0};
+const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0};
 
 namespace {
 
@@ -170,74 +173,129 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       mean[i * K + k] = m;
       var[i * K + k] = in.exact[i] ? 0.0 : s / double(R * (R - 1));
     }
-  // The weights of vertex i's filter at candidate c (normalised), into w.
-  auto weights = [&](size_t i, size_t c, std::vector<double>& w) {
-    const size_t b = first_[i], e = first_[i + 1];
-    w.assign(e - b, 0.0);
-    const double h = kDenoiseBandwidth[c] * scale_[i];
-    if (c == 0 || h <= 0 || in.exact[i]) {
-      w[0] = 1;
-      return;
-    }
-    double sum = 0;
-    for (size_t q = b; q < e; ++q) sum += w[q - b] = nb_[q].a * pm::exp(-double(nb_[q].d2) / (2 * h * h));
-    for (double& x : w) x /= sum;
-  };
   // The halves: replicates {0,1 | 2,3}, {0,2 | 1,3}, {0,3 | 1,2}, each both ways (4 replicates;
-  // with another count the first half against the second).
-  std::vector<std::pair<std::vector<size_t>, std::vector<size_t>>> splits;
+  // with another count the first half against the second): ways[w] = (X, Y).
+  std::vector<std::pair<std::vector<size_t>, std::vector<size_t>>> ways;
   if (R == 4) {
-    splits = {{{0, 1}, {2, 3}}, {{0, 2}, {1, 3}}, {{0, 3}, {1, 2}}};
+    for (auto [x, y] : std::vector<std::pair<std::vector<size_t>, std::vector<size_t>>>{
+             {{0, 1}, {2, 3}}, {{0, 2}, {1, 3}}, {{0, 3}, {1, 2}}})
+      ways.push_back({x, y}), ways.push_back({y, x});
   } else {
     std::vector<size_t> a, b;
     for (size_t r = 0; r < R; ++r) (r < R / 2 ? a : b).push_back(r);
-    splits = {{a, b}};
+    ways = {{a, b}, {b, a}};
   }
-  // risk[i C + c] (output units: times weight_i) and the filtered variance's sum vf[i C + c].
+  const size_t W = ways.size();
+  const double hx = double(ways[0].first.size()), hy = double(ways[0].second.size()), rr = double(R);
+  // One vertex's filter at candidate c: for every way, the weights from X alone (the spatial
+  // weight times the range weight of X's half means), normalised, and their cross-validated
+  // squared difference against Y; wbar, the ways' mean weights, is the full estimate's filter.
+  // F(X) depends on X alone, so E|F(X)_i - Y_i|^2 = E|F(X)_i - T_i|^2 + var(Y_i) still holds;
+  // the full estimate is filtered with the mean of the halves' weights, so its bias is theirs.
+  struct Scratch {
+    size_t i = SIZE_MAX;
+    std::vector<double> hm;     // X's half means [way][q][k]
+    std::vector<double> dd, vv;  // [way][q]: the squared distance of the half means, its null value
+    double kappa2 = -1;
+    std::vector<double> rho;    // [way][q]: the range weights at kappa2
+    std::vector<double> vs;     // [q]: the neighbour's variance summed over k
+    std::vector<double> sp, w, wbar;  // spatial weights [q], a way's weights, their mean
+  };
+  auto prepare = [&](size_t i, Scratch& sc) {  // the half means and their distances, once per vertex
+    if (sc.i == i) return;
+    sc.i = i, sc.kappa2 = -1;
+    const size_t b = first_[i], nq = first_[i + 1] - b;
+    sc.hm.resize(W * nq * K), sc.dd.resize(W * nq), sc.vv.resize(W * nq), sc.vs.resize(nq);
+    for (size_t q = 0; q < nq; ++q) {
+      double v = 0;
+      for (size_t k = 0; k < K; ++k) v += var[nb_[b + q].j * K + k];
+      sc.vs[q] = v;
+    }
+    for (size_t wy = 0; wy < W; ++wy) {
+      const auto& x = ways[wy].first;
+      double* hm = &sc.hm[wy * nq * K];
+      for (size_t q = 0; q < nq; ++q) {
+        const size_t j = nb_[b + q].j;
+        double d2 = 0, v2 = 0;
+        for (size_t k = 0; k < K; ++k) {
+          double m = 0;
+          for (size_t r : x) m += in.rep[(j * R + r) * K + k];
+          hm[q * K + k] = m / hx;
+          const double d = hm[q * K + k] - hm[k];
+          d2 += d * d, v2 += rr / hx * (var[i * K + k] + var[j * K + k]);
+        }
+        sc.dd[wy * nq + q] = d2, sc.vv[wy * nq + q] = v2;
+      }
+    }
+  };
+  auto filter = [&](size_t i, size_t c, Scratch& sc, double& cv, double& vx) {
+    const size_t b = first_[i], e = first_[i + 1], nq = e - b;
+    const double h = kDenoiseBandwidth[c] * scale_[i], kappa2 = kDenoiseRange[c];
+    sc.wbar.assign(nq, 0.0);
+    cv = 0, vx = 0;
+    if (c == 0 || h <= 0 || in.exact[i]) {
+      sc.wbar[0] = 1;
+      for (size_t wy = 0; wy < W; ++wy) {
+        const auto& [x, y] = ways[wy];
+        for (size_t k = 0; k < K; ++k) {
+          double fx = 0, yy = 0;
+          for (size_t r : x) fx += in.rep[(i * R + r) * K + k];
+          for (size_t r : y) yy += in.rep[(i * R + r) * K + k];
+          const double d = fx / hx - yy / hy;
+          cv += d * d;
+        }
+      }
+      for (size_t k = 0; k < K; ++k) vx += rr / hx * var[i * K + k];
+      cv /= double(W);
+      return;
+    }
+    prepare(i, sc);
+    if (kappa2 > 0 && sc.kappa2 != kappa2) {
+      sc.kappa2 = kappa2;
+      sc.rho.resize(W * nq);
+      for (size_t q = 0; q < W * nq; ++q)
+        sc.rho[q] = q % nq == 0 || sc.vv[q] <= 0 ? 1.0 : pm::exp(-std::max(0.0, (sc.dd[q] - sc.vv[q]) / (kappa2 * sc.vv[q])));
+    }
+    sc.w.resize(nq), sc.sp.resize(nq);
+    for (size_t q = 0; q < nq; ++q) sc.sp[q] = nb_[b + q].a * pm::exp(-double(nb_[b + q].d2) / (2 * h * h));
+    for (size_t wy = 0; wy < W; ++wy) {
+      const auto& y = ways[wy].second;
+      const double* hm = &sc.hm[wy * nq * K];
+      double sum = 0;
+      for (size_t q = 0; q < nq; ++q) sum += sc.w[q] = (kappa2 > 0 ? sc.rho[wy * nq + q] : 1.0) * sc.sp[q];
+      for (size_t q = 0; q < nq; ++q) {
+        sc.w[q] /= sum;
+        sc.wbar[q] += sc.w[q] / double(W);
+        vx += sc.w[q] * sc.w[q] * sc.vs[q];
+      }
+      for (size_t k = 0; k < K; ++k) {
+        double fx = 0, yy = 0;
+        for (size_t q = 0; q < nq; ++q) fx += sc.w[q] * hm[q * K + k];
+        for (size_t r : y) yy += in.rep[(i * R + r) * K + k];
+        const double d = fx - yy / hy;
+        cv += d * d;
+      }
+    }
+    cv /= double(W), vx *= rr / hx / double(W);
+  };
+  // risk[i C + c] (output units: times weight_i) and the filtered variance's sum vf[i C + c]:
+  // E|F(X) - Y|^2 - var(Y) - V(X) + V(full), V(X) = sum w_X^2 var_X, V(full) = sum wbar^2 var.
   std::vector<double> risk(count_ * C, 0.0), vf(count_ * C, 0.0);
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
-    std::vector<double> w, fr(R * K), vk(K);
+    Scratch sc;
     for (size_t i = lo; i < hi; ++i) {
       if (in.exact[i]) continue;
-      const size_t b = first_[i], e = first_[i + 1];
+      const size_t b = first_[i];
+      prepare(i, sc);
+      double vi = 0;
+      for (size_t k = 0; k < K; ++k) vi += var[i * K + k];
       for (size_t c = 0; c < C; ++c) {
-        weights(i, c, w);
-        std::fill(fr.begin(), fr.end(), 0.0);
-        std::fill(vk.begin(), vk.end(), 0.0);
-        for (size_t q = b; q < e; ++q) {
-          const size_t j = nb_[q].j;
-          const double wq = w[q - b];
-          if (wq == 0) continue;
-          for (size_t r = 0; r < R; ++r)
-            for (size_t k = 0; k < K; ++k) fr[r * K + k] += wq * in.rep[(j * R + r) * K + k];
-          for (size_t k = 0; k < K; ++k) vk[k] += wq * wq * var[j * K + k];
-        }
-        double cv = 0;
-        int ways = 0;
-        for (size_t sp = 0; sp < splits.size(); ++sp) {
-          const auto& [x, y] = splits[sp];
-          for (int way = 0; way < 2; ++way, ++ways) {
-            const auto& hx = way ? y : x;
-            const auto& hy = way ? x : y;
-            double c2 = 0;
-            for (size_t k = 0; k < K; ++k) {
-              double fx = 0, yy = 0;
-              for (size_t r : hx) fx += fr[r * K + k];
-              for (size_t r : hy) yy += in.rep[(i * R + r) * K + k];
-              const double d = fx / double(hx.size()) - yy / double(hy.size());
-              c2 += d * d;
-            }
-            cv += c2;
-          }
-        }
-        cv /= double(ways);
-        // var(Y) + V(X) - V(full) for halves of R/2: (R/|Y|) var_i + (R/|X| - 1) sum w^2 var_j.
-        const double hx = double(splits[0].first.size()), hy = double(splits[0].second.size());
-        double vsum = 0, vi = 0;
-        for (size_t k = 0; k < K; ++k) vsum += vk[k], vi += var[i * K + k];
-        const double rr = double(R);
-        const double vterm = 0.5 * (rr / hy + rr / hx) * vi + (0.5 * (rr / hx + rr / hy) - 1) * vsum;
-        risk[i * C + c] = in.weight[i] * (cv - vterm);
+        double cv, vx;
+        filter(i, c, sc, cv, vx);
+        double vsum = 0;
+        for (size_t q = 0; q < sc.wbar.size(); ++q)
+          if (sc.wbar[q] != 0) vsum += sc.wbar[q] * sc.wbar[q] * sc.vs[q];
+        risk[i * C + c] = in.weight[i] * (cv - rr / hy * vi - vx + vsum);
         vf[i * C + c] = in.weight[i] * vsum;
       }
     }
@@ -248,7 +306,8 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // grid (tests/test_denoise.cpp); without, within 3%. Then the filtered full estimate.
   std::vector<double> bias(count_, 0.0);
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
-    std::vector<double> w, sum(C);
+    std::vector<double> sum(C);
+    Scratch sc;
     for (size_t i = lo; i < hi; ++i) {
       if (in.exact[i]) {
         for (size_t k = 0; k < K; ++k) out.residual[i * K + k] = mean[i * K + k];
@@ -263,10 +322,11 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
         if (sum[c] < sum[best]) best = c;
       if (in.force >= 0) best = size_t(std::min<int>(in.force, int(C) - 1));
       out.choice[i] = uint8_t(best);
-      weights(i, best, w);
+      double cv, vx;
+      filter(i, best, sc, cv, vx);
       for (size_t q = b; q < e; ++q) {
         const size_t j = nb_[q].j;
-        const double wq = w[q - b];
+        const double wq = sc.wbar[q - b];
         for (size_t k = 0; k < K; ++k) {
           out.residual[i * K + k] += wq * mean[j * K + k];
           out.error2[i * K + k] += wq * wq * var[j * K + k];  // the variance part
@@ -308,6 +368,12 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
         out.error2[i * K + k] *= 1 + spread / total_var;
       }
     }
+  }
+  if (std::getenv("PRT_DN_DEBUG")) {
+    size_t hist[kDenoiseCandidates] = {};
+    for (size_t i = 0; i < count_; ++i) if (!in.exact[i]) ++hist[out.choice[i]];
+    for (size_t c = 0; c < C; ++c) std::fprintf(stderr, "%zu ", hist[c]);
+    std::fprintf(stderr, "| bias %.3g var %.3g raw %.3g\n", total_bias, total_var, raw);
   }
   out.raw_error2 = raw;
   out.cv_error2 = total_risk;
