@@ -21,6 +21,7 @@
 #include "bake/baker.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -29,9 +30,15 @@
 #include "core/pmath.hpp"
 
 namespace prt::bake_detail {
+#ifndef KAPPA2
+#define KAPPA2 4.0
+#endif
 
-const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.75, 1.0, 1.5, 2.0, 1.0, 2.0, 3.0, 4.0};
-const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0};
+// Bandwidth 2^(-k/2) edge lengths: the spatial weight exp(-d^2 / (2 h^2)) is e1^(2^k), e1 its value
+// at one edge length (kept per neighbour), by squaring (k > 0) or square roots (k < 0): no exp.
+const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.70710678118654752, 1.0, 1.4142135623730950, 2.0, 2.0, 4.0};
+const int kDenoisePower[kDenoiseCandidates] = {0, 1, 0, -1, -2, -2, -4};
+const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, KAPPA2, KAPPA2};
 
 namespace {
 
@@ -124,7 +131,7 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
           const double c = double(n[3 * i]) * n[3 * j] + double(n[3 * i + 1]) * n[3 * j + 1] +
                            double(n[3 * i + 2]) * n[3 * j + 2];
           if (c < kNormalCos) continue;  // not crossed
-          l.push_back({j, float(d2(i, j)), float(pm::exp(-(1 - c) / kNormalScale))});
+          l.push_back({j, float(d2(i, j)), float(pm::exp(-(1 - c) / kNormalScale))});  // e1: d^2 until sorted
           any = true;
         }
         return any;
@@ -144,9 +151,11 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
       }
       if (l.size() > kMaxNeighbours)
         std::nth_element(l.begin() + 1, l.begin() + long(kMaxNeighbours), l.end(),
-                         [](const Neighbour& a, const Neighbour& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.j < b.j); }),
+                         [](const Neighbour& a, const Neighbour& b) { return a.e1 < b.e1 || (a.e1 == b.e1 && a.j < b.j); }),
             l.resize(kMaxNeighbours);
       std::sort(l.begin() + 1, l.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
+      const double s2 = 2.0 * double(scale_[i]) * scale_[i];
+      for (Neighbour& nb : l) nb.e1 = s2 > 0 ? float(pm::exp(-double(nb.e1) / s2)) : (nb.e1 == 0 ? 1.0f : 0.0f);
     }
   });
   first_.assign(count + 1, 0);
@@ -192,100 +201,159 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // squared difference against Y; wbar, the ways' mean weights, is the full estimate's filter.
   // F(X) depends on X alone, so E|F(X)_i - Y_i|^2 = E|F(X)_i - T_i|^2 + var(Y_i) still holds;
   // the full estimate is filtered with the mean of the halves' weights, so its bias is theirs.
+  // The halves' replicate indices, flat: way wy's X is xs[wy * nx ...], its Y ys[wy * ny ...].
+  const size_t nx = ways[0].first.size(), ny = ways[0].second.size();
+  std::vector<size_t> xs, ys;
+  for (const auto& [x, y] : ways) xs.insert(xs.end(), x.begin(), x.end()), ys.insert(ys.end(), y.begin(), y.end());
+  std::vector<double> vsum_of(count_, 0.0);  // [j]: var_j summed over k
+  for (size_t j = 0; j < count_; ++j)
+    for (size_t k = 0; k < K; ++k) vsum_of[j] += var[j * K + k];
   struct Scratch {
     size_t i = SIZE_MAX;
-    std::vector<double> hm;     // X's half means [way][q][k]
-    std::vector<double> dd, vv;  // [way][q]: the squared distance of the half means, its null value
+    std::vector<float> hi;       // [way][k]: the vertex's own X half mean
+    std::vector<double> dd, vv;  // [way][q]: the half means' squared distance, its value if equal
     double kappa2 = -1;
-    std::vector<double> rho;    // [way][q]: the range weights at kappa2
-    std::vector<double> vs;     // [q]: the neighbour's variance summed over k
-    std::vector<double> sp, w, wbar;  // spatial weights [q], a way's weights, their mean
+    std::vector<double> rho;     // [way][q]: the range weights at kappa2
+    std::vector<double> vs;      // [q]: the neighbour's variance summed over k
+    std::vector<double> sp, wbar, ws, vw;  // spatial weights [q], the full estimate's [q], sums [way]
+    std::vector<float> acc;      // accumulators: [r][k] (linear) or [way][k] (range)
   };
-  auto prepare = [&](size_t i, Scratch& sc) {  // the half means and their distances, once per vertex
+  // The replicate rows are contiguous per vertex, rep[j R K ...]: each loop below runs along one.
+  auto prepare = [&](size_t i, Scratch& sc) {  // the half distances, once per vertex
     if (sc.i == i) return;
     sc.i = i, sc.kappa2 = -1;
     const size_t b = first_[i], nq = first_[i + 1] - b;
-    sc.hm.resize(W * nq * K), sc.dd.resize(W * nq), sc.vv.resize(W * nq), sc.vs.resize(nq);
+    sc.dd.resize(W * nq), sc.vv.resize(W * nq), sc.vs.resize(nq), sc.hi.resize(W * K);
+    for (size_t q = 0; q < nq; ++q) sc.vs[q] = vsum_of[nb_[b + q].j];
+    const float* ri = &in.rep[i * R * K];
+    for (size_t wy = 0; wy < W; ++wy)
+      for (size_t k = 0; k < K; ++k) {
+        float m = 0;
+        for (size_t t = 0; t < nx; ++t) m += ri[xs[wy * nx + t] * K + k];
+        sc.hi[wy * K + k] = m / float(hx);
+      }
     for (size_t q = 0; q < nq; ++q) {
-      double v = 0;
-      for (size_t k = 0; k < K; ++k) v += var[nb_[b + q].j * K + k];
-      sc.vs[q] = v;
-    }
-    for (size_t wy = 0; wy < W; ++wy) {
-      const auto& x = ways[wy].first;
-      double* hm = &sc.hm[wy * nq * K];
-      for (size_t q = 0; q < nq; ++q) {
-        const size_t j = nb_[b + q].j;
-        double d2 = 0, v2 = 0;
+      const float* __restrict rj = &in.rep[nb_[b + q].j * R * K];
+      for (size_t wy = 0; wy < W; ++wy) {
+        const float* __restrict h = &sc.hi[wy * K];
+        float d2 = 0;
         for (size_t k = 0; k < K; ++k) {
-          double m = 0;
-          for (size_t r : x) m += in.rep[(j * R + r) * K + k];
-          hm[q * K + k] = m / hx;
-          const double d = hm[q * K + k] - hm[k];
-          d2 += d * d, v2 += rr / hx * (var[i * K + k] + var[j * K + k]);
+          float m = 0;
+          for (size_t t = 0; t < nx; ++t) m += rj[xs[wy * nx + t] * K + k];
+          const float d = m / float(hx) - h[k];
+          d2 += d * d;
         }
-        sc.dd[wy * nq + q] = d2, sc.vv[wy * nq + q] = v2;
+        sc.dd[wy * nq + q] = d2, sc.vv[wy * nq + q] = rr / hx * (vsum_of[i] + sc.vs[q]);
       }
     }
   };
+  // e1^(2^k): the spatial weight at bandwidth 2^(-k/2) edge lengths.
+  auto spatial = [](double e, int k) {
+    for (; k > 0; --k) e *= e;
+    for (; k < 0; ++k) e = std::sqrt(e);
+    return e;
+  };
+  // |F(X)_i - Y_i|^2 for way wy, F(X)_i = f[k] (the filtered X half at i).
+  auto cv_of = [&](size_t i, size_t wy, const auto& fx) {
+    double c2 = 0;
+    for (size_t k = 0; k < K; ++k) {
+      double yy = 0;
+      for (size_t t = 0; t < ny; ++t) yy += in.rep[(i * R + ys[wy * ny + t]) * K + k];
+      const double d = fx(k) - yy / hy;
+      c2 += d * d;
+    }
+    return c2;
+  };
   auto filter = [&](size_t i, size_t c, Scratch& sc, double& cv, double& vx) {
-    const size_t b = first_[i], e = first_[i + 1], nq = e - b;
-    const double h = kDenoiseBandwidth[c] * scale_[i], kappa2 = kDenoiseRange[c];
-    sc.wbar.assign(nq, 0.0);
+    const size_t b = first_[i], nq = first_[i + 1] - b;
+    const double kappa2 = kDenoiseRange[c];
     cv = 0, vx = 0;
-    if (c == 0 || h <= 0 || in.exact[i]) {
+    const bool none = c == 0 || scale_[i] <= 0 || in.exact[i] || nq == 1;
+    if (!in.exact[i]) prepare(i, sc);
+    if (none) {  // no filter: F(X) = X
+      sc.wbar.assign(nq, 0.0);
       sc.wbar[0] = 1;
-      for (size_t wy = 0; wy < W; ++wy) {
-        const auto& [x, y] = ways[wy];
-        for (size_t k = 0; k < K; ++k) {
-          double fx = 0, yy = 0;
-          for (size_t r : x) fx += in.rep[(i * R + r) * K + k];
-          for (size_t r : y) yy += in.rep[(i * R + r) * K + k];
-          const double d = fx / hx - yy / hy;
-          cv += d * d;
-        }
-      }
-      for (size_t k = 0; k < K; ++k) vx += rr / hx * var[i * K + k];
-      cv /= double(W);
+      const float* ri = &in.rep[i * R * K];
+      for (size_t wy = 0; wy < W; ++wy)
+        cv += cv_of(i, wy, [&](size_t k) {
+          double m = 0;
+          for (size_t t = 0; t < nx; ++t) m += ri[xs[wy * nx + t] * K + k];
+          return m / hx;
+        });
+      cv /= double(W), vx = rr / hx * vsum_of[i];
       return;
     }
-    prepare(i, sc);
-    if (kappa2 > 0 && sc.kappa2 != kappa2) {
+    sc.sp.resize(nq);
+    for (size_t q = 0; q < nq; ++q) sc.sp[q] = nb_[b + q].a * spatial(nb_[b + q].e1, kDenoisePower[c]);
+    if (kappa2 <= 0) {
+      // Linear: the same weights for every half, F(X) = sum_j w_j X_j: the replicates filtered.
+      double sum = 0;
+      for (size_t q = 0; q < nq; ++q) sum += sc.sp[q];
+      sc.acc.assign(R * K, 0.0f);
+      float* __restrict f = sc.acc.data();
+      const size_t rk = R * K;
+      for (size_t q = 0; q < nq; ++q) {
+        const float* __restrict rep = &in.rep[nb_[b + q].j * rk];
+        const float w = float(sc.sp[q] / sum);
+        for (size_t t = 0; t < rk; ++t) f[t] += w * rep[t];
+        vx += sc.sp[q] * sc.sp[q] * sc.vs[q];
+      }
+      for (size_t wy = 0; wy < W; ++wy)
+        cv += cv_of(i, wy, [&](size_t k) {
+          double m = 0;
+          for (size_t t = 0; t < nx; ++t) m += f[xs[wy * nx + t] * K + k];
+          return m / hx;
+        });
+      sc.wbar.resize(nq);
+      for (size_t q = 0; q < nq; ++q) sc.wbar[q] = sc.sp[q] / sum;
+      cv /= double(W), vx *= rr / hx / (sum * sum);
+      return;
+    }
+    // Range: for every way, the weights from X alone (the spatial weight times the range weight
+    // of X's half means), normalised; wbar, the ways' mean weights, filters the full estimate.
+    if (sc.kappa2 != kappa2) {
       sc.kappa2 = kappa2;
       sc.rho.resize(W * nq);
-      for (size_t q = 0; q < W * nq; ++q)
-        sc.rho[q] = q % nq == 0 || sc.vv[q] <= 0 ? 1.0 : pm::exp(-std::max(0.0, (sc.dd[q] - sc.vv[q]) / (kappa2 * sc.vv[q])));
+      for (size_t q = 0; q < W * nq; ++q) {
+        const double t = q % nq == 0 || sc.vv[q] <= 0 ? 0.0 : std::max(0.0, (sc.dd[q] - sc.vv[q]) / (kappa2 * sc.vv[q]));
+        sc.rho[q] = t < 1 ? (1 - t) * (1 - t) : 0.0;
+      }
     }
-    sc.w.resize(nq), sc.sp.resize(nq);
-    for (size_t q = 0; q < nq; ++q) sc.sp[q] = nb_[b + q].a * pm::exp(-double(nb_[b + q].d2) / (2 * h * h));
+    sc.ws.assign(W, 0.0), sc.vw.assign(W, 0.0);
+    double* vw = sc.vw.data();
+    sc.acc.assign(W * K, 0.0f);
+    float* __restrict f = sc.acc.data();
+    for (size_t q = 0; q < nq; ++q) {
+      const float* __restrict rj = &in.rep[nb_[b + q].j * R * K];
+      for (size_t wy = 0; wy < W; ++wy) {
+        const double wq = sc.rho[wy * nq + q] * sc.sp[q];
+        if (wq == 0) continue;
+        sc.ws[wy] += wq, vw[wy] += wq * wq * sc.vs[q];
+        const float w = float(wq / hx);
+        float* __restrict fw = f + wy * K;
+        for (size_t t = 0; t < nx; ++t) {
+          const float* __restrict r = rj + xs[wy * nx + t] * K;
+          for (size_t k = 0; k < K; ++k) fw[k] += w * r[k];
+        }
+      }
+    }
+    sc.wbar.assign(nq, 0.0);
+    for (size_t q = 0; q < nq; ++q)
+      for (size_t wy = 0; wy < W; ++wy) sc.wbar[q] += sc.rho[wy * nq + q] * sc.sp[q] / sc.ws[wy] / double(W);
     for (size_t wy = 0; wy < W; ++wy) {
-      const auto& y = ways[wy].second;
-      const double* hm = &sc.hm[wy * nq * K];
-      double sum = 0;
-      for (size_t q = 0; q < nq; ++q) sum += sc.w[q] = (kappa2 > 0 ? sc.rho[wy * nq + q] : 1.0) * sc.sp[q];
-      for (size_t q = 0; q < nq; ++q) {
-        sc.w[q] /= sum;
-        sc.wbar[q] += sc.w[q] / double(W);
-        vx += sc.w[q] * sc.w[q] * sc.vs[q];
-      }
-      for (size_t k = 0; k < K; ++k) {
-        double fx = 0, yy = 0;
-        for (size_t q = 0; q < nq; ++q) fx += sc.w[q] * hm[q * K + k];
-        for (size_t r : y) yy += in.rep[(i * R + r) * K + k];
-        const double d = fx - yy / hy;
-        cv += d * d;
-      }
+      cv += cv_of(i, wy, [&](size_t k) { return double(f[wy * K + k]) / sc.ws[wy]; });
+      vx += vw[wy] / (sc.ws[wy] * sc.ws[wy]);
     }
     cv /= double(W), vx *= rr / hx / double(W);
   };
   // risk[i C + c] (output units: times weight_i) and the filtered variance's sum vf[i C + c]:
   // E|F(X) - Y|^2 - var(Y) - V(X) + V(full), V(X) = sum w_X^2 var_X, V(full) = sum wbar^2 var.
   std::vector<double> risk(count_ * C, 0.0), vf(count_ * C, 0.0);
+  auto T0 = std::chrono::steady_clock::now();
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     Scratch sc;
     for (size_t i = lo; i < hi; ++i) {
       if (in.exact[i]) continue;
-      const size_t b = first_[i];
       prepare(i, sc);
       double vi = 0;
       for (size_t k = 0; k < K; ++k) vi += var[i * K + k];
@@ -304,6 +372,8 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // crease), the vertex's own risk left out: with it the choice follows the noise of the very
   // term it is then judged by, and the sum of the chosen risks came out 28% low on a synthetic
   // grid (tests/test_denoise.cpp); without, within 3%. Then the filtered full estimate.
+  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "risk %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count());
+  T0 = std::chrono::steady_clock::now();
   std::vector<double> bias(count_, 0.0);
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     std::vector<double> sum(C);
@@ -369,6 +439,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       }
     }
   }
+  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "rest %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count());
   if (std::getenv("PRT_DN_DEBUG")) {
     size_t hist[kDenoiseCandidates] = {};
     for (size_t i = 0; i < count_; ++i) if (!in.exact[i]) ++hist[out.choice[i]];
@@ -410,7 +481,9 @@ double Baker::pass_error() {
 
 double Baker::denoise_now() {
   dn_stale_ = false;
+  auto T0 = std::chrono::steady_clock::now();
   if (!denoiser_) denoiser_ = std::make_unique<Denoiser>(s_, base_, count_, threads_);
+  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "ctor %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count());
   std::vector<uint8_t> exact(count_);
   std::vector<double> weight(count_);
   for (size_t i = 0; i < count_; ++i) {

@@ -13,12 +13,13 @@
 namespace prt::bake_detail {
 
 // The bandwidths tried, in units of the vertex's mean incident edge length: 0 is no filter.
-constexpr int kDenoiseCandidates = 10;
+constexpr int kDenoiseCandidates = 7;
 extern const double kDenoiseBandwidth[kDenoiseCandidates];
 // Each candidate's range scale kappa^2 (0: none): a neighbour's weight is also
 // exp(-max(0, (d^2 - v^2) / (kappa^2 v^2))), d^2 its half mean's squared distance from the vertex's
 // own, v^2 that distance's expected value where the two are equal (their variances' sum).
 extern const double kDenoiseRange[kDenoiseCandidates];
+extern const int kDenoisePower[kDenoiseCandidates];
 
 // The filter's input, per vertex i of the range [0, count): the residual R = T^ - U of the
 // geometric transport (U the closed-form unshadowed transport, exact; the residual is the
@@ -58,7 +59,7 @@ class Denoiser {
  private:
   struct Neighbour {
     uint32_t j;   // range index
-    float d2;     // squared distance
+    float e1;     // exp(-d^2 / (2 s^2)): the spatial weight at one mean edge length s of the vertex
     float a;      // normal weight in [0, 1]
   };
   std::vector<size_t> first_;        // CSR into nb_, count + 1
