@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -36,9 +37,9 @@ namespace prt::bake_detail {
 
 // Bandwidth 2^(-k/2) edge lengths: the spatial weight exp(-d^2 / (2 h^2)) is e1^(2^k), e1 its value
 // at one edge length (kept per neighbour), by squaring (k > 0) or square roots (k < 0): no exp.
-const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.70710678118654752, 1.0, 1.4142135623730950, 2.0, 2.0, 4.0};
-const int kDenoisePower[kDenoiseCandidates] = {0, 1, 0, -1, -2, -2, -4};
-const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, KAPPA2, KAPPA2};
+const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.70710678118654752, 1.0, 1.4142135623730950, 2.0};
+const int kDenoisePower[kDenoiseCandidates] = {0, 2, 1, 0, -1, -2};
+const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 
 namespace {
 
@@ -47,9 +48,29 @@ namespace {
 constexpr double kNormalCos = 0.906;  // cos 25 degrees
 constexpr double kNormalScale = 0.02;
 
+// exp(-x) for x >= 0 to ~1e-7 (a filter weight, kept as a float): x log2(e) = n + f, 2^-n exact
+// (ldexp) times exp(-f ln 2) by its Taylor series to degree 8 (the remainder (ln 2)^9 / 9! < 1e-7).
+// Arithmetic alone, the same bytes on any CPU; 10x cheaper than a libm-grade exp.
+double exp_neg(double x) {
+  if (!(x < 700)) return 0.0;
+  const double t = x * 1.4426950408889634;
+  const double n = std::floor(t);
+  const double y = (t - n) * 0.69314718055994531;
+  double p = 1.0 / 40320;
+  for (int k = 7; k >= 0; --k) {
+    static const double inv[8] = {1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040};
+    p = inv[k] - y * p;
+  }
+  return std::ldexp(p, -int(n));
+}
+
+// The widest bandwidth's square (2 edge lengths): a neighbour keeps its weight there, g; the
+// narrower bandwidths 2^(-k/2) are g^(2^(k + 2)), by squaring.
+constexpr double kWidest = 4.0;
+
 template <typename F>
-void parallel_for(size_t n, unsigned threads, F f) {
-  const size_t t = std::max<size_t>(1, std::min<size_t>(threads, n / 256 + 1));
+void parallel_for(size_t n, unsigned threads, F f, size_t grain = 256) {
+  const size_t t = std::max<size_t>(1, std::min<size_t>(threads, n / grain + 1));
   if (t == 1) {
     f(size_t(0), n);
     return;
@@ -66,40 +87,70 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
   const float* n = s.normals.data() + 3 * base;
   // Co-located vertices (the same position to the bit: a mesh's vertices split at UV seams or
   // normal creases) are one point of the surface: groups of them, each vertex in one.
+  auto C0 = std::clock();
+  auto lap = [&](const char* what) {
+    if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "  %s %.3f s\n", what, double(std::clock() - C0) / CLOCKS_PER_SEC);
+    C0 = std::clock();
+  };
   std::vector<uint32_t> order(count), group(count);
   for (size_t i = 0; i < count; ++i) order[i] = uint32_t(i);
   auto key = [&](uint32_t i) { return std::make_tuple(p[3 * i], p[3 * i + 1], p[3 * i + 2]); };
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b) || (key(a) == key(b) && a < b); });
-  std::vector<size_t> gfirst;
-  std::vector<uint32_t> members;
-  for (size_t q = 0; q < count; ++q) {
-    if (q == 0 || key(order[q]) != key(order[q - 1])) gfirst.push_back(members.size());
-    group[order[q]] = uint32_t(gfirst.size() - 1);
-    members.push_back(order[q]);
+  // Groups numbered in the order of their first vertex, so that the rings below, walked for
+  // vertices in order, touch nearby memory (a texel's neighbours are a few rows away).
+  std::vector<uint32_t> leader(count);  // [i]: the least vertex co-located with i
+  for (size_t q = 0; q < count; ++q)
+    leader[order[q]] = q > 0 && key(order[q]) == key(order[q - 1]) ? leader[order[q - 1]] : order[q];
+  size_t groups = 0;
+  for (size_t i = 0; i < count; ++i) group[i] = leader[i] == i ? uint32_t(groups++) : group[leader[i]];
+  std::vector<size_t> gfirst(groups + 1, 0);
+  for (size_t i = 0; i < count; ++i) ++gfirst[group[i] + 1];
+  for (size_t g = 0; g < groups; ++g) gfirst[g + 1] += gfirst[g];
+  std::vector<uint32_t> members(count);
+  {
+    std::vector<size_t> at(gfirst.begin(), gfirst.end() - 1);
+    for (size_t i = 0; i < count; ++i) members[at[group[i]]++] = uint32_t(i);  // ascending within a group
   }
-  const size_t groups = gfirst.size();
-  gfirst.push_back(members.size());
-  // The edges between groups within the range, both ways (sorted and unique).
-  std::vector<std::vector<uint32_t>> adj(groups);
+  // The edges between groups within the range, both ways, as rows adj[g] (sorted and unique;
+  // flat: the rings below walk them for every vertex).
+  lap("groups");
   const auto& tri = s.triangles;
-  for (size_t t = 0; t + 2 < tri.size(); t += 3)
-    for (int e = 0; e < 3; ++e) {
-      const size_t a = tri[t + size_t(e)], b = tri[t + size_t((e + 1) % 3)];
-      if (a < base || b < base || a >= base + count || b >= base + count) continue;
+  auto each_edge = [&](auto f) {
+    auto take = [&](size_t a, size_t b) {
+      if (a < base || b < base || a >= base + count || b >= base + count) return;
       const uint32_t ga = group[a - base], gb = group[b - base];
-      if (ga == gb) continue;
-      adj[ga].push_back(gb);
-      adj[gb].push_back(ga);
-    }
-  for (size_t e = 0; e + 1 < s.neighbour_edges.size(); e += 2) {
-    const size_t a = s.neighbour_edges[e], b = s.neighbour_edges[e + 1];
-    if (a < base || b < base || a >= base + count || b >= base + count) continue;
-    const uint32_t ga = group[a - base], gb = group[b - base];
-    if (ga == gb) continue;
-    adj[ga].push_back(gb);
-    adj[gb].push_back(ga);
+      if (ga != gb) f(ga, gb), f(gb, ga);
+    };
+    for (size_t t = 0; t + 2 < tri.size(); t += 3)
+      for (int e = 0; e < 3; ++e) take(tri[t + size_t(e)], tri[t + size_t((e + 1) % 3)]);
+    for (size_t e = 0; e + 1 < s.neighbour_edges.size(); e += 2) take(s.neighbour_edges[e], s.neighbour_edges[e + 1]);
+  };
+  std::vector<size_t> afirst(groups + 1, 0);
+  each_edge([&](uint32_t ga, uint32_t) { ++afirst[ga + 1]; });
+  for (size_t g = 0; g < groups; ++g) afirst[g + 1] += afirst[g];
+  std::vector<uint32_t> alist(afirst[groups]);
+  {
+    std::vector<size_t> at(afirst.begin(), afirst.end() - 1);
+    each_edge([&](uint32_t ga, uint32_t gb) { alist[at[ga]++] = gb; });
   }
-  for (auto& l : adj) std::sort(l.begin(), l.end()), l.erase(std::unique(l.begin(), l.end()), l.end());
+  size_t kept = 0;
+  for (size_t g = 0; g < groups; ++g) {  // each row sorted and unique, compacted in place
+    const size_t lo = afirst[g], hi = afirst[g + 1];
+    std::sort(alist.begin() + long(lo), alist.begin() + long(hi));
+    afirst[g] = kept;
+    for (size_t q = lo; q < hi; ++q)
+      if (q == lo || alist[q] != alist[q - 1]) alist[kept++] = alist[q];
+  }
+  afirst[groups] = kept;
+  alist.resize(kept);
+  struct Row {
+    const uint32_t *b, *e;
+    const uint32_t* begin() const { return b; }
+    const uint32_t* end() const { return e; }
+    bool empty() const { return b == e; }
+    size_t size() const { return size_t(e - b); }
+  };
+  auto adj = [&](size_t g) { return Row{alist.data() + afirst[g], alist.data() + afirst[g + 1]}; };
   auto d2 = [&](size_t i, size_t j) {
     double d = 0;
     for (int c = 0; c < 3; ++c) d += (double(p[3 * i + c]) - p[3 * j + c]) * (double(p[3 * i + c]) - p[3 * j + c]);
@@ -109,16 +160,27 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
   for (size_t i = 0; i < count; ++i) {
     const uint32_t g = group[i];
     double sum = 0;
-    for (uint32_t h : adj[g]) sum += std::sqrt(d2(i, members[gfirst[h]]));
-    scale_[i] = adj[g].empty() ? 0.0f : float(sum / double(adj[g].size()));
+    for (uint32_t h : adj(g)) sum += std::sqrt(d2(i, members[gfirst[h]]));
+    scale_[i] = adj(g).empty() ? 0.0f : float(sum / double(adj(g).size()));
   }
   // Each vertex's rings over the groups, through the members on its side of any crease (normal
   // weight > 0), the nearest kept.
-  std::vector<std::vector<Neighbour>> lists(count);
-  parallel_for(count, threads_, [&](size_t lo, size_t hi) {
-    std::vector<uint32_t> frontier, next, seen;
+  lap("adjacency+scale");
+  // Each thread's vertices [lo, hi) into its own buffer, the buffers then joined in order.
+  const size_t chunks = std::max<size_t>(1, std::min<size_t>(threads_, count / 256 + 1));
+  std::vector<std::vector<Neighbour>> bufs(chunks);
+  first_.assign(count + 1, 0);
+  parallel_for(chunks, chunks, [&](size_t c0, size_t c1) {
+   for (size_t ch = c0; ch < c1; ++ch) {
+    const size_t lo = count * ch / chunks, hi = count * (ch + 1) / chunks;
+    std::vector<Neighbour>& buf = bufs[ch];
+    buf.reserve((hi - lo) * kMaxNeighbours);  // address space: only the pages written are resident
+    std::vector<uint32_t> frontier, next;
+    std::vector<uint32_t> seen(groups, UINT32_MAX);  // seen[g] == i: g is in i's rings
+    std::vector<Neighbour> l;
+    l.reserve(4 * kMaxNeighbours);
     for (size_t i = lo; i < hi; ++i) {
-      std::vector<Neighbour>& l = lists[i];
+      l.clear();
       l.push_back({uint32_t(i), 0.0f, 1.0f});
       auto visit = [&](uint32_t g) {  // adds g's members on i's side; whether any was
         bool any = false;
@@ -131,37 +193,40 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
           const double c = double(n[3 * i]) * n[3 * j] + double(n[3 * i + 1]) * n[3 * j + 1] +
                            double(n[3 * i + 2]) * n[3 * j + 2];
           if (c < kNormalCos) continue;  // not crossed
-          l.push_back({j, float(d2(i, j)), float(pm::exp(-(1 - c) / kNormalScale))});  // e1: d^2 until sorted
+          l.push_back({j, float(d2(i, j)), c >= 1 ? 1.0f : float(pm::exp(-(1 - c) / kNormalScale))});  // g: d^2 until sorted
           any = true;
         }
         return any;
       };
-      seen.assign(1, group[i]);
+      seen[group[i]] = uint32_t(i);
       frontier.assign(1, group[i]);
       visit(group[i]);
       for (int ring = 0; ring < kRings && !frontier.empty(); ++ring) {
         next.clear();
         for (uint32_t f : frontier)
-          for (uint32_t g : adj[f]) {
-            if (std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
-            seen.push_back(g);
+          for (uint32_t g : adj(f)) {
+            if (seen[g] == uint32_t(i)) continue;
+            seen[g] = uint32_t(i);
             if (visit(g)) next.push_back(g);
           }
         frontier.swap(next);
       }
       if (l.size() > kMaxNeighbours)
         std::nth_element(l.begin() + 1, l.begin() + long(kMaxNeighbours), l.end(),
-                         [](const Neighbour& a, const Neighbour& b) { return a.e1 < b.e1 || (a.e1 == b.e1 && a.j < b.j); }),
+                         [](const Neighbour& a, const Neighbour& b) { return a.g < b.g || (a.g == b.g && a.j < b.j); }),
             l.resize(kMaxNeighbours);
       std::sort(l.begin() + 1, l.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
-      const double s2 = 2.0 * double(scale_[i]) * scale_[i];
-      for (Neighbour& nb : l) nb.e1 = s2 > 0 ? float(pm::exp(-double(nb.e1) / s2)) : (nb.e1 == 0 ? 1.0f : 0.0f);
+      const double s2 = 2.0 * double(scale_[i]) * scale_[i] * kWidest;
+      for (Neighbour& nb : l) nb.g = s2 > 0 ? float(exp_neg(double(nb.g) / s2)) : (nb.g == 0 ? 1.0f : 0.0f);
+      first_[i + 1] = l.size();
+      buf.insert(buf.end(), l.begin(), l.end());
     }
-  });
-  first_.assign(count + 1, 0);
-  for (size_t i = 0; i < count; ++i) first_[i + 1] = first_[i] + lists[i].size();
+   }
+  }, 1);
+  lap("rings");
+  for (size_t i = 0; i < count; ++i) first_[i + 1] += first_[i];
   nb_.reserve(first_[count]);
-  for (auto& l : lists) nb_.insert(nb_.end(), l.begin(), l.end());
+  for (auto& b : bufs) nb_.insert(nb_.end(), b.begin(), b.end()), std::vector<Neighbour>().swap(b);
 }
 
 DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
@@ -210,21 +275,36 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     for (size_t k = 0; k < K; ++k) vsum_of[j] += var[j * K + k];
   struct Scratch {
     size_t i = SIZE_MAX;
+    bool ranged = false;
     std::vector<float> hi;       // [way][k]: the vertex's own X half mean
     std::vector<double> dd, vv;  // [way][q]: the half means' squared distance, its value if equal
     double kappa2 = -1;
     std::vector<double> rho;     // [way][q]: the range weights at kappa2
     std::vector<double> vs;      // [q]: the neighbour's variance summed over k
+    std::vector<double> yh;      // [way][k]: the vertex's own Y half mean
     std::vector<double> sp, wbar, ws, vw;  // spatial weights [q], the full estimate's [q], sums [way]
     std::vector<float> acc;      // accumulators: [r][k] (linear) or [way][k] (range)
   };
   // The replicate rows are contiguous per vertex, rep[j R K ...]: each loop below runs along one.
-  auto prepare = [&](size_t i, Scratch& sc) {  // the half distances, once per vertex
+  auto prepare = [&](size_t i, Scratch& sc) {  // the neighbours' variances, once per vertex
     if (sc.i == i) return;
-    sc.i = i, sc.kappa2 = -1;
+    sc.i = i, sc.kappa2 = -1, sc.ranged = false;
     const size_t b = first_[i], nq = first_[i + 1] - b;
-    sc.dd.resize(W * nq), sc.vv.resize(W * nq), sc.vs.resize(nq), sc.hi.resize(W * K);
+    sc.vs.resize(nq);
     for (size_t q = 0; q < nq; ++q) sc.vs[q] = vsum_of[nb_[b + q].j];
+    sc.yh.resize(W * K);
+    for (size_t wy = 0; wy < W; ++wy)
+      for (size_t k = 0; k < K; ++k) {
+        double yy = 0;
+        for (size_t t = 0; t < ny; ++t) yy += in.rep[(i * R + ys[wy * ny + t]) * K + k];
+        sc.yh[wy * K + k] = yy / hy;
+      }
+  };
+  auto prepare_range = [&](size_t i, Scratch& sc) {  // the half distances, once per vertex
+    if (sc.ranged) return;
+    sc.ranged = true;
+    const size_t b = first_[i], nq = first_[i + 1] - b;
+    sc.dd.resize(W * nq), sc.vv.resize(W * nq), sc.hi.resize(W * K);
     const float* ri = &in.rep[i * R * K];
     for (size_t wy = 0; wy < W; ++wy)
       for (size_t k = 0; k < K; ++k) {
@@ -247,19 +327,16 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       }
     }
   };
-  // e1^(2^k): the spatial weight at bandwidth 2^(-k/2) edge lengths.
+  // g^(2^(k + 2)): the spatial weight at bandwidth 2^(-k/2) edge lengths (g the widest's, 2).
   auto spatial = [](double e, int k) {
-    for (; k > 0; --k) e *= e;
-    for (; k < 0; ++k) e = std::sqrt(e);
+    for (k += 2; k > 0; --k) e *= e;
     return e;
   };
-  // |F(X)_i - Y_i|^2 for way wy, F(X)_i = f[k] (the filtered X half at i).
-  auto cv_of = [&](size_t i, size_t wy, const auto& fx) {
+  // |F(X)_i - Y_i|^2 for way wy, F(X)_i = fx(k) (the filtered X half at i; sc.yh: Y_i).
+  auto cv_of = [&](const Scratch& sc, size_t wy, const auto& fx) {
     double c2 = 0;
     for (size_t k = 0; k < K; ++k) {
-      double yy = 0;
-      for (size_t t = 0; t < ny; ++t) yy += in.rep[(i * R + ys[wy * ny + t]) * K + k];
-      const double d = fx(k) - yy / hy;
+      const double d = fx(k) - sc.yh[wy * K + k];
       c2 += d * d;
     }
     return c2;
@@ -275,7 +352,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       sc.wbar[0] = 1;
       const float* ri = &in.rep[i * R * K];
       for (size_t wy = 0; wy < W; ++wy)
-        cv += cv_of(i, wy, [&](size_t k) {
+        cv += cv_of(sc, wy, [&](size_t k) {
           double m = 0;
           for (size_t t = 0; t < nx; ++t) m += ri[xs[wy * nx + t] * K + k];
           return m / hx;
@@ -284,7 +361,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       return;
     }
     sc.sp.resize(nq);
-    for (size_t q = 0; q < nq; ++q) sc.sp[q] = nb_[b + q].a * spatial(nb_[b + q].e1, kDenoisePower[c]);
+    for (size_t q = 0; q < nq; ++q) sc.sp[q] = nb_[b + q].a * spatial(nb_[b + q].g, kDenoisePower[c]);
     if (kappa2 <= 0) {
       // Linear: the same weights for every half, F(X) = sum_j w_j X_j: the replicates filtered.
       double sum = 0;
@@ -299,7 +376,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
         vx += sc.sp[q] * sc.sp[q] * sc.vs[q];
       }
       for (size_t wy = 0; wy < W; ++wy)
-        cv += cv_of(i, wy, [&](size_t k) {
+        cv += cv_of(sc, wy, [&](size_t k) {
           double m = 0;
           for (size_t t = 0; t < nx; ++t) m += f[xs[wy * nx + t] * K + k];
           return m / hx;
@@ -311,6 +388,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     }
     // Range: for every way, the weights from X alone (the spatial weight times the range weight
     // of X's half means), normalised; wbar, the ways' mean weights, filters the full estimate.
+    prepare_range(i, sc);
     if (sc.kappa2 != kappa2) {
       sc.kappa2 = kappa2;
       sc.rho.resize(W * nq);
@@ -341,7 +419,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     for (size_t q = 0; q < nq; ++q)
       for (size_t wy = 0; wy < W; ++wy) sc.wbar[q] += sc.rho[wy * nq + q] * sc.sp[q] / sc.ws[wy] / double(W);
     for (size_t wy = 0; wy < W; ++wy) {
-      cv += cv_of(i, wy, [&](size_t k) { return double(f[wy * K + k]) / sc.ws[wy]; });
+      cv += cv_of(sc, wy, [&](size_t k) { return double(f[wy * K + k]) / sc.ws[wy]; });
       vx += vw[wy] / (sc.ws[wy] * sc.ws[wy]);
     }
     cv /= double(W), vx *= rr / hx / double(W);
@@ -349,7 +427,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // risk[i C + c] (output units: times weight_i) and the filtered variance's sum vf[i C + c]:
   // E|F(X) - Y|^2 - var(Y) - V(X) + V(full), V(X) = sum w_X^2 var_X, V(full) = sum wbar^2 var.
   std::vector<double> risk(count_ * C, 0.0), vf(count_ * C, 0.0);
-  auto T0 = std::chrono::steady_clock::now();
+  auto T0 = std::clock();
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     Scratch sc;
     for (size_t i = lo; i < hi; ++i) {
@@ -372,8 +450,8 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // crease), the vertex's own risk left out: with it the choice follows the noise of the very
   // term it is then judged by, and the sum of the chosen risks came out 28% low on a synthetic
   // grid (tests/test_denoise.cpp); without, within 3%. Then the filtered full estimate.
-  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "risk %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count());
-  T0 = std::chrono::steady_clock::now();
+  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "risk %.3f s\n", double(std::clock() - T0) / CLOCKS_PER_SEC);
+  T0 = std::clock();
   std::vector<double> bias(count_, 0.0);
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     std::vector<double> sum(C);
@@ -439,7 +517,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       }
     }
   }
-  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "rest %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count());
+  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "rest %.3f s\n", double(std::clock() - T0) / CLOCKS_PER_SEC);
   if (std::getenv("PRT_DN_DEBUG")) {
     size_t hist[kDenoiseCandidates] = {};
     for (size_t i = 0; i < count_; ++i) if (!in.exact[i]) ++hist[out.choice[i]];
@@ -481,9 +559,9 @@ double Baker::pass_error() {
 
 double Baker::denoise_now() {
   dn_stale_ = false;
-  auto T0 = std::chrono::steady_clock::now();
+  auto T0 = std::clock();
   if (!denoiser_) denoiser_ = std::make_unique<Denoiser>(s_, base_, count_, threads_);
-  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "ctor %.3f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count());
+  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "ctor %.3f s\n", double(std::clock() - T0) / CLOCKS_PER_SEC);
   std::vector<uint8_t> exact(count_);
   std::vector<double> weight(count_);
   for (size_t i = 0; i < count_; ++i) {

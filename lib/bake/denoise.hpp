@@ -13,7 +13,7 @@
 namespace prt::bake_detail {
 
 // The bandwidths tried, in units of the vertex's mean incident edge length: 0 is no filter.
-constexpr int kDenoiseCandidates = 7;
+constexpr int kDenoiseCandidates = 6;
 extern const double kDenoiseBandwidth[kDenoiseCandidates];
 // Each candidate's range scale kappa^2 (0: none): a neighbour's weight is also
 // exp(-max(0, (d^2 - v^2) / (kappa^2 v^2))), d^2 its half mean's squared distance from the vertex's
@@ -59,7 +59,7 @@ class Denoiser {
  private:
   struct Neighbour {
     uint32_t j;   // range index
-    float e1;     // exp(-d^2 / (2 s^2)): the spatial weight at one mean edge length s of the vertex
+    float g;      // exp(-d^2 / (8 s^2)): the spatial weight at 2 mean edge lengths s of the vertex
     float a;      // normal weight in [0, 1]
   };
   std::vector<size_t> first_;        // CSR into nb_, count + 1
