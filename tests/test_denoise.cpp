@@ -401,14 +401,15 @@ TEST_CASE("denoise: a texel bake of the floor, honest and below the raw error", 
 // The translation from the half to the full estimate (docs/accuracy.md section 7), on synthetic
 // replicates with a known truth: a 41 x 41 grid whose residual is a ramp with a step (a
 // shadow's edge) down its middle, plus independent normal noise per replicate, 40 draws. At
-// every fixed bandwidth the mean cross-validated estimate of |F(T^) - T|^2 equals the mean true
-// value within 4 standard errors of the difference (its own spread over the draws), while the
-// half's error (the same sum untranslated: bias^2 + the variance of F(X), twice F(T^)'s) is
-// above it by more than that. With the bandwidths chosen per vertex (from the neighbours' risks,
-// not the vertex's own: with its own in the sum the choice followed its noise and the estimate
-// came out at 0.72 of the truth here, where the filter cuts the error 6x) the reported estimate
-// is within 10% of the truth (measured 0.99; the difference -0.17 +- 0.23, 10% is ~2.7 standard
-// errors).
+// every fixed linear bandwidth the mean cross-validated estimate of |F(T^) - T|^2 equals the mean
+// true value within 4 standard errors of the difference (its own spread over the draws), while
+// the half's error (the same sum untranslated: bias^2 + the variance of F(X), twice F(T^)'s) is
+// above it by more than that. A ranged candidate's translation is approximate and conservative
+// (denoise.cpp): here 1.26-1.31x. With the candidates chosen per vertex (from the neighbours'
+// risks, not the vertex's own: with its own in the sum the choice followed its noise and the
+// estimate came out at 0.72 of the truth here, where the filter cuts the error 6x) the reported
+// estimate is within [0.9, 1.35] of the truth (measured 1.24 with the ranged candidates, 0.99
+// with the linear ones alone, the difference then -0.17 +- 0.23).
 TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic replicates", "[denoise]") {
   prt_scene s(nullptr);
   const int m = 41;
@@ -457,11 +458,18 @@ TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic
     INFO("bandwidth " << force << ": mean true " << truth2 / draws << ", estimated " << est / draws << " (difference "
                       << d << " +- " << dse << "), reported " << reported / draws << ", the half's " << half / draws
                       << " (+" << h << " +- " << hse << ")");
-    if (force >= 0) {
-      CHECK(std::abs(d) <= 4 * dse);
+    if (force >= 0 && prt::bake_detail::kDenoiseRange[force] == 0) {
+      CHECK(std::abs(d) <= 4 * dse);  // linear: the translation is exact in expectation
       if (force > 0) CHECK(h > 4 * hse);
+    } else if (force >= 0) {
+      // Ranged: approximate, and conservative (denoise.cpp's top): measured 1.26-1.31x; never
+      // below the truth by more than 4 standard errors, and within the issue's 1.5x.
+      CHECK(d >= -4 * dse);
+      CHECK(est / truth2 <= 1.5);
     } else {
-      CHECK(reported / truth2 == Approx(1.0).margin(0.1));
+      // The chosen mix (linear and ranged): measured 1.24 (0.99 with linear candidates alone).
+      CHECK(reported / truth2 >= 0.9);
+      CHECK(reported / truth2 <= 1.35);
     }
   }
 }

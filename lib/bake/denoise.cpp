@@ -1,45 +1,53 @@
 // The filter and its cross-validated error (denoise.hpp; docs/accuracy.md section 7), and the
 // Baker's side of it (Baker::store_replicates, Baker::denoise_now).
 //
-// Per vertex i and bandwidth h (kDenoiseBandwidth x the vertex's mean edge length), the filter
-// is the normalised weights w_ij = a_ij exp(-d_ij^2 / (2 h^2)) over i's neighbourhood (a_ij the
-// normal weight), applied to the residual (the Monte Carlo part of the transport). With the
-// bake's 4 independent replicates per vertex split into halves X and Y (3 splits, each both
-// ways), F(X) independent of Y and Y unbiased give
+// Per vertex i and candidate c, the filter is the normalised weights w_ij over i's neighbourhood,
+// applied to the residual (the Monte Carlo part of the transport): linear, w_ij = a_ij
+// exp(-d_ij^2 / (2 h^2)) (a_ij the normal weight, h = kDenoiseBandwidth[c] x the vertex's mean
+// edge length), or ranged, that times a weight of how far j's value is from i's. With the bake's
+// 4 independent replicates per vertex split into halves X and Y (3 splits, each both ways), F(X)
+// a function of X alone (a ranged filter's weights come from X's values too) and Y unbiased give
 //
 //   E |F(X)_i - Y_i|^2 = E |F(X)_i - T_i|^2 + var(Y_i) = bias_i^2 + V_i(X) + var(Y_i),
 //
 // V_i(X) = sum_j w_ij^2 var(X_j). A half has twice the full estimate's variance var_j, so the
 // filter applied to the full estimate, F(T^)_i, has the same bias and half that variance:
 //
-//   E |F(T^)_i - T_i|^2 = E |F(X)_i - Y_i|^2 - 2 var_i - sum_j w_ij^2 var_j  (risk_i(h)),
+//   E |F(T^)_i - T_i|^2 = E |F(X)_i - Y_i|^2 - 2 var_i - sum_j w_ij^2 var_j  (risk_i(c)),
 //
-// with var_j the replicates' unbiased variance of the mean. risk_i is unbiased for every h,
-// and at h = 0 it is var_i, the raw estimate's own.
+// with var_j the replicates' unbiased variance of the mean. risk_i is unbiased for every linear
+// candidate, and at h = 0 it is var_i, the raw estimate's own. A ranged filter filters the full
+// estimate with the mean of its 6 halves' weights: its bias is then about theirs, and the
+// translation approximate, and conservative: a half's weights favour the neighbours whose noise is
+// like its own, a bias the mean weights carry less of. On the synthetic step of
+// tests/test_denoise.cpp the ranged candidates' estimates are 1.26-1.31x their true errors (at
+// 1.00 for the linear ones), the chosen mix's 1.24x; on the bakes of bench/denoise.py 0.95-1.06.
+// (The other full estimate, the mean of the 6 filtered halves, had 1.9x this one's true error
+// there, and its estimate read 0.68 of it.)
 #include "bake/denoise.hpp"
 
 #include "bake/baker.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <ctime>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <thread>
 #include <tuple>
 #include "core/pmath.hpp"
 
 namespace prt::bake_detail {
-#ifndef KAPPA2
-#define KAPPA2 4.0
-#endif
 
-// Bandwidth 2^(-k/2) edge lengths: the spatial weight exp(-d^2 / (2 h^2)) is e1^(2^k), e1 its value
-// at one edge length (kept per neighbour), by squaring (k > 0) or square roots (k < 0): no exp.
-const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.70710678118654752, 1.0, 1.4142135623730950, 2.0};
-const int kDenoisePower[kDenoiseCandidates] = {0, 2, 1, 0, -1, -2};
-const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+// The candidates: no filter, 5 linear bandwidths 2^(-k/2) edge lengths (k = kDenoisePower: the
+// spatial weight is the neighbour's kept g = exp(-d^2 / (8 s^2)), its weight at 2 edge lengths,
+// to the power 2^(k + 2), by squaring or square roots: no exp), and 2 ranged ones. A ranged weight
+// is (1 - t)^2 for t = (d^2 - v^2) / (kRange v^2) clamped to [0, 1], d^2 the squared distance of
+// the two X half means (over k), v^2 its expected value were they equal (their variances' sum):
+// neighbours as far as their noise are kept whole, and past (1 + kRange) v^2, none. Measured
+// (bench/denoise.py's scenes): kRange 4 against 1, 2 and 8, 1-5% less error than 1 and 2, and 8
+// read 0.90 of its true error at 64 samples on the texel scene.
+constexpr double kRange = 4.0;
+const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.70710678118654752, 1.0, 1.4142135623730950, 2.0, 2.0, 4.0};
+const int kDenoisePower[kDenoiseCandidates] = {0, 2, 1, 0, -1, -2, -2, -4};
+const double kDenoiseRange[kDenoiseCandidates] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, kRange, kRange};
 
 namespace {
 
@@ -64,8 +72,7 @@ double exp_neg(double x) {
   return std::ldexp(p, -int(n));
 }
 
-// The widest bandwidth's square (2 edge lengths): a neighbour keeps its weight there, g; the
-// narrower bandwidths 2^(-k/2) are g^(2^(k + 2)), by squaring.
+// The widest linear bandwidth's square (2 edge lengths), where a neighbour keeps its weight g.
 constexpr double kWidest = 4.0;
 
 template <typename F>
@@ -82,16 +89,12 @@ void parallel_for(size_t n, unsigned threads, F f, size_t grain = 256) {
 
 }  // namespace
 
-Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threads) : count_(count), threads_(threads) {
+Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threads)
+    : count_(count), threads_(threads), range_(s.neighbour_edges.empty()) {
   const float* p = s.positions.data() + 3 * base;
   const float* n = s.normals.data() + 3 * base;
   // Co-located vertices (the same position to the bit: a mesh's vertices split at UV seams or
   // normal creases) are one point of the surface: groups of them, each vertex in one.
-  auto C0 = std::clock();
-  auto lap = [&](const char* what) {
-    if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "  %s %.3f s\n", what, double(std::clock() - C0) / CLOCKS_PER_SEC);
-    C0 = std::clock();
-  };
   std::vector<uint32_t> order(count), group(count);
   for (size_t i = 0; i < count; ++i) order[i] = uint32_t(i);
   auto key = [&](uint32_t i) { return std::make_tuple(p[3 * i], p[3 * i + 1], p[3 * i + 2]); };
@@ -113,7 +116,6 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
   }
   // The edges between groups within the range, both ways, as rows adj[g] (sorted and unique;
   // flat: the rings below walk them for every vertex).
-  lap("groups");
   const auto& tri = s.triangles;
   auto each_edge = [&](auto f) {
     auto take = [&](size_t a, size_t b) {
@@ -165,7 +167,6 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
   }
   // Each vertex's rings over the groups, through the members on its side of any crease (normal
   // weight > 0), the nearest kept.
-  lap("adjacency+scale");
   // Each thread's vertices [lo, hi) into its own buffer, the buffers then joined in order.
   const size_t chunks = std::max<size_t>(1, std::min<size_t>(threads_, count / 256 + 1));
   std::vector<std::vector<Neighbour>> bufs(chunks);
@@ -223,7 +224,6 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
     }
    }
   }, 1);
-  lap("rings");
   for (size_t i = 0; i < count; ++i) first_[i + 1] += first_[i];
   nb_.reserve(first_[count]);
   for (auto& b : bufs) nb_.insert(nb_.end(), b.begin(), b.end()), std::vector<Neighbour>().swap(b);
@@ -277,6 +277,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     size_t i = SIZE_MAX;
     bool ranged = false;
     std::vector<float> hi;       // [way][k]: the vertex's own X half mean
+    std::vector<float> hm;       // [q][way][k]: the neighbours' X half means
     std::vector<double> dd, vv;  // [way][q]: the half means' squared distance, its value if equal
     double kappa2 = -1;
     std::vector<double> rho;     // [way][q]: the range weights at kappa2
@@ -304,7 +305,7 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     if (sc.ranged) return;
     sc.ranged = true;
     const size_t b = first_[i], nq = first_[i + 1] - b;
-    sc.dd.resize(W * nq), sc.vv.resize(W * nq), sc.hi.resize(W * K);
+    sc.dd.resize(W * nq), sc.vv.resize(nq), sc.hi.resize(W * K);
     const float* ri = &in.rep[i * R * K];
     for (size_t wy = 0; wy < W; ++wy)
       for (size_t k = 0; k < K; ++k) {
@@ -312,24 +313,32 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
         for (size_t t = 0; t < nx; ++t) m += ri[xs[wy * nx + t] * K + k];
         sc.hi[wy * K + k] = m / float(hx);
       }
+    sc.hm.resize(nq * W * K);
+    for (size_t q = 0; q < nq; ++q) sc.vv[q] = rr / hx * (vsum_of[i] + sc.vs[q]);  // the same for every way
     for (size_t q = 0; q < nq; ++q) {
       const float* __restrict rj = &in.rep[nb_[b + q].j * R * K];
+      float* __restrict m = &sc.hm[q * W * K];
       for (size_t wy = 0; wy < W; ++wy) {
-        const float* __restrict h = &sc.hi[wy * K];
-        float d2 = 0;
-        for (size_t k = 0; k < K; ++k) {
-          float m = 0;
-          for (size_t t = 0; t < nx; ++t) m += rj[xs[wy * nx + t] * K + k];
-          const float d = m / float(hx) - h[k];
-          d2 += d * d;
-        }
-        sc.dd[wy * nq + q] = d2, sc.vv[wy * nq + q] = rr / hx * (vsum_of[i] + sc.vs[q]);
+        for (size_t k = 0; k < K; ++k) m[wy * K + k] = rj[xs[wy * nx] * K + k];
+        for (size_t t = 1; t < nx; ++t)
+          for (size_t k = 0; k < K; ++k) m[wy * K + k] += rj[xs[wy * nx + t] * K + k];
       }
+      // The squared distances, the ways side by side (independent sums, not one long chain).
+      float d2[64] = {};
+      const float* __restrict h = sc.hi.data();
+      for (size_t k = 0; k < K; ++k)
+        for (size_t wy = 0; wy < W; ++wy) {
+          const float v = m[wy * K + k] /= float(hx);
+          const float d = v - h[wy * K + k];
+          d2[wy % 64] += d * d;
+        }
+      for (size_t wy = 0; wy < W; ++wy) sc.dd[wy * nq + q] = d2[wy % 64];
     }
   };
-  // g^(2^(k + 2)): the spatial weight at bandwidth 2^(-k/2) edge lengths (g the widest's, 2).
+  // g^(2^(k + 2)): the spatial weight at bandwidth 2^(-k/2) edge lengths (g: at 2).
   auto spatial = [](double e, int k) {
     for (k += 2; k > 0; --k) e *= e;
+    for (; k < 0; ++k) e = std::sqrt(e);
     return e;
   };
   // |F(X)_i - Y_i|^2 for way wy, F(X)_i = fx(k) (the filtered X half at i; sc.yh: Y_i).
@@ -392,32 +401,32 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
     if (sc.kappa2 != kappa2) {
       sc.kappa2 = kappa2;
       sc.rho.resize(W * nq);
-      for (size_t q = 0; q < W * nq; ++q) {
-        const double t = q % nq == 0 || sc.vv[q] <= 0 ? 0.0 : std::max(0.0, (sc.dd[q] - sc.vv[q]) / (kappa2 * sc.vv[q]));
-        sc.rho[q] = t < 1 ? (1 - t) * (1 - t) : 0.0;
+      for (size_t q = 0; q < nq; ++q) {
+        const double v = sc.vv[q], inv = v > 0 ? 1 / (kappa2 * v) : 0.0;
+        for (size_t wy = 0; wy < W; ++wy) {
+          const double t = q == 0 ? 0.0 : std::min(1.0, std::max(0.0, (sc.dd[wy * nq + q] - v) * inv));
+          sc.rho[wy * nq + q] = (1 - t) * (1 - t);
+        }
       }
     }
     sc.ws.assign(W, 0.0), sc.vw.assign(W, 0.0);
     double* vw = sc.vw.data();
     sc.acc.assign(W * K, 0.0f);
     float* __restrict f = sc.acc.data();
-    for (size_t q = 0; q < nq; ++q) {
-      const float* __restrict rj = &in.rep[nb_[b + q].j * R * K];
+    for (size_t q = 0; q < nq; ++q)
       for (size_t wy = 0; wy < W; ++wy) {
         const double wq = sc.rho[wy * nq + q] * sc.sp[q];
-        if (wq == 0) continue;
         sc.ws[wy] += wq, vw[wy] += wq * wq * sc.vs[q];
-        const float w = float(wq / hx);
+        const float w = float(wq);
+        const float* __restrict m = &sc.hm[(q * W + wy) * K];
         float* __restrict fw = f + wy * K;
-        for (size_t t = 0; t < nx; ++t) {
-          const float* __restrict r = rj + xs[wy * nx + t] * K;
-          for (size_t k = 0; k < K; ++k) fw[k] += w * r[k];
-        }
+        for (size_t k = 0; k < K; ++k) fw[k] += w * m[k];
       }
-    }
     sc.wbar.assign(nq, 0.0);
-    for (size_t q = 0; q < nq; ++q)
-      for (size_t wy = 0; wy < W; ++wy) sc.wbar[q] += sc.rho[wy * nq + q] * sc.sp[q] / sc.ws[wy] / double(W);
+    for (size_t wy = 0; wy < W; ++wy) {
+      const double inv = 1 / (sc.ws[wy] * double(W));
+      for (size_t q = 0; q < nq; ++q) sc.wbar[q] += sc.rho[wy * nq + q] * sc.sp[q] * inv;
+    }
     for (size_t wy = 0; wy < W; ++wy) {
       cv += cv_of(sc, wy, [&](size_t k) { return double(f[wy * K + k]) / sc.ws[wy]; });
       vx += vw[wy] / (sc.ws[wy] * sc.ws[wy]);
@@ -427,7 +436,6 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // risk[i C + c] (output units: times weight_i) and the filtered variance's sum vf[i C + c]:
   // E|F(X) - Y|^2 - var(Y) - V(X) + V(full), V(X) = sum w_X^2 var_X, V(full) = sum wbar^2 var.
   std::vector<double> risk(count_ * C, 0.0), vf(count_ * C, 0.0);
-  auto T0 = std::clock();
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     Scratch sc;
     for (size_t i = lo; i < hi; ++i) {
@@ -436,6 +444,10 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       double vi = 0;
       for (size_t k = 0; k < K; ++k) vi += var[i * K + k];
       for (size_t c = 0; c < C; ++c) {
+        if (kDenoiseRange[c] > 0 && !range_) {  // not tried: never chosen
+          risk[i * C + c] = INFINITY;
+          continue;
+        }
         double cv, vx;
         filter(i, c, sc, cv, vx);
         double vsum = 0;
@@ -450,8 +462,6 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   // crease), the vertex's own risk left out: with it the choice follows the noise of the very
   // term it is then judged by, and the sum of the chosen risks came out 28% low on a synthetic
   // grid (tests/test_denoise.cpp); without, within 3%. Then the filtered full estimate.
-  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "risk %.3f s\n", double(std::clock() - T0) / CLOCKS_PER_SEC);
-  T0 = std::clock();
   std::vector<double> bias(count_, 0.0);
   parallel_for(count_, threads_, [&](size_t lo, size_t hi) {
     std::vector<double> sum(C);
@@ -517,13 +527,6 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
       }
     }
   }
-  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "rest %.3f s\n", double(std::clock() - T0) / CLOCKS_PER_SEC);
-  if (std::getenv("PRT_DN_DEBUG")) {
-    size_t hist[kDenoiseCandidates] = {};
-    for (size_t i = 0; i < count_; ++i) if (!in.exact[i]) ++hist[out.choice[i]];
-    for (size_t c = 0; c < C; ++c) std::fprintf(stderr, "%zu ", hist[c]);
-    std::fprintf(stderr, "| bias %.3g var %.3g raw %.3g\n", total_bias, total_var, raw);
-  }
   out.raw_error2 = raw;
   out.cv_error2 = total_risk;
   out.variance2 = total_var;
@@ -559,9 +562,7 @@ double Baker::pass_error() {
 
 double Baker::denoise_now() {
   dn_stale_ = false;
-  auto T0 = std::clock();
   if (!denoiser_) denoiser_ = std::make_unique<Denoiser>(s_, base_, count_, threads_);
-  if (std::getenv("PRT_DN_DEBUG")) std::fprintf(stderr, "ctor %.3f s\n", double(std::clock() - T0) / CLOCKS_PER_SEC);
   std::vector<uint8_t> exact(count_);
   std::vector<double> weight(count_);
   for (size_t i = 0; i < count_; ++i) {

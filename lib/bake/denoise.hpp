@@ -12,12 +12,11 @@
 
 namespace prt::bake_detail {
 
-// The bandwidths tried, in units of the vertex's mean incident edge length: 0 is no filter.
-constexpr int kDenoiseCandidates = 6;
+// The candidates tried (denoise.cpp): bandwidths in units of the vertex's mean incident edge
+// length (0 is no filter), each with its range scale kappa^2 (0: linear, a ranged filter's
+// weights also fall with the distance between the two values) and its spatial weight's power.
+constexpr int kDenoiseCandidates = 8;
 extern const double kDenoiseBandwidth[kDenoiseCandidates];
-// Each candidate's range scale kappa^2 (0: none): a neighbour's weight is also
-// exp(-max(0, (d^2 - v^2) / (kappa^2 v^2))), d^2 its half mean's squared distance from the vertex's
-// own, v^2 that distance's expected value where the two are equal (their variances' sum).
 extern const double kDenoiseRange[kDenoiseCandidates];
 extern const int kDenoisePower[kDenoiseCandidates];
 
@@ -67,6 +66,7 @@ class Denoiser {
   std::vector<float> scale_;         // mean incident edge length
   size_t count_ = 0;
   unsigned threads_ = 1;
+  bool range_ = true;  // the range candidates tried: per vertex, not per texel (docs/accuracy.md 7)
 };
 
 }  // namespace prt::bake_detail
