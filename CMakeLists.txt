@@ -108,6 +108,7 @@ add_library(prt_core STATIC
   lib/bake/options.cpp
   lib/bake/samples.cpp
   lib/bake/albedo.cpp
+  lib/bake/neighbours.cpp
   lib/bake/bake.cpp
   lib/bake/baker.cpp
   lib/bake/denoise.cpp
@@ -123,9 +124,9 @@ target_compile_definitions(prt_core PUBLIC CL_TARGET_OPENCL_VERSION=120 PRIVATE 
 target_compile_options(prt_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 # open_hemisphere.cpp's pruning bound is rounding-safe only without fused multiply-adds (see the file).
 # trace.cpp's hit barycentrics are the same bits on every x86-64 CPU only without them too
-# (a build with -march=native would otherwise fuse where the CPU has FMA), and so are denoise.cpp's
-# filter weights and sums.
-set_source_files_properties(lib/bake/open_hemisphere.cpp lib/trace/trace.cpp lib/trace/origin.cpp lib/bake/denoise.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# (a build with -march=native would otherwise fuse where the CPU has FMA), and so are denoise.cpp's and
+# neighbours.cpp's filter weights and sums.
+set_source_files_properties(lib/bake/open_hemisphere.cpp lib/trace/trace.cpp lib/trace/origin.cpp lib/bake/denoise.cpp lib/bake/neighbours.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # tinygltf's implementation is Debian's code, not prt's: its warnings are not ours to fix.
 set_source_files_properties(lib/mesh/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS -w)
 target_link_libraries(prt_core PUBLIC OpenCL::OpenCL embree OpenEXR::OpenEXR OpenEXR::OpenEXRCore OpenMeshCore pugixml::pugixml ${STB_LIBRARY} Threads::Threads

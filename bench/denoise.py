@@ -77,6 +77,15 @@ def rays_for(fixed, error):
     return None
 
 
+def print_time_saved(fixed_s, timed):
+    """Time, not rays: each filtered fixed-N bake's seconds (the filter included) against the raw
+    fixed-N bake's seconds interpolated to the same true error (a power law between its rows)."""
+    print("\nTime at equal true error (wall seconds in this run, the filter's own cost included): " + "; ".join(
+        "%d samples: raw %.3f s, filtered %.3f s%s" % (
+            n, sr, sf, (", the raw bake at its error %.3f s (%.2fx)" % (rays_for(fixed_s, ef), rays_for(fixed_s, ef) / sf))
+            if rays_for(fixed_s, ef) else "") for n, sr, sf, ef in timed) + ".")
+
+
 def oidn_floor(raw, floor_cells=48):
     """OIDN (RTLightmap, HDR) on the floor's (cells+1)^2 grid, the 9 coefficients as 3 RGB
     images, each offset to be non-negative (OIDN takes HDR colours >= 0) and back."""
@@ -206,10 +215,10 @@ def texel_section(ctx, oidn):
     print("| samples | rays | raw true | raw est | filtered true | filtered est | est/true | filtered/raw true "
           "| OIDN directional true | OIDN HDR per coefficient true |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    fixed, filtered, homework = [], [], []
+    fixed, filtered, homework, fixed_s, timed = [], [], [], [], []
     for n in (16, 64, 256, 1024):
-        raw, _ = bake_t(samples=n, seed=7)
-        fil, _ = bake_t(samples=n, seed=7, denoise="auto")
+        raw, sr = bake_t(samples=n, seed=7)
+        fil, sfil = bake_t(samples=n, seed=7, denoise="auto")
         hw, _ = bake_t(samples=n, seed=7, sampler="stratified", estimator="plain")  # the homework's method
         homework.append((hw.stats["rays"], err(hw.data)))
         if n == 16:  # the pictures: reference, raw, filtered, OIDN (offset HDR), the filtered error x 10
@@ -226,12 +235,15 @@ def texel_section(ctx, oidn):
             err(oidn_texels(np.asarray(raw.texels), raw.coverage)),
             err(oidn_texels_offset(np.asarray(raw.texels), raw.coverage)))
         fixed.append((raw.stats["rays"], er))
+        fixed_s.append((sr, er))
+        timed.append((n, sr, sfil, ef))
         filtered.append((n, fil.stats["rays"], ef))
         print("| %d | %d | %.3e | %.3e | %.3e | %.3e | %.2f | %.2f | %s |" % (
             n, raw.stats["rays"], er, raw.stats["estimated_error"], ef, fil.stats["estimated_error"],
             fil.stats["estimated_error"] / ef, ef / er, eo))
     hw, _ = bake_t(samples=4096, seed=7, sampler="stratified", estimator="plain")
     homework.append((hw.stats["rays"], err(hw.data)))
+    print_time_saved(fixed_s, timed)
     print("\n![T0 at 16 samples: the 2^14-sample reference, raw, filtered, OIDN (offset HDR), and the "
           "filtered error x 10 about mid grey](denoise_texels.png)\n")
     print("The homework's method (stratified, plain) on the same atlas: " + ", ".join(
@@ -245,6 +257,17 @@ def texel_section(ctx, oidn):
         print("| %d | %d | %.3e | %s | %s | %s | %s |" % (
             n, rays, ef, "%d" % need if need else "- (outside the raw rows)", "%.2fx" % (need / rays) if need else "-",
             "%d" % hneed if hneed else "- (outside its rows)", "%.2fx" % (hneed / rays) if hneed else "-"))
+    print("\n### The filter's cost on larger atlases\n")
+    print("| atlas | samples | raw s | filtered s | the filter's share |")
+    print("|---|---|---|---|---|")
+    for side in (512, 1024):
+        for n in (16, 256):
+            t0 = time.perf_counter()
+            s.bake_texels(side, side, type="shadowed", order=2, units="geometric", samples=n, seed=7)
+            t1 = time.perf_counter()
+            s.bake_texels(side, side, type="shadowed", order=2, units="geometric", samples=n, seed=7, denoise="auto")
+            t2 = time.perf_counter()
+            print("| %d^2 | %d | %.2f | %.2f | %.0f%% |" % (side, n, t1 - t0, t2 - t1, 100 * (1 - (t1 - t0) / (t2 - t1))))
     print("\n### Equal error (`target_error`)\n")
     print("| target | raw rays | raw true | filtered rays | filtered true | filtered est | rays saved at the target |")
     print("|---|---|---|---|---|---|---|")
@@ -281,12 +304,15 @@ def main():
             head += " OIDN floor true | raw floor true | filtered floor true |"
         print(head)
         print("|" + "---|" * (head.count("|") - 1))
-        fixed = []  # (rays, raw true error) of the fixed-N raw bakes
+        fixed, fixed_s = [], []  # (rays, raw true error), (seconds, raw true error) of the fixed-N raw bakes
+        timed = []  # (n, seconds raw, seconds filtered, filtered true error)
         for n in (64, 256, 1024, 4096):
-            raw, st, _ = bake(scene, samples=n, seed=7)
-            fil, sf, _ = bake(scene, samples=n, seed=7, denoise="auto")
+            raw, st, sr = bake(scene, samples=n, seed=7)
+            fil, sf, sfil = bake(scene, samples=n, seed=7, denoise="auto")
             er, ef = true_error(raw, ref, ref_var), true_error(fil, ref, ref_var)
             fixed.append((st["rays"], er))
+            fixed_s.append((sr, er))
+            timed.append((n, sr, sfil, ef))
             line = "| %d | %d | %.3e | %.3e | %.3e | %.3e | %.2f | %.2f |" % (
                 n, st["rays"], er, st["estimated_error"], ef, sf["estimated_error"], sf["estimated_error"] / ef, ef / er)
             if floor:
@@ -298,6 +324,7 @@ def main():
                 else:
                     line += " skipped | %.3e | %.3e |" % (true_error(raw, ref, ref_var, rows), true_error(fil, ref, ref_var, rows))
             print(line)
+        print_time_saved(fixed_s, timed)
         print("\n### Equal error (`target_error`)\n")
         print("| target | raw rays | raw true | filtered rays | filtered true | filtered est | raw est of the filtered bake "
               "| rays saved at the target | raw fixed-N rays at the filtered true error | rays saved at equal true error |")

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #include "scene/scene.hpp"
@@ -47,6 +48,19 @@ struct DenoiseResult {
 // within the range (up to kRings rings, at most kMaxNeighbours nearest), each neighbour's
 // distance and normal weight (0 past a normal discontinuity: co-located vertices with other
 // normals are other surfaces).
+// f(lo, hi) over [0, n) in up to `threads` contiguous parts of at least `grain` each.
+template <typename F>
+inline void denoise_parallel_for(size_t n, unsigned threads, F f, size_t grain = 256) {
+  const size_t t = std::max<size_t>(1, std::min<size_t>(threads, n / grain + 1));
+  if (t == 1) {
+    f(size_t(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (size_t k = 0; k < t; ++k) pool.emplace_back([&, k] { f(n * k / t, n * (k + 1) / t); });
+  for (auto& th : pool) th.join();
+}
+
 class Denoiser {
  public:
   Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threads);
