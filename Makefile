@@ -62,6 +62,7 @@ bench: deps
 	-python3 bench/texels.py | tee bench/results/texels_vs_vertex.md
 	-PYTHONPATH=bindings/python PRT_BUILD_DIR=$(CURDIR)/$(BUILD) python3 bench/seams.py 512 1024 | tee bench/results/seams.md
 	-PYTHONPATH=bindings/python PRT_BUILD_DIR=$(CURDIR)/$(BUILD) python3 bench/denoise.py | tee bench/results/denoise.md
+	-PYTHONPATH=bindings/python PRT_BUILD_DIR=$(CURDIR)/$(BUILD) python3 bench/denoise_heldout.py | tee bench/results/denoise_heldout.md
 
 clean:
 	rm -rf $(BUILD)
