@@ -287,6 +287,7 @@ def scene_section(ctx, name, make, files, is_texels, summary):
     raw = fixed_ladder(scene, is_texels, cov, err, lo_err, hi_err)
     print("### Fixed N (seed %d): the homework's method (`sampler=\"stratified\", estimator=\"plain\"`) and prt's raw "
           "bake (default sampler)\n" % SEED)
+    print("rays: `stats[\"rays\"]`, the rays traced; the homework's method's are about half its samples.\n")
     print("| samples | homework rays | homework true | homework est | homework s | prt raw rays | prt raw true "
           "| prt raw est | prt raw s |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -322,8 +323,8 @@ def scene_section(ctx, name, make, files, is_texels, summary):
             "%d" % row[7] if row[7] else "- (outside the rows)", fmt_ratio(row[8]),
             "%.2f" % row[9] if row[9] else "-", fmt_ratio(row[10])))
     rt, ft = targets[(TARGETS[-1], "raw")][0], targets[(TARGETS[-1], "filtered")][0]
-    print("\nAt the %.0e target the raw bake took %d rays (%.2f s), the filtered %d (%.2f s): %.2fx fewer rays, "
-          "%.2fx less time.\n" % (TARGETS[-1], rt.stats["rays"], rt.seconds, ft.stats["rays"], ft.seconds,
+    print("\nAt the %.0e target the raw bake took %d rays (%.2f s), the filtered %d (%.2f s): raw / filtered "
+          "rays %.2fx, seconds %.2fx (above 1: the filtered bake was cheaper).\n" % (TARGETS[-1], rt.stats["rays"], rt.seconds, ft.stats["rays"], ft.seconds,
                                    rt.stats["rays"] / ft.stats["rays"], rt.seconds / ft.seconds))
 
     if floor is not None:
@@ -335,44 +336,57 @@ def contact_section(name, floor, ref, targets):
     rows = floor.rows
     R, RV = ref.data[rows], ref.se[rows] ** 2
     slug = "bunny" if "bunny" in name else "cornell"
-    print("### The floor at the contact (the %.0e targets; all 9 coefficients, absolute)\n" % TARGETS[-1])
-    print("Regions of the floor's %d vertices: under the occluder's footprint, the contact (outside it, within %d "
-          "cells = %.3g of it), the rest. true: the RMS of (bake - reference) with the reference's own variance "
-          "taken out; own se: the RMS of the bake's per-value `std_error` (mean: its plain mean); > 3 se: the "
-          "share of values whose error exceeds 3x the bake's own std_error; ref se: the reference's RMS "
-          "std_error.\n" % (len(rows), CONTACT_CELLS, CONTACT_CELLS * floor.cell))
-    print("| region | vertices | RMS ref | ref se | raw true | raw own se (mean) | raw se/true | raw > 3 se "
-          "| filtered true | filtered own se (mean) | filtered se/true | filtered > 3 se |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     raw, fil = targets[(TARGETS[-1], "raw")][0], targets[(TARGETS[-1], "filtered")][0]
-    for label, m in (("under the footprint", floor.under), ("contact", floor.contact), ("rest of the floor", floor.rest),
-                     ("whole floor", np.ones(len(rows), bool))):
-        if not m.any():
-            print("| %s | 0 | | | | | | | | | | |" % label)
-            continue
-        cells = ["%s | %d | %.3e | %.2e" % (label, m.sum(), np.sqrt((R[m] ** 2).mean()), np.sqrt(RV[m].mean()))]
-        for b in (raw, fil):
-            d = b.data[rows][m] - R[m]
-            tr = np.sqrt(max(0.0, float((d * d).mean() - RV[m].mean())))
-            se = b.se[rows][m]
-            rse = np.sqrt((se ** 2).mean())
-            cells.append("%.3e | %.3e (%.3e) | %s | %.1f%%" % (tr, rse, se.mean(), "%.2f" % (rse / tr) if tr > 0 else "-",
-                                                             100.0 * float((np.abs(d) > 3 * se).mean())))
-        print("| " + " | ".join(cells) + " |")
-    print()
+    # a float-rounding floor for the z scores: where a bake's error and its std_error are both at
+    # float32 rounding (~1e-8: the floor under the Cornell box's blocks, all rays occluded), their
+    # ratio means nothing
+    eps = 1e-6 * float(np.abs(R[:, 0]).max())
+    print("### The floor at the contact (the %.0e targets)\n" % TARGETS[-1])
+    print("Regions of the floor's %d vertices: under the occluder's footprint, the contact (outside it, within %d "
+          "cells = %.3g of it), the rest. true: the RMS of (bake - reference), absolute, the reference's own "
+          "variance taken out; own se: the RMS of the bake's per-value `std_error` (in brackets its plain mean); "
+          "se/true < 1: the error map under-reads there; |z| > 3: the share of values whose error exceeds 3 x "
+          "sqrt(se^2 + ref se^2 + (%.1e)^2) (the reference's own std_error, and a float-rounding floor of 1e-6 x "
+          "the floor's largest T0); for a calibrated raw bake about 5.8%% (its per-value se comes from 4 "
+          "replicates: Student's t with 3 degrees of freedom), 0.3%% for a Gaussian; se 0, off: values whose "
+          "std_error is exactly 0 while their error is over 3 x sqrt(ref se^2 + floor^2) (the map says exact, "
+          "the reference says not), and the largest such error. The global true errors of the two bakes are "
+          "in the honesty table above (they are not equal: each stopped at its own estimate).\n"
+          % (len(rows), CONTACT_CELLS, CONTACT_CELLS * floor.cell, eps))
+    regions = (("under the footprint", floor.under), ("contact", floor.contact), ("rest of the floor", floor.rest),
+               ("whole floor", np.ones(len(rows), bool)))
+    for what, cols in (("all 9 coefficients", slice(None)), ("T0 alone (the pictures)", slice(0, 1))):
+        print("**%s**\n" % (what[0].upper() + what[1:]))
+        print("| region | vertices | RMS ref | ref se | raw true | raw own se (mean) | raw se/true | raw abs z > 3 "
+              "| raw se 0, off (max error) | filtered true | filtered own se (mean) | filtered se/true "
+              "| filtered abs z > 3 | filtered se 0, off (max error) |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for label, m in regions:
+            if not m.any():
+                print("| %s | 0 |" % label + " |" * 12)
+                continue
+            rv = RV[m][:, cols]
+            cells = ["%s | %d | %.3e | %.2e" % (label, m.sum(), np.sqrt((R[m][:, cols] ** 2).mean()), np.sqrt(rv.mean()))]
+            for b in (raw, fil):
+                d = b.data[rows][m][:, cols] - R[m][:, cols]
+                se = b.se[rows][m][:, cols]
+                tr = np.sqrt(max(0.0, float((d * d).mean() - rv.mean())))
+                rse = np.sqrt((se ** 2).mean())
+                z = np.abs(d) / np.sqrt(se ** 2 + rv + eps ** 2)
+                off = (se == 0) & (np.abs(d) > 3 * np.sqrt(rv + eps ** 2))
+                cells.append("%.3e | %.3e (%.3e) | %s | %.1f%% | %d (%s)" % (
+                    tr, rse, se.mean(), "%.2f" % (rse / tr) if tr > 0 else "-", 100.0 * float((z > 3).mean()),
+                    off.sum(), "%.1e" % np.abs(d[off]).max() if off.any() else "-"))
+            print("| " + " | ".join(cells) + " |")
+        print()
     # the picture: reference T0, raw and filtered signed T0 error, and each over its own std_error
     nj, ni = floor.shape
     img = lambda a: a.reshape(nj, ni)  # noqa: E731
     r0 = img(R[:, 0])
     e_raw, e_fil = img(raw.data[rows, 0] - R[:, 0]), img(fil.data[rows, 0] - R[:, 0])
-    s_raw, s_fil = img(raw.se[rows, 0]), img(fil.se[rows, 0])
+    z_raw, z_fil = (img((b.data[rows, 0] - R[:, 0]) / np.sqrt(b.se[rows, 0] ** 2 + RV[:, 0] + eps ** 2))
+                    for b in (raw, fil))
     scale = 3.0 * float(np.sqrt((e_raw ** 2).mean()))
-
-    def z(e, s):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(s > 0, e / s, np.where(e == 0, 0.0, np.sign(e) * np.inf))
-
-    z_raw, z_fil = z(e_raw, s_raw), z(e_fil, s_fil)
     tone = float(np.percentile(r0, 99)) or 1.0
     panels = [np.clip(r0 / tone, 0, 1) ** (1 / 2.2), 0.5 + 0.5 * e_raw / scale, 0.5 + 0.5 * e_fil / scale,
               0.5 + 0.5 * z_raw / 4.0, 0.5 + 0.5 * z_fil / 4.0]
@@ -383,22 +397,20 @@ def contact_section(name, floor, ref, targets):
         out += [p, np.ones((p.shape[0], 6))]
     fname = "denoise_heldout_%s.png" % slug
     write_png(os.path.join(RESULTS, fname), np.concatenate(out[:-1], axis=1))
-    print("![%s floor, T0: the reference; the raw and the filtered %.0e bakes' signed error (mid grey 0, black/white "
-          "-/+%.2e = 3x the raw floor RMS); the same errors over the bake's own std_error (black/white -/+4)](%s)\n"
-          % (name, TARGETS[-1], scale, fname))
-    print("Panels, left to right: reference T0 (gamma 1/2.2, white = its 99th percentile %.3g); raw error; filtered "
-          "error (both mid grey = 0, full scale +-%.2e); raw error / own std_error; filtered error / own std_error "
-          "(full scale +-4). T0 over the floor: raw RMS error %.2e, filtered %.2e; |z| > 3 at %.1f%% (raw) and "
-          "%.1f%% (filtered) of the floor's vertices; the reference's own T0 std_error there (RMS) %.2e.\n" % (
-              tone, scale, float(np.sqrt((e_raw ** 2).mean())), float(np.sqrt((e_fil ** 2).mean())),
-              100.0 * float((np.abs(z_raw) > 3).mean()), 100.0 * float((np.abs(z_fil) > 3).mean()),
-              float(np.sqrt((ref.se[rows, 0] ** 2).mean()))))
+    print("![%s: the floor's T0, the reference; the raw and the filtered %.0e bakes' signed error; the same errors "
+          "over their own std_error](%s)\n" % (name, TARGETS[-1], fname))
+    print("Panels, left to right (the floor's vertex grid, %s): reference T0 (gamma 1/2.2, white = its 99th "
+          "percentile %.3g); the raw bake's T0 error; the filtered bake's (both mid grey = 0, black/white = "
+          "-/+%.2e, 3x the raw floor RMS); the raw error over sqrt(se^2 + ref se^2 + floor^2); the filtered one's "
+          "(both black/white = -/+4). T0 over the floor: raw RMS error %.2e, filtered %.2e.\n" % (
+              "rows along x, columns along z" if slug == "bunny" else "rows along z, columns along -x",
+              tone, scale, float(np.sqrt((e_raw ** 2).mean())), float(np.sqrt((e_fil ** 2).mean()))))
 
 
 def main():
     t_all = time.perf_counter()
     ctx = prt.Context()
-    commit = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    commit = subprocess.run(["git", "-C", REPO, "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
     load0 = os.getloadavg()
     print("# Filtered transport (denoise=\"auto\"), held out: honesty and rays saved\n")
     print("One run of `bench/denoise_heldout.py` (commit %s, prt %s, %s, %d cores shared; load average at the start "
