@@ -428,6 +428,7 @@ TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic
   for (size_t v = 0; v < n; ++v) truth[v] = 0.02 * double(v % m) + (v % m < m / 2 ? 0.0 : 1.0);
   std::vector<uint8_t> exact(n, 0);
   std::vector<double> weight(n, 1.0);
+  std::vector<double> mean_true(prt::bake_detail::kDenoiseCandidates + 1);  // [force + 1]
   for (int force = -1; force < prt::bake_detail::kDenoiseCandidates; ++force) {
     std::mt19937_64 rng(5);
     std::normal_distribution<double> noise(0.0, 0.3);
@@ -455,6 +456,7 @@ TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic
     };
     const auto [d, dse] = se(diff);
     const auto [h, hse] = se(hdiff);
+    mean_true[size_t(force + 1)] = truth2 / draws;
     INFO("bandwidth " << force << ": mean true " << truth2 / draws << ", estimated " << est / draws << " (difference "
                       << d << " +- " << dse << "), reported " << reported / draws << ", the half's " << half / draws
                       << " (+" << h << " +- " << hse << ")");
@@ -472,6 +474,14 @@ TEST_CASE("denoise: the cross-validated error of the full estimate, on synthetic
       CHECK(reported / truth2 <= 1.35);
     }
   }
+  // The ranged candidates keep the step: the chosen mix's true squared error is under half the
+  // best linear bandwidth's (measured 3.5 against 10.3; with the linear candidates alone the mix's
+  // was 6.3, and this fails).
+  double best_linear = INFINITY;
+  for (int c = 1; c < prt::bake_detail::kDenoiseCandidates; ++c)
+    if (prt::bake_detail::kDenoiseRange[c] == 0) best_linear = std::min(best_linear, mean_true[size_t(c + 1)]);
+  INFO("the chosen mix " << mean_true[0] << ", the best linear bandwidth " << best_linear);
+  CHECK(mean_true[0] < 0.5 * best_linear);
 }
 
 namespace {
