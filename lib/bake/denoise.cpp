@@ -42,7 +42,7 @@ namespace prt::bake_detail {
 // is (1 - t)^2 for t = (d^2 - v^2) / (kRange v^2) clamped to [0, 1], d^2 the squared distance of
 // the two X half means (over k), v^2 its expected value were they equal (their variances' sum):
 // neighbours as far as their noise are kept whole, and past (1 + kRange) v^2, none. Measured
-// (bench/denoise.py's scenes): kRange 4 against 1, 2 and 8, 1-5% less error than 1 and 2, and 8
+// (bench/denoise.py's scenes): kRange 4 against 1, 2 and 8, 1-3% less error than 1 and 2, and 8
 // read 0.90 of its true error at 64 samples on the texel scene.
 constexpr double kRange = 4.0;
 const double kDenoiseBandwidth[kDenoiseCandidates] = {0.0, 0.5, 0.70710678118654752, 1.0, 1.4142135623730950, 2.0, 2.0, 4.0};
@@ -81,11 +81,9 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
   }
   const size_t W = ways.size();
   const double hx = double(ways[0].first.size()), hy = double(ways[0].second.size()), rr = double(R);
-  // One vertex's filter at candidate c: for every way, the weights from X alone (the spatial
-  // weight times the range weight of X's half means), normalised, and their cross-validated
-  // squared difference against Y; wbar, the ways' mean weights, is the full estimate's filter.
-  // F(X) depends on X alone, so E|F(X)_i - Y_i|^2 = E|F(X)_i - T_i|^2 + var(Y_i) still holds;
-  // the full estimate is filtered with the mean of the halves' weights, so its bias is theirs.
+  // One vertex's filter at candidate c (filter() below): for every way, the weights from X alone,
+  // normalised, and their cross-validated squared difference against Y; wbar, the ways' mean
+  // weights, is the full estimate's filter (the file's top).
   // The halves' replicate indices, flat: way wy's X is xs[wy * nx ...], its Y ys[wy * ny ...].
   const size_t nx = ways[0].first.size(), ny = ways[0].second.size();
   std::vector<size_t> xs, ys;
@@ -144,15 +142,15 @@ DenoiseResult Denoiser::apply(const DenoiseInput& in) const {
           for (size_t k = 0; k < K; ++k) m[wy * K + k] += rj[xs[wy * nx + t] * K + k];
       }
       // The squared distances, the ways side by side (independent sums, not one long chain).
-      float d2[64] = {};
+      float d2[6] = {};  // W <= 6: 4 replicates' 3 splits both ways, else 2
       const float* __restrict h = sc.hi.data();
       for (size_t k = 0; k < K; ++k)
         for (size_t wy = 0; wy < W; ++wy) {
           const float v = m[wy * K + k] /= float(hx);
           const float d = v - h[wy * K + k];
-          d2[wy % 64] += d * d;
+          d2[wy] += d * d;
         }
-      for (size_t wy = 0; wy < W; ++wy) sc.dd[wy * nq + q] = d2[wy % 64];
+      for (size_t wy = 0; wy < W; ++wy) sc.dd[wy * nq + q] = d2[wy];
     }
   };
   // g^(2^(k + 2)): the spatial weight at bandwidth 2^(-k/2) edge lengths (g: at 2).
