@@ -42,6 +42,8 @@
 #      [interreflect] tests run the same code), 10^7 samples on one triangle (the same bake
 #      loop as every shadowed test), the host-engine suite (the whole suite again on the host
 #      engine: its kernels' host twins are run by the [opencl] tests that compare the two),
+#      the denoise filter's 40 draws on a synthetic grid for each of its 9 settings (73 s under
+#      ASan; the [denoise] bakes run the same filter, with linear and ranged candidates chosen),
 #      the golden tables under forced ISAs (the golden cases run once here) and the Python
 #      suite on the host engine (python_bindings runs the same bindings).
 #      `make test` runs them all.
@@ -76,7 +78,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export PRT_SANITIZE=1  # tests/python/test_distributed.py skips itself
 
 SEPARATE='^(python_bindings|python_bindings_host|python_distributed|install_consumer|prt-render.*|prt-view.*|render .*|webgl_.*)$'
-NOT_AGAIN='^(The error estimate is honest.*|separate budgets: the estimated error is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum|extremes: 10\^7 samples.*|host_engine_suite|golden_isa_.*)$'
+NOT_AGAIN='^(The error estimate is honest.*|denoise: the cross-validated error of the full estimate.*|separate budgets: the estimated error is honest.*|A target-error bake meets its target on an unseen mesh|Bounces chosen for a spherical cavity reach the infinite sum|extremes: 10\^7 samples.*|host_engine_suite|golden_isa_.*)$'
 status=0
 # The leak checker is on and sees prt's leaks under these options: the canary test leaks a
 # scene on purpose, and its run must fail with LeakSanitizer's report naming prt_scene_create.
