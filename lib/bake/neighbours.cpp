@@ -119,8 +119,7 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
   const size_t chunks = std::max<size_t>(1, std::min<size_t>(threads_, count / 256 + 1));
   std::vector<std::vector<Neighbour>> bufs(chunks);
   first_.assign(count + 1, 0);
-  denoise_parallel_for(chunks, chunks, [&](size_t c0, size_t c1) {
-   for (size_t ch = c0; ch < c1; ++ch) {
+  auto build = [&](size_t ch) {  // chunk ch: the vertices [lo, hi)
     const size_t lo = count * ch / chunks, hi = count * (ch + 1) / chunks;
     std::vector<Neighbour>& buf = bufs[ch];
     buf.reserve((hi - lo) * kMaxNeighbours);  // address space: only the pages written are resident
@@ -170,7 +169,9 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
       first_[i + 1] = l.size();
       buf.insert(buf.end(), l.begin(), l.end());
     }
-   }
+  };
+  denoise_parallel_for(chunks, chunks, [&](size_t c0, size_t c1) {
+    for (size_t ch = c0; ch < c1; ++ch) build(ch);
   }, 1);
   for (size_t i = 0; i < count; ++i) first_[i + 1] += first_[i];
   nb_.reserve(first_[count]);
