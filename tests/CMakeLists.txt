@@ -141,3 +141,16 @@ if(Python3_FOUND)
     ENVIRONMENT "POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}"
     TIMEOUT 300)
 endif()
+
+# The longest entries first (ctest starts the costliest first when it has no timings of its own,
+# as in a clean clone), so that they run beside the many short ones instead of after them, on
+# one core, at the end: measured in CI they were the last 85 s, 27 s, 20 s and 15 s of the run.
+foreach(t host_engine_suite:90 python_bindings:30 python_bindings_host:25 webgl_page:25 golden_isa_sse4.2:20
+          python_distributed:20)
+  string(REPLACE ":" ";" tc ${t})
+  list(GET tc 0 name)
+  list(GET tc 1 cost)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${cost})
+  endif()
+endforeach()

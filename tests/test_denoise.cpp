@@ -277,25 +277,6 @@ TEST_CASE("denoise: monte_carlo_unshadowed against the closed form", "[denoise][
   prt_scene_destroy(s);
 }
 
-TEST_CASE("denoise: explore", "[.denoise-explore]") {
-  prt_test::Context ctx;
-  const char* mesh = std::getenv("PRT_DENOISE_MESH") ? std::getenv("PRT_DENOISE_MESH") : "games202/mary.obj";
-  prt_scene* s = load(ctx, mesh);
-  const Baked ref = bake(s, shadowed(1u << 14, PRT_DENOISE_OFF));
-  for (uint32_t n : {64u, 256u, 1024u}) {
-    prt_bake_desc d = shadowed(n, PRT_DENOISE_OFF);
-    d.seed = 11;
-    const Baked raw = bake(s, d);
-    d.denoise = PRT_DENOISE_AUTO;
-    const Baked f = bake(s, d);
-    const Error er = error_of(raw, ref, {}, 9), ef = error_of(f, ref, {}, 9);
-    std::printf("%s n=%u raw true %.4g est %.4g | filtered true %.4g est %.4g (stats %.4g raw %.4g) %.2fs\n", mesh, n,
-                er.rel(), raw.stats.estimated_error, ef.rel(), f.stats.estimated_error, f.stats.estimated_error,
-                f.stats.estimated_error_raw, f.stats.bake_seconds);
-  }
-  prt_scene_destroy(s);
-}
-
 TEST_CASE("denoise: prt bake --denoise auto reports both estimates, its refusals name the option", "[denoise][cli]") {
   prt_test::TempDir dir("dn");
   const std::string bunny = prt_test::data_path("meshes/bunny_5k.obj"), studio = prt_test::source_path("data/env/studio.exr");
