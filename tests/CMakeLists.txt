@@ -52,7 +52,10 @@ catch_discover_tests(prt_tests
 # 230 of 273 cases.
 add_test(NAME host_engine_suite COMMAND prt_tests "~[opencl]~[sh]~[rotate]~[oracle]~[render]~[webgl]~\"extremes: 10^7*\""
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-set_tests_properties(host_engine_suite PROPERTIES ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
+# COST: the longest entries start first (ctest orders by it when it has no timings of its own, as
+# in a clean clone), beside the many short ones rather than after them on one core: measured in
+# CI, this one and the Python suites were the run's last 85, 27, 20 and 15 s.
+set_tests_properties(host_engine_suite PROPERTIES COST 90 ENVIRONMENT "${PRT_TEST_ENV};PRT_DEVICE=host")
 
 # The golden table under every ISA (issue 22 §1): Embree's intersectors forced to SSE4.2, AVX2 or
 # AVX-512 (PRT_EMBREE_ISA, read in lib/trace only). Under SSE4.2 PoCL's kernel compiler is forced
@@ -70,6 +73,9 @@ foreach(isa sse4.2 avx2 avx512)
   endif()
   add_test(NAME golden_isa_${isa} COMMAND prt_tests "[golden]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(golden_isa_${isa} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${env}")
+  if(isa STREQUAL "sse4.2")
+    set_tests_properties(golden_isa_${isa} PROPERTIES COST 20)
+  endif()
 endforeach()
 
 # The WebGL page of prt-render --html drawn by a real browser (issue 26): headless chromium
@@ -77,7 +83,7 @@ endforeach()
 # in tests/test_render.cpp (hidden: the entries above do not list them). Without chromium they
 # exit 77: skipped (scripts/install-deps.sh test installs it).
 add_test(NAME webgl_page COMMAND prt_tests "[webgl]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-set_tests_properties(webgl_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
+set_tests_properties(webgl_page PROPERTIES COST 25 SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
 
 # A C99 compile test of the public header, as a C program linked against the shared library.
 add_executable(header_c99 header_c99.c)
@@ -126,31 +132,19 @@ if(Python3_FOUND)
   set_tests_properties(webgl_interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 ENVIRONMENT "${PRT_TEST_ENV}")
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not dask" ${CMAKE_SOURCE_DIR}/tests/python)
-  set_tests_properties(python_bindings PROPERTIES
+  set_tests_properties(python_bindings PROPERTIES COST 30
     ENVIRONMENT "POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
   # The same on the host engine, but the tests marked opencl.
   add_test(NAME python_bindings_host
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m "not opencl and not dask" ${CMAKE_SOURCE_DIR}/tests/python)
-  set_tests_properties(python_bindings_host PROPERTIES
+  set_tests_properties(python_bindings_host PROPERTIES COST 25
     ENVIRONMENT "PRT_DEVICE=host;POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}")
   # prt.distributed on a real Dask cluster of local processes (skipped without dask.distributed,
   # which scripts/install-deps.sh installs).
   add_test(NAME python_distributed
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider -m dask ${CMAKE_SOURCE_DIR}/tests/python/test_distributed.py)
-  set_tests_properties(python_distributed PROPERTIES
+  set_tests_properties(python_distributed PROPERTIES COST 20
     ENVIRONMENT "POCL_CACHE_DIR=${PRT_POCL_CACHE_DIR};PRT_LIBRARY=$<TARGET_FILE:prt>;PRT_INCLUDE=${CMAKE_SOURCE_DIR}/include;PRT_CLI=$<TARGET_FILE:prt_cli>;PRT_BUILD_DIR=${CMAKE_BINARY_DIR}"
     TIMEOUT 300)
 endif()
 
-# The longest entries first (ctest starts the costliest first when it has no timings of its own,
-# as in a clean clone), so that they run beside the many short ones instead of after them, on
-# one core, at the end: measured in CI they were the last 85 s, 27 s, 20 s and 15 s of the run.
-foreach(t host_engine_suite:90 python_bindings:30 python_bindings_host:25 webgl_page:25 golden_isa_sse4.2:20
-          python_distributed:20)
-  string(REPLACE ":" ";" tc ${t})
-  list(GET tc 0 name)
-  list(GET tc 1 cost)
-  if(TEST ${name})
-    set_tests_properties(${name} PROPERTIES COST ${cost})
-  endif()
-endforeach()

@@ -16,22 +16,6 @@ namespace {
 constexpr double kNormalCos = 0.906;  // cos 25 degrees
 constexpr double kNormalScale = 0.02;
 
-// exp(-x) for x >= 0 to ~1e-7 (a filter weight, kept as a float): x log2(e) = n + f, 2^-n exact
-// (ldexp) times exp(-f ln 2) by its Taylor series to degree 8 (the remainder (ln 2)^9 / 9! < 1e-7).
-// Arithmetic alone: the same bytes on any CPU, and no call (SLEEF's exp is ~38 ns a call here).
-double exp_neg(double x) {
-  if (!(x < 700)) return 0.0;
-  const double t = x * 1.4426950408889634;
-  const double n = std::floor(t);
-  const double y = (t - n) * 0.69314718055994531;
-  double p = 1.0 / 40320;
-  for (int k = 7; k >= 0; --k) {
-    static const double inv[8] = {1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040};
-    p = inv[k] - y * p;
-  }
-  return std::ldexp(p, -int(n));
-}
-
 // The widest linear bandwidth's square (2 edge lengths), where a neighbour keeps its weight g.
 constexpr double kWidest = 4.0;
 
@@ -165,7 +149,7 @@ Denoiser::Denoiser(const prt_scene& s, size_t base, size_t count, unsigned threa
             l.resize(kMaxNeighbours);
       std::sort(l.begin() + 1, l.end(), [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
       const double s2 = 2.0 * double(scale_[i]) * scale_[i] * kWidest;
-      for (Neighbour& nb : l) nb.g = s2 > 0 ? float(exp_neg(double(nb.g) / s2)) : (nb.g == 0 ? 1.0f : 0.0f);
+      for (Neighbour& nb : l) nb.g = s2 > 0 ? float(pm::exp(-double(nb.g) / s2)) : (nb.g == 0 ? 1.0f : 0.0f);
       first_[i + 1] = l.size();
       buf.insert(buf.end(), l.begin(), l.end());
     }

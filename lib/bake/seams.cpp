@@ -96,7 +96,11 @@ SeamStitch stitch_seams(const prt_scene& s, int uv_set, uint32_t w, uint32_t h, 
     };
     if (!same(A.va, B.va) || !same(A.vb, B.vb)) continue;
     ++out.seams;
-    const double len = std::max(std::sqrt((A.b[0] - A.a[0]) * (A.b[0] - A.a[0]) + (A.b[1] - A.a[1]) * (A.b[1] - A.a[1])), std::sqrt((B.b[0] - B.a[0]) * (B.b[0] - B.a[0]) + (B.b[1] - B.a[1]) * (B.b[1] - B.a[1])));
+    auto length = [](const auto& e) {  // sqrt, not hypot: libm's hypot differs per CPU (pmath.hpp)
+      const double dx = e.b[0] - e.a[0], dy = e.b[1] - e.a[1];
+      return std::sqrt(dx * dx + dy * dy);
+    };
+    const double len = std::max(length(A), length(B));
     const int n = int(std::clamp(std::ceil(3 * len), 2.0, 1e5));
     for (int i = 0; i < n; ++i) {
       const double f = (i + 0.5) / n;
